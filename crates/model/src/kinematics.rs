@@ -1,0 +1,339 @@
+//! Eq. (1): the UAV's point-mass kinematics.
+//!
+//! ```text
+//! ẋ = V cos θ cos ψ      ẏ = V cos θ sin ψ      ż = V sin θ
+//! θ̇ = μ                  ψ̇ = g tan φ / V
+//! ```
+//!
+//! Frame: local east-north-up, x east, y north, z up [m]. `ψ` is measured from
+//! the x axis (east) toward the y axis (north), i.e. counter-clockwise seen from
+//! above, as in the paper's Figure 2; `θ > 0` climbs; `φ > 0` increases `ψ`
+//! (a left, counter-clockwise turn). Under a constant control `(μ, φ)` the angles
+//! are linear in time and the position integrals have closed forms, which
+//! [`propagate_exact`] evaluates without any step size.
+
+use crate::STANDARD_GRAVITY_M_S2;
+
+/// The UAV state `x = {p, θ, ψ}` of eq. (1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    /// East coordinate [m].
+    pub x_m: f64,
+    /// North coordinate [m].
+    pub y_m: f64,
+    /// Altitude above sea level [m].
+    pub z_m: f64,
+    /// Flight path angle θ [rad], positive climbing.
+    pub theta_rad: f64,
+    /// Heading ψ [rad], from east toward north (counter-clockwise from above).
+    pub psi_rad: f64,
+}
+
+/// The control input `u = {μ, φ}` of eq. (1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Control {
+    /// Flight path angle rate μ [rad/s].
+    pub mu_rad_s: f64,
+    /// Bank angle φ [rad]; positive turns toward increasing ψ.
+    pub phi_rad: f64,
+}
+
+/// Heading rate `ψ̇ = g tan φ / V` of eq. (1), fifth line.
+///
+/// `phi_rad` bank angle [rad]; `speed_m_s` airspeed V [m/s]. Returns [rad/s].
+pub fn heading_rate_rad_s(phi_rad: f64, speed_m_s: f64) -> f64 {
+    STANDARD_GRAVITY_M_S2 * phi_rad.tan() / speed_m_s
+}
+
+/// Turn radius `V / ψ̇ = V² / (g tan φ)` [m] for a bank angle [rad] and speed
+/// [m/s]; infinite for `φ = 0`.
+pub fn turn_radius_m(phi_rad: f64, speed_m_s: f64) -> f64 {
+    speed_m_s / heading_rate_rad_s(phi_rad, speed_m_s).abs()
+}
+
+/// `sin(x)/x`, continuous at 0.
+fn sinc(x: f64) -> f64 {
+    if x.abs() < 1e-4 {
+        // Taylor: 1 − x²/6 + x⁴/120, error < 1e-20 here.
+        let x2 = x * x;
+        1.0 - x2 / 6.0 + x2 * x2 / 120.0
+    } else {
+        x.sin() / x
+    }
+}
+
+/// `∫₀ᵗ cos(a + b s) ds = t · cos(a + b t/2) · sinc(b t/2)` [s], exact and
+/// stable for `b → 0`. `a` [rad], `b` [rad/s], `t` [s].
+fn integral_of_cos_linear_phase(a: f64, b: f64, t: f64) -> f64 {
+    t * (a + 0.5 * b * t).cos() * sinc(0.5 * b * t)
+}
+
+/// `∫₀ᵗ sin(a + b s) ds = t · sin(a + b t/2) · sinc(b t/2)` [s].
+fn integral_of_sin_linear_phase(a: f64, b: f64, t: f64) -> f64 {
+    t * (a + 0.5 * b * t).sin() * sinc(0.5 * b * t)
+}
+
+/// Eq. (1) integrated exactly: the state after flying `duration_s` [s] from
+/// `state` under the constant `control`, at airspeed `speed_m_s` [m/s].
+///
+/// With `θ(s) = θ₀ + μ s` and `ψ(s) = ψ₀ + ω s` (`ω` from
+/// [`heading_rate_rad_s`]), `cos θ cos ψ = ½[cos(θ+ψ) + cos(θ−ψ)]` and
+/// `cos θ sin ψ = ½[sin(θ+ψ) − sin(θ−ψ)]`, so every coordinate is a sum of
+/// integrals of sines and cosines of linear phases, which have closed forms.
+/// The heading is returned unwrapped (not reduced modulo 2π).
+pub fn propagate_exact(state: &State, control: &Control, speed_m_s: f64, duration_s: f64) -> State {
+    let omega = heading_rate_rad_s(control.phi_rad, speed_m_s);
+    let mu = control.mu_rad_s;
+    let (th, ps, t) = (state.theta_rad, state.psi_rad, duration_s);
+    let half_v = 0.5 * speed_m_s;
+    let sum_phase = th + ps;
+    let diff_phase = th - ps;
+    let dx = half_v
+        * (integral_of_cos_linear_phase(sum_phase, mu + omega, t)
+            + integral_of_cos_linear_phase(diff_phase, mu - omega, t));
+    let dy = half_v
+        * (integral_of_sin_linear_phase(sum_phase, mu + omega, t)
+            - integral_of_sin_linear_phase(diff_phase, mu - omega, t));
+    let dz = speed_m_s * integral_of_sin_linear_phase(th, mu, t);
+    State {
+        x_m: state.x_m + dx,
+        y_m: state.y_m + dy,
+        z_m: state.z_m + dz,
+        theta_rad: th + mu * t,
+        psi_rad: ps + omega * t,
+    }
+}
+
+/// Right-hand side of eq. (1): the state derivative
+/// `[ẋ, ẏ, ż, θ̇, ψ̇]` [m/s, m/s, m/s, rad/s, rad/s].
+pub fn state_derivative(state: &State, control: &Control, speed_m_s: f64) -> [f64; 5] {
+    let (st, ct) = state.theta_rad.sin_cos();
+    let (sp, cp) = state.psi_rad.sin_cos();
+    [
+        speed_m_s * ct * cp,
+        speed_m_s * ct * sp,
+        speed_m_s * st,
+        control.mu_rad_s,
+        heading_rate_rad_s(control.phi_rad, speed_m_s),
+    ]
+}
+
+/// Eq. (1) integrated by classical fourth-order Runge–Kutta with `steps`
+/// equal steps over `duration_s` [s]. A reference for [`propagate_exact`].
+pub fn propagate_rk4(
+    state: &State,
+    control: &Control,
+    speed_m_s: f64,
+    duration_s: f64,
+    steps: usize,
+) -> State {
+    let h = duration_s / steps.max(1) as f64;
+    let add = |s: &State, k: &[f64; 5], f: f64| State {
+        x_m: s.x_m + f * k[0],
+        y_m: s.y_m + f * k[1],
+        z_m: s.z_m + f * k[2],
+        theta_rad: s.theta_rad + f * k[3],
+        psi_rad: s.psi_rad + f * k[4],
+    };
+    let mut s = *state;
+    for _ in 0..steps.max(1) {
+        let k1 = state_derivative(&s, control, speed_m_s);
+        let k2 = state_derivative(&add(&s, &k1, 0.5 * h), control, speed_m_s);
+        let k3 = state_derivative(&add(&s, &k2, 0.5 * h), control, speed_m_s);
+        let k4 = state_derivative(&add(&s, &k3, h), control, speed_m_s);
+        let mut k = [0.0; 5];
+        for i in 0..5 {
+            k[i] = (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0;
+        }
+        s = add(&s, &k, h);
+    }
+    s
+}
+
+/// The discrete control set U of section 4.1:
+/// `μ = j_μ U_max / n_μ`, `j_μ = −n_μ..=n_μ`, and `φ = j_φ Φ_max / n_φ`,
+/// `j_φ = −n_φ..=n_φ`; `(2n_μ+1)(2n_φ+1)` controls, ordered by `j_μ` then `j_φ`.
+///
+/// `mu_max_rad_s` U_max [rad/s]; `phi_max_rad` Φ_max [rad]; `n_mu`, `n_phi` ≥ 1.
+pub fn discrete_control_set(
+    mu_max_rad_s: f64,
+    phi_max_rad: f64,
+    n_mu: u32,
+    n_phi: u32,
+) -> Vec<Control> {
+    let (nm, np) = (n_mu as i64, n_phi as i64);
+    let mut controls = Vec::with_capacity(((2 * nm + 1) * (2 * np + 1)) as usize);
+    for j_mu in -nm..=nm {
+        for j_phi in -np..=np {
+            controls.push(Control {
+                mu_rad_s: j_mu as f64 * mu_max_rad_s / nm as f64,
+                phi_rad: j_phi as f64 * phi_max_rad / np as f64,
+            });
+        }
+    }
+    controls
+}
+
+/// Unit vector of the velocity (the body's forward axis) in ENU for flight
+/// path angle `theta_rad` [rad] and heading `psi_rad` [rad].
+pub fn forward_unit_vector_enu(theta_rad: f64, psi_rad: f64) -> [f64; 3] {
+    let (st, ct) = theta_rad.sin_cos();
+    let (sp, cp) = psi_rad.sin_cos();
+    [ct * cp, ct * sp, st]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const V: f64 = 15.0;
+
+    fn s0() -> State {
+        State {
+            x_m: 100.0,
+            y_m: -50.0,
+            z_m: 7000.0,
+            theta_rad: 0.03,
+            psi_rad: 1.0,
+        }
+    }
+
+    #[test]
+    fn straight_level_flight_golden() {
+        // θ = 0, ψ = 0, μ = φ = 0: x grows by V t = 15 · 120 = 1800 m, nothing else moves.
+        let s = State {
+            x_m: 0.0,
+            y_m: 0.0,
+            z_m: 0.0,
+            theta_rad: 0.0,
+            psi_rad: 0.0,
+        };
+        let c = Control {
+            mu_rad_s: 0.0,
+            phi_rad: 0.0,
+        };
+        let e = propagate_exact(&s, &c, V, 120.0);
+        assert!((e.x_m - 1800.0).abs() < 1e-9 && e.y_m.abs() < 1e-9 && e.z_m.abs() < 1e-9);
+    }
+
+    #[test]
+    fn level_turn_is_a_circle_golden() {
+        // θ = 0, φ = 5°: ω = g tan 5° / V = 9.80665 · 0.0874887 / 15 = 0.0571985 rad/s,
+        // radius R = V/ω = 262.245 m; after a half turn (t = π/ω) the UAV has moved
+        // 2R to the left of its heading: from heading east, to y = 2R, x = 0.
+        let s = State {
+            x_m: 0.0,
+            y_m: 0.0,
+            z_m: 0.0,
+            theta_rad: 0.0,
+            psi_rad: 0.0,
+        };
+        let c = Control {
+            mu_rad_s: 0.0,
+            phi_rad: 5f64.to_radians(),
+        };
+        let w = heading_rate_rad_s(c.phi_rad, V);
+        assert!((w - 0.057_198_5).abs() < 1e-6);
+        let r = turn_radius_m(c.phi_rad, V);
+        assert!((r - 262.245).abs() < 1e-2, "{r}");
+        let e = propagate_exact(&s, &c, V, std::f64::consts::PI / w);
+        assert!(e.x_m.abs() < 1e-9, "{e:?}");
+        assert!((e.y_m - 2.0 * r).abs() < 1e-9, "{e:?}");
+        assert!((e.psi_rad - std::f64::consts::PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn climb_with_pitch_rate_golden() {
+        // ψ = 0, θ₀ = 0, μ = 1°/min, t = 120 s: θ(t) = 2°, z = V (1 − cos θ(t)) / μ
+        // = 15 · (1 − cos 2°) / (π/180/60) = 15 · 6.0917e-4 / 2.90888e-4 = 31.412 m.
+        let s = State {
+            x_m: 0.0,
+            y_m: 0.0,
+            z_m: 0.0,
+            theta_rad: 0.0,
+            psi_rad: 0.0,
+        };
+        let mu = 1f64.to_radians() / 60.0;
+        let e = propagate_exact(
+            &s,
+            &Control {
+                mu_rad_s: mu,
+                phi_rad: 0.0,
+            },
+            V,
+            120.0,
+        );
+        let expected_z = V * (1.0 - 2f64.to_radians().cos()) / mu;
+        assert!((e.z_m - expected_z).abs() < 1e-9);
+        assert!((expected_z - 31.412).abs() < 1e-3, "{expected_z}");
+        assert!((e.theta_rad - 2f64.to_radians()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn exact_matches_fine_rk4_within_a_centimetre_over_two_minutes_for_every_control() {
+        for c in discrete_control_set(1f64.to_radians() / 60.0, 5f64.to_radians(), 2, 2) {
+            let a = propagate_exact(&s0(), &c, V, 120.0);
+            let b = propagate_rk4(&s0(), &c, V, 120.0, 12_000);
+            let d = ((a.x_m - b.x_m).powi(2) + (a.y_m - b.y_m).powi(2) + (a.z_m - b.z_m).powi(2))
+                .sqrt();
+            assert!(d < 1e-6, "control {c:?}: {d} m");
+            assert!((a.theta_rad - b.theta_rad).abs() < 1e-12);
+            assert!((a.psi_rad - b.psi_rad).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn control_set_has_paper_cardinality_and_bounds() {
+        let u = discrete_control_set(0.5, 0.1, 2, 2);
+        assert_eq!(u.len(), 25);
+        assert!(u
+            .iter()
+            .all(|c| c.mu_rad_s.abs() <= 0.5 + 1e-15 && c.phi_rad.abs() <= 0.1 + 1e-15));
+        assert!(u.contains(&Control {
+            mu_rad_s: 0.0,
+            phi_rad: 0.0
+        }));
+        assert!(u.contains(&Control {
+            mu_rad_s: -0.25,
+            phi_rad: 0.05
+        }));
+    }
+
+    #[test]
+    fn speed_is_constant_along_the_exact_arc() {
+        // |ṗ| = V: the chord of a short piece of arc approaches V·dt.
+        let c = Control {
+            mu_rad_s: 2.9e-4,
+            phi_rad: -0.06,
+        };
+        let a = propagate_exact(&s0(), &c, V, 60.0);
+        let b = propagate_exact(&a, &c, V, 1e-3);
+        let d =
+            ((a.x_m - b.x_m).powi(2) + (a.y_m - b.y_m).powi(2) + (a.z_m - b.z_m).powi(2)).sqrt();
+        assert!((d / 1e-3 - V).abs() < 1e-5);
+    }
+
+    mod properties {
+        use super::*;
+        use proptest::prelude::*;
+
+        proptest! {
+            /// Propagating over t1 then t2 equals propagating over t1 + t2.
+            #[test]
+            fn propagation_composes(
+                theta in -0.2f64..0.2, psi in -7.0f64..7.0,
+                mu in -3e-4f64..3e-4, phi in -0.09f64..0.09,
+                t1 in 0.0f64..120.0, t2 in 0.0f64..120.0,
+            ) {
+                let s = State { x_m: 10.0, y_m: 20.0, z_m: 5000.0, theta_rad: theta, psi_rad: psi };
+                let c = Control { mu_rad_s: mu, phi_rad: phi };
+                let a = propagate_exact(&propagate_exact(&s, &c, V, t1), &c, V, t2);
+                let b = propagate_exact(&s, &c, V, t1 + t2);
+                prop_assert!((a.x_m - b.x_m).abs() < 1e-8);
+                prop_assert!((a.y_m - b.y_m).abs() < 1e-8);
+                prop_assert!((a.z_m - b.z_m).abs() < 1e-8);
+                prop_assert!((a.psi_rad - b.psi_rad).abs() < 1e-12);
+            }
+        }
+    }
+}

@@ -1,0 +1,206 @@
+//! Sun position and sunrise/sunset, from NREL's Solar Position Algorithm (SPA,
+//! Reda & Andreas 2004) as implemented by the `solar-positioning` crate.
+//!
+//! Azimuth is measured clockwise from north, in degrees [0, 360): 90° is east.
+//! `elevation_deg` is geometric (no refraction), the direction the terrain
+//! shadow and the panel incidence use; `apparent_elevation_deg` adds standard
+//! refraction (1013.25 hPa, 15 °C). Sunrise and sunset are the crossings of a
+//! geometric elevation of −0.8333° (refraction 34′ plus the solar radius 16′),
+//! pvlib's and NOAA's convention. ΔT (TT − UT1) comes from the Espenak–Meeus
+//! polynomial for the date (about 69 s in 2021; pvlib's default is 67 s).
+
+use chrono::{DateTime, Datelike, FixedOffset, NaiveDate};
+use solar_positioning::{
+    delta_t, Horizon, Location, RefractionCorrection, SolarEvents, SolarPositions,
+};
+
+/// Errors of the sun-position functions: invalid coordinates or a time out of
+/// the algorithm's range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SunError(pub String);
+
+impl std::fmt::Display for SunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for SunError {}
+
+fn sun_error(e: impl std::fmt::Display) -> SunError {
+    SunError(e.to_string())
+}
+
+/// Where the sun stands for an observer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SunPosition {
+    /// Azimuth [deg], clockwise from north, in [0, 360).
+    pub azimuth_deg: f64,
+    /// Geometric elevation above the horizon [deg] (no refraction).
+    pub elevation_deg: f64,
+    /// Apparent elevation with standard atmospheric refraction [deg].
+    pub apparent_elevation_deg: f64,
+}
+
+/// Sun position by NREL SPA at `time` for an observer at `latitude_deg`
+/// [deg, −90..90, north positive], `longitude_deg` [deg, −180..180, east
+/// positive] and `height_m` [m above sea level].
+pub fn sun_position(
+    latitude_deg: f64,
+    longitude_deg: f64,
+    height_m: f64,
+    time: &DateTime<FixedOffset>,
+) -> Result<SunPosition, SunError> {
+    let location = Location {
+        latitude: latitude_deg,
+        longitude: longitude_deg,
+    };
+    let dt = delta_t::estimate_from_date_like(time).map_err(sun_error)?;
+    let prepared = SolarPositions::new()
+        .for_time(time, dt)
+        .map_err(sun_error)?;
+    let geometric = prepared.at(location, height_m, None).map_err(sun_error)?;
+    let apparent = prepared
+        .at(location, height_m, Some(RefractionCorrection::standard()))
+        .map_err(sun_error)?;
+    Ok(SunPosition {
+        azimuth_deg: geometric.azimuth(),
+        elevation_deg: geometric.elevation_angle(),
+        apparent_elevation_deg: apparent.elevation_angle(),
+    })
+}
+
+/// Sunrise and sunset of one local calendar day.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SunEvents {
+    /// First rising crossing of −0.8333° on that day, if any.
+    pub sunrise: Option<DateTime<FixedOffset>>,
+    /// Last setting crossing of −0.8333° on that day, if any.
+    pub sunset: Option<DateTime<FixedOffset>>,
+    /// The sun stays above the horizon all day (polar day).
+    pub always_up: bool,
+    /// The sun stays below the horizon all day (polar night).
+    pub always_down: bool,
+}
+
+/// Sunrise and sunset of the local calendar `date` in the time zone `offset`
+/// for an observer at `latitude_deg`, `longitude_deg` [deg].
+pub fn sun_events(
+    latitude_deg: f64,
+    longitude_deg: f64,
+    date: NaiveDate,
+    offset: &FixedOffset,
+) -> Result<SunEvents, SunError> {
+    let location = Location {
+        latitude: latitude_deg,
+        longitude: longitude_deg,
+    };
+    let dt = delta_t::estimate_from_date(date.year(), date.month()).map_err(sun_error)?;
+    let events = SolarEvents::new()
+        .for_date(date, offset, location, dt, Horizon::SunriseSunset)
+        .map_err(sun_error)?;
+    Ok(SunEvents {
+        sunrise: events.rises.first().copied(),
+        sunset: events.sets.last().copied(),
+        always_up: events.always_above(),
+        always_down: events.always_below(),
+    })
+}
+
+/// Unit vector toward the sun in the local ENU frame, for azimuth
+/// `azimuth_deg` [deg, clockwise from north] and elevation `elevation_deg`
+/// [deg]: `[cos e sin A, cos e cos A, sin e]` (east, north, up).
+///
+/// The paper writes `V_s = [cos α_e cos α_z, cos α_e sin α_z, sin α_e]`, which is
+/// the same vector when its α_z is counted from the x axis (east) toward north;
+/// SPA counts from north clockwise, hence the swap (`docs/MODEL.md`).
+pub fn sun_unit_vector_enu(azimuth_deg: f64, elevation_deg: f64) -> [f64; 3] {
+    let (sa, ca) = azimuth_deg.to_radians().sin_cos();
+    let (se, ce) = elevation_deg.to_radians().sin_cos();
+    [ce * sa, ce * ca, se]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sydney_1300() -> DateTime<FixedOffset> {
+        DateTime::parse_from_rfc3339("2021-01-01T13:00:00+11:00").unwrap()
+    }
+
+    #[test]
+    fn sydney_new_year_1300_matches_pvlib() {
+        // pvlib.solarposition.get_solarposition(2021-01-01 13:00+11:00, -33.87, 151.21):
+        // azimuth 358.334°, elevation 79.12° (both rounded as printed by pvlib). SPA here
+        // gives 358.33447° and 79.11775°: the tolerance is the rounding of the reference.
+        let p = sun_position(-33.87, 151.21, 0.0, &sydney_1300()).unwrap();
+        assert!((p.azimuth_deg - 358.334).abs() < 0.000_5 + 1e-6, "{p:?}");
+        assert!((p.elevation_deg - 79.12).abs() < 0.005, "{p:?}");
+        // Refraction raises the sun by about 0.003° at 79° elevation.
+        let r = p.apparent_elevation_deg - p.elevation_deg;
+        assert!(r > 0.002 && r < 0.005, "{r}");
+    }
+
+    #[test]
+    fn sydney_new_year_sunrise_and_sunset_match_pvlib() {
+        // pvlib (SPA, −0.8333°): sunrise 05:47:40, sunset 20:09:25 local.
+        let off = FixedOffset::east_opt(11 * 3600).unwrap();
+        let e = sun_events(
+            -33.87,
+            151.21,
+            NaiveDate::from_ymd_opt(2021, 1, 1).unwrap(),
+            &off,
+        )
+        .unwrap();
+        let rise = e.sunrise.unwrap();
+        let set = e.sunset.unwrap();
+        let want_rise = DateTime::parse_from_rfc3339("2021-01-01T05:47:40+11:00").unwrap();
+        let want_set = DateTime::parse_from_rfc3339("2021-01-01T20:09:25+11:00").unwrap();
+        // Reference times are whole seconds; this crate's search gives 05:47:40.28 and 20:09:25.70.
+        assert!((rise - want_rise).num_milliseconds().abs() < 1000, "{rise}");
+        assert!((set - want_set).num_milliseconds().abs() < 1000, "{set}");
+        assert!(!e.always_up && !e.always_down);
+    }
+
+    #[test]
+    fn the_paper_longitude_115_21_is_a_typo() {
+        // At 115.21° E (Perth's meridian) with UTC+11 the sun would rise near 08:27,
+        // not the paper's 5:47.
+        let off = FixedOffset::east_opt(11 * 3600).unwrap();
+        let e = sun_events(
+            -33.87,
+            115.21,
+            NaiveDate::from_ymd_opt(2021, 1, 1).unwrap(),
+            &off,
+        )
+        .unwrap();
+        let rise = e.sunrise.unwrap();
+        let paper = DateTime::parse_from_rfc3339("2021-01-01T05:47:00+11:00").unwrap();
+        assert!((rise - paper).num_minutes() > 120, "{rise}");
+    }
+
+    #[test]
+    fn polar_night_and_day_have_no_events() {
+        let off = FixedOffset::east_opt(0).unwrap();
+        let d = NaiveDate::from_ymd_opt(2021, 1, 1).unwrap();
+        let north = sun_events(80.0, 0.0, d, &off).unwrap();
+        assert!(north.always_down && north.sunrise.is_none() && north.sunset.is_none());
+        let south = sun_events(-80.0, 0.0, d, &off).unwrap();
+        assert!(south.always_up && south.sunrise.is_none());
+    }
+
+    #[test]
+    fn invalid_latitude_is_an_error() {
+        assert!(sun_position(95.0, 0.0, 0.0, &sydney_1300()).is_err());
+    }
+
+    #[test]
+    fn sun_vector_points_north_east_up_as_documented() {
+        let n = sun_unit_vector_enu(0.0, 0.0);
+        assert!((n[1] - 1.0).abs() < 1e-15 && n[0].abs() < 1e-15);
+        let e = sun_unit_vector_enu(90.0, 0.0);
+        assert!((e[0] - 1.0).abs() < 1e-15 && e[1].abs() < 1e-15);
+        let up = sun_unit_vector_enu(123.0, 90.0);
+        assert!((up[2] - 1.0).abs() < 1e-15);
+    }
+}
