@@ -204,3 +204,126 @@ mod tests {
         assert!((up[2] - 1.0).abs() < 1e-15);
     }
 }
+
+/// The sun's direction over a mission, tabulated by SPA at a fixed step from
+/// the start and linearly interpolated between entries (then renormalised).
+/// The sun moves about 0.25° per minute, so a 60 s table is accurate to about
+/// 0.0003° between entries (the chord error of a 0.25° arc).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SunTrack {
+    /// Table step [s].
+    pub step_s: f64,
+    /// Unit vectors toward the sun (ENU) at `k · step_s` after the start.
+    pub unit_vectors_enu: Vec<[f64; 3]>,
+    /// Geometric elevations [deg] at the same instants.
+    pub elevations_deg: Vec<f64>,
+}
+
+impl SunTrack {
+    /// Tabulates the sun for an observer at `latitude_deg`, `longitude_deg`
+    /// [deg] from `start` over `duration_s` [s] every `step_s` [s].
+    pub fn compute(
+        latitude_deg: f64,
+        longitude_deg: f64,
+        start: &DateTime<FixedOffset>,
+        duration_s: f64,
+        step_s: f64,
+    ) -> Result<SunTrack, SunError> {
+        if !(step_s.is_finite() && step_s > 0.0 && duration_s.is_finite() && duration_s >= 0.0) {
+            return Err(SunError(format!(
+                "invalid sun table: duration {duration_s} s, step {step_s} s"
+            )));
+        }
+        let n = (duration_s / step_s).ceil() as usize + 2;
+        let mut unit_vectors_enu = Vec::with_capacity(n);
+        let mut elevations_deg = Vec::with_capacity(n);
+        for k in 0..n {
+            let t = *start
+                + chrono::Duration::milliseconds((k as f64 * step_s * 1000.0).round() as i64);
+            let p = sun_position(latitude_deg, longitude_deg, 0.0, &t)?;
+            unit_vectors_enu.push(sun_unit_vector_enu(p.azimuth_deg, p.elevation_deg));
+            elevations_deg.push(p.elevation_deg);
+        }
+        Ok(SunTrack {
+            step_s,
+            unit_vectors_enu,
+            elevations_deg,
+        })
+    }
+
+    /// Duration covered by the table [s].
+    pub fn duration_s(&self) -> f64 {
+        (self.unit_vectors_enu.len().saturating_sub(1)) as f64 * self.step_s
+    }
+
+    /// Unit vector toward the sun (ENU) at `t_s` [s] after the start; clamped
+    /// to the table's ends.
+    pub fn unit_vector_enu_at(&self, t_s: f64) -> [f64; 3] {
+        let (i, f) = self.index_and_fraction(t_s);
+        let (a, b) = (
+            self.unit_vectors_enu[i],
+            self.unit_vectors_enu[(i + 1).min(self.unit_vectors_enu.len() - 1)],
+        );
+        let v = [
+            a[0] + f * (b[0] - a[0]),
+            a[1] + f * (b[1] - a[1]),
+            a[2] + f * (b[2] - a[2]),
+        ];
+        let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        [v[0] / n, v[1] / n, v[2] / n]
+    }
+
+    /// Geometric elevation [deg] at `t_s` [s] after the start (linear interpolation).
+    pub fn elevation_deg_at(&self, t_s: f64) -> f64 {
+        let (i, f) = self.index_and_fraction(t_s);
+        let (a, b) = (
+            self.elevations_deg[i],
+            self.elevations_deg[(i + 1).min(self.elevations_deg.len() - 1)],
+        );
+        a + f * (b - a)
+    }
+
+    /// Azimuth [rad, clockwise from north] and elevation [rad] at `t_s` [s].
+    pub fn azimuth_elevation_rad_at(&self, t_s: f64) -> (f64, f64) {
+        let v = self.unit_vector_enu_at(t_s);
+        (
+            v[0].atan2(v[1]).rem_euclid(std::f64::consts::TAU),
+            v[2].clamp(-1.0, 1.0).asin(),
+        )
+    }
+
+    fn index_and_fraction(&self, t_s: f64) -> (usize, f64) {
+        let last = self.unit_vectors_enu.len() - 1;
+        let u = (t_s / self.step_s).clamp(0.0, last as f64);
+        let i = (u.floor() as usize).min(last.saturating_sub(1));
+        (i, (u - i as f64).clamp(0.0, 1.0))
+    }
+}
+
+#[cfg(test)]
+mod track_tests {
+    use super::*;
+
+    #[test]
+    fn interpolated_track_matches_spa_between_entries() {
+        let start = DateTime::parse_from_rfc3339("2021-01-01T13:00:00+11:00").unwrap();
+        let track = SunTrack::compute(-33.87, 151.21, &start, 3.0 * 3600.0, 60.0).unwrap();
+        for k in [0.0, 17.5, 1234.5, 7777.7, 10_799.0] {
+            let t = start + chrono::Duration::milliseconds((k * 1000.0) as i64);
+            let p = sun_position(-33.87, 151.21, 0.0, &t).unwrap();
+            let exact = sun_unit_vector_enu(p.azimuth_deg, p.elevation_deg);
+            let v = track.unit_vector_enu_at(k);
+            let cos = (0..3).map(|i| v[i] * exact[i]).sum::<f64>().min(1.0);
+            assert!(
+                cos.acos().to_degrees() < 0.001,
+                "t = {k}: {}°",
+                cos.acos().to_degrees()
+            );
+            assert!((track.elevation_deg_at(k) - p.elevation_deg).abs() < 0.001);
+        }
+        let (az, el) = track.azimuth_elevation_rad_at(0.0);
+        assert!(
+            (az.to_degrees() - 358.3345).abs() < 1e-3 && (el.to_degrees() - 79.1178).abs() < 1e-3
+        );
+    }
+}
