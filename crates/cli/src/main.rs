@@ -1,1 +1,77 @@
-fn main() {}
+//! `solar-uav`: plan the flight of a solar-powered UAV over a tour of mountain
+//! sites. This binary only parses arguments and wires the library layers;
+//! errors map to exit codes: 0 success, 1 a check that failed (an infeasible
+//! or invalid tour), 2 bad input (a message naming file, field and value).
+
+mod commands;
+
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Plan the flight of a solar-powered UAV over a tour of mountain sites.
+#[derive(Parser, Debug)]
+#[command(name = "solar-uav", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Print a scenario as TOML: the built-in paper scenario, or SCENARIO after validation.
+    Scenario(commands::ScenarioArgs),
+    /// Sun azimuth and elevation (NREL SPA) and that day's sunrise and sunset.
+    Sun(commands::SunArgs),
+    /// Write the scenario's terrain as an ESRI ASCII grid in the local frame.
+    Terrain(commands::TerrainArgs),
+    /// Plan the tour with Algorithms 1, 2 and 3; print Table 3 and write DIR/.
+    Plan(commands::PlanArgs),
+    /// Re-simulate a planned tour independently and check constraints (10a)-(10e).
+    Validate(commands::ValidateArgs),
+}
+
+/// An error and the exit code it maps to.
+#[derive(Debug)]
+pub struct Failure {
+    /// Exit code.
+    pub code: u8,
+    /// One-line message.
+    pub message: String,
+}
+
+impl Failure {
+    /// Bad input: exit code 2.
+    pub fn input(message: impl std::fmt::Display) -> Self {
+        Failure { code: 2, message: message.to_string() }
+    }
+    /// An I/O failure writing outputs: exit code 2 (the named path is the culprit).
+    pub fn io(message: impl std::fmt::Display) -> Self {
+        Failure { code: 2, message: message.to_string() }
+    }
+}
+
+impl From<solar_uav_mission::ScenarioError> for Failure {
+    fn from(e: solar_uav_mission::ScenarioError) -> Self {
+        Failure::input(e)
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Scenario(a) => commands::scenario(a),
+        Command::Sun(a) => commands::sun(a),
+        Command::Terrain(a) => commands::terrain(a),
+        Command::Plan(a) => commands::plan(a),
+        Command::Validate(a) => commands::validate(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("error: {}", f.message);
+            ExitCode::from(f.code)
+        }
+    }
+}

@@ -1,2 +1,20 @@
 #![warn(missing_docs)]
-//! mission
+//! Layer 4 of solar-uav: mission I/O.
+//!
+//! The scenario file ([`scenario`]), the built-in paper scenario
+//! ([`Scenario::paper`]), and building the world of a scenario ([`world`]):
+//! terrain, clearance, sites and their neighbourhoods, with every
+//! terrain-dependent check. Errors name the file, the field and the value
+//! ([`error::ScenarioError`]).
+
+mod annotate;
+pub mod atomic;
+pub mod error;
+mod paper;
+pub mod outputs;
+pub mod planning;
+pub mod scenario;
+pub mod world;
+
+pub use error::ScenarioError;
+pub use scenario::Scenario;

@@ -1,4 +1,11 @@
 #![warn(missing_docs)]
 //! Layer 3 of solar-uav: planning.
 
+pub mod flight;
+pub mod grid_index;
 pub mod order;
+pub mod planner;
+pub mod shorten;
+pub mod tour;
+pub mod trees;
+pub mod validate;

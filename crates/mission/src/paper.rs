@@ -1,0 +1,98 @@
+//! The built-in scenario: the paper's Table 2 and section 5 settings over a
+//! deterministic synthetic mountain range. `docs/MODEL.md` ("The built-in
+//! scenario") says how the range, the depot and the sites were chosen.
+
+use crate::scenario::*;
+
+impl Scenario {
+    /// The built-in paper scenario.
+    pub fn paper() -> Scenario {
+        Scenario {
+            place: Place { latitude_deg: -33.87, longitude_deg: 151.21, utc_offset_h: 11.0 },
+            time: StartTime { start_local: "2021-01-01T13:00:00".to_string() },
+            aircraft: Aircraft {
+                motor_efficiency: 0.65,
+                panel_efficiency: 0.17,
+                wing_area_m2: 0.787,
+                panel_area_m2: 0.525,
+                weight_n: 25.0,
+                static_power_w: 3.9,
+                speed_m_s: 15.0,
+                parasitic_drag_coefficient: 0.011,
+                aspect_ratio: 3.2,
+                oswald_efficiency: 0.8,
+                air_density_kg_m3: 1.29,
+                pitch_rate_max_deg_per_min: 1.0,
+                bank_max_deg: 5.0,
+                n_mu: 2,
+                n_phi: 2,
+                theta_max_deg: DEFAULT_THETA_MAX_DEG,
+                negative_thrust: NegativeThrust::FloorAtZero,
+            },
+            energy: Energy { e_max_wh: 20.0, e0_wh: 10.0, reserve_wh: 0.0, irradiance_w_m2: 1367.0 },
+            clouds: Clouds { enabled: true, z_low_m: 3500.0, z_up_m: 8000.0, beta_c_per_m: 0.01 },
+            mission: Mission {
+                safety_distance_m: 100.0,
+                ceiling_m: 7950.0,
+                initial_psi_deg: InitialHeading::TowardFirstSite,
+                initial_theta_deg: 0.0,
+                visiting_order: VisitingOrder::Tsp,
+                depot: Point { x_m: 20_000.0, y_m: 15_000.0, z_m: 7_850.0 },
+            },
+            neighbourhood: NeighbourhoodSpec { shape: ShapeKind::Cylinder, radius_m: 2000.0, height_m: 500.0 },
+            terrain: Terrain { source: TerrainSource::Synthetic, path: None, synthetic: Some(paper_range()) },
+            planner: Planner::paper(1),
+            sites: vec![
+                site("north-west flank", 12_990.0, 22_500.0),
+                site("south-west flank", 12_990.0, 7_500.0),
+                site("south-east flank", 27_975.0, 7_500.0),
+                site("north-east flank", 27_975.0, 22_500.0),
+            ],
+        }
+    }
+}
+
+fn site(name: &str, x_m: f64, y_m: f64) -> Site {
+    Site { name: name.to_string(), x_m, y_m, z_m: None }
+}
+
+/// The synthetic range of the built-in scenario: 40 km × 30 km at 50 m on a
+/// 6 km plateau. Two steep north–south ridges (crests 8.6–8.9 km, above the
+/// cloud top) at x = 12.5 km and x = 27.5 km, each cut by a deep gap at
+/// y ≈ 15 km; the sites lie on their east flanks at 7.2–7.4 km, in the lee of
+/// the afternoon sun; the depot flies from a col at 7.35 km between two
+/// central peaks. `docs/MODEL.md` gives the reasoning and the measurements.
+fn paper_range() -> SyntheticTerrain {
+    SyntheticTerrain {
+        x_min_m: 0.0,
+        y_min_m: 0.0,
+        width_m: 40_000.0,
+        depth_m: 30_000.0,
+        cell_size_m: 50.0,
+        base_height_m: 6_000.0,
+        noise_amplitude_m: 120.0,
+        noise_wavelength_m: 2_500.0,
+        seed: 2021,
+        peaks: vec![
+            // The depot's col between two central peaks.
+            peak(18_000.0, 15_000.0, 2_200.0, 1_300.0),
+            peak(22_000.0, 15_000.0, 2_200.0, 1_300.0),
+            // Summits on the ridges.
+            peak(12_500.0, 21_000.0, 300.0, 900.0),
+            peak(27_500.0, 9_000.0, 300.0, 900.0),
+        ],
+        ridges: vec![
+            ridge(12_500.0, 2_000.0, 12_500.0, 12_800.0, 2_700.0, 400.0),
+            ridge(12_500.0, 17_200.0, 12_500.0, 28_000.0, 2_700.0, 400.0),
+            ridge(27_500.0, 2_000.0, 27_500.0, 12_800.0, 2_600.0, 400.0),
+            ridge(27_500.0, 17_200.0, 27_500.0, 28_000.0, 2_600.0, 400.0),
+        ],
+    }
+}
+fn peak(x_m: f64, y_m: f64, height_m: f64, radius_m: f64) -> PeakSpec {
+    PeakSpec { x_m, y_m, height_m, radius_m }
+}
+
+fn ridge(x0_m: f64, y0_m: f64, x1_m: f64, y1_m: f64, height_m: f64, half_width_m: f64) -> RidgeSpec {
+    RidgeSpec { x0_m, y0_m, x1_m, y1_m, height_m, half_width_m }
+}

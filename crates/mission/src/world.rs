@@ -1,0 +1,148 @@
+//! Building the world of a scenario: the terrain height field, the clearance
+//! map of eq. (3), the sites on the terrain and their neighbourhoods (2), and
+//! every check that needs the terrain.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use solar_uav_world::clearance::ClearanceMap;
+use solar_uav_world::height_field::HeightField;
+use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
+use solar_uav_world::synthetic::{Peak, Ridge, SyntheticRange};
+
+use crate::error::ScenarioError;
+use crate::scenario::{Scenario, ShapeKind, SyntheticTerrain, TerrainSource};
+
+/// A site placed in the world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResolvedSite {
+    /// Name from the scenario.
+    pub name: String,
+    /// Position [m], ENU; `z_m` is the terrain height when the file omits it.
+    pub position_m: [f64; 3],
+    /// Its neighbourhood N_i.
+    pub neighbourhood: Neighbourhood,
+}
+
+/// The terrain-dependent part of a scenario, ready for planning.
+pub struct World {
+    /// Terrain heights [m above sea level].
+    pub terrain: Arc<HeightField>,
+    /// Clearance of eq. (3) for the scenario's safety distance.
+    pub clearance: ClearanceMap,
+    /// The sites in file order.
+    pub sites: Vec<ResolvedSite>,
+}
+
+/// The synthetic generator's parameters from the scenario's table.
+pub fn synthetic_range(s: &SyntheticTerrain) -> SyntheticRange {
+    SyntheticRange {
+        x_min_m: s.x_min_m,
+        y_min_m: s.y_min_m,
+        width_m: s.width_m,
+        depth_m: s.depth_m,
+        cell_size_m: s.cell_size_m,
+        base_height_m: s.base_height_m,
+        peaks: s
+            .peaks
+            .iter()
+            .map(|p| Peak { x_m: p.x_m, y_m: p.y_m, height_m: p.height_m, radius_m: p.radius_m })
+            .collect(),
+        ridges: s
+            .ridges
+            .iter()
+            .map(|r| Ridge { x0_m: r.x0_m, y0_m: r.y0_m, x1_m: r.x1_m, y1_m: r.y1_m, height_m: r.height_m, half_width_m: r.half_width_m })
+            .collect(),
+        noise_amplitude_m: s.noise_amplitude_m,
+        noise_wavelength_m: s.noise_wavelength_m,
+        seed: s.seed,
+    }
+}
+
+/// Loads or generates the scenario's terrain. `file` is the scenario's path
+/// (file sources are relative to its folder) or `<built-in>`.
+pub fn load_terrain(scenario: &Scenario, file: &str) -> Result<HeightField, ScenarioError> {
+    match scenario.terrain.source {
+        TerrainSource::Synthetic => {
+            let s = scenario.terrain.synthetic.as_ref().ok_or_else(|| {
+                ScenarioError::value(file, "terrain.synthetic", "missing", "a [terrain.synthetic] table")
+            })?;
+            synthetic_range(s)
+                .generate_height_field()
+                .map_err(|e| ScenarioError::value(file, "terrain.synthetic", "(the range)", e))
+        }
+        TerrainSource::EsriAscii => {
+            let rel = scenario.terrain.path.clone().unwrap_or_default();
+            let base = Path::new(file).parent().unwrap_or(Path::new("."));
+            let path = if Path::new(&rel).is_absolute() { Path::new(&rel).to_path_buf() } else { base.join(&rel) };
+            let f = std::fs::File::open(&path).map_err(|e| {
+                ScenarioError::value(file, "terrain.path", format!("{:?}", rel), format!("a readable ESRI ASCII grid ({}: {e})", path.display()))
+            })?;
+            solar_uav_world::esri_ascii::read_esri_ascii(std::io::BufReader::new(f)).map_err(|e| {
+                ScenarioError::value(file, "terrain.path", format!("{:?}", rel), format!("a valid ESRI ASCII grid ({}: {e})", path.display()))
+            })
+        }
+    }
+}
+
+/// Builds the world of a validated scenario and checks what needs the
+/// terrain: every site inside the terrain and not below its surface, the
+/// depot inside the terrain and at least d_s from it.
+pub fn build_world(scenario: &Scenario, file: &str) -> Result<World, ScenarioError> {
+    let terrain = load_terrain(scenario, file)?;
+    let d_s = scenario.mission.safety_distance_m;
+    let clearance = ClearanceMap::build(&terrain, d_s)
+        .map_err(|e| ScenarioError::value(file, "mission.safety_distance_m", d_s, e))?;
+    let (x0, x1, y0, y1) = terrain.extent_m();
+    let extent = format!("x from {x0} to {x1} m and y from {y0} to {y1} m");
+    let shape = match scenario.neighbourhood.shape {
+        ShapeKind::Cylinder => NeighbourhoodShape::Cylinder {
+            radius_m: scenario.neighbourhood.radius_m,
+            height_m: scenario.neighbourhood.height_m,
+        },
+        ShapeKind::Sphere => NeighbourhoodShape::Sphere { radius_m: scenario.neighbourhood.radius_m },
+    };
+    let mut sites = Vec::with_capacity(scenario.sites.len());
+    for (i, s) in scenario.sites.iter().enumerate() {
+        let ground = terrain.height_at_m(s.x_m, s.y_m).ok_or_else(|| {
+            ScenarioError::value(file, &format!("sites[{i}] ({:?})", s.name), format!("({}, {})", s.x_m, s.y_m), format!("a position inside the terrain: {extent}"))
+        })?;
+        let z = match s.z_m {
+            Some(z) if z < ground - SITE_BELOW_GROUND_TOLERANCE_M => {
+                return Err(ScenarioError::value(
+                    file,
+                    &format!("sites[{i}].z_m ({:?})", s.name),
+                    z,
+                    format!("an altitude not below the terrain there ({ground:.1} m): the site is inside a mountain"),
+                ))
+            }
+            Some(z) => z,
+            None => ground,
+        };
+        sites.push(ResolvedSite {
+            name: s.name.clone(),
+            position_m: [s.x_m, s.y_m, z],
+            neighbourhood: Neighbourhood { site_m: [s.x_m, s.y_m, z], shape },
+        });
+    }
+    let d = scenario.mission.depot;
+    let ground = terrain.height_at_m(d.x_m, d.y_m).ok_or_else(|| {
+        ScenarioError::value(file, "mission.depot", format!("({}, {})", d.x_m, d.y_m), format!("a position inside the terrain: {extent}"))
+    })?;
+    if !clearance.is_clear(d.x_m, d.y_m, d.z_m) {
+        let need = clearance.minimum_safe_altitude_m(d.x_m, d.y_m).unwrap_or(f64::NAN);
+        return Err(ScenarioError::value(
+            file,
+            "mission.depot.z_m",
+            d.z_m,
+            format!(
+                "an altitude at least d_s = {d_s} m from the terrain (ground {ground:.1} m; at least {need:.1} m here)"
+            ),
+        ));
+    }
+    Ok(World { terrain: Arc::new(terrain), clearance, sites })
+}
+
+/// How far below the interpolated terrain a given site altitude may be [m]
+/// before it counts as inside the mountain (rounding in surveyed heights).
+pub const SITE_BELOW_GROUND_TOLERANCE_M: f64 = 1.0;

@@ -1,0 +1,334 @@
+//! The state propagator: one edge of a tree is a constant control held for a
+//! duration; this module integrates the kinematics (1) exactly and the
+//! battery (9) with the harvest (4) and the motor power (8), and checks the
+//! constraints along the whole arc.
+//!
+//! **The canonical dynamics.** An edge of duration `T` is cut into
+//! `m = ⌈T / 1 s⌉` equal sub-steps. In each sub-step the powers are taken at
+//! its midpoint (state from the exact kinematics, sun direction and terrain
+//! shadow at that instant) and held constant, so the battery step is exact
+//! for that piecewise-constant power. The planner, the replay of a tour and
+//! the trajectory output all use this one definition; the validator
+//! (`validate`) recomputes it with its own, brute-force world queries.
+//!
+//! **Constraints along the arc.** Clearance (10d) is checked at every
+//! sub-step boundary against a clearance map built for
+//! `d_s + V·Δt/2` (the caller builds it so): the distance to the surface is
+//! 1-Lipschitz along a path travelled at speed V, so clearance at the
+//! boundaries with that extra half-step proves it for every point of the
+//! arc. Energy is linear inside a sub-step, so checking the boundaries proves
+//! (10e) for the whole arc. `|θ| ≤ θ_max` holds on the arc iff it holds at
+//! both ends (θ is linear).
+
+use solar_uav_model::battery::{battery_net_power_w, battery_step};
+use solar_uav_model::harvest::{cloud_attenuation_factor, cosine_of_incidence, panel_normal_enu, solar_power_w, CloudLayer};
+use solar_uav_model::kinematics::{discrete_control_set, propagate_exact, Control, State};
+use solar_uav_model::power::{motor_power_w, Airframe, NegativeThrustPolicy};
+use solar_uav_model::sun::SunTrack;
+
+/// The world as the planner sees it: the validity checker and the shadow.
+pub trait Environment: Sync {
+    /// Eq. (3) with the planner's inflated safety distance: true when
+    /// `(x, y, z)` [m] is at least that far from the terrain (false outside it).
+    fn is_clear(&self, x_m: f64, y_m: f64, z_m: f64) -> bool;
+    /// Line of sight `l` of eq. (4) at `(x, y, z)` [m] and `t_s` [s after the start].
+    fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> bool;
+}
+
+/// Everything the dynamics need besides the world.
+#[derive(Debug, Clone)]
+pub struct FlightModel {
+    /// Airframe of eq. (8).
+    pub airframe: Airframe,
+    /// What eq. (8) does where negative.
+    pub negative_thrust: NegativeThrustPolicy,
+    /// P_0 [W].
+    pub static_power_w: f64,
+    /// η_s A_s G [W].
+    pub peak_solar_power_w: f64,
+    /// Cloud layer, `None` when clouds are off.
+    pub clouds: Option<CloudLayer>,
+    /// E_max [Wh].
+    pub e_max_wh: f64,
+    /// Bound on |θ| [rad].
+    pub theta_max_rad: f64,
+    /// The control set U.
+    pub controls: Vec<Control>,
+    /// Sun over the mission.
+    pub sun: SunTrack,
+    /// Longest sub-step of the energy integration [s] (1 s).
+    pub max_substep_s: f64,
+    /// Highest altitude a sub-step boundary may have [m] (the ceiling of the
+    /// flight space less the overshoot possible between boundaries);
+    /// `f64::INFINITY` for none.
+    pub ceiling_m: f64,
+    /// U_max [rad/s], for the ceiling's braking check.
+    pub mu_max_rad_s: f64,
+}
+
+impl FlightModel {
+    /// True when the state can still stay under the ceiling: climbing at θ > 0,
+    /// the least further rise is the one pitching down at U_max until level,
+    /// `V (1 − cos θ) / U_max` (exact for eq. (1)); a state that cannot avoid
+    /// the ceiling is an inevitable violation and is refused at once.
+    pub fn can_stay_below_ceiling(&self, state: &State) -> bool {
+        if !self.ceiling_m.is_finite() {
+            return true;
+        }
+        let rise = if state.theta_rad > 0.0 {
+            self.airframe.speed_m_s * (1.0 - state.theta_rad.cos()) / self.mu_max_rad_s
+        } else {
+            0.0
+        };
+        state.z_m + rise <= self.ceiling_m
+    }
+}
+
+impl FlightModel {
+    /// The control set U of section 4.1 from U_max [rad/s], Φ_max [rad], n_μ, n_φ.
+    pub fn control_set(mu_max_rad_s: f64, phi_max_rad: f64, n_mu: u32, n_phi: u32) -> Vec<Control> {
+        discrete_control_set(mu_max_rad_s, phi_max_rad, n_mu, n_phi)
+    }
+
+    /// Powers at one instant: (P_s, P_m, lit) [W, W, bool], for `state`, bank
+    /// `phi_rad` [rad] and `t_s` [s].
+    pub fn powers_at(&self, env: &dyn Environment, state: &State, phi_rad: f64, t_s: f64) -> (f64, f64, bool) {
+        let p_m = motor_power_w(&self.airframe, state.theta_rad, self.negative_thrust);
+        let elevation = self.sun.elevation_deg_at(t_s);
+        if elevation <= 0.0 {
+            return (0.0, p_m, false);
+        }
+        let lit = env.is_lit(state.x_m, state.y_m, state.z_m, t_s);
+        if !lit {
+            return (0.0, p_m, false);
+        }
+        let sun = self.sun.unit_vector_enu_at(t_s);
+        let cos = cosine_of_incidence(&panel_normal_enu(state.theta_rad, state.psi_rad, phi_rad), &sun);
+        let cloud = cloud_attenuation_factor(state.z_m, self.clouds.as_ref());
+        (solar_power_w(self.peak_solar_power_w, true, cos, cloud, elevation), p_m, true)
+    }
+}
+
+/// Running totals of a flight [Wh, s].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Totals {
+    /// ∫ (P_m + P_0) dt [Wh].
+    pub consumed_wh: f64,
+    /// ∫ P_s dt [Wh].
+    pub harvested_wh: f64,
+    /// Harvest lost to a full battery [Wh].
+    pub wasted_wh: f64,
+    /// Time with the sun up but hidden by terrain [s].
+    pub shadow_s: f64,
+}
+
+impl Totals {
+    /// Sum of two totals.
+    pub fn plus(&self, o: &Totals) -> Totals {
+        Totals {
+            consumed_wh: self.consumed_wh + o.consumed_wh,
+            harvested_wh: self.harvested_wh + o.harvested_wh,
+            wasted_wh: self.wasted_wh + o.wasted_wh,
+            shadow_s: self.shadow_s + o.shadow_s,
+        }
+    }
+}
+
+/// Why an edge is not valid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EdgeViolation {
+    /// Above the ceiling of the flight space, or unable to avoid it, at `t_s`.
+    Ceiling {
+        /// Time [s after the start].
+        t_s: f64,
+    },
+    /// Closer than the safety distance to the terrain, or outside it, at `t_s`.
+    Collision {
+        /// Time [s after the start].
+        t_s: f64,
+    },
+    /// Energy at or below the floor at `t_s`.
+    Energy {
+        /// Time [s after the start].
+        t_s: f64,
+        /// Energy there [Wh].
+        energy_wh: f64,
+    },
+    /// |θ| beyond θ_max at the edge's end.
+    PitchBound,
+}
+
+/// One edge flown: where it ends and what it cost.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Edge {
+    /// State at the end.
+    pub end: State,
+    /// Energy at the end [Wh].
+    pub energy_wh: f64,
+    /// Time at the end [s after the start].
+    pub t_end_s: f64,
+    /// Totals over the edge.
+    pub totals: Totals,
+    /// Least energy at a sub-step boundary [Wh].
+    pub min_energy_wh: f64,
+    /// First sub-step boundary time inside the goal set, if any [s].
+    pub goal_entry_s: Option<f64>,
+    /// Energy at that boundary [Wh] (NaN without an entry).
+    pub goal_entry_energy_wh: f64,
+    /// First violated constraint, if any (the edge is then invalid).
+    pub violation: Option<EdgeViolation>,
+}
+
+/// Start of an edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeStart {
+    /// State.
+    pub state: State,
+    /// Energy [Wh].
+    pub energy_wh: f64,
+    /// Time [s after the start].
+    pub t_s: f64,
+}
+
+/// Number of sub-steps for an edge of `duration_s` [s] with sub-steps of at most `max_substep_s` [s].
+pub fn substep_count(duration_s: f64, max_substep_s: f64) -> usize {
+    ((duration_s / max_substep_s) - 1e-9).ceil().max(1.0) as usize
+}
+
+/// Powers of one sub-step (at its midpoint).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SubstepPowers {
+    /// P_s [W].
+    pub solar_w: f64,
+    /// P_m of eq. (8) without P_0 [W].
+    pub motor_w: f64,
+    /// Line of sight l.
+    pub lit: bool,
+}
+
+/// What an observer of an edge sees at the start and at every sub-step boundary.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Boundary {
+    /// Time [s after the start of the mission].
+    pub t_s: f64,
+    /// State there.
+    pub state: State,
+    /// Energy there [Wh].
+    pub energy_wh: f64,
+    /// Powers of the sub-step that ends here (`None` at the edge's start).
+    pub powers: Option<SubstepPowers>,
+}
+
+/// Steer + Gain + CollisionFree of section 4.1 in one pass: flies `control`
+/// for `duration_s` [s] from `start` under the canonical dynamics, checking
+/// clearance and energy (`> energy_floor_wh`) at every sub-step boundary.
+/// `observe` is called at the start and at every boundary; when it returns
+/// `true` the edge stops there (its end is that boundary). Integration stops
+/// at the first violation.
+pub fn fly_edge_observed(
+    model: &FlightModel,
+    env: &dyn Environment,
+    start: &EdgeStart,
+    control: &Control,
+    duration_s: f64,
+    energy_floor_wh: f64,
+    observe: &mut dyn FnMut(&Boundary) -> bool,
+) -> Edge {
+    let speed = model.airframe.speed_m_s;
+    let m = substep_count(duration_s, model.max_substep_s);
+    let dt = duration_s / m as f64;
+    let mut energy = start.energy_wh;
+    let mut totals = Totals::default();
+    let mut min_energy = energy;
+    let mut violation = None;
+    let mut end = Edge {
+        end: start.state,
+        energy_wh: energy,
+        t_end_s: start.t_s,
+        totals,
+        min_energy_wh: energy,
+        goal_entry_s: None,
+        goal_entry_energy_wh: f64::NAN,
+        violation: None,
+    };
+    if !env.is_clear(start.state.x_m, start.state.y_m, start.state.z_m) {
+        end.violation = Some(EdgeViolation::Collision { t_s: start.t_s });
+        return end;
+    }
+    if observe(&Boundary { t_s: start.t_s, state: start.state, energy_wh: energy, powers: None }) {
+        return end;
+    }
+    let end_theta = start.state.theta_rad + control.mu_rad_s * duration_s;
+    if end_theta.abs() > model.theta_max_rad + 1e-12 {
+        end.violation = Some(EdgeViolation::PitchBound);
+        return end;
+    }
+    let mut stopped = None;
+    for k in 0..m {
+        let t_mid = start.t_s + (k as f64 + 0.5) * dt;
+        let mid = propagate_exact(&start.state, control, speed, (k as f64 + 0.5) * dt);
+        let (p_s, p_m, lit) = model.powers_at(env, &mid, control.phi_rad, t_mid);
+        let net = battery_net_power_w(p_s, p_m, model.static_power_w);
+        let step = battery_step(energy, net, dt, model.e_max_wh);
+        energy = step.energy_wh;
+        totals.consumed_wh += (p_m + model.static_power_w) * dt / 3600.0;
+        totals.harvested_wh += p_s * dt / 3600.0;
+        totals.wasted_wh += step.wasted_wh;
+        if !lit && model.sun.elevation_deg_at(t_mid) > 0.0 {
+            totals.shadow_s += dt;
+        }
+        let t_b = start.t_s + (k as f64 + 1.0) * dt;
+        let b = propagate_exact(&start.state, control, speed, (k as f64 + 1.0) * dt);
+        min_energy = min_energy.min(energy);
+        if energy <= energy_floor_wh {
+            violation = Some(EdgeViolation::Energy { t_s: t_b, energy_wh: energy });
+        } else if !env.is_clear(b.x_m, b.y_m, b.z_m) {
+            violation = Some(EdgeViolation::Collision { t_s: t_b });
+        } else if !model.can_stay_below_ceiling(&b) {
+            violation = Some(EdgeViolation::Ceiling { t_s: t_b });
+        }
+        let powers = SubstepPowers { solar_w: p_s, motor_w: p_m, lit };
+        let stop = observe(&Boundary { t_s: t_b, state: b, energy_wh: energy, powers: Some(powers) });
+        if violation.is_some() || stop {
+            stopped = Some((b, t_b));
+            break;
+        }
+    }
+    let (end_state, t_end) = stopped.unwrap_or_else(|| (propagate_exact(&start.state, control, speed, duration_s), start.t_s + duration_s));
+    Edge {
+        end: end_state,
+        energy_wh: energy,
+        t_end_s: t_end,
+        totals,
+        min_energy_wh: min_energy,
+        goal_entry_s: None,
+        goal_entry_energy_wh: f64::NAN,
+        violation,
+    }
+}
+
+/// [`fly_edge_observed`] for a tree edge: the full duration, reporting the
+/// first boundary (or the start) inside `goal`, a predicate on positions [m].
+pub fn fly_edge(
+    model: &FlightModel,
+    env: &dyn Environment,
+    start: &EdgeStart,
+    control: &Control,
+    duration_s: f64,
+    energy_floor_wh: f64,
+    goal: Option<&dyn Fn(f64, f64, f64) -> bool>,
+) -> Edge {
+    let mut entry: Option<(f64, f64)> = None;
+    let mut observe = |b: &Boundary| {
+        if entry.is_none() && goal.is_some_and(|g| g(b.state.x_m, b.state.y_m, b.state.z_m)) {
+            entry = Some((b.t_s, b.energy_wh));
+        }
+        false
+    };
+    let mut e = fly_edge_observed(model, env, start, control, duration_s, energy_floor_wh, &mut observe);
+    if let Some((t, en)) = entry {
+        e.goal_entry_s = Some(t);
+        e.goal_entry_energy_wh = en;
+    }
+    e
+}

@@ -1,0 +1,193 @@
+//! The method end to end (section 4): Algorithm 1, Algorithm 2 on the same
+//! samples, and Algorithm 3 on Algorithm 2's tour; each outcome is a value
+//! (a feasible tour, or the leg that failed), never a panic.
+
+use std::time::Instant;
+
+use solar_uav_model::kinematics::Control;
+use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
+
+use crate::flight::{EdgeStart, Environment, FlightModel, Totals};
+use crate::shorten::shorten_tour;
+use crate::tour::{replay_tour, tour_segments_from_trees, Replay, Segment};
+use crate::trees::{grow_chained_trees, Algorithm, ChainedTrees, GoalRegion, TreeSettings, Vertex, NO_PARENT};
+
+/// A neighbourhood as a goal of the trees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NeighbourhoodGoal(pub Neighbourhood);
+
+impl GoalRegion for NeighbourhoodGoal {
+    fn contains(&self, x_m: f64, y_m: f64, z_m: f64) -> bool {
+        self.0.contains_point(x_m, y_m, z_m)
+    }
+    fn distance_m(&self, x_m: f64, y_m: f64, z_m: f64) -> f64 {
+        self.0.distance_to_point_m(x_m, y_m, z_m)
+    }
+    fn sample(&self, u: [f64; 3]) -> [f64; 3] {
+        let [sx, sy, sz] = self.0.site_m;
+        match self.0.shape {
+            NeighbourhoodShape::Cylinder { radius_m, height_m } => {
+                let r = radius_m * u[0].sqrt();
+                let a = std::f64::consts::TAU * u[1];
+                [sx + r * a.cos(), sy + r * a.sin(), sz + u[2] * height_m]
+            }
+            NeighbourhoodShape::Sphere { radius_m } => {
+                // Uniform in the ball: radius ∝ cbrt, direction uniform on the sphere.
+                let r = radius_m * u[0].cbrt();
+                let zc = 2.0 * u[1] - 1.0;
+                let a = std::f64::consts::TAU * u[2];
+                let h = (1.0 - zc * zc).max(0.0).sqrt();
+                [sx + r * h * a.cos(), sy + r * h * a.sin(), sz + r * zc]
+            }
+        }
+    }
+}
+
+/// One algorithm's outcome.
+#[derive(Debug, Clone)]
+pub enum Outcome {
+    /// A tour that meets (10a)–(10e) under the planner's dynamics.
+    Feasible(FeasibleTour),
+    /// No tour: the leg (0-based) whose tree never entered its goal, and the
+    /// most residual energy among that tree's vertices [Wh].
+    Infeasible {
+        /// Failed leg, 0-based (leg i goes to goal i).
+        failed_leg: usize,
+        /// Best residual energy reached in that tree [Wh].
+        best_energy_wh: f64,
+        /// Least distance to the goal reached in that tree [m].
+        closest_approach_m: f64,
+    },
+}
+
+/// A feasible tour and its figures.
+#[derive(Debug, Clone)]
+pub struct FeasibleTour {
+    /// The tour: controls and durations.
+    pub segments: Vec<Segment>,
+    /// Its replay.
+    pub replay: Replay,
+}
+
+impl FeasibleTour {
+    /// Completion time [s after the start].
+    pub fn completion_s(&self) -> f64 {
+        self.replay.completion_s.unwrap_or(f64::NAN)
+    }
+    /// Residual energy at completion [Wh].
+    pub fn residual_energy_wh(&self) -> f64 {
+        self.replay.end.energy_wh
+    }
+    /// Totals.
+    pub fn totals(&self) -> Totals {
+        self.replay.totals
+    }
+}
+
+/// An algorithm's result with its cost.
+#[derive(Debug, Clone)]
+pub struct AlgorithmRun {
+    /// Outcome.
+    pub outcome: Outcome,
+    /// Wall time [s] (reported only; never part of a deterministic output).
+    pub planning_time_s: f64,
+    /// Vertices in all its trees.
+    pub vertices: usize,
+}
+
+/// The three runs of `solar-uav plan`.
+#[derive(Debug, Clone)]
+pub struct MethodRuns {
+    /// Algorithm 1.
+    pub rrt: AlgorithmRun,
+    /// Algorithm 2.
+    pub rrt_star: AlgorithmRun,
+    /// Algorithm 3 on Algorithm 2's tour.
+    pub shortened: AlgorithmRun,
+}
+
+/// A planning problem: dynamics, world, goals (the sites in visiting order,
+/// then the depot's neighbourhood), tunables and the initial state.
+pub struct MissionProblem<'a> {
+    /// Dynamics.
+    pub model: &'a FlightModel,
+    /// World.
+    pub env: &'a dyn Environment,
+    /// Goals N_1 … N_{n+1}.
+    pub goals: Vec<&'a dyn GoalRegion>,
+    /// Tunables.
+    pub settings: TreeSettings,
+    /// Initial state, energy E_0 and time 0.
+    pub initial: EdgeStart,
+}
+
+impl MissionProblem<'_> {
+    fn root(&self) -> Vertex {
+        Vertex {
+            state: self.initial.state,
+            control: Control { mu_rad_s: 0.0, phi_rad: 0.0 },
+            energy_wh: self.initial.energy_wh,
+            t_s: self.initial.t_s,
+            parent: NO_PARENT,
+            goal_entry_s: None,
+            goal_entry_energy_wh: f64::NAN,
+        }
+    }
+
+    /// Algorithm 1 or 2 and the replay of its tour.
+    pub fn run_trees(&self, algorithm: Algorithm) -> (AlgorithmRun, ChainedTrees) {
+        let t0 = Instant::now();
+        let trees = grow_chained_trees(self.model, self.env, &self.goals, &self.settings, self.root(), algorithm);
+        let outcome = self.outcome_of(&trees);
+        let vertices = trees.legs.iter().map(|l| l.tree.vertices.len()).sum();
+        (AlgorithmRun { outcome, planning_time_s: t0.elapsed().as_secs_f64(), vertices }, trees)
+    }
+
+    fn outcome_of(&self, trees: &ChainedTrees) -> Outcome {
+        if let Some(leg) = trees.failed_leg {
+            let tree = &trees.legs[leg].tree;
+            let best_energy_wh = tree.vertices.iter().map(|v| v.energy_wh).fold(f64::NEG_INFINITY, f64::max);
+            let goal = self.goals[leg];
+            let closest_approach_m =
+                tree.vertices.iter().map(|v| goal.distance_m(v.state.x_m, v.state.y_m, v.state.z_m)).fold(f64::INFINITY, f64::min);
+            return Outcome::Infeasible { failed_leg: leg, best_energy_wh, closest_approach_m };
+        }
+        let segs = tour_segments_from_trees(trees, self.settings.delta_s);
+        self.feasible_or_not(&segs, trees.legs.len())
+    }
+
+    /// Replays `segments`; a tour is reported feasible only if its replay is.
+    pub fn feasible_or_not(&self, segments: &[Segment], legs: usize) -> Outcome {
+        let r = replay_tour(self.model, self.env, &self.goals, 0, &self.initial, segments, self.settings.energy_floor_wh);
+        match (r.violation, r.completion_s) {
+            (None, Some(_)) => Outcome::Feasible(FeasibleTour { segments: r.flown.clone(), replay: r }),
+            _ => Outcome::Infeasible {
+                failed_leg: r.goal_entries_s.len().min(legs.saturating_sub(1)),
+                best_energy_wh: r.end.energy_wh,
+                closest_approach_m: f64::NAN,
+            },
+        }
+    }
+
+    /// Algorithms 1, 2 and 3 on the same samples.
+    pub fn run_all(&self) -> MethodRuns {
+        let (rrt, _) = self.run_trees(Algorithm::Rrt);
+        let (rrt_star, star_trees) = self.run_trees(Algorithm::EnergyRrtStar);
+        let t0 = Instant::now();
+        let shortened_outcome = match &rrt_star.outcome {
+            Outcome::Feasible(_) => {
+                match shorten_tour(self.model, self.env, &self.goals, &self.settings, &star_trees, &self.initial) {
+                    Some(s) => self.feasible_or_not(&s.segments, self.goals.len()),
+                    None => rrt_star.outcome.clone(),
+                }
+            }
+            other => other.clone(),
+        };
+        let shortened = AlgorithmRun {
+            outcome: shortened_outcome,
+            planning_time_s: rrt_star.planning_time_s + t0.elapsed().as_secs_f64(),
+            vertices: rrt_star.vertices,
+        };
+        MethodRuns { rrt, rrt_star, shortened }
+    }
+}

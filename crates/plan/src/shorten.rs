@@ -1,0 +1,130 @@
+//! Algorithm 3 of the paper: shortening a feasible tour backward, spending
+//! spare energy for time.
+//!
+//! The tour is the chain of sub-tours σ₁ … σ_{n+1}, σ_i a path of tree i
+//! from its root to its goal vertex. From the last sub-tour back to the
+//! first, the last vertex τ of the remaining σ_i joins the fixed suffix
+//! σ_fixed, and every vertex τ_near of tree i that is earlier than τ's
+//! predecessor and can reach τ in one edge (Reachable, within Algorithm 3's
+//! tolerances, looser than the trees' since each candidate is proven by
+//! replay) is a candidate predecessor. For each, in order of time, the
+//! suffix is replayed from τ_near with its own controls — re-timed, so the
+//! harvest, the shadow and the E_max clamp are those of the new instants
+//! (Update(σ_fixed)) — and the first candidate whose replay stays valid
+//! (clearance, `E > floor`, every remaining goal entered in order) and
+//! completes earlier than the current tour is taken; σ_i becomes the path to
+//! it. Otherwise σ_i just loses its last vertex. The tour that comes out is
+//! again a control sequence, replayed exactly.
+
+use crate::flight::{EdgeStart, Environment, FlightModel};
+use crate::tour::{replay_tour, Segment};
+use crate::trees::{position, reachable, ChainedTrees, GoalRegion, TreeSettings, NO_PARENT};
+
+/// Outcome of Algorithm 3.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shortened {
+    /// The tour's segments, the last one cut at the completion.
+    pub segments: Vec<Segment>,
+    /// Completion time before [s].
+    pub completion_before_s: f64,
+    /// Completion time after [s].
+    pub completion_after_s: f64,
+    /// Predecessor replacements made.
+    pub replacements: usize,
+    /// Suffix replays tried.
+    pub replays: usize,
+}
+
+/// Algorithm 3 on the tour of `trees` (all legs must have a goal vertex).
+/// `goals[i]` is the goal of leg i; `initial` the tour's start.
+pub fn shorten_tour(
+    model: &FlightModel,
+    env: &dyn Environment,
+    goals: &[&dyn GoalRegion],
+    settings: &TreeSettings,
+    trees: &ChainedTrees,
+    initial: &EdgeStart,
+) -> Option<Shortened> {
+    let delta = settings.delta_s;
+    let mut reach = settings.clone();
+    reach.connect_position_tolerance_m = settings.shorten_position_tolerance_m;
+    reach.connect_heading_tolerance_rad = settings.shorten_heading_tolerance_rad;
+    let floor = settings.energy_floor_wh;
+    let n_legs = trees.legs.len();
+    if trees.failed_leg.is_some() || n_legs != goals.len() {
+        return None;
+    }
+    // The original tour, as segments, and its completion.
+    let original = crate::tour::tour_segments_from_trees(trees, delta);
+    let base = replay_tour(model, env, goals, 0, initial, &original, floor);
+    let completion_before = base.completion_s?;
+    let mut best_completion = completion_before;
+    // σ_fixed as segments from the current τ on (full δ edges; the replay cuts the last).
+    let mut suffix: Vec<Segment> = Vec::new();
+    let (mut replacements, mut replays) = (0usize, 0usize);
+    for i in (0..n_legs).rev() {
+        let tree = &trees.legs[i].tree;
+        let goal_vertex = trees.legs[i].goal_vertex?;
+        // τ: current last vertex of σ_i (a vertex of tree i with its tree state).
+        let mut tau = goal_vertex;
+        loop {
+            let tv = tree.vertices[tau as usize];
+            if tv.parent == NO_PARENT {
+                break;
+            }
+            // Whether σ_i up to a vertex already entered N_i (then the suffix starts at goal i+1).
+            let entered_before = |v: u32| -> bool {
+                tree.path_to(v).iter().any(|&u| tree.vertices[u as usize].goal_entry_s.is_some())
+            };
+            let parent_t = tree.vertices[tv.parent as usize].t_s;
+            // Candidates: vertices earlier than τ's parent, within one edge's reach of τ.
+            let mut cands: Vec<(f64, u32)> = tree
+                .near(position(&tv.state), model.airframe.speed_m_s * delta)
+                .into_iter()
+                .filter(|&c| tree.vertices[c as usize].t_s < parent_t - 1e-9)
+                .map(|c| (tree.vertices[c as usize].t_s, c))
+                .collect();
+            cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            let mut taken = None;
+            for (_, c) in cands {
+                let cv = tree.vertices[c as usize];
+                let Some((control, _)) = reachable(model, &reach, &cv.state, &tv.state) else { continue };
+                let mut segs = Vec::with_capacity(suffix.len() + 1);
+                segs.push(Segment { control, duration_s: delta });
+                segs.extend_from_slice(&suffix);
+                let first_goal = if entered_before(c) { i + 1 } else { i };
+                let start = EdgeStart { state: cv.state, energy_wh: cv.energy_wh, t_s: cv.t_s };
+                replays += 1;
+                let r = replay_tour(model, env, goals, first_goal, &start, &segs, floor);
+                if r.violation.is_none() {
+                    if let Some(done) = r.completion_s {
+                        if done < best_completion - 1e-9 {
+                            taken = Some((c, control, done));
+                            break;
+                        }
+                    }
+                }
+            }
+            match taken {
+                Some((c, control, done)) => {
+                    suffix.insert(0, Segment { control, duration_s: delta });
+                    best_completion = done;
+                    replacements += 1;
+                    tau = c;
+                }
+                None => {
+                    suffix.insert(0, Segment { control: tv.control, duration_s: delta });
+                    tau = tv.parent;
+                }
+            }
+        }
+    }
+    // The shortened tour from the very start, replayed: the proof.
+    let r = replay_tour(model, env, goals, 0, initial, &suffix, floor);
+    let completion_after = r.completion_s?;
+    if r.violation.is_some() || completion_after > completion_before + 1e-9 {
+        // Cannot happen if every accepted step was valid; refuse to report otherwise.
+        return Some(Shortened { segments: base.flown, completion_before_s: completion_before, completion_after_s: completion_before, replacements: 0, replays });
+    }
+    Some(Shortened { segments: r.flown, completion_before_s: completion_before, completion_after_s: completion_after, replacements, replays })
+}

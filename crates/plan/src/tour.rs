@@ -1,0 +1,159 @@
+//! A tour as a control sequence, and its replay by the dynamics.
+//!
+//! A plan is a proof: the tour *is* the list of `(control, duration)`
+//! segments; its trajectory, energies and site visits are whatever the
+//! canonical dynamics ([`crate::flight`]) make of it from the initial state.
+//! [`replay_tour`] is that replay; the planner builds tours from its trees
+//! and replays them before reporting anything.
+
+use solar_uav_model::kinematics::{Control, State};
+
+use crate::flight::{fly_edge_observed, Boundary, EdgeStart, EdgeViolation, Environment, FlightModel, SubstepPowers, Totals};
+use crate::trees::{ChainedTrees, GoalRegion};
+
+/// One segment: a control held for a duration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    /// The control.
+    pub control: Control,
+    /// How long [s].
+    pub duration_s: f64,
+}
+
+/// A flight sample (one row of `trajectory.csv`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time [s after the start].
+    pub t_s: f64,
+    /// State.
+    pub state: State,
+    /// Control in force from this instant.
+    pub control: Control,
+    /// Energy [Wh].
+    pub energy_wh: f64,
+}
+
+/// What a replay found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Replay {
+    /// Final state (at the completion time, or the end of the segments).
+    pub end: EdgeStart,
+    /// Totals over the flight up to the end.
+    pub totals: Totals,
+    /// Entry time [s] into each goal in order (as many as were entered).
+    pub goal_entries_s: Vec<f64>,
+    /// Time [s] the last goal was entered, if all were.
+    pub completion_s: Option<f64>,
+    /// Least energy at any sub-step boundary [Wh].
+    pub min_energy_wh: f64,
+    /// First violation, if any, with the index of its segment.
+    pub violation: Option<(usize, EdgeViolation)>,
+    /// The segments actually flown (the last one cut at the completion time).
+    pub flown: Vec<Segment>,
+}
+
+/// Replays `segments` from `start`, tracking the goals in order starting at
+/// `first_goal` (goals before it count as already entered). Stops at the
+/// first boundary inside the last goal once all others are entered (the
+/// completion), or at the first violation, or when the segments run out.
+/// Each segment is flown by [`fly_edge_observed`], the very function that
+/// made the tree edges, so a replayed tree path reproduces the tree bit for bit.
+pub fn replay_tour(
+    model: &FlightModel,
+    env: &dyn Environment,
+    goals: &[&dyn GoalRegion],
+    first_goal: usize,
+    start: &EdgeStart,
+    segments: &[Segment],
+    energy_floor_wh: f64,
+) -> Replay {
+    replay_tour_observed(model, env, goals, first_goal, start, segments, energy_floor_wh, &mut |_, _| {})
+}
+
+/// [`replay_tour`] that also hands every boundary, with the control in force,
+/// to `sink` (for the trajectory samples).
+#[allow(clippy::too_many_arguments)]
+pub fn replay_tour_observed(
+    model: &FlightModel,
+    env: &dyn Environment,
+    goals: &[&dyn GoalRegion],
+    first_goal: usize,
+    start: &EdgeStart,
+    segments: &[Segment],
+    energy_floor_wh: f64,
+    sink: &mut dyn FnMut(&Boundary, &Control),
+) -> Replay {
+    let mut at = *start;
+    let mut totals = Totals::default();
+    let mut next_goal = first_goal;
+    let mut entries = Vec::new();
+    let mut min_energy = start.energy_wh;
+    let mut flown = Vec::new();
+    for (i, seg) in segments.iter().enumerate() {
+        let mut done = false;
+        let mut observe = |b: &Boundary| {
+            if b.powers.is_some() || i == 0 {
+                sink(b, &seg.control);
+            }
+            while next_goal < goals.len() && goals[next_goal].contains(b.state.x_m, b.state.y_m, b.state.z_m) {
+                entries.push(b.t_s);
+                next_goal += 1;
+            }
+            done = next_goal == goals.len() && !goals.is_empty();
+            done
+        };
+        let e = fly_edge_observed(model, env, &at, &seg.control, seg.duration_s, energy_floor_wh, &mut observe);
+        totals = totals.plus(&e.totals);
+        min_energy = min_energy.min(e.min_energy_wh);
+        at = EdgeStart { state: e.end, energy_wh: e.energy_wh, t_s: e.t_end_s };
+        let duration = if done || e.violation.is_some() { e.t_end_s - flown_start(&flown, start) } else { seg.duration_s };
+        if duration > 0.0 {
+            flown.push(Segment { control: seg.control, duration_s: duration });
+        }
+        if let Some(v) = e.violation {
+            return Replay { end: at, totals, goal_entries_s: entries, completion_s: None, min_energy_wh: min_energy, violation: Some((i, v)), flown };
+        }
+        if done {
+            return Replay { end: at, totals, goal_entries_s: entries, completion_s: Some(at.t_s), min_energy_wh: min_energy, violation: None, flown };
+        }
+    }
+    Replay { end: at, totals, goal_entries_s: entries, completion_s: None, min_energy_wh: min_energy, violation: None, flown }
+}
+
+/// Start time [s] of the next segment after `flown`.
+fn flown_start(flown: &[Segment], start: &EdgeStart) -> f64 {
+    start.t_s + flown.iter().map(|s| s.duration_s).sum::<f64>()
+}
+
+/// The segments of the tour the chained trees found: for each leg the
+/// controls along the path from its root to its goal vertex, δ each.
+pub fn tour_segments_from_trees(trees: &ChainedTrees, delta_s: f64) -> Vec<Segment> {
+    let mut segs = Vec::new();
+    for leg in &trees.legs {
+        let Some(g) = leg.goal_vertex else { break };
+        let path = leg.tree.path_to(g);
+        for &v in path.iter().skip(1) {
+            segs.push(Segment { control: leg.tree.vertices[v as usize].control, duration_s: delta_s });
+        }
+    }
+    segs
+}
+
+/// Samples of a flown tour at its start and every sub-step boundary (every
+/// second for integral durations): the rows of `trajectory.csv`. Each row
+/// carries the control and the powers of the sub-step that *starts* there
+/// (the last row repeats the last sub-step's).
+pub fn sample_tour(model: &FlightModel, env: &dyn Environment, start: &EdgeStart, segments: &[Segment]) -> Vec<(Sample, SubstepPowers)> {
+    let mut boundaries: Vec<(Boundary, Control)> = Vec::new();
+    replay_tour_observed(model, env, &[], 0, start, segments, f64::NEG_INFINITY, &mut |b, c| boundaries.push((*b, *c)));
+    let mut out = Vec::with_capacity(boundaries.len());
+    for (k, (b, c)) in boundaries.iter().enumerate() {
+        // Powers and control of the sub-step starting here are those reported at the next boundary.
+        let (powers, control) = match boundaries.get(k + 1) {
+            Some((nb, nc)) => (nb.powers.expect("boundaries after the start carry powers"), *nc),
+            None => (b.powers.unwrap_or(SubstepPowers { solar_w: 0.0, motor_w: 0.0, lit: false }), *c),
+        };
+        out.push((Sample { t_s: b.t_s, state: b.state, control, energy_wh: b.energy_wh }, powers));
+    }
+    out
+}

@@ -1,0 +1,594 @@
+//! Algorithms 1 and 2 of the paper: one random tree per leg
+//! `s_{i−1} → N_i`, chained (the root of tree i is the vertex where tree
+//! i−1 entered `N_{i−1}`), without (Algorithm 1, [`Algorithm::Rrt`]) or with
+//! (Algorithm 2, [`Algorithm::EnergyRrtStar`]) choose-parent and rewire
+//! that maximise residual energy. `docs/PLANNER.md` explains every choice.
+//!
+//! Each vertex is annotated `{state, control, energy, time}` and is the exact
+//! replay of its parent's state under its control for δ (the canonical
+//! dynamics of [`crate::flight`]). Rewiring replaces a vertex's state by the
+//! one actually reached from its new parent and re-propagates its whole
+//! subtree, re-checking every edge; a rewire that would break any descendant
+//! is not made.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use solar_uav_model::kinematics::{heading_rate_rad_s, propagate_exact, Control, State};
+
+use crate::flight::{fly_edge, Edge, EdgeStart, Environment, FlightModel};
+use crate::grid_index::GridIndex;
+
+/// Which tree-building algorithm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Algorithm {
+    /// Algorithm 1: random trees (RRT).
+    Rrt,
+    /// Algorithm 2: energy-efficient random trees (RRT*-style choose-parent and rewire).
+    EnergyRrtStar,
+}
+
+/// The box samples are drawn from [m].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleBox {
+    /// West edge [m].
+    pub x_min_m: f64,
+    /// East edge [m].
+    pub x_max_m: f64,
+    /// South edge [m].
+    pub y_min_m: f64,
+    /// North edge [m].
+    pub y_max_m: f64,
+    /// Lowest sample altitude [m].
+    pub z_min_m: f64,
+    /// Highest sample altitude [m].
+    pub z_max_m: f64,
+}
+
+/// A goal set N_i, with a way to sample it (for the goal bias).
+pub trait GoalRegion: Sync {
+    /// True when the position [m] lies in the goal.
+    fn contains(&self, x_m: f64, y_m: f64, z_m: f64) -> bool;
+    /// Distance [m] from the position to the goal (0 inside).
+    fn distance_m(&self, x_m: f64, y_m: f64, z_m: f64) -> f64;
+    /// A point of the goal from three uniform numbers in [0, 1).
+    fn sample(&self, u: [f64; 3]) -> [f64; 3];
+}
+
+/// Tunables of the trees. Each field states its range and default.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TreeSettings {
+    /// δ, edge duration [s]; (0, 3600], default 120.
+    pub delta_s: f64,
+    /// K, samples per tree; ≥ 1, default 5000.
+    pub k: u64,
+    /// Seed of the sample streams.
+    pub seed: u64,
+    /// Probability of sampling the goal; [0, 1), default 0.05.
+    pub goal_bias: f64,
+    /// Energy every sub-step boundary must stay above [Wh] (reserve + margin).
+    pub energy_floor_wh: f64,
+    /// Where samples are drawn.
+    pub sample_box: SampleBox,
+    /// No vertex later than this [s after the start]; default 10 h.
+    pub horizon_s: f64,
+    /// SuitableInput: controls whose end point is within this of the best one's
+    /// distance to the sample are compared by energy [m]; ≥ 0, default 100.
+    pub suitable_tolerance_m: f64,
+    /// SuitableInput: at most this many such controls are flown; ≥ 1, default 3.
+    pub suitable_candidates: usize,
+    /// Reachable: a state reached from another vertex counts as reaching a
+    /// target state within this position tolerance [m]; default 100.
+    pub connect_position_tolerance_m: f64,
+    /// Reachable: heading tolerance [rad]; default 3°.
+    pub connect_heading_tolerance_rad: f64,
+    /// Reachable: flight-path-angle tolerance [rad]; default 0.01°.
+    pub connect_theta_tolerance_rad: f64,
+    /// Near radius `r = min(r_max, γ (ln n / n)^{1/3})`: γ [m], default 3000.
+    pub near_gamma_m: f64,
+    /// Near radius cap r_max [m], default 800.
+    pub near_radius_max_m: f64,
+    /// Largest subtree a rewire may re-propagate; default 256.
+    pub rewire_subtree_limit: usize,
+    /// Least energy gain for a choose-parent or rewire to count [Wh]; default 1e-6.
+    pub min_improvement_wh: f64,
+    /// Hand-over rule: energies within this of the best count as equal and the
+    /// earliest wins [Wh]; ≥ 0, default 0.2 (the energy margin).
+    pub goal_energy_tie_wh: f64,
+    /// Algorithm 3's Reachable: position tolerance [m]; default 400. Looser than
+    /// the trees' because every candidate is proven by replaying the whole
+    /// re-timed suffix, not assumed.
+    pub shorten_position_tolerance_m: f64,
+    /// Algorithm 3's Reachable: heading tolerance [rad]; default 10°.
+    pub shorten_heading_tolerance_rad: f64,
+}
+
+/// A vertex `{x, u, e, t}` of a tree.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Vertex {
+    /// State x.
+    pub state: State,
+    /// Control u of the edge from the parent (zero at the root).
+    pub control: Control,
+    /// Residual energy e [Wh].
+    pub energy_wh: f64,
+    /// Time t [s after the start].
+    pub t_s: f64,
+    /// Parent index (`u32::MAX` at the root).
+    pub parent: u32,
+    /// First time the edge into this vertex is inside the goal [s], if it is.
+    pub goal_entry_s: Option<f64>,
+    /// Energy at that time [Wh].
+    pub goal_entry_energy_wh: f64,
+}
+
+/// Index of no vertex.
+pub const NO_PARENT: u32 = u32::MAX;
+
+/// One random tree.
+#[derive(Debug, Clone)]
+pub struct Tree {
+    /// Vertices; index 0 is the root.
+    pub vertices: Vec<Vertex>,
+    /// Children of each vertex.
+    pub children: Vec<Vec<u32>>,
+    /// Vertices from which no control of U is valid (skipped by Nearest).
+    pub dead: Vec<bool>,
+    index: GridIndex,
+}
+
+impl Tree {
+    fn new(root: Vertex, b: &SampleBox) -> Tree {
+        let mut index = GridIndex::new(b.x_min_m, b.x_max_m, b.y_min_m, b.y_max_m, 1000.0);
+        index.insert(0, position(&root.state));
+        Tree { vertices: vec![root], children: vec![Vec::new()], dead: vec![false], index }
+    }
+
+    fn push(&mut self, v: Vertex) -> u32 {
+        let id = self.vertices.len() as u32;
+        self.index.insert(id, position(&v.state));
+        if v.parent != NO_PARENT {
+            self.children[v.parent as usize].push(id);
+        }
+        self.vertices.push(v);
+        self.children.push(Vec::new());
+        self.dead.push(false);
+        id
+    }
+
+    /// Nearest(τ, V): the vertex nearest to `q` [m] by Euclidean distance that
+    /// can still be extended before `horizon_s`.
+    pub fn nearest(&self, q: [f64; 3], horizon_s: f64, delta_s: f64) -> Option<u32> {
+        self.index.nearest(q, |id| !self.dead[id as usize] && self.vertices[id as usize].t_s + delta_s <= horizon_s + 1e-9)
+    }
+
+    /// Near(τ, V, r): vertices within `radius_m` [m] of `q`, in index order.
+    pub fn near(&self, q: [f64; 3], radius_m: f64) -> Vec<u32> {
+        self.index.within(q, radius_m)
+    }
+
+    /// Vertices on the path from the root to `v`, root first.
+    pub fn path_to(&self, v: u32) -> Vec<u32> {
+        let mut path = vec![v];
+        let mut at = v;
+        while self.vertices[at as usize].parent != NO_PARENT {
+            at = self.vertices[at as usize].parent;
+            path.push(at);
+        }
+        path.reverse();
+        path
+    }
+
+    fn is_ancestor(&self, a: u32, mut v: u32) -> bool {
+        loop {
+            if v == a {
+                return true;
+            }
+            let p = self.vertices[v as usize].parent;
+            if p == NO_PARENT {
+                return false;
+            }
+            v = p;
+        }
+    }
+}
+
+/// Position of a state [m].
+pub fn position(s: &State) -> [f64; 3] {
+    [s.x_m, s.y_m, s.z_m]
+}
+
+/// Heading difference wrapped to [0, π] [rad].
+pub fn heading_difference_rad(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(std::f64::consts::TAU);
+    d.min(std::f64::consts::TAU - d)
+}
+
+/// Near radius r(n) = min(r_max, γ (ln n / n)^{1/3}) [m] for a tree of n vertices.
+pub fn near_radius_m(settings: &TreeSettings, n: usize) -> f64 {
+    let n = n.max(2) as f64;
+    (settings.near_gamma_m * (n.ln() / n).cbrt()).min(settings.near_radius_max_m)
+}
+
+/// The sample stream of tree `leg` for `seed`: its own ChaCha8 stream, so
+/// Algorithms 1 and 2, and every K, see the same samples.
+pub fn sample_stream(seed: u64, leg: usize) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(leg as u64 + 1);
+    rng
+}
+
+/// Draws τ_rand: always four numbers from the stream (a coin and three
+/// coordinates), so that the stream stays aligned whatever is sampled.
+pub fn draw_sample(rng: &mut ChaCha8Rng, b: &SampleBox, goal: &dyn GoalRegion, goal_bias: f64) -> [f64; 3] {
+    let coin: f64 = rng.random();
+    let u: [f64; 3] = [rng.random(), rng.random(), rng.random()];
+    if coin < goal_bias {
+        goal.sample(u)
+    } else {
+        [
+            b.x_min_m + u[0] * (b.x_max_m - b.x_min_m),
+            b.y_min_m + u[1] * (b.y_max_m - b.y_min_m),
+            b.z_min_m + u[2] * (b.z_max_m - b.z_min_m),
+        ]
+    }
+}
+
+/// SuitableInput(τ₁, τ₂), first half: the controls of U (within the θ bound)
+/// with the distance [m] from their end point after δ to `target`, closest
+/// first (ties by control index). [`suitable_input`] flies them.
+pub fn controls_by_distance(model: &FlightModel, settings: &TreeSettings, from: &State, target: [f64; 3]) -> Vec<(f64, Control)> {
+    let v = model.airframe.speed_m_s;
+    let mut scored: Vec<(f64, usize)> = model
+        .controls
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| (from.theta_rad + c.mu_rad_s * settings.delta_s).abs() <= model.theta_max_rad + 1e-12)
+        .map(|(i, c)| {
+            let e = propagate_exact(from, c, v, settings.delta_s);
+            let d2 = (e.x_m - target[0]).powi(2) + (e.y_m - target[1]).powi(2) + (e.z_m - target[2]).powi(2);
+            (d2.sqrt(), i)
+        })
+        .collect();
+    scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    scored.into_iter().map(|(d, i)| (d, model.controls[i])).collect()
+}
+
+/// SuitableInput(τ₁, τ₂): the controls ordered by how close they bring
+/// `from` to `target` (see [`controls_by_distance`]); the first ones, up to
+/// `suitable_candidates` within `suitable_tolerance_m` of the best, are
+/// returned. Kept for tests and callers that fly the candidates themselves.
+pub fn suitable_inputs(model: &FlightModel, settings: &TreeSettings, from: &State, target: [f64; 3]) -> Vec<Control> {
+    let v = model.airframe.speed_m_s;
+    let mut scored: Vec<(f64, usize)> = model
+        .controls
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| (from.theta_rad + c.mu_rad_s * settings.delta_s).abs() <= model.theta_max_rad + 1e-12)
+        .map(|(i, c)| {
+            let e = propagate_exact(from, c, v, settings.delta_s);
+            let d2 = (e.x_m - target[0]).powi(2) + (e.y_m - target[1]).powi(2) + (e.z_m - target[2]).powi(2);
+            (d2.sqrt(), i)
+        })
+        .collect();
+    scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let Some(&(best, _)) = scored.first() else { return Vec::new() };
+    scored
+        .iter()
+        .take_while(|(d, _)| *d <= best + settings.suitable_tolerance_m)
+        .take(settings.suitable_candidates.max(1))
+        .map(|&(_, i)| model.controls[i])
+        .collect()
+}
+
+/// SuitableInput + Steer + CollisionFree: flies the controls closest to the
+/// sample first; among the first valid one and the valid ones within
+/// `suitable_tolerance_m` of its distance (at most `suitable_candidates` flown
+/// after it), keeps the one that leaves the most energy counting altitude
+/// ([`energy_with_altitude_wh`]). `None` when no control is valid.
+pub fn suitable_input(p: &LegProblem, from: &Vertex, target: [f64; 3]) -> Option<(Control, Edge)> {
+    let s = p.settings;
+    let mut best: Option<(Control, Edge, f64)> = None;
+    let mut first_valid_distance = f64::INFINITY;
+    let mut flown_after_valid = 0;
+    for (d, c) in controls_by_distance(p.model, s, &from.state, target) {
+        if d > first_valid_distance + s.suitable_tolerance_m || flown_after_valid >= s.suitable_candidates.max(1) {
+            break;
+        }
+        let e = fly(p, from, &c);
+        if best.is_some() {
+            flown_after_valid += 1;
+        }
+        if e.violation.is_some() {
+            continue;
+        }
+        if best.is_none() {
+            first_valid_distance = d;
+        }
+        let worth = energy_with_altitude_wh(p.model, &e, from.state.z_m);
+        if best.as_ref().is_none_or(|(_, _, w)| worth > *w) {
+            best = Some((c, e, worth));
+        }
+    }
+    best.map(|(c, e, _)| (c, e))
+}
+
+/// What an edge leaves, counting altitude: the battery energy at its end plus
+/// the motor energy its climb stored (or minus what its descent spent),
+/// `e + W Δz / (η_m · 3600)` [Wh]. SuitableInput's "mostly energy-efficient"
+/// choice maximises this, so that a dive (cheap for the battery, costly in
+/// altitude, which is harvest inside the clouds) is not mistaken for efficiency.
+pub fn energy_with_altitude_wh(model: &FlightModel, edge: &Edge, z_start_m: f64) -> f64 {
+    let a = &model.airframe;
+    edge.energy_wh + a.weight_n * (edge.end.z_m - z_start_m) / (a.motor_efficiency * 3600.0)
+}
+
+/// Reachable(τ₁, τ₂) in one edge: the control of U that carries `from` closest
+/// to `target` in one δ — the pitch rate that makes θ match and the bank that
+/// best matches the heading — if the state it reaches is within the connect
+/// tolerances of `target`. Returns the control and the reached state.
+pub fn reachable(model: &FlightModel, settings: &TreeSettings, from: &State, target: &State) -> Option<(Control, State)> {
+    let d = settings.delta_s;
+    let v = model.airframe.speed_m_s;
+    let mut best: Option<(f64, Control)> = None;
+    for c in &model.controls {
+        let theta = from.theta_rad + c.mu_rad_s * d;
+        if (theta - target.theta_rad).abs() > settings.connect_theta_tolerance_rad || theta.abs() > model.theta_max_rad + 1e-12 {
+            continue;
+        }
+        let psi = from.psi_rad + heading_rate_rad_s(c.phi_rad, v) * d;
+        let e = heading_difference_rad(psi, target.psi_rad);
+        if e <= settings.connect_heading_tolerance_rad && best.is_none_or(|(be, _)| e < be) {
+            best = Some((e, *c));
+        }
+    }
+    let (_, c) = best?;
+    let reached = propagate_exact(from, &c, v, d);
+    let dp = ((reached.x_m - target.x_m).powi(2) + (reached.y_m - target.y_m).powi(2) + (reached.z_m - target.z_m).powi(2)).sqrt();
+    (dp <= settings.connect_position_tolerance_m).then_some((c, reached))
+}
+
+/// Everything a leg needs.
+pub struct LegProblem<'a> {
+    /// Dynamics.
+    pub model: &'a FlightModel,
+    /// World.
+    pub env: &'a dyn Environment,
+    /// Goal N_i.
+    pub goal: &'a dyn GoalRegion,
+    /// Tunables.
+    pub settings: &'a TreeSettings,
+    /// Index of the leg (0-based), selecting the sample stream.
+    pub leg: usize,
+}
+
+/// The result of growing one tree.
+#[derive(Debug, Clone)]
+pub struct LegResult {
+    /// The tree.
+    pub tree: Tree,
+    /// The vertex chosen to hand over to the next leg (see [`choose_goal_vertex`]).
+    pub goal_vertex: Option<u32>,
+    /// Samples drawn.
+    pub samples: u64,
+    /// Choose-parent improvements made (Algorithm 2).
+    pub parent_improvements: u64,
+    /// Rewires made (Algorithm 2).
+    pub rewires: u64,
+    /// Rewires refused because a descendant would break or the subtree was too large.
+    pub rewires_refused: u64,
+}
+
+impl Vertex {
+    fn from_edge(parent: u32, control: Control, e: &Edge) -> Vertex {
+        Vertex {
+            state: e.end,
+            control,
+            energy_wh: e.energy_wh,
+            t_s: e.t_end_s,
+            parent,
+            goal_entry_s: e.goal_entry_s,
+            goal_entry_energy_wh: e.goal_entry_energy_wh,
+        }
+    }
+
+    fn edge_start(&self) -> EdgeStart {
+        EdgeStart { state: self.state, energy_wh: self.energy_wh, t_s: self.t_s }
+    }
+}
+
+fn fly(p: &LegProblem, from: &Vertex, c: &Control) -> Edge {
+    let goal = |x: f64, y: f64, z: f64| p.goal.contains(x, y, z);
+    fly_edge(p.model, p.env, &from.edge_start(), c, p.settings.delta_s, p.settings.energy_floor_wh, Some(&goal))
+}
+
+/// The rule that picks the vertex handed to the next leg, the same for
+/// Algorithms 1 and 2: among vertices whose edge entered the goal, the
+/// earliest of those whose residual energy at the hand-over is within
+/// `energy_tie_wh` of the most any of them has (energy at the goal entry for
+/// the last leg, where the tour ends; at the end of the edge otherwise, where
+/// the next tree starts); then the lower index. Energies that close are not
+/// told apart (the planner's energy margin), and time is the objective.
+pub fn choose_goal_vertex(tree: &Tree, last_leg: bool, energy_tie_wh: f64) -> Option<u32> {
+    let handover = |v: &Vertex| -> Option<(f64, f64)> {
+        let entry = v.goal_entry_s?;
+        Some(if last_leg { (v.goal_entry_energy_wh, entry) } else { (v.energy_wh, v.t_s) })
+    };
+    let best_energy = tree.vertices.iter().filter_map(handover).map(|(e, _)| e).fold(f64::NEG_INFINITY, f64::max);
+    if !best_energy.is_finite() {
+        return None;
+    }
+    let mut best: Option<(f64, u32)> = None;
+    for (i, v) in tree.vertices.iter().enumerate() {
+        let Some((e, t)) = handover(v) else { continue };
+        if e + energy_tie_wh >= best_energy && best.is_none_or(|(bt, _)| t < bt) {
+            best = Some((t, i as u32));
+        }
+    }
+    best.map(|(_, i)| i)
+}
+
+/// Grows one tree of Algorithm 1 or 2 from `root` with K samples.
+pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: bool) -> LegResult {
+    let s = p.settings;
+    let mut tree = Tree::new(root, &s.sample_box);
+    let mut rng = sample_stream(s.seed, p.leg);
+    let (mut improvements, mut rewires, mut refused) = (0, 0, 0);
+    if p.goal.contains(root.state.x_m, root.state.y_m, root.state.z_m) {
+        tree.vertices[0].goal_entry_s = Some(root.t_s);
+        tree.vertices[0].goal_entry_energy_wh = root.energy_wh;
+    }
+    for _ in 0..s.k {
+        let q = draw_sample(&mut rng, &s.sample_box, p.goal, s.goal_bias);
+        let Some(nearest) = tree.nearest(q, s.horizon_s, s.delta_s) else { continue };
+        let from = tree.vertices[nearest as usize];
+        // SuitableInput + Steer + CollisionFree: the valid candidate with the most energy.
+        let Some((mut control, mut edge)) = suitable_input(p, &from, q) else {
+            // No control of U leaves this vertex validly: it is a dead end.
+            tree.dead[nearest as usize] = true;
+            continue;
+        };
+        let mut parent = nearest;
+        if algorithm == Algorithm::EnergyRrtStar {
+            // Choose-parent: vertices near τ_nearest whose one-edge reach lands on τ_new.
+            let r = near_radius_m(s, tree.vertices.len());
+            for cand in tree.near(position(&from.state), r) {
+                if cand == nearest {
+                    continue;
+                }
+                let cv = tree.vertices[cand as usize];
+                if cv.t_s + s.delta_s > s.horizon_s + 1e-9 {
+                    continue;
+                }
+                let Some((c, _)) = reachable(p.model, s, &cv.state, &edge.end) else { continue };
+                let e = fly(p, &cv, &c);
+                if e.violation.is_none() && e.energy_wh > edge.energy_wh + s.min_improvement_wh {
+                    edge = e;
+                    control = c;
+                    parent = cand;
+                }
+            }
+            if parent != nearest {
+                improvements += 1;
+            }
+        }
+        let new_id = tree.push(Vertex::from_edge(parent, control, &edge));
+        if algorithm == Algorithm::EnergyRrtStar {
+            let r = near_radius_m(s, tree.vertices.len());
+            let new_v = tree.vertices[new_id as usize];
+            for near_parent in tree.near(position(&new_v.state), r) {
+                if near_parent == new_id {
+                    continue;
+                }
+                let kids = tree.children[near_parent as usize].clone();
+                for c in kids {
+                    if c == new_id || tree.is_ancestor(c, new_id) {
+                        continue;
+                    }
+                    match try_rewire(p, &mut tree, new_id, c) {
+                        RewireOutcome::Done => rewires += 1,
+                        RewireOutcome::Refused => refused += 1,
+                        RewireOutcome::NotBetter => {}
+                    }
+                }
+            }
+        }
+    }
+    let goal_vertex = choose_goal_vertex(&tree, last_leg, s.goal_energy_tie_wh);
+    LegResult { tree, goal_vertex, samples: s.k, parent_improvements: improvements, rewires, rewires_refused: refused }
+}
+
+enum RewireOutcome {
+    Done,
+    Refused,
+    NotBetter,
+}
+
+/// Rewire: make `new_id` the parent of `child` if the state it reaches is
+/// within the connect tolerances of `child`'s and leaves more energy there;
+/// then `child` takes the reached state and its subtree is re-propagated
+/// (times and energies recomputed, every edge re-checked). Nothing changes
+/// unless the whole subtree stays valid.
+fn try_rewire(p: &LegProblem, tree: &mut Tree, new_id: u32, child: u32) -> RewireOutcome {
+    let s = p.settings;
+    let nv = tree.vertices[new_id as usize];
+    let cv = tree.vertices[child as usize];
+    if nv.t_s + s.delta_s > s.horizon_s + 1e-9 {
+        return RewireOutcome::NotBetter;
+    }
+    let Some((control, _)) = reachable(p.model, s, &nv.state, &cv.state) else { return RewireOutcome::NotBetter };
+    let e = fly(p, &nv, &control);
+    if e.violation.is_some() || e.energy_wh <= cv.energy_wh + s.min_improvement_wh {
+        return RewireOutcome::NotBetter;
+    }
+    // Re-propagate the subtree of `child` from its new state, breadth first.
+    let mut updates: Vec<(u32, Vertex)> = vec![(child, Vertex::from_edge(new_id, control, &e))];
+    let mut k = 0;
+    while k < updates.len() {
+        if updates.len() > s.rewire_subtree_limit {
+            return RewireOutcome::Refused;
+        }
+        let (id, v) = updates[k];
+        for &g in &tree.children[id as usize] {
+            let gv = tree.vertices[g as usize];
+            if v.t_s + s.delta_s > s.horizon_s + 1e-9 {
+                return RewireOutcome::Refused;
+            }
+            let ge = fly(p, &v, &gv.control);
+            if ge.violation.is_some() {
+                return RewireOutcome::Refused;
+            }
+            updates.push((g, Vertex::from_edge(id, gv.control, &ge)));
+        }
+        k += 1;
+    }
+    // Commit.
+    let old_parent = cv.parent;
+    tree.children[old_parent as usize].retain(|&x| x != child);
+    tree.children[new_id as usize].push(child);
+    for (id, v) in updates {
+        tree.index.insert(id, position(&v.state));
+        tree.vertices[id as usize] = v;
+    }
+    RewireOutcome::Done
+}
+
+/// The result of Algorithm 1 or 2 over all legs.
+#[derive(Debug, Clone)]
+pub struct ChainedTrees {
+    /// One result per leg, in order.
+    pub legs: Vec<LegResult>,
+    /// The first leg whose tree never entered its goal, if any.
+    pub failed_leg: Option<usize>,
+}
+
+/// Algorithm 1 or 2: one tree per leg, chained through the chosen goal
+/// vertices. `goals[i]` is N_{i+1} (the last one the depot's). Stops at the
+/// first leg that does not reach its goal.
+pub fn grow_chained_trees(
+    model: &FlightModel,
+    env: &dyn Environment,
+    goals: &[&dyn GoalRegion],
+    settings: &TreeSettings,
+    initial: Vertex,
+    algorithm: Algorithm,
+) -> ChainedTrees {
+    let mut legs = Vec::with_capacity(goals.len());
+    let mut root = initial;
+    for (i, goal) in goals.iter().enumerate() {
+        let problem = LegProblem { model, env, goal: *goal, settings, leg: i };
+        let result = grow_tree(&problem, root, algorithm, i + 1 == goals.len());
+        let next = result.goal_vertex;
+        legs.push(result);
+        match next {
+            None => return ChainedTrees { legs, failed_leg: Some(i) },
+            Some(g) => {
+                let mut r = legs[i].tree.vertices[g as usize];
+                r.parent = NO_PARENT;
+                r.control = Control { mu_rad_s: 0.0, phi_rad: 0.0 };
+                r.goal_entry_s = None;
+                root = r;
+            }
+        }
+    }
+    ChainedTrees { legs, failed_leg: None }
+}

@@ -1,0 +1,291 @@
+//! The independent check of a tour: re-simulates a control sequence at steps
+//! of at most 1 s with its *own* machinery — RK4 on eq. (1) instead of the
+//! closed form, the sun from SPA at every step instead of the table, the
+//! terrain shadow by a fine ray march instead of the lowest-lit-altitude
+//! maps, the clearance by a brute-force nearest-surface search instead of
+//! the clearance map — and checks (10a)–(10e), `E ≤ E_max`, the control and
+//! pitch bounds, and that the sites are entered in order. It shares only the
+//! one-line physics functions of the model layer (eqs. (4), (8), (9)).
+
+use solar_uav_model::battery::{battery_net_power_w, battery_step};
+use solar_uav_model::harvest::{cloud_attenuation_factor, cosine_of_incidence, panel_normal_enu, solar_power_w, CloudLayer};
+use solar_uav_model::kinematics::{propagate_rk4, State};
+use solar_uav_model::power::{motor_power_w, Airframe, NegativeThrustPolicy};
+use solar_uav_world::height_field::HeightField;
+use solar_uav_world::neighbourhood::Neighbourhood;
+
+use crate::tour::{Sample, Segment};
+
+/// Everything the check needs, from the scenario (not from the planner).
+pub struct ValidationSetup<'a> {
+    /// Terrain.
+    pub terrain: &'a HeightField,
+    /// d_s [m].
+    pub safety_distance_m: f64,
+    /// Airframe of eq. (8).
+    pub airframe: Airframe,
+    /// Negative-thrust policy.
+    pub negative_thrust: NegativeThrustPolicy,
+    /// P_0 [W].
+    pub static_power_w: f64,
+    /// η_s A_s G [W].
+    pub peak_solar_power_w: f64,
+    /// Clouds.
+    pub clouds: Option<CloudLayer>,
+    /// E_max [Wh].
+    pub e_max_wh: f64,
+    /// E_0 [Wh].
+    pub e0_wh: f64,
+    /// (10e): energy must stay above this [Wh] (0, or the reserve).
+    pub reserve_wh: f64,
+    /// |θ| bound [rad].
+    pub theta_max_rad: f64,
+    /// U_max [rad/s].
+    pub mu_max_rad_s: f64,
+    /// Φ_max [rad].
+    pub phi_max_rad: f64,
+    /// (10a): the initial state.
+    pub initial: State,
+    /// Top of the flight space X [m].
+    pub ceiling_m: f64,
+    /// Sites in visiting order, then the depot's neighbourhood (10b).
+    pub goals: Vec<Neighbourhood>,
+    /// Names of the goals, for messages.
+    pub goal_names: Vec<String>,
+    /// Sun (azimuth [rad, clockwise from north], geometric elevation [rad]) at `t` [s after the start].
+    pub sun: &'a (dyn Fn(f64) -> (f64, f64) + Sync),
+    /// Step of the check [s], ≤ 1.
+    pub step_s: f64,
+}
+
+/// The first violated constraint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Violation {
+    /// Time [s after the start].
+    pub t_s: f64,
+    /// Which constraint, e.g. "(10d)".
+    pub constraint: &'static str,
+    /// What was found.
+    pub message: String,
+}
+
+impl std::fmt::Display for Violation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "t = {:.1} s: {} {}", self.t_s, self.constraint, self.message)
+    }
+}
+
+/// What the check found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidationReport {
+    /// First violation, or `None` when the tour is valid.
+    pub violation: Option<Violation>,
+    /// Entry time into each goal [s], as far as they were entered.
+    pub goal_entries_s: Vec<f64>,
+    /// Energy at the end [Wh].
+    pub final_energy_wh: f64,
+    /// Least energy [Wh].
+    pub min_energy_wh: f64,
+    /// Least distance to the terrain [m].
+    pub min_clearance_m: f64,
+    /// Largest position difference from the given trajectory samples [m].
+    pub max_position_difference_m: f64,
+    /// Largest energy difference from the given trajectory samples [Wh].
+    pub max_energy_difference_wh: f64,
+    /// Steps checked.
+    pub steps: usize,
+}
+
+/// Brute-force Euclidean distance [m] from `(x, y, z)` to the bilinear surface,
+/// or a lower bound on it when the point is more than `d_s` above every
+/// surface point within `d_s` horizontally (then it is certainly clear).
+pub fn terrain_distance_m(terrain: &HeightField, x: f64, y: f64, z: f64, d_s: f64) -> f64 {
+    let Some(ground) = terrain.height_at_m(x, y) else { return f64::NEG_INFINITY };
+    if z < ground {
+        return -(ground - z);
+    }
+    // Highest node within the square of half-side d_s + one cell: an upper bound of the
+    // bilinear surface in the disc of radius d_s.
+    let c = terrain.cell_size_m();
+    let col0 = (((x - d_s - terrain.x0_m()) / c).floor().max(0.0)) as usize;
+    let row0 = (((y - d_s - terrain.y0_m()) / c).floor().max(0.0)) as usize;
+    let col1 = ((((x + d_s - terrain.x0_m()) / c).ceil()) as usize).min(terrain.ncols() - 1);
+    let row1 = ((((y + d_s - terrain.y0_m()) / c).ceil()) as usize).min(terrain.nrows() - 1);
+    let mut top = f64::NEG_INFINITY;
+    for r in row0..=row1 {
+        for k in col0..=col1 {
+            top = top.max(terrain.node_height_m(k, r));
+        }
+    }
+    if z - top >= d_s {
+        return z - top;
+    }
+    let step = brute_force_step_m(terrain);
+    let search = (z - ground).min(d_s + 4.0 * step).max(step);
+    solar_uav_world::clearance::distance_to_surface_brute_force_m(terrain, x, y, z, search, step)
+}
+
+/// Lattice step of the brute-force distance search [m]: a tenth of a cell, at most 2 m.
+pub fn brute_force_step_m(terrain: &HeightField) -> f64 {
+    (terrain.cell_size_m() / 10.0).min(2.0)
+}
+
+/// Largest slope |∇h| of the bilinear surface [1]: on each cell the gradient is
+/// bounded by the largest edge differences along x and along y.
+pub fn max_slope(terrain: &HeightField) -> f64 {
+    let c = terrain.cell_size_m();
+    let mut g: f64 = 0.0;
+    for r in 0..terrain.nrows() - 1 {
+        for k in 0..terrain.ncols() - 1 {
+            let h = terrain.cell_corner_heights_m(k, r);
+            let gx = (h[1] - h[0]).abs().max((h[3] - h[2]).abs()) / c;
+            let gy = (h[2] - h[0]).abs().max((h[3] - h[1]).abs()) / c;
+            g = g.max(gx.hypot(gy));
+        }
+    }
+    g
+}
+
+/// How much the brute-force search may overestimate the distance [m]:
+/// `step · √((1 + G²)/2)` (see `distance_to_surface_brute_force_m`). The
+/// check demands `d_s` plus this.
+pub fn brute_force_overestimate_m(terrain: &HeightField) -> f64 {
+    let g = max_slope(terrain);
+    brute_force_step_m(terrain) * ((1.0 + g * g) / 2.0).sqrt()
+}
+
+fn solar_and_lit(setup: &ValidationSetup, s: &State, phi: f64, t: f64) -> (f64, bool) {
+    let (az, el) = (setup.sun)(t);
+    if el <= 0.0 {
+        return (0.0, false);
+    }
+    let step = setup.terrain.cell_size_m() / 4.0;
+    let lit = solar_uav_world::shadow::is_lit_brute_force(setup.terrain, s.x_m, s.y_m, s.z_m, az, el, step);
+    if !lit {
+        return (0.0, false);
+    }
+    let sun = [el.cos() * az.sin(), el.cos() * az.cos(), el.sin()];
+    let cos = cosine_of_incidence(&panel_normal_enu(s.theta_rad, s.psi_rad, phi), &sun);
+    let cloud = cloud_attenuation_factor(s.z_m, setup.clouds.as_ref());
+    (solar_power_w(setup.peak_solar_power_w, true, cos, cloud, el.to_degrees()), true)
+}
+
+/// Checks the tour `segments` from the scenario's initial state. When
+/// `samples` (the planner's `trajectory.csv`) are given, also measures how
+/// far they are from this independent re-simulation at the same instants.
+pub fn validate_tour(setup: &ValidationSetup, segments: &[Segment], samples: &[Sample]) -> ValidationReport {
+    let h_max = setup.step_s.clamp(1e-3, 1.0);
+    let v = setup.airframe.speed_m_s;
+    let mut state = setup.initial;
+    let mut energy = setup.e0_wh;
+    let mut t = 0.0f64;
+    let mut next_goal = 0usize;
+    let mut entries = Vec::new();
+    let mut report = ValidationReport {
+        violation: None,
+        goal_entries_s: Vec::new(),
+        final_energy_wh: energy,
+        min_energy_wh: energy,
+        min_clearance_m: f64::INFINITY,
+        max_position_difference_m: 0.0,
+        max_energy_difference_wh: 0.0,
+        steps: 0,
+    };
+    let mut sample_idx = 0usize;
+    let need_m = setup.safety_distance_m + brute_force_overestimate_m(setup.terrain);
+    let fail = |t: f64, constraint: &'static str, message: String| Some(Violation { t_s: t, constraint, message });
+    let mut violation: Option<Violation> = None;
+    // (10a) the start: the tour begins at the initial state with E_0 (this is how it is
+    // simulated), which must itself be clear of the terrain.
+    let d0 = terrain_distance_m(setup.terrain, state.x_m, state.y_m, state.z_m, setup.safety_distance_m);
+    if d0 < need_m {
+        violation = fail(0.0, "(10a)/(10d)", format!("the initial position is {d0:.1} m from the terrain, below d_s = {} m", setup.safety_distance_m));
+    }
+    let compare = |t: f64, s: &State, e: f64, report: &mut ValidationReport, sample_idx: &mut usize| {
+        while *sample_idx < samples.len() && samples[*sample_idx].t_s < t - 1e-6 {
+            *sample_idx += 1;
+        }
+        if let Some(row) = samples.get(*sample_idx) {
+            if (row.t_s - t).abs() <= 1e-6 {
+                let dp = ((row.state.x_m - s.x_m).powi(2) + (row.state.y_m - s.y_m).powi(2) + (row.state.z_m - s.z_m).powi(2)).sqrt();
+                report.max_position_difference_m = report.max_position_difference_m.max(dp);
+                report.max_energy_difference_wh = report.max_energy_difference_wh.max((row.energy_wh - e).abs());
+            }
+        }
+    };
+    compare(0.0, &state, energy, &mut report, &mut sample_idx);
+    while next_goal < setup.goals.len() && setup.goals[next_goal].contains_point(state.x_m, state.y_m, state.z_m) {
+        entries.push(0.0);
+        next_goal += 1;
+    }
+    'segments: for (i, seg) in segments.iter().enumerate() {
+        if violation.is_some() {
+            break;
+        }
+        let c = seg.control;
+        if !(c.mu_rad_s.abs() <= setup.mu_max_rad_s * (1.0 + 1e-9) && c.phi_rad.abs() <= setup.phi_max_rad * (1.0 + 1e-9)) || !(seg.duration_s > 0.0) {
+            violation = fail(t, "(controls)", format!("segment {i}: μ = {} rad/s, φ = {} rad, duration {} s outside |μ| ≤ U_max, |φ| ≤ Φ_max, duration > 0", c.mu_rad_s, c.phi_rad, seg.duration_s));
+            break;
+        }
+        let n = (seg.duration_s / h_max - 1e-9).ceil().max(1.0) as usize;
+        let h = seg.duration_s / n as f64;
+        for _ in 0..n {
+            let mid = propagate_rk4(&state, &c, v, 0.5 * h, 2);
+            let p_m = motor_power_w(&setup.airframe, mid.theta_rad, setup.negative_thrust);
+            let (p_s, _) = solar_and_lit(setup, &mid, c.phi_rad, t + 0.5 * h);
+            let step = battery_step(energy, battery_net_power_w(p_s, p_m, setup.static_power_w), h, setup.e_max_wh);
+            energy = step.energy_wh;
+            state = propagate_rk4(&state, &c, v, h, 4);
+            t += h;
+            report.steps += 1;
+            compare(t, &state, energy, &mut report, &mut sample_idx);
+            report.min_energy_wh = report.min_energy_wh.min(energy);
+            if energy <= setup.reserve_wh {
+                violation = fail(t, "(10e)", format!("energy {energy:.4} Wh is not above {} Wh", setup.reserve_wh));
+                break 'segments;
+            }
+            if energy > setup.e_max_wh + 1e-9 {
+                violation = fail(t, "(E ≤ E_max)", format!("energy {energy:.4} Wh above E_max = {} Wh", setup.e_max_wh));
+                break 'segments;
+            }
+            if state.theta_rad.abs() > setup.theta_max_rad + 1e-9 {
+                violation = fail(t, "(|θ| ≤ θ_max)", format!("θ = {:.3}° beyond ±{:.3}°", state.theta_rad.to_degrees(), setup.theta_max_rad.to_degrees()));
+                break 'segments;
+            }
+            if state.z_m > setup.ceiling_m + 1e-6 {
+                violation = fail(t, "(X)", format!("altitude {:.2} m above the ceiling of the flight space, {} m", state.z_m, setup.ceiling_m));
+                break 'segments;
+            }
+            let d = terrain_distance_m(setup.terrain, state.x_m, state.y_m, state.z_m, setup.safety_distance_m);
+            report.min_clearance_m = report.min_clearance_m.min(d);
+            if d < need_m {
+                violation = fail(
+                    t,
+                    "(10d)",
+                    format!(
+                        "distance to the terrain {d:.1} m < d_s = {} m (+{:.2} m search error) at ({:.1}, {:.1}, {:.1})",
+                        setup.safety_distance_m,
+                        need_m - setup.safety_distance_m,
+                        state.x_m,
+                        state.y_m,
+                        state.z_m
+                    ),
+                );
+                break 'segments;
+            }
+            while next_goal < setup.goals.len() && setup.goals[next_goal].contains_point(state.x_m, state.y_m, state.z_m) {
+                entries.push(t);
+                next_goal += 1;
+            }
+        }
+    }
+    if violation.is_none() && next_goal < setup.goals.len() {
+        let name = setup.goal_names.get(next_goal).cloned().unwrap_or_default();
+        let constraint = if next_goal + 1 == setup.goals.len() { "(10b)" } else { "(10c)" };
+        violation = fail(t, constraint, format!("the tour ends without entering the neighbourhood of {name} (goal {} of {} in order)", next_goal + 1, setup.goals.len()));
+    }
+    report.violation = violation;
+    report.goal_entries_s = entries;
+    report.final_energy_wh = energy;
+    report
+}
