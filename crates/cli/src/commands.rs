@@ -60,10 +60,16 @@ pub struct SunArgs {
 /// `solar-uav sun`: sun position and that local day's sunrise and sunset.
 pub fn sun(args: SunArgs) -> Result<(), Failure> {
     if !(args.lat.is_finite() && (-90.0..=90.0).contains(&args.lat)) {
-        return Err(Failure::input(format!("--lat {}: allowed: a latitude in degrees from -90 to 90", args.lat)));
+        return Err(Failure::input(format!(
+            "--lat {}: allowed: a latitude in degrees from -90 to 90",
+            args.lat
+        )));
     }
     if !(args.lon.is_finite() && (-180.0..=180.0).contains(&args.lon)) {
-        return Err(Failure::input(format!("--lon {}: allowed: a longitude in degrees from -180 to 180", args.lon)));
+        return Err(Failure::input(format!(
+            "--lon {}: allowed: a longitude in degrees from -180 to 180",
+            args.lon
+        )));
     }
     let time = DateTime::<FixedOffset>::parse_from_rfc3339(&args.time).map_err(|e| {
         Failure::input(format!(
@@ -73,10 +79,15 @@ pub fn sun(args: SunArgs) -> Result<(), Failure> {
     })?;
     let pos = solar_uav_model::sun::sun_position(args.lat, args.lon, 0.0, &time)
         .map_err(|e| Failure::input(format!("--time {:?}: {e}", args.time)))?;
-    let events = solar_uav_model::sun::sun_events(args.lat, args.lon, time.date_naive(), time.offset())
-        .map_err(|e| Failure::input(format!("--time {:?}: {e}", args.time)))?;
+    let events =
+        solar_uav_model::sun::sun_events(args.lat, args.lon, time.date_naive(), time.offset())
+            .map_err(|e| Failure::input(format!("--time {:?}: {e}", args.time)))?;
     let fmt = |t: Option<DateTime<FixedOffset>>| {
-        t.map(|t| t.with_nanosecond(0).unwrap_or(t).to_rfc3339_opts(SecondsFormat::Secs, true))
+        t.map(|t| {
+            t.with_nanosecond(0)
+                .unwrap_or(t)
+                .to_rfc3339_opts(SecondsFormat::Secs, true)
+        })
     };
     let (sunrise, sunset) = (fmt(events.sunrise), fmt(events.sunset));
     if args.json {
@@ -87,7 +98,10 @@ pub fn sun(args: SunArgs) -> Result<(), Failure> {
             "sunrise": sunrise,
             "sunset": sunset,
         });
-        println!("{}", serde_json::to_string_pretty(&v).expect("JSON of plain values"));
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&v).expect("JSON of plain values")
+        );
     } else {
         let none = if events.always_up {
             "none (the sun stays up all day)"
@@ -96,11 +110,26 @@ pub fn sun(args: SunArgs) -> Result<(), Failure> {
         } else {
             "none"
         };
-        println!("azimuth_deg            {:>10.4}  clockwise from north", pos.azimuth_deg);
-        println!("elevation_deg          {:>10.4}  geometric", pos.elevation_deg);
-        println!("apparent_elevation_deg {:>10.4}  with standard refraction", pos.apparent_elevation_deg);
-        println!("sunrise                {}", sunrise.as_deref().unwrap_or(none));
-        println!("sunset                 {}", sunset.as_deref().unwrap_or(none));
+        println!(
+            "azimuth_deg            {:>10.4}  clockwise from north",
+            pos.azimuth_deg
+        );
+        println!(
+            "elevation_deg          {:>10.4}  geometric",
+            pos.elevation_deg
+        );
+        println!(
+            "apparent_elevation_deg {:>10.4}  with standard refraction",
+            pos.apparent_elevation_deg
+        );
+        println!(
+            "sunrise                {}",
+            sunrise.as_deref().unwrap_or(none)
+        );
+        println!(
+            "sunset                 {}",
+            sunset.as_deref().unwrap_or(none)
+        );
     }
     Ok(())
 }
@@ -119,7 +148,10 @@ pub struct TerrainArgs {
 pub fn terrain(args: TerrainArgs) -> Result<(), Failure> {
     let (s, file) = load_scenario(args.scenario.as_ref())?;
     let field = solar_uav_mission::world::load_terrain(&s, &file)?;
-    write_atomically(&args.out, |w| solar_uav_world::esri_ascii::write_esri_ascii(&field, w)).map_err(Failure::io)?;
+    write_atomically(&args.out, |w| {
+        solar_uav_world::esri_ascii::write_esri_ascii(&field, w)
+    })
+    .map_err(Failure::io)?;
     let (x0, x1, y0, y1) = field.extent_m();
     eprintln!(
         "wrote {} ({} x {} nodes, {} m cells, x {x0}..{x1} m east, y {y0}..{y1} m north, heights {:.0}..{:.0} m above sea level)",
@@ -152,6 +184,9 @@ pub struct PlanArgs {
     pub reserve_wh: Option<f64>,
 }
 
+/// `clearance_m` in `trajectory.csv` is exact below this and capped at it [m].
+pub const CLEARANCE_REPORT_CAP_M: f64 = 500.0;
+
 /// Names of the algorithms in outputs, in order.
 pub const ALGORITHMS: [&str; 3] = ["rrt", "rrt_star", "shortened"];
 
@@ -167,13 +202,21 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     if let Some(r) = args.reserve_wh {
         s.energy.reserve_wh = r;
     }
-    s.validate(&file).map_err(|e| Failure::input(format!("{e} (after the command-line overrides --seed/--k/--reserve-wh)")))?;
+    s.validate(&file).map_err(|e| {
+        Failure::input(format!(
+            "{e} (after the command-line overrides --seed/--k/--reserve-wh)"
+        ))
+    })?;
     let world = solar_uav_mission::world::build_world(&s, &file)?;
     let planning = solar_uav_mission::planning::prepare(&s, &world, &file)?;
     let problem = solar_uav_plan::planner::MissionProblem {
         model: &planning.model,
         env: &planning.env,
-        goals: planning.goals.iter().map(|g| g as &dyn solar_uav_plan::trees::GoalRegion).collect(),
+        goals: planning
+            .goals
+            .iter()
+            .map(|g| g as &dyn solar_uav_plan::trees::GoalRegion)
+            .collect(),
         settings: planning.settings.clone(),
         initial: planning.initial,
     };
@@ -181,13 +224,22 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     let setup = planning.validation_setup(&s, &world);
     let mut verdicts = Vec::new();
     let mut any_feasible = false;
-    for (name, run) in ALGORITHMS.iter().zip([&runs.rrt, &runs.rrt_star, &runs.shortened]) {
+    for (name, run) in ALGORITHMS
+        .iter()
+        .zip([&runs.rrt, &runs.rrt_star, &runs.shortened])
+    {
         let dir = args.out.join(name);
         match &run.outcome {
             solar_uav_plan::planner::Outcome::Feasible(tour) => {
-                let rows = solar_uav_plan::tour::sample_tour(&planning.model, &planning.env, &planning.initial, &tour.segments);
+                let rows = solar_uav_plan::tour::sample_tour(
+                    &planning.model,
+                    &planning.env,
+                    &planning.initial,
+                    &tour.segments,
+                );
                 let samples: Vec<_> = rows.iter().map(|(s, _)| *s).collect();
-                let report = solar_uav_plan::validate::validate_tour(&setup, &tour.segments, &samples);
+                let report =
+                    solar_uav_plan::validate::validate_tour(&setup, &tour.segments, &samples);
                 if let Some(v) = &report.violation {
                     eprintln!("{name}: the planner's tour fails the independent check ({v}); not reported");
                     verdicts.push(Some(false));
@@ -197,17 +249,34 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
                 any_feasible = true;
                 verdicts.push(Some(true));
                 let terrain = &world.terrain;
-                let d_s = s.mission.safety_distance_m;
                 let clearance = |st: &solar_uav_model::kinematics::State| {
-                    solar_uav_plan::validate::terrain_distance_m(terrain, st.x_m, st.y_m, st.z_m, d_s).min(1000.0)
+                    solar_uav_plan::validate::clearance_for_report_m(
+                        terrain,
+                        st.x_m,
+                        st.y_m,
+                        st.z_m,
+                        CLEARANCE_REPORT_CAP_M,
+                    )
                 };
-                write_atomically(&dir.join("controls.csv"), |w| solar_uav_mission::outputs::write_controls_csv(w, &tour.segments))
-                    .map_err(Failure::io)?;
-                write_atomically(&dir.join("trajectory.csv"), |w| solar_uav_mission::outputs::write_trajectory_csv(w, &rows, &clearance))
-                    .map_err(Failure::io)?;
+                write_atomically(&dir.join("controls.csv"), |w| {
+                    solar_uav_mission::outputs::write_controls_csv(w, &tour.segments)
+                })
+                .map_err(Failure::io)?;
+                write_atomically(&dir.join("trajectory.csv"), |w| {
+                    solar_uav_mission::outputs::write_trajectory_csv(w, &rows, &clearance)
+                })
+                .map_err(Failure::io)?;
             }
-            solar_uav_plan::planner::Outcome::Infeasible { failed_leg, best_energy_wh, .. } => {
-                let to = planning.goal_names.get(*failed_leg).cloned().unwrap_or_default();
+            solar_uav_plan::planner::Outcome::Infeasible {
+                failed_leg,
+                best_energy_wh,
+                ..
+            } => {
+                let to = planning
+                    .goal_names
+                    .get(*failed_leg)
+                    .cloned()
+                    .unwrap_or_default();
                 eprintln!(
                     "{name}: no tour: leg {} (to {to}) never entered its neighbourhood; best residual energy reached there {best_energy_wh:.2} Wh",
                     failed_leg + 1
@@ -240,7 +309,10 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     if any_feasible {
         Ok(())
     } else {
-        Err(Failure { code: 1, message: "no feasible tour (see summary.json)".to_string() })
+        Err(Failure {
+            code: 1,
+            message: "no feasible tour (see summary.json)".to_string(),
+        })
     }
 }
 
@@ -255,11 +327,16 @@ fn print_table3(summary: &serde_json::Value) {
     let a = &summary["algorithms"];
     let cell = |name: &str, key: &str, scale: f64, decimals: usize| -> String {
         match a[name][key].as_f64() {
-            Some(v) if a[name]["feasible"].as_bool() == Some(true) || key == "planning_time_s" => format!("{:.*}", decimals, v * scale),
+            Some(v) if a[name]["feasible"].as_bool() == Some(true) || key == "planning_time_s" => {
+                format!("{:.*}", decimals, v * scale)
+            }
             _ => "—".to_string(),
         }
     };
-    println!("{:<26}{:>12}{:>12}{:>12}", "Table 3", "rrt (1)", "rrt_star (2)", "shortened (3)");
+    println!(
+        "{:<26}{:>12}{:>12}{:>12}",
+        "Table 3", "rrt (1)", "rrt_star (2)", "shortened (3)"
+    );
     let rows: [(&str, &str, f64, usize); 6] = [
         ("Completion time [h]", "completion_time_h", 1.0, 2),
         ("Residual energy [Wh]", "residual_energy_wh", 1.0, 1),
@@ -269,9 +346,19 @@ fn print_table3(summary: &serde_json::Value) {
         ("Planning time [s]", "planning_time_s", 1.0, 2),
     ];
     for (label, key, scale, dec) in rows {
-        println!("{:<26}{:>12}{:>12}{:>12}", label, cell("rrt", key, scale, dec), cell("rrt_star", key, scale, dec), cell("shortened", key, scale, dec));
+        println!(
+            "{:<26}{:>12}{:>12}{:>12}",
+            label,
+            cell("rrt", key, scale, dec),
+            cell("rrt_star", key, scale, dec),
+            cell("shortened", key, scale, dec)
+        );
     }
-    println!("{:<26}{:>12.2}  (proven, for this visiting order)", "Lower bound [h]", a["rrt"]["lower_bound_h"].as_f64().unwrap_or(f64::NAN));
+    println!(
+        "{:<26}{:>12.2}  (proven, for this visiting order)",
+        "Lower bound [h]",
+        a["rrt"]["lower_bound_h"].as_f64().unwrap_or(f64::NAN)
+    );
 }
 
 /// Arguments of `solar-uav validate`.
@@ -284,9 +371,15 @@ pub struct ValidateArgs {
 /// `solar-uav validate DIR/ALG`: re-simulates the tour independently and checks (10a)–(10e).
 pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
     let dir = &args.tour;
-    let parent = dir.parent().map(|p| p.to_path_buf()).unwrap_or_else(|| PathBuf::from("."));
+    let parent = dir
+        .parent()
+        .map(|p| p.to_path_buf())
+        .unwrap_or_else(|| PathBuf::from("."));
     let summary_path = parent.join("summary.json");
-    let read = |p: &std::path::Path| std::fs::read_to_string(p).map_err(|e| Failure::input(format!("{}: cannot read: {e}", p.display())));
+    let read = |p: &std::path::Path| {
+        std::fs::read_to_string(p)
+            .map_err(|e| Failure::input(format!("{}: cannot read: {e}", p.display())))
+    };
     let summary_text = read(&summary_path)?;
     let summary: serde_json::Value = serde_json::from_str(&summary_text)
         .map_err(|e| Failure::input(format!("{}: not JSON: {e}", summary_path.display())))?;
@@ -297,21 +390,32 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
     let world = solar_uav_mission::world::build_world(&scenario, &name)?;
     let planning = solar_uav_mission::planning::prepare(&scenario, &world, &name)?;
     let controls_path = dir.join("controls.csv");
-    let segments = solar_uav_mission::outputs::read_controls_csv(&read(&controls_path)?, &controls_path.display().to_string())
-        .map_err(Failure::input)?;
+    let segments = solar_uav_mission::outputs::read_controls_csv(
+        &read(&controls_path)?,
+        &controls_path.display().to_string(),
+    )
+    .map_err(Failure::input)?;
     let traj_path = dir.join("trajectory.csv");
     let samples = match std::fs::read_to_string(&traj_path) {
-        Ok(t) => solar_uav_mission::outputs::read_trajectory_csv(&t, &traj_path.display().to_string()).map_err(Failure::input)?,
+        Ok(t) => {
+            solar_uav_mission::outputs::read_trajectory_csv(&t, &traj_path.display().to_string())
+                .map_err(Failure::input)?
+        }
         Err(_) => Vec::new(),
     };
     let setup = planning.validation_setup(&scenario, &world);
     let report = solar_uav_plan::validate::validate_tour(&setup, &segments, &samples);
     if let Some(v) = &report.violation {
         println!("INVALID {}: {v}", dir.display());
-        return Err(Failure { code: 1, message: format!("{}: {v}", dir.display()) });
+        return Err(Failure {
+            code: 1,
+            message: format!("{}: {v}", dir.display()),
+        });
     }
     // The replay must reproduce the trajectory the planner wrote.
-    if !samples.is_empty() && (report.max_position_difference_m > 1.0 || report.max_energy_difference_wh > 0.1) {
+    if !samples.is_empty()
+        && (report.max_position_difference_m > 1.0 || report.max_energy_difference_wh > 0.1)
+    {
         let msg = format!(
             "{}: trajectory.csv is not the replay of controls.csv (position differs by up to {:.3} m, energy by {:.4} Wh)",
             dir.display(),
@@ -319,7 +423,10 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
             report.max_energy_difference_wh
         );
         println!("INVALID {msg}");
-        return Err(Failure { code: 1, message: msg });
+        return Err(Failure {
+            code: 1,
+            message: msg,
+        });
     }
     println!(
         "valid {}: {} steps of ≤ 1 s; sites entered at {:?} s; least energy {:.3} Wh; least clearance {:.1} m; final energy {:.3} Wh; replay matches trajectory.csv to {:.3} m and {:.4} Wh",

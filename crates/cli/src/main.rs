@@ -5,7 +5,6 @@
 
 mod commands;
 
-
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -44,11 +43,17 @@ pub struct Failure {
 impl Failure {
     /// Bad input: exit code 2.
     pub fn input(message: impl std::fmt::Display) -> Self {
-        Failure { code: 2, message: message.to_string() }
+        Failure {
+            code: 2,
+            message: message.to_string(),
+        }
     }
     /// An I/O failure writing outputs: exit code 2 (the named path is the culprit).
     pub fn io(message: impl std::fmt::Display) -> Self {
-        Failure { code: 2, message: message.to_string() }
+        Failure {
+            code: 2,
+            message: message.to_string(),
+        }
     }
 }
 

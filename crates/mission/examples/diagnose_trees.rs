@@ -22,7 +22,10 @@ fn main() {
     let goals: Vec<&dyn GoalRegion> = p.goals.iter().map(|g| g as &dyn GoalRegion).collect();
     let root = Vertex {
         state: p.initial.state,
-        control: solar_uav_model::kinematics::Control { mu_rad_s: 0.0, phi_rad: 0.0 },
+        control: solar_uav_model::kinematics::Control {
+            mu_rad_s: 0.0,
+            phi_rad: 0.0,
+        },
         energy_wh: p.initial.energy_wh,
         t_s: 0.0,
         parent: NO_PARENT,
@@ -31,14 +34,27 @@ fn main() {
     };
     {
         use solar_uav_plan::flight::Environment;
-        let st = solar_uav_model::kinematics::State { x_m: 20_000.0, y_m: 15_000.0, z_m: 7976.0, theta_rad: 0.0, psi_rad: 0.0 };
+        let st = solar_uav_model::kinematics::State {
+            x_m: 20_000.0,
+            y_m: 15_000.0,
+            z_m: 7976.0,
+            theta_rad: 0.0,
+            psi_rad: 0.0,
+        };
         let (ps, pm, lit) = p.model.powers_at(&p.env, &st, 0.0, 60.0);
-        println!("probe: P_s {ps:.1} W, P_m {pm:.1} W, lit {lit}, clear {}", p.env.is_clear(st.x_m, st.y_m, st.z_m));
+        println!(
+            "probe: P_s {ps:.1} W, P_m {pm:.1} W, lit {lit}, clear {}",
+            p.env.is_clear(st.x_m, st.y_m, st.z_m)
+        );
     }
     for alg in [Algorithm::Rrt, Algorithm::EnergyRrtStar] {
         let t0 = std::time::Instant::now();
         let c = grow_chained_trees(&p.model, &p.env, &goals, &p.settings, root, alg);
-        println!("{alg:?}: {:.2} s, failed leg {:?}", t0.elapsed().as_secs_f64(), c.failed_leg);
+        println!(
+            "{alg:?}: {:.2} s, failed leg {:?}",
+            t0.elapsed().as_secs_f64(),
+            c.failed_leg
+        );
         for (i, leg) in c.legs.iter().enumerate() {
             let v = &leg.tree.vertices;
             let mut e: Vec<f64> = v.iter().map(|x| x.energy_wh).collect();
@@ -48,19 +64,57 @@ fn main() {
             let q = |a: &[f64], f: f64| a[((a.len() - 1) as f64 * f) as usize];
             let entered = v.iter().filter(|x| x.goal_entry_s.is_some()).count();
             let tmax = v.iter().map(|x| x.t_s).fold(0.0, f64::max);
+            let first = v
+                .iter()
+                .filter_map(|x| x.goal_entry_s.map(|t| (t, x.energy_wh)))
+                .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a });
+            println!(
+                "  earliest entry t {:.0} s with E {:.2} Wh",
+                first.0, first.1
+            );
             let dead = leg.tree.dead.iter().filter(|d| **d).count();
             println!("  t max {tmax:.0} s, dead {dead}");
             let mut kinds = std::collections::BTreeMap::new();
-            for (k, vx) in v.iter().enumerate().filter(|(k, _)| leg.tree.dead[*k]).take(200) {
+            for (k, vx) in v
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| leg.tree.dead[*k])
+                .take(200)
+            {
                 let _ = k;
                 for c in &p.model.controls {
-                    let e = solar_uav_plan::flight::fly_edge(&p.model, &p.env, &solar_uav_plan::flight::EdgeStart { state: vx.state, energy_wh: vx.energy_wh, t_s: vx.t_s }, c, 120.0, p.settings.energy_floor_wh, None);
-                    let key = match e.violation { None => "ok".to_string(), Some(solar_uav_plan::flight::EdgeViolation::Collision { .. }) => format!("collision z{:.0}", (vx.state.z_m / 10.0).round() * 10.0), Some(x) => format!("{x:?}").chars().take(12).collect() };
+                    let e = solar_uav_plan::flight::fly_edge(
+                        &p.model,
+                        &p.env,
+                        &solar_uav_plan::flight::EdgeStart {
+                            state: vx.state,
+                            energy_wh: vx.energy_wh,
+                            t_s: vx.t_s,
+                        },
+                        c,
+                        120.0,
+                        p.settings.energy_floor_wh,
+                        None,
+                    );
+                    let key = match e.violation {
+                        None => "ok".to_string(),
+                        Some(solar_uav_plan::flight::EdgeViolation::Collision { .. }) => {
+                            format!("collision z{:.0}", (vx.state.z_m / 10.0).round() * 10.0)
+                        }
+                        Some(x) => format!("{x:?}").chars().take(12).collect(),
+                    };
                     *kinds.entry(key).or_insert(0) += 1;
                 }
             }
             println!("  dead-vertex control outcomes: {kinds:?}");
-            if let Some(vx) = v.iter().enumerate().find(|(k, _)| leg.tree.dead[*k]).map(|(_, x)| x) { println!("  a dead vertex: {:?}", vx); }
+            if let Some(vx) = v
+                .iter()
+                .enumerate()
+                .find(|(k, _)| leg.tree.dead[*k])
+                .map(|(_, x)| x)
+            {
+                println!("  a dead vertex: {:?}", vx);
+            }
             let root = v[0];
             println!(
                 "  leg {i} → {}: {} vertices, root E {:.2} Wh z {:.0} t {:.0}; E q10/50/90 {:.1}/{:.1}/{:.1}; z q10/50/90 {:.0}/{:.0}/{:.0}; {entered} entered; goal {:?}; improvements {} rewires {} refused {}",

@@ -16,14 +16,35 @@ fn main() {
     let w = build_world(&s, "<built-in>").expect("built-in world");
     let p = prepare(&s, &w, "<built-in>").expect("built-in planning");
     let (x0, x1, y0, y1) = w.terrain.extent_m();
-    println!("terrain {x0}..{x1} × {y0}..{y1} m, heights {:.0}..{:.0} m", w.terrain.min_height_m(), w.terrain.max_height_m());
+    println!(
+        "terrain {x0}..{x1} × {y0}..{y1} m, heights {:.0}..{:.0} m",
+        w.terrain.min_height_m(),
+        w.terrain.max_height_m()
+    );
     let d = s.mission.depot;
-    println!("depot ({}, {}, {}) ground {:.0} m", d.x_m, d.y_m, d.z_m, w.terrain.height_at_m(d.x_m, d.y_m).unwrap());
-    println!("visiting order: {:?}", p.ordered_sites.iter().map(|o| o.name.as_str()).collect::<Vec<_>>());
+    println!(
+        "depot ({}, {}, {}) ground {:.0} m",
+        d.x_m,
+        d.y_m,
+        d.z_m,
+        w.terrain.height_at_m(d.x_m, d.y_m).unwrap()
+    );
+    println!(
+        "visiting order: {:?}",
+        p.ordered_sites
+            .iter()
+            .map(|o| o.name.as_str())
+            .collect::<Vec<_>>()
+    );
     let hours = [0.0, 1.0, 2.0, 2.5, 3.0];
     for site in &p.ordered_sites {
         let [sx, sy, sz] = site.position_m;
-        let mut line = format!("{:<18} ground {:>5.0} m, c(z+300) = {:.3}; shadow in N_i (clear part):", site.name, sz, cloud_attenuation_factor(sz + 300.0, p.model.clouds.as_ref()));
+        let mut line = format!(
+            "{:<18} ground {:>5.0} m, c(z+300) = {:.3}; shadow in N_i (clear part):",
+            site.name,
+            sz,
+            cloud_attenuation_factor(sz + 300.0, p.model.clouds.as_ref())
+        );
         for h in hours {
             let t = h * 3600.0;
             let (mut n, mut dark) = (0, 0);
@@ -68,6 +89,11 @@ fn main() {
             x += 200.0;
         }
         let (az, el) = p.model.sun.azimuth_elevation_rad_at(t);
-        println!("t = +{h} h: sun az {:.1}°, el {:.1}°; shadow in the 7.5–8 km band: {:.2}%", az.to_degrees(), el.to_degrees(), 100.0 * dark as f64 / n.max(1) as f64);
+        println!(
+            "t = +{h} h: sun az {:.1}°, el {:.1}°; shadow in the 7.5–8 km band: {:.2}%",
+            az.to_degrees(),
+            el.to_degrees(),
+            100.0 * dark as f64 / n.max(1) as f64
+        );
     }
 }

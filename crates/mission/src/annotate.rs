@@ -23,25 +23,37 @@ fn comment_for(section: &str, key: &str) -> Option<&'static str> {
         ("aircraft", "bank_max_deg") => "Φ_max, deg: |φ| ≤ Φ_max",
         ("aircraft", "n_mu") => "2 n_μ + 1 pitch rates in the control set",
         ("aircraft", "n_phi") => "2 n_φ + 1 bank angles in the control set",
-        ("aircraft", "theta_max_deg") => "optional bound on |θ|, deg (default 10; the paper has none)",
-        ("aircraft", "negative_thrust") => "\"floor-at-zero\" (P_m ≥ 0) or \"as-written\" (eq. 8 may go negative)",
+        ("aircraft", "theta_max_deg") => {
+            "optional bound on |θ|, deg (default 10; the paper has none)"
+        }
+        ("aircraft", "negative_thrust") => {
+            "\"floor-at-zero\" (P_m ≥ 0) or \"as-written\" (eq. 8 may go negative)"
+        }
         ("energy", "e_max_wh") => "E_max, Wh",
         ("energy", "e0_wh") => "E_0, Wh",
-        ("energy", "reserve_wh") => "optional, Wh: require E(t) ≥ reserve (0: the paper's E(t) > 0)",
+        ("energy", "reserve_wh") => {
+            "optional, Wh: require E(t) ≥ reserve (0: the paper's E(t) > 0)"
+        }
         ("energy", "irradiance_w_m2") => "G, W/m² above the clouds",
         ("clouds", "enabled") => "false: no cloud attenuation",
         ("clouds", "z_low_m") => "Z_low, m above sea level",
         ("clouds", "z_up_m") => "Z_up, m above sea level",
         ("clouds", "beta_c_per_m") => "β_c, 1/m (as in the paper's reference [23])",
         ("mission", "safety_distance_m") => "d_s, m: least Euclidean distance to the terrain",
-        ("mission", "ceiling_m") => "m above sea level: top of the flight space X (here the cloud top)",
-        ("mission", "initial_psi_deg") => "ψ_0: \"toward-first-site\" or deg from east, counter-clockwise",
+        ("mission", "ceiling_m") => {
+            "m above sea level: top of the flight space X (here the cloud top)"
+        }
+        ("mission", "initial_psi_deg") => {
+            "ψ_0: \"toward-first-site\" or deg from east, counter-clockwise"
+        }
         ("mission", "initial_theta_deg") => "θ_0, deg",
         ("mission", "visiting_order") => "\"tsp\" (Euclidean TSP) or \"given\" (file order)",
         ("mission.depot", "x_m") => "m east",
         ("mission.depot", "y_m") => "m north",
         ("mission.depot", "z_m") => "m above sea level",
-        ("neighbourhood", "shape") => "\"cylinder\" (site at the centre of its bottom base) or \"sphere\"",
+        ("neighbourhood", "shape") => {
+            "\"cylinder\" (site at the centre of its bottom base) or \"sphere\""
+        }
         ("neighbourhood", "radius_m") => "m",
         ("neighbourhood", "height_m") => "m, cylinder only",
         ("terrain", "source") => "\"synthetic\" or \"esri-ascii\" (with path = \"FILE.asc\")",
@@ -57,11 +69,17 @@ fn comment_for(section: &str, key: &str) -> Option<&'static str> {
         ("planner", "k") => "K, samples per tree",
         ("planner", "seed") => "seed of every random stream",
         ("planner", "goal_bias") => "probability of sampling inside the goal neighbourhood, [0, 1)",
-        ("planner", "sample_z_min_m") => "optional, m: lowest sample altitude (default: lowest neighbourhood top or the depot)",
-        ("planner", "sample_z_max_m") => "optional, m: highest sample altitude (default: 500 m above the cloud top)",
+        ("planner", "sample_z_min_m") => {
+            "optional, m: lowest sample altitude (default: lowest neighbourhood top or the depot)"
+        }
+        ("planner", "sample_z_max_m") => {
+            "optional, m: highest sample altitude (default: 500 m above the cloud top)"
+        }
         ("planner", "horizon_h") => "h, no vertex later than this",
         ("planner", "energy_margin_wh") => "Wh kept above the reserve for the independent check",
-        ("planner", "suitable_tolerance_m") => "m, SuitableInput: controls this close to the best compared by energy",
+        ("planner", "suitable_tolerance_m") => {
+            "m, SuitableInput: controls this close to the best compared by energy"
+        }
         ("planner", "connect_position_tolerance_m") => "m, Reachable: position tolerance",
         ("planner", "connect_heading_tolerance_deg") => "deg, Reachable: heading tolerance",
         ("planner", "near_gamma_m") => "m, Near radius γ (ln n / n)^(1/3)",
@@ -81,7 +99,10 @@ pub(crate) fn annotate_scenario_toml(plain: &str) -> String {
     let mut section = String::new();
     for line in plain.lines() {
         let trimmed = line.trim();
-        if let Some(name) = trimmed.strip_prefix("[[").and_then(|s| s.strip_suffix("]]")) {
+        if let Some(name) = trimmed
+            .strip_prefix("[[")
+            .and_then(|s| s.strip_suffix("]]"))
+        {
             section = name.to_string();
             out.push('\n');
             out.push_str(line);

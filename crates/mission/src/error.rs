@@ -21,7 +21,12 @@ pub struct ScenarioError {
 
 impl ScenarioError {
     /// A value outside what is allowed.
-    pub fn value(file: &str, field: &str, value: impl fmt::Display, allowed: impl fmt::Display) -> Self {
+    pub fn value(
+        file: &str,
+        field: &str,
+        value: impl fmt::Display,
+        allowed: impl fmt::Display,
+    ) -> Self {
         ScenarioError {
             file: file.to_string(),
             position: None,
@@ -35,7 +40,13 @@ impl ScenarioError {
     pub fn parse(file: &str, text: &str, field: &str, e: &toml::de::Error) -> Self {
         let position = e.span().map(|span| line_and_column(text, span.start));
         let message = e.message().trim().replace('\n', " ");
-        ScenarioError { file: file.to_string(), position, field: field.to_string(), value: None, message }
+        ScenarioError {
+            file: file.to_string(),
+            position,
+            field: field.to_string(),
+            value: None,
+            message,
+        }
     }
 
     /// The same error attributed to `file`.

@@ -10,8 +10,8 @@
 mod annotate;
 pub mod atomic;
 pub mod error;
-mod paper;
 pub mod outputs;
+mod paper;
 pub mod planning;
 pub mod scenario;
 pub mod world;

@@ -27,7 +27,11 @@ pub fn write_controls_csv(w: &mut dyn Write, segments: &[Segment]) -> std::io::R
     writeln!(w, "{CONTROLS_HEADER}")?;
     let mut t = 0.0;
     for s in segments {
-        writeln!(w, "{},{},{},{}", t, s.duration_s, s.control.mu_rad_s, s.control.phi_rad)?;
+        writeln!(
+            w,
+            "{},{},{},{}",
+            t, s.duration_s, s.control.mu_rad_s, s.control.phi_rad
+        )?;
         t += s.duration_s;
     }
     Ok(())
@@ -35,9 +39,14 @@ pub fn write_controls_csv(w: &mut dyn Write, segments: &[Segment]) -> std::io::R
 
 fn parse_rows(text: &str, file: &str, header: &str) -> Result<Vec<Vec<f64>>, String> {
     let mut lines = text.lines().enumerate();
-    let Some((_, first)) = lines.next() else { return Err(format!("{file}: empty file; expected the header {header}")) };
+    let Some((_, first)) = lines.next() else {
+        return Err(format!("{file}: empty file; expected the header {header}"));
+    };
     if first.trim() != header {
-        return Err(format!("{file}:1: header {:?}; expected {header}", first.trim()));
+        return Err(format!(
+            "{file}:1: header {:?}; expected {header}",
+            first.trim()
+        ));
     }
     let names: Vec<&str> = header.split(',').collect();
     let mut rows = Vec::new();
@@ -47,13 +56,29 @@ fn parse_rows(text: &str, file: &str, header: &str) -> Result<Vec<Vec<f64>>, Str
         }
         let fields: Vec<&str> = line.split(',').collect();
         if fields.len() != names.len() {
-            return Err(format!("{file}:{}: {} fields; expected {} ({header})", i + 1, fields.len(), names.len()));
+            return Err(format!(
+                "{file}:{}: {} fields; expected {} ({header})",
+                i + 1,
+                fields.len(),
+                names.len()
+            ));
         }
         let mut row = Vec::with_capacity(fields.len());
         for (k, f) in fields.iter().enumerate() {
-            let v: f64 = f.trim().parse().map_err(|_| format!("{file}:{}: column {} = {:?}: expected a number", i + 1, names[k], f.trim()))?;
+            let v: f64 = f.trim().parse().map_err(|_| {
+                format!(
+                    "{file}:{}: column {} = {:?}: expected a number",
+                    i + 1,
+                    names[k],
+                    f.trim()
+                )
+            })?;
             if !v.is_finite() {
-                return Err(format!("{file}:{}: column {} = {v}: expected a finite number", i + 1, names[k]));
+                return Err(format!(
+                    "{file}:{}: column {} = {v}: expected a finite number",
+                    i + 1,
+                    names[k]
+                ));
             }
             row.push(v);
         }
@@ -69,12 +94,26 @@ pub fn read_controls_csv(text: &str, file: &str) -> Result<Vec<Segment>, String>
     let mut out = Vec::with_capacity(rows.len());
     for (i, r) in rows.iter().enumerate() {
         if (r[0] - t).abs() > 1e-6 * t.abs().max(1.0) {
-            return Err(format!("{file}:{}: start_s = {}: expected {t} (the end of the previous row)", i + 2, r[0]));
+            return Err(format!(
+                "{file}:{}: start_s = {}: expected {t} (the end of the previous row)",
+                i + 2,
+                r[0]
+            ));
         }
         if r[1] <= 0.0 || r[1] > 86_400.0 {
-            return Err(format!("{file}:{}: duration_s = {}: expected a duration above 0 and at most 86400 s", i + 2, r[1]));
+            return Err(format!(
+                "{file}:{}: duration_s = {}: expected a duration above 0 and at most 86400 s",
+                i + 2,
+                r[1]
+            ));
         }
-        out.push(Segment { control: Control { mu_rad_s: r[2], phi_rad: r[3] }, duration_s: r[1] });
+        out.push(Segment {
+            control: Control {
+                mu_rad_s: r[2],
+                phi_rad: r[3],
+            },
+            duration_s: r[1],
+        });
         t = r[0] + r[1];
     }
     if out.is_empty() {
@@ -86,7 +125,8 @@ pub fn read_controls_csv(text: &str, file: &str) -> Result<Vec<Segment>, String>
 /// Writes `trajectory.csv`: the tour sampled at every sub-step boundary
 /// (every second). Powers and control are those of the second that starts
 /// at the row; `p_motor_w` is P_m of eq. (8) without P_0; `lit` is 1 or 0;
-/// `clearance_m` the distance to the terrain (brute force, capped at 1000 m).
+/// `clearance_m` the distance to the terrain (brute-force search, capped at
+/// 500 m, which means "at least 500").
 pub fn write_trajectory_csv(
     w: &mut dyn Write,
     rows: &[(Sample, SubstepPowers)],
@@ -123,8 +163,17 @@ pub fn read_trajectory_csv(text: &str, file: &str) -> Result<Vec<Sample>, String
         .iter()
         .map(|r| Sample {
             t_s: r[0],
-            state: State { x_m: r[1], y_m: r[2], z_m: r[3], theta_rad: r[4], psi_rad: r[5] },
-            control: Control { mu_rad_s: r[6], phi_rad: r[7] },
+            state: State {
+                x_m: r[1],
+                y_m: r[2],
+                z_m: r[3],
+                theta_rad: r[4],
+                psi_rad: r[5],
+            },
+            control: Control {
+                mu_rad_s: r[6],
+                phi_rad: r[7],
+            },
             energy_wh: r[8],
         })
         .collect())
@@ -163,7 +212,11 @@ pub fn algorithm_json(run: &AlgorithmRun, lower_bound_h: f64, validated: Option<
                 "validated": validated,
             })
         }
-        Outcome::Infeasible { failed_leg, best_energy_wh, closest_approach_m } => json!({
+        Outcome::Infeasible {
+            failed_leg,
+            best_energy_wh,
+            closest_approach_m,
+        } => json!({
             "feasible": false,
             "failed_leg": failed_leg,
             "best_energy_wh": finite_or_null(*best_energy_wh),
@@ -206,7 +259,11 @@ pub fn resolved_scenario(s: &Scenario, p: &Planning) -> Scenario {
 }
 
 /// The whole `summary.json`.
-pub fn summary_json(s: &Scenario, p: &Planning, runs: &[(&str, &AlgorithmRun, Option<bool>)]) -> Value {
+pub fn summary_json(
+    s: &Scenario,
+    p: &Planning,
+    runs: &[(&str, &AlgorithmRun, Option<bool>)],
+) -> Value {
     let lb = lower_bound_h(p);
     let mut algorithms = serde_json::Map::new();
     for (name, run, validated) in runs {

@@ -8,8 +8,14 @@ impl Scenario {
     /// The built-in paper scenario.
     pub fn paper() -> Scenario {
         Scenario {
-            place: Place { latitude_deg: -33.87, longitude_deg: 151.21, utc_offset_h: 11.0 },
-            time: StartTime { start_local: "2021-01-01T13:00:00".to_string() },
+            place: Place {
+                latitude_deg: -33.87,
+                longitude_deg: 151.21,
+                utc_offset_h: 11.0,
+            },
+            time: StartTime {
+                start_local: "2021-01-01T13:00:00".to_string(),
+            },
             aircraft: Aircraft {
                 motor_efficiency: 0.65,
                 panel_efficiency: 0.17,
@@ -29,18 +35,40 @@ impl Scenario {
                 theta_max_deg: DEFAULT_THETA_MAX_DEG,
                 negative_thrust: NegativeThrust::FloorAtZero,
             },
-            energy: Energy { e_max_wh: 20.0, e0_wh: 10.0, reserve_wh: 0.0, irradiance_w_m2: 1367.0 },
-            clouds: Clouds { enabled: true, z_low_m: 3500.0, z_up_m: 8000.0, beta_c_per_m: 0.01 },
+            energy: Energy {
+                e_max_wh: 20.0,
+                e0_wh: 10.0,
+                reserve_wh: 0.0,
+                irradiance_w_m2: 1367.0,
+            },
+            clouds: Clouds {
+                enabled: true,
+                z_low_m: 3500.0,
+                z_up_m: 8000.0,
+                beta_c_per_m: 0.01,
+            },
             mission: Mission {
                 safety_distance_m: 100.0,
                 ceiling_m: 7950.0,
                 initial_psi_deg: InitialHeading::TowardFirstSite,
                 initial_theta_deg: 0.0,
                 visiting_order: VisitingOrder::Tsp,
-                depot: Point { x_m: 20_000.0, y_m: 15_000.0, z_m: 7_850.0 },
+                depot: Point {
+                    x_m: 20_000.0,
+                    y_m: 15_000.0,
+                    z_m: 7_850.0,
+                },
             },
-            neighbourhood: NeighbourhoodSpec { shape: ShapeKind::Cylinder, radius_m: 2000.0, height_m: 500.0 },
-            terrain: Terrain { source: TerrainSource::Synthetic, path: None, synthetic: Some(paper_range()) },
+            neighbourhood: NeighbourhoodSpec {
+                shape: ShapeKind::Cylinder,
+                radius_m: 2000.0,
+                height_m: 500.0,
+            },
+            terrain: Terrain {
+                source: TerrainSource::Synthetic,
+                path: None,
+                synthetic: Some(paper_range()),
+            },
             planner: Planner::paper(1),
             sites: vec![
                 site("north-west flank", 12_990.0, 22_500.0),
@@ -53,7 +81,12 @@ impl Scenario {
 }
 
 fn site(name: &str, x_m: f64, y_m: f64) -> Site {
-    Site { name: name.to_string(), x_m, y_m, z_m: None }
+    Site {
+        name: name.to_string(),
+        x_m,
+        y_m,
+        z_m: None,
+    }
 }
 
 /// The synthetic range of the built-in scenario: 40 km × 30 km at 50 m on a
@@ -90,9 +123,28 @@ fn paper_range() -> SyntheticTerrain {
     }
 }
 fn peak(x_m: f64, y_m: f64, height_m: f64, radius_m: f64) -> PeakSpec {
-    PeakSpec { x_m, y_m, height_m, radius_m }
+    PeakSpec {
+        x_m,
+        y_m,
+        height_m,
+        radius_m,
+    }
 }
 
-fn ridge(x0_m: f64, y0_m: f64, x1_m: f64, y1_m: f64, height_m: f64, half_width_m: f64) -> RidgeSpec {
-    RidgeSpec { x0_m, y0_m, x1_m, y1_m, height_m, half_width_m }
+fn ridge(
+    x0_m: f64,
+    y0_m: f64,
+    x1_m: f64,
+    y1_m: f64,
+    height_m: f64,
+    half_width_m: f64,
+) -> RidgeSpec {
+    RidgeSpec {
+        x0_m,
+        y0_m,
+        x1_m,
+        y1_m,
+        height_m,
+        half_width_m,
+    }
 }

@@ -74,8 +74,12 @@ pub struct Planning {
 /// sphere's centre plus half its radius (the upper part a UAV enters from).
 pub fn neighbourhood_top_m(n: &Neighbourhood) -> f64 {
     match n.shape {
-        solar_uav_world::neighbourhood::NeighbourhoodShape::Cylinder { height_m, .. } => n.site_m[2] + height_m,
-        solar_uav_world::neighbourhood::NeighbourhoodShape::Sphere { radius_m } => n.site_m[2] + 0.5 * radius_m,
+        solar_uav_world::neighbourhood::NeighbourhoodShape::Cylinder { height_m, .. } => {
+            n.site_m[2] + height_m
+        }
+        solar_uav_world::neighbourhood::NeighbourhoodShape::Sphere { radius_m } => {
+            n.site_m[2] + 0.5 * radius_m
+        }
     }
 }
 
@@ -104,9 +108,11 @@ pub fn negative_thrust(s: &Scenario) -> NegativeThrustPolicy {
 
 /// The cloud layer, or `None` when clouds are off.
 pub fn clouds(s: &Scenario) -> Option<CloudLayer> {
-    s.clouds
-        .enabled
-        .then_some(CloudLayer { z_low_m: s.clouds.z_low_m, z_up_m: s.clouds.z_up_m, beta_c_per_m: s.clouds.beta_c_per_m })
+    s.clouds.enabled.then_some(CloudLayer {
+        z_low_m: s.clouds.z_low_m,
+        z_up_m: s.clouds.z_up_m,
+        beta_c_per_m: s.clouds.beta_c_per_m,
+    })
 }
 
 /// U_max [rad/s].
@@ -141,13 +147,32 @@ pub fn initial_psi_rad(s: &Scenario, first_site: &[f64; 3]) -> f64 {
 pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, ScenarioError> {
     let start = s.start_time()?.fixed_offset();
     let horizon_s = s.planner.horizon_h * 3600.0;
-    let sun = SunTrack::compute(s.place.latitude_deg, s.place.longitude_deg, &start, horizon_s + 3600.0, SUN_TABLE_STEP_S)
-        .map_err(|e| ScenarioError::value(file, "place", format!("({}, {})", s.place.latitude_deg, s.place.longitude_deg), e))?;
+    let sun = SunTrack::compute(
+        s.place.latitude_deg,
+        s.place.longitude_deg,
+        &start,
+        horizon_s + 3600.0,
+        SUN_TABLE_STEP_S,
+    )
+    .map_err(|e| {
+        ScenarioError::value(
+            file,
+            "place",
+            format!("({}, {})", s.place.latitude_deg, s.place.longitude_deg),
+            e,
+        )
+    })?;
     let order = visiting_order(s, world);
     let ordered_sites: Vec<ResolvedSite> = order.iter().map(|&i| world.sites[i].clone()).collect();
     let d = s.mission.depot;
-    let depot_goal = Neighbourhood { site_m: [d.x_m, d.y_m, d.z_m], shape: ordered_sites[0].neighbourhood.shape };
-    let mut goals: Vec<NeighbourhoodGoal> = ordered_sites.iter().map(|r| NeighbourhoodGoal(r.neighbourhood)).collect();
+    let depot_goal = Neighbourhood {
+        site_m: [d.x_m, d.y_m, d.z_m],
+        shape: ordered_sites[0].neighbourhood.shape,
+    };
+    let mut goals: Vec<NeighbourhoodGoal> = ordered_sites
+        .iter()
+        .map(|r| NeighbourhoodGoal(r.neighbourhood))
+        .collect();
     goals.push(NeighbourhoodGoal(depot_goal));
     let mut goal_names: Vec<String> = ordered_sites.iter().map(|r| r.name.clone()).collect();
     goal_names.push("the depot".to_string());
@@ -156,22 +181,38 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
         airframe: air,
         negative_thrust: negative_thrust(s),
         static_power_w: s.aircraft.static_power_w,
-        peak_solar_power_w: peak_solar_power_w(s.aircraft.panel_efficiency, s.aircraft.panel_area_m2, s.energy.irradiance_w_m2),
+        peak_solar_power_w: peak_solar_power_w(
+            s.aircraft.panel_efficiency,
+            s.aircraft.panel_area_m2,
+            s.energy.irradiance_w_m2,
+        ),
         clouds: clouds(s),
         e_max_wh: s.energy.e_max_wh,
         theta_max_rad: s.aircraft.theta_max_deg.to_radians(),
-        controls: FlightModel::control_set(mu_max_rad_s(s), s.aircraft.bank_max_deg.to_radians(), s.aircraft.n_mu, s.aircraft.n_phi),
+        controls: FlightModel::control_set(
+            mu_max_rad_s(s),
+            s.aircraft.bank_max_deg.to_radians(),
+            s.aircraft.n_mu,
+            s.aircraft.n_phi,
+        ),
         sun: sun.clone(),
         max_substep_s: SUBSTEP_S,
         // Between two boundaries Δt apart the altitude can exceed both ends by at most
         // V·Δt/2 · sin θ_max (|ż| ≤ V sin θ_max): the ceiling is lowered by that.
-        ceiling_m: s.mission.ceiling_m - 0.5 * air.speed_m_s * SUBSTEP_S * s.aircraft.theta_max_deg.to_radians().sin(),
+        ceiling_m: s.mission.ceiling_m
+            - 0.5 * air.speed_m_s * SUBSTEP_S * s.aircraft.theta_max_deg.to_radians().sin(),
         mu_max_rad_s: mu_max_rad_s(s),
     };
     // Clearance proven along arcs: the map is built for d_s plus half a sub-step's travel.
     let inflated = s.mission.safety_distance_m + 0.5 * air.speed_m_s * SUBSTEP_S;
-    let clearance = ClearanceMap::build(&world.terrain, inflated)
-        .map_err(|e| ScenarioError::value(file, "mission.safety_distance_m", s.mission.safety_distance_m, e))?;
+    let clearance = ClearanceMap::build(&world.terrain, inflated).map_err(|e| {
+        ScenarioError::value(
+            file,
+            "mission.safety_distance_m",
+            s.mission.safety_distance_m,
+            e,
+        )
+    })?;
     let sun_for_shadow = sun.clone();
     let shadow = ShadowCache::new(
         Arc::clone(&world.terrain),
@@ -186,10 +227,21 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
     // the cloud top (or above the highest neighbourhood top without clouds). Samples lower
     // than every neighbourhood's top only drag branches into the cloud; the goal bias still
     // draws samples inside the neighbourhoods, down to the sites.
-    let tops: Vec<f64> = ordered_sites.iter().map(|r| neighbourhood_top_m(&r.neighbourhood)).collect();
-    let z_lo = tops.iter().copied().fold(f64::INFINITY, f64::min).min(d.z_m);
+    let tops: Vec<f64> = ordered_sites
+        .iter()
+        .map(|r| neighbourhood_top_m(&r.neighbourhood))
+        .collect();
+    let z_lo = tops
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+        .min(d.z_m);
     let highest_top = tops.iter().copied().fold(d.z_m, f64::max);
-    let z_hi = s.mission.ceiling_m.min(if s.clouds.enabled { (s.clouds.z_up_m + 500.0).max(highest_top) } else { highest_top + 500.0 });
+    let z_hi = s.mission.ceiling_m.min(if s.clouds.enabled {
+        (s.clouds.z_up_m + 500.0).max(highest_top)
+    } else {
+        highest_top + 500.0
+    });
     let sample_box = SampleBox {
         x_min_m: x0,
         x_max_m: x1,
@@ -215,13 +267,18 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
         near_radius_max_m: s.planner.near_radius_max_m,
         rewire_subtree_limit: s.planner.rewire_subtree_limit as usize,
         min_improvement_wh: 1e-6,
-        goal_energy_tie_wh: 4.0,
         shorten_position_tolerance_m: 400.0,
         shorten_heading_tolerance_rad: 10f64.to_radians(),
     };
     let psi0 = initial_psi_rad(s, &ordered_sites[0].position_m);
     let initial = EdgeStart {
-        state: State { x_m: d.x_m, y_m: d.y_m, z_m: d.z_m, theta_rad: s.mission.initial_theta_deg.to_radians(), psi_rad: psi0 },
+        state: State {
+            x_m: d.x_m,
+            y_m: d.y_m,
+            z_m: d.z_m,
+            theta_rad: s.mission.initial_theta_deg.to_radians(),
+            psi_rad: psi0,
+        },
         energy_wh: s.energy.e0_wh,
         t_s: 0.0,
     };
@@ -233,7 +290,17 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
             Err(_) => (0.0, -1.0),
         }
     });
-    Ok(Planning { start, ordered_sites, goals, goal_names, model, env, settings, initial, sun_direct })
+    Ok(Planning {
+        start,
+        ordered_sites,
+        goals,
+        goal_names,
+        model,
+        env,
+        settings,
+        initial,
+        sun_direct,
+    })
 }
 
 impl Planning {

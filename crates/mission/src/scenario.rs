@@ -370,7 +370,7 @@ pub struct Planner {
     #[serde(default = "default_energy_margin_wh")]
     pub energy_margin_wh: f64,
     /// SuitableInput compares by energy the controls ending within this of the best [m];
-    /// ≥ 0, default 100.
+    /// ≥ 0, default 10 (well under the ±31 m a pitch-rate step moves the end of an edge).
     #[serde(default = "default_suitable_tolerance_m")]
     pub suitable_tolerance_m: f64,
     /// Reachable: position tolerance [m]; > 0, default 100.
@@ -397,7 +397,7 @@ fn default_energy_margin_wh() -> f64 {
     0.2
 }
 fn default_suitable_tolerance_m() -> f64 {
-    100.0
+    10.0
 }
 fn default_connect_position_tolerance_m() -> f64 {
     100.0
@@ -422,7 +422,7 @@ impl Planner {
             delta_s: 120.0,
             k: 5000,
             seed,
-            goal_bias: 0.05,
+            goal_bias: 0.15,
             sample_z_min_m: None,
             sample_z_max_m: None,
             horizon_h: default_horizon_h(),
@@ -456,7 +456,8 @@ impl Scenario {
     /// Parses a scenario from TOML text. `file` names the source in errors.
     /// Syntax and type errors only: call [`Scenario::validate`] for values.
     pub fn from_toml_str(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
-        let deserializer = toml::Deserializer::parse(text).map_err(|e| ScenarioError::parse(file, text, "", &e))?;
+        let deserializer = toml::Deserializer::parse(text)
+            .map_err(|e| ScenarioError::parse(file, text, "", &e))?;
         serde_path_to_error::deserialize(deserializer).map_err(|e| {
             let path = e.path().to_string();
             let path = if path == "." { String::new() } else { path };
@@ -481,18 +482,29 @@ impl Scenario {
     /// The mission start as an instant with the local offset.
     pub fn start_time(&self) -> Result<DateTime<FixedOffset>, ScenarioError> {
         let offset = utc_offset(self.place.utc_offset_h).ok_or_else(|| {
-            ScenarioError::value("", "place.utc_offset_h", self.place.utc_offset_h, "a UTC offset in hours from -12 to 14, in quarter hours")
+            ScenarioError::value(
+                "",
+                "place.utc_offset_h",
+                self.place.utc_offset_h,
+                "a UTC offset in hours from -12 to 14, in quarter hours",
+            )
         })?;
-        let naive = NaiveDateTime::parse_from_str(&self.time.start_local, "%Y-%m-%dT%H:%M:%S").map_err(|_| {
+        let naive = NaiveDateTime::parse_from_str(&self.time.start_local, "%Y-%m-%dT%H:%M:%S")
+            .map_err(|_| {
+                ScenarioError::value(
+                    "",
+                    "time.start_local",
+                    format!("{:?}", self.time.start_local),
+                    "a local date and time YYYY-MM-DDTHH:MM:SS (the offset is place.utc_offset_h)",
+                )
+            })?;
+        naive.and_local_timezone(offset).single().ok_or_else(|| {
             ScenarioError::value(
                 "",
                 "time.start_local",
                 format!("{:?}", self.time.start_local),
-                "a local date and time YYYY-MM-DDTHH:MM:SS (the offset is place.utc_offset_h)",
+                "a representable local time",
             )
-        })?;
-        naive.and_local_timezone(offset).single().ok_or_else(|| {
-            ScenarioError::value("", "time.start_local", format!("{:?}", self.time.start_local), "a representable local time")
         })
     }
 
@@ -502,8 +514,20 @@ impl Scenario {
     pub fn validate(&self, file: &str) -> Result<(), ScenarioError> {
         let v = Checker { file };
         // place and time
-        v.range("place.latitude_deg", self.place.latitude_deg, -90.0, 90.0, "a latitude in degrees from -90 to 90")?;
-        v.range("place.longitude_deg", self.place.longitude_deg, -180.0, 180.0, "a longitude in degrees from -180 to 180")?;
+        v.range(
+            "place.latitude_deg",
+            self.place.latitude_deg,
+            -90.0,
+            90.0,
+            "a latitude in degrees from -90 to 90",
+        )?;
+        v.range(
+            "place.longitude_deg",
+            self.place.longitude_deg,
+            -180.0,
+            180.0,
+            "a longitude in degrees from -180 to 180",
+        )?;
         v.finite("place.utc_offset_h", self.place.utc_offset_h)?;
         self.start_time().map_err(|e| e.in_file(file))?;
         // aircraft
@@ -515,35 +539,86 @@ impl Scenario {
         v.positive("aircraft.weight_n", a.weight_n, "newtons")?;
         v.non_negative("aircraft.static_power_w", a.static_power_w, "watts")?;
         v.positive("aircraft.speed_m_s", a.speed_m_s, "metres per second")?;
-        v.non_negative("aircraft.parasitic_drag_coefficient", a.parasitic_drag_coefficient, "a dimensionless coefficient")?;
-        v.positive("aircraft.aspect_ratio", a.aspect_ratio, "a dimensionless ratio")?;
+        v.non_negative(
+            "aircraft.parasitic_drag_coefficient",
+            a.parasitic_drag_coefficient,
+            "a dimensionless coefficient",
+        )?;
+        v.positive(
+            "aircraft.aspect_ratio",
+            a.aspect_ratio,
+            "a dimensionless ratio",
+        )?;
         v.unit_interval("aircraft.oswald_efficiency", a.oswald_efficiency)?;
-        v.positive("aircraft.air_density_kg_m3", a.air_density_kg_m3, "kilograms per cubic metre")?;
-        v.positive("aircraft.pitch_rate_max_deg_per_min", a.pitch_rate_max_deg_per_min, "degrees per minute")?;
-        v.open_range("aircraft.bank_max_deg", a.bank_max_deg, 0.0, 90.0, "a bank angle in degrees, above 0 and below 90")?;
+        v.positive(
+            "aircraft.air_density_kg_m3",
+            a.air_density_kg_m3,
+            "kilograms per cubic metre",
+        )?;
+        v.positive(
+            "aircraft.pitch_rate_max_deg_per_min",
+            a.pitch_rate_max_deg_per_min,
+            "degrees per minute",
+        )?;
+        v.open_range(
+            "aircraft.bank_max_deg",
+            a.bank_max_deg,
+            0.0,
+            90.0,
+            "a bank angle in degrees, above 0 and below 90",
+        )?;
         v.count("aircraft.n_mu", a.n_mu as u64, 1, 50)?;
         v.count("aircraft.n_phi", a.n_phi as u64, 1, 50)?;
-        v.open_range("aircraft.theta_max_deg", a.theta_max_deg, 0.0, 90.0, "a flight path angle bound in degrees, above 0 and below 90")?;
+        v.open_range(
+            "aircraft.theta_max_deg",
+            a.theta_max_deg,
+            0.0,
+            90.0,
+            "a flight path angle bound in degrees, above 0 and below 90",
+        )?;
         // energy
         let e = &self.energy;
         v.positive("energy.e_max_wh", e.e_max_wh, "watt-hours")?;
         v.positive("energy.e0_wh", e.e0_wh, "watt-hours")?;
         if e.e0_wh > e.e_max_wh {
-            return Err(ScenarioError::value(file, "energy.e0_wh", e.e0_wh, format!("at most energy.e_max_wh = {}", e.e_max_wh)));
+            return Err(ScenarioError::value(
+                file,
+                "energy.e0_wh",
+                e.e0_wh,
+                format!("at most energy.e_max_wh = {}", e.e_max_wh),
+            ));
         }
         v.non_negative("energy.reserve_wh", e.reserve_wh, "watt-hours")?;
         if e.reserve_wh >= e.e0_wh {
-            return Err(ScenarioError::value(file, "energy.reserve_wh", e.reserve_wh, format!("below energy.e0_wh = {}", e.e0_wh)));
+            return Err(ScenarioError::value(
+                file,
+                "energy.reserve_wh",
+                e.reserve_wh,
+                format!("below energy.e0_wh = {}", e.e0_wh),
+            ));
         }
-        v.non_negative("energy.irradiance_w_m2", e.irradiance_w_m2, "watts per square metre")?;
+        v.non_negative(
+            "energy.irradiance_w_m2",
+            e.irradiance_w_m2,
+            "watts per square metre",
+        )?;
         // clouds
         let c = &self.clouds;
         v.finite("clouds.z_low_m", c.z_low_m)?;
         v.finite("clouds.z_up_m", c.z_up_m)?;
         if c.z_up_m < c.z_low_m {
-            return Err(ScenarioError::value(file, "clouds.z_up_m", c.z_up_m, format!("at least clouds.z_low_m = {}", c.z_low_m)));
+            return Err(ScenarioError::value(
+                file,
+                "clouds.z_up_m",
+                c.z_up_m,
+                format!("at least clouds.z_low_m = {}", c.z_low_m),
+            ));
         }
-        v.non_negative("clouds.beta_c_per_m", c.beta_c_per_m, "an absorption coefficient per metre")?;
+        v.non_negative(
+            "clouds.beta_c_per_m",
+            c.beta_c_per_m,
+            "an absorption coefficient per metre",
+        )?;
         // mission
         let m = &self.mission;
         v.positive("mission.safety_distance_m", m.safety_distance_m, "metres")?;
@@ -555,19 +630,35 @@ impl Scenario {
             m.initial_theta_deg,
             -a.theta_max_deg,
             a.theta_max_deg,
-            &format!("a flight path angle in degrees within ±aircraft.theta_max_deg = ±{}", a.theta_max_deg),
+            &format!(
+                "a flight path angle in degrees within ±aircraft.theta_max_deg = ±{}",
+                a.theta_max_deg
+            ),
         )?;
         v.finite("mission.depot.x_m", m.depot.x_m)?;
         v.finite("mission.depot.y_m", m.depot.y_m)?;
         v.finite("mission.depot.z_m", m.depot.z_m)?;
         v.finite("mission.ceiling_m", m.ceiling_m)?;
         if m.depot.z_m > m.ceiling_m {
-            return Err(ScenarioError::value(file, "mission.depot.z_m", m.depot.z_m, format!("at most mission.ceiling_m = {}", m.ceiling_m)));
+            return Err(ScenarioError::value(
+                file,
+                "mission.depot.z_m",
+                m.depot.z_m,
+                format!("at most mission.ceiling_m = {}", m.ceiling_m),
+            ));
         }
         // neighbourhood
-        v.positive("neighbourhood.radius_m", self.neighbourhood.radius_m, "metres")?;
+        v.positive(
+            "neighbourhood.radius_m",
+            self.neighbourhood.radius_m,
+            "metres",
+        )?;
         if self.neighbourhood.shape == ShapeKind::Cylinder {
-            v.positive("neighbourhood.height_m", self.neighbourhood.height_m, "metres")?;
+            v.positive(
+                "neighbourhood.height_m",
+                self.neighbourhood.height_m,
+                "metres",
+            )?;
         } else {
             v.finite("neighbourhood.height_m", self.neighbourhood.height_m)?;
         }
@@ -575,7 +666,12 @@ impl Scenario {
         match self.terrain.source {
             TerrainSource::Synthetic => {
                 let s = self.terrain.synthetic.as_ref().ok_or_else(|| {
-                    ScenarioError::value(file, "terrain.synthetic", "missing", "a [terrain.synthetic] table when terrain.source = \"synthetic\"")
+                    ScenarioError::value(
+                        file,
+                        "terrain.synthetic",
+                        "missing",
+                        "a [terrain.synthetic] table when terrain.source = \"synthetic\"",
+                    )
                 })?;
                 v.finite("terrain.synthetic.x_min_m", s.x_min_m)?;
                 v.finite("terrain.synthetic.y_min_m", s.y_min_m)?;
@@ -583,7 +679,10 @@ impl Scenario {
                 v.positive("terrain.synthetic.depth_m", s.depth_m, "metres")?;
                 v.positive("terrain.synthetic.cell_size_m", s.cell_size_m, "metres")?;
                 let cells = (s.width_m / s.cell_size_m + 1.0) * (s.depth_m / s.cell_size_m + 1.0);
-                if !(cells <= MAX_GRID_NODES as f64) || s.width_m < s.cell_size_m || s.depth_m < s.cell_size_m {
+                if !(cells <= MAX_GRID_NODES as f64)
+                    || s.width_m < s.cell_size_m
+                    || s.depth_m < s.cell_size_m
+                {
                     return Err(ScenarioError::value(
                         file,
                         "terrain.synthetic.cell_size_m",
@@ -592,8 +691,16 @@ impl Scenario {
                     ));
                 }
                 v.finite("terrain.synthetic.base_height_m", s.base_height_m)?;
-                v.non_negative("terrain.synthetic.noise_amplitude_m", s.noise_amplitude_m, "metres")?;
-                v.positive("terrain.synthetic.noise_wavelength_m", s.noise_wavelength_m, "metres")?;
+                v.non_negative(
+                    "terrain.synthetic.noise_amplitude_m",
+                    s.noise_amplitude_m,
+                    "metres",
+                )?;
+                v.positive(
+                    "terrain.synthetic.noise_wavelength_m",
+                    s.noise_wavelength_m,
+                    "metres",
+                )?;
                 for (i, p) in s.peaks.iter().enumerate() {
                     let f = |k: &str| format!("terrain.synthetic.peaks[{i}].{k}");
                     v.finite(&f("x_m"), p.x_m)?;
@@ -613,7 +720,12 @@ impl Scenario {
             }
             TerrainSource::EsriAscii => {
                 if self.terrain.path.as_deref().is_none_or(str::is_empty) {
-                    return Err(ScenarioError::value(file, "terrain.path", "missing", "a file path when terrain.source = \"esri-ascii\""));
+                    return Err(ScenarioError::value(
+                        file,
+                        "terrain.path",
+                        "missing",
+                        "a file path when terrain.source = \"esri-ascii\"",
+                    ));
                 }
             }
         }
@@ -621,11 +733,21 @@ impl Scenario {
         let p = &self.planner;
         v.positive("planner.delta_s", p.delta_s, "seconds")?;
         if p.delta_s > 3600.0 {
-            return Err(ScenarioError::value(file, "planner.delta_s", p.delta_s, "an edge duration in seconds, above 0 and at most 3600"));
+            return Err(ScenarioError::value(
+                file,
+                "planner.delta_s",
+                p.delta_s,
+                "an edge duration in seconds, above 0 and at most 3600",
+            ));
         }
         v.count("planner.k", p.k, 1, MAX_SAMPLES_PER_TREE)?;
         if !(0.0..1.0).contains(&p.goal_bias) {
-            return Err(ScenarioError::value(file, "planner.goal_bias", p.goal_bias, "a probability from 0 (inclusive) to 1 (exclusive)"));
+            return Err(ScenarioError::value(
+                file,
+                "planner.goal_bias",
+                p.goal_bias,
+                "a probability from 0 (inclusive) to 1 (exclusive)",
+            ));
         }
         if let Some(z) = p.sample_z_min_m {
             v.finite("planner.sample_z_min_m", z)?;
@@ -634,30 +756,74 @@ impl Scenario {
             v.finite("planner.sample_z_max_m", z)?;
             if let Some(lo) = p.sample_z_min_m {
                 if z <= lo {
-                    return Err(ScenarioError::value(file, "planner.sample_z_max_m", z, format!("above planner.sample_z_min_m = {lo}")));
+                    return Err(ScenarioError::value(
+                        file,
+                        "planner.sample_z_max_m",
+                        z,
+                        format!("above planner.sample_z_min_m = {lo}"),
+                    ));
                 }
             }
         }
         if !(p.horizon_h.is_finite() && p.horizon_h > 0.0 && p.horizon_h <= 48.0) {
-            return Err(ScenarioError::value(file, "planner.horizon_h", p.horizon_h, "a planning horizon in hours, above 0 and at most 48"));
+            return Err(ScenarioError::value(
+                file,
+                "planner.horizon_h",
+                p.horizon_h,
+                "a planning horizon in hours, above 0 and at most 48",
+            ));
         }
         v.non_negative("planner.energy_margin_wh", p.energy_margin_wh, "watt-hours")?;
-        v.non_negative("planner.suitable_tolerance_m", p.suitable_tolerance_m, "metres")?;
-        v.positive("planner.connect_position_tolerance_m", p.connect_position_tolerance_m, "metres")?;
-        v.open_range("planner.connect_heading_tolerance_deg", p.connect_heading_tolerance_deg, 0.0, 180.0, "a heading tolerance in degrees, above 0 and below 180")?;
+        v.non_negative(
+            "planner.suitable_tolerance_m",
+            p.suitable_tolerance_m,
+            "metres",
+        )?;
+        v.positive(
+            "planner.connect_position_tolerance_m",
+            p.connect_position_tolerance_m,
+            "metres",
+        )?;
+        v.open_range(
+            "planner.connect_heading_tolerance_deg",
+            p.connect_heading_tolerance_deg,
+            0.0,
+            180.0,
+            "a heading tolerance in degrees, above 0 and below 180",
+        )?;
         v.positive("planner.near_gamma_m", p.near_gamma_m, "metres")?;
         v.positive("planner.near_radius_max_m", p.near_radius_max_m, "metres")?;
-        v.count("planner.rewire_subtree_limit", p.rewire_subtree_limit, 1, 1_000_000)?;
+        v.count(
+            "planner.rewire_subtree_limit",
+            p.rewire_subtree_limit,
+            1,
+            1_000_000,
+        )?;
         // sites
         if self.sites.is_empty() {
-            return Err(ScenarioError::value(file, "sites", "[]", "at least one [[sites]] entry"));
+            return Err(ScenarioError::value(
+                file,
+                "sites",
+                "[]",
+                "at least one [[sites]] entry",
+            ));
         }
         if self.sites.len() > MAX_SITES {
-            return Err(ScenarioError::value(file, "sites", self.sites.len(), format!("at most {MAX_SITES} sites")));
+            return Err(ScenarioError::value(
+                file,
+                "sites",
+                self.sites.len(),
+                format!("at most {MAX_SITES} sites"),
+            ));
         }
         for (i, s) in self.sites.iter().enumerate() {
             if s.name.trim().is_empty() {
-                return Err(ScenarioError::value(file, &format!("sites[{i}].name"), format!("{:?}", s.name), "a non-empty name"));
+                return Err(ScenarioError::value(
+                    file,
+                    &format!("sites[{i}].name"),
+                    format!("{:?}", s.name),
+                    "a non-empty name",
+                ));
             }
             if let Some(j) = self.sites[..i].iter().position(|o| o.name == s.name) {
                 return Err(ScenarioError::value(
@@ -712,31 +878,60 @@ impl Checker<'_> {
         if x.is_finite() && x > 0.0 {
             Ok(())
         } else {
-            Err(ScenarioError::value(self.file, field, x, format!("a positive finite number ({unit})")))
+            Err(ScenarioError::value(
+                self.file,
+                field,
+                x,
+                format!("a positive finite number ({unit})"),
+            ))
         }
     }
     fn non_negative(&self, field: &str, x: f64, unit: &str) -> Result<(), ScenarioError> {
         if x.is_finite() && x >= 0.0 {
             Ok(())
         } else {
-            Err(ScenarioError::value(self.file, field, x, format!("a finite number ≥ 0 ({unit})")))
+            Err(ScenarioError::value(
+                self.file,
+                field,
+                x,
+                format!("a finite number ≥ 0 ({unit})"),
+            ))
         }
     }
     fn unit_interval(&self, field: &str, x: f64) -> Result<(), ScenarioError> {
         if x.is_finite() && x > 0.0 && x <= 1.0 {
             Ok(())
         } else {
-            Err(ScenarioError::value(self.file, field, x, "an efficiency above 0 and at most 1"))
+            Err(ScenarioError::value(
+                self.file,
+                field,
+                x,
+                "an efficiency above 0 and at most 1",
+            ))
         }
     }
-    fn range(&self, field: &str, x: f64, lo: f64, hi: f64, what: &str) -> Result<(), ScenarioError> {
+    fn range(
+        &self,
+        field: &str,
+        x: f64,
+        lo: f64,
+        hi: f64,
+        what: &str,
+    ) -> Result<(), ScenarioError> {
         if x.is_finite() && x >= lo && x <= hi {
             Ok(())
         } else {
             Err(ScenarioError::value(self.file, field, x, what))
         }
     }
-    fn open_range(&self, field: &str, x: f64, lo: f64, hi: f64, what: &str) -> Result<(), ScenarioError> {
+    fn open_range(
+        &self,
+        field: &str,
+        x: f64,
+        lo: f64,
+        hi: f64,
+        what: &str,
+    ) -> Result<(), ScenarioError> {
         if x.is_finite() && x > lo && x < hi {
             Ok(())
         } else {
@@ -747,7 +942,12 @@ impl Checker<'_> {
         if (lo..=hi).contains(&n) {
             Ok(())
         } else {
-            Err(ScenarioError::value(self.file, field, n, format!("an integer from {lo} to {hi}")))
+            Err(ScenarioError::value(
+                self.file,
+                field,
+                n,
+                format!("an integer from {lo} to {hi}"),
+            ))
         }
     }
 }

@@ -46,12 +46,24 @@ pub fn synthetic_range(s: &SyntheticTerrain) -> SyntheticRange {
         peaks: s
             .peaks
             .iter()
-            .map(|p| Peak { x_m: p.x_m, y_m: p.y_m, height_m: p.height_m, radius_m: p.radius_m })
+            .map(|p| Peak {
+                x_m: p.x_m,
+                y_m: p.y_m,
+                height_m: p.height_m,
+                radius_m: p.radius_m,
+            })
             .collect(),
         ridges: s
             .ridges
             .iter()
-            .map(|r| Ridge { x0_m: r.x0_m, y0_m: r.y0_m, x1_m: r.x1_m, y1_m: r.y1_m, height_m: r.height_m, half_width_m: r.half_width_m })
+            .map(|r| Ridge {
+                x0_m: r.x0_m,
+                y0_m: r.y0_m,
+                x1_m: r.x1_m,
+                y1_m: r.y1_m,
+                height_m: r.height_m,
+                half_width_m: r.half_width_m,
+            })
             .collect(),
         noise_amplitude_m: s.noise_amplitude_m,
         noise_wavelength_m: s.noise_wavelength_m,
@@ -65,7 +77,12 @@ pub fn load_terrain(scenario: &Scenario, file: &str) -> Result<HeightField, Scen
     match scenario.terrain.source {
         TerrainSource::Synthetic => {
             let s = scenario.terrain.synthetic.as_ref().ok_or_else(|| {
-                ScenarioError::value(file, "terrain.synthetic", "missing", "a [terrain.synthetic] table")
+                ScenarioError::value(
+                    file,
+                    "terrain.synthetic",
+                    "missing",
+                    "a [terrain.synthetic] table",
+                )
             })?;
             synthetic_range(s)
                 .generate_height_field()
@@ -74,12 +91,26 @@ pub fn load_terrain(scenario: &Scenario, file: &str) -> Result<HeightField, Scen
         TerrainSource::EsriAscii => {
             let rel = scenario.terrain.path.clone().unwrap_or_default();
             let base = Path::new(file).parent().unwrap_or(Path::new("."));
-            let path = if Path::new(&rel).is_absolute() { Path::new(&rel).to_path_buf() } else { base.join(&rel) };
+            let path = if Path::new(&rel).is_absolute() {
+                Path::new(&rel).to_path_buf()
+            } else {
+                base.join(&rel)
+            };
             let f = std::fs::File::open(&path).map_err(|e| {
-                ScenarioError::value(file, "terrain.path", format!("{:?}", rel), format!("a readable ESRI ASCII grid ({}: {e})", path.display()))
+                ScenarioError::value(
+                    file,
+                    "terrain.path",
+                    format!("{:?}", rel),
+                    format!("a readable ESRI ASCII grid ({}: {e})", path.display()),
+                )
             })?;
             solar_uav_world::esri_ascii::read_esri_ascii(std::io::BufReader::new(f)).map_err(|e| {
-                ScenarioError::value(file, "terrain.path", format!("{:?}", rel), format!("a valid ESRI ASCII grid ({}: {e})", path.display()))
+                ScenarioError::value(
+                    file,
+                    "terrain.path",
+                    format!("{:?}", rel),
+                    format!("a valid ESRI ASCII grid ({}: {e})", path.display()),
+                )
             })
         }
     }
@@ -100,12 +131,19 @@ pub fn build_world(scenario: &Scenario, file: &str) -> Result<World, ScenarioErr
             radius_m: scenario.neighbourhood.radius_m,
             height_m: scenario.neighbourhood.height_m,
         },
-        ShapeKind::Sphere => NeighbourhoodShape::Sphere { radius_m: scenario.neighbourhood.radius_m },
+        ShapeKind::Sphere => NeighbourhoodShape::Sphere {
+            radius_m: scenario.neighbourhood.radius_m,
+        },
     };
     let mut sites = Vec::with_capacity(scenario.sites.len());
     for (i, s) in scenario.sites.iter().enumerate() {
         let ground = terrain.height_at_m(s.x_m, s.y_m).ok_or_else(|| {
-            ScenarioError::value(file, &format!("sites[{i}] ({:?})", s.name), format!("({}, {})", s.x_m, s.y_m), format!("a position inside the terrain: {extent}"))
+            ScenarioError::value(
+                file,
+                &format!("sites[{i}] ({:?})", s.name),
+                format!("({}, {})", s.x_m, s.y_m),
+                format!("a position inside the terrain: {extent}"),
+            )
         })?;
         let z = match s.z_m {
             Some(z) if z < ground - SITE_BELOW_GROUND_TOLERANCE_M => {
@@ -122,15 +160,25 @@ pub fn build_world(scenario: &Scenario, file: &str) -> Result<World, ScenarioErr
         sites.push(ResolvedSite {
             name: s.name.clone(),
             position_m: [s.x_m, s.y_m, z],
-            neighbourhood: Neighbourhood { site_m: [s.x_m, s.y_m, z], shape },
+            neighbourhood: Neighbourhood {
+                site_m: [s.x_m, s.y_m, z],
+                shape,
+            },
         });
     }
     let d = scenario.mission.depot;
     let ground = terrain.height_at_m(d.x_m, d.y_m).ok_or_else(|| {
-        ScenarioError::value(file, "mission.depot", format!("({}, {})", d.x_m, d.y_m), format!("a position inside the terrain: {extent}"))
+        ScenarioError::value(
+            file,
+            "mission.depot",
+            format!("({}, {})", d.x_m, d.y_m),
+            format!("a position inside the terrain: {extent}"),
+        )
     })?;
     if !clearance.is_clear(d.x_m, d.y_m, d.z_m) {
-        let need = clearance.minimum_safe_altitude_m(d.x_m, d.y_m).unwrap_or(f64::NAN);
+        let need = clearance
+            .minimum_safe_altitude_m(d.x_m, d.y_m)
+            .unwrap_or(f64::NAN);
         return Err(ScenarioError::value(
             file,
             "mission.depot.z_m",
@@ -140,7 +188,11 @@ pub fn build_world(scenario: &Scenario, file: &str) -> Result<World, ScenarioErr
             ),
         ));
     }
-    Ok(World { terrain: Arc::new(terrain), clearance, sites })
+    Ok(World {
+        terrain: Arc::new(terrain),
+        clearance,
+        sites,
+    })
 }
 
 /// How far below the interpolated terrain a given site altitude may be [m]

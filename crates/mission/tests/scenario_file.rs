@@ -74,8 +74,14 @@ fn built_in_scenario_builds_its_world() {
     let w = build_world(&Scenario::paper(), "<built-in>").unwrap();
     assert_eq!(w.sites.len(), 4);
     for s in &w.sites {
-        let ground = w.terrain.height_at_m(s.position_m[0], s.position_m[1]).unwrap();
-        assert_eq!(ground, s.position_m[2], "sites sit on the surface by default");
+        let ground = w
+            .terrain
+            .height_at_m(s.position_m[0], s.position_m[1])
+            .unwrap();
+        assert_eq!(
+            ground, s.position_m[2],
+            "sites sit on the surface by default"
+        );
     }
 }
 
@@ -94,14 +100,25 @@ fn unknown_field_is_refused() {
 
 #[test]
 fn wrong_type_is_named_with_position() {
-    let m = error_of(&with_value(&paper_toml(), "aircraft", "weight_n", "\"heavy\""));
-    assert!(m.contains("aircraft.weight_n") && m.contains("bad.toml:"), "{m}");
+    let m = error_of(&with_value(
+        &paper_toml(),
+        "aircraft",
+        "weight_n",
+        "\"heavy\"",
+    ));
+    assert!(
+        m.contains("aircraft.weight_n") && m.contains("bad.toml:"),
+        "{m}"
+    );
 }
 
 #[test]
 fn nan_and_infinity_are_refused() {
     let m = error_of(&with_value(&paper_toml(), "aircraft", "speed_m_s", "nan"));
-    assert!(m.contains("aircraft.speed_m_s = NaN") && m.contains("positive finite"), "{m}");
+    assert!(
+        m.contains("aircraft.speed_m_s = NaN") && m.contains("positive finite"),
+        "{m}"
+    );
     let m = error_of(&with_value(&paper_toml(), "clouds", "z_up_m", "inf"));
     assert!(m.contains("clouds.z_up_m = inf"), "{m}");
 }
@@ -109,37 +126,61 @@ fn nan_and_infinity_are_refused() {
 #[test]
 fn negative_mass_is_refused() {
     let m = error_of(&with_value(&paper_toml(), "aircraft", "weight_n", "-25.0"));
-    assert!(m.contains("aircraft.weight_n = -25") && m.contains("positive"), "{m}");
+    assert!(
+        m.contains("aircraft.weight_n = -25") && m.contains("positive"),
+        "{m}"
+    );
 }
 
 #[test]
 fn latitude_95_is_refused() {
     let m = error_of(&with_value(&paper_toml(), "place", "latitude_deg", "95.0"));
-    assert!(m.contains("place.latitude_deg = 95") && m.contains("-90 to 90"), "{m}");
+    assert!(
+        m.contains("place.latitude_deg = 95") && m.contains("-90 to 90"),
+        "{m}"
+    );
 }
 
 #[test]
 fn efficiency_above_one_is_refused() {
-    let m = error_of(&with_value(&paper_toml(), "aircraft", "panel_efficiency", "1.2"));
+    let m = error_of(&with_value(
+        &paper_toml(),
+        "aircraft",
+        "panel_efficiency",
+        "1.2",
+    ));
     assert!(m.contains("aircraft.panel_efficiency = 1.2"), "{m}");
 }
 
 #[test]
 fn initial_energy_above_capacity_is_refused() {
     let m = error_of(&with_value(&paper_toml(), "energy", "e0_wh", "25.0"));
-    assert!(m.contains("energy.e0_wh = 25") && m.contains("e_max_wh"), "{m}");
+    assert!(
+        m.contains("energy.e0_wh = 25") && m.contains("e_max_wh"),
+        "{m}"
+    );
 }
 
 #[test]
 fn zero_samples_and_bad_delta_are_refused() {
     assert!(error_of(&with_value(&paper_toml(), "planner", "k", "0")).contains("planner.k = 0"));
-    assert!(error_of(&with_value(&paper_toml(), "planner", "delta_s", "0.0")).contains("planner.delta_s = 0"));
-    assert!(error_of(&with_value(&paper_toml(), "aircraft", "n_mu", "0")).contains("aircraft.n_mu = 0"));
+    assert!(
+        error_of(&with_value(&paper_toml(), "planner", "delta_s", "0.0"))
+            .contains("planner.delta_s = 0")
+    );
+    assert!(
+        error_of(&with_value(&paper_toml(), "aircraft", "n_mu", "0")).contains("aircraft.n_mu = 0")
+    );
 }
 
 #[test]
 fn invalid_start_time_and_offset_are_refused() {
-    let m = error_of(&with_value(&paper_toml(), "time", "start_local", "\"2021-13-01T13:00:00\""));
+    let m = error_of(&with_value(
+        &paper_toml(),
+        "time",
+        "start_local",
+        "\"2021-13-01T13:00:00\"",
+    ));
     assert!(m.contains("time.start_local"), "{m}");
     let m = error_of(&with_value(&paper_toml(), "place", "utc_offset_h", "11.1"));
     assert!(m.contains("place.utc_offset_h = 11.1"), "{m}");
@@ -149,26 +190,41 @@ fn invalid_start_time_and_offset_are_refused() {
 fn duplicate_site_names_are_refused() {
     let t = paper_toml().replace("name = \"north-east face\"", "name = \"north-west col\"");
     let m = error_of(&t);
-    assert!(m.contains("sites[1].name") && m.contains("north-west col"), "{m}");
+    assert!(
+        m.contains("sites[1].name") && m.contains("north-west col"),
+        "{m}"
+    );
 }
 
 #[test]
 fn site_outside_the_terrain_is_refused() {
     let m = error_of(&with_value(&paper_toml(), "sites", "x_m", "90000.0"));
-    assert!(m.contains("sites[0]") && m.contains("inside the terrain"), "{m}");
+    assert!(
+        m.contains("sites[0]") && m.contains("inside the terrain"),
+        "{m}"
+    );
 }
 
 #[test]
 fn site_inside_a_mountain_is_refused() {
-    let t = paper_toml().replace("[[sites]]\nname = \"north-west col\"", "[[sites]]\nname = \"north-west col\"\nz_m = 5000.0");
+    let t = paper_toml().replace(
+        "[[sites]]\nname = \"north-west col\"",
+        "[[sites]]\nname = \"north-west col\"\nz_m = 5000.0",
+    );
     let m = error_of(&t);
-    assert!(m.contains("sites[0].z_m") && m.contains("inside a mountain"), "{m}");
+    assert!(
+        m.contains("sites[0].z_m") && m.contains("inside a mountain"),
+        "{m}"
+    );
 }
 
 #[test]
 fn depot_too_close_to_the_terrain_is_refused() {
     let m = error_of(&with_value(&paper_toml(), "mission.depot", "z_m", "6000.0"));
-    assert!(m.contains("mission.depot.z_m = 6000") && m.contains("d_s"), "{m}");
+    assert!(
+        m.contains("mission.depot.z_m = 6000") && m.contains("d_s"),
+        "{m}"
+    );
 }
 
 #[test]

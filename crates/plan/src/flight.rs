@@ -21,7 +21,9 @@
 //! both ends (θ is linear).
 
 use solar_uav_model::battery::{battery_net_power_w, battery_step};
-use solar_uav_model::harvest::{cloud_attenuation_factor, cosine_of_incidence, panel_normal_enu, solar_power_w, CloudLayer};
+use solar_uav_model::harvest::{
+    cloud_attenuation_factor, cosine_of_incidence, panel_normal_enu, solar_power_w, CloudLayer,
+};
 use solar_uav_model::kinematics::{discrete_control_set, propagate_exact, Control, State};
 use solar_uav_model::power::{motor_power_w, Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::SunTrack;
@@ -92,7 +94,13 @@ impl FlightModel {
 
     /// Powers at one instant: (P_s, P_m, lit) [W, W, bool], for `state`, bank
     /// `phi_rad` [rad] and `t_s` [s].
-    pub fn powers_at(&self, env: &dyn Environment, state: &State, phi_rad: f64, t_s: f64) -> (f64, f64, bool) {
+    pub fn powers_at(
+        &self,
+        env: &dyn Environment,
+        state: &State,
+        phi_rad: f64,
+        t_s: f64,
+    ) -> (f64, f64, bool) {
         let p_m = motor_power_w(&self.airframe, state.theta_rad, self.negative_thrust);
         let elevation = self.sun.elevation_deg_at(t_s);
         if elevation <= 0.0 {
@@ -103,9 +111,16 @@ impl FlightModel {
             return (0.0, p_m, false);
         }
         let sun = self.sun.unit_vector_enu_at(t_s);
-        let cos = cosine_of_incidence(&panel_normal_enu(state.theta_rad, state.psi_rad, phi_rad), &sun);
+        let cos = cosine_of_incidence(
+            &panel_normal_enu(state.theta_rad, state.psi_rad, phi_rad),
+            &sun,
+        );
         let cloud = cloud_attenuation_factor(state.z_m, self.clouds.as_ref());
-        (solar_power_w(self.peak_solar_power_w, true, cos, cloud, elevation), p_m, true)
+        (
+            solar_power_w(self.peak_solar_power_w, true, cos, cloud, elevation),
+            p_m,
+            true,
+        )
     }
 }
 
@@ -255,7 +270,12 @@ pub fn fly_edge_observed(
         end.violation = Some(EdgeViolation::Collision { t_s: start.t_s });
         return end;
     }
-    if observe(&Boundary { t_s: start.t_s, state: start.state, energy_wh: energy, powers: None }) {
+    if observe(&Boundary {
+        t_s: start.t_s,
+        state: start.state,
+        energy_wh: energy,
+        powers: None,
+    }) {
         return end;
     }
     let end_theta = start.state.theta_rad + control.mu_rad_s * duration_s;
@@ -281,20 +301,37 @@ pub fn fly_edge_observed(
         let b = propagate_exact(&start.state, control, speed, (k as f64 + 1.0) * dt);
         min_energy = min_energy.min(energy);
         if energy <= energy_floor_wh {
-            violation = Some(EdgeViolation::Energy { t_s: t_b, energy_wh: energy });
+            violation = Some(EdgeViolation::Energy {
+                t_s: t_b,
+                energy_wh: energy,
+            });
         } else if !env.is_clear(b.x_m, b.y_m, b.z_m) {
             violation = Some(EdgeViolation::Collision { t_s: t_b });
         } else if !model.can_stay_below_ceiling(&b) {
             violation = Some(EdgeViolation::Ceiling { t_s: t_b });
         }
-        let powers = SubstepPowers { solar_w: p_s, motor_w: p_m, lit };
-        let stop = observe(&Boundary { t_s: t_b, state: b, energy_wh: energy, powers: Some(powers) });
+        let powers = SubstepPowers {
+            solar_w: p_s,
+            motor_w: p_m,
+            lit,
+        };
+        let stop = observe(&Boundary {
+            t_s: t_b,
+            state: b,
+            energy_wh: energy,
+            powers: Some(powers),
+        });
         if violation.is_some() || stop {
             stopped = Some((b, t_b));
             break;
         }
     }
-    let (end_state, t_end) = stopped.unwrap_or_else(|| (propagate_exact(&start.state, control, speed, duration_s), start.t_s + duration_s));
+    let (end_state, t_end) = stopped.unwrap_or_else(|| {
+        (
+            propagate_exact(&start.state, control, speed, duration_s),
+            start.t_s + duration_s,
+        )
+    });
     Edge {
         end: end_state,
         energy_wh: energy,
@@ -325,7 +362,15 @@ pub fn fly_edge(
         }
         false
     };
-    let mut e = fly_edge_observed(model, env, start, control, duration_s, energy_floor_wh, &mut observe);
+    let mut e = fly_edge_observed(
+        model,
+        env,
+        start,
+        control,
+        duration_s,
+        energy_floor_wh,
+        &mut observe,
+    );
     if let Some((t, en)) = entry {
         e.goal_entry_s = Some(t);
         e.goal_entry_energy_wh = en;

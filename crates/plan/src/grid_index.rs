@@ -23,12 +23,25 @@ impl GridIndex {
         let nx = (((x1 - x0) / cell_m).ceil() as usize).clamp(1, 4096);
         let ny = (((y1 - y0) / cell_m).ceil() as usize).clamp(1, 4096);
         let cell_m = ((x1 - x0) / nx as f64).max((y1 - y0) / ny as f64).max(1e-9);
-        GridIndex { x0, y0, cell_m, nx, ny, buckets: vec![Vec::new(); nx * ny], positions: Vec::new(), present: Vec::new() }
+        GridIndex {
+            x0,
+            y0,
+            cell_m,
+            nx,
+            ny,
+            buckets: vec![Vec::new(); nx * ny],
+            positions: Vec::new(),
+            present: Vec::new(),
+        }
     }
 
     fn cell_of(&self, x: f64, y: f64) -> (usize, usize) {
-        let cx = ((x - self.x0) / self.cell_m).floor().clamp(0.0, (self.nx - 1) as f64) as usize;
-        let cy = ((y - self.y0) / self.cell_m).floor().clamp(0.0, (self.ny - 1) as f64) as usize;
+        let cx = ((x - self.x0) / self.cell_m)
+            .floor()
+            .clamp(0.0, (self.nx - 1) as f64) as usize;
+        let cy = ((y - self.y0) / self.cell_m)
+            .floor()
+            .clamp(0.0, (self.ny - 1) as f64) as usize;
         (cx, cy)
     }
 
@@ -141,13 +154,21 @@ mod tests {
         let mut g = GridIndex::new(0.0, 40_000.0, 0.0, 30_000.0, 1000.0);
         let mut pts = Vec::new();
         for id in 0..3000u32 {
-            let p = [rng.random_range(-500.0..40_500.0), rng.random_range(0.0..30_000.0), rng.random_range(6000.0..9000.0)];
+            let p = [
+                rng.random_range(-500.0..40_500.0),
+                rng.random_range(0.0..30_000.0),
+                rng.random_range(6000.0..9000.0),
+            ];
             g.insert(id, p);
             pts.push(p);
         }
         // Move some, remove some.
         for id in (0..3000u32).step_by(7) {
-            let p = [rng.random_range(0.0..40_000.0), rng.random_range(0.0..30_000.0), 7000.0];
+            let p = [
+                rng.random_range(0.0..40_000.0),
+                rng.random_range(0.0..30_000.0),
+                7000.0,
+            ];
             g.insert(id, p);
             pts[id as usize] = p;
         }
@@ -156,14 +177,24 @@ mod tests {
         }
         let alive = |id: u32| id % 11 != 0;
         for _ in 0..300 {
-            let q = [rng.random_range(0.0..40_000.0), rng.random_range(0.0..30_000.0), rng.random_range(6000.0..9000.0)];
+            let q = [
+                rng.random_range(0.0..40_000.0),
+                rng.random_range(0.0..30_000.0),
+                rng.random_range(6000.0..9000.0),
+            ];
             let brute = (0..3000u32)
                 .filter(|&i| alive(i))
-                .min_by(|&a, &b| GridIndex::dist2(&pts[a as usize], &q).total_cmp(&GridIndex::dist2(&pts[b as usize], &q)).then(a.cmp(&b)))
+                .min_by(|&a, &b| {
+                    GridIndex::dist2(&pts[a as usize], &q)
+                        .total_cmp(&GridIndex::dist2(&pts[b as usize], &q))
+                        .then(a.cmp(&b))
+                })
                 .unwrap();
             assert_eq!(g.nearest(q, |_| true), Some(brute));
             let r = rng.random_range(100.0..3000.0);
-            let want: Vec<u32> = (0..3000u32).filter(|&i| alive(i) && GridIndex::dist2(&pts[i as usize], &q) <= r * r).collect();
+            let want: Vec<u32> = (0..3000u32)
+                .filter(|&i| alive(i) && GridIndex::dist2(&pts[i as usize], &q) <= r * r)
+                .collect();
             assert_eq!(g.within(q, r), want);
         }
     }

@@ -10,7 +10,9 @@ use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 use crate::flight::{EdgeStart, Environment, FlightModel, Totals};
 use crate::shorten::shorten_tour;
 use crate::tour::{replay_tour, tour_segments_from_trees, Replay, Segment};
-use crate::trees::{grow_chained_trees, Algorithm, ChainedTrees, GoalRegion, TreeSettings, Vertex, NO_PARENT};
+use crate::trees::{
+    grow_chained_trees, Algorithm, ChainedTrees, GoalRegion, TreeSettings, Vertex, NO_PARENT,
+};
 
 /// A neighbourhood as a goal of the trees.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -125,7 +127,10 @@ impl MissionProblem<'_> {
     fn root(&self) -> Vertex {
         Vertex {
             state: self.initial.state,
-            control: Control { mu_rad_s: 0.0, phi_rad: 0.0 },
+            control: Control {
+                mu_rad_s: 0.0,
+                phi_rad: 0.0,
+            },
             energy_wh: self.initial.energy_wh,
             t_s: self.initial.t_s,
             parent: NO_PARENT,
@@ -137,20 +142,45 @@ impl MissionProblem<'_> {
     /// Algorithm 1 or 2 and the replay of its tour.
     pub fn run_trees(&self, algorithm: Algorithm) -> (AlgorithmRun, ChainedTrees) {
         let t0 = Instant::now();
-        let trees = grow_chained_trees(self.model, self.env, &self.goals, &self.settings, self.root(), algorithm);
+        let trees = grow_chained_trees(
+            self.model,
+            self.env,
+            &self.goals,
+            &self.settings,
+            self.root(),
+            algorithm,
+        );
         let outcome = self.outcome_of(&trees);
         let vertices = trees.legs.iter().map(|l| l.tree.vertices.len()).sum();
-        (AlgorithmRun { outcome, planning_time_s: t0.elapsed().as_secs_f64(), vertices }, trees)
+        (
+            AlgorithmRun {
+                outcome,
+                planning_time_s: t0.elapsed().as_secs_f64(),
+                vertices,
+            },
+            trees,
+        )
     }
 
     fn outcome_of(&self, trees: &ChainedTrees) -> Outcome {
         if let Some(leg) = trees.failed_leg {
             let tree = &trees.legs[leg].tree;
-            let best_energy_wh = tree.vertices.iter().map(|v| v.energy_wh).fold(f64::NEG_INFINITY, f64::max);
+            let best_energy_wh = tree
+                .vertices
+                .iter()
+                .map(|v| v.energy_wh)
+                .fold(f64::NEG_INFINITY, f64::max);
             let goal = self.goals[leg];
-            let closest_approach_m =
-                tree.vertices.iter().map(|v| goal.distance_m(v.state.x_m, v.state.y_m, v.state.z_m)).fold(f64::INFINITY, f64::min);
-            return Outcome::Infeasible { failed_leg: leg, best_energy_wh, closest_approach_m };
+            let closest_approach_m = tree
+                .vertices
+                .iter()
+                .map(|v| goal.distance_m(v.state.x_m, v.state.y_m, v.state.z_m))
+                .fold(f64::INFINITY, f64::min);
+            return Outcome::Infeasible {
+                failed_leg: leg,
+                best_energy_wh,
+                closest_approach_m,
+            };
         }
         let segs = tour_segments_from_trees(trees, self.settings.delta_s);
         self.feasible_or_not(&segs, trees.legs.len())
@@ -158,9 +188,20 @@ impl MissionProblem<'_> {
 
     /// Replays `segments`; a tour is reported feasible only if its replay is.
     pub fn feasible_or_not(&self, segments: &[Segment], legs: usize) -> Outcome {
-        let r = replay_tour(self.model, self.env, &self.goals, 0, &self.initial, segments, self.settings.energy_floor_wh);
+        let r = replay_tour(
+            self.model,
+            self.env,
+            &self.goals,
+            0,
+            &self.initial,
+            segments,
+            self.settings.energy_floor_wh,
+        );
         match (r.violation, r.completion_s) {
-            (None, Some(_)) => Outcome::Feasible(FeasibleTour { segments: r.flown.clone(), replay: r }),
+            (None, Some(_)) => Outcome::Feasible(FeasibleTour {
+                segments: r.flown.clone(),
+                replay: r,
+            }),
             _ => Outcome::Infeasible {
                 failed_leg: r.goal_entries_s.len().min(legs.saturating_sub(1)),
                 best_energy_wh: r.end.energy_wh,
@@ -176,7 +217,14 @@ impl MissionProblem<'_> {
         let t0 = Instant::now();
         let shortened_outcome = match &rrt_star.outcome {
             Outcome::Feasible(_) => {
-                match shorten_tour(self.model, self.env, &self.goals, &self.settings, &star_trees, &self.initial) {
+                match shorten_tour(
+                    self.model,
+                    self.env,
+                    &self.goals,
+                    &self.settings,
+                    &star_trees,
+                    &self.initial,
+                ) {
                     Some(s) => self.feasible_or_not(&s.segments, self.goals.len()),
                     None => rrt_star.outcome.clone(),
                 }
@@ -188,6 +236,10 @@ impl MissionProblem<'_> {
             planning_time_s: rrt_star.planning_time_s + t0.elapsed().as_secs_f64(),
             vertices: rrt_star.vertices,
         };
-        MethodRuns { rrt, rrt_star, shortened }
+        MethodRuns {
+            rrt,
+            rrt_star,
+            shortened,
+        }
     }
 }

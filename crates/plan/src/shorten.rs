@@ -74,7 +74,9 @@ pub fn shorten_tour(
             }
             // Whether σ_i up to a vertex already entered N_i (then the suffix starts at goal i+1).
             let entered_before = |v: u32| -> bool {
-                tree.path_to(v).iter().any(|&u| tree.vertices[u as usize].goal_entry_s.is_some())
+                tree.path_to(v)
+                    .iter()
+                    .any(|&u| tree.vertices[u as usize].goal_entry_s.is_some())
             };
             let parent_t = tree.vertices[tv.parent as usize].t_s;
             // Candidates: vertices earlier than τ's parent, within one edge's reach of τ.
@@ -88,12 +90,21 @@ pub fn shorten_tour(
             let mut taken = None;
             for (_, c) in cands {
                 let cv = tree.vertices[c as usize];
-                let Some((control, _)) = reachable(model, &reach, &cv.state, &tv.state) else { continue };
+                let Some((control, _)) = reachable(model, &reach, &cv.state, &tv.state) else {
+                    continue;
+                };
                 let mut segs = Vec::with_capacity(suffix.len() + 1);
-                segs.push(Segment { control, duration_s: delta });
+                segs.push(Segment {
+                    control,
+                    duration_s: delta,
+                });
                 segs.extend_from_slice(&suffix);
                 let first_goal = if entered_before(c) { i + 1 } else { i };
-                let start = EdgeStart { state: cv.state, energy_wh: cv.energy_wh, t_s: cv.t_s };
+                let start = EdgeStart {
+                    state: cv.state,
+                    energy_wh: cv.energy_wh,
+                    t_s: cv.t_s,
+                };
                 replays += 1;
                 let r = replay_tour(model, env, goals, first_goal, &start, &segs, floor);
                 if r.violation.is_none() {
@@ -107,13 +118,25 @@ pub fn shorten_tour(
             }
             match taken {
                 Some((c, control, done)) => {
-                    suffix.insert(0, Segment { control, duration_s: delta });
+                    suffix.insert(
+                        0,
+                        Segment {
+                            control,
+                            duration_s: delta,
+                        },
+                    );
                     best_completion = done;
                     replacements += 1;
                     tau = c;
                 }
                 None => {
-                    suffix.insert(0, Segment { control: tv.control, duration_s: delta });
+                    suffix.insert(
+                        0,
+                        Segment {
+                            control: tv.control,
+                            duration_s: delta,
+                        },
+                    );
                     tau = tv.parent;
                 }
             }
@@ -124,7 +147,19 @@ pub fn shorten_tour(
     let completion_after = r.completion_s?;
     if r.violation.is_some() || completion_after > completion_before + 1e-9 {
         // Cannot happen if every accepted step was valid; refuse to report otherwise.
-        return Some(Shortened { segments: base.flown, completion_before_s: completion_before, completion_after_s: completion_before, replacements: 0, replays });
+        return Some(Shortened {
+            segments: base.flown,
+            completion_before_s: completion_before,
+            completion_after_s: completion_before,
+            replacements: 0,
+            replays,
+        });
     }
-    Some(Shortened { segments: r.flown, completion_before_s: completion_before, completion_after_s: completion_after, replacements, replays })
+    Some(Shortened {
+        segments: r.flown,
+        completion_before_s: completion_before,
+        completion_after_s: completion_after,
+        replacements,
+        replays,
+    })
 }

@@ -8,7 +8,10 @@
 
 use solar_uav_model::kinematics::{Control, State};
 
-use crate::flight::{fly_edge_observed, Boundary, EdgeStart, EdgeViolation, Environment, FlightModel, SubstepPowers, Totals};
+use crate::flight::{
+    fly_edge_observed, Boundary, EdgeStart, EdgeViolation, Environment, FlightModel, SubstepPowers,
+    Totals,
+};
 use crate::trees::{ChainedTrees, GoalRegion};
 
 /// One segment: a control held for a duration.
@@ -67,7 +70,16 @@ pub fn replay_tour(
     segments: &[Segment],
     energy_floor_wh: f64,
 ) -> Replay {
-    replay_tour_observed(model, env, goals, first_goal, start, segments, energy_floor_wh, &mut |_, _| {})
+    replay_tour_observed(
+        model,
+        env,
+        goals,
+        first_goal,
+        start,
+        segments,
+        energy_floor_wh,
+        &mut |_, _| {},
+    )
 }
 
 /// [`replay_tour`] that also hands every boundary, with the control in force,
@@ -95,29 +107,74 @@ pub fn replay_tour_observed(
             if b.powers.is_some() || i == 0 {
                 sink(b, &seg.control);
             }
-            while next_goal < goals.len() && goals[next_goal].contains(b.state.x_m, b.state.y_m, b.state.z_m) {
+            while next_goal < goals.len()
+                && goals[next_goal].contains(b.state.x_m, b.state.y_m, b.state.z_m)
+            {
                 entries.push(b.t_s);
                 next_goal += 1;
             }
             done = next_goal == goals.len() && !goals.is_empty();
             done
         };
-        let e = fly_edge_observed(model, env, &at, &seg.control, seg.duration_s, energy_floor_wh, &mut observe);
+        let e = fly_edge_observed(
+            model,
+            env,
+            &at,
+            &seg.control,
+            seg.duration_s,
+            energy_floor_wh,
+            &mut observe,
+        );
         totals = totals.plus(&e.totals);
         min_energy = min_energy.min(e.min_energy_wh);
-        at = EdgeStart { state: e.end, energy_wh: e.energy_wh, t_s: e.t_end_s };
-        let duration = if done || e.violation.is_some() { e.t_end_s - flown_start(&flown, start) } else { seg.duration_s };
+        at = EdgeStart {
+            state: e.end,
+            energy_wh: e.energy_wh,
+            t_s: e.t_end_s,
+        };
+        let duration = if done || e.violation.is_some() {
+            e.t_end_s - flown_start(&flown, start)
+        } else {
+            seg.duration_s
+        };
         if duration > 0.0 {
-            flown.push(Segment { control: seg.control, duration_s: duration });
+            flown.push(Segment {
+                control: seg.control,
+                duration_s: duration,
+            });
         }
         if let Some(v) = e.violation {
-            return Replay { end: at, totals, goal_entries_s: entries, completion_s: None, min_energy_wh: min_energy, violation: Some((i, v)), flown };
+            return Replay {
+                end: at,
+                totals,
+                goal_entries_s: entries,
+                completion_s: None,
+                min_energy_wh: min_energy,
+                violation: Some((i, v)),
+                flown,
+            };
         }
         if done {
-            return Replay { end: at, totals, goal_entries_s: entries, completion_s: Some(at.t_s), min_energy_wh: min_energy, violation: None, flown };
+            return Replay {
+                end: at,
+                totals,
+                goal_entries_s: entries,
+                completion_s: Some(at.t_s),
+                min_energy_wh: min_energy,
+                violation: None,
+                flown,
+            };
         }
     }
-    Replay { end: at, totals, goal_entries_s: entries, completion_s: None, min_energy_wh: min_energy, violation: None, flown }
+    Replay {
+        end: at,
+        totals,
+        goal_entries_s: entries,
+        completion_s: None,
+        min_energy_wh: min_energy,
+        violation: None,
+        flown,
+    }
 }
 
 /// Start time [s] of the next segment after `flown`.
@@ -133,7 +190,10 @@ pub fn tour_segments_from_trees(trees: &ChainedTrees, delta_s: f64) -> Vec<Segme
         let Some(g) = leg.goal_vertex else { break };
         let path = leg.tree.path_to(g);
         for &v in path.iter().skip(1) {
-            segs.push(Segment { control: leg.tree.vertices[v as usize].control, duration_s: delta_s });
+            segs.push(Segment {
+                control: leg.tree.vertices[v as usize].control,
+                duration_s: delta_s,
+            });
         }
     }
     segs
@@ -143,17 +203,49 @@ pub fn tour_segments_from_trees(trees: &ChainedTrees, delta_s: f64) -> Vec<Segme
 /// second for integral durations): the rows of `trajectory.csv`. Each row
 /// carries the control and the powers of the sub-step that *starts* there
 /// (the last row repeats the last sub-step's).
-pub fn sample_tour(model: &FlightModel, env: &dyn Environment, start: &EdgeStart, segments: &[Segment]) -> Vec<(Sample, SubstepPowers)> {
+pub fn sample_tour(
+    model: &FlightModel,
+    env: &dyn Environment,
+    start: &EdgeStart,
+    segments: &[Segment],
+) -> Vec<(Sample, SubstepPowers)> {
     let mut boundaries: Vec<(Boundary, Control)> = Vec::new();
-    replay_tour_observed(model, env, &[], 0, start, segments, f64::NEG_INFINITY, &mut |b, c| boundaries.push((*b, *c)));
+    replay_tour_observed(
+        model,
+        env,
+        &[],
+        0,
+        start,
+        segments,
+        f64::NEG_INFINITY,
+        &mut |b, c| boundaries.push((*b, *c)),
+    );
     let mut out = Vec::with_capacity(boundaries.len());
     for (k, (b, c)) in boundaries.iter().enumerate() {
         // Powers and control of the sub-step starting here are those reported at the next boundary.
         let (powers, control) = match boundaries.get(k + 1) {
-            Some((nb, nc)) => (nb.powers.expect("boundaries after the start carry powers"), *nc),
-            None => (b.powers.unwrap_or(SubstepPowers { solar_w: 0.0, motor_w: 0.0, lit: false }), *c),
+            Some((nb, nc)) => (
+                nb.powers.expect("boundaries after the start carry powers"),
+                *nc,
+            ),
+            None => (
+                b.powers.unwrap_or(SubstepPowers {
+                    solar_w: 0.0,
+                    motor_w: 0.0,
+                    lit: false,
+                }),
+                *c,
+            ),
         };
-        out.push((Sample { t_s: b.t_s, state: b.state, control, energy_wh: b.energy_wh }, powers));
+        out.push((
+            Sample {
+                t_s: b.t_s,
+                state: b.state,
+                control,
+                energy_wh: b.energy_wh,
+            },
+            powers,
+        ));
     }
     out
 }

@@ -63,7 +63,7 @@ pub struct TreeSettings {
     pub k: u64,
     /// Seed of the sample streams.
     pub seed: u64,
-    /// Probability of sampling the goal; [0, 1), default 0.05.
+    /// Probability of sampling the goal; [0, 1), default 0.15.
     pub goal_bias: f64,
     /// Energy every sub-step boundary must stay above [Wh] (reserve + margin).
     pub energy_floor_wh: f64,
@@ -91,9 +91,6 @@ pub struct TreeSettings {
     pub rewire_subtree_limit: usize,
     /// Least energy gain for a choose-parent or rewire to count [Wh]; default 1e-6.
     pub min_improvement_wh: f64,
-    /// Hand-over rule: energies within this of the best count as equal and the
-    /// earliest wins [Wh]; ≥ 0, default 0.2 (the energy margin).
-    pub goal_energy_tie_wh: f64,
     /// Algorithm 3's Reachable: position tolerance [m]; default 400. Looser than
     /// the trees' because every candidate is proven by replaying the whole
     /// re-timed suffix, not assumed.
@@ -140,7 +137,12 @@ impl Tree {
     fn new(root: Vertex, b: &SampleBox) -> Tree {
         let mut index = GridIndex::new(b.x_min_m, b.x_max_m, b.y_min_m, b.y_max_m, 1000.0);
         index.insert(0, position(&root.state));
-        Tree { vertices: vec![root], children: vec![Vec::new()], dead: vec![false], index }
+        Tree {
+            vertices: vec![root],
+            children: vec![Vec::new()],
+            dead: vec![false],
+            index,
+        }
     }
 
     fn push(&mut self, v: Vertex) -> u32 {
@@ -158,7 +160,9 @@ impl Tree {
     /// Nearest(τ, V): the vertex nearest to `q` [m] by Euclidean distance that
     /// can still be extended before `horizon_s`.
     pub fn nearest(&self, q: [f64; 3], horizon_s: f64, delta_s: f64) -> Option<u32> {
-        self.index.nearest(q, |id| !self.dead[id as usize] && self.vertices[id as usize].t_s + delta_s <= horizon_s + 1e-9)
+        self.index.nearest(q, |id| {
+            !self.dead[id as usize] && self.vertices[id as usize].t_s + delta_s <= horizon_s + 1e-9
+        })
     }
 
     /// Near(τ, V, r): vertices within `radius_m` [m] of `q`, in index order.
@@ -219,7 +223,12 @@ pub fn sample_stream(seed: u64, leg: usize) -> ChaCha8Rng {
 
 /// Draws τ_rand: always four numbers from the stream (a coin and three
 /// coordinates), so that the stream stays aligned whatever is sampled.
-pub fn draw_sample(rng: &mut ChaCha8Rng, b: &SampleBox, goal: &dyn GoalRegion, goal_bias: f64) -> [f64; 3] {
+pub fn draw_sample(
+    rng: &mut ChaCha8Rng,
+    b: &SampleBox,
+    goal: &dyn GoalRegion,
+    goal_bias: f64,
+) -> [f64; 3] {
     let coin: f64 = rng.random();
     let u: [f64; 3] = [rng.random(), rng.random(), rng.random()];
     if coin < goal_bias {
@@ -236,42 +245,65 @@ pub fn draw_sample(rng: &mut ChaCha8Rng, b: &SampleBox, goal: &dyn GoalRegion, g
 /// SuitableInput(τ₁, τ₂), first half: the controls of U (within the θ bound)
 /// with the distance [m] from their end point after δ to `target`, closest
 /// first (ties by control index). [`suitable_input`] flies them.
-pub fn controls_by_distance(model: &FlightModel, settings: &TreeSettings, from: &State, target: [f64; 3]) -> Vec<(f64, Control)> {
+pub fn controls_by_distance(
+    model: &FlightModel,
+    settings: &TreeSettings,
+    from: &State,
+    target: [f64; 3],
+) -> Vec<(f64, Control)> {
     let v = model.airframe.speed_m_s;
     let mut scored: Vec<(f64, usize)> = model
         .controls
         .iter()
         .enumerate()
-        .filter(|(_, c)| (from.theta_rad + c.mu_rad_s * settings.delta_s).abs() <= model.theta_max_rad + 1e-12)
+        .filter(|(_, c)| {
+            (from.theta_rad + c.mu_rad_s * settings.delta_s).abs() <= model.theta_max_rad + 1e-12
+        })
         .map(|(i, c)| {
             let e = propagate_exact(from, c, v, settings.delta_s);
-            let d2 = (e.x_m - target[0]).powi(2) + (e.y_m - target[1]).powi(2) + (e.z_m - target[2]).powi(2);
+            let d2 = (e.x_m - target[0]).powi(2)
+                + (e.y_m - target[1]).powi(2)
+                + (e.z_m - target[2]).powi(2);
             (d2.sqrt(), i)
         })
         .collect();
     scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    scored.into_iter().map(|(d, i)| (d, model.controls[i])).collect()
+    scored
+        .into_iter()
+        .map(|(d, i)| (d, model.controls[i]))
+        .collect()
 }
 
 /// SuitableInput(τ₁, τ₂): the controls ordered by how close they bring
 /// `from` to `target` (see [`controls_by_distance`]); the first ones, up to
 /// `suitable_candidates` within `suitable_tolerance_m` of the best, are
 /// returned. Kept for tests and callers that fly the candidates themselves.
-pub fn suitable_inputs(model: &FlightModel, settings: &TreeSettings, from: &State, target: [f64; 3]) -> Vec<Control> {
+pub fn suitable_inputs(
+    model: &FlightModel,
+    settings: &TreeSettings,
+    from: &State,
+    target: [f64; 3],
+) -> Vec<Control> {
     let v = model.airframe.speed_m_s;
     let mut scored: Vec<(f64, usize)> = model
         .controls
         .iter()
         .enumerate()
-        .filter(|(_, c)| (from.theta_rad + c.mu_rad_s * settings.delta_s).abs() <= model.theta_max_rad + 1e-12)
+        .filter(|(_, c)| {
+            (from.theta_rad + c.mu_rad_s * settings.delta_s).abs() <= model.theta_max_rad + 1e-12
+        })
         .map(|(i, c)| {
             let e = propagate_exact(from, c, v, settings.delta_s);
-            let d2 = (e.x_m - target[0]).powi(2) + (e.y_m - target[1]).powi(2) + (e.z_m - target[2]).powi(2);
+            let d2 = (e.x_m - target[0]).powi(2)
+                + (e.y_m - target[1]).powi(2)
+                + (e.z_m - target[2]).powi(2);
             (d2.sqrt(), i)
         })
         .collect();
     scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    let Some(&(best, _)) = scored.first() else { return Vec::new() };
+    let Some(&(best, _)) = scored.first() else {
+        return Vec::new();
+    };
     scored
         .iter()
         .take_while(|(d, _)| *d <= best + settings.suitable_tolerance_m)
@@ -291,7 +323,9 @@ pub fn suitable_input(p: &LegProblem, from: &Vertex, target: [f64; 3]) -> Option
     let mut first_valid_distance = f64::INFINITY;
     let mut flown_after_valid = 0;
     for (d, c) in controls_by_distance(p.model, s, &from.state, target) {
-        if d > first_valid_distance + s.suitable_tolerance_m || flown_after_valid >= s.suitable_candidates.max(1) {
+        if d > first_valid_distance + s.suitable_tolerance_m
+            || flown_after_valid >= s.suitable_candidates.max(1)
+        {
             break;
         }
         let e = fly(p, from, &c);
@@ -326,13 +360,20 @@ pub fn energy_with_altitude_wh(model: &FlightModel, edge: &Edge, z_start_m: f64)
 /// to `target` in one δ — the pitch rate that makes θ match and the bank that
 /// best matches the heading — if the state it reaches is within the connect
 /// tolerances of `target`. Returns the control and the reached state.
-pub fn reachable(model: &FlightModel, settings: &TreeSettings, from: &State, target: &State) -> Option<(Control, State)> {
+pub fn reachable(
+    model: &FlightModel,
+    settings: &TreeSettings,
+    from: &State,
+    target: &State,
+) -> Option<(Control, State)> {
     let d = settings.delta_s;
     let v = model.airframe.speed_m_s;
     let mut best: Option<(f64, Control)> = None;
     for c in &model.controls {
         let theta = from.theta_rad + c.mu_rad_s * d;
-        if (theta - target.theta_rad).abs() > settings.connect_theta_tolerance_rad || theta.abs() > model.theta_max_rad + 1e-12 {
+        if (theta - target.theta_rad).abs() > settings.connect_theta_tolerance_rad
+            || theta.abs() > model.theta_max_rad + 1e-12
+        {
             continue;
         }
         let psi = from.psi_rad + heading_rate_rad_s(c.phi_rad, v) * d;
@@ -343,7 +384,10 @@ pub fn reachable(model: &FlightModel, settings: &TreeSettings, from: &State, tar
     }
     let (_, c) = best?;
     let reached = propagate_exact(from, &c, v, d);
-    let dp = ((reached.x_m - target.x_m).powi(2) + (reached.y_m - target.y_m).powi(2) + (reached.z_m - target.z_m).powi(2)).sqrt();
+    let dp = ((reached.x_m - target.x_m).powi(2)
+        + (reached.y_m - target.y_m).powi(2)
+        + (reached.z_m - target.z_m).powi(2))
+    .sqrt();
     (dp <= settings.connect_position_tolerance_m).then_some((c, reached))
 }
 
@@ -392,39 +436,57 @@ impl Vertex {
     }
 
     fn edge_start(&self) -> EdgeStart {
-        EdgeStart { state: self.state, energy_wh: self.energy_wh, t_s: self.t_s }
+        EdgeStart {
+            state: self.state,
+            energy_wh: self.energy_wh,
+            t_s: self.t_s,
+        }
     }
 }
 
 fn fly(p: &LegProblem, from: &Vertex, c: &Control) -> Edge {
     let goal = |x: f64, y: f64, z: f64| p.goal.contains(x, y, z);
-    fly_edge(p.model, p.env, &from.edge_start(), c, p.settings.delta_s, p.settings.energy_floor_wh, Some(&goal))
+    fly_edge(
+        p.model,
+        p.env,
+        &from.edge_start(),
+        c,
+        p.settings.delta_s,
+        p.settings.energy_floor_wh,
+        Some(&goal),
+    )
 }
 
 /// The rule that picks the vertex handed to the next leg, the same for
-/// Algorithms 1 and 2: among vertices whose edge entered the goal, the
-/// earliest of those whose residual energy at the hand-over is within
-/// `energy_tie_wh` of the most any of them has (energy at the goal entry for
-/// the last leg, where the tour ends; at the end of the edge otherwise, where
-/// the next tree starts); then the lower index. Energies that close are not
-/// told apart (the planner's energy margin), and time is the objective.
-pub fn choose_goal_vertex(tree: &Tree, last_leg: bool, energy_tie_wh: f64) -> Option<u32> {
+/// Algorithms 1 and 2. The hand-over energy is the energy at the goal entry
+/// for the last leg (where the tour ends) and at the end of the entering edge
+/// otherwise (where the next tree starts). Among the vertices whose edge
+/// entered the goal: the **earliest** whose hand-over energy is at least
+/// `root_energy_wh` (the leg does not leave less energy than it was given);
+/// if there is none, the one with the **most** hand-over energy. Ties go to
+/// the lower index. Time is the objective of (10); not losing energy from
+/// leg to leg keeps the later legs feasible.
+pub fn choose_goal_vertex(tree: &Tree, last_leg: bool, root_energy_wh: f64) -> Option<u32> {
     let handover = |v: &Vertex| -> Option<(f64, f64)> {
         let entry = v.goal_entry_s?;
-        Some(if last_leg { (v.goal_entry_energy_wh, entry) } else { (v.energy_wh, v.t_s) })
+        Some(if last_leg {
+            (v.goal_entry_energy_wh, entry)
+        } else {
+            (v.energy_wh, v.t_s)
+        })
     };
-    let best_energy = tree.vertices.iter().filter_map(handover).map(|(e, _)| e).fold(f64::NEG_INFINITY, f64::max);
-    if !best_energy.is_finite() {
-        return None;
-    }
-    let mut best: Option<(f64, u32)> = None;
+    let mut earliest: Option<(f64, u32)> = None;
+    let mut richest: Option<(f64, u32)> = None;
     for (i, v) in tree.vertices.iter().enumerate() {
         let Some((e, t)) = handover(v) else { continue };
-        if e + energy_tie_wh >= best_energy && best.is_none_or(|(bt, _)| t < bt) {
-            best = Some((t, i as u32));
+        if e >= root_energy_wh && earliest.is_none_or(|(bt, _)| t < bt) {
+            earliest = Some((t, i as u32));
+        }
+        if richest.is_none_or(|(be, _)| e > be) {
+            richest = Some((e, i as u32));
         }
     }
-    best.map(|(_, i)| i)
+    earliest.or(richest).map(|(_, i)| i)
 }
 
 /// Grows one tree of Algorithm 1 or 2 from `root` with K samples.
@@ -433,13 +495,17 @@ pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: b
     let mut tree = Tree::new(root, &s.sample_box);
     let mut rng = sample_stream(s.seed, p.leg);
     let (mut improvements, mut rewires, mut refused) = (0, 0, 0);
-    if p.goal.contains(root.state.x_m, root.state.y_m, root.state.z_m) {
+    if p.goal
+        .contains(root.state.x_m, root.state.y_m, root.state.z_m)
+    {
         tree.vertices[0].goal_entry_s = Some(root.t_s);
         tree.vertices[0].goal_entry_energy_wh = root.energy_wh;
     }
     for _ in 0..s.k {
         let q = draw_sample(&mut rng, &s.sample_box, p.goal, s.goal_bias);
-        let Some(nearest) = tree.nearest(q, s.horizon_s, s.delta_s) else { continue };
+        let Some(nearest) = tree.nearest(q, s.horizon_s, s.delta_s) else {
+            continue;
+        };
         let from = tree.vertices[nearest as usize];
         // SuitableInput + Steer + CollisionFree: the valid candidate with the most energy.
         let Some((mut control, mut edge)) = suitable_input(p, &from, q) else {
@@ -459,7 +525,9 @@ pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: b
                 if cv.t_s + s.delta_s > s.horizon_s + 1e-9 {
                     continue;
                 }
-                let Some((c, _)) = reachable(p.model, s, &cv.state, &edge.end) else { continue };
+                let Some((c, _)) = reachable(p.model, s, &cv.state, &edge.end) else {
+                    continue;
+                };
                 let e = fly(p, &cv, &c);
                 if e.violation.is_none() && e.energy_wh > edge.energy_wh + s.min_improvement_wh {
                     edge = e;
@@ -493,8 +561,15 @@ pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: b
             }
         }
     }
-    let goal_vertex = choose_goal_vertex(&tree, last_leg, s.goal_energy_tie_wh);
-    LegResult { tree, goal_vertex, samples: s.k, parent_improvements: improvements, rewires, rewires_refused: refused }
+    let goal_vertex = choose_goal_vertex(&tree, last_leg, root.energy_wh);
+    LegResult {
+        tree,
+        goal_vertex,
+        samples: s.k,
+        parent_improvements: improvements,
+        rewires,
+        rewires_refused: refused,
+    }
 }
 
 enum RewireOutcome {
@@ -515,7 +590,9 @@ fn try_rewire(p: &LegProblem, tree: &mut Tree, new_id: u32, child: u32) -> Rewir
     if nv.t_s + s.delta_s > s.horizon_s + 1e-9 {
         return RewireOutcome::NotBetter;
     }
-    let Some((control, _)) = reachable(p.model, s, &nv.state, &cv.state) else { return RewireOutcome::NotBetter };
+    let Some((control, _)) = reachable(p.model, s, &nv.state, &cv.state) else {
+        return RewireOutcome::NotBetter;
+    };
     let e = fly(p, &nv, &control);
     if e.violation.is_some() || e.energy_wh <= cv.energy_wh + s.min_improvement_wh {
         return RewireOutcome::NotBetter;
@@ -575,20 +652,37 @@ pub fn grow_chained_trees(
     let mut legs = Vec::with_capacity(goals.len());
     let mut root = initial;
     for (i, goal) in goals.iter().enumerate() {
-        let problem = LegProblem { model, env, goal: *goal, settings, leg: i };
+        let problem = LegProblem {
+            model,
+            env,
+            goal: *goal,
+            settings,
+            leg: i,
+        };
         let result = grow_tree(&problem, root, algorithm, i + 1 == goals.len());
         let next = result.goal_vertex;
         legs.push(result);
         match next {
-            None => return ChainedTrees { legs, failed_leg: Some(i) },
+            None => {
+                return ChainedTrees {
+                    legs,
+                    failed_leg: Some(i),
+                }
+            }
             Some(g) => {
                 let mut r = legs[i].tree.vertices[g as usize];
                 r.parent = NO_PARENT;
-                r.control = Control { mu_rad_s: 0.0, phi_rad: 0.0 };
+                r.control = Control {
+                    mu_rad_s: 0.0,
+                    phi_rad: 0.0,
+                };
                 r.goal_entry_s = None;
                 root = r;
             }
         }
     }
-    ChainedTrees { legs, failed_leg: None }
+    ChainedTrees {
+        legs,
+        failed_leg: None,
+    }
 }

@@ -8,7 +8,9 @@
 //! one-line physics functions of the model layer (eqs. (4), (8), (9)).
 
 use solar_uav_model::battery::{battery_net_power_w, battery_step};
-use solar_uav_model::harvest::{cloud_attenuation_factor, cosine_of_incidence, panel_normal_enu, solar_power_w, CloudLayer};
+use solar_uav_model::harvest::{
+    cloud_attenuation_factor, cosine_of_incidence, panel_normal_enu, solar_power_w, CloudLayer,
+};
 use solar_uav_model::kinematics::{propagate_rk4, State};
 use solar_uav_model::power::{motor_power_w, Airframe, NegativeThrustPolicy};
 use solar_uav_world::height_field::HeightField;
@@ -71,7 +73,11 @@ pub struct Violation {
 
 impl std::fmt::Display for Violation {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "t = {:.1} s: {} {}", self.t_s, self.constraint, self.message)
+        write!(
+            f,
+            "t = {:.1} s: {} {}",
+            self.t_s, self.constraint, self.message
+        )
     }
 }
 
@@ -97,10 +103,13 @@ pub struct ValidationReport {
 }
 
 /// Brute-force Euclidean distance [m] from `(x, y, z)` to the bilinear surface,
-/// or a lower bound on it when the point is more than `d_s` above every
-/// surface point within `d_s` horizontally (then it is certainly clear).
+/// or a lower bound on it that is at least `d_s` when the point is that far
+/// above every surface point within `d_s` horizontally (then the distance is
+/// certainly at least `d_s`, and the search is skipped).
 pub fn terrain_distance_m(terrain: &HeightField, x: f64, y: f64, z: f64, d_s: f64) -> f64 {
-    let Some(ground) = terrain.height_at_m(x, y) else { return f64::NEG_INFINITY };
+    let Some(ground) = terrain.height_at_m(x, y) else {
+        return f64::NEG_INFINITY;
+    };
     if z < ground {
         return -(ground - z);
     }
@@ -121,7 +130,7 @@ pub fn terrain_distance_m(terrain: &HeightField, x: f64, y: f64, z: f64, d_s: f6
         return z - top;
     }
     let step = brute_force_step_m(terrain);
-    let search = (z - ground).min(d_s + 4.0 * step).max(step);
+    let search = (z - ground).min(d_s + 8.0 * step).max(step);
     solar_uav_world::clearance::distance_to_surface_brute_force_m(terrain, x, y, z, search, step)
 }
 
@@ -160,20 +169,35 @@ fn solar_and_lit(setup: &ValidationSetup, s: &State, phi: f64, t: f64) -> (f64, 
         return (0.0, false);
     }
     let step = setup.terrain.cell_size_m() / 4.0;
-    let lit = solar_uav_world::shadow::is_lit_brute_force(setup.terrain, s.x_m, s.y_m, s.z_m, az, el, step);
+    let lit = solar_uav_world::shadow::is_lit_brute_force(
+        setup.terrain,
+        s.x_m,
+        s.y_m,
+        s.z_m,
+        az,
+        el,
+        step,
+    );
     if !lit {
         return (0.0, false);
     }
     let sun = [el.cos() * az.sin(), el.cos() * az.cos(), el.sin()];
     let cos = cosine_of_incidence(&panel_normal_enu(s.theta_rad, s.psi_rad, phi), &sun);
     let cloud = cloud_attenuation_factor(s.z_m, setup.clouds.as_ref());
-    (solar_power_w(setup.peak_solar_power_w, true, cos, cloud, el.to_degrees()), true)
+    (
+        solar_power_w(setup.peak_solar_power_w, true, cos, cloud, el.to_degrees()),
+        true,
+    )
 }
 
 /// Checks the tour `segments` from the scenario's initial state. When
 /// `samples` (the planner's `trajectory.csv`) are given, also measures how
 /// far they are from this independent re-simulation at the same instants.
-pub fn validate_tour(setup: &ValidationSetup, segments: &[Segment], samples: &[Sample]) -> ValidationReport {
+pub fn validate_tour(
+    setup: &ValidationSetup,
+    segments: &[Segment],
+    samples: &[Sample],
+) -> ValidationReport {
     let h_max = setup.step_s.clamp(1e-3, 1.0);
     let v = setup.airframe.speed_m_s;
     let mut state = setup.initial;
@@ -193,28 +217,49 @@ pub fn validate_tour(setup: &ValidationSetup, segments: &[Segment], samples: &[S
     };
     let mut sample_idx = 0usize;
     let need_m = setup.safety_distance_m + brute_force_overestimate_m(setup.terrain);
-    let fail = |t: f64, constraint: &'static str, message: String| Some(Violation { t_s: t, constraint, message });
+    let fail = |t: f64, constraint: &'static str, message: String| {
+        Some(Violation {
+            t_s: t,
+            constraint,
+            message,
+        })
+    };
     let mut violation: Option<Violation> = None;
     // (10a) the start: the tour begins at the initial state with E_0 (this is how it is
     // simulated), which must itself be clear of the terrain.
-    let d0 = terrain_distance_m(setup.terrain, state.x_m, state.y_m, state.z_m, setup.safety_distance_m);
+    let d0 = terrain_distance_m(setup.terrain, state.x_m, state.y_m, state.z_m, need_m);
     if d0 < need_m {
-        violation = fail(0.0, "(10a)/(10d)", format!("the initial position is {d0:.1} m from the terrain, below d_s = {} m", setup.safety_distance_m));
+        violation = fail(
+            0.0,
+            "(10a)/(10d)",
+            format!(
+                "the initial position is {d0:.1} m from the terrain, below d_s = {} m",
+                setup.safety_distance_m
+            ),
+        );
     }
-    let compare = |t: f64, s: &State, e: f64, report: &mut ValidationReport, sample_idx: &mut usize| {
-        while *sample_idx < samples.len() && samples[*sample_idx].t_s < t - 1e-6 {
-            *sample_idx += 1;
-        }
-        if let Some(row) = samples.get(*sample_idx) {
-            if (row.t_s - t).abs() <= 1e-6 {
-                let dp = ((row.state.x_m - s.x_m).powi(2) + (row.state.y_m - s.y_m).powi(2) + (row.state.z_m - s.z_m).powi(2)).sqrt();
-                report.max_position_difference_m = report.max_position_difference_m.max(dp);
-                report.max_energy_difference_wh = report.max_energy_difference_wh.max((row.energy_wh - e).abs());
+    let compare =
+        |t: f64, s: &State, e: f64, report: &mut ValidationReport, sample_idx: &mut usize| {
+            while *sample_idx < samples.len() && samples[*sample_idx].t_s < t - 1e-6 {
+                *sample_idx += 1;
             }
-        }
-    };
+            if let Some(row) = samples.get(*sample_idx) {
+                if (row.t_s - t).abs() <= 1e-6 {
+                    let dp = ((row.state.x_m - s.x_m).powi(2)
+                        + (row.state.y_m - s.y_m).powi(2)
+                        + (row.state.z_m - s.z_m).powi(2))
+                    .sqrt();
+                    report.max_position_difference_m = report.max_position_difference_m.max(dp);
+                    report.max_energy_difference_wh = report
+                        .max_energy_difference_wh
+                        .max((row.energy_wh - e).abs());
+                }
+            }
+        };
     compare(0.0, &state, energy, &mut report, &mut sample_idx);
-    while next_goal < setup.goals.len() && setup.goals[next_goal].contains_point(state.x_m, state.y_m, state.z_m) {
+    while next_goal < setup.goals.len()
+        && setup.goals[next_goal].contains_point(state.x_m, state.y_m, state.z_m)
+    {
         entries.push(0.0);
         next_goal += 1;
     }
@@ -223,7 +268,10 @@ pub fn validate_tour(setup: &ValidationSetup, segments: &[Segment], samples: &[S
             break;
         }
         let c = seg.control;
-        if !(c.mu_rad_s.abs() <= setup.mu_max_rad_s * (1.0 + 1e-9) && c.phi_rad.abs() <= setup.phi_max_rad * (1.0 + 1e-9)) || !(seg.duration_s > 0.0) {
+        if !(c.mu_rad_s.abs() <= setup.mu_max_rad_s * (1.0 + 1e-9)
+            && c.phi_rad.abs() <= setup.phi_max_rad * (1.0 + 1e-9))
+            || !(seg.duration_s > 0.0)
+        {
             violation = fail(t, "(controls)", format!("segment {i}: μ = {} rad/s, φ = {} rad, duration {} s outside |μ| ≤ U_max, |φ| ≤ Φ_max, duration > 0", c.mu_rad_s, c.phi_rad, seg.duration_s));
             break;
         }
@@ -233,7 +281,12 @@ pub fn validate_tour(setup: &ValidationSetup, segments: &[Segment], samples: &[S
             let mid = propagate_rk4(&state, &c, v, 0.5 * h, 2);
             let p_m = motor_power_w(&setup.airframe, mid.theta_rad, setup.negative_thrust);
             let (p_s, _) = solar_and_lit(setup, &mid, c.phi_rad, t + 0.5 * h);
-            let step = battery_step(energy, battery_net_power_w(p_s, p_m, setup.static_power_w), h, setup.e_max_wh);
+            let step = battery_step(
+                energy,
+                battery_net_power_w(p_s, p_m, setup.static_power_w),
+                h,
+                setup.e_max_wh,
+            );
             energy = step.energy_wh;
             state = propagate_rk4(&state, &c, v, h, 4);
             t += h;
@@ -241,22 +294,45 @@ pub fn validate_tour(setup: &ValidationSetup, segments: &[Segment], samples: &[S
             compare(t, &state, energy, &mut report, &mut sample_idx);
             report.min_energy_wh = report.min_energy_wh.min(energy);
             if energy <= setup.reserve_wh {
-                violation = fail(t, "(10e)", format!("energy {energy:.4} Wh is not above {} Wh", setup.reserve_wh));
+                violation = fail(
+                    t,
+                    "(10e)",
+                    format!("energy {energy:.4} Wh is not above {} Wh", setup.reserve_wh),
+                );
                 break 'segments;
             }
             if energy > setup.e_max_wh + 1e-9 {
-                violation = fail(t, "(E ≤ E_max)", format!("energy {energy:.4} Wh above E_max = {} Wh", setup.e_max_wh));
+                violation = fail(
+                    t,
+                    "(E ≤ E_max)",
+                    format!("energy {energy:.4} Wh above E_max = {} Wh", setup.e_max_wh),
+                );
                 break 'segments;
             }
             if state.theta_rad.abs() > setup.theta_max_rad + 1e-9 {
-                violation = fail(t, "(|θ| ≤ θ_max)", format!("θ = {:.3}° beyond ±{:.3}°", state.theta_rad.to_degrees(), setup.theta_max_rad.to_degrees()));
+                violation = fail(
+                    t,
+                    "(|θ| ≤ θ_max)",
+                    format!(
+                        "θ = {:.3}° beyond ±{:.3}°",
+                        state.theta_rad.to_degrees(),
+                        setup.theta_max_rad.to_degrees()
+                    ),
+                );
                 break 'segments;
             }
             if state.z_m > setup.ceiling_m + 1e-6 {
-                violation = fail(t, "(X)", format!("altitude {:.2} m above the ceiling of the flight space, {} m", state.z_m, setup.ceiling_m));
+                violation = fail(
+                    t,
+                    "(X)",
+                    format!(
+                        "altitude {:.2} m above the ceiling of the flight space, {} m",
+                        state.z_m, setup.ceiling_m
+                    ),
+                );
                 break 'segments;
             }
-            let d = terrain_distance_m(setup.terrain, state.x_m, state.y_m, state.z_m, setup.safety_distance_m);
+            let d = terrain_distance_m(setup.terrain, state.x_m, state.y_m, state.z_m, need_m);
             report.min_clearance_m = report.min_clearance_m.min(d);
             if d < need_m {
                 violation = fail(
@@ -273,7 +349,9 @@ pub fn validate_tour(setup: &ValidationSetup, segments: &[Segment], samples: &[S
                 );
                 break 'segments;
             }
-            while next_goal < setup.goals.len() && setup.goals[next_goal].contains_point(state.x_m, state.y_m, state.z_m) {
+            while next_goal < setup.goals.len()
+                && setup.goals[next_goal].contains_point(state.x_m, state.y_m, state.z_m)
+            {
                 entries.push(t);
                 next_goal += 1;
             }
@@ -281,11 +359,52 @@ pub fn validate_tour(setup: &ValidationSetup, segments: &[Segment], samples: &[S
     }
     if violation.is_none() && next_goal < setup.goals.len() {
         let name = setup.goal_names.get(next_goal).cloned().unwrap_or_default();
-        let constraint = if next_goal + 1 == setup.goals.len() { "(10b)" } else { "(10c)" };
+        let constraint = if next_goal + 1 == setup.goals.len() {
+            "(10b)"
+        } else {
+            "(10c)"
+        };
         violation = fail(t, constraint, format!("the tour ends without entering the neighbourhood of {name} (goal {} of {} in order)", next_goal + 1, setup.goals.len()));
     }
     report.violation = violation;
     report.goal_entries_s = entries;
     report.final_energy_wh = energy;
     report
+}
+
+/// Distance to the terrain [m] for reports (`trajectory.csv`'s `clearance_m`),
+/// exact to the brute-force search's error when below `cap_m`, else `cap_m`
+/// (meaning "at least"). Below the ground: minus the depth.
+pub fn clearance_for_report_m(terrain: &HeightField, x: f64, y: f64, z: f64, cap_m: f64) -> f64 {
+    let Some(ground) = terrain.height_at_m(x, y) else {
+        return f64::NAN;
+    };
+    if z < ground {
+        return z - ground;
+    }
+    // Highest node within cap_m (plus a cell) horizontally bounds the surface there.
+    let c = terrain.cell_size_m();
+    let col0 = (((x - cap_m - terrain.x0_m()) / c).floor().max(0.0)) as usize;
+    let row0 = (((y - cap_m - terrain.y0_m()) / c).floor().max(0.0)) as usize;
+    let col1 = ((((x + cap_m - terrain.x0_m()) / c).ceil()) as usize).min(terrain.ncols() - 1);
+    let row1 = ((((y + cap_m - terrain.y0_m()) / c).ceil()) as usize).min(terrain.nrows() - 1);
+    let mut top = f64::NEG_INFINITY;
+    for r in row0..=row1 {
+        for k in col0..=col1 {
+            top = top.max(terrain.node_height_m(k, r));
+        }
+    }
+    if z - top >= cap_m {
+        return cap_m;
+    }
+    let radius = (z - ground).min(cap_m);
+    solar_uav_world::clearance::distance_to_surface_brute_force_m(
+        terrain,
+        x,
+        y,
+        z,
+        radius,
+        (c / 5.0).min(radius.max(0.5)),
+    )
+    .min(cap_m)
 }

@@ -9,7 +9,9 @@ use solar_uav_model::sun::SunTrack;
 use solar_uav_plan::flight::{fly_edge, EdgeStart, EdgeViolation, Environment, FlightModel};
 use solar_uav_plan::planner::{MissionProblem, NeighbourhoodGoal, Outcome};
 use solar_uav_plan::tour::replay_tour;
-use solar_uav_plan::trees::{near_radius_m, reachable, suitable_inputs, GoalRegion, SampleBox, TreeSettings};
+use solar_uav_plan::trees::{
+    near_radius_m, reachable, suitable_inputs, GoalRegion, SampleBox, TreeSettings,
+};
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 
 /// Flat ground at 0 m (clear above 107.5 m); a wall x ∈ [5000, 5200], |y| ≤ 1000, clear only
@@ -67,7 +69,14 @@ fn settings(k: u64) -> TreeSettings {
         seed: 3,
         goal_bias: 0.1,
         energy_floor_wh: 0.2,
-        sample_box: SampleBox { x_min_m: -2000.0, x_max_m: 12_000.0, y_min_m: -6000.0, y_max_m: 6000.0, z_min_m: 300.0, z_max_m: 1500.0 },
+        sample_box: SampleBox {
+            x_min_m: -2000.0,
+            x_max_m: 12_000.0,
+            y_min_m: -6000.0,
+            y_max_m: 6000.0,
+            z_min_m: 300.0,
+            z_max_m: 1500.0,
+        },
         horizon_s: 5.0 * 3600.0,
         suitable_tolerance_m: 100.0,
         suitable_candidates: 3,
@@ -78,17 +87,25 @@ fn settings(k: u64) -> TreeSettings {
         near_radius_max_m: 800.0,
         rewire_subtree_limit: 256,
         min_improvement_wh: 1e-6,
-        goal_energy_tie_wh: 0.2,
         shorten_position_tolerance_m: 400.0,
         shorten_heading_tolerance_rad: 10f64.to_radians(),
     }
 }
 
 fn level(x: f64, y: f64, z: f64, psi: f64) -> State {
-    State { x_m: x, y_m: y, z_m: z, theta_rad: 0.0, psi_rad: psi }
+    State {
+        x_m: x,
+        y_m: y,
+        z_m: z,
+        theta_rad: 0.0,
+        psi_rad: psi,
+    }
 }
 
-const LEVEL: Control = Control { mu_rad_s: 0.0, phi_rad: 0.0 };
+const LEVEL: Control = Control {
+    mu_rad_s: 0.0,
+    phi_rad: 0.0,
+};
 
 #[test]
 fn steer_level_flight_in_the_sun_golden() {
@@ -96,11 +113,19 @@ fn steer_level_flight_in_the_sun_golden() {
     // P_s ≈ 122.005 · 0.982 = 119.8 W against 48.59 W consumed: over 120 s the battery gains
     // about (119.8 − 48.59) · 120 / 3600 = 2.37 Wh (the sun moves a little: 2 % tolerance).
     let m = model();
-    let start = EdgeStart { state: level(0.0, 0.0, 1000.0, 0.0), energy_wh: 10.0, t_s: 0.0 };
+    let start = EdgeStart {
+        state: level(0.0, 0.0, 1000.0, 0.0),
+        energy_wh: 10.0,
+        t_s: 0.0,
+    };
     let e = fly_edge(&m, &TestWorld, &start, &LEVEL, 120.0, 0.0, None);
     assert!(e.violation.is_none());
     assert!((e.end.x_m - 1800.0).abs() < 1e-9);
-    assert!((e.totals.consumed_wh - 48.5945 * 120.0 / 3600.0).abs() < 1e-6, "{:?}", e.totals);
+    assert!(
+        (e.totals.consumed_wh - 48.5945 * 120.0 / 3600.0).abs() < 1e-6,
+        "{:?}",
+        e.totals
+    );
     let gain = e.energy_wh - 10.0;
     assert!((gain - 2.37).abs() < 0.05, "Gain = {gain}");
     assert_eq!(e.totals.shadow_s, 0.0);
@@ -110,7 +135,11 @@ fn steer_level_flight_in_the_sun_golden() {
 fn gain_in_shadow_is_pure_consumption() {
     // West of x = 0 the test world is in shadow: Gain = −48.5945 W · 120 s = −1.61982 Wh.
     let m = model();
-    let start = EdgeStart { state: level(-5000.0, 0.0, 1000.0, 0.0), energy_wh: 10.0, t_s: 0.0 };
+    let start = EdgeStart {
+        state: level(-5000.0, 0.0, 1000.0, 0.0),
+        energy_wh: 10.0,
+        t_s: 0.0,
+    };
     let e = fly_edge(&m, &TestWorld, &start, &LEVEL, 120.0, 0.0, None);
     assert!((e.energy_wh - (10.0 - 1.619_82)).abs() < 1e-5);
     assert_eq!(e.totals.shadow_s, 120.0);
@@ -122,7 +151,11 @@ fn collision_free_checks_the_whole_arc_not_only_its_ends() {
     // From x = 4000 east at 1000 m: both ends (x = 4000 and 5800) are clear, the wall at
     // x ∈ [5000, 5200] is crossed in between.
     let m = model();
-    let start = EdgeStart { state: level(4000.0, 0.0, 1000.0, 0.0), energy_wh: 10.0, t_s: 0.0 };
+    let start = EdgeStart {
+        state: level(4000.0, 0.0, 1000.0, 0.0),
+        energy_wh: 10.0,
+        t_s: 0.0,
+    };
     let e = fly_edge(&m, &TestWorld, &start, &LEVEL, 120.0, 0.0, None);
     let arc_end = propagate_exact(&start.state, &LEVEL, 15.0, 120.0);
     assert!(TestWorld.is_clear(arc_end.x_m, 0.0, 1000.0) && (arc_end.x_m - 5800.0).abs() < 1e-9);
@@ -135,9 +168,17 @@ fn collision_free_checks_the_whole_arc_not_only_its_ends() {
 #[test]
 fn energy_floor_is_enforced_inside_the_edge() {
     let m = model();
-    let start = EdgeStart { state: level(-5000.0, 0.0, 1000.0, 0.0), energy_wh: 0.5, t_s: 0.0 };
+    let start = EdgeStart {
+        state: level(-5000.0, 0.0, 1000.0, 0.0),
+        energy_wh: 0.5,
+        t_s: 0.0,
+    };
     let e = fly_edge(&m, &TestWorld, &start, &LEVEL, 120.0, 0.2, None);
-    assert!(matches!(e.violation, Some(EdgeViolation::Energy { .. })), "{:?}", e.violation);
+    assert!(
+        matches!(e.violation, Some(EdgeViolation::Energy { .. })),
+        "{:?}",
+        e.violation
+    );
 }
 
 #[test]
@@ -145,10 +186,29 @@ fn pitch_bound_refuses_controls_that_leave_it() {
     let m = model();
     let mut s = level(0.0, 0.0, 1000.0, 0.0);
     s.theta_rad = 9.5f64.to_radians();
-    let up = Control { mu_rad_s: 1f64.to_radians() / 60.0, phi_rad: 0.0 };
-    let e = fly_edge(&m, &TestWorld, &EdgeStart { state: s, energy_wh: 10.0, t_s: 0.0 }, &up, 120.0, 0.0, None);
+    let up = Control {
+        mu_rad_s: 1f64.to_radians() / 60.0,
+        phi_rad: 0.0,
+    };
+    let e = fly_edge(
+        &m,
+        &TestWorld,
+        &EdgeStart {
+            state: s,
+            energy_wh: 10.0,
+            t_s: 0.0,
+        },
+        &up,
+        120.0,
+        0.0,
+        None,
+    );
     assert_eq!(e.violation, Some(EdgeViolation::PitchBound));
-    assert!(suitable_inputs(&m, &settings(10), &s, [5000.0, 0.0, 5000.0]).iter().all(|c| c.mu_rad_s <= 0.5f64.to_radians() / 60.0 + 1e-15));
+    assert!(
+        suitable_inputs(&m, &settings(10), &s, [5000.0, 0.0, 5000.0])
+            .iter()
+            .all(|c| c.mu_rad_s <= 0.5f64.to_radians() / 60.0 + 1e-15)
+    );
 }
 
 #[test]
@@ -177,7 +237,10 @@ fn reachable_finds_the_control_that_was_flown_and_refuses_far_targets() {
     for &c in &m.controls {
         let target = propagate_exact(&s, &c, 15.0, 120.0);
         let (found, reached) = reachable(&m, &st, &s, &target).expect("a flown edge is reachable");
-        assert!((reached.x_m - target.x_m).abs() < 1e-6 && (reached.y_m - target.y_m).abs() < 1e-6, "{c:?} → {found:?}");
+        assert!(
+            (reached.x_m - target.x_m).abs() < 1e-6 && (reached.y_m - target.y_m).abs() < 1e-6,
+            "{c:?} → {found:?}"
+        );
     }
     let far = level(5000.0, 0.0, 1000.0, 0.3);
     assert!(reachable(&m, &st, &s, &far).is_none());
@@ -186,14 +249,27 @@ fn reachable_finds_the_control_that_was_flown_and_refuses_far_targets() {
 #[test]
 fn near_radius_shrinks_with_the_tree() {
     let st = settings(10);
-    let r: Vec<f64> = [10usize, 100, 1000, 10_000, 100_000].iter().map(|&n| near_radius_m(&st, n)).collect();
-    assert!(r.windows(2).all(|w| w[1] < w[0] || w[0] == st.near_radius_max_m), "{r:?}");
+    let r: Vec<f64> = [10usize, 100, 1000, 10_000, 100_000]
+        .iter()
+        .map(|&n| near_radius_m(&st, n))
+        .collect();
+    assert!(
+        r.windows(2)
+            .all(|w| w[1] < w[0] || w[0] == st.near_radius_max_m),
+        "{r:?}"
+    );
     // γ (ln n / n)^(1/3) at n = 10 000: 3000 · (9.2103 / 10 000)^(1/3) = 3000 · 0.09730 = 291.9 m.
     assert!((r[3] - 291.9).abs() < 0.5, "{}", r[3]);
 }
 
 fn cylinder(x: f64, y: f64, z: f64) -> NeighbourhoodGoal {
-    NeighbourhoodGoal(Neighbourhood { site_m: [x, y, z], shape: NeighbourhoodShape::Cylinder { radius_m: 1000.0, height_m: 500.0 } })
+    NeighbourhoodGoal(Neighbourhood {
+        site_m: [x, y, z],
+        shape: NeighbourhoodShape::Cylinder {
+            radius_m: 1000.0,
+            height_m: 500.0,
+        },
+    })
 }
 
 fn problem<'a>(m: &'a FlightModel, goals: &'a [NeighbourhoodGoal], k: u64) -> MissionProblem<'a> {
@@ -202,21 +278,39 @@ fn problem<'a>(m: &'a FlightModel, goals: &'a [NeighbourhoodGoal], k: u64) -> Mi
         env: &TestWorld,
         goals: goals.iter().map(|g| g as &dyn GoalRegion).collect(),
         settings: settings(k),
-        initial: EdgeStart { state: level(0.0, 0.0, 800.0, 0.0), energy_wh: 10.0, t_s: 0.0 },
+        initial: EdgeStart {
+            state: level(0.0, 0.0, 800.0, 0.0),
+            energy_wh: 10.0,
+            t_s: 0.0,
+        },
     }
 }
 
 #[test]
 fn three_algorithms_find_tours_that_replay_exactly() {
     let m = model();
-    let goals = [cylinder(9000.0, 3000.0, 600.0), cylinder(3000.0, -4000.0, 500.0), cylinder(0.0, 0.0, 800.0)];
+    let goals = [
+        cylinder(9000.0, 3000.0, 600.0),
+        cylinder(3000.0, -4000.0, 500.0),
+        cylinder(0.0, 0.0, 800.0),
+    ];
     let p = problem(&m, &goals, 1500);
     let runs = p.run_all();
     let mut completions = Vec::new();
     for run in [&runs.rrt, &runs.rrt_star, &runs.shortened] {
-        let Outcome::Feasible(t) = &run.outcome else { panic!("infeasible: {:?}", run.outcome) };
+        let Outcome::Feasible(t) = &run.outcome else {
+            panic!("infeasible: {:?}", run.outcome)
+        };
         // Update / replay: the control sequence flown again gives the same figures.
-        let again = replay_tour(&m, &TestWorld, &p.goals, 0, &p.initial, &t.segments, p.settings.energy_floor_wh);
+        let again = replay_tour(
+            &m,
+            &TestWorld,
+            &p.goals,
+            0,
+            &p.initial,
+            &t.segments,
+            p.settings.energy_floor_wh,
+        );
         assert_eq!(again.completion_s, t.replay.completion_s);
         assert_eq!(again.end, t.replay.end);
         assert!(again.violation.is_none());
@@ -225,7 +319,10 @@ fn three_algorithms_find_tours_that_replay_exactly() {
         assert!(again.min_energy_wh > p.settings.energy_floor_wh);
         completions.push(t.completion_s());
     }
-    assert!(completions[2] <= completions[1], "Algorithm 3 never lengthens: {completions:?}");
+    assert!(
+        completions[2] <= completions[1],
+        "Algorithm 3 never lengthens: {completions:?}"
+    );
 }
 
 #[test]
@@ -234,10 +331,17 @@ fn same_seed_gives_identical_tours() {
     let goals = [cylinder(6000.0, 2000.0, 600.0), cylinder(0.0, 0.0, 800.0)];
     let a = problem(&m, &goals, 600).run_all();
     let b = problem(&m, &goals, 600).run_all();
-    for (x, y) in [(&a.rrt, &b.rrt), (&a.rrt_star, &b.rrt_star), (&a.shortened, &b.shortened)] {
+    for (x, y) in [
+        (&a.rrt, &b.rrt),
+        (&a.rrt_star, &b.rrt_star),
+        (&a.shortened, &b.shortened),
+    ] {
         match (&x.outcome, &y.outcome) {
             (Outcome::Feasible(p), Outcome::Feasible(q)) => assert_eq!(p.segments, q.segments),
-            (Outcome::Infeasible { failed_leg: i, .. }, Outcome::Infeasible { failed_leg: j, .. }) => assert_eq!(i, j),
+            (
+                Outcome::Infeasible { failed_leg: i, .. },
+                Outcome::Infeasible { failed_leg: j, .. },
+            ) => assert_eq!(i, j),
             _ => panic!("outcomes differ"),
         }
     }
@@ -249,10 +353,18 @@ fn too_little_initial_energy_is_reported_infeasible_with_the_failing_leg() {
     // A goal far west, in the shadow: 0.5 Wh cannot get there.
     let goals = [cylinder(-1900.0, 0.0, 800.0), cylinder(0.0, 0.0, 800.0)];
     let mut p = problem(&m, &goals, 300);
-    p.initial = EdgeStart { state: level(-500.0, 0.0, 800.0, std::f64::consts::PI), energy_wh: 0.5, t_s: 0.0 };
+    p.initial = EdgeStart {
+        state: level(-500.0, 0.0, 800.0, std::f64::consts::PI),
+        energy_wh: 0.5,
+        t_s: 0.0,
+    };
     let (run, _) = p.run_trees(solar_uav_plan::trees::Algorithm::Rrt);
     match run.outcome {
-        Outcome::Infeasible { failed_leg, best_energy_wh, .. } => {
+        Outcome::Infeasible {
+            failed_leg,
+            best_energy_wh,
+            ..
+        } => {
             assert_eq!(failed_leg, 0);
             assert!(best_energy_wh <= 0.5 + 1e-9);
         }
@@ -266,8 +378,26 @@ fn motor_power_is_what_steer_consumes_on_a_climb() {
     let m = model();
     let mut s = level(0.0, 0.0, 1000.0, 0.0);
     s.theta_rad = 2f64.to_radians();
-    let e = fly_edge(&m, &TestWorld, &EdgeStart { state: s, energy_wh: 10.0, t_s: 0.0 }, &LEVEL, 120.0, 0.0, None);
-    let want = (motor_power_w(&airframe(), 2f64.to_radians(), NegativeThrustPolicy::FloorAtZero) + 3.9) * 120.0 / 3600.0;
+    let e = fly_edge(
+        &m,
+        &TestWorld,
+        &EdgeStart {
+            state: s,
+            energy_wh: 10.0,
+            t_s: 0.0,
+        },
+        &LEVEL,
+        120.0,
+        0.0,
+        None,
+    );
+    let want = (motor_power_w(
+        &airframe(),
+        2f64.to_radians(),
+        NegativeThrustPolicy::FloorAtZero,
+    ) + 3.9)
+        * 120.0
+        / 3600.0;
     assert!((e.totals.consumed_wh - want).abs() < 1e-9);
     assert!((want - 68.7097 * 120.0 / 3600.0).abs() < 1e-4);
 }
@@ -276,17 +406,52 @@ fn motor_power_is_what_steer_consumes_on_a_climb() {
 #[ignore = "diagnostic print"]
 fn print_runs() {
     let m = model();
-    let goals = [cylinder(9000.0, 3000.0, 600.0), cylinder(3000.0, -4000.0, 500.0), cylinder(0.0, 0.0, 800.0)];
+    let goals = [
+        cylinder(9000.0, 3000.0, 600.0),
+        cylinder(3000.0, -4000.0, 500.0),
+        cylinder(0.0, 0.0, 800.0),
+    ];
     for seed in 1..=5 {
         let mut p = problem(&m, &goals, 1500);
         p.settings.seed = seed;
         let (a, _) = p.run_trees(solar_uav_plan::trees::Algorithm::Rrt);
         let (b, trees) = p.run_trees(solar_uav_plan::trees::Algorithm::EnergyRrtStar);
         let runs = p.run_all();
-        let f = |o: &Outcome| match o { Outcome::Feasible(t) => format!("{:.0}s {:.2}Wh", t.completion_s(), t.residual_energy_wh()), _ => "inf".into() };
-        let same = match (&a.outcome, &b.outcome) { (Outcome::Feasible(x), Outcome::Feasible(y)) => x.segments == y.segments, _ => false };
-        println!("same segments: {same}; root energies {:?}", trees.legs.iter().map(|l| (l.tree.vertices[0].energy_wh, l.goal_vertex, l.tree.vertices.len())).collect::<Vec<_>>());
-        let stats: Vec<_> = trees.legs.iter().map(|l| (l.parent_improvements, l.rewires, l.rewires_refused)).collect();
-        println!("seed {seed}: rrt {} | star {} | short {} | {:?} t {:.2}/{:.2}", f(&a.outcome), f(&b.outcome), f(&runs.shortened.outcome), stats, a.planning_time_s, b.planning_time_s);
+        let f = |o: &Outcome| match o {
+            Outcome::Feasible(t) => {
+                format!("{:.0}s {:.2}Wh", t.completion_s(), t.residual_energy_wh())
+            }
+            _ => "inf".into(),
+        };
+        let same = match (&a.outcome, &b.outcome) {
+            (Outcome::Feasible(x), Outcome::Feasible(y)) => x.segments == y.segments,
+            _ => false,
+        };
+        println!(
+            "same segments: {same}; root energies {:?}",
+            trees
+                .legs
+                .iter()
+                .map(|l| (
+                    l.tree.vertices[0].energy_wh,
+                    l.goal_vertex,
+                    l.tree.vertices.len()
+                ))
+                .collect::<Vec<_>>()
+        );
+        let stats: Vec<_> = trees
+            .legs
+            .iter()
+            .map(|l| (l.parent_improvements, l.rewires, l.rewires_refused))
+            .collect();
+        println!(
+            "seed {seed}: rrt {} | star {} | short {} | {:?} t {:.2}/{:.2}",
+            f(&a.outcome),
+            f(&b.outcome),
+            f(&runs.shortened.outcome),
+            stats,
+            a.planning_time_s,
+            b.planning_time_s
+        );
     }
 }

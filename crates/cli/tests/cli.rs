@@ -1,0 +1,381 @@
+//! The `solar-uav` binary as a user meets it: its commands, outputs, exit codes
+//! and error messages.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_solar-uav"))
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("the binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("solar-uav-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn scenario_prints_the_built_in_scenario_which_parses_back() {
+    let o = run(&["scenario"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("longitude_deg = 151.21"));
+    let d = scratch("scenario");
+    let f = d.join("s.toml");
+    std::fs::write(&f, &text).unwrap();
+    let again = run(&["scenario", f.to_str().unwrap()]);
+    assert!(again.status.success(), "{}", stderr(&again));
+    assert_eq!(stdout(&again), text);
+}
+
+#[test]
+fn sun_json_has_exactly_the_documented_keys_and_pvlib_values() {
+    let o = run(&[
+        "sun",
+        "--lat",
+        "-33.87",
+        "--lon",
+        "151.21",
+        "--time",
+        "2021-01-01T13:00:00+11:00",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    keys.sort();
+    assert_eq!(
+        keys,
+        [
+            "apparent_elevation_deg",
+            "azimuth_deg",
+            "elevation_deg",
+            "sunrise",
+            "sunset"
+        ]
+    );
+    assert!((v["azimuth_deg"].as_f64().unwrap() - 358.334).abs() < 0.001);
+    assert!((v["elevation_deg"].as_f64().unwrap() - 79.12).abs() < 0.005);
+    assert!(v["apparent_elevation_deg"].as_f64().unwrap() > v["elevation_deg"].as_f64().unwrap());
+    assert_eq!(v["sunrise"], "2021-01-01T05:47:40+11:00");
+    assert_eq!(v["sunset"], "2021-01-01T20:09:25+11:00");
+}
+
+#[test]
+fn sun_text_output_and_polar_night() {
+    let o = run(&[
+        "sun",
+        "--lat",
+        "80",
+        "--lon",
+        "0",
+        "--time",
+        "2021-01-01T12:00:00+00:00",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = stdout(&o);
+    assert!(
+        t.contains("azimuth_deg") && t.contains("stays down all day"),
+        "{t}"
+    );
+    let j = run(&[
+        "sun",
+        "--lat",
+        "80",
+        "--lon",
+        "0",
+        "--time",
+        "2021-01-01T12:00:00+00:00",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&j.stdout).unwrap();
+    assert!(v["sunrise"].is_null() && v["sunset"].is_null());
+}
+
+#[test]
+fn sun_refuses_bad_flags_with_exit_code_2() {
+    for (args, needle) in [
+        (
+            vec![
+                "sun",
+                "--lat",
+                "95",
+                "--lon",
+                "0",
+                "--time",
+                "2021-01-01T12:00:00Z",
+            ],
+            "--lat 95",
+        ),
+        (
+            vec![
+                "sun",
+                "--lat",
+                "0",
+                "--lon",
+                "200",
+                "--time",
+                "2021-01-01T12:00:00Z",
+            ],
+            "--lon 200",
+        ),
+        (
+            vec!["sun", "--lat", "0", "--lon", "0", "--time", "yesterday"],
+            "--time \"yesterday\"",
+        ),
+        (
+            vec![
+                "sun",
+                "--lat",
+                "NaN",
+                "--lon",
+                "0",
+                "--time",
+                "2021-01-01T12:00:00Z",
+            ],
+            "--lat NaN",
+        ),
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let e = stderr(&o);
+        assert!(
+            e.contains(needle) && e.lines().count() == 1,
+            "{args:?}: {e}"
+        );
+    }
+}
+
+#[test]
+fn terrain_writes_an_esri_grid_in_the_local_frame() {
+    let d = scratch("terrain");
+    let f = d.join("t.asc");
+    let o = run(&["terrain", "--out", f.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&f).unwrap();
+    let header: Vec<&str> = text.lines().take(6).collect();
+    assert_eq!(
+        header,
+        [
+            "ncols 801",
+            "nrows 601",
+            "xllcorner -25",
+            "yllcorner -25",
+            "cellsize 50",
+            "NODATA_value -9999"
+        ]
+    );
+    let field = solar_uav_world::esri_ascii::read_esri_ascii(text.as_bytes()).unwrap();
+    let built =
+        solar_uav_mission::world::load_terrain(&solar_uav_mission::Scenario::paper(), "<built-in>")
+            .unwrap();
+    for (x, y) in [
+        (0.0, 0.0),
+        (12_990.0, 22_500.0),
+        (20_000.0, 15_000.0),
+        (40_000.0, 30_000.0),
+    ] {
+        let (a, b) = (
+            field.height_at_m(x, y).unwrap(),
+            built.height_at_m(x, y).unwrap(),
+        );
+        assert!((a - b).abs() < 1e-3, "({x}, {y}): {a} vs {b}");
+    }
+    assert!(!d.read_dir().unwrap().any(|e| e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .ends_with(".tmp")));
+}
+
+fn write_scenario(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
+    let text = stdout(&run(&["scenario"]));
+    let f = dir.join("s.toml");
+    std::fs::write(&f, edit(text)).unwrap();
+    f
+}
+
+#[test]
+fn malformed_scenarios_exit_2_with_one_line_naming_the_field() {
+    let d = scratch("malformed");
+    let cases: Vec<(Box<dyn Fn(String) -> String>, &str)> = vec![
+        (
+            Box::new(|t: String| t.replace("weight_n = 25.0  # W, N\n", "")),
+            "weight_n",
+        ),
+        (
+            Box::new(|t: String| t.replace("weight_n = 25.0", "weight_n = \"heavy\"")),
+            "aircraft.weight_n",
+        ),
+        (
+            Box::new(|t: String| t.replace("speed_m_s = 15.0", "speed_m_s = nan")),
+            "aircraft.speed_m_s = NaN",
+        ),
+        (
+            Box::new(|t: String| t.replace("weight_n = 25.0", "weight_n = -25.0")),
+            "aircraft.weight_n = -25",
+        ),
+        (
+            Box::new(|t: String| t.replace("latitude_deg = -33.87", "latitude_deg = 95.0")),
+            "place.latitude_deg = 95",
+        ),
+        (
+            Box::new(|t: String| t.replacen("x_m = 12990.0", "x_m = 99000.0", 1)),
+            "inside the terrain",
+        ),
+        (
+            Box::new(|t: String| t.replacen("y_m = 22500.0\n", "y_m = 22500.0\nz_m = 6000.0\n", 1)),
+            "inside a mountain",
+        ),
+    ];
+    for (edit, needle) in cases {
+        let f = write_scenario(&d, edit);
+        let o = run(&["scenario", f.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{needle}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains(needle) && e.contains("s.toml") && e.lines().count() == 1,
+            "{needle}: {e}"
+        );
+    }
+}
+
+#[test]
+fn a_missing_scenario_file_is_bad_input() {
+    let o = run(&["plan", "/nonexistent/scenario.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("/nonexistent/scenario.toml"));
+}
+
+/// A small, quick variant of the built-in scenario for end-to-end tests:
+/// two sites, no clouds, K = 400.
+fn quick_scenario(dir: &Path) -> PathBuf {
+    write_scenario(dir, |t| {
+        let cut = t.find("[[sites]]").unwrap();
+        let mut s = t[..cut].to_string();
+        s = s
+            .replace("enabled = true", "enabled = false")
+            .replace("k = 5000", "k = 400")
+            .replace("ceiling_m = 7950.0", "ceiling_m = 9500.0");
+        s.push_str("[[sites]]\nname = \"A\"\nx_m = 16000.0\ny_m = 20000.0\nz_m = 7400.0\n\n[[sites]]\nname = \"B\"\nx_m = 24000.0\ny_m = 20000.0\nz_m = 7400.0\n");
+        s
+    })
+}
+
+#[test]
+fn plan_writes_validated_tours_byte_identical_for_the_same_seed() {
+    let d = scratch("plan");
+    let f = quick_scenario(&d);
+    let (a, b) = (d.join("a"), d.join("b"));
+    for out in [&a, &b] {
+        let o = run(&[
+            "plan",
+            f.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--seed",
+            "7",
+        ]);
+        assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+        assert!(stdout(&o).contains("Completion time [h]"));
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "scenario",
+        "place",
+        "initial_state",
+        "neighbourhood",
+        "safety_distance_m",
+        "energy_reserve_wh",
+        "sites",
+        "algorithms",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    for alg in ["rrt", "rrt_star", "shortened"] {
+        let s = &summary["algorithms"][alg];
+        if s["feasible"] != true {
+            continue;
+        }
+        for f in ["controls.csv", "trajectory.csv"] {
+            assert_eq!(
+                std::fs::read(a.join(alg).join(f)).unwrap(),
+                std::fs::read(b.join(alg).join(f)).unwrap(),
+                "{alg}/{f}"
+            );
+        }
+        let traj = std::fs::read_to_string(a.join(alg).join("trajectory.csv")).unwrap();
+        assert!(traj.starts_with("t_s,x_m,y_m,z_m,theta_rad,psi_rad,mu_rad_s,phi_rad,energy_wh,p_solar_w,p_motor_w,lit,clearance_m\n"));
+        let v = run(&["validate", a.join(alg).to_str().unwrap()]);
+        assert!(v.status.success(), "{alg}: {}{}", stdout(&v), stderr(&v));
+        // Energy bookkeeping: residual = E_0 + harvested − consumed − wasted.
+        let r = s["residual_energy_wh"].as_f64().unwrap();
+        let sum = 10.0 + s["energy_harvested_wh"].as_f64().unwrap()
+            - s["energy_consumed_wh"].as_f64().unwrap()
+            - s["energy_wasted_wh"].as_f64().unwrap();
+        assert!((r - sum).abs() < 1e-6, "{alg}: {r} vs {sum}");
+    }
+    assert!(
+        summary["algorithms"]["shortened"]["feasible"] == true,
+        "{summary}"
+    );
+}
+
+#[test]
+fn validate_rejects_a_tour_with_one_control_altered() {
+    let d = scratch("tamper");
+    let f = quick_scenario(&d);
+    let out = d.join("out");
+    let o = run(&[
+        "plan",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--seed",
+        "7",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let controls = out.join("rrt_star").join("controls.csv");
+    let text = std::fs::read_to_string(&controls).unwrap();
+    // Dive: set the pitch rate of the first row far beyond U_max.
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let f1: Vec<&str> = lines[1].split(',').collect();
+    lines[1] = format!("{},{},{},{}", f1[0], f1[1], -0.01, f1[3]);
+    std::fs::write(&controls, lines.join("\n") + "\n").unwrap();
+    let v = run(&["validate", out.join("rrt_star").to_str().unwrap()]);
+    assert_eq!(v.status.code(), Some(1), "{}", stdout(&v));
+    assert!(stdout(&v).contains("INVALID"), "{}", stdout(&v));
+}
+
+#[test]
+fn too_little_initial_energy_reports_infeasibility_cleanly() {
+    let d = scratch("starved");
+    let f = write_scenario(&d, |t| {
+        t.replace("e0_wh = 10.0", "e0_wh = 0.3")
+            .replace("k = 5000", "k = 200")
+    });
+    let out = d.join("out");
+    let o = run(&["plan", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    assert!(stderr(&o).contains("leg 1"), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for alg in ["rrt", "rrt_star", "shortened"] {
+        assert_eq!(summary["algorithms"][alg]["feasible"], false);
+    }
+    assert!(!out.join("rrt").join("controls.csv").exists());
+}

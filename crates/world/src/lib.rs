@@ -1,0 +1,19 @@
+#![warn(missing_docs)]
+//! Layer 2 of solar-uav: the world the UAV flies in.
+//!
+//! Terrain height fields and their readers, the Euclidean clearance of eq. (3),
+//! the terrain shadow (line-of-sight indicator `l` of eq. (4)), and site
+//! neighbourhoods (eq. (2)). Frames and conventions are in `docs/MODEL.md`.
+
+pub mod clearance;
+pub mod error;
+pub mod esri_ascii;
+pub mod height_field;
+pub mod neighbourhood;
+pub mod shadow;
+pub mod synthetic;
+
+pub use clearance::ClearanceMap;
+pub use error::WorldError;
+pub use height_field::HeightField;
+pub use shadow::{LowestLitAltitudeMap, ShadowCache};

@@ -1,0 +1,877 @@
+//! Terrain shadow: the line-of-sight indicator `l` of eq. (4).
+//!
+//! # Lowest lit altitude
+//!
+//! For a sun at azimuth A (clockwise from north) and elevation e > 0, with
+//! `u = (sin A, cos A)` the horizontal unit vector toward the sun, the ray
+//! from `(p, z)` toward the sun is `(p + s u, z + s tan e)`, `s ≥ 0`. It
+//! misses the surface iff `z ≥ L(p)`,
+//!
+//! ```text
+//! L(p) = sup over s ≥ 0 of  h(p + s u) − s tan e
+//! ```
+//!
+//! (s = 0 included: a point below the ground is not lit). Terrain exists only
+//! over the field's node extent; rays leaving it are lit. A sun at or below
+//! the horizon lights nothing. Splitting the ray after one step Δ gives the
+//! exact recurrence
+//!
+//! ```text
+//! L(p) = max( max_{0 ≤ s < Δ} h(p + s u) − s tan e ,  L(p + Δu) − Δ tan e ).
+//! ```
+//!
+//! # Scheme: a sheared lattice of rays
+//!
+//! Let `a` be the grid axis along which u has the larger component (x if
+//! `|sin A| ≥ |cos A|`, else y), `b` the other, `q = u_b/u_a` (|q| ≤ 1). The map
+//! nodes are `(a0 + j c, b0 + (k + j q) c)` for grid columns j and integer
+//! ray indices k: node (j, k) and node (j ± 1, k) lie on the same ray, one
+//! column apart, at horizontal distance `Δ = c √(1 + q²)`. One sweep over
+//! the columns from the sun's side evaluates the recurrence **exactly along
+//! each ray** (no interpolation of upstream values, hence no numerical
+//! diffusion however long the shadow): the first term is sampled at
+//! `⌈4Δ/c⌉` equal steps (≤ c/4, as the brute force), the second is the stored
+//! value of the next node of the same ray. O(cells · Δ/(c/4)) work, no
+//! allocation besides the map (`ncols × (nrows + 10)` `f32` when a = x).
+//! Padding rows beyond the field edges keep every query's four nodes inside
+//! the map; a padding node whose ray never meets the terrain stores the
+//! clamped edge height so that interpolation stays tame.
+//!
+//! A query at p on ray coordinate η (between rays k and k+1) takes the
+//! recurrence once more from the column on the sun's side of its lattice
+//! cell, at along-ray distance δ ≤ Δ:
+//!
+//! ```text
+//! L(p) ≈ max( h(p),  [(1−w) L(k) + w L(k+1)] − δ tan e )
+//! ```
+//!
+//! with h(p) the bilinear surface (exact) and w the fraction of the way
+//! from ray k to ray k+1 (perpendicular spacing ≤ c). Along the ray this is
+//! exact both in a shadow and where the terrain itself is L (so shadow tips
+//! are not smeared); only the across-ray interpolation and the terrain
+//! between p and the sun-side column are approximated. O(1), no allocation.
+//!
+//! # Error
+//!
+//! * Sampling the first term at steps ≤ c/4 misses at most the rise of
+//!   `h(p+su) − s tan e` inside one step: the node values are at most
+//!   `(G + tan e)·c/8` below the true L, G the terrain slope (the brute force
+//!   has the same bound).
+//! * Across rays: L is G-Lipschitz (shift the ray), so interpolating between
+//!   rays ≤ c apart errs by at most `G·c/√2`, only where L has a kink across
+//!   the rays (the side edge of a shadow cast by a crest); where L is
+//!   smooth the error is second order.
+//! * The terrain between p and the sun-side column (< Δ ≤ c√2 away) enters
+//!   only through h(p) and the column's value: a bump there that rises above
+//!   both is missed (its own slope bounds this by G·Δ/2).
+//!
+//! All of these matter only near the shadow boundary `z = L`. The tests
+//! measure the agreement with a brute-force ray march on 100 000 random
+//! points and times (≥ 99.9 %) and check that every disagreement lies within
+//! `G·c/√2 + (G + tan e)·c/8` of the map's L.
+//!
+//! # Time slices
+//!
+//! [`ShadowCache`] keeps one map per time slice (sun direction at the slice's
+//! mid-time), built on first use behind a `OnceLock`, so planners on several
+//! threads share them. The sun moves about 0.25° a minute; with one-minute
+//! slices the direction used is at most 30 s off.
+
+use std::sync::{Arc, OnceLock};
+
+use crate::error::WorldError;
+use crate::height_field::HeightField;
+
+/// Extra ray rows stored beyond each field edge (in cells).
+const PADDING_ROWS: i64 = 5;
+
+/// The lowest lit altitude L(x, y) for one sun direction.
+#[derive(Debug, Clone)]
+pub struct LowestLitAltitudeMap {
+    field: Arc<HeightField>,
+    azimuth_rad: f64,
+    elevation_rad: f64,
+    sun_above_horizon: bool,
+    primary_is_x: bool,
+    a0_m: f64,
+    b0_m: f64,
+    cell_size_m: f64,
+    na: usize,
+    nk: usize,
+    shear: f64,
+    /// +1 when the sun is toward increasing a, −1 otherwise.
+    sun_side: i64,
+    /// `Δ tan e`: how much a ray rises over one column [m].
+    drop_per_step_m: f64,
+    k_lo: Vec<i64>,
+    values_m: Vec<f32>,
+}
+
+/// The sun's horizontal unit vector `(sin A, cos A)` (east, north).
+#[inline]
+pub fn horizontal_unit_vector_toward_sun(azimuth_rad: f64) -> (f64, f64) {
+    (azimuth_rad.sin(), azimuth_rad.cos())
+}
+
+impl LowestLitAltitudeMap {
+    /// A map in which nothing is lit (sun at or below the horizon).
+    pub fn dark(field: Arc<HeightField>, azimuth_rad: f64, elevation_rad: f64) -> Self {
+        Self {
+            a0_m: field.x0_m(),
+            b0_m: field.y0_m(),
+            cell_size_m: field.cell_size_m(),
+            field,
+            azimuth_rad,
+            elevation_rad,
+            sun_above_horizon: false,
+            primary_is_x: true,
+            na: 0,
+            nk: 0,
+            shear: 0.0,
+            sun_side: 1,
+            drop_per_step_m: 0.0,
+            k_lo: Vec::new(),
+            values_m: Vec::new(),
+        }
+    }
+
+    /// Builds the map for the sun at `azimuth_rad` (clockwise from north)
+    /// and `elevation_rad` (above the horizon) by one sweep (module doc).
+    /// Elevation ≤ 0 gives a map where nothing is lit. Errors on
+    /// non-finite angles.
+    pub fn build(
+        field: Arc<HeightField>,
+        azimuth_rad: f64,
+        elevation_rad: f64,
+    ) -> Result<Self, WorldError> {
+        if !azimuth_rad.is_finite() {
+            return Err(WorldError::InvalidParameter {
+                name: "azimuth_rad",
+                value: azimuth_rad,
+                allowed: "a finite angle",
+            });
+        }
+        if !elevation_rad.is_finite() {
+            return Err(WorldError::InvalidParameter {
+                name: "elevation_rad",
+                value: elevation_rad,
+                allowed: "a finite angle",
+            });
+        }
+        if elevation_rad <= 0.0 {
+            return Ok(Self::dark(field, azimuth_rad, elevation_rad));
+        }
+        let (ux, uy) = horizontal_unit_vector_toward_sun(azimuth_rad);
+        let primary_is_x = ux.abs() >= uy.abs();
+        let (ua, ub) = if primary_is_x { (ux, uy) } else { (uy, ux) };
+        let (a0, b0, na, nb) = if primary_is_x {
+            (field.x0_m(), field.y0_m(), field.ncols(), field.nrows())
+        } else {
+            (field.y0_m(), field.x0_m(), field.nrows(), field.ncols())
+        };
+        let c = field.cell_size_m();
+        let shear = ub / ua;
+        let sigma: i64 = if ua > 0.0 { 1 } else { -1 };
+        let step_m = c * (1.0 + shear * shear).sqrt();
+        let drop_per_step_m = step_m * elevation_rad.tan();
+        let substeps = ((4.0 * step_m / c).ceil() as usize).max(4);
+        let nk = nb + 2 * PADDING_ROWS as usize;
+        let k_lo: Vec<i64> = (0..na)
+            .map(|j| (-(j as f64) * shear).floor() as i64 - PADDING_ROWS)
+            .collect();
+        let field_ref: &HeightField = &field;
+        // Heights at grid coordinates (ga, gb) in the (a, b) frame, in cells.
+        let height_ab = |ga: f64, gb: f64| {
+            if primary_is_x {
+                field_ref.height_at_grid_coordinates_m(ga, gb)
+            } else {
+                field_ref.height_at_grid_coordinates_m(gb, ga)
+            }
+        };
+        let (ga_max, gb_max) = ((na - 1) as f64, (nb - 1) as f64);
+        let clamped_height_ab = |ga: f64, gb: f64| {
+            height_ab(ga.clamp(0.0, ga_max), gb.clamp(0.0, gb_max)).unwrap_or(f64::NEG_INFINITY)
+        };
+        let mut values_m = vec![0f32; na * nk];
+        let mut upstream = vec![f64::NEG_INFINITY; nk];
+        let mut current = vec![f64::NEG_INFINITY; nk];
+        for sweep in 0..na {
+            let j = if sigma > 0 { na - 1 - sweep } else { sweep };
+            let upstream_shift = if sweep > 0 {
+                Some(k_lo[j] - k_lo[(j as i64 + sigma) as usize])
+            } else {
+                None
+            };
+            let ga = j as f64;
+            let sun = sigma as f64;
+            for (kk, slot) in current.iter_mut().enumerate() {
+                let k = k_lo[j] + kk as i64;
+                let gb = k as f64 + j as f64 * shear;
+                let here = height_ab(ga, gb);
+                let mut best = here.unwrap_or(f64::NEG_INFINITY);
+                for i in 1..substeps {
+                    let f = i as f64 / substeps as f64;
+                    if let Some(h) = height_ab(ga + sun * f, gb + sun * f * shear) {
+                        best = best.max(h - f * drop_per_step_m);
+                    }
+                }
+                if let Some(shift) = upstream_shift {
+                    let u = kk as i64 + shift;
+                    if u >= 0 && (u as usize) < nk {
+                        best = best.max(upstream[u as usize] - drop_per_step_m);
+                    }
+                }
+                *slot = best;
+                let display = if here.is_some() {
+                    best
+                } else {
+                    best.max(clamped_height_ab(ga, gb))
+                };
+                values_m[j * nk + kk] = display as f32;
+            }
+            std::mem::swap(&mut upstream, &mut current);
+        }
+        Ok(Self {
+            field,
+            azimuth_rad,
+            elevation_rad,
+            sun_above_horizon: true,
+            primary_is_x,
+            a0_m: a0,
+            b0_m: b0,
+            cell_size_m: c,
+            na,
+            nk,
+            shear,
+            sun_side: sigma,
+            drop_per_step_m,
+            k_lo,
+            values_m,
+        })
+    }
+
+    /// Sun azimuth the map was built for [rad, clockwise from north].
+    pub fn azimuth_rad(&self) -> f64 {
+        self.azimuth_rad
+    }
+
+    /// Sun elevation the map was built for [rad].
+    pub fn elevation_rad(&self) -> f64 {
+        self.elevation_rad
+    }
+
+    /// True when the sun is above the horizon (else nothing is lit).
+    pub fn sun_above_horizon(&self) -> bool {
+        self.sun_above_horizon
+    }
+
+    /// Bytes of the stored map.
+    pub fn memory_bytes(&self) -> usize {
+        self.values_m.len() * std::mem::size_of::<f32>()
+            + self.k_lo.len() * std::mem::size_of::<i64>()
+    }
+
+    /// L(x, y) [m]: points at or above it see the sun. `+∞` when the sun is
+    /// at or below the horizon; `−∞` (lit) outside the field's node extent,
+    /// where the map has no terrain to look through.
+    #[inline]
+    pub fn lowest_lit_altitude_m(&self, x_m: f64, y_m: f64) -> f64 {
+        if !self.sun_above_horizon {
+            return f64::INFINITY;
+        }
+        let Some(ground_m) = self.field.height_at_m(x_m, y_m) else {
+            return f64::NEG_INFINITY;
+        };
+        let (a, b) = if self.primary_is_x {
+            (x_m, y_m)
+        } else {
+            (y_m, x_m)
+        };
+        let fa = (a - self.a0_m) / self.cell_size_m;
+        let j0 = (fa as usize).min(self.na - 2);
+        let t = (fa - j0 as f64).clamp(0.0, 1.0);
+        let eta = (b - self.b0_m) / self.cell_size_m - fa * self.shear;
+        let k0f = eta.floor();
+        let w = eta - k0f;
+        let k0 = k0f as i64;
+        // The column of the cell on the sun's side, and how far along the
+        // ray the point is from it (in columns).
+        let (js, columns_to_sun) = if self.sun_side > 0 {
+            (j0 + 1, 1.0 - t)
+        } else {
+            (j0, t)
+        };
+        let last = self.nk as i64 - 2;
+        debug_assert!(k0 - self.k_lo[js] >= 0 && k0 - self.k_lo[js] <= last);
+        let i = (k0 - self.k_lo[js]).clamp(0, last) as usize + js * self.nk;
+        let v = &self.values_m;
+        let upstream = v[i] as f64 + (v[i + 1] as f64 - v[i] as f64) * w;
+        ground_m.max(upstream - columns_to_sun * self.drop_per_step_m)
+    }
+
+    /// Line of sight to the sun from `(x, y, z)` [m]: `z ≥ L(x, y)`.
+    #[inline]
+    pub fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64) -> bool {
+        z_m >= self.lowest_lit_altitude_m(x_m, y_m)
+    }
+}
+
+/// The interval of ray parameters `s ≥ 0` for which `(x, y) + s (ux, uy)`
+/// lies in the rectangle, `None` if it never does.
+fn ray_interval_in_rectangle(
+    x: f64,
+    y: f64,
+    ux: f64,
+    uy: f64,
+    extent: (f64, f64, f64, f64),
+) -> Option<(f64, f64)> {
+    let (x_min, x_max, y_min, y_max) = extent;
+    let mut lo: f64 = 0.0;
+    let mut hi = f64::INFINITY;
+    for (p, u, min, max) in [(x, ux, x_min, x_max), (y, uy, y_min, y_max)] {
+        if u.abs() < 1e-300 {
+            if p < min || p > max {
+                return None;
+            }
+        } else {
+            let (t1, t2) = ((min - p) / u, (max - p) / u);
+            lo = lo.max(t1.min(t2));
+            hi = hi.min(t1.max(t2));
+        }
+    }
+    (lo <= hi).then_some((lo, hi))
+}
+
+/// Line of sight by a fine ray march toward the sun, against the bilinear
+/// surface: false if `z` is below the ground at `(x, y)` or if some sample
+/// `s = n·step` (step = `step_m`, at most a quarter cell) has the surface
+/// strictly above the ray; true once the ray is above the highest terrain
+/// or out of the field. False for a sun at or below the horizon or
+/// non-finite input. Independent of [`LowestLitAltitudeMap`]: the
+/// reference of the tests and of validators. Cost O(ray length / step).
+pub fn is_lit_brute_force(
+    field: &HeightField,
+    x_m: f64,
+    y_m: f64,
+    z_m: f64,
+    azimuth_rad: f64,
+    elevation_rad: f64,
+    step_m: f64,
+) -> bool {
+    if !(azimuth_rad.is_finite() && elevation_rad.is_finite() && z_m.is_finite())
+        || elevation_rad <= 0.0
+    {
+        return false;
+    }
+    let quarter = field.cell_size_m() / 4.0;
+    let step = if step_m > 0.0 {
+        step_m.min(quarter)
+    } else {
+        quarter
+    };
+    if let Some(h) = field.height_at_m(x_m, y_m) {
+        if z_m < h {
+            return false;
+        }
+    }
+    let (ux, uy) = horizontal_unit_vector_toward_sun(azimuth_rad);
+    let tan_e = elevation_rad.tan();
+    let max_h = field.max_height_m();
+    let Some((s_in, s_out)) = ray_interval_in_rectangle(x_m, y_m, ux, uy, field.extent_m()) else {
+        return true;
+    };
+    let mut n = ((s_in / step).ceil() as u64).max(1);
+    loop {
+        let s = n as f64 * step;
+        if s > s_out {
+            return true;
+        }
+        let z_ray = z_m + s * tan_e;
+        if z_ray > max_h {
+            return true;
+        }
+        if let Some(h) = field.height_at_m(x_m + s * ux, y_m + s * uy) {
+            if h > z_ray {
+                return false;
+            }
+        }
+        n += 1;
+    }
+}
+
+/// The sun's direction `(azimuth_rad, elevation_rad)` at a time [s since
+/// the mission start].
+pub type SunDirectionFn = Box<dyn Fn(f64) -> (f64, f64) + Send + Sync>;
+
+/// Largest number of time slices a [`ShadowCache`] may have.
+pub const MAX_SHADOW_SLICES: usize = 10_000_000;
+
+/// Lowest-lit-altitude maps per time slice, built on first use and shared
+/// between threads.
+pub struct ShadowCache {
+    field: Arc<HeightField>,
+    sun_direction_at: SunDirectionFn,
+    slice_duration_s: f64,
+    horizon_s: f64,
+    slices: Vec<OnceLock<LowestLitAltitudeMap>>,
+}
+
+impl std::fmt::Debug for ShadowCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ShadowCache")
+            .field("slice_duration_s", &self.slice_duration_s)
+            .field("horizon_s", &self.horizon_s)
+            .field("slices", &self.slices.len())
+            .field("built", &self.built_slice_count())
+            .finish()
+    }
+}
+
+impl ShadowCache {
+    /// A cache over `[0, horizon_s]` [s] in slices of `slice_duration_s` [s]
+    /// (finite, > 0; horizon finite, ≥ 0; at most [`MAX_SHADOW_SLICES`]
+    /// slices). Nothing is built yet.
+    pub fn new(
+        field: Arc<HeightField>,
+        sun_direction_at: SunDirectionFn,
+        slice_duration_s: f64,
+        horizon_s: f64,
+    ) -> Result<Self, WorldError> {
+        if !(slice_duration_s.is_finite() && slice_duration_s > 0.0) {
+            return Err(WorldError::InvalidParameter {
+                name: "slice_duration_s",
+                value: slice_duration_s,
+                allowed: "a finite duration greater than 0 s",
+            });
+        }
+        if !(horizon_s.is_finite() && horizon_s >= 0.0) {
+            return Err(WorldError::InvalidParameter {
+                name: "horizon_s",
+                value: horizon_s,
+                allowed: "a finite duration of at least 0 s",
+            });
+        }
+        let count = (horizon_s / slice_duration_s).ceil().max(1.0);
+        if count > MAX_SHADOW_SLICES as f64 {
+            return Err(WorldError::InvalidParameter {
+                name: "slice_duration_s",
+                value: slice_duration_s,
+                allowed: "a duration giving at most 10 million slices over the horizon",
+            });
+        }
+        let slices = (0..count as usize).map(|_| OnceLock::new()).collect();
+        Ok(Self {
+            field,
+            sun_direction_at,
+            slice_duration_s,
+            horizon_s,
+            slices,
+        })
+    }
+
+    /// The terrain.
+    pub fn field(&self) -> &HeightField {
+        &self.field
+    }
+
+    /// Length of one slice [s].
+    pub fn slice_duration_s(&self) -> f64 {
+        self.slice_duration_s
+    }
+
+    /// End of the covered time range [s].
+    pub fn horizon_s(&self) -> f64 {
+        self.horizon_s
+    }
+
+    /// Number of slices.
+    pub fn slice_count(&self) -> usize {
+        self.slices.len()
+    }
+
+    /// Slices whose map has been built so far.
+    pub fn built_slice_count(&self) -> usize {
+        self.slices.iter().filter(|s| s.get().is_some()).count()
+    }
+
+    /// The slice holding `t_s` [s]; times before 0 use the first slice,
+    /// times past the horizon (and NaN) the nearest end.
+    #[inline]
+    pub fn slice_index(&self, t_s: f64) -> usize {
+        let i = (t_s / self.slice_duration_s).floor();
+        if i >= 0.0 {
+            (i as usize).min(self.slices.len() - 1)
+        } else {
+            0
+        }
+    }
+
+    /// Mid-time of slice `index` [s]: its sun direction is taken there.
+    pub fn slice_mid_time_s(&self, index: usize) -> f64 {
+        (index as f64 + 0.5) * self.slice_duration_s
+    }
+
+    /// The map of slice `index` (built now if needed; a sun direction that
+    /// is not finite gives a map where nothing is lit). Panics if `index`
+    /// is not below [`Self::slice_count`].
+    pub fn map_for_slice(&self, index: usize) -> &LowestLitAltitudeMap {
+        self.slices[index].get_or_init(|| {
+            let (azimuth, elevation) = (self.sun_direction_at)(self.slice_mid_time_s(index));
+            LowestLitAltitudeMap::build(self.field.clone(), azimuth, elevation).unwrap_or_else(
+                |_| LowestLitAltitudeMap::dark(self.field.clone(), azimuth, elevation),
+            )
+        })
+    }
+
+    /// The map of the slice holding `t_s` [s].
+    #[inline]
+    pub fn map_at_time(&self, t_s: f64) -> &LowestLitAltitudeMap {
+        self.map_for_slice(self.slice_index(t_s))
+    }
+
+    /// L(x, y) [m] at time `t_s` [s] (see [`LowestLitAltitudeMap::lowest_lit_altitude_m`]).
+    #[inline]
+    pub fn lowest_lit_altitude_m(&self, x_m: f64, y_m: f64, t_s: f64) -> f64 {
+        self.map_at_time(t_s).lowest_lit_altitude_m(x_m, y_m)
+    }
+
+    /// Line of sight `l` of eq. (4) from `(x, y, z)` [m] at `t_s` [s].
+    #[inline]
+    pub fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> bool {
+        self.map_at_time(t_s).is_lit(x_m, y_m, z_m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synthetic::{Peak, Ridge, SyntheticRange};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+    /// Flat ground at 0 m with one line of nodes at 100 m: along column
+    /// 20 (x = 1000 m) if `north_south`, else along row 20 (y = 1000 m).
+    fn wall(north_south: bool) -> HeightField {
+        HeightField::from_fn(0.0, 0.0, 50.0, 41, 41, |x, y| {
+            let on = if north_south {
+                x == 1000.0
+            } else {
+                y == 1000.0
+            };
+            if on {
+                100.0
+            } else {
+                0.0
+            }
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn wall_with_sun_at_45_degrees_shades_the_expected_band() {
+        // Sun in the east at 45°: west of the wall (a tent 100 m high, 100 m
+        // wide at the base) at distance D from its crest the ray grazes the
+        // crest at height 100 − D, so L = 100 − D for D ≤ 100 and the ground
+        // (0 m) is shaded exactly for 0 < D < 100; east of it nothing shades.
+        for (north_south, azimuth) in [(true, FRAC_PI_2), (false, 0.0)] {
+            let field = Arc::new(wall(north_south));
+            let map = LowestLitAltitudeMap::build(field.clone(), azimuth, FRAC_PI_4).unwrap();
+            let at = |d_west: f64| {
+                if north_south {
+                    (1000.0 - d_west, 700.0)
+                } else {
+                    (700.0, 1000.0 - d_west)
+                }
+            };
+            for d_west in [
+                -300.0, -50.0, 10.0, 25.0, 50.0, 75.0, 99.0, 100.0, 125.0, 400.0,
+            ] {
+                let (x, y) = at(d_west);
+                let expected = if d_west >= 0.0 {
+                    (100.0 - d_west).max(field.height_at_m(x, y).unwrap())
+                } else {
+                    field.height_at_m(x, y).unwrap()
+                };
+                let l = map.lowest_lit_altitude_m(x, y);
+                assert!(
+                    (l - expected).abs() < 1e-4,
+                    "D = {d_west}: L = {l}, expected {expected}"
+                );
+            }
+            let (x, y) = at(75.0);
+            assert!(!map.is_lit(x, y, 0.0) && !map.is_lit(x, y, 24.99) && map.is_lit(x, y, 25.01));
+            let (x, y) = at(125.0);
+            assert!(map.is_lit(x, y, 0.0));
+            let (x, y) = at(-200.0);
+            assert!(map.is_lit(x, y, 0.0));
+            // The brute force agrees.
+            for d_west in [60.0, 75.0, 90.0, 110.0] {
+                let (x, y) = at(d_west);
+                for z in [0.0, 5.0, 20.0, 45.0] {
+                    assert_eq!(
+                        map.is_lit(x, y, z),
+                        is_lit_brute_force(&field, x, y, z, azimuth, FRAC_PI_4, 1.0),
+                        "D {d_west} z {z}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn diagonal_sun_past_a_spike_golden() {
+        // A single 100 m node at (1000, 1000) on flat 0 m ground; the sun in
+        // the north-east at 45°. On the diagonal south-west of the spike at
+        // horizontal distance D, the ray meets the spike at height z + D, and
+        // the bilinear hat (100 t² along the diagonal, steeper than 1 near
+        // the top) is lower elsewhere on the ray, so L = 100 − D.
+        let field = Arc::new(
+            HeightField::from_fn(0.0, 0.0, 50.0, 41, 41, |x, y| {
+                if x == 1000.0 && y == 1000.0 {
+                    100.0
+                } else {
+                    0.0
+                }
+            })
+            .unwrap(),
+        );
+        let map = LowestLitAltitudeMap::build(field.clone(), FRAC_PI_4, FRAC_PI_4).unwrap();
+        for t in [10.0, 25.0, 50.0, 60.0] {
+            let d = t * std::f64::consts::SQRT_2;
+            let l = map.lowest_lit_altitude_m(1000.0 - t, 1000.0 - t);
+            assert!(
+                (l - (100.0 - d)).abs() < 1e-3,
+                "t = {t}: {l} vs {}",
+                100.0 - d
+            );
+        }
+        // 40 m beside the diagonal the ray passes the spike's flank.
+        for (x, y) in [(960.0, 920.0), (950.0, 990.0)] {
+            let l = map.lowest_lit_altitude_m(x, y);
+            let mut lo = -10.0;
+            let mut hi = 100.0;
+            for _ in 0..40 {
+                let mid = 0.5 * (lo + hi);
+                if is_lit_brute_force(&field, x, y, mid, FRAC_PI_4, FRAC_PI_4, 0.1) {
+                    hi = mid
+                } else {
+                    lo = mid
+                }
+            }
+            assert!((l - hi).abs() < 2.0, "({x}, {y}): map {l}, brute {hi}");
+        }
+    }
+
+    #[test]
+    fn sun_below_horizon_lights_nothing() {
+        let field = Arc::new(wall(true));
+        for e in [0.0, -0.1] {
+            let map = LowestLitAltitudeMap::build(field.clone(), 1.0, e).unwrap();
+            assert!(!map.is_lit(100.0, 100.0, 1e6));
+            assert!(!is_lit_brute_force(&field, 100.0, 100.0, 1e6, 1.0, e, 1.0));
+        }
+        assert!(LowestLitAltitudeMap::build(field.clone(), f64::NAN, 0.3).is_err());
+        assert!(LowestLitAltitudeMap::build(field.clone(), 0.0, f64::INFINITY).is_err());
+        let map = LowestLitAltitudeMap::build(field.clone(), 1.0, 0.5).unwrap();
+        assert!(
+            !map.is_lit(100.0, 100.0, -1.0),
+            "below the ground is never lit"
+        );
+        assert!(!map.is_lit(100.0, 100.0, f64::NAN));
+        assert!(map.is_lit(-10.0, 100.0, 0.0), "outside the field is lit");
+    }
+
+    pub(crate) fn rough_field() -> HeightField {
+        SyntheticRange {
+            x_min_m: 0.0,
+            y_min_m: 0.0,
+            width_m: 10_000.0,
+            depth_m: 8_000.0,
+            cell_size_m: 50.0,
+            base_height_m: 200.0,
+            peaks: vec![
+                Peak {
+                    x_m: 3000.0,
+                    y_m: 4000.0,
+                    height_m: 1300.0,
+                    radius_m: 700.0,
+                },
+                Peak {
+                    x_m: 7000.0,
+                    y_m: 2500.0,
+                    height_m: 900.0,
+                    radius_m: 400.0,
+                },
+                Peak {
+                    x_m: 6500.0,
+                    y_m: 6000.0,
+                    height_m: 1000.0,
+                    radius_m: 500.0,
+                },
+            ],
+            ridges: vec![Ridge {
+                x0_m: 1000.0,
+                y0_m: 1000.0,
+                x1_m: 9000.0,
+                y1_m: 7000.0,
+                height_m: 600.0,
+                half_width_m: 200.0,
+            }],
+            noise_amplitude_m: 150.0,
+            noise_wavelength_m: 700.0,
+            seed: 77,
+        }
+        .generate_height_field()
+        .unwrap()
+    }
+
+    /// A day of sun: elevation 5° → 80° → 5°, azimuth from 100° through
+    /// north (0°) to 260°, over 12 hours.
+    fn test_sun(t_s: f64) -> (f64, f64) {
+        let f = (t_s / 43_200.0).clamp(0.0, 1.0);
+        let elevation = (5.0 + 75.0 * (PI * f).sin()).to_radians();
+        let azimuth = (100.0 - 200.0 * f).to_radians();
+        (azimuth, elevation)
+    }
+
+    /// The largest gradient of the bilinear surface (at a cell corner: the
+    /// gradient of a bilinear patch is affine, so its norm is largest there).
+    pub(crate) fn max_slope(field: &HeightField) -> f64 {
+        let c = field.cell_size_m();
+        let mut g: f64 = 0.0;
+        for row in 0..field.nrows() - 1 {
+            for col in 0..field.ncols() - 1 {
+                let [h00, h10, h01, h11] = field.cell_corner_heights_m(col, row);
+                let (s, n, w, e) = (h10 - h00, h11 - h01, h01 - h00, h11 - h10);
+                for (gx, gy) in [(s, w), (s, e), (n, w), (n, e)] {
+                    g = g.max(gx.hypot(gy) / c);
+                }
+            }
+        }
+        g
+    }
+
+    #[test]
+    fn agrees_with_brute_force_on_100k_random_points() {
+        let field = Arc::new(rough_field());
+        let slice_s = 300.0;
+        let cache = ShadowCache::new(field.clone(), Box::new(test_sun), slice_s, 43_200.0).unwrap();
+        let g = max_slope(&field);
+        let c = field.cell_size_m();
+        let mut rng = ChaCha8Rng::seed_from_u64(4242);
+        let (n, mut disagree, mut shaded) = (100_000, 0usize, 0usize);
+        let mut worst_gap: f64 = 0.0;
+        let top = field.max_height_m() + 100.0;
+        for _ in 0..n {
+            let t = rng.random_range(0.0..43_200.0);
+            let x = rng.random_range(0.0..=10_000.0);
+            let y = rng.random_range(0.0..=8_000.0);
+            let ground = field.height_at_m(x, y).unwrap();
+            // Half the points in the lowest 300 m, where the shadows are.
+            let z = if rng.random_bool(0.5) {
+                rng.random_range(ground..ground + 300.0)
+            } else {
+                rng.random_range(ground..top)
+            };
+            let map = cache.map_at_time(t);
+            let (az, el) = (map.azimuth_rad(), map.elevation_rad());
+            let brute = is_lit_brute_force(&field, x, y, z, az, el, c / 4.0);
+            let lit = cache.is_lit(x, y, z, t);
+            if !brute {
+                shaded += 1;
+            }
+            if lit != brute {
+                disagree += 1;
+                let gap = (z - map.lowest_lit_altitude_m(x, y)).abs();
+                worst_gap = worst_gap.max(gap);
+                let bound = g * c / std::f64::consts::SQRT_2 + (g + el.tan()) * c / 8.0;
+                assert!(gap <= bound, "disagreement {gap} m from the shadow edge at ({x}, {y}, {z}), t = {t}: bound {bound}");
+            }
+        }
+        let agreement = 1.0 - disagree as f64 / n as f64;
+        println!("shadow: agreement {:.5} ({disagree} of {n}; {:.4} of the {shaded} shaded points), worst |z − L| at a disagreement {worst_gap:.2} m, max slope {g:.2}, maps built {}", agreement, disagree as f64 / shaded as f64, cache.built_slice_count());
+        assert!(shaded > 2_000, "the test must exercise shadows: {shaded}");
+        assert!(agreement >= 0.999, "agreement {agreement}");
+    }
+
+    #[test]
+    fn cache_builds_lazily_at_mid_slice_and_is_shared_between_threads() {
+        let field = Arc::new(rough_field());
+        let cache = ShadowCache::new(field.clone(), Box::new(test_sun), 60.0, 3600.0).unwrap();
+        assert_eq!(cache.slice_count(), 60);
+        assert_eq!(cache.built_slice_count(), 0);
+        assert_eq!(cache.slice_index(-5.0), 0);
+        assert_eq!(cache.slice_index(59.9), 0);
+        assert_eq!(cache.slice_index(60.0), 1);
+        assert_eq!(cache.slice_index(1e9), 59);
+        assert_eq!(cache.slice_index(f64::NAN), 0);
+        let (az, el) = test_sun(90.0);
+        let direct = LowestLitAltitudeMap::build(field.clone(), az, el).unwrap();
+        std::thread::scope(|scope| {
+            for worker in 0..4 {
+                let cache = &cache;
+                let direct = &direct;
+                scope.spawn(move || {
+                    for i in 0..200 {
+                        let x = 100.0 + 47.0 * i as f64 + worker as f64;
+                        let y = 7900.0 - 31.0 * i as f64;
+                        assert_eq!(
+                            cache.lowest_lit_altitude_m(x, y, 61.0 + worker as f64),
+                            direct.lowest_lit_altitude_m(x, y)
+                        );
+                    }
+                });
+            }
+        });
+        assert_eq!(cache.built_slice_count(), 1);
+        assert!(ShadowCache::new(field.clone(), Box::new(test_sun), 0.0, 10.0).is_err());
+        assert!(ShadowCache::new(field, Box::new(test_sun), 1.0, f64::NAN).is_err());
+    }
+
+    #[test]
+    #[ignore = "measurement: cargo test -p solar-uav-world shadow_error_statistics -- --ignored --nocapture"]
+    fn shadow_error_statistics() {
+        let field = Arc::new(rough_field());
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for elevation_deg in [5.0f64, 15.0, 45.0, 80.0] {
+            let mut errors = Vec::new();
+            for _ in 0..2000 {
+                let az = rng.random_range(0.0..2.0 * PI);
+                let map =
+                    LowestLitAltitudeMap::build(field.clone(), az, elevation_deg.to_radians())
+                        .unwrap();
+                let x = rng.random_range(0.0..=10_000.0);
+                let y = rng.random_range(0.0..=8_000.0);
+                let (mut lo, mut hi) =
+                    (field.height_at_m(x, y).unwrap(), field.max_height_m() + 1.0);
+                if is_lit_brute_force(&field, x, y, lo, az, elevation_deg.to_radians(), 1.0) {
+                    continue;
+                }
+                for _ in 0..30 {
+                    let mid = 0.5 * (lo + hi);
+                    if is_lit_brute_force(&field, x, y, mid, az, elevation_deg.to_radians(), 1.0) {
+                        hi = mid
+                    } else {
+                        lo = mid
+                    }
+                }
+                errors.push(map.lowest_lit_altitude_m(x, y) - hi);
+            }
+            if errors.is_empty() {
+                println!("elevation {elevation_deg}°: no shaded points");
+                continue;
+            }
+            let mut abs: Vec<f64> = errors.iter().map(|e| e.abs()).collect();
+            abs.sort_by(f64::total_cmp);
+            let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+            println!(
+                "elevation {elevation_deg}°: {} shaded points, L_map − L_brute(1 m): mean {mean:.3}, |.| median {:.3} p99 {:.3} max {:.3}",
+                abs.len(),
+                abs[abs.len() / 2],
+                abs[abs.len() * 99 / 100],
+                abs[abs.len() - 1]
+            );
+        }
+    }
+}

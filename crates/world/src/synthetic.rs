@@ -1,0 +1,512 @@
+//! A deterministic synthetic mountain range.
+//!
+//! ```text
+//! h(x, y) = base + Σ_peaks  H exp(−r² / (2R²))          r = distance to the peak centre
+//!                + Σ_ridges H exp(−d² / (2W²))          d = distance to the ridge segment
+//!                + A · fbm(x / λ, y / λ)
+//! ```
+//!
+//! `fbm` is 4 octaves of value noise with lacunarity 2 and gain 0.5,
+//! normalised by `1 + ½ + ¼ + ⅛` so that it lies in [−1, 1]. Value noise of
+//! octave `o` puts a value in [−1, 1) on every integer lattice point, from a
+//! splitmix64 hash of `(seed, o, ix, iy)`, and blends the four around a
+//! point with the smoothstep `t²(3 − 2t)` in each axis.
+//!
+//! No random-number crate and no platform maths: the hash is integer
+//! arithmetic, and the exponential is [`deterministic_exp`] (range
+//! reduction and a fixed polynomial, only IEEE-754 `+ − × /`, which Rust
+//! evaluates without contraction), so the same parameters give
+//! byte-identical heights on every platform.
+
+use crate::error::{WorldError, MAX_GRID_NODES};
+use crate::height_field::HeightField;
+
+/// A Gaussian peak: `height_m · exp(−r² / (2 radius_m²))` added to the base.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Peak {
+    /// x of the summit [m].
+    pub x_m: f64,
+    /// y of the summit [m].
+    pub y_m: f64,
+    /// Height added at the summit [m] (negative makes a basin).
+    pub height_m: f64,
+    /// Standard deviation of the Gaussian [m] (> 0).
+    pub radius_m: f64,
+}
+
+/// A ridge with a Gaussian cross-section along the segment from
+/// `(x0_m, y0_m)` to `(x1_m, y1_m)`: `height_m · exp(−d² / (2 half_width_m²))`
+/// with `d` the distance to the segment (so its ends are rounded).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ridge {
+    /// x of the first end [m].
+    pub x0_m: f64,
+    /// y of the first end [m].
+    pub y0_m: f64,
+    /// x of the second end [m].
+    pub x1_m: f64,
+    /// y of the second end [m].
+    pub y1_m: f64,
+    /// Height added on the crest [m].
+    pub height_m: f64,
+    /// Standard deviation of the cross-section [m] (> 0).
+    pub half_width_m: f64,
+}
+
+/// The parameters of a synthetic range and the grid to sample it on.
+///
+/// The grid's south-west node is `(x_min_m, y_min_m)`; it has
+/// `⌊width_m / cell_size_m⌋ + 1` columns and `⌊depth_m / cell_size_m⌋ + 1`
+/// rows (a width that is a multiple of the cell size ends exactly on a node).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SyntheticRange {
+    /// x of the south-west node [m].
+    pub x_min_m: f64,
+    /// y of the south-west node [m].
+    pub y_min_m: f64,
+    /// East–west extent [m].
+    pub width_m: f64,
+    /// South–north extent [m].
+    pub depth_m: f64,
+    /// Node spacing [m].
+    pub cell_size_m: f64,
+    /// Height of the plain the mountains stand on [m above sea level].
+    pub base_height_m: f64,
+    /// Gaussian peaks.
+    pub peaks: Vec<Peak>,
+    /// Gaussian ridges.
+    pub ridges: Vec<Ridge>,
+    /// Amplitude A of the noise [m] (the noise is in [−A, A]).
+    pub noise_amplitude_m: f64,
+    /// Wavelength λ of the noise's first octave [m] (lattice spacing).
+    pub noise_wavelength_m: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+/// Octaves of the fractal noise.
+pub const NOISE_OCTAVES: u32 = 4;
+
+/// The splitmix64 finaliser: a bijective 64-bit mix.
+#[inline]
+pub fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The lattice value in [−1, 1) of `(seed, octave, ix, iy)`.
+#[inline]
+pub fn lattice_value(seed: u64, octave: u32, ix: i64, iy: i64) -> f64 {
+    let mut h = splitmix64(seed);
+    h = splitmix64(h ^ octave as u64);
+    h = splitmix64(h ^ ix as u64);
+    h = splitmix64(h ^ iy as u64);
+    // 53 random bits to [0, 1), then to [−1, 1).
+    (h >> 11) as f64 * (2.0 / (1u64 << 53) as f64) - 1.0
+}
+
+#[inline]
+fn smoothstep(t: f64) -> f64 {
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// Value noise of one octave at `(u, v)` (lattice units), in [−1, 1].
+pub fn value_noise(seed: u64, octave: u32, u: f64, v: f64) -> f64 {
+    let fu = u.floor();
+    let fv = v.floor();
+    let (ix, iy) = (fu as i64, fv as i64);
+    let (su, sv) = (smoothstep(u - fu), smoothstep(v - fv));
+    let v00 = lattice_value(seed, octave, ix, iy);
+    let v10 = lattice_value(seed, octave, ix.wrapping_add(1), iy);
+    let v01 = lattice_value(seed, octave, ix, iy.wrapping_add(1));
+    let v11 = lattice_value(seed, octave, ix.wrapping_add(1), iy.wrapping_add(1));
+    let south = v00 + (v10 - v00) * su;
+    let north = v01 + (v11 - v01) * su;
+    south + (north - south) * sv
+}
+
+/// Fractal Brownian motion: [`NOISE_OCTAVES`] octaves of [`value_noise`],
+/// lacunarity 2, gain 0.5, divided by the sum of the gains, so in [−1, 1].
+pub fn fbm(seed: u64, u: f64, v: f64) -> f64 {
+    let mut sum = 0.0;
+    let mut norm = 0.0;
+    let mut amplitude = 1.0;
+    let mut frequency = 1.0;
+    for octave in 0..NOISE_OCTAVES {
+        sum += amplitude * value_noise(seed, octave, u * frequency, v * frequency);
+        norm += amplitude;
+        amplitude *= 0.5;
+        frequency *= 2.0;
+    }
+    sum / norm
+}
+
+/// `exp(x)` from IEEE-754 basic operations only, so bit-identical on every
+/// platform: `x = k ln 2 + r` with `|r| ≤ ln 2 / 2`, a degree-13 Taylor
+/// polynomial of `e^r` (relative error < 1e-15), and an exact scaling by
+/// `2^k`. Returns 0 below −745 and +∞ above 709.
+pub fn deterministic_exp(x: f64) -> f64 {
+    if x.is_nan() {
+        return x;
+    }
+    if x < -745.0 {
+        return 0.0;
+    }
+    if x > 709.0 {
+        return f64::INFINITY;
+    }
+    // ln 2 split as in fdlibm: LN2_HI has its low 32 bits zero, so k·LN2_HI
+    // is exact for |k| < 2^20.
+    const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
+    const INV_LN2: f64 = std::f64::consts::LOG2_E;
+    let k = (x * INV_LN2 + if x < 0.0 { -0.5 } else { 0.5 }).trunc();
+    let r = (x - k * LN2_HI) - k * LN2_LO;
+    // Horner's rule for Σ_{n=0}^{13} r^n / n!.
+    let mut p = 1.0 / 6_227_020_800.0; // 1/13!
+    let inverse_factorials = [
+        1.0 / 479_001_600.0,
+        1.0 / 39_916_800.0,
+        1.0 / 3_628_800.0,
+        1.0 / 362_880.0,
+        1.0 / 40_320.0,
+        1.0 / 5_040.0,
+        1.0 / 720.0,
+        1.0 / 120.0,
+        1.0 / 24.0,
+        1.0 / 6.0,
+        0.5,
+        1.0,
+        1.0,
+    ];
+    for c in inverse_factorials {
+        p = p * r + c;
+    }
+    // Scale by 2^k in two exact steps (k may be −1075 … 1023 here).
+    let k = k as i64;
+    let half = k / 2;
+    p * pow2(half) * pow2(k - half)
+}
+
+/// `2^k` for `−1022 ≤ k ≤ 1023` built from its bits (exact).
+fn pow2(k: i64) -> f64 {
+    debug_assert!((-1022..=1023).contains(&k));
+    f64::from_bits(((k + 1023) as u64) << 52)
+}
+
+fn squared_distance_to_segment(px: f64, py: f64, ax: f64, ay: f64, bx: f64, by: f64) -> f64 {
+    let (dx, dy) = (bx - ax, by - ay);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (((px - ax) * dx + (py - ay) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (ex, ey) = (px - ax - t * dx, py - ay - t * dy);
+    ex * ex + ey * ey
+}
+
+fn check_finite(name: &'static str, value: f64) -> Result<(), WorldError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(WorldError::InvalidParameter {
+            name,
+            value,
+            allowed: "a finite number",
+        })
+    }
+}
+
+fn check_positive(name: &'static str, value: f64) -> Result<(), WorldError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(WorldError::InvalidParameter {
+            name,
+            value,
+            allowed: "a finite number greater than 0",
+        })
+    }
+}
+
+impl SyntheticRange {
+    /// The analytic height [m] at `(x, y)` [m]: the formula of the module
+    /// documentation, evaluated anywhere (also off the grid).
+    pub fn height_at_analytic_m(&self, x_m: f64, y_m: f64) -> f64 {
+        let mut h = self.base_height_m;
+        for p in &self.peaks {
+            let (dx, dy) = (x_m - p.x_m, y_m - p.y_m);
+            h += p.height_m
+                * deterministic_exp(-(dx * dx + dy * dy) / (2.0 * p.radius_m * p.radius_m));
+        }
+        for r in &self.ridges {
+            let d2 = squared_distance_to_segment(x_m, y_m, r.x0_m, r.y0_m, r.x1_m, r.y1_m);
+            h += r.height_m * deterministic_exp(-d2 / (2.0 * r.half_width_m * r.half_width_m));
+        }
+        if self.noise_amplitude_m != 0.0 {
+            h += self.noise_amplitude_m
+                * fbm(
+                    self.seed,
+                    x_m / self.noise_wavelength_m,
+                    y_m / self.noise_wavelength_m,
+                );
+        }
+        h
+    }
+
+    /// Node columns and rows of the grid.
+    pub fn grid_dimensions(&self) -> Result<(usize, usize), WorldError> {
+        check_positive("cell_size_m", self.cell_size_m)?;
+        check_positive("width_m", self.width_m)?;
+        check_positive("depth_m", self.depth_m)?;
+        let cols = (self.width_m / self.cell_size_m + 1e-9).floor() + 1.0;
+        let rows = (self.depth_m / self.cell_size_m + 1e-9).floor() + 1.0;
+        if cols * rows > MAX_GRID_NODES as f64 {
+            return Err(WorldError::GridTooLarge {
+                ncols: cols as u64,
+                nrows: rows as u64,
+                max_nodes: MAX_GRID_NODES,
+            });
+        }
+        if cols < 2.0 || rows < 2.0 {
+            return Err(WorldError::GridTooSmall {
+                ncols: cols as u64,
+                nrows: rows as u64,
+            });
+        }
+        Ok((cols as usize, rows as usize))
+    }
+
+    /// Checks every parameter: finite numbers, positive sizes, radii,
+    /// half-widths and noise wavelength, and a grid of 2×2 to
+    /// [`MAX_GRID_NODES`] nodes.
+    pub fn validate(&self) -> Result<(), WorldError> {
+        check_finite("x_min_m", self.x_min_m)?;
+        check_finite("y_min_m", self.y_min_m)?;
+        check_finite("base_height_m", self.base_height_m)?;
+        for p in &self.peaks {
+            check_finite("peaks[].x_m", p.x_m)?;
+            check_finite("peaks[].y_m", p.y_m)?;
+            check_finite("peaks[].height_m", p.height_m)?;
+            check_positive("peaks[].radius_m", p.radius_m)?;
+        }
+        for r in &self.ridges {
+            check_finite("ridges[].x0_m", r.x0_m)?;
+            check_finite("ridges[].y0_m", r.y0_m)?;
+            check_finite("ridges[].x1_m", r.x1_m)?;
+            check_finite("ridges[].y1_m", r.y1_m)?;
+            check_finite("ridges[].height_m", r.height_m)?;
+            check_positive("ridges[].half_width_m", r.half_width_m)?;
+        }
+        check_finite("noise_amplitude_m", self.noise_amplitude_m)?;
+        if self.noise_amplitude_m != 0.0 {
+            check_positive("noise_wavelength_m", self.noise_wavelength_m)?;
+        }
+        self.grid_dimensions().map(|_| ())
+    }
+
+    /// Samples the range on its grid (after [`Self::validate`]).
+    pub fn generate_height_field(&self) -> Result<HeightField, WorldError> {
+        self.validate()?;
+        let (ncols, nrows) = self.grid_dimensions()?;
+        let field = HeightField::from_fn(
+            self.x_min_m,
+            self.y_min_m,
+            self.cell_size_m,
+            ncols,
+            nrows,
+            |x, y| self.height_at_analytic_m(x, y),
+        )?;
+        Ok(field)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn single_peak() -> SyntheticRange {
+        SyntheticRange {
+            x_min_m: 0.0,
+            y_min_m: 0.0,
+            width_m: 1000.0,
+            depth_m: 1000.0,
+            cell_size_m: 100.0,
+            base_height_m: 100.0,
+            peaks: vec![Peak {
+                x_m: 0.0,
+                y_m: 0.0,
+                height_m: 1000.0,
+                radius_m: 500.0,
+            }],
+            ridges: vec![],
+            noise_amplitude_m: 0.0,
+            noise_wavelength_m: 1.0,
+            seed: 0,
+        }
+    }
+
+    fn rough(seed: u64) -> SyntheticRange {
+        SyntheticRange {
+            x_min_m: -2000.0,
+            y_min_m: 500.0,
+            width_m: 3000.0,
+            depth_m: 2000.0,
+            cell_size_m: 50.0,
+            base_height_m: 300.0,
+            peaks: vec![Peak {
+                x_m: -500.0,
+                y_m: 1500.0,
+                height_m: 900.0,
+                radius_m: 400.0,
+            }],
+            ridges: vec![Ridge {
+                x0_m: -2000.0,
+                y0_m: 600.0,
+                x1_m: 1000.0,
+                y1_m: 2400.0,
+                height_m: 500.0,
+                half_width_m: 200.0,
+            }],
+            noise_amplitude_m: 120.0,
+            noise_wavelength_m: 700.0,
+            seed,
+        }
+    }
+
+    #[test]
+    fn single_peak_golden() {
+        // At (300, 400): r² = 300² + 400² = 250 000 = R² (R = 500), so
+        // r²/(2R²) = 1/2 and h = 100 + 1000·e^(−1/2)
+        //   = 100 + 1000 · 0.606 530 659 712 633 4 = 706.530 659 712 633 4 m.
+        let range = single_peak();
+        let h = range.height_at_analytic_m(300.0, 400.0);
+        assert!((h - 706.530_659_712_633_4).abs() < 1e-9, "{h}");
+        // The grid node (3, 4) is at (300, 400): the same value in f32.
+        let field = range.generate_height_field().unwrap();
+        assert_eq!((field.ncols(), field.nrows()), (11, 11));
+        assert_eq!(
+            field.node_height_m(3, 4),
+            706.530_659_712_633_4_f64 as f32 as f64
+        );
+        // Summit: base + H.
+        assert_eq!(field.node_height_m(0, 0), 1100.0);
+    }
+
+    #[test]
+    fn ridge_golden() {
+        // A ridge along y = 0 from x = 0 to 1000, H = 200, W = 50, no base:
+        // beside its middle at distance 50 m: 200·e^(−1/2); beyond its end,
+        // at (1100, 0) the distance is 100 m: 200·e^(−2).
+        let range = SyntheticRange {
+            base_height_m: 0.0,
+            peaks: vec![],
+            ridges: vec![Ridge {
+                x0_m: 0.0,
+                y0_m: 0.0,
+                x1_m: 1000.0,
+                y1_m: 0.0,
+                height_m: 200.0,
+                half_width_m: 50.0,
+            }],
+            ..single_peak()
+        };
+        assert!((range.height_at_analytic_m(500.0, 50.0) - 200.0 * (-0.5f64).exp()).abs() < 1e-9);
+        assert!((range.height_at_analytic_m(1100.0, 0.0) - 200.0 * (-2.0f64).exp()).abs() < 1e-9);
+        assert!((range.height_at_analytic_m(400.0, 0.0) - 200.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn deterministic_exp_matches_std() {
+        for i in -2000..=2000 {
+            let x = i as f64 * 0.0173;
+            let (a, b) = (deterministic_exp(x), x.exp());
+            assert!(((a - b) / b).abs() < 4e-15, "x = {x}: {a} vs {b}");
+        }
+        assert_eq!(deterministic_exp(0.0), 1.0);
+        assert_eq!(deterministic_exp(-800.0), 0.0);
+        assert!(deterministic_exp(-740.0) > 0.0);
+    }
+
+    #[test]
+    fn noise_is_bounded_and_seeded() {
+        let mut min: f64 = 1.0;
+        let mut max: f64 = -1.0;
+        for i in 0..5000 {
+            let (u, v) = (i as f64 * 0.137 - 300.0, i as f64 * 0.071 + 12.0);
+            let n = fbm(42, u, v);
+            assert!((-1.0..=1.0).contains(&n));
+            min = min.min(n);
+            max = max.max(n);
+        }
+        assert!(
+            min < -0.3 && max > 0.3,
+            "noise should use its range: {min} {max}"
+        );
+        // Lattice values are the noise at lattice points of octave 0 … up
+        // to the other octaves; value_noise alone is exact there.
+        assert_eq!(value_noise(7, 0, 3.0, -2.0), lattice_value(7, 0, 3, -2));
+    }
+
+    #[test]
+    fn generation_is_deterministic() {
+        let a = rough(11).generate_height_field().unwrap();
+        let b = rough(11).generate_height_field().unwrap();
+        let c = rough(12).generate_height_field().unwrap();
+        assert_eq!(a.heights_m(), b.heights_m());
+        assert_ne!(a.heights_m(), c.heights_m());
+        assert_eq!((a.ncols(), a.nrows()), (61, 41));
+        // Byte-identical golden: a checksum of the bits of every height, so
+        // that a change of hash, noise or exp on any platform is caught.
+        let checksum = a
+            .heights_m()
+            .iter()
+            .fold(0u64, |acc, h| splitmix64(acc ^ h.to_bits() as u64));
+        // Recorded on x86_64 Linux; any platform must reproduce them bit for bit.
+        assert_eq!(checksum, 0x0382_da7f_2cf0_5d0a);
+        assert_eq!(lattice_value(11, 2, -5, 9), 0.505_088_003_257_163_9);
+        assert_eq!(a.node_height_m(17, 23), 529.784_484_863_281_3);
+    }
+
+    #[test]
+    fn validation_names_the_parameter() {
+        let mut r = single_peak();
+        r.cell_size_m = 0.0;
+        assert!(r
+            .generate_height_field()
+            .unwrap_err()
+            .to_string()
+            .contains("cell_size_m"));
+        let mut r = single_peak();
+        r.peaks[0].radius_m = -1.0;
+        assert!(r
+            .generate_height_field()
+            .unwrap_err()
+            .to_string()
+            .contains("radius_m"));
+        let mut r = single_peak();
+        r.noise_amplitude_m = 10.0;
+        r.noise_wavelength_m = f64::NAN;
+        assert!(r
+            .generate_height_field()
+            .unwrap_err()
+            .to_string()
+            .contains("noise_wavelength_m"));
+        let mut r = single_peak();
+        r.width_m = 1e9;
+        r.depth_m = 1e9;
+        assert!(matches!(
+            r.generate_height_field().unwrap_err(),
+            WorldError::GridTooLarge { .. }
+        ));
+        let mut r = single_peak();
+        r.width_m = 50.0;
+        assert!(matches!(
+            r.generate_height_field().unwrap_err(),
+            WorldError::GridTooSmall { .. }
+        ));
+    }
+}
