@@ -188,10 +188,10 @@ fn invalid_start_time_and_offset_are_refused() {
 
 #[test]
 fn duplicate_site_names_are_refused() {
-    let t = paper_toml().replace("name = \"north-east face\"", "name = \"north-west col\"");
+    let t = paper_toml().replace("name = \"north-east flank\"", "name = \"north-west flank\"");
     let m = error_of(&t);
     assert!(
-        m.contains("sites[1].name") && m.contains("north-west col"),
+        m.contains("sites[3].name") && m.contains("north-west flank"),
         "{m}"
     );
 }
@@ -208,8 +208,8 @@ fn site_outside_the_terrain_is_refused() {
 #[test]
 fn site_inside_a_mountain_is_refused() {
     let t = paper_toml().replace(
-        "[[sites]]\nname = \"north-west col\"",
-        "[[sites]]\nname = \"north-west col\"\nz_m = 5000.0",
+        "[[sites]]\nname = \"north-west flank\"",
+        "[[sites]]\nname = \"north-west flank\"\nz_m = 5000.0",
     );
     let m = error_of(&t);
     assert!(
