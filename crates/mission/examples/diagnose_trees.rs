@@ -55,6 +55,27 @@ fn main() {
             t0.elapsed().as_secs_f64(),
             c.failed_leg
         );
+        if c.failed_leg.is_none() {
+            let t1 = std::time::Instant::now();
+            let sh = solar_uav_plan::shorten::shorten_tour(
+                &p.model,
+                &p.env,
+                &goals,
+                &p.settings,
+                &c,
+                &p.initial,
+            );
+            println!(
+                "  Algorithm 3: {:?} in {:.2} s",
+                sh.map(|x| (
+                    x.completion_before_s,
+                    x.completion_after_s,
+                    x.replacements,
+                    x.replays
+                )),
+                t1.elapsed().as_secs_f64()
+            );
+        }
         for (i, leg) in c.legs.iter().enumerate() {
             let v = &leg.tree.vertices;
             let mut e: Vec<f64> = v.iter().map(|x| x.energy_wh).collect();

@@ -49,7 +49,7 @@ impl Scenario {
             },
             mission: Mission {
                 safety_distance_m: 100.0,
-                ceiling_m: 7950.0,
+                ceiling_m: 8000.0,
                 initial_psi_deg: InitialHeading::TowardFirstSite,
                 initial_theta_deg: 0.0,
                 visiting_order: VisitingOrder::Tsp,

@@ -267,8 +267,8 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
         near_radius_max_m: s.planner.near_radius_max_m,
         rewire_subtree_limit: s.planner.rewire_subtree_limit as usize,
         min_improvement_wh: 1e-6,
-        shorten_position_tolerance_m: 400.0,
-        shorten_heading_tolerance_rad: 10f64.to_radians(),
+        shorten_position_tolerance_m: 800.0,
+        shorten_heading_tolerance_rad: 20f64.to_radians(),
     };
     let psi0 = initial_psi_rad(s, &ordered_sites[0].position_m);
     let initial = EdgeStart {

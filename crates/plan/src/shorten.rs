@@ -2,7 +2,10 @@
 //! spare energy for time.
 //!
 //! The tour is the chain of sub-tours σ₁ … σ_{n+1}, σ_i a path of tree i
-//! from its root to its goal vertex. From the last sub-tour back to the
+//! from its root to its goal vertex. The last sub-tour first ends at the
+//! earliest entry of the last tree into the depot's neighbourhood (every
+//! tree path is valid; this spends the energy the richest entry kept). Then,
+//! from the last sub-tour back to the
 //! first, the last vertex τ of the remaining σ_i joins the fixed suffix
 //! σ_fixed, and every vertex τ_near of tree i that is earlier than τ's
 //! predecessor and can reach τ in one edge (Reachable, within Algorithm 3's
@@ -64,7 +67,25 @@ pub fn shorten_tour(
     let (mut replacements, mut replays) = (0usize, 0usize);
     for i in (0..n_legs).rev() {
         let tree = &trees.legs[i].tree;
-        let goal_vertex = trees.legs[i].goal_vertex?;
+        let mut goal_vertex = trees.legs[i].goal_vertex?;
+        if i + 1 == n_legs {
+            // The last sub-tour ends at its goal entry: the earliest entry of the last tree
+            // (every tree path is valid, energy above the floor) spends the energy the
+            // richest entry kept, for time.
+            if let Some((t, v)) = tree
+                .vertices
+                .iter()
+                .enumerate()
+                .filter_map(|(k, v)| v.goal_entry_s.map(|t| (t, k as u32)))
+                .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            {
+                if t < best_completion - 1e-9 {
+                    goal_vertex = v;
+                    best_completion = t;
+                    replacements += 1;
+                }
+            }
+        }
         // τ: current last vertex of σ_i (a vertex of tree i with its tree state).
         let mut tau = goal_vertex;
         loop {

@@ -91,11 +91,11 @@ pub struct TreeSettings {
     pub rewire_subtree_limit: usize,
     /// Least energy gain for a choose-parent or rewire to count [Wh]; default 1e-6.
     pub min_improvement_wh: f64,
-    /// Algorithm 3's Reachable: position tolerance [m]; default 400. Looser than
+    /// Algorithm 3's Reachable: position tolerance [m]; default 800. Looser than
     /// the trees' because every candidate is proven by replaying the whole
     /// re-timed suffix, not assumed.
     pub shorten_position_tolerance_m: f64,
-    /// Algorithm 3's Reachable: heading tolerance [rad]; default 10°.
+    /// Algorithm 3's Reachable: heading tolerance [rad]; default 20°.
     pub shorten_heading_tolerance_rad: f64,
 }
 
@@ -458,14 +458,17 @@ fn fly(p: &LegProblem, from: &Vertex, c: &Control) -> Edge {
 }
 
 /// The rule that picks the vertex handed to the next leg, the same for
-/// Algorithms 1 and 2. The hand-over energy is the energy at the goal entry
-/// for the last leg (where the tour ends) and at the end of the entering edge
-/// otherwise (where the next tree starts). Among the vertices whose edge
-/// entered the goal: the **earliest** whose hand-over energy is at least
-/// `root_energy_wh` (the leg does not leave less energy than it was given);
-/// if there is none, the one with the **most** hand-over energy. Ties go to
-/// the lower index. Time is the objective of (10); not losing energy from
-/// leg to leg keeps the later legs feasible.
+/// Algorithms 1 and 2. Among the vertices whose edge entered the goal:
+///
+/// * a leg before the last hands over at the end of the entering edge, where
+///   the next tree starts: the **earliest** vertex whose energy there is at
+///   least `root_energy_wh` (the leg leaves no less energy than it was given),
+///   or, if there is none, the one with the **most** energy;
+/// * the last leg ends the tour at the goal entry: the entry with the **most**
+///   residual energy (the figure Algorithms 1 and 2 are judged by; Algorithm 3
+///   then trades it for time).
+///
+/// Ties go to the earlier time, then the lower index.
 pub fn choose_goal_vertex(tree: &Tree, last_leg: bool, root_energy_wh: f64) -> Option<u32> {
     let handover = |v: &Vertex| -> Option<(f64, f64)> {
         let entry = v.goal_entry_s?;
@@ -476,17 +479,22 @@ pub fn choose_goal_vertex(tree: &Tree, last_leg: bool, root_energy_wh: f64) -> O
         })
     };
     let mut earliest: Option<(f64, u32)> = None;
-    let mut richest: Option<(f64, u32)> = None;
+    let mut richest: Option<(f64, f64, u32)> = None;
     for (i, v) in tree.vertices.iter().enumerate() {
         let Some((e, t)) = handover(v) else { continue };
         if e >= root_energy_wh && earliest.is_none_or(|(bt, _)| t < bt) {
             earliest = Some((t, i as u32));
         }
-        if richest.is_none_or(|(be, _)| e > be) {
-            richest = Some((e, i as u32));
+        if richest.is_none_or(|(be, bt, _)| e > be || (e == be && t < bt)) {
+            richest = Some((e, t, i as u32));
         }
     }
-    earliest.or(richest).map(|(_, i)| i)
+    let richest = richest.map(|(_, _, i)| i);
+    if last_leg {
+        richest
+    } else {
+        earliest.map(|(_, i)| i).or(richest)
+    }
 }
 
 /// Grows one tree of Algorithm 1 or 2 from `root` with K samples.

@@ -41,8 +41,16 @@
 //!    p to q*, then `|q* − p| ≤ ρ_G = dG/√(1+G²)`: moving from q* toward p
 //!    by δ lowers T⁺ by at most Gδ and raises φ by `φ'(r)δ`, so a maximiser
 //!    needs `r/√(d² − r²) ≤ G`. Vertex and edge candidates farther than
-//!    `ρ_G` (G the largest triangle slope within `d + s√2` of the primitive)
-//!    can never be the maximum and are skipped.
+//!    `ρ_G` (G the largest triangle slope within d of the primitive) can
+//!    never be the maximum and are skipped. So are two kinds of primitives
+//!    that never hold a maximiser (exact tests on f32 height differences):
+//!    an interior vertex below the mean of its two neighbours along x or
+//!    along y (along that line `T⁺ + φ` rises on one side of it), and an
+//!    interior grid edge that is a strict valley of T⁺ (near it T⁺ is the
+//!    larger of two planes, so a maximiser inside it would be a stationary
+//!    point of both `plane + φ`, forcing equal gradients). Face candidates
+//!    are taken up to 10⁻⁹ c outside their triangle, which can only raise
+//!    the map, so that rounding never drops a maximiser on a border.
 //! 4. **Interpolation margin.** Let p lie in a map cell with corners c_i and
 //!    bilinear weights w_i, q* the maximiser of `H_{T⁺}(p)`, `|q* − p| ≤ ρ_G`,
 //!    and G the largest slope within `d + s√2` of the cell. For each corner,
@@ -81,13 +89,32 @@
 //! cell ([`ClearanceMap::discretisation_margin_at_m`]); its maximum is
 //! [`ClearanceMap::discretisation_margin_m`]. With `d = 100 m`, `s = 25 m`:
 //! m = 0 on flat ground, 1.7 m at slope 0.25, 2.2 m at 0.5, 4.4 m at 1
-//! (45°), 17.5 m at 2. The measured overshoot is much smaller (see the
-//! crate tests `clearance_margin_statistics`).
+//! (45°), 17.5 m at 2, 49 m at 3; m scales with s², so a finer map
+//! ([`ClearanceMap::build_with_subdivision`]) shrinks it fast. A dense
+//! numerical search of the same worst case gives 1.8, 2.5, 5.4 and 9.5 m at
+//! slopes 0.5, 1, 2, 3: m is sound but up to 5× pessimistic on steep
+//! ground. The crease term `G s/√2` is the worst case of a sharp V valley;
+//! smooth terrain stays far below the stated bound.
+//!
+//! Measured (`cargo test -p solar-uav-world clearance_margin_statistics --
+//! --ignored --nocapture`, stored value minus a brute-force H sampled every
+//! 0.5 m, which is itself slightly low): on the built-in 40 × 30 km range
+//! (slope ≤ 1.06) with d = 107.5 m, s = 25 m: min 0.23, median 1.7, p99 3.9,
+//! max 4.4 m, never negative. On a deliberately rough 6 × 5 km test range
+//! (slope up to 3.1): median 4.0, p99 47, max 57 m at s = 25 m; median 1.6,
+//! p99 12, max 17 m at s = 12.5 m.
 //!
 //! # Cost
 //!
 //! Build O(cells · (ρ_G/s)²) — every primitive scatters to the map nodes
-//! within ρ_G ≤ d — plus separable max-filters; query O(1).
+//! within ρ_G ≤ d — plus separable max-filters, on all cores (bands of map
+//! rows; the result does not depend on the number of threads); query O(1),
+//! one bilinear interpolation, no allocation. Measured in the test profile
+//! (opt-level 2, debug assertions), on a shared 2-core machine: 0.35 s for
+//! the built-in 801 × 601 range (1601 × 1201 map nodes), 0.6 s for a rough
+//! 801 × 801 range, 8.8 s for a 3601 × 3601 grid at 30 m (k = 1); a query
+//! 18 ns along a path, about 45 ns at random places (cache misses).
+//! Memory: 4 bytes per map node and 4 per terrain cell.
 
 use crate::error::WorldError;
 use crate::height_field::{bilinear, HeightField};
@@ -107,7 +134,7 @@ pub const DEFAULT_SPACING_DIVISOR: f64 = 4.0;
 
 /// The minimum safe altitude map of eq. (3): `z ≥ map(x, y)` guarantees a
 /// Euclidean distance of at least `d_s` to the bilinear terrain surface.
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct ClearanceMap {
     safety_distance_m: f64,
     x0_m: f64,
@@ -115,6 +142,7 @@ pub struct ClearanceMap {
     x_max_m: f64,
     y_max_m: f64,
     map_cell_size_m: f64,
+    inverse_map_cell_size: f64,
     subdivision: usize,
     ni: usize,
     nj: usize,
@@ -125,6 +153,18 @@ pub struct ClearanceMap {
     margin_bound_m: Vec<f32>,
     max_margin_bound_m: f64,
     max_interpolation_margin_m: f64,
+}
+
+impl std::fmt::Debug for ClearanceMap {
+    /// Parameters and sizes (not the stored values).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ClearanceMap")
+            .field("safety_distance_m", &self.safety_distance_m)
+            .field("map_cell_size_m", &self.map_cell_size_m)
+            .field("map_dimensions", &(self.ni, self.nj))
+            .field("discretisation_margin_m", &self.max_margin_bound_m)
+            .finish()
+    }
 }
 
 /// One of the four triangles a cell of T⁺ can have, named by where it lies
@@ -242,7 +282,7 @@ fn upper_triangulation_of_cell(corners: [f64; 4], cell_size_m: f64) -> UpperTria
 
 /// Maximum over a square window of `radius` cells around each cell of a
 /// row-major `nx × ny` array (separable: rows, then columns).
-fn square_window_maximum(values: &[f64], nx: usize, ny: usize, radius: usize) -> Vec<f64> {
+fn square_window_maximum(values: &[f32], nx: usize, ny: usize, radius: usize) -> Vec<f32> {
     let mut rows = vec![0.0; values.len()];
     for y in 0..ny {
         let line = &values[y * nx..(y + 1) * nx];
@@ -252,10 +292,10 @@ fn square_window_maximum(values: &[f64], nx: usize, ny: usize, radius: usize) ->
             rows[y * nx + x] = line[lo..=hi]
                 .iter()
                 .copied()
-                .fold(f64::NEG_INFINITY, f64::max);
+                .fold(f32::NEG_INFINITY, f32::max);
         }
     }
-    let mut out = vec![f64::NEG_INFINITY; values.len()];
+    let mut out = vec![f32::NEG_INFINITY; values.len()];
     for y in 0..ny {
         let target = &mut out[y * nx..(y + 1) * nx];
         for yy in y.saturating_sub(radius)..=(y + radius).min(ny - 1) {
@@ -342,7 +382,7 @@ struct ScatterContext<'a> {
     /// Largest slope over the cells within ⌈d/c⌉ cells of each cell; the
     /// maximum over a primitive's neighbouring cells bounds the slope within
     /// d of it (pruning, step 3).
-    local_slope: &'a [f64],
+    local_slope: &'a [f32],
 }
 
 impl ScatterContext<'_> {
@@ -360,7 +400,7 @@ impl ScatterContext<'_> {
         let mut g: f64 = 0.0;
         for cy in rows.0.max(0)..=rows.1.min(self.cells_y() as i64 - 1) {
             for cx in cols.0.max(0)..=cols.1.min(self.cells_x() as i64 - 1) {
-                g = g.max(self.local_slope[cy as usize * self.cells_x() + cx as usize]);
+                g = g.max(self.local_slope[cy as usize * self.cells_x() + cx as usize] as f64);
             }
         }
         g
@@ -742,20 +782,20 @@ impl ClearanceMap {
         let s = c / k as f64;
         let (cells_x, cells_y) = (field.ncols() - 1, field.nrows() - 1);
 
-        // Step 1: upper triangulation, slopes and twists per cell.
+        // Step 1: upper triangulation, slopes and twists per cell (rounded
+        // up to f32: a larger slope only enlarges radii and margins).
         let mut slope = Vec::with_capacity(cells_x * cells_y);
         let mut twist = Vec::with_capacity(cells_x * cells_y);
         for row in 0..cells_y {
             for col in 0..cells_x {
                 let t = upper_triangulation_of_cell(field.cell_corner_heights_m(col, row), c);
-                slope.push(t.triangles[0].slope().max(t.triangles[1].slope()));
-                twist.push(t.twist_abs_m);
+                slope.push(round_up_to_f32(
+                    t.triangles[0].slope().max(t.triangles[1].slope()),
+                ));
+                twist.push(round_up_to_f32(t.twist_abs_m));
             }
         }
-        // Slopes within d + s√2 of each cell (margins) and within d (pruning).
-        let window = ((d + s * std::f64::consts::SQRT_2) / c).ceil() as usize;
-        let local_slope = square_window_maximum(&slope, cells_x, cells_y, window);
-        let local_twist = square_window_maximum(&twist, cells_x, cells_y, window);
+        // Slopes within d of each cell's neighbours (pruning, step 3).
         let pruning_slope =
             square_window_maximum(&slope, cells_x, cells_y, (d / c).ceil() as usize);
 
@@ -805,10 +845,19 @@ impl ClearanceMap {
             }
         });
 
+        drop(context);
+        drop(pruning_slope);
+
         // Step 4: interpolation margin per terrain cell, folded into nodes.
-        let cell_margin: Vec<f64> = local_slope
+        // Slopes and twists within d + s√2 of each cell.
+        let window = ((d + s * std::f64::consts::SQRT_2) / c).ceil() as usize;
+        let local_slope = square_window_maximum(&slope, cells_x, cells_y, window);
+        drop(slope);
+        let local_twist = square_window_maximum(&twist, cells_x, cells_y, window);
+        drop(twist);
+        let cell_margin: Vec<f32> = local_slope
             .iter()
-            .map(|&g| interpolation_margin_m(d, s, g))
+            .map(|&g| round_up_to_f32(interpolation_margin_m(d, s, g as f64)))
             .collect();
         // Terrain cells of the (up to two) map cells on either side of each
         // map column / row.
@@ -833,7 +882,7 @@ impl ClearanceMap {
                     .max(cell_margin[r0 * cells_x + c1])
                     .max(cell_margin[r1 * cells_x + c0])
                     .max(cell_margin[r1 * cells_x + c1]);
-                *out = round_up_to_f32(h + add + ROUNDING_ALLOWANCE_M);
+                *out = round_up_to_f32(h + add as f64 + ROUNDING_ALLOWANCE_M);
             }
         }
         drop(exact_h);
@@ -848,19 +897,20 @@ impl ClearanceMap {
                 let mut m_neighbours: f64 = 0.0;
                 for cy in row.saturating_sub(1)..=(row + 1).min(cells_y - 1) {
                     for cx in col.saturating_sub(1)..=(col + 1).min(cells_x - 1) {
-                        m_neighbours = m_neighbours.max(cell_margin[cy * cells_x + cx]);
+                        m_neighbours = m_neighbours.max(cell_margin[cy * cells_x + cx] as f64);
                     }
                 }
                 let index = row * cells_x + col;
                 let f32_rounding = (max_abs_height + m_neighbours) * f32::EPSILON as f64;
                 let bound = m_neighbours
-                    + local_slope[index] * s / std::f64::consts::SQRT_2
-                    + local_twist[index] / 4.0
+                    + local_slope[index] as f64 * s / std::f64::consts::SQRT_2
+                    + local_twist[index] as f64 / 4.0
                     + ROUNDING_ALLOWANCE_M
                     + f32_rounding;
                 let stored = round_up_to_f32(bound);
                 max_margin_bound_m = max_margin_bound_m.max(stored as f64);
-                max_interpolation_margin_m = max_interpolation_margin_m.max(cell_margin[index]);
+                max_interpolation_margin_m =
+                    max_interpolation_margin_m.max(cell_margin[index] as f64);
                 margin_bound_m.push(stored);
             }
         }
@@ -872,6 +922,7 @@ impl ClearanceMap {
             x_max_m,
             y_max_m,
             map_cell_size_m: s,
+            inverse_map_cell_size: 1.0 / s,
             subdivision: k,
             ni,
             nj,
@@ -913,8 +964,10 @@ impl ClearanceMap {
         if !(x_m >= self.x0_m && x_m <= self.x_max_m && y_m >= self.y0_m && y_m <= self.y_max_m) {
             return None;
         }
-        let fx = (x_m - self.x0_m) / self.map_cell_size_m;
-        let fy = (y_m - self.y0_m) / self.map_cell_size_m;
+        // Multiplying by the inverse moves the weights by ~1e-16: far inside
+        // the rounding allowance.
+        let fx = (x_m - self.x0_m) * self.inverse_map_cell_size;
+        let fy = (y_m - self.y0_m) * self.inverse_map_cell_size;
         let i = (fx as usize).min(self.ni - 2);
         let j = (fy as usize).min(self.nj - 2);
         let tx = (fx - i as f64).clamp(0.0, 1.0);
@@ -1283,6 +1336,36 @@ mod tests {
         );
     }
 
+    /// The sharpest check of conservativeness: a brute-force H sampled on a
+    /// lattice never exceeds the true H, so the map must never be below it.
+    /// (Without the interpolation margin of step 4 this fails by up to 3 m.)
+    #[test]
+    fn never_below_a_sampled_h_and_within_the_stated_margin() {
+        let field = rough_range().generate_height_field().unwrap();
+        let d = 100.0;
+        let map = ClearanceMap::build(&field, d).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(1234);
+        for _ in 0..1500 {
+            let x = rng.random_range(0.0..=6000.0);
+            let y = rng.random_range(0.0..=5000.0);
+            let sampled = minimum_safe_altitude_brute_force_m(&field, x, y, d, 1.0).unwrap();
+            let msa = map.minimum_safe_altitude_m(x, y).unwrap();
+            assert!(
+                msa >= sampled,
+                "({x}, {y}): map {msa} below a sampled H {sampled}"
+            );
+            // The sampled H is low by at most G·step/√2 + step·G (its lattice
+            // misses the maximiser by ≤ step/√2): allow that much beyond the margin.
+            let g = max_slope(&field);
+            let slack = g * 1.0 * (1.0 + std::f64::consts::FRAC_1_SQRT_2);
+            let margin = map.discretisation_margin_at_m(x, y).unwrap();
+            assert!(
+                msa <= sampled + margin + slack,
+                "({x}, {y}): map {msa}, sampled {sampled}, margin {margin}"
+            );
+        }
+    }
+
     #[test]
     #[ignore = "measurement: cargo test -p solar-uav-world clearance_margin_statistics -- --ignored --nocapture"]
     fn clearance_margin_statistics() {
@@ -1486,6 +1569,35 @@ mod measurements {
                 );
             }
         }
+    }
+
+    #[test]
+    #[ignore = "measurement: cargo test -p solar-uav-world dem_sized_build_time -- --ignored --nocapture"]
+    fn dem_sized_build_time() {
+        // A 3601 × 3601 grid at 30 m (one SRTM tile), rolling mountains.
+        let field = HeightField::from_fn(0.0, 0.0, 30.0, 3601, 3601, |x, y| {
+            1500.0
+                + 600.0 * (x / 2300.0).sin() * (y / 1700.0).cos()
+                + 150.0 * ((x + 2.0 * y) / 450.0).sin()
+        })
+        .unwrap();
+        let t = Instant::now();
+        let map = ClearanceMap::build(&field, 100.0).unwrap();
+        println!(
+            "3601×3601 at 30 m, d = 100 m: clearance build {:.2} s (k = {}, {:?} map nodes), max interpolation margin {:.2} m",
+            t.elapsed().as_secs_f64(),
+            map.subdivision(),
+            map.map_dimensions(),
+            map.max_interpolation_margin_m()
+        );
+        let field = std::sync::Arc::new(field);
+        let t = Instant::now();
+        let shadow = crate::shadow::LowestLitAltitudeMap::build(field, 2.0, 0.4).unwrap();
+        println!(
+            "3601×3601: one shadow map {:.2} s, {:.0} MB",
+            t.elapsed().as_secs_f64(),
+            shadow.memory_bytes() as f64 / 1e6
+        );
     }
 
     #[test]

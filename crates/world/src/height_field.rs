@@ -21,7 +21,7 @@ use crate::error::{WorldError, MAX_GRID_NODES};
 
 /// A regular grid of node heights; its bilinear interpolant is the terrain
 /// surface S.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone, PartialEq)]
 pub struct HeightField {
     x0_m: f64,
     y0_m: f64,
@@ -31,6 +31,20 @@ pub struct HeightField {
     heights_m: Vec<f32>,
     min_height_m: f64,
     max_height_m: f64,
+}
+
+impl std::fmt::Debug for HeightField {
+    /// Dimensions, extent and height range (not the heights themselves).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("HeightField")
+            .field("ncols", &self.ncols)
+            .field("nrows", &self.nrows)
+            .field("cell_size_m", &self.cell_size_m)
+            .field("extent_m", &self.extent_m())
+            .field("min_height_m", &self.min_height_m)
+            .field("max_height_m", &self.max_height_m)
+            .finish()
+    }
 }
 
 /// Checks grid dimensions before anything is allocated.

@@ -67,8 +67,20 @@
 //!
 //! All of these matter only near the shadow boundary `z = L`. The tests
 //! measure the agreement with a brute-force ray march on 100 000 random
-//! points and times (≥ 99.9 %) and check that every disagreement lies within
-//! `G·c/√2 + (G + tan e)·c/8` of the map's L.
+//! points and times (≥ 99.9 %; measured 99.98 %, 21 disagreements, all
+//! within 10 m of the map's L) and check that every disagreement lies
+//! within `G·c/√2 + (G + tan e)·c/8` of the map's L. Against a bisection of
+//! the brute force (1 m steps) on a rough range at 50 m cells, `L_map − L`
+//! has median |error| 0.4–0.5 m, p99 4.5–5 m, max 14–17 m, for elevations
+//! 5°–45° (`cargo test -p solar-uav-world shadow_error_statistics --
+//! --ignored --nocapture`).
+//!
+//! # Cost
+//!
+//! One map: O(cells), about 55 ms for 801 × 601 nodes and 2 s for
+//! 3601 × 3601 (test profile, one core); memory `4·(n_a)(n_b + 10)` bytes
+//! (2 MB for the built-in range, 52 MB for a 3601² tile: choose the slice
+//! length accordingly). A query: one bilinear height, two map values.
 //!
 //! # Time slices
 //!
@@ -86,16 +98,14 @@ use crate::height_field::HeightField;
 const PADDING_ROWS: i64 = 5;
 
 /// The lowest lit altitude L(x, y) for one sun direction.
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct LowestLitAltitudeMap {
     field: Arc<HeightField>,
     azimuth_rad: f64,
     elevation_rad: f64,
     sun_above_horizon: bool,
     primary_is_x: bool,
-    a0_m: f64,
-    b0_m: f64,
-    cell_size_m: f64,
+    inverse_cell_size: f64,
     na: usize,
     nk: usize,
     shear: f64,
@@ -105,6 +115,18 @@ pub struct LowestLitAltitudeMap {
     drop_per_step_m: f64,
     k_lo: Vec<i64>,
     values_m: Vec<f32>,
+}
+
+impl std::fmt::Debug for LowestLitAltitudeMap {
+    /// The sun direction and sizes (not the stored values).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LowestLitAltitudeMap")
+            .field("azimuth_rad", &self.azimuth_rad)
+            .field("elevation_rad", &self.elevation_rad)
+            .field("sun_above_horizon", &self.sun_above_horizon)
+            .field("memory_bytes", &self.memory_bytes())
+            .finish()
+    }
 }
 
 /// The sun's horizontal unit vector `(sin A, cos A)` (east, north).
@@ -117,9 +139,7 @@ impl LowestLitAltitudeMap {
     /// A map in which nothing is lit (sun at or below the horizon).
     pub fn dark(field: Arc<HeightField>, azimuth_rad: f64, elevation_rad: f64) -> Self {
         Self {
-            a0_m: field.x0_m(),
-            b0_m: field.y0_m(),
-            cell_size_m: field.cell_size_m(),
+            inverse_cell_size: 1.0 / field.cell_size_m(),
             field,
             azimuth_rad,
             elevation_rad,
@@ -164,10 +184,10 @@ impl LowestLitAltitudeMap {
         let (ux, uy) = horizontal_unit_vector_toward_sun(azimuth_rad);
         let primary_is_x = ux.abs() >= uy.abs();
         let (ua, ub) = if primary_is_x { (ux, uy) } else { (uy, ux) };
-        let (a0, b0, na, nb) = if primary_is_x {
-            (field.x0_m(), field.y0_m(), field.ncols(), field.nrows())
+        let (na, nb) = if primary_is_x {
+            (field.ncols(), field.nrows())
         } else {
-            (field.y0_m(), field.x0_m(), field.nrows(), field.ncols())
+            (field.nrows(), field.ncols())
         };
         let c = field.cell_size_m();
         let shear = ub / ua;
@@ -237,9 +257,7 @@ impl LowestLitAltitudeMap {
             elevation_rad,
             sun_above_horizon: true,
             primary_is_x,
-            a0_m: a0,
-            b0_m: b0,
-            cell_size_m: c,
+            inverse_cell_size: 1.0 / c,
             na,
             nk,
             shear,
@@ -279,18 +297,26 @@ impl LowestLitAltitudeMap {
         if !self.sun_above_horizon {
             return f64::INFINITY;
         }
-        let Some(ground_m) = self.field.height_at_m(x_m, y_m) else {
+        let field = &*self.field;
+        if !field.contains_xy(x_m, y_m) {
             return f64::NEG_INFINITY;
-        };
-        let (a, b) = if self.primary_is_x {
-            (x_m, y_m)
+        }
+        // Grid coordinates (no division), clamped against rounding at the edges.
+        let gx =
+            ((x_m - field.x0_m()) * self.inverse_cell_size).clamp(0.0, (field.ncols() - 1) as f64);
+        let gy =
+            ((y_m - field.y0_m()) * self.inverse_cell_size).clamp(0.0, (field.nrows() - 1) as f64);
+        let ground_m = field
+            .height_at_grid_coordinates_m(gx, gy)
+            .unwrap_or(f64::NEG_INFINITY);
+        let (fa, fb) = if self.primary_is_x {
+            (gx, gy)
         } else {
-            (y_m, x_m)
+            (gy, gx)
         };
-        let fa = (a - self.a0_m) / self.cell_size_m;
         let j0 = (fa as usize).min(self.na - 2);
         let t = (fa - j0 as f64).clamp(0.0, 1.0);
-        let eta = (b - self.b0_m) / self.cell_size_m - fa * self.shear;
+        let eta = fb - fa * self.shear;
         let k0f = eta.floor();
         let w = eta - k0f;
         let k0 = k0f as i64;
