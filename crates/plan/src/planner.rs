@@ -25,18 +25,21 @@ impl GoalRegion for NeighbourhoodGoal {
     fn distance_m(&self, x_m: f64, y_m: f64, z_m: f64) -> f64 {
         self.0.distance_to_point_m(x_m, y_m, z_m)
     }
+    /// Uniform in the upper half of the neighbourhood: the site lies on the
+    /// terrain, so the lower half is mostly inside it or closer than d_s to
+    /// it, and samples there would only pull branches into the ground.
     fn sample(&self, u: [f64; 3]) -> [f64; 3] {
         let [sx, sy, sz] = self.0.site_m;
         match self.0.shape {
             NeighbourhoodShape::Cylinder { radius_m, height_m } => {
                 let r = radius_m * u[0].sqrt();
                 let a = std::f64::consts::TAU * u[1];
-                [sx + r * a.cos(), sy + r * a.sin(), sz + u[2] * height_m]
+                [sx + r * a.cos(), sy + r * a.sin(), sz + (0.5 + 0.5 * u[2]) * height_m]
             }
             NeighbourhoodShape::Sphere { radius_m } => {
-                // Uniform in the ball: radius ∝ cbrt, direction uniform on the sphere.
+                // Uniform in the upper half ball: radius ∝ cbrt, direction uniform on the hemisphere.
                 let r = radius_m * u[0].cbrt();
-                let zc = 2.0 * u[1] - 1.0;
+                let zc = u[1];
                 let a = std::f64::consts::TAU * u[2];
                 let h = (1.0 - zc * zc).max(0.0).sqrt();
                 [sx + r * h * a.cos(), sy + r * h * a.sin(), sz + r * zc]
