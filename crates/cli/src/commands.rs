@@ -6,6 +6,7 @@ use chrono::{DateTime, FixedOffset, SecondsFormat, Timelike};
 use clap::Args;
 use solar_uav_mission::Scenario;
 
+use crate::outln;
 use crate::Failure;
 use solar_uav_mission::atomic::write_atomically;
 
@@ -36,7 +37,7 @@ pub struct ScenarioArgs {
 pub fn scenario(args: ScenarioArgs) -> Result<(), Failure> {
     let (s, file) = load_scenario(args.scenario.as_ref())?;
     solar_uav_mission::world::build_world(&s, &file)?;
-    print!("{}", s.to_toml_string());
+    crate::write_stdout(&s.to_toml_string());
     Ok(())
 }
 
@@ -98,7 +99,7 @@ pub fn sun(args: SunArgs) -> Result<(), Failure> {
             "sunrise": sunrise,
             "sunset": sunset,
         });
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&v).expect("JSON of plain values")
         );
@@ -110,23 +111,23 @@ pub fn sun(args: SunArgs) -> Result<(), Failure> {
         } else {
             "none"
         };
-        println!(
+        outln!(
             "azimuth_deg            {:>10.4}  clockwise from north",
             pos.azimuth_deg
         );
-        println!(
+        outln!(
             "elevation_deg          {:>10.4}  geometric",
             pos.elevation_deg
         );
-        println!(
+        outln!(
             "apparent_elevation_deg {:>10.4}  with standard refraction",
             pos.apparent_elevation_deg
         );
-        println!(
+        outln!(
             "sunrise                {}",
             sunrise.as_deref().unwrap_or(none)
         );
-        println!(
+        outln!(
             "sunset                 {}",
             sunset.as_deref().unwrap_or(none)
         );
@@ -333,9 +334,12 @@ fn print_table3(summary: &serde_json::Value) {
             _ => "—".to_string(),
         }
     };
-    println!(
+    outln!(
         "{:<26}{:>12}{:>12}{:>12}",
-        "Table 3", "rrt (1)", "rrt_star (2)", "shortened (3)"
+        "Table 3",
+        "rrt (1)",
+        "rrt_star (2)",
+        "shortened (3)"
     );
     let rows: [(&str, &str, f64, usize); 6] = [
         ("Completion time [h]", "completion_time_h", 1.0, 2),
@@ -346,7 +350,7 @@ fn print_table3(summary: &serde_json::Value) {
         ("Planning time [s]", "planning_time_s", 1.0, 2),
     ];
     for (label, key, scale, dec) in rows {
-        println!(
+        outln!(
             "{:<26}{:>12}{:>12}{:>12}",
             label,
             cell("rrt", key, scale, dec),
@@ -354,7 +358,7 @@ fn print_table3(summary: &serde_json::Value) {
             cell("shortened", key, scale, dec)
         );
     }
-    println!(
+    outln!(
         "{:<26}{:>12.2}  (proven, for this visiting order)",
         "Lower bound [h]",
         a["rrt"]["lower_bound_h"].as_f64().unwrap_or(f64::NAN)
@@ -406,7 +410,7 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
     let setup = planning.validation_setup(&scenario, &world);
     let report = solar_uav_plan::validate::validate_tour(&setup, &segments, &samples);
     if let Some(v) = &report.violation {
-        println!("INVALID {}: {v}", dir.display());
+        outln!("INVALID {}: {v}", dir.display());
         return Err(Failure {
             code: 1,
             message: format!("{}: {v}", dir.display()),
@@ -422,13 +426,13 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
             report.max_position_difference_m,
             report.max_energy_difference_wh
         );
-        println!("INVALID {msg}");
+        outln!("INVALID {msg}");
         return Err(Failure {
             code: 1,
             message: msg,
         });
     }
-    println!(
+    outln!(
         "valid {}: {} steps of ≤ 1 s; sites entered at {:?} s; least energy {:.3} Wh; least clearance {:.1} m; final energy {:.3} Wh; replay matches trajectory.csv to {:.3} m and {:.4} Wh",
         dir.display(),
         report.steps,

@@ -208,10 +208,13 @@ fn write_scenario(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
     f
 }
 
+/// An edit of the printed scenario's text.
+type Edit = Box<dyn Fn(String) -> String>;
+
 #[test]
 fn malformed_scenarios_exit_2_with_one_line_naming_the_field() {
     let d = scratch("malformed");
-    let cases: Vec<(Box<dyn Fn(String) -> String>, &str)> = vec![
+    let cases: Vec<(Edit, &str)> = vec![
         (
             Box::new(|t: String| t.replace("weight_n = 25.0  # W, N\n", "")),
             "weight_n",

@@ -679,15 +679,15 @@ impl Scenario {
                 v.positive("terrain.synthetic.depth_m", s.depth_m, "metres")?;
                 v.positive("terrain.synthetic.cell_size_m", s.cell_size_m, "metres")?;
                 let cells = (s.width_m / s.cell_size_m + 1.0) * (s.depth_m / s.cell_size_m + 1.0);
-                if !(cells <= MAX_GRID_NODES as f64)
-                    || s.width_m < s.cell_size_m
-                    || s.depth_m < s.cell_size_m
-                {
+                let grid_ok = cells <= MAX_GRID_NODES as f64
+                    && s.width_m >= s.cell_size_m
+                    && s.depth_m >= s.cell_size_m;
+                if !grid_ok {
                     return Err(ScenarioError::value(
                         file,
                         "terrain.synthetic.cell_size_m",
                         s.cell_size_m,
-                        format!("a spacing giving at least 2 and at most {MAX_GRID_NODES} grid nodes per axis product (this gives {cells:.0})"),
+                        format!("a spacing giving at least 2 nodes per axis and at most {MAX_GRID_NODES} nodes in all (this gives {cells:.0})"),
                     ));
                 }
                 v.finite("terrain.synthetic.base_height_m", s.base_height_m)?;

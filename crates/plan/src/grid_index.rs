@@ -175,7 +175,7 @@ mod tests {
         for id in (0..3000u32).step_by(11) {
             g.remove(id);
         }
-        let alive = |id: u32| id % 11 != 0;
+        let alive = |id: u32| !id.is_multiple_of(11);
         for _ in 0..300 {
             let q = [
                 rng.random_range(0.0..40_000.0),

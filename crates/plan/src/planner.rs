@@ -34,7 +34,11 @@ impl GoalRegion for NeighbourhoodGoal {
             NeighbourhoodShape::Cylinder { radius_m, height_m } => {
                 let r = radius_m * u[0].sqrt();
                 let a = std::f64::consts::TAU * u[1];
-                [sx + r * a.cos(), sy + r * a.sin(), sz + (0.5 + 0.5 * u[2]) * height_m]
+                [
+                    sx + r * a.cos(),
+                    sy + r * a.sin(),
+                    sz + (0.5 + 0.5 * u[2]) * height_m,
+                ]
             }
             NeighbourhoodShape::Sphere { radius_m } => {
                 // Uniform in the upper half ball: radius ∝ cbrt, direction uniform on the hemisphere.

@@ -268,10 +268,10 @@ pub fn validate_tour(
             break;
         }
         let c = seg.control;
-        if !(c.mu_rad_s.abs() <= setup.mu_max_rad_s * (1.0 + 1e-9)
-            && c.phi_rad.abs() <= setup.phi_max_rad * (1.0 + 1e-9))
-            || !(seg.duration_s > 0.0)
-        {
+        let within_bounds = c.mu_rad_s.abs() <= setup.mu_max_rad_s * (1.0 + 1e-9)
+            && c.phi_rad.abs() <= setup.phi_max_rad * (1.0 + 1e-9)
+            && seg.duration_s > 0.0;
+        if !within_bounds {
             violation = fail(t, "(controls)", format!("segment {i}: μ = {} rad/s, φ = {} rad, duration {} s outside |μ| ≤ U_max, |φ| ≤ Φ_max, duration > 0", c.mu_rad_s, c.phi_rad, seg.duration_s));
             break;
         }
