@@ -183,7 +183,16 @@ pub struct PlanArgs {
     /// Energy reserve [Wh]: require E(t) ≥ R instead of E(t) > 0 (overrides energy.reserve_wh).
     #[arg(long = "reserve-wh")]
     pub reserve_wh: Option<f64>,
+    /// Find the least initial energy E_0 (to 0.1 Wh) for which a tour exists, then plan with it.
+    #[arg(long = "min-initial-energy")]
+    pub min_initial_energy: bool,
+    /// With --min-initial-energy: the tour must be complete within this many hours.
+    #[arg(long = "deadline-h", requires = "min_initial_energy")]
+    pub deadline_h: Option<f64>,
 }
+
+/// Resolution of `--min-initial-energy` [Wh].
+pub const MIN_ENERGY_TOLERANCE_WH: f64 = 0.1;
 
 /// `clearance_m` in `trajectory.csv` is exact below this and capped at it [m].
 pub const CLEARANCE_REPORT_CAP_M: f64 = 500.0;
@@ -208,8 +217,68 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
             "{e} (after the command-line overrides --seed/--k/--reserve-wh)"
         ))
     })?;
+    if let Some(h) = args.deadline_h {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Failure::input(format!(
+                "--deadline-h {h}: allowed: a positive number of hours"
+            )));
+        }
+    }
     let world = solar_uav_mission::world::build_world(&s, &file)?;
-    let planning = solar_uav_mission::planning::prepare(&s, &world, &file)?;
+    let mut planning = solar_uav_mission::planning::prepare(&s, &world, &file)?;
+    let mut min_energy_json = None;
+    if args.min_initial_energy {
+        let problem = solar_uav_plan::planner::MissionProblem {
+            model: &planning.model,
+            env: &planning.env,
+            goals: planning
+                .goals
+                .iter()
+                .map(|g| g as &dyn solar_uav_plan::trees::GoalRegion)
+                .collect(),
+            settings: planning.settings.clone(),
+            initial: planning.initial,
+        };
+        let deadline_s = args
+            .deadline_h
+            .map_or(planning.settings.horizon_s, |h| h * 3600.0);
+        let low = planning.settings.energy_floor_wh;
+        match problem.minimum_initial_energy(
+            low,
+            s.energy.e_max_wh,
+            MIN_ENERGY_TOLERANCE_WH,
+            deadline_s,
+        ) {
+            None => {
+                let within = args
+                    .deadline_h
+                    .map(|h| format!(" within {h} h"))
+                    .unwrap_or_default();
+                return Err(Failure {
+                    code: 1,
+                    message: format!(
+                        "no tour{within} even with E_0 = E_max = {} Wh",
+                        s.energy.e_max_wh
+                    ),
+                });
+            }
+            Some(m) => {
+                eprintln!(
+                    "least initial energy: E_0 = {:.2} Wh (a tour exists; none found at {:.2} Wh; {} probes of Algorithms 2 and 3 on the same samples)",
+                    m.energy_wh, m.infeasible_below_wh, m.probes
+                );
+                min_energy_json = Some(serde_json::json!({
+                    "energy_wh": m.energy_wh,
+                    "infeasible_below_wh": m.infeasible_below_wh,
+                    "tolerance_wh": MIN_ENERGY_TOLERANCE_WH,
+                    "deadline_h": args.deadline_h,
+                    "probes": m.probes,
+                }));
+                s.energy.e0_wh = m.energy_wh;
+                planning.initial.energy_wh = m.energy_wh;
+            }
+        }
+    }
     let problem = solar_uav_plan::planner::MissionProblem {
         model: &planning.model,
         env: &planning.env,
@@ -293,6 +362,9 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
         ("shortened", &runs.shortened, verdicts[2]),
     ];
     let mut summary = solar_uav_mission::outputs::summary_json(&s, &planning, &runs_named);
+    if let Some(m) = min_energy_json {
+        summary["min_initial_energy"] = m;
+    }
     // A tour that failed the independent check is not reported as feasible.
     for (name, _, verdict) in &runs_named {
         if *verdict == Some(false) {

@@ -382,3 +382,87 @@ fn too_little_initial_energy_reports_infeasibility_cleanly() {
     }
     assert!(!out.join("rrt").join("controls.csv").exists());
 }
+
+#[test]
+fn min_initial_energy_finds_a_least_e0_within_the_deadline_and_plans_with_it() {
+    let d = scratch("minenergy");
+    let f = quick_scenario(&d);
+    let out = d.join("out");
+    let o = run(&[
+        "plan",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--min-initial-energy",
+        "--deadline-h",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    assert!(
+        stderr(&o).contains("least initial energy"),
+        "{}",
+        stderr(&o)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let m = &summary["min_initial_energy"];
+    let (e, below) = (
+        m["energy_wh"].as_f64().unwrap(),
+        m["infeasible_below_wh"].as_f64().unwrap(),
+    );
+    assert!(e - below <= 0.1 + 1e-9 && e > below, "{m}");
+    assert_eq!(summary["initial_state"]["energy_wh"].as_f64().unwrap(), e);
+    assert!(
+        summary["algorithms"]["shortened"]["completion_time_h"]
+            .as_f64()
+            .unwrap()
+            <= 2.0
+    );
+}
+
+#[test]
+fn reserve_is_kept_along_the_whole_tour() {
+    let d = scratch("reserve");
+    let f = quick_scenario(&d);
+    let out = d.join("out");
+    let o = run(&[
+        "plan",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--reserve-wh",
+        "5",
+    ]);
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["energy_reserve_wh"], 5.0);
+    let traj = std::fs::read_to_string(out.join("shortened").join("trajectory.csv")).unwrap();
+    let least = traj
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(8).unwrap().parse::<f64>().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    assert!(least >= 5.0, "energy fell to {least} Wh");
+    let v = run(&["validate", out.join("shortened").to_str().unwrap()]);
+    assert!(v.status.success(), "{}", stdout(&v));
+    let bad = run(&[
+        "plan",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--reserve-wh",
+        "15",
+    ]);
+    assert_eq!(
+        bad.status.code(),
+        Some(2),
+        "a reserve above E_0 is bad input: {}",
+        stderr(&bad)
+    );
+    assert!(
+        stderr(&bad).contains("energy.reserve_wh = 15"),
+        "{}",
+        stderr(&bad)
+    );
+}

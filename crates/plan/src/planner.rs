@@ -250,3 +250,72 @@ impl MissionProblem<'_> {
         }
     }
 }
+
+/// Result of the minimum-initial-energy variant of (10).
+#[derive(Debug, Clone)]
+pub struct MinimumInitialEnergy {
+    /// The least E_0 found [Wh] (a tour exists with it).
+    pub energy_wh: f64,
+    /// The largest E_0 tried without a tour [Wh] (the answer is within `energy_wh − this`).
+    pub infeasible_below_wh: f64,
+    /// Probes made (each a run of Algorithms 2 and 3).
+    pub probes: usize,
+}
+
+impl MissionProblem<'_> {
+    /// Whether Algorithms 2 and 3 find a tour from `energy_wh` [Wh] finishing
+    /// by `deadline_s` [s] (the better of the two counts).
+    fn has_tour_with(&self, energy_wh: f64, deadline_s: f64) -> bool {
+        let mut p = MissionProblem {
+            model: self.model,
+            env: self.env,
+            goals: self.goals.clone(),
+            settings: self.settings.clone(),
+            initial: self.initial,
+        };
+        p.initial.energy_wh = energy_wh;
+        let (star, trees) = p.run_trees(Algorithm::EnergyRrtStar);
+        let Outcome::Feasible(t) = &star.outcome else {
+            return false;
+        };
+        if t.completion_s() <= deadline_s {
+            return true;
+        }
+        shorten_tour(p.model, p.env, &p.goals, &p.settings, &trees, &p.initial)
+            .is_some_and(|s| matches!(p.feasible_or_not(&s.segments, p.goals.len()), Outcome::Feasible(ref f) if f.completion_s() <= deadline_s))
+    }
+
+    /// The variant of (10) that minimises E(t₀): bisection on E_0 over
+    /// `[low_wh, high_wh]` [Wh] down to `tolerance_wh`, the same samples at
+    /// every probe, a tour counting only if it completes by `deadline_s` [s].
+    /// `None` if even `high_wh` gives no tour. With random trees feasibility
+    /// need not be monotone in E_0: the answer is the bisection's, and is
+    /// itself verified feasible.
+    pub fn minimum_initial_energy(
+        &self,
+        low_wh: f64,
+        high_wh: f64,
+        tolerance_wh: f64,
+        deadline_s: f64,
+    ) -> Option<MinimumInitialEnergy> {
+        let mut probes = 1;
+        if !self.has_tour_with(high_wh, deadline_s) {
+            return None;
+        }
+        let (mut lo, mut hi) = (low_wh, high_wh);
+        while hi - lo > tolerance_wh {
+            let mid = 0.5 * (lo + hi);
+            probes += 1;
+            if self.has_tour_with(mid, deadline_s) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Some(MinimumInitialEnergy {
+            energy_wh: hi,
+            infeasible_below_wh: lo,
+            probes,
+        })
+    }
+}

@@ -67,7 +67,7 @@ fn settings(k: u64) -> TreeSettings {
         delta_s: 120.0,
         k,
         seed: 3,
-        goal_bias: 0.1,
+        goal_bias: 0.15,
         energy_floor_wh: 0.2,
         sample_box: SampleBox {
             x_min_m: -2000.0,
@@ -78,7 +78,7 @@ fn settings(k: u64) -> TreeSettings {
             z_max_m: 1500.0,
         },
         horizon_s: 5.0 * 3600.0,
-        suitable_tolerance_m: 100.0,
+        suitable_tolerance_m: 10.0,
         suitable_candidates: 3,
         connect_position_tolerance_m: 100.0,
         connect_heading_tolerance_rad: 3f64.to_radians(),
