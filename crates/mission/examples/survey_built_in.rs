@@ -15,6 +15,11 @@ fn main() {
     let s = Scenario::paper();
     let w = build_world(&s, "<built-in>").expect("built-in world");
     let p = prepare(&s, &w, "<built-in>").expect("built-in planning");
+    println!(
+        "planner's clearance map: {} m spacing for {} m",
+        p.env.clearance.map_cell_size_m(),
+        p.env.clearance.safety_distance_m()
+    );
     let (x0, x1, y0, y1) = w.terrain.extent_m();
     println!(
         "terrain {x0}..{x1} × {y0}..{y1} m, heights {:.0}..{:.0} m",

@@ -70,6 +70,27 @@ pub struct Planning {
     pub sun_direct: Arc<dyn Fn(f64) -> (f64, f64) + Send + Sync>,
 }
 
+/// Spacing the planner's clearance map aims at [m]. The map's conservative
+/// interpolation margin grows with the square of its spacing on steep
+/// terrain; on the built-in range, 12.5 m instead of the default 25 m cuts
+/// the median overshoot within 1 km of the ridges from 62 m to 18 m
+/// (`cargo run --release -p solar-uav-mission --example clearance_margins [4]`).
+pub const PLANNER_CLEARANCE_SPACING_M: f64 = 12.5;
+/// Largest planner clearance map [nodes] before falling back to the default spacing.
+pub const PLANNER_CLEARANCE_MAX_NODES: u64 = 20_000_000;
+
+/// Subdivision of the terrain cells for the planner's clearance map.
+pub fn planner_clearance_subdivision(terrain: &solar_uav_world::HeightField) -> usize {
+    let k = ((terrain.cell_size_m() / PLANNER_CLEARANCE_SPACING_M).ceil() as usize).clamp(1, 16);
+    let nodes = ((terrain.ncols() as u64 - 1) * k as u64 + 1)
+        * ((terrain.nrows() as u64 - 1) * k as u64 + 1);
+    if nodes <= PLANNER_CLEARANCE_MAX_NODES {
+        k
+    } else {
+        ClearanceMap::default_subdivision(terrain, 100.0)
+    }
+}
+
 /// Highest altitude [m] of a neighbourhood: the cylinder's top, or the
 /// sphere's centre plus half its radius (the upper part a UAV enters from).
 pub fn neighbourhood_top_m(n: &Neighbourhood) -> f64 {
@@ -205,7 +226,12 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
     };
     // Clearance proven along arcs: the map is built for d_s plus half a sub-step's travel.
     let inflated = s.mission.safety_distance_m + 0.5 * air.speed_m_s * SUBSTEP_S;
-    let clearance = ClearanceMap::build(&world.terrain, inflated).map_err(|e| {
+    let clearance = ClearanceMap::build_with_subdivision(
+        &world.terrain,
+        inflated,
+        planner_clearance_subdivision(&world.terrain),
+    )
+    .map_err(|e| {
         ScenarioError::value(
             file,
             "mission.safety_distance_m",
