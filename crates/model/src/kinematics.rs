@@ -318,6 +318,11 @@ mod tests {
         use proptest::prelude::*;
 
         proptest! {
+            #![proptest_config(ProptestConfig {
+                rng_seed: proptest::test_runner::RngSeed::Fixed(1),
+                failure_persistence: None,
+                ..ProptestConfig::default()
+            })]
             /// Propagating over t1 then t2 equals propagating over t1 + t2.
             #[test]
             fn propagation_composes(

@@ -400,6 +400,11 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(ProptestConfig {
+            rng_seed: proptest::test_runner::RngSeed::Fixed(1),
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        })]
         #[test]
         fn interpolant_matches_nodes_and_stays_within_cell_bounds(
             heights in proptest::collection::vec(-500.0f32..5000.0, 12),

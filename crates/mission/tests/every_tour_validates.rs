@@ -1,0 +1,122 @@
+//! Property: every tour the planner returns passes the independent validator,
+//! for random small scenarios (random terrain seed and roughness, site
+//! positions, start time and planner seed), and a tour with one control
+//! altered so that it breaks a constraint is rejected.
+
+use proptest::prelude::*;
+use solar_uav_mission::planning::prepare;
+use solar_uav_mission::scenario::*;
+use solar_uav_mission::world::build_world;
+use solar_uav_plan::planner::{MissionProblem, Outcome};
+use solar_uav_plan::trees::GoalRegion;
+use solar_uav_plan::validate::validate_tour;
+
+/// A 12 km × 12 km version of the built-in scenario with two sites on a
+/// random rough plateau, clouds off, K = 250.
+fn small_scenario(
+    terrain_seed: u64,
+    roughness_m: f64,
+    sites: [(f64, f64); 2],
+    start_hour: u32,
+    seed: u64,
+) -> Scenario {
+    let mut s = Scenario::paper();
+    s.clouds.enabled = false;
+    s.mission.ceiling_m = 9000.0;
+    s.mission.depot = Point {
+        x_m: 6000.0,
+        y_m: 6000.0,
+        z_m: 7000.0,
+    };
+    s.time.start_local = format!("2021-01-01T{start_hour:02}:00:00");
+    s.planner.k = 250;
+    s.planner.seed = seed;
+    s.planner.horizon_h = 4.0;
+    s.terrain.synthetic = Some(SyntheticTerrain {
+        x_min_m: 0.0,
+        y_min_m: 0.0,
+        width_m: 12_000.0,
+        depth_m: 12_000.0,
+        cell_size_m: 100.0,
+        base_height_m: 6000.0,
+        noise_amplitude_m: roughness_m,
+        noise_wavelength_m: 2000.0,
+        seed: terrain_seed,
+        peaks: vec![PeakSpec {
+            x_m: 3000.0,
+            y_m: 9000.0,
+            height_m: 1200.0,
+            radius_m: 900.0,
+        }],
+        ridges: vec![],
+    });
+    s.sites = sites
+        .iter()
+        .enumerate()
+        .map(|(i, &(x, y))| Site {
+            name: format!("s{i}"),
+            x_m: x,
+            y_m: y,
+            z_m: Some(6700.0),
+        })
+        .collect();
+    s
+}
+
+proptest! {
+    // A fixed seed: the same cases on every run and machine.
+    #![proptest_config(ProptestConfig {
+        cases: 6,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(2021),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn every_returned_tour_passes_the_independent_check(
+        terrain_seed in 0u64..1000,
+        roughness in 0.0f64..300.0,
+        x1 in 1500.0f64..10_500.0, y1 in 1500.0f64..10_500.0,
+        x2 in 1500.0f64..10_500.0, y2 in 1500.0f64..10_500.0,
+        start_hour in 9u32..16,
+        seed in 0u64..1000,
+    ) {
+        let s = small_scenario(terrain_seed, roughness, [(x1, y1), (x2, y2)], start_hour, seed);
+        s.validate("<test>").unwrap();
+        let Ok(world) = build_world(&s, "<test>") else { return Ok(()) };
+        let p = prepare(&s, &world, "<test>").unwrap();
+        let problem = MissionProblem {
+            model: &p.model,
+            env: &p.env,
+            goals: p.goals.iter().map(|g| g as &dyn GoalRegion).collect(),
+            settings: p.settings.clone(),
+            initial: p.initial,
+        };
+        let runs = problem.run_all();
+        let setup = p.validation_setup(&s, &world);
+        for run in [&runs.rrt, &runs.rrt_star, &runs.shortened] {
+            if let Outcome::Feasible(t) = &run.outcome {
+                let rows = solar_uav_plan::tour::sample_tour(&p.model, &p.env, &p.initial, &t.segments);
+                let samples: Vec<_> = rows.iter().map(|(s, _)| *s).collect();
+                let report = validate_tour(&setup, &t.segments, &samples);
+                prop_assert!(report.violation.is_none(), "{:?}", report.violation);
+                prop_assert!(report.max_position_difference_m < 0.05, "replay differs by {} m", report.max_position_difference_m);
+                prop_assert!(report.max_energy_difference_wh < 0.1, "energy differs by {} Wh", report.max_energy_difference_wh);
+                if t.segments.is_empty() {
+                    // The depot already lies in every neighbourhood: the empty tour is right.
+                    prop_assert_eq!(report.goal_entries_s.len(), setup.goals.len());
+                    continue;
+                }
+                // One control altered: bank beyond Φ_max breaks the control bound.
+                let mut bad = t.segments.clone();
+                bad[0].control.phi_rad = 0.5;
+                prop_assert!(validate_tour(&setup, &bad, &[]).violation.is_some());
+                // A dive from the start breaks the pitch bound (or the clearance).
+                let mut dive = t.segments.clone();
+                dive[0].control.mu_rad_s = -setup.mu_max_rad_s;
+                dive[0].duration_s = 1200.0;
+                prop_assert!(validate_tour(&setup, &dive, &[]).violation.is_some());
+            }
+        }
+    }
+}
