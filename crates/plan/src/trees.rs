@@ -284,23 +284,7 @@ pub fn suitable_inputs(
     from: &State,
     target: [f64; 3],
 ) -> Vec<Control> {
-    let v = model.airframe.speed_m_s;
-    let mut scored: Vec<(f64, usize)> = model
-        .controls
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| {
-            (from.theta_rad + c.mu_rad_s * settings.delta_s).abs() <= model.theta_max_rad + 1e-12
-        })
-        .map(|(i, c)| {
-            let e = propagate_exact(from, c, v, settings.delta_s);
-            let d2 = (e.x_m - target[0]).powi(2)
-                + (e.y_m - target[1]).powi(2)
-                + (e.z_m - target[2]).powi(2);
-            (d2.sqrt(), i)
-        })
-        .collect();
-    scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let scored = controls_by_distance(model, settings, from, target);
     let Some(&(best, _)) = scored.first() else {
         return Vec::new();
     };
@@ -308,7 +292,7 @@ pub fn suitable_inputs(
         .iter()
         .take_while(|(d, _)| *d <= best + settings.suitable_tolerance_m)
         .take(settings.suitable_candidates.max(1))
-        .map(|&(_, i)| model.controls[i])
+        .map(|&(_, c)| c)
         .collect()
 }
 
