@@ -404,7 +404,7 @@ fn print_table3(summary: &serde_json::Value) {
         }
     };
     outln!(
-        "{:<26}{:>12}{:>12}{:>12}",
+        "{:<26}{:>15}{:>15}{:>15}",
         "Table 3",
         "rrt (1)",
         "rrt_star (2)",
@@ -420,7 +420,7 @@ fn print_table3(summary: &serde_json::Value) {
     ];
     for (label, key, scale, dec) in rows {
         outln!(
-            "{:<26}{:>12}{:>12}{:>12}",
+            "{:<26}{:>15}{:>15}{:>15}",
             label,
             cell("rrt", key, scale, dec),
             cell("rrt_star", key, scale, dec),
@@ -428,7 +428,7 @@ fn print_table3(summary: &serde_json::Value) {
         );
     }
     outln!(
-        "{:<26}{:>12.2}  (proven, for this visiting order)",
+        "{:<26}{:>15.2}  (proven, for this visiting order)",
         "Lower bound [h]",
         a["rrt"]["lower_bound_h"].as_f64().unwrap_or(f64::NAN)
     );

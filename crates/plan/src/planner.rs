@@ -217,10 +217,15 @@ impl MissionProblem<'_> {
         }
     }
 
-    /// Algorithms 1, 2 and 3 on the same samples.
+    /// Algorithms 1, 2 and 3 on the same samples. Algorithms 1 and 2 run on
+    /// two threads at once (each is sequential, so the results do not depend
+    /// on it; they share the lazily built shadow maps); Algorithm 3 follows.
     pub fn run_all(&self) -> MethodRuns {
-        let (rrt, _) = self.run_trees(Algorithm::Rrt);
-        let (rrt_star, star_trees) = self.run_trees(Algorithm::EnergyRrtStar);
+        let ((rrt, _), (rrt_star, star_trees)) = std::thread::scope(|scope| {
+            let one = scope.spawn(|| self.run_trees(Algorithm::Rrt));
+            let two = self.run_trees(Algorithm::EnergyRrtStar);
+            (one.join().expect("Algorithm 1 does not panic"), two)
+        });
         let t0 = Instant::now();
         let shortened_outcome = match &rrt_star.outcome {
             Outcome::Feasible(_) => {
