@@ -217,6 +217,23 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
             "{e} (after the command-line overrides --seed/--k/--reserve-wh)"
         ))
     })?;
+    // A terrain file is recorded by its absolute path, so that summary.json's scenario (which
+    // `validate` rebuilds the world from) does not depend on where the scenario file was.
+    if let Some(rel) = s.terrain.path.clone() {
+        let base = args
+            .scenario
+            .as_ref()
+            .and_then(|p| p.parent().map(|d| d.to_path_buf()))
+            .unwrap_or_default();
+        let joined = if std::path::Path::new(&rel).is_absolute() {
+            PathBuf::from(&rel)
+        } else {
+            base.join(&rel)
+        };
+        if let Ok(abs) = std::fs::canonicalize(&joined) {
+            s.terrain.path = Some(abs.display().to_string());
+        }
+    }
     if let Some(h) = args.deadline_h {
         if !(h.is_finite() && h > 0.0) {
             return Err(Failure::input(format!(

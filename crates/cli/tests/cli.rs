@@ -466,3 +466,98 @@ fn reserve_is_kept_along_the_whole_tour() {
         stderr(&bad)
     );
 }
+
+#[test]
+fn a_terrain_file_scenario_plans_and_validates_from_another_folder() {
+    let d = scratch("esri");
+    let asc = d.join("t.asc");
+    assert!(run(&["terrain", "--out", asc.to_str().unwrap()])
+        .status
+        .success());
+    let f = quick_scenario(&d);
+    let text = std::fs::read_to_string(&f).unwrap();
+    let cut = text.find("[terrain]").unwrap();
+    let end = text[cut..].find("[planner]").unwrap() + cut;
+    let edited = format!(
+        "{}[terrain]\nsource = \"esri-ascii\"\npath = \"t.asc\"\n\n{}",
+        &text[..cut],
+        &text[end..]
+    );
+    std::fs::write(&f, edited).unwrap();
+    let out = d.join("out");
+    let o = run(&[
+        "plan",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--seed",
+        "7",
+    ]);
+    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let v = bin()
+        .current_dir(std::env::temp_dir())
+        .args(["validate", out.join("shortened").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(v.status.success(), "{}{}", stdout(&v), stderr(&v));
+    let missing = d.join("missing.toml");
+    std::fs::write(
+        &missing,
+        std::fs::read_to_string(&f)
+            .unwrap()
+            .replace("t.asc", "nope.asc"),
+    )
+    .unwrap();
+    let m = run(&[
+        "plan",
+        missing.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(m.status.code(), Some(2));
+    assert!(
+        stderr(&m).contains("terrain.path") && stderr(&m).contains("nope.asc"),
+        "{}",
+        stderr(&m)
+    );
+}
+
+#[test]
+fn sphere_neighbourhoods_and_a_start_at_dusk_plan_or_fail_cleanly() {
+    let d = scratch("variants");
+    let base = std::fs::read_to_string(quick_scenario(&d)).unwrap();
+    let sphere = d.join("sphere.toml");
+    std::fs::write(
+        &sphere,
+        base.replace("shape = \"cylinder\"", "shape = \"sphere\""),
+    )
+    .unwrap();
+    let dusk = d.join("dusk.toml");
+    std::fs::write(
+        &dusk,
+        base.replace(
+            "start_local = \"2021-01-01T13:00:00\"",
+            "start_local = \"2021-01-01T19:45:00\"",
+        )
+        .replace("e0_wh = 10.0", "e0_wh = 2.0"),
+    )
+    .unwrap();
+    for (f, name) in [(&sphere, "sphere"), (&dusk, "dusk")] {
+        let out = d.join(name);
+        let o = run(&["plan", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        assert!(
+            matches!(o.status.code(), Some(0) | Some(1)),
+            "{name}: {}",
+            stderr(&o)
+        );
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        for alg in ["rrt", "rrt_star", "shortened"] {
+            if summary["algorithms"][alg]["feasible"] == true {
+                let v = run(&["validate", out.join(alg).to_str().unwrap()]);
+                assert!(v.status.success(), "{name}/{alg}: {}", stdout(&v));
+            }
+        }
+    }
+}
