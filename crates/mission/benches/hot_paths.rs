@@ -1,0 +1,145 @@
+//! Benchmarks of the planner's hot paths on the built-in scenario (seeded,
+//! fixed inputs): `cargo bench -p solar-uav-mission --bench hot_paths`.
+//! Numbers go to docs/PERFORMANCE.md with the machine and the date.
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use rand::{Rng, SeedableRng};
+use solar_uav_mission::planning::prepare;
+use solar_uav_mission::world::build_world;
+use solar_uav_mission::Scenario;
+use solar_uav_model::kinematics::{propagate_exact, Control, State};
+use solar_uav_plan::flight::{fly_edge, EdgeStart, Environment};
+use solar_uav_plan::grid_index::GridIndex;
+use solar_uav_plan::planner::MissionProblem;
+use solar_uav_plan::trees::{grow_tree, Algorithm, GoalRegion, LegProblem, Vertex, NO_PARENT};
+use solar_uav_world::shadow::LowestLitAltitudeMap;
+
+fn hot_paths(c: &mut Criterion) {
+    let s = Scenario::paper();
+    let w = build_world(&s, "<built-in>").unwrap();
+    let p = prepare(&s, &w, "<built-in>").unwrap();
+    let start = State {
+        x_m: 20_000.0,
+        y_m: 15_000.0,
+        z_m: 7_900.0,
+        theta_rad: 0.0,
+        psi_rad: 0.5,
+    };
+    let turn = Control {
+        mu_rad_s: 1f64.to_radians() / 120.0,
+        phi_rad: 2.5f64.to_radians(),
+    };
+
+    c.bench_function("propagate_exact one control over δ", |b| {
+        b.iter(|| propagate_exact(black_box(&start), black_box(&turn), 15.0, 120.0))
+    });
+    c.bench_function(
+        "fly_edge: one 120 s edge (energy, shadow, clearance at 1 s)",
+        |b| {
+            let from = EdgeStart {
+                state: start,
+                energy_wh: 10.0,
+                t_s: 600.0,
+            };
+            b.iter(|| fly_edge(&p.model, &p.env, black_box(&from), &turn, 120.0, 0.2, None))
+        },
+    );
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let points: Vec<[f64; 3]> = (0..1024)
+        .map(|_| {
+            [
+                rng.random_range(0.0..40_000.0),
+                rng.random_range(0.0..30_000.0),
+                rng.random_range(7_500.0..8_000.0),
+            ]
+        })
+        .collect();
+    let _ = p.env.is_lit(0.0, 0.0, 8000.0, 600.0); // build that slice's map first
+    c.bench_function("line of sight: one query (map built)", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            let q = points[i];
+            p.env.is_lit(q[0], q[1], q[2], 600.0)
+        })
+    });
+    c.bench_function("clearance: one query", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            let q = points[i];
+            p.env.is_clear(q[0], q[1], q[2])
+        })
+    });
+    c.bench_function("shadow map: one time slice, 801 x 601", |b| {
+        let (az, el) = p.model.sun.azimuth_elevation_rad_at(3600.0);
+        b.iter(|| LowestLitAltitudeMap::build(w.terrain.clone(), black_box(az), el).unwrap())
+    });
+    let mut index = GridIndex::new(0.0, 40_000.0, 0.0, 30_000.0, 1000.0);
+    for id in 0..10_000u32 {
+        index.insert(
+            id,
+            [
+                rng.random_range(0.0..40_000.0),
+                rng.random_range(0.0..30_000.0),
+                rng.random_range(7_500.0..8_000.0),
+            ],
+        );
+    }
+    c.bench_function("Nearest at |V| = 10^4", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            index.nearest(points[i], |_| true)
+        })
+    });
+    c.bench_function("Near (r = 300 m) at |V| = 10^4", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            index.within(points[i], 300.0)
+        })
+    });
+    let mut group = c.benchmark_group("planning");
+    group.sample_size(10);
+    let mut settings = p.settings.clone();
+    settings.k = 1000;
+    let root = Vertex {
+        state: p.initial.state,
+        control: Control {
+            mu_rad_s: 0.0,
+            phi_rad: 0.0,
+        },
+        energy_wh: p.initial.energy_wh,
+        t_s: 0.0,
+        parent: NO_PARENT,
+        goal_entry_s: None,
+        goal_entry_energy_wh: f64::NAN,
+    };
+    group.bench_function("one Algorithm 2 leg, K = 1000", |b| {
+        let leg = LegProblem {
+            model: &p.model,
+            env: &p.env,
+            goal: &p.goals[0],
+            settings: &settings,
+            leg: 0,
+        };
+        b.iter(|| grow_tree(&leg, root, Algorithm::EnergyRrtStar, false))
+    });
+    group.bench_function("whole built-in plan (Algorithms 1+2+3, K = 5000)", |b| {
+        let problem = MissionProblem {
+            model: &p.model,
+            env: &p.env,
+            goals: p.goals.iter().map(|g| g as &dyn GoalRegion).collect(),
+            settings: p.settings.clone(),
+            initial: p.initial,
+        };
+        b.iter(|| problem.run_all())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, hot_paths);
+criterion_main!(benches);
