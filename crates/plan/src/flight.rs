@@ -5,9 +5,12 @@
 //!
 //! **The canonical dynamics.** An edge of duration `T` is cut into
 //! `m = ⌈T / 1 s⌉` equal sub-steps. In each sub-step the powers are taken at
-//! its midpoint (state from the exact kinematics, sun direction and terrain
-//! shadow at that instant) and held constant, so the battery step is exact
-//! for that piecewise-constant power. The planner, the replay of a tour and
+//! its midpoint (attitude θ, ψ exact — they are linear in time —, position at
+//! the middle of the chord between the sub-step's ends, which the exact
+//! kinematics give; sun direction and terrain shadow at that instant) and held
+//! constant, so the battery step is exact for that piecewise-constant power.
+//! The chord's middle lies within `V²Δt²κ/8` of the arc's (0.1 m at full
+//! bank), and saves a second closed-form evaluation per sub-step. The planner, the replay of a tour and
 //! the trajectory output all use this one definition; the validator
 //! (`validate`) recomputes it with its own, brute-force world queries.
 //!
@@ -210,6 +213,11 @@ pub fn substep_count(duration_s: f64, max_substep_s: f64) -> usize {
     ((duration_s / max_substep_s) - 1e-9).ceil().max(1.0) as usize
 }
 
+/// Heading rate of a control [rad/s] at `speed_m_s` [m/s] (eq. (1)).
+fn heading_rate(control: &Control, speed_m_s: f64) -> f64 {
+    solar_uav_model::kinematics::heading_rate_rad_s(control.phi_rad, speed_m_s)
+}
+
 /// Powers of one sub-step (at its midpoint).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SubstepPowers {
@@ -284,9 +292,22 @@ pub fn fly_edge_observed(
         return end;
     }
     let mut stopped = None;
+    let omega = crate::flight::heading_rate(control, speed);
+    let mut prev = start.state;
     for k in 0..m {
         let t_mid = start.t_s + (k as f64 + 0.5) * dt;
-        let mid = propagate_exact(&start.state, control, speed, (k as f64 + 0.5) * dt);
+        let b = propagate_exact(&start.state, control, speed, (k as f64 + 1.0) * dt);
+        // The sub-step's midpoint: exact attitude (θ and ψ are linear in time), position at the
+        // chord's middle, within V²Δt²κ/8 of the arc's (0.1 m at full bank) — one closed-form
+        // evaluation per sub-step instead of two.
+        let mid = State {
+            x_m: 0.5 * (prev.x_m + b.x_m),
+            y_m: 0.5 * (prev.y_m + b.y_m),
+            z_m: 0.5 * (prev.z_m + b.z_m),
+            theta_rad: start.state.theta_rad + control.mu_rad_s * (k as f64 + 0.5) * dt,
+            psi_rad: start.state.psi_rad + omega * (k as f64 + 0.5) * dt,
+        };
+        prev = b;
         let (p_s, p_m, lit) = model.powers_at(env, &mid, control.phi_rad, t_mid);
         let net = battery_net_power_w(p_s, p_m, model.static_power_w);
         let step = battery_step(energy, net, dt, model.e_max_wh);
@@ -298,7 +319,6 @@ pub fn fly_edge_observed(
             totals.shadow_s += dt;
         }
         let t_b = start.t_s + (k as f64 + 1.0) * dt;
-        let b = propagate_exact(&start.state, control, speed, (k as f64 + 1.0) * dt);
         min_energy = min_energy.min(energy);
         if energy <= energy_floor_wh {
             violation = Some(EdgeViolation::Energy {
