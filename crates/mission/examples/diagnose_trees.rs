@@ -147,6 +147,3 @@ fn main() {
         }
     }
 }
-
-#[allow(dead_code)]
-fn probe() {}
