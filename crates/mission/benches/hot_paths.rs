@@ -13,7 +13,7 @@ use solar_uav_model::kinematics::{propagate_exact, Control, State};
 use solar_uav_plan::flight::{fly_edge, EdgeStart, Environment};
 use solar_uav_plan::grid_index::GridIndex;
 use solar_uav_plan::planner::MissionProblem;
-use solar_uav_plan::trees::{grow_tree, Algorithm, GoalRegion, LegProblem, Vertex, NO_PARENT};
+use solar_uav_plan::trees::{grow_tree, Algorithm, GoalRegion, LegProblem, Vertex};
 use solar_uav_world::shadow::LowestLitAltitudeMap;
 
 fn hot_paths(c: &mut Criterion) {
@@ -106,18 +106,7 @@ fn hot_paths(c: &mut Criterion) {
     group.sample_size(10);
     let mut settings = p.settings.clone();
     settings.k = 1000;
-    let root = Vertex {
-        state: p.initial.state,
-        control: Control {
-            mu_rad_s: 0.0,
-            phi_rad: 0.0,
-        },
-        energy_wh: p.initial.energy_wh,
-        t_s: 0.0,
-        parent: NO_PARENT,
-        goal_entry_s: None,
-        goal_entry_energy_wh: f64::NAN,
-    };
+    let root = Vertex::root(&p.initial);
     group.bench_function("one Algorithm 2 leg, K = 1000", |b| {
         let leg = LegProblem {
             model: &p.model,

@@ -6,7 +6,7 @@
 use solar_uav_mission::planning::prepare;
 use solar_uav_mission::world::build_world;
 use solar_uav_mission::Scenario;
-use solar_uav_plan::trees::{grow_chained_trees, Algorithm, GoalRegion, Vertex, NO_PARENT};
+use solar_uav_plan::trees::{grow_chained_trees, Algorithm, GoalRegion, Vertex};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -20,18 +20,7 @@ fn main() {
     let w = build_world(&s, "<built-in>").unwrap();
     let p = prepare(&s, &w, "<built-in>").unwrap();
     let goals: Vec<&dyn GoalRegion> = p.goals.iter().map(|g| g as &dyn GoalRegion).collect();
-    let root = Vertex {
-        state: p.initial.state,
-        control: solar_uav_model::kinematics::Control {
-            mu_rad_s: 0.0,
-            phi_rad: 0.0,
-        },
-        energy_wh: p.initial.energy_wh,
-        t_s: 0.0,
-        parent: NO_PARENT,
-        goal_entry_s: None,
-        goal_entry_energy_wh: f64::NAN,
-    };
+    let root = Vertex::root(&p.initial);
     {
         use solar_uav_plan::flight::Environment;
         let st = solar_uav_model::kinematics::State {

@@ -4,15 +4,12 @@
 
 use std::time::Instant;
 
-use solar_uav_model::kinematics::Control;
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 
 use crate::flight::{EdgeStart, Environment, FlightModel, Totals};
 use crate::shorten::shorten_tour;
 use crate::tour::{replay_tour, tour_segments_from_trees, Replay, Segment};
-use crate::trees::{
-    grow_chained_trees, Algorithm, ChainedTrees, GoalRegion, TreeSettings, Vertex, NO_PARENT,
-};
+use crate::trees::{grow_chained_trees, Algorithm, ChainedTrees, GoalRegion, TreeSettings, Vertex};
 
 /// A neighbourhood as a goal of the trees.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -132,18 +129,7 @@ pub struct MissionProblem<'a> {
 
 impl MissionProblem<'_> {
     fn root(&self) -> Vertex {
-        Vertex {
-            state: self.initial.state,
-            control: Control {
-                mu_rad_s: 0.0,
-                phi_rad: 0.0,
-            },
-            energy_wh: self.initial.energy_wh,
-            t_s: self.initial.t_s,
-            parent: NO_PARENT,
-            goal_entry_s: None,
-            goal_entry_energy_wh: f64::NAN,
-        }
+        Vertex::root(&self.initial)
     }
 
     /// Algorithm 1 or 2 and the replay of its tour.

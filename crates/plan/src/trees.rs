@@ -407,6 +407,22 @@ pub struct LegResult {
 }
 
 impl Vertex {
+    /// The root vertex of a tree at `start`: no parent, no control, no goal entry yet.
+    pub fn root(start: &EdgeStart) -> Vertex {
+        Vertex {
+            state: start.state,
+            control: Control {
+                mu_rad_s: 0.0,
+                phi_rad: 0.0,
+            },
+            energy_wh: start.energy_wh,
+            t_s: start.t_s,
+            parent: NO_PARENT,
+            goal_entry_s: None,
+            goal_entry_energy_wh: f64::NAN,
+        }
+    }
+
     fn from_edge(parent: u32, control: Control, e: &Edge) -> Vertex {
         Vertex {
             state: e.end,
