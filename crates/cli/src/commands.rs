@@ -245,7 +245,7 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     let mut planning = solar_uav_mission::planning::prepare(&s, &world, &file)?;
     let mut min_energy_json = None;
     if args.min_initial_energy {
-        let problem = mission_problem(&planning);
+        let problem = planning.problem();
         let deadline_s = args
             .deadline_h
             .map_or(planning.settings.horizon_s, |h| h * 3600.0);
@@ -286,7 +286,7 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
             }
         }
     }
-    let problem = mission_problem(&planning);
+    let problem = planning.problem();
     let runs = problem.run_all();
     let setup = planning.validation_setup(&s, &world);
     let mut verdicts = Vec::new();
@@ -383,23 +383,6 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
             code: 1,
             message: "no feasible tour (see summary.json)".to_string(),
         })
-    }
-}
-
-/// The planner's problem for a prepared scenario.
-fn mission_problem(
-    planning: &solar_uav_mission::planning::Planning,
-) -> solar_uav_plan::planner::MissionProblem<'_> {
-    solar_uav_plan::planner::MissionProblem {
-        model: &planning.model,
-        env: &planning.env,
-        goals: planning
-            .goals
-            .iter()
-            .map(|g| g as &dyn solar_uav_plan::trees::GoalRegion)
-            .collect(),
-        settings: planning.settings.clone(),
-        initial: planning.initial,
     }
 }
 

@@ -12,8 +12,7 @@ use solar_uav_mission::Scenario;
 use solar_uav_model::kinematics::{propagate_exact, Control, State};
 use solar_uav_plan::flight::{fly_edge, EdgeStart, Environment};
 use solar_uav_plan::grid_index::GridIndex;
-use solar_uav_plan::planner::MissionProblem;
-use solar_uav_plan::trees::{grow_tree, Algorithm, GoalRegion, LegProblem, Vertex};
+use solar_uav_plan::trees::{grow_tree, Algorithm, LegProblem, Vertex};
 use solar_uav_world::shadow::LowestLitAltitudeMap;
 
 fn hot_paths(c: &mut Criterion) {
@@ -118,13 +117,7 @@ fn hot_paths(c: &mut Criterion) {
         b.iter(|| grow_tree(&leg, root, Algorithm::EnergyRrtStar, false))
     });
     group.bench_function("whole built-in plan (Algorithms 1+2+3, K = 5000)", |b| {
-        let problem = MissionProblem {
-            model: &p.model,
-            env: &p.env,
-            goals: p.goals.iter().map(|g| g as &dyn GoalRegion).collect(),
-            settings: p.settings.clone(),
-            initial: p.initial,
-        };
+        let problem = p.problem();
         b.iter(|| problem.run_all())
     });
     group.finish();

@@ -330,6 +330,21 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
 }
 
 impl Planning {
+    /// The planner's problem: dynamics, world, goals in order, tunables and initial state.
+    pub fn problem(&self) -> solar_uav_plan::planner::MissionProblem<'_> {
+        solar_uav_plan::planner::MissionProblem {
+            model: &self.model,
+            env: &self.env,
+            goals: self
+                .goals
+                .iter()
+                .map(|g| g as &dyn solar_uav_plan::trees::GoalRegion)
+                .collect(),
+            settings: self.settings.clone(),
+            initial: self.initial,
+        }
+    }
+
     /// The independent validator's setup for this scenario.
     pub fn validation_setup<'a>(&'a self, s: &Scenario, world: &'a World) -> ValidationSetup<'a> {
         ValidationSetup {

@@ -7,8 +7,7 @@ use proptest::prelude::*;
 use solar_uav_mission::planning::prepare;
 use solar_uav_mission::scenario::*;
 use solar_uav_mission::world::build_world;
-use solar_uav_plan::planner::{MissionProblem, Outcome};
-use solar_uav_plan::trees::GoalRegion;
+use solar_uav_plan::planner::Outcome;
 use solar_uav_plan::validate::validate_tour;
 
 /// A 12 km × 12 km version of the built-in scenario with two sites on a
@@ -85,13 +84,7 @@ proptest! {
         s.validate("<test>").unwrap();
         let Ok(world) = build_world(&s, "<test>") else { return Ok(()) };
         let p = prepare(&s, &world, "<test>").unwrap();
-        let problem = MissionProblem {
-            model: &p.model,
-            env: &p.env,
-            goals: p.goals.iter().map(|g| g as &dyn GoalRegion).collect(),
-            settings: p.settings.clone(),
-            initial: p.initial,
-        };
+        let problem = p.problem();
         let runs = problem.run_all();
         let setup = p.validation_setup(&s, &world);
         for run in [&runs.rrt, &runs.rrt_star, &runs.shortened] {
