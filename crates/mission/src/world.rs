@@ -1,11 +1,12 @@
-//! Building the world of a scenario: the terrain height field, the clearance
-//! map of eq. (3), the sites on the terrain and their neighbourhoods (2), and
-//! every check that needs the terrain.
+//! Building the world of a scenario: the terrain height field, the sites on
+//! the terrain and their neighbourhoods (2), and every check that needs the
+//! terrain (the depot's clearance (3) among them). The planner's clearance map
+//! is built once, by `planning::prepare`.
 
 use std::path::Path;
 use std::sync::Arc;
 
-use solar_uav_world::clearance::ClearanceMap;
+use solar_uav_world::clearance::minimum_safe_altitude_brute_force_m;
 use solar_uav_world::height_field::HeightField;
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 use solar_uav_world::synthetic::{Peak, Ridge, SyntheticRange};
@@ -28,8 +29,6 @@ pub struct ResolvedSite {
 pub struct World {
     /// Terrain heights [m above sea level].
     pub terrain: Arc<HeightField>,
-    /// Clearance of eq. (3) for the scenario's safety distance.
-    pub clearance: ClearanceMap,
     /// The sites in file order.
     pub sites: Vec<ResolvedSite>,
 }
@@ -122,8 +121,6 @@ pub fn load_terrain(scenario: &Scenario, file: &str) -> Result<HeightField, Scen
 pub fn build_world(scenario: &Scenario, file: &str) -> Result<World, ScenarioError> {
     let terrain = load_terrain(scenario, file)?;
     let d_s = scenario.mission.safety_distance_m;
-    let clearance = ClearanceMap::build(&terrain, d_s)
-        .map_err(|e| ScenarioError::value(file, "mission.safety_distance_m", d_s, e))?;
     let (x0, x1, y0, y1) = terrain.extent_m();
     let extent = format!("x from {x0} to {x1} m and y from {y0} to {y1} m");
     let shape = match scenario.neighbourhood.shape {
@@ -175,10 +172,11 @@ pub fn build_world(scenario: &Scenario, file: &str) -> Result<World, ScenarioErr
             format!("a position inside the terrain: {extent}"),
         )
     })?;
-    if !clearance.is_clear(d.x_m, d.y_m, d.z_m) {
-        let need = clearance
-            .minimum_safe_altitude_m(d.x_m, d.y_m)
-            .unwrap_or(f64::NAN);
+    // One point: the max-filter of eq. (3) evaluated there directly, on a
+    // 0.5 m lattice (within G·0.35 m of the exact bound, G the local slope).
+    let need = minimum_safe_altitude_brute_force_m(&terrain, d.x_m, d.y_m, d_s, DEPOT_CHECK_STEP_M)
+        .unwrap_or(f64::INFINITY);
+    if d.z_m < need {
         return Err(ScenarioError::value(
             file,
             "mission.depot.z_m",
@@ -190,10 +188,12 @@ pub fn build_world(scenario: &Scenario, file: &str) -> Result<World, ScenarioErr
     }
     Ok(World {
         terrain: Arc::new(terrain),
-        clearance,
         sites,
     })
 }
+
+/// Lattice step of the depot's clearance check [m].
+pub const DEPOT_CHECK_STEP_M: f64 = 0.5;
 
 /// How far below the interpolated terrain a given site altitude may be [m]
 /// before it counts as inside the mountain (rounding in surveyed heights).

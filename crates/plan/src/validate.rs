@@ -113,25 +113,31 @@ pub fn terrain_distance_m(terrain: &HeightField, x: f64, y: f64, z: f64, d_s: f6
     if z < ground {
         return -(ground - z);
     }
-    // Highest node within the square of half-side d_s + one cell: an upper bound of the
-    // bilinear surface in the disc of radius d_s.
-    let c = terrain.cell_size_m();
-    let col0 = (((x - d_s - terrain.x0_m()) / c).floor().max(0.0)) as usize;
-    let row0 = (((y - d_s - terrain.y0_m()) / c).floor().max(0.0)) as usize;
-    let col1 = ((((x + d_s - terrain.x0_m()) / c).ceil()) as usize).min(terrain.ncols() - 1);
-    let row1 = ((((y + d_s - terrain.y0_m()) / c).ceil()) as usize).min(terrain.nrows() - 1);
-    let mut top = f64::NEG_INFINITY;
-    for r in row0..=row1 {
-        for k in col0..=col1 {
-            top = top.max(terrain.node_height_m(k, r));
-        }
-    }
+    let top = highest_node_near_m(terrain, x, y, d_s);
     if z - top >= d_s {
         return z - top;
     }
     let step = brute_force_step_m(terrain);
     let search = (z - ground).min(d_s + 8.0 * step).max(step);
     solar_uav_world::clearance::distance_to_surface_brute_force_m(terrain, x, y, z, search, step)
+}
+
+/// Highest node height [m] in the square of half-side `radius_m` [m] (widened
+/// to whole cells) around `(x, y)`: an upper bound of the bilinear surface in
+/// the disc of that radius.
+pub fn highest_node_near_m(terrain: &HeightField, x: f64, y: f64, radius_m: f64) -> f64 {
+    let c = terrain.cell_size_m();
+    let col0 = (((x - radius_m - terrain.x0_m()) / c).floor().max(0.0)) as usize;
+    let row0 = (((y - radius_m - terrain.y0_m()) / c).floor().max(0.0)) as usize;
+    let col1 = ((((x + radius_m - terrain.x0_m()) / c).ceil()) as usize).min(terrain.ncols() - 1);
+    let row1 = ((((y + radius_m - terrain.y0_m()) / c).ceil()) as usize).min(terrain.nrows() - 1);
+    let mut top = f64::NEG_INFINITY;
+    for r in row0..=row1 {
+        for k in col0..=col1 {
+            top = top.max(terrain.node_height_m(k, r));
+        }
+    }
+    top
 }
 
 /// Lattice step of the brute-force distance search [m]: a tenth of a cell, at most 2 m.
@@ -384,16 +390,7 @@ pub fn clearance_for_report_m(terrain: &HeightField, x: f64, y: f64, z: f64, cap
     }
     // Highest node within cap_m (plus a cell) horizontally bounds the surface there.
     let c = terrain.cell_size_m();
-    let col0 = (((x - cap_m - terrain.x0_m()) / c).floor().max(0.0)) as usize;
-    let row0 = (((y - cap_m - terrain.y0_m()) / c).floor().max(0.0)) as usize;
-    let col1 = ((((x + cap_m - terrain.x0_m()) / c).ceil()) as usize).min(terrain.ncols() - 1);
-    let row1 = ((((y + cap_m - terrain.y0_m()) / c).ceil()) as usize).min(terrain.nrows() - 1);
-    let mut top = f64::NEG_INFINITY;
-    for r in row0..=row1 {
-        for k in col0..=col1 {
-            top = top.max(terrain.node_height_m(k, r));
-        }
-    }
+    let top = highest_node_near_m(terrain, x, y, cap_m);
     if z - top >= cap_m {
         return cap_m;
     }
