@@ -54,9 +54,16 @@ pub fn cloud_attenuation_factor(z_m: f64, clouds: Option<&CloudLayer>) -> f64 {
 /// Unit normal of the solar panels (the body's up axis) in ENU for flight
 /// path angle `theta_rad`, heading `psi_rad` and bank `phi_rad` [rad].
 pub fn panel_normal_enu(theta_rad: f64, psi_rad: f64, phi_rad: f64) -> [f64; 3] {
-    let (st, ct) = theta_rad.sin_cos();
-    let (sp, cp) = psi_rad.sin_cos();
-    let (sf, cf) = phi_rad.sin_cos();
+    panel_normal_enu_from_sin_cos(theta_rad.sin_cos(), psi_rad.sin_cos(), phi_rad.sin_cos())
+}
+
+/// [`panel_normal_enu`] from the `(sin, cos)` pairs [1] of θ, ψ and φ (for
+/// integrators that carry them): the panel's unit normal in ENU [1].
+pub fn panel_normal_enu_from_sin_cos(
+    (st, ct): (f64, f64),
+    (sp, cp): (f64, f64),
+    (sf, cf): (f64, f64),
+) -> [f64; 3] {
     [
         cf * (-st * cp) + sf * (-sp),
         cf * (-st * sp) + sf * cp,

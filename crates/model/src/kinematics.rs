@@ -104,6 +104,114 @@ pub fn propagate_exact(state: &State, control: &Control, speed_m_s: f64, duratio
     }
 }
 
+/// A unit phasor `cos a + i sin a`, rotated by complex multiplication.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Phasor {
+    re: f64,
+    im: f64,
+}
+
+impl Phasor {
+    fn at(angle_rad: f64) -> Phasor {
+        let (im, re) = angle_rad.sin_cos();
+        Phasor { re, im }
+    }
+    fn times(self, o: Phasor) -> Phasor {
+        Phasor {
+            re: self.re * o.re - self.im * o.im,
+            im: self.re * o.im + self.im * o.re,
+        }
+    }
+}
+
+/// What [`UniformArcStepper::step`] gives for one sub-step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArcSubstep {
+    /// Position at the sub-step's end [m].
+    pub end_m: [f64; 3],
+    /// `(sin θ, cos θ)` at the sub-step's middle instant [1].
+    pub mid_sin_cos_theta: (f64, f64),
+    /// `(sin ψ, cos ψ)` at the sub-step's middle instant [1].
+    pub mid_sin_cos_psi: (f64, f64),
+    /// `cos θ` at the sub-step's end [1].
+    pub end_cos_theta: f64,
+}
+
+/// Eq. (1) integrated exactly on a uniform grid of sub-steps of `dt` [s]
+/// under a constant control, without a trigonometric call per sub-step.
+///
+/// The position increment over a sub-step is the closed form of
+/// [`propagate_exact`] taken over that sub-step alone:
+/// `Δx = (V dt / 2)[S₊ cos(θ+ψ)ₘ + S₋ cos(θ−ψ)ₘ]`,
+/// `Δy = (V dt / 2)[S₊ sin(θ+ψ)ₘ − S₋ sin(θ−ψ)ₘ]`, `Δz = V dt S_z sin θₘ`,
+/// with `(·)ₘ` at the sub-step's middle instant and `S₊, S₋, S_z` the
+/// constants `sinc((μ±ω) dt/2)`, `sinc(μ dt/2)`. The phases are linear in
+/// time, so their phasors advance by one constant rotation per sub-step (a
+/// complex multiplication). Rounding grows like the number of sub-steps
+/// times 1e-16: under 1e-9 m against [`propagate_exact`] over an edge of
+/// 120 s (tested). Positions are the running sum of the increments.
+#[derive(Debug, Clone)]
+pub struct UniformArcStepper {
+    position_m: [f64; 3],
+    sum_phase: Phasor,
+    diff_phase: Phasor,
+    theta_phase: Phasor,
+    sum_rotation: Phasor,
+    diff_rotation: Phasor,
+    theta_rotation: Phasor,
+    half_theta_rotation: Phasor,
+    k_sum_m: f64,
+    k_diff_m: f64,
+    k_z_m: f64,
+}
+
+impl UniformArcStepper {
+    /// A stepper from `state` under `control` at `speed_m_s` [m/s] with
+    /// sub-steps of `dt_s` [s].
+    pub fn new(state: &State, control: &Control, speed_m_s: f64, dt_s: f64) -> Self {
+        let omega = heading_rate_rad_s(control.phi_rad, speed_m_s);
+        let mu = control.mu_rad_s;
+        let theta_mid = state.theta_rad + 0.5 * mu * dt_s;
+        let psi_mid = state.psi_rad + 0.5 * omega * dt_s;
+        UniformArcStepper {
+            position_m: [state.x_m, state.y_m, state.z_m],
+            sum_phase: Phasor::at(theta_mid + psi_mid),
+            diff_phase: Phasor::at(theta_mid - psi_mid),
+            theta_phase: Phasor::at(theta_mid),
+            sum_rotation: Phasor::at((mu + omega) * dt_s),
+            diff_rotation: Phasor::at((mu - omega) * dt_s),
+            theta_rotation: Phasor::at(mu * dt_s),
+            half_theta_rotation: Phasor::at(0.5 * mu * dt_s),
+            k_sum_m: 0.5 * speed_m_s * dt_s * sinc(0.5 * (mu + omega) * dt_s),
+            k_diff_m: 0.5 * speed_m_s * dt_s * sinc(0.5 * (mu - omega) * dt_s),
+            k_z_m: speed_m_s * dt_s * sinc(0.5 * mu * dt_s),
+        }
+    }
+
+    /// Flies the next sub-step.
+    pub fn step(&mut self) -> ArcSubstep {
+        let (sp, dp, tp) = (self.sum_phase, self.diff_phase, self.theta_phase);
+        self.position_m[0] += self.k_sum_m * sp.re + self.k_diff_m * dp.re;
+        self.position_m[1] += self.k_sum_m * sp.im - self.k_diff_m * dp.im;
+        self.position_m[2] += self.k_z_m * tp.im;
+        // exp(iψ) = exp(i(θ+ψ)) · exp(−iθ).
+        let psi = Phasor {
+            re: sp.re * tp.re + sp.im * tp.im,
+            im: sp.im * tp.re - sp.re * tp.im,
+        };
+        let end_theta = tp.times(self.half_theta_rotation);
+        self.sum_phase = sp.times(self.sum_rotation);
+        self.diff_phase = dp.times(self.diff_rotation);
+        self.theta_phase = tp.times(self.theta_rotation);
+        ArcSubstep {
+            end_m: self.position_m,
+            mid_sin_cos_theta: (tp.im, tp.re),
+            mid_sin_cos_psi: (psi.im, psi.re),
+            end_cos_theta: end_theta.re,
+        }
+    }
+}
+
 /// Right-hand side of eq. (1): the state derivative
 /// `[ẋ, ẏ, ż, θ̇, ψ̇]` [m/s, m/s, m/s, rad/s, rad/s].
 pub fn state_derivative(state: &State, control: &Control, speed_m_s: f64) -> [f64; 5] {
@@ -338,6 +446,35 @@ mod tests {
                 prop_assert!((a.y_m - b.y_m).abs() < 1e-8);
                 prop_assert!((a.z_m - b.z_m).abs() < 1e-8);
                 prop_assert!((a.psi_rad - b.psi_rad).abs() < 1e-12);
+            }
+
+            /// The phasor stepper lands on the closed form at every sub-step boundary
+            /// and gives the attitude of every sub-step's middle instant.
+            #[test]
+            fn uniform_arc_stepper_matches_closed_form(
+                theta in -0.2f64..0.2, psi in -7.0f64..7.0,
+                mu in -3e-4f64..3e-4, phi in -0.6f64..0.6,
+                steps in 1usize..240, dt in 0.1f64..2.0,
+            ) {
+                let s = State { x_m: 10.0, y_m: 20.0, z_m: 5000.0, theta_rad: theta, psi_rad: psi };
+                let c = Control { mu_rad_s: mu, phi_rad: phi };
+                let omega = heading_rate_rad_s(phi, V);
+                let mut stepper = UniformArcStepper::new(&s, &c, V, dt);
+                for k in 0..steps {
+                    let sub = stepper.step();
+                    let exact = propagate_exact(&s, &c, V, (k as f64 + 1.0) * dt);
+                    prop_assert!((sub.end_m[0] - exact.x_m).abs() < 1e-9);
+                    prop_assert!((sub.end_m[1] - exact.y_m).abs() < 1e-9);
+                    prop_assert!((sub.end_m[2] - exact.z_m).abs() < 1e-9);
+                    let t_mid = (k as f64 + 0.5) * dt;
+                    let (st, ct) = (theta + mu * t_mid).sin_cos();
+                    let (sp, cp) = (psi + omega * t_mid).sin_cos();
+                    prop_assert!((sub.mid_sin_cos_theta.0 - st).abs() < 1e-12);
+                    prop_assert!((sub.mid_sin_cos_theta.1 - ct).abs() < 1e-12);
+                    prop_assert!((sub.mid_sin_cos_psi.0 - sp).abs() < 1e-12);
+                    prop_assert!((sub.mid_sin_cos_psi.1 - cp).abs() < 1e-12);
+                    prop_assert!((sub.end_cos_theta - exact.theta_rad.cos()).abs() < 1e-12);
+                }
             }
         }
     }

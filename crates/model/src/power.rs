@@ -105,9 +105,15 @@ pub fn motor_power_from_thrust_w(thrust_n: f64, speed_m_s: f64, motor_efficiency
 /// Eq. (8) exactly as written: motor power [W] at flight path angle
 /// `theta_rad` [rad]; negative on steep descents.
 pub fn motor_power_as_written_w(airframe: &Airframe, theta_rad: f64) -> f64 {
+    let (sin_t, cos_t) = theta_rad.sin_cos();
+    motor_power_as_written_from_sin_cos_w(airframe, sin_t, cos_t)
+}
+
+/// Eq. (8) exactly as written, from `sin θ` and `cos θ` [1] of the flight path
+/// angle (for integrators that carry them): motor power [W].
+pub fn motor_power_as_written_from_sin_cos_w(airframe: &Airframe, sin_t: f64, cos_t: f64) -> f64 {
     let a = airframe;
     let v = a.speed_m_s;
-    let cos_t = theta_rad.cos();
     let parasitic =
         0.5 * a.air_density_kg_m3 * a.wing_area_m2 * a.parasitic_drag_coefficient * v * v * v;
     let induced = 2.0 * a.weight_n * a.weight_n * cos_t * cos_t
@@ -117,14 +123,25 @@ pub fn motor_power_as_written_w(airframe: &Airframe, theta_rad: f64) -> f64 {
             * a.wing_area_m2
             * a.aspect_ratio
             * v);
-    let climb = a.weight_n * v * theta_rad.sin();
+    let climb = a.weight_n * v * sin_t;
     (parasitic + induced + climb) / a.motor_efficiency
 }
 
 /// Motor power [W] at flight path angle `theta_rad` [rad] under a
 /// [`NegativeThrustPolicy`]: eq. (8), floored at zero unless `AsWritten`.
 pub fn motor_power_w(airframe: &Airframe, theta_rad: f64, policy: NegativeThrustPolicy) -> f64 {
-    let p = motor_power_as_written_w(airframe, theta_rad);
+    let (sin_t, cos_t) = theta_rad.sin_cos();
+    motor_power_from_sin_cos_w(airframe, sin_t, cos_t, policy)
+}
+
+/// [`motor_power_w`] from `sin θ` and `cos θ` [1]: motor power [W].
+pub fn motor_power_from_sin_cos_w(
+    airframe: &Airframe,
+    sin_t: f64,
+    cos_t: f64,
+    policy: NegativeThrustPolicy,
+) -> f64 {
+    let p = motor_power_as_written_from_sin_cos_w(airframe, sin_t, cos_t);
     match policy {
         NegativeThrustPolicy::AsWritten => p,
         NegativeThrustPolicy::FloorAtZero => p.max(0.0),

@@ -25,10 +25,13 @@
 
 use solar_uav_model::battery::{battery_net_power_w, battery_step};
 use solar_uav_model::harvest::{
-    cloud_attenuation_factor, cosine_of_incidence, panel_normal_enu, solar_power_w, CloudLayer,
+    cloud_attenuation_factor, cosine_of_incidence, panel_normal_enu_from_sin_cos, solar_power_w,
+    CloudLayer,
 };
-use solar_uav_model::kinematics::{discrete_control_set, propagate_exact, Control, State};
-use solar_uav_model::power::{motor_power_w, Airframe, NegativeThrustPolicy};
+use solar_uav_model::kinematics::{
+    discrete_control_set, propagate_exact, Control, State, UniformArcStepper,
+};
+use solar_uav_model::power::{motor_power_from_sin_cos_w, Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::SunTrack;
 
 /// The world as the planner sees it: the validity checker and the shadow.
@@ -77,15 +80,21 @@ impl FlightModel {
     /// `V (1 − cos θ) / U_max` (exact for eq. (1)); a state that cannot avoid
     /// the ceiling is an inevitable violation and is refused at once.
     pub fn can_stay_below_ceiling(&self, state: &State) -> bool {
+        self.can_stay_below_ceiling_at(state.z_m, state.theta_rad, state.theta_rad.cos())
+    }
+
+    /// [`FlightModel::can_stay_below_ceiling`] from the altitude `z_m` [m], θ
+    /// [rad] and its cosine [1].
+    pub fn can_stay_below_ceiling_at(&self, z_m: f64, theta_rad: f64, cos_theta: f64) -> bool {
         if !self.ceiling_m.is_finite() {
             return true;
         }
-        let rise = if state.theta_rad > 0.0 {
-            self.airframe.speed_m_s * (1.0 - state.theta_rad.cos()) / self.mu_max_rad_s
+        let rise = if theta_rad > 0.0 {
+            self.airframe.speed_m_s * (1.0 - cos_theta) / self.mu_max_rad_s
         } else {
             0.0
         };
-        state.z_m + rise <= self.ceiling_m
+        z_m + rise <= self.ceiling_m
     }
 }
 
@@ -104,25 +113,54 @@ impl FlightModel {
         phi_rad: f64,
         t_s: f64,
     ) -> (f64, f64, bool) {
-        let p_m = motor_power_w(&self.airframe, state.theta_rad, self.negative_thrust);
+        let (p_s, p_m, lit, _) = self.powers_at_attitude(
+            env,
+            [state.x_m, state.y_m, state.z_m],
+            state.theta_rad.sin_cos(),
+            state.psi_rad.sin_cos(),
+            phi_rad.sin_cos(),
+            t_s,
+        );
+        (p_s, p_m, lit)
+    }
+
+    /// [`FlightModel::powers_at`] from the position [m] and the `(sin, cos)`
+    /// pairs [1] of θ, ψ and φ at `t_s` [s]: (P_s [W], P_m [W], lit, sun
+    /// elevation [°]).
+    pub fn powers_at_attitude(
+        &self,
+        env: &dyn Environment,
+        position_m: [f64; 3],
+        sin_cos_theta: (f64, f64),
+        sin_cos_psi: (f64, f64),
+        sin_cos_phi: (f64, f64),
+        t_s: f64,
+    ) -> (f64, f64, bool, f64) {
+        let p_m = motor_power_from_sin_cos_w(
+            &self.airframe,
+            sin_cos_theta.0,
+            sin_cos_theta.1,
+            self.negative_thrust,
+        );
         let elevation = self.sun.elevation_deg_at(t_s);
         if elevation <= 0.0 {
-            return (0.0, p_m, false);
+            return (0.0, p_m, false, elevation);
         }
-        let lit = env.is_lit(state.x_m, state.y_m, state.z_m, t_s);
-        if !lit {
-            return (0.0, p_m, false);
+        let [x, y, z] = position_m;
+        if !env.is_lit(x, y, z, t_s) {
+            return (0.0, p_m, false, elevation);
         }
         let sun = self.sun.unit_vector_enu_at(t_s);
         let cos = cosine_of_incidence(
-            &panel_normal_enu(state.theta_rad, state.psi_rad, phi_rad),
+            &panel_normal_enu_from_sin_cos(sin_cos_theta, sin_cos_psi, sin_cos_phi),
             &sun,
         );
-        let cloud = cloud_attenuation_factor(state.z_m, self.clouds.as_ref());
+        let cloud = cloud_attenuation_factor(z, self.clouds.as_ref());
         (
             solar_power_w(self.peak_solar_power_w, true, cos, cloud, elevation),
             p_m,
             true,
+            elevation,
         )
     }
 }
@@ -293,32 +331,46 @@ pub fn fly_edge_observed(
     }
     let mut stopped = None;
     let omega = crate::flight::heading_rate(control, speed);
-    let mut prev = start.state;
+    let sin_cos_phi = control.phi_rad.sin_cos();
+    let mut stepper = UniformArcStepper::new(&start.state, control, speed, dt);
+    let mut prev = [start.state.x_m, start.state.y_m, start.state.z_m];
     for k in 0..m {
         let t_mid = start.t_s + (k as f64 + 0.5) * dt;
-        let b = propagate_exact(&start.state, control, speed, (k as f64 + 1.0) * dt);
+        let sub = stepper.step();
+        let end = sub.end_m;
         // The sub-step's midpoint: exact attitude (θ and ψ are linear in time), position at the
-        // chord's middle, within V²Δt²κ/8 of the arc's (0.1 m at full bank) — one closed-form
-        // evaluation per sub-step instead of two.
-        let mid = State {
-            x_m: 0.5 * (prev.x_m + b.x_m),
-            y_m: 0.5 * (prev.y_m + b.y_m),
-            z_m: 0.5 * (prev.z_m + b.z_m),
-            theta_rad: start.state.theta_rad + control.mu_rad_s * (k as f64 + 0.5) * dt,
-            psi_rad: start.state.psi_rad + omega * (k as f64 + 0.5) * dt,
-        };
-        prev = b;
-        let (p_s, p_m, lit) = model.powers_at(env, &mid, control.phi_rad, t_mid);
+        // chord's middle, within V²Δt²κ/8 of the arc's (0.1 m at full bank).
+        let mid = [
+            0.5 * (prev[0] + end[0]),
+            0.5 * (prev[1] + end[1]),
+            0.5 * (prev[2] + end[2]),
+        ];
+        prev = end;
+        let (p_s, p_m, lit, elevation) = model.powers_at_attitude(
+            env,
+            mid,
+            sub.mid_sin_cos_theta,
+            sub.mid_sin_cos_psi,
+            sin_cos_phi,
+            t_mid,
+        );
         let net = battery_net_power_w(p_s, p_m, model.static_power_w);
         let step = battery_step(energy, net, dt, model.e_max_wh);
         energy = step.energy_wh;
         totals.consumed_wh += (p_m + model.static_power_w) * dt / 3600.0;
         totals.harvested_wh += p_s * dt / 3600.0;
         totals.wasted_wh += step.wasted_wh;
-        if !lit && model.sun.elevation_deg_at(t_mid) > 0.0 {
+        if !lit && elevation > 0.0 {
             totals.shadow_s += dt;
         }
         let t_b = start.t_s + (k as f64 + 1.0) * dt;
+        let b = State {
+            x_m: end[0],
+            y_m: end[1],
+            z_m: end[2],
+            theta_rad: start.state.theta_rad + control.mu_rad_s * (k as f64 + 1.0) * dt,
+            psi_rad: start.state.psi_rad + omega * (k as f64 + 1.0) * dt,
+        };
         min_energy = min_energy.min(energy);
         if energy <= energy_floor_wh {
             violation = Some(EdgeViolation::Energy {
@@ -327,7 +379,7 @@ pub fn fly_edge_observed(
             });
         } else if !env.is_clear(b.x_m, b.y_m, b.z_m) {
             violation = Some(EdgeViolation::Collision { t_s: t_b });
-        } else if !model.can_stay_below_ceiling(&b) {
+        } else if !model.can_stay_below_ceiling_at(b.z_m, b.theta_rad, sub.end_cos_theta) {
             violation = Some(EdgeViolation::Ceiling { t_s: t_b });
         }
         let powers = SubstepPowers {

@@ -199,40 +199,74 @@ impl LowestLitAltitudeMap {
         let k_lo: Vec<i64> = (0..na)
             .map(|j| (-(j as f64) * shear).floor() as i64 - PADDING_ROWS)
             .collect();
-        let field_ref: &HeightField = &field;
-        // Heights at grid coordinates (ga, gb) in the (a, b) frame, in cells.
-        let height_ab = |ga: f64, gb: f64| {
+        // Every sample of the sweep lies between two grid columns (a = j and a = j ± 1), where
+        // the bilinear surface is `(1 − f)·H_j(b) + f·H_{j±1}(b)` with `H_j` the linear
+        // interpolation along column j. All nodes of a column share the sample's fractional b
+        // position (`b = k + (j + σ f)·q` with k integer), so the weights are computed once per
+        // column and sample, and the inner loop over the rays is a few multiply-adds.
+        let column = |j: usize, out: &mut Vec<f64>| {
+            out.clear();
             if primary_is_x {
-                field_ref.height_at_grid_coordinates_m(ga, gb)
+                out.extend((0..nb).map(|r| field.node_height_m(j, r)));
             } else {
-                field_ref.height_at_grid_coordinates_m(gb, ga)
+                out.extend(
+                    field.heights_m()[j * nb..(j + 1) * nb]
+                        .iter()
+                        .map(|&h| h as f64),
+                );
             }
+            // One copy of the last node, so that b = nb − 1 (w = 0) reads in range.
+            out.push(out[nb - 1]);
         };
-        let (ga_max, gb_max) = ((na - 1) as f64, (nb - 1) as f64);
-        let clamped_height_ab = |ga: f64, gb: f64| {
-            height_ab(ga.clamp(0.0, ga_max), gb.clamp(0.0, gb_max)).unwrap_or(f64::NEG_INFINITY)
+        let nb_last = (nb - 1) as i64;
+        // H_col(b) at integer row `row` plus fraction `w`, or None outside [0, nb − 1].
+        let lerp_column = |col: &[f64], row: i64, w: f64| -> Option<f64> {
+            if row < 0 || row > nb_last || (row == nb_last && w > 0.0) {
+                None
+            } else {
+                let r = row as usize;
+                Some(col[r] + (col[r + 1] - col[r]) * w)
+            }
         };
         let mut values_m = vec![0f32; na * nk];
         let mut upstream = vec![f64::NEG_INFINITY; nk];
         let mut current = vec![f64::NEG_INFINITY; nk];
+        let mut col_here: Vec<f64> = Vec::with_capacity(nb + 1);
+        let mut col_sun: Vec<f64> = Vec::with_capacity(nb + 1);
+        // (f, row offset, w) of each sample between the columns, for the current column.
+        let mut samples: Vec<(f64, i64, f64)> = Vec::with_capacity(substeps);
         for sweep in 0..na {
             let j = if sigma > 0 { na - 1 - sweep } else { sweep };
+            std::mem::swap(&mut col_here, &mut col_sun);
+            column(j, &mut col_here);
             let upstream_shift = if sweep > 0 {
                 Some(k_lo[j] - k_lo[(j as i64 + sigma) as usize])
             } else {
                 None
             };
-            let ga = j as f64;
             let sun = sigma as f64;
-            for (kk, slot) in current.iter_mut().enumerate() {
-                let k = k_lo[j] + kk as i64;
-                let gb = k as f64 + j as f64 * shear;
-                let here = height_ab(ga, gb);
-                let mut best = here.unwrap_or(f64::NEG_INFINITY);
+            let here_phase = j as f64 * shear;
+            let (here_offset, here_w) = (here_phase.floor(), here_phase - here_phase.floor());
+            samples.clear();
+            if sweep > 0 {
+                // The column on the sun's side exists (it was the previous sweep's).
                 for i in 1..substeps {
                     let f = i as f64 / substeps as f64;
-                    if let Some(h) = height_ab(ga + sun * f, gb + sun * f * shear) {
-                        best = best.max(h - f * drop_per_step_m);
+                    let phase = (j as f64 + sun * f) * shear;
+                    samples.push((f, phase.floor() as i64, phase - phase.floor()));
+                }
+            }
+            for (kk, slot) in current.iter_mut().enumerate() {
+                let k = k_lo[j] + kk as i64;
+                let here = lerp_column(&col_here, k + here_offset as i64, here_w);
+                let mut best = here.unwrap_or(f64::NEG_INFINITY);
+                for &(f, offset, w) in &samples {
+                    let row = k + offset;
+                    if let (Some(a), Some(b)) = (
+                        lerp_column(&col_here, row, w),
+                        lerp_column(&col_sun, row, w),
+                    ) {
+                        best = best.max(a + (b - a) * f - f * drop_per_step_m);
                     }
                 }
                 if let Some(shift) = upstream_shift {
@@ -245,7 +279,12 @@ impl LowestLitAltitudeMap {
                 let display = if here.is_some() {
                     best
                 } else {
-                    best.max(clamped_height_ab(ga, gb))
+                    // A padding node: the clamped edge height keeps interpolation tame.
+                    let b = (k as f64 + here_phase).clamp(0.0, nb_last as f64);
+                    let row = (b.floor() as i64).min(nb_last);
+                    best.max(
+                        lerp_column(&col_here, row, b - row as f64).unwrap_or(f64::NEG_INFINITY),
+                    )
                 };
                 values_m[j * nk + kk] = display as f32;
             }
