@@ -468,9 +468,18 @@ fn fly(p: &LegProblem, from: &Vertex, c: &Control) -> Edge {
 ///   residual energy (the figure Algorithms 1 and 2 are judged by; Algorithm 3
 ///   then trades it for time).
 ///
+/// Only **first entries** count on the last leg: a vertex whose path from the
+/// root already entered the goal on an earlier edge is not a candidate there,
+/// because the tour completes at its path's first entry (the replay measures
+/// that one), not at a later one.
+///
 /// Ties go to the earlier time, then the lower index.
 pub fn choose_goal_vertex(tree: &Tree, last_leg: bool, root_energy_wh: f64) -> Option<u32> {
-    let handover = |v: &Vertex| -> Option<(f64, f64)> {
+    let first_entry = first_goal_entries(tree);
+    let handover = |i: usize, v: &Vertex| -> Option<(f64, f64)> {
+        if last_leg && !first_entry[i] {
+            return None;
+        }
         let entry = v.goal_entry_s?;
         Some(if last_leg {
             (v.goal_entry_energy_wh, entry)
@@ -481,7 +490,9 @@ pub fn choose_goal_vertex(tree: &Tree, last_leg: bool, root_energy_wh: f64) -> O
     let mut earliest: Option<(f64, u32)> = None;
     let mut richest: Option<(f64, f64, u32)> = None;
     for (i, v) in tree.vertices.iter().enumerate() {
-        let Some((e, t)) = handover(v) else { continue };
+        let Some((e, t)) = handover(i, v) else {
+            continue;
+        };
         if e >= root_energy_wh && earliest.is_none_or(|(bt, _)| t < bt) {
             earliest = Some((t, i as u32));
         }
@@ -495,6 +506,25 @@ pub fn choose_goal_vertex(tree: &Tree, last_leg: bool, root_energy_wh: f64) -> O
     } else {
         earliest.map(|(_, i)| i).or(richest)
     }
+}
+
+/// For each vertex: true when its edge entered the goal and no edge on its
+/// path from the root did before (the root counts as an entry when it lies
+/// in the goal). Walks the tree from the root over the children lists, so
+/// it holds whatever the index order after rewiring.
+pub fn first_goal_entries(tree: &Tree) -> Vec<bool> {
+    let n = tree.vertices.len();
+    let mut first = vec![false; n];
+    // (vertex, whether an edge before it on its path entered the goal)
+    let mut stack: Vec<(u32, bool)> = vec![(0, false)];
+    while let Some((v, before)) = stack.pop() {
+        let entered_here = tree.vertices[v as usize].goal_entry_s.is_some();
+        first[v as usize] = entered_here && !before;
+        for &c in &tree.children[v as usize] {
+            stack.push((c, before || entered_here));
+        }
+    }
+    first
 }
 
 /// Grows one tree of Algorithm 1 or 2 from `root` with K samples.
@@ -692,5 +722,60 @@ pub fn grow_chained_trees(
     ChainedTrees {
         legs,
         failed_leg: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vertex(parent: u32, x: f64, t: f64, energy: f64, entry: Option<(f64, f64)>) -> Vertex {
+        Vertex {
+            state: State {
+                x_m: x,
+                y_m: 0.0,
+                z_m: 7000.0,
+                theta_rad: 0.0,
+                psi_rad: 0.0,
+            },
+            control: Control {
+                mu_rad_s: 0.0,
+                phi_rad: 0.0,
+            },
+            energy_wh: energy,
+            t_s: t,
+            parent,
+            goal_entry_s: entry.map(|(t, _)| t),
+            goal_entry_energy_wh: entry.map_or(f64::NAN, |(_, e)| e),
+        }
+    }
+
+    /// Regression: the last leg picked the richest vertex whose edge was in the goal even
+    /// when its path had entered the goal earlier, so the tour (which completes at the first
+    /// entry) reported far less energy than the rule promised (seed 12: 20 Wh chosen, 11.5 Wh
+    /// flown). Only first entries count on the last leg.
+    #[test]
+    fn last_leg_picks_the_richest_first_entry_not_a_later_pass_through_the_goal() {
+        let b = SampleBox {
+            x_min_m: 0.0,
+            x_max_m: 10_000.0,
+            y_min_m: -5000.0,
+            y_max_m: 5000.0,
+            z_min_m: 6000.0,
+            z_max_m: 8000.0,
+        };
+        let mut tree = Tree::new(vertex(NO_PARENT, 0.0, 0.0, 10.0, None), &b);
+        // Path root → a (enters with 11 Wh) → a2 (inside again, 20 Wh): a2 is no first entry.
+        let a = tree.push(vertex(0, 1000.0, 120.0, 11.5, Some((100.0, 11.0))));
+        let a2 = tree.push(vertex(a, 2000.0, 240.0, 20.0, Some((120.0, 19.0))));
+        // Another branch root → c (enters first with 12 Wh).
+        let c = tree.push(vertex(0, 3000.0, 120.0, 12.5, Some((110.0, 12.0))));
+        let first = first_goal_entries(&tree);
+        assert_eq!(first, vec![false, true, false, true]);
+        assert_eq!(choose_goal_vertex(&tree, true, 10.0), Some(c));
+        // Before the last leg, a later vertex inside the goal may hand over (loitering there to
+        // charge is a valid tour): earliest with energy ≥ the root's is `a`.
+        assert_eq!(choose_goal_vertex(&tree, false, 10.0), Some(a));
+        assert_eq!(choose_goal_vertex(&tree, false, 15.0), Some(a2));
     }
 }
