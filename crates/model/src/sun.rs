@@ -259,7 +259,16 @@ impl SunTrack {
     /// Unit vector toward the sun (ENU) at `t_s` [s] after the start; clamped
     /// to the table's ends.
     pub fn unit_vector_enu_at(&self, t_s: f64) -> [f64; 3] {
+        self.unit_vector_enu_and_elevation_deg_at(t_s).0
+    }
+
+    /// [`SunTrack::unit_vector_enu_at`] and [`SunTrack::elevation_deg_at`] in
+    /// one table look-up: (unit vector [1], elevation [°]).
+    pub fn unit_vector_enu_and_elevation_deg_at(&self, t_s: f64) -> ([f64; 3], f64) {
         let (i, f) = self.index_and_fraction(t_s);
+        let j = (i + 1).min(self.elevations_deg.len() - 1);
+        let elevation =
+            self.elevations_deg[i] + f * (self.elevations_deg[j] - self.elevations_deg[i]);
         let (a, b) = (
             self.unit_vectors_enu[i],
             self.unit_vectors_enu[(i + 1).min(self.unit_vectors_enu.len() - 1)],
@@ -270,7 +279,7 @@ impl SunTrack {
             a[2] + f * (b[2] - a[2]),
         ];
         let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        [v[0] / n, v[1] / n, v[2] / n]
+        ([v[0] / n, v[1] / n, v[2] / n], elevation)
     }
 
     /// Geometric elevation [deg] at `t_s` [s] after the start (linear interpolation).

@@ -142,7 +142,7 @@ impl FlightModel {
             sin_cos_theta.1,
             self.negative_thrust,
         );
-        let elevation = self.sun.elevation_deg_at(t_s);
+        let (sun, elevation) = self.sun.unit_vector_enu_and_elevation_deg_at(t_s);
         if elevation <= 0.0 {
             return (0.0, p_m, false, elevation);
         }
@@ -150,7 +150,6 @@ impl FlightModel {
         if !env.is_lit(x, y, z, t_s) {
             return (0.0, p_m, false, elevation);
         }
-        let sun = self.sun.unit_vector_enu_at(t_s);
         let cos = cosine_of_incidence(
             &panel_normal_enu_from_sin_cos(sin_cos_theta, sin_cos_psi, sin_cos_phi),
             &sun,

@@ -119,7 +119,7 @@ pub fn terrain_distance_m(terrain: &HeightField, x: f64, y: f64, z: f64, d_s: f6
     }
     let step = brute_force_step_m(terrain);
     let search = (z - ground).min(d_s + 8.0 * step).max(step);
-    solar_uav_world::clearance::distance_to_surface_brute_force_m(terrain, x, y, z, search, step)
+    solar_uav_world::clearance::distance_to_surface_lattice_pruned_m(terrain, x, y, z, search, step)
 }
 
 /// Highest node height [m] in the square of half-side `radius_m` [m] (widened
@@ -395,7 +395,7 @@ pub fn clearance_for_report_m(terrain: &HeightField, x: f64, y: f64, z: f64, cap
         return cap_m;
     }
     let radius = (z - ground).min(cap_m);
-    solar_uav_world::clearance::distance_to_surface_brute_force_m(
+    solar_uav_world::clearance::distance_to_surface_lattice_pruned_m(
         terrain,
         x,
         y,

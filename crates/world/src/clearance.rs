@@ -147,6 +147,7 @@ pub struct ClearanceMap {
     ni: usize,
     nj: usize,
     values_m: Vec<f32>,
+    tiles: crate::tile_maxima::TileMaxima,
     terrain_cell_size_m: f64,
     terrain_cells_x: usize,
     terrain_cells_y: usize,
@@ -915,6 +916,7 @@ impl ClearanceMap {
             }
         }
         let (_, x_max_m, _, y_max_m) = field.extent_m();
+        let tiles = crate::tile_maxima::TileMaxima::of_grid(&values_m, ni, nj);
         Ok(Self {
             safety_distance_m: d,
             x0_m: field.x0_m(),
@@ -927,6 +929,7 @@ impl ClearanceMap {
             ni,
             nj,
             values_m,
+            tiles,
             terrain_cell_size_m: c,
             terrain_cells_x: cells_x,
             terrain_cells_y: cells_y,
@@ -988,6 +991,16 @@ impl ClearanceMap {
     /// surface (eq. 3). False outside the terrain and for NaN.
     #[inline]
     pub fn is_clear(&self, x_m: f64, y_m: f64, z_m: f64) -> bool {
+        if x_m >= self.x0_m && x_m <= self.x_max_m && y_m >= self.y0_m && y_m <= self.y_max_m {
+            // Far above the whole tile: clear without reading the (large) node grid. The
+            // same cell indices as `minimum_safe_altitude_m`; a bilinear value never exceeds
+            // its nodes, so this is exactly the full answer.
+            let i = (((x_m - self.x0_m) * self.inverse_map_cell_size) as usize).min(self.ni - 2);
+            let j = (((y_m - self.y0_m) * self.inverse_map_cell_size) as usize).min(self.nj - 2);
+            if self.tiles.is_at_or_above(i, j, z_m) {
+                return true;
+            }
+        }
         match self.minimum_safe_altitude_m(x_m, y_m) {
             Some(h) => z_m >= h,
             None => false,
@@ -1070,6 +1083,89 @@ pub fn distance_to_surface_brute_force_m(
     best2.sqrt()
 }
 
+/// The value of [`distance_to_surface_brute_force_m`] — the minimum over the
+/// same lattice samples — found without visiting every sample [m]: a first
+/// pass over every fourth lattice line (a subset, so its minimum bounds the
+/// answer from above), then the full lattice row by row outward from the
+/// centre, leaving a row or the rest of a row as soon as its horizontal
+/// offset alone reaches the best squared distance so far (offsets only grow
+/// outward, clamping included). Same samples, same minimum; tested against
+/// the brute force on random points. Cost about O((d/step)²) for a distance d.
+pub fn distance_to_surface_lattice_pruned_m(
+    field: &HeightField,
+    x_m: f64,
+    y_m: f64,
+    z_m: f64,
+    search_radius_m: f64,
+    step_m: f64,
+) -> f64 {
+    assert!(
+        step_m > 0.0 && search_radius_m >= 0.0,
+        "step_m must be > 0 and search_radius_m ≥ 0"
+    );
+    let (x_min, x_max, y_min, y_max) = field.extent_m();
+    let n = (search_radius_m / step_m).ceil() as i64 + 1;
+    let r2 = search_radius_m * search_radius_m;
+    let mut best2 = f64::INFINITY;
+    let sample = |a: i64, b: i64| -> Option<(f64, f64)> {
+        let qy = (y_m + b as f64 * step_m).clamp(y_min, y_max);
+        let qx = (x_m + a as f64 * step_m).clamp(x_min, x_max);
+        let (dx, dy) = (qx - x_m, qy - y_m);
+        let h2 = dx * dx + dy * dy;
+        if h2 > r2 {
+            return None;
+        }
+        let h = field.height_at_m(qx, qy)?;
+        Some((h2, h2 + (z_m - h) * (z_m - h)))
+    };
+    // Coarse pass: lattice lines that are multiples of 4.
+    let coarse = 4;
+    let mut b = -(n / coarse) * coarse;
+    while b <= n {
+        let mut a = -(n / coarse) * coarse;
+        while a <= n {
+            if let Some((_, d2)) = sample(a, b) {
+                best2 = best2.min(d2);
+            }
+            a += coarse;
+        }
+        b += coarse;
+    }
+    // Full pass, outward from the centre.
+    let row_offset2 = |b: i64| {
+        let dy = (y_m + b as f64 * step_m).clamp(y_min, y_max) - y_m;
+        dy * dy
+    };
+    let col_offset2 = |a: i64| {
+        let dx = (x_m + a as f64 * step_m).clamp(x_min, x_max) - x_m;
+        dx * dx
+    };
+    for dir_b in [1i64, -1] {
+        let mut b: i64 = if dir_b > 0 { 0 } else { -1 };
+        while b.abs() <= n {
+            let dy2 = row_offset2(b);
+            if dy2 >= best2 || dy2 > r2 {
+                break;
+            }
+            for dir_a in [1i64, -1] {
+                let mut a: i64 = if dir_a > 0 { 0 } else { -1 };
+                while a.abs() <= n {
+                    let h2 = dy2 + col_offset2(a);
+                    if h2 >= best2 || h2 > r2 {
+                        break;
+                    }
+                    if let Some((_, d2)) = sample(a, b) {
+                        best2 = best2.min(d2);
+                    }
+                    a += dir_a;
+                }
+            }
+            b += dir_b;
+        }
+    }
+    best2.sqrt()
+}
+
 /// Brute-force H [m]: the maximum over the same lattice samples as
 /// [`distance_to_surface_brute_force_m`] of `h(q) + √(d² − |q − p|²)`
 /// (`None` if no sample). Never above the exact H; below it by at most
@@ -1105,7 +1201,7 @@ pub fn minimum_safe_altitude_brute_force_m(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::synthetic::{Peak, Ridge, SyntheticRange};
     use rand::{Rng, SeedableRng};
@@ -1283,6 +1379,59 @@ mod tests {
             }
         }
         g
+    }
+
+    /// The tile early-out of `is_clear` never changes an answer.
+    #[test]
+    fn is_clear_with_tiles_equals_the_full_query() {
+        let field = rough_range().generate_height_field().unwrap();
+        let map = ClearanceMap::build(&field, 100.0).unwrap();
+        let (x0, x1, y0, y1) = field.extent_m();
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        for n in 0..40_000 {
+            let x = rng.random_range(x0..=x1);
+            let y = rng.random_range(y0..=y1);
+            let h = map.minimum_safe_altitude_m(x, y).unwrap();
+            let z = if n % 2 == 0 {
+                h + rng.random_range(-2.0..2.0)
+            } else {
+                rng.random_range(field.min_height_m()..field.max_height_m() + 400.0)
+            };
+            assert_eq!(map.is_clear(x, y, z), z >= h, "({x}, {y}, {z})");
+        }
+    }
+
+    /// The pruned lattice search returns exactly the brute force's minimum
+    /// (same samples), on random points of a rough range, near and far from
+    /// the surface, near the field's edges (clamped samples) and inside.
+    #[test]
+    fn pruned_lattice_distance_equals_brute_force() {
+        let field = rough_range().generate_height_field().unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (x_max, y_max) = (6000.0, 5000.0);
+        for n in 0..3000 {
+            let x = if n % 10 == 0 {
+                rng.random_range(0.0..=60.0)
+            } else {
+                rng.random_range(0.0..=x_max)
+            };
+            let y = if n % 10 == 1 {
+                rng.random_range(y_max - 60.0..=y_max)
+            } else {
+                rng.random_range(0.0..=y_max)
+            };
+            let ground = field.height_at_m(x, y).unwrap();
+            let z = ground + rng.random_range(0.0..700.0);
+            let radius = rng.random_range(0.0..600.0);
+            let step = [2.0, 5.0, 10.0, 17.0][n % 4];
+            let brute = distance_to_surface_brute_force_m(&field, x, y, z, radius, step);
+            let pruned = distance_to_surface_lattice_pruned_m(&field, x, y, z, radius, step);
+            assert_eq!(
+                brute.to_bits(),
+                pruned.to_bits(),
+                "({x}, {y}, {z}) r {radius} step {step}: {brute} vs {pruned}"
+            );
+        }
     }
 
     /// Random points over a rough terrain, many close to the decision

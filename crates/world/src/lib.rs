@@ -12,6 +12,7 @@ pub mod height_field;
 pub mod neighbourhood;
 pub mod shadow;
 pub mod synthetic;
+pub mod tile_maxima;
 
 pub use clearance::ClearanceMap;
 pub use error::WorldError;

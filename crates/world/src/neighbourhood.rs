@@ -35,7 +35,18 @@ pub struct Neighbourhood {
 impl Neighbourhood {
     /// Eq. (2): true when the point `(x, y, z)` [m] lies in `N_i` (boundary included).
     pub fn contains_point(&self, x_m: f64, y_m: f64, z_m: f64) -> bool {
-        self.distance_to_point_m(x_m, y_m, z_m) <= 0.0
+        let [sx, sy, sz] = self.site_m;
+        let (dx, dy, dz) = (x_m - sx, y_m - sy, z_m - sz);
+        match self.shape {
+            // Inside the solid cylinder: within the height band and the radius (squared
+            // comparisons: the same set as `distance_to_point_m(..) <= 0`, without two hypots).
+            NeighbourhoodShape::Cylinder { radius_m, height_m } => {
+                (0.0..=height_m).contains(&dz) && dx * dx + dy * dy <= radius_m * radius_m
+            }
+            NeighbourhoodShape::Sphere { radius_m } => {
+                dx * dx + dy * dy + dz * dz <= radius_m * radius_m
+            }
+        }
     }
 
     /// Euclidean distance [m] from the point `(x, y, z)` to the set `N_i`; zero

@@ -93,6 +93,7 @@ use std::sync::{Arc, OnceLock};
 
 use crate::error::WorldError;
 use crate::height_field::HeightField;
+use crate::tile_maxima::TileMaxima;
 
 /// Extra ray rows stored beyond each field edge (in cells).
 const PADDING_ROWS: i64 = 5;
@@ -115,6 +116,10 @@ pub struct LowestLitAltitudeMap {
     drop_per_step_m: f64,
     k_lo: Vec<i64>,
     values_m: Vec<f32>,
+    /// Maxima of `values_m` over tiles (rays × columns).
+    value_tiles: TileMaxima,
+    /// Maxima of the terrain's nodes over tiles.
+    ground_tiles: TileMaxima,
 }
 
 impl std::fmt::Debug for LowestLitAltitudeMap {
@@ -152,6 +157,8 @@ impl LowestLitAltitudeMap {
             drop_per_step_m: 0.0,
             k_lo: Vec::new(),
             values_m: Vec::new(),
+            value_tiles: TileMaxima::of_grid(&[], 0, 0),
+            ground_tiles: TileMaxima::of_grid(&[], 0, 0),
         }
     }
 
@@ -290,6 +297,8 @@ impl LowestLitAltitudeMap {
             }
             std::mem::swap(&mut upstream, &mut current);
         }
+        let value_tiles = TileMaxima::of_grid(&values_m, nk, na);
+        let ground_tiles = TileMaxima::of_grid(field.heights_m(), field.ncols(), field.nrows());
         Ok(Self {
             field,
             azimuth_rad,
@@ -303,6 +312,8 @@ impl LowestLitAltitudeMap {
             sun_side: sigma,
             drop_per_step_m,
             k_lo,
+            value_tiles,
+            ground_tiles,
             values_m,
         })
     }
@@ -375,8 +386,38 @@ impl LowestLitAltitudeMap {
     }
 
     /// Line of sight to the sun from `(x, y, z)` [m]: `z ≥ L(x, y)`.
+    ///
+    /// First asks the tile maxima: L is the larger of the bilinear ground
+    /// (at most its cell's highest node) and an interpolation of two map
+    /// values lowered by a non-negative drop (at most the larger value), so a
+    /// point at or above both tiles' maxima is lit, exactly as the full query
+    /// would say, without reading the large grids.
     #[inline]
     pub fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64) -> bool {
+        if self.sun_above_horizon && self.field.contains_xy(x_m, y_m) {
+            let field = &*self.field;
+            let gx = ((x_m - field.x0_m()) * self.inverse_cell_size)
+                .clamp(0.0, (field.ncols() - 1) as f64);
+            let gy = ((y_m - field.y0_m()) * self.inverse_cell_size)
+                .clamp(0.0, (field.nrows() - 1) as f64);
+            let col = (gx as usize).min(field.ncols() - 2);
+            let row = (gy as usize).min(field.nrows() - 2);
+            if self.ground_tiles.is_at_or_above(col, row, z_m) {
+                let (fa, fb) = if self.primary_is_x {
+                    (gx, gy)
+                } else {
+                    (gy, gx)
+                };
+                let j0 = (fa as usize).min(self.na - 2);
+                let k0 = (fb - fa * self.shear).floor() as i64;
+                let js = if self.sun_side > 0 { j0 + 1 } else { j0 };
+                let last = self.nk as i64 - 2;
+                let kk = (k0 - self.k_lo[js]).clamp(0, last) as usize;
+                if self.value_tiles.is_at_or_above(kk, js, z_m) {
+                    return true;
+                }
+            }
+        }
         z_m >= self.lowest_lit_altitude_m(x_m, y_m)
     }
 }
@@ -614,6 +655,45 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+    /// The tile early-out of `is_lit` never changes an answer: random points at
+    /// every altitude from under the ground to far above the peaks, many at
+    /// the map's own L, for suns from every side.
+    #[test]
+    fn is_lit_with_tiles_equals_the_full_query() {
+        let field = Arc::new(
+            crate::clearance::tests::rough_range()
+                .generate_height_field()
+                .unwrap(),
+        );
+        let (x0, x1, y0, y1) = field.extent_m();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut early = 0;
+        for case in 0..24 {
+            let az = case as f64 * 0.27;
+            let el = [0.05, 0.3, 0.8, 1.3][case % 4];
+            let map = LowestLitAltitudeMap::build(field.clone(), az, el).unwrap();
+            for n in 0..4000 {
+                let x = rng.random_range(x0..=x1);
+                let y = rng.random_range(y0..=y1);
+                let l = map.lowest_lit_altitude_m(x, y);
+                let z = if n % 2 == 0 {
+                    l + rng.random_range(-3.0..3.0)
+                } else {
+                    rng.random_range(field.min_height_m() - 50.0..field.max_height_m() + 500.0)
+                };
+                if z > field.max_height_m() {
+                    early += 1;
+                }
+                assert_eq!(
+                    map.is_lit(x, y, z),
+                    z >= l,
+                    "({x}, {y}, {z}) az {az} el {el}"
+                );
+            }
+        }
+        assert!(early > 1000);
+    }
 
     /// Flat ground at 0 m with one line of nodes at 100 m: along column
     /// 20 (x = 1000 m) if `north_south`, else along row 20 (y = 1000 m).
