@@ -16,8 +16,11 @@
 //! (Update(σ_fixed)) — and the first candidate whose replay stays valid
 //! (clearance, `E > floor`, every remaining goal entered in order) and
 //! completes earlier than the current tour is taken; σ_i becomes the path to
-//! it. Otherwise σ_i just loses its last vertex. The tour that comes out is
-//! again a control sequence, replayed exactly.
+//! it. Otherwise σ_i just loses its last vertex. For the first edge of σ_i
+//! (whose predecessor is the hand-over vertex, tree i's root) the vertices
+//! of tree i−1 that are earlier and have visited N_{i−1} are candidates too;
+//! taking one moves the pass into tree i−1 from there. The tour that comes
+//! out is again a control sequence, replayed exactly.
 
 use crate::flight::{EdgeStart, Environment, FlightModel};
 use crate::tour::{replay_tour, Segment};
@@ -65,9 +68,15 @@ pub fn shorten_tour(
     // σ_fixed as segments from the current τ on (full δ edges; the replay cuts the last).
     let mut suffix: Vec<Segment> = Vec::new();
     let (mut replacements, mut replays) = (0usize, 0usize);
+    // A vertex of tree i taken as the predecessor of tree i+1's first edge: the backward
+    // pass goes on in tree i from it instead of from tree i's goal vertex.
+    let mut carried: Option<u32> = None;
     for i in (0..n_legs).rev() {
         let tree = &trees.legs[i].tree;
         let mut goal_vertex = trees.legs[i].goal_vertex?;
+        if let Some(c) = carried.take() {
+            goal_vertex = c;
+        }
         if i + 1 == n_legs {
             // The last sub-tour ends at its goal entry: the earliest entry of the last tree
             // (every tree path is valid, energy above the floor) spends the energy the
@@ -101,16 +110,43 @@ pub fn shorten_tour(
             };
             let parent_t = tree.vertices[tv.parent as usize].t_s;
             // Candidates: vertices earlier than τ's parent, within one edge's reach of τ.
-            let mut cands: Vec<(f64, u32)> = tree
+            // (time, vertex, leg of its tree).
+            let mut cands: Vec<(f64, u32, usize)> = tree
                 .near(position(&tv.state), model.airframe.speed_m_s * delta)
                 .into_iter()
                 .filter(|&c| tree.vertices[c as usize].t_s < parent_t - 1e-9)
-                .map(|c| (tree.vertices[c as usize].t_s, c))
+                .map(|c| (tree.vertices[c as usize].t_s, c, i))
                 .collect();
-            cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            // The first edge of σ_i (its parent is the root, the hand-over vertex of tree
+            // i−1): vertices of tree i−1 that are earlier and whose path already entered
+            // N_{i−1} may precede it too, cutting across the hand-over.
+            if tv.parent == 0 && i > 0 {
+                let prev = &trees.legs[i - 1].tree;
+                let first = crate::trees::first_goal_entries(prev);
+                let mut entered = vec![false; prev.vertices.len()];
+                for (v, &f) in first.iter().enumerate() {
+                    if f {
+                        // Mark the subtree of a first entry: every vertex there has visited.
+                        let mut stack = vec![v as u32];
+                        while let Some(u) = stack.pop() {
+                            entered[u as usize] = true;
+                            stack.extend_from_slice(&prev.children[u as usize]);
+                        }
+                    }
+                }
+                cands.extend(
+                    prev.near(position(&tv.state), model.airframe.speed_m_s * delta)
+                        .into_iter()
+                        .filter(|&c| {
+                            entered[c as usize] && prev.vertices[c as usize].t_s < parent_t - 1e-9
+                        })
+                        .map(|c| (prev.vertices[c as usize].t_s, c, i - 1)),
+                );
+            }
+            cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)).then(a.1.cmp(&b.1)));
             let mut taken = None;
-            for (_, c) in cands {
-                let cv = tree.vertices[c as usize];
+            for (_, c, leg) in cands {
+                let cv = trees.legs[leg].tree.vertices[c as usize];
                 let Some((control, _)) = reachable(model, &reach, &cv.state, &tv.state) else {
                     continue;
                 };
@@ -120,7 +156,12 @@ pub fn shorten_tour(
                     duration_s: delta,
                 });
                 segs.extend_from_slice(&suffix);
-                let first_goal = if entered_before(c) { i + 1 } else { i };
+                // A vertex of tree i−1 has visited N_{i−1}: the suffix starts with N_i.
+                let first_goal = if leg == i && entered_before(c) {
+                    i + 1
+                } else {
+                    i
+                };
                 let start = EdgeStart {
                     state: cv.state,
                     energy_wh: cv.energy_wh,
@@ -131,14 +172,14 @@ pub fn shorten_tour(
                 if r.violation.is_none() {
                     if let Some(done) = r.completion_s {
                         if done < best_completion - 1e-9 {
-                            taken = Some((c, control, done));
+                            taken = Some((c, control, done, leg));
                             break;
                         }
                     }
                 }
             }
             match taken {
-                Some((c, control, done)) => {
+                Some((c, control, done, leg)) => {
                     suffix.insert(
                         0,
                         Segment {
@@ -148,6 +189,11 @@ pub fn shorten_tour(
                     );
                     best_completion = done;
                     replacements += 1;
+                    if leg < i {
+                        // The pass goes on in tree i−1 from c.
+                        carried = Some(c);
+                        break;
+                    }
                     tau = c;
                 }
                 None => {

@@ -130,6 +130,13 @@ pub struct Tree {
     pub children: Vec<Vec<u32>>,
     /// Vertices from which no control of U is valid (skipped by Nearest).
     pub dead: Vec<bool>,
+    /// Vertices whose path from the root has entered the goal (their own edge
+    /// included): the sub-tour is complete there, so they are not extended.
+    pub past_goal: Vec<bool>,
+    /// Whether vertices past the goal are left unextended (the last leg, where
+    /// the tour ends at its goal entry; before it, growing inside N_i lets the
+    /// tree hand over from a better state, loitering there to charge).
+    pub stops_at_goal: bool,
     index: GridIndex,
 }
 
@@ -138,6 +145,8 @@ impl Tree {
         let mut index = GridIndex::new(b.x_min_m, b.x_max_m, b.y_min_m, b.y_max_m, 1000.0);
         index.insert(0, position(&root.state));
         Tree {
+            past_goal: vec![root.goal_entry_s.is_some()],
+            stops_at_goal: false,
             vertices: vec![root],
             children: vec![Vec::new()],
             dead: vec![false],
@@ -151,18 +160,29 @@ impl Tree {
         if v.parent != NO_PARENT {
             self.children[v.parent as usize].push(id);
         }
+        let past = v.goal_entry_s.is_some()
+            || (v.parent != NO_PARENT && self.past_goal[v.parent as usize]);
         self.vertices.push(v);
         self.children.push(Vec::new());
         self.dead.push(false);
+        self.past_goal.push(past);
         id
     }
 
     /// Nearest(τ, V): the vertex nearest to `q` [m] by Euclidean distance that
-    /// can still be extended before `horizon_s`.
+    /// can still be extended before `horizon_s` ([`Tree::extendable`]).
     pub fn nearest(&self, q: [f64; 3], horizon_s: f64, delta_s: f64) -> Option<u32> {
-        self.index.nearest(q, |id| {
-            !self.dead[id as usize] && self.vertices[id as usize].t_s + delta_s <= horizon_s + 1e-9
-        })
+        self.index
+            .nearest(q, |id| self.extendable(id, horizon_s, delta_s))
+    }
+
+    /// True when vertex `id` may get a new child edge of `delta_s` [s]: not a
+    /// dead end, not past the goal on the last leg ([`Tree::stops_at_goal`]),
+    /// and the edge ends by `horizon_s` [s].
+    pub fn extendable(&self, id: u32, horizon_s: f64, delta_s: f64) -> bool {
+        let i = id as usize;
+        let finished = self.stops_at_goal && self.past_goal[i];
+        !self.dead[i] && !finished && self.vertices[i].t_s + delta_s <= horizon_s + 1e-9
     }
 
     /// Near(τ, V, r): vertices within `radius_m` [m] of `q`, in index order.
@@ -531,6 +551,7 @@ pub fn first_goal_entries(tree: &Tree) -> Vec<bool> {
 pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: bool) -> LegResult {
     let s = p.settings;
     let mut tree = Tree::new(root, &s.sample_box);
+    tree.stops_at_goal = last_leg;
     let mut rng = sample_stream(s.seed, p.leg);
     let (mut improvements, mut rewires, mut refused) = (0, 0, 0);
     if p.goal
@@ -538,6 +559,7 @@ pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: b
     {
         tree.vertices[0].goal_entry_s = Some(root.t_s);
         tree.vertices[0].goal_entry_energy_wh = root.energy_wh;
+        tree.past_goal[0] = true;
     }
     for _ in 0..s.k {
         let q = draw_sample(&mut rng, &s.sample_box, p.goal, s.goal_bias);
@@ -560,7 +582,7 @@ pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: b
                     continue;
                 }
                 let cv = tree.vertices[cand as usize];
-                if cv.t_s + s.delta_s > s.horizon_s + 1e-9 {
+                if !tree.extendable(cand, s.horizon_s, s.delta_s) {
                     continue;
                 }
                 let Some((c, _)) = reachable(p.model, s, &cv.state, &edge.end) else {
@@ -578,7 +600,10 @@ pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: b
             }
         }
         let new_id = tree.push(Vertex::from_edge(parent, control, &edge));
-        if algorithm == Algorithm::EnergyRrtStar {
+        // A vertex past the goal parents nothing, so it rewires nothing either.
+        if algorithm == Algorithm::EnergyRrtStar
+            && !(tree.stops_at_goal && tree.past_goal[new_id as usize])
+        {
             let r = near_radius_m(s, tree.vertices.len());
             let new_v = tree.vertices[new_id as usize];
             for near_parent in tree.near(position(&new_v.state), r) {
@@ -620,7 +645,10 @@ enum RewireOutcome {
 /// within the connect tolerances of `child`'s and leaves more energy there;
 /// then `child` takes the reached state and its subtree is re-propagated
 /// (times and energies recomputed, every edge re-checked). Nothing changes
-/// unless the whole subtree stays valid.
+/// unless the whole subtree stays valid and loses nothing: no descendant ends
+/// with less energy, and no goal entry is lost or entered with less energy
+/// (the reached state differs from the old one by up to the connect
+/// tolerances, so its subtree shifts; a rewire must only ever improve).
 fn try_rewire(p: &LegProblem, tree: &mut Tree, new_id: u32, child: u32) -> RewireOutcome {
     let s = p.settings;
     let nv = tree.vertices[new_id as usize];
@@ -632,7 +660,10 @@ fn try_rewire(p: &LegProblem, tree: &mut Tree, new_id: u32, child: u32) -> Rewir
         return RewireOutcome::NotBetter;
     };
     let e = fly(p, &nv, &control);
-    if e.violation.is_some() || e.energy_wh <= cv.energy_wh + s.min_improvement_wh {
+    if e.violation.is_some()
+        || e.energy_wh <= cv.energy_wh + s.min_improvement_wh
+        || !keeps_goal_entry(&cv, &e)
+    {
         return RewireOutcome::NotBetter;
     }
     // Re-propagate the subtree of `child` from its new state, breadth first.
@@ -649,7 +680,12 @@ fn try_rewire(p: &LegProblem, tree: &mut Tree, new_id: u32, child: u32) -> Rewir
                 return RewireOutcome::Refused;
             }
             let ge = fly(p, &v, &gv.control);
-            if ge.violation.is_some() {
+            // The re-timed, slightly moved subtree must stay valid and lose nothing: no
+            // descendant may end with less energy or lose (or worsen) its goal entry.
+            if ge.violation.is_some()
+                || ge.energy_wh < gv.energy_wh - 1e-9
+                || !keeps_goal_entry(&gv, &ge)
+            {
                 return RewireOutcome::Refused;
             }
             updates.push((g, Vertex::from_edge(id, gv.control, &ge)));
@@ -660,11 +696,25 @@ fn try_rewire(p: &LegProblem, tree: &mut Tree, new_id: u32, child: u32) -> Rewir
     let old_parent = cv.parent;
     tree.children[old_parent as usize].retain(|&x| x != child);
     tree.children[new_id as usize].push(child);
+    // Breadth first: every parent is updated before its children.
     for (id, v) in updates {
         tree.index.insert(id, position(&v.state));
+        tree.past_goal[id as usize] = v.goal_entry_s.is_some() || tree.past_goal[v.parent as usize];
         tree.vertices[id as usize] = v;
     }
     RewireOutcome::Done
+}
+
+/// True when re-flying the edge into `old` as `new` keeps its goal entry, if it
+/// had one, with at least the same energy there.
+fn keeps_goal_entry(old: &Vertex, new: &Edge) -> bool {
+    match old.goal_entry_s {
+        None => true,
+        Some(_) => {
+            new.goal_entry_s.is_some()
+                && new.goal_entry_energy_wh >= old.goal_entry_energy_wh - 1e-9
+        }
+    }
 }
 
 /// The result of Algorithm 1 or 2 over all legs.
