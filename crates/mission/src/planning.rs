@@ -15,7 +15,7 @@ use solar_uav_plan::planner::NeighbourhoodGoal;
 use solar_uav_plan::trees::{SampleBox, TreeSettings};
 use solar_uav_plan::validate::ValidationSetup;
 use solar_uav_world::clearance::ClearanceMap;
-use solar_uav_world::neighbourhood::Neighbourhood;
+use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 use solar_uav_world::shadow::ShadowCache;
 
 use crate::error::ScenarioError;
@@ -45,6 +45,29 @@ impl Environment for PlanningWorld {
     }
     fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> bool {
         self.shadow.is_lit(x_m, y_m, z_m, t_s)
+    }
+}
+
+/// The part of a cylinder neighbourhood inside the flight space: its top cut
+/// at the ceiling `ceiling_m` [m] (nothing above it can be flown, so the goal
+/// set the trees can enter is the same), so that goal-biased samples, drawn in
+/// the upper half of the cylinder, lie where the UAV can fly instead of
+/// pulling branches against the ceiling. Spheres, and cylinders whose base is
+/// at or above the ceiling, are kept as they are.
+pub fn within_flight_space(n: Neighbourhood, ceiling_m: f64) -> Neighbourhood {
+    match n.shape {
+        NeighbourhoodShape::Cylinder { radius_m, height_m }
+            if ceiling_m.is_finite() && ceiling_m > n.site_m[2] =>
+        {
+            Neighbourhood {
+                site_m: n.site_m,
+                shape: NeighbourhoodShape::Cylinder {
+                    radius_m,
+                    height_m: height_m.min(ceiling_m - n.site_m[2]),
+                },
+            }
+        }
+        _ => n,
     }
 }
 
@@ -192,9 +215,12 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
     };
     let mut goals: Vec<NeighbourhoodGoal> = ordered_sites
         .iter()
-        .map(|r| NeighbourhoodGoal(r.neighbourhood))
+        .map(|r| NeighbourhoodGoal(within_flight_space(r.neighbourhood, s.mission.ceiling_m)))
         .collect();
-    goals.push(NeighbourhoodGoal(depot_goal));
+    goals.push(NeighbourhoodGoal(within_flight_space(
+        depot_goal,
+        s.mission.ceiling_m,
+    )));
     let mut goal_names: Vec<String> = ordered_sites.iter().map(|r| r.name.clone()).collect();
     goal_names.push("the depot".to_string());
     let air = airframe(s);
@@ -363,10 +389,75 @@ impl Planning {
             phi_max_rad: s.aircraft.bank_max_deg.to_radians(),
             initial: self.initial.state,
             ceiling_m: s.mission.ceiling_m,
-            goals: self.goals.iter().map(|g| g.0).collect(),
+            // The scenario's neighbourhoods, not the planner's (cut at the ceiling): the
+            // validator checks the ceiling itself. Every site and the depot share one shape.
+            goals: self
+                .goals
+                .iter()
+                .map(|g| match self.ordered_sites.first() {
+                    Some(r) => Neighbourhood {
+                        site_m: g.0.site_m,
+                        shape: r.neighbourhood.shape,
+                    },
+                    None => g.0,
+                })
+                .collect(),
             goal_names: self.goal_names.clone(),
             sun: &*self.sun_direct,
             step_s: 1.0,
         }
+    }
+}
+
+#[cfg(test)]
+mod within_flight_space_tests {
+    use super::*;
+
+    fn cylinder(z: f64, h: f64) -> Neighbourhood {
+        Neighbourhood {
+            site_m: [0.0, 0.0, z],
+            shape: NeighbourhoodShape::Cylinder {
+                radius_m: 2000.0,
+                height_m: h,
+            },
+        }
+    }
+
+    #[test]
+    fn cylinder_is_cut_at_the_ceiling_and_nothing_flyable_is_lost() {
+        // Depot at 7850 m, 500 m high, ceiling 8000 m: the planner's goal is 150 m high.
+        let cut = within_flight_space(cylinder(7850.0, 500.0), 8000.0);
+        assert_eq!(cut, cylinder(7850.0, 150.0));
+        // Every point under the ceiling is in the cut goal iff it is in the original.
+        for z in [7849.0, 7850.0, 7900.0, 7999.9, 8000.0] {
+            for x in [0.0, 1999.0, 2001.0] {
+                assert_eq!(
+                    cut.contains_point(x, 0.0, z),
+                    cylinder(7850.0, 500.0).contains_point(x, 0.0, z)
+                );
+            }
+        }
+        assert!(!cut.contains_point(0.0, 0.0, 8000.1));
+    }
+
+    #[test]
+    fn low_cylinders_spheres_and_no_ceiling_are_kept() {
+        assert_eq!(
+            within_flight_space(cylinder(7000.0, 500.0), 8000.0),
+            cylinder(7000.0, 500.0)
+        );
+        assert_eq!(
+            within_flight_space(cylinder(8100.0, 500.0), 8000.0),
+            cylinder(8100.0, 500.0)
+        );
+        assert_eq!(
+            within_flight_space(cylinder(7850.0, 500.0), f64::INFINITY),
+            cylinder(7850.0, 500.0)
+        );
+        let sphere = Neighbourhood {
+            site_m: [0.0, 0.0, 7900.0],
+            shape: NeighbourhoodShape::Sphere { radius_m: 500.0 },
+        };
+        assert_eq!(within_flight_space(sphere, 8000.0), sphere);
     }
 }
