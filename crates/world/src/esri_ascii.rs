@@ -139,6 +139,53 @@ fn parse_header_real(key: &str, value: &str) -> Result<f64, WorldError> {
 /// Reads an ESRI ASCII grid (see the module documentation for what is
 /// accepted) into a [`HeightField`] whose nodes are the cell centres.
 pub fn read_esri_ascii(input: impl Read) -> Result<HeightField, WorldError> {
+    let g = read_esri_ascii_grid(
+        input,
+        &EsriReadOptions {
+            allow_nodata: false,
+            max_nodes: MAX_GRID_NODES,
+            byte_len: None,
+        },
+    )?;
+    HeightField::new(g.x0, g.y0, g.cell_size, g.ncols, g.nrows, g.heights)
+}
+
+/// How [`read_esri_ascii_grid`] reads.
+#[derive(Debug, Clone, Copy)]
+pub struct EsriReadOptions {
+    /// NODATA cells become NaN instead of an error.
+    pub allow_nodata: bool,
+    /// Largest ncols × nrows accepted (checked before allocating).
+    pub max_nodes: u64,
+    /// The input's length in bytes, when known: a header promising more
+    /// values than could fit (each takes at least two bytes) is refused
+    /// before allocating.
+    pub byte_len: Option<u64>,
+}
+
+/// An ESRI ASCII grid as read: node `(col, row)` (row 0 southernmost) at
+/// `(x0 + col·c, y0 + row·c)` in the grid's own units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EsriGrid {
+    /// Centre of the south-west cell, x.
+    pub x0: f64,
+    /// Centre of the south-west cell, y.
+    pub y0: f64,
+    /// Cell size.
+    pub cell_size: f64,
+    /// Columns.
+    pub ncols: usize,
+    /// Rows.
+    pub nrows: usize,
+    /// Heights, row-major, row 0 southernmost; NaN for NODATA when allowed.
+    pub heights: Vec<f32>,
+}
+
+/// Reads an ESRI ASCII grid with the given options.
+pub fn read_esri_ascii_grid(
+    input: impl Read,
+    options: &EsriReadOptions,
+) -> Result<EsriGrid, WorldError> {
     let mut tokens = Tokens {
         reader: BufReader::new(input),
         token: Vec::new(),
@@ -227,7 +274,21 @@ pub fn read_esri_ascii(input: impl Read) -> Result<HeightField, WorldError> {
     let c = cellsize.ok_or_else(|| missing("cellsize"))?;
     // Refuse absurd sizes before allocating anything.
     validate_grid_dimensions(ncols, nrows)?;
-    debug_assert!(ncols * nrows <= MAX_GRID_NODES);
+    if ncols * nrows > options.max_nodes {
+        return Err(WorldError::GridTooLarge {
+            ncols,
+            nrows,
+            max_nodes: options.max_nodes,
+        });
+    }
+    if let Some(len) = options.byte_len {
+        if ncols * nrows * 2 > len + 1 {
+            return Err(WorldError::EsriFormat(format!(
+                "truncated: the header promises {ncols} × {nrows} values, which need at least {} bytes, the file has {len}",
+                ncols * nrows * 2 - 1
+            )));
+        }
+    }
     let (nc, nr) = (ncols as usize, nrows as usize);
     let x0 = if x_is_corner { x_ll + 0.5 * c } else { x_ll };
     let y0 = if y_is_corner { y_ll + 0.5 * c } else { y_ll };
@@ -253,7 +314,12 @@ pub fn read_esri_ascii(input: impl Read) -> Result<HeightField, WorldError> {
                 "value {token:?} at data row {row_from_north} (0-based, from the north), column {col} is not a number"
             ))
         })?;
+        let row_from_south = nr - 1 - row_from_north;
         if let Some(nd) = nodata {
+            if v == nd && options.allow_nodata {
+                heights[row_from_south * nc + col] = f32::NAN;
+                continue;
+            }
             if v == nd {
                 return Err(WorldError::EsriNodataCell {
                     row_from_north,
@@ -267,7 +333,6 @@ pub fn read_esri_ascii(input: impl Read) -> Result<HeightField, WorldError> {
                 "value {token:?} at data row {row_from_north} (0-based, from the north), column {col} is not finite"
             )));
         }
-        let row_from_south = nr - 1 - row_from_north;
         heights[row_from_south * nc + col] = v as f32;
     }
     if let Some(extra) = tokens.next_token()? {
@@ -275,7 +340,14 @@ pub fn read_esri_ascii(input: impl Read) -> Result<HeightField, WorldError> {
             "unexpected {extra:?} after the {expected} height values the header promises"
         )));
     }
-    HeightField::new(x0, y0, c, nc, nr, heights)
+    Ok(EsriGrid {
+        x0,
+        y0,
+        cell_size: c,
+        ncols: nc,
+        nrows: nr,
+        heights,
+    })
 }
 
 #[cfg(test)]

@@ -6,8 +6,10 @@
 //! neighbourhoods (eq. (2)). Frames and conventions are in `docs/MODEL.md`.
 
 pub mod clearance;
+pub mod dem;
 pub mod error;
 pub mod esri_ascii;
+pub mod geodesy;
 pub mod height_field;
 pub mod neighbourhood;
 pub mod shadow;
