@@ -241,7 +241,8 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
             )));
         }
     }
-    let world = solar_uav_mission::world::build_world(&s, &file)?;
+    solar_uav_mission::geography::absolutize_terrain_paths(&mut s, args.scenario.as_deref());
+    let world = solar_uav_mission::world::build_world_resolving(&mut s, &file)?;
     let mut planning = solar_uav_mission::planning::prepare(&s, &world, &file)?;
     let mut min_energy_json = None;
     if args.min_initial_energy {
@@ -329,8 +330,9 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
                     solar_uav_mission::outputs::write_controls_csv(w, &tour.segments)
                 })
                 .map_err(Failure::io)?;
+                let frame = solar_uav_mission::geography::local_frame(&s, &file)?;
                 write_atomically(&dir.join("trajectory.csv"), |w| {
-                    solar_uav_mission::outputs::write_trajectory_csv(w, &rows, &clearance)
+                    solar_uav_mission::outputs::write_trajectory_csv(w, &rows, &clearance, &frame)
                 })
                 .map_err(Failure::io)?;
             }
@@ -457,10 +459,10 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
     let summary: serde_json::Value = serde_json::from_str(&summary_text)
         .map_err(|e| Failure::input(format!("{}: not JSON: {e}", summary_path.display())))?;
     let name = summary_path.display().to_string();
-    let scenario: Scenario = serde_json::from_value(summary["scenario"].clone())
+    let mut scenario: Scenario = serde_json::from_value(summary["scenario"].clone())
         .map_err(|e| Failure::input(format!("{name}: key \"scenario\": not a scenario: {e}")))?;
     scenario.validate(&format!("{name} (scenario)"))?;
-    let world = solar_uav_mission::world::build_world(&scenario, &name)?;
+    let world = solar_uav_mission::world::build_world_resolving(&mut scenario, &name)?;
     let planning = solar_uav_mission::planning::prepare(&scenario, &world, &name)?;
     let controls_path = dir.join("controls.csv");
     let segments = solar_uav_mission::outputs::read_controls_csv(

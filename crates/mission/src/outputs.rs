@@ -19,7 +19,9 @@ use crate::scenario::{Scenario, ShapeKind};
 /// Header of `controls.csv`.
 pub const CONTROLS_HEADER: &str = "start_s,duration_s,mu_rad_s,phi_rad";
 /// Header of `trajectory.csv`.
-pub const TRAJECTORY_HEADER: &str = "t_s,x_m,y_m,z_m,theta_rad,psi_rad,mu_rad_s,phi_rad,energy_wh,p_solar_w,p_motor_w,lit,clearance_m";
+pub const TRAJECTORY_HEADER: &str = "t_s,x_m,y_m,z_m,theta_rad,psi_rad,mu_rad_s,phi_rad,energy_wh,p_solar_w,p_motor_w,lit,clearance_m,lat_deg,lon_deg,alt_amsl_m";
+/// Header of `trajectory.csv` before the geographic columns were appended (still read).
+pub const TRAJECTORY_HEADER_WITHOUT_GEOGRAPHY: &str = "t_s,x_m,y_m,z_m,theta_rad,psi_rad,mu_rad_s,phi_rad,energy_wh,p_solar_w,p_motor_w,lit,clearance_m";
 
 /// Writes `controls.csv`: one row per segment, its start time and duration
 /// [s], μ [rad/s] and φ [rad].
@@ -126,18 +128,24 @@ pub fn read_controls_csv(text: &str, file: &str) -> Result<Vec<Segment>, String>
 /// (every second). Powers and control are those of the second that starts
 /// at the row; `p_motor_w` is P_m of eq. (8) without P_0; `lit` is 1 or 0;
 /// `clearance_m` the distance to the terrain (brute-force search, capped at
-/// 500 m, which means "at least 500").
+/// 500 m, which means "at least 500"); `lat_deg`, `lon_deg` the WGS 84
+/// position of `(x_m, y_m)` in the scenario's local `frame` (8 decimals, about
+/// a millimetre) and `alt_amsl_m` = `z_m`, the altitude above sea level.
 pub fn write_trajectory_csv(
     w: &mut dyn Write,
     rows: &[(Sample, SubstepPowers)],
     clearance_m: &dyn Fn(&State) -> f64,
+    frame: &solar_uav_world::geodesy::LocalFrame,
 ) -> std::io::Result<()> {
     writeln!(w, "{TRAJECTORY_HEADER}")?;
     for (s, p) in rows {
         let st = &s.state;
+        let (lat, lon) = frame
+            .to_geographic(st.x_m, st.y_m)
+            .unwrap_or((f64::NAN, f64::NAN));
         writeln!(
             w,
-            "{:.3},{:.3},{:.3},{:.3},{:.9},{:.9},{:.9},{:.9},{:.6},{:.4},{:.4},{},{:.2}",
+            "{:.3},{:.3},{:.3},{:.3},{:.9},{:.9},{:.9},{:.9},{:.6},{:.4},{:.4},{},{:.2},{:.8},{:.8},{:.3}",
             s.t_s,
             st.x_m,
             st.y_m,
@@ -150,7 +158,10 @@ pub fn write_trajectory_csv(
             p.solar_w,
             p.motor_w,
             u8::from(p.lit),
-            clearance_m(st)
+            clearance_m(st),
+            lat,
+            lon,
+            st.z_m
         )?;
     }
     Ok(())
@@ -158,7 +169,13 @@ pub fn write_trajectory_csv(
 
 /// Reads `trajectory.csv` back into samples (for the validator's comparison).
 pub fn read_trajectory_csv(text: &str, file: &str) -> Result<Vec<Sample>, String> {
-    let rows = parse_rows(text, file, TRAJECTORY_HEADER)?;
+    let legacy = text.lines().next().map(str::trim) == Some(TRAJECTORY_HEADER_WITHOUT_GEOGRAPHY);
+    let header = if legacy {
+        TRAJECTORY_HEADER_WITHOUT_GEOGRAPHY
+    } else {
+        TRAJECTORY_HEADER
+    };
+    let rows = parse_rows(text, file, header)?;
     Ok(rows
         .iter()
         .map(|r| Sample {

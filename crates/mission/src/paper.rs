@@ -53,22 +53,14 @@ impl Scenario {
                 initial_psi_deg: InitialHeading::TowardFirstSite,
                 initial_theta_deg: 0.0,
                 visiting_order: VisitingOrder::Tsp,
-                depot: Point {
-                    x_m: 20_000.0,
-                    y_m: 15_000.0,
-                    z_m: 7_850.0,
-                },
+                depot: Point::xyz(20_000.0, 15_000.0, 7_850.0),
             },
             neighbourhood: NeighbourhoodSpec {
                 shape: ShapeKind::Cylinder,
                 radius_m: 2000.0,
                 height_m: 500.0,
             },
-            terrain: Terrain {
-                source: TerrainSource::Synthetic,
-                path: None,
-                synthetic: Some(paper_range()),
-            },
+            terrain: Terrain::basic(TerrainSource::Synthetic, None, Some(paper_range())),
             planner: Planner::paper(1),
             sites: vec![
                 site("north-west flank", 12_990.0, 22_500.0),
@@ -86,6 +78,7 @@ fn site(name: &str, x_m: f64, y_m: f64) -> Site {
         x_m,
         y_m,
         z_m: None,
+        geo: None,
     }
 }
 

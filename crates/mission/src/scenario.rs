@@ -146,9 +146,15 @@ pub struct Clouds {
     pub beta_c_per_m: f64,
 }
 
-/// A point of the local ENU frame [m].
+/// A point of the local ENU frame [m], optionally given by latitude and
+/// longitude instead (`lat_deg`, `lon_deg` with `alt_amsl_m` or `alt_agl_m`):
+/// then `x_m`, `y_m` (and `z_m`) are NaN until
+/// [`crate::geography::resolve_positions`] computes them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    try_from = "crate::geography::PointRepr",
+    into = "crate::geography::PointRepr"
+)]
 pub struct Point {
     /// East [m].
     pub x_m: f64,
@@ -156,6 +162,40 @@ pub struct Point {
     pub y_m: f64,
     /// Up, above sea level [m].
     pub z_m: f64,
+    /// The geographic position the file gave, if any.
+    pub geo: Option<GeoPosition>,
+}
+
+impl Point {
+    /// A point of the local frame.
+    pub fn xyz(x_m: f64, y_m: f64, z_m: f64) -> Point {
+        Point {
+            x_m,
+            y_m,
+            z_m,
+            geo: None,
+        }
+    }
+}
+
+/// A WGS 84 position with an altitude above sea level or above the ground.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GeoPosition {
+    /// Latitude [deg], north positive.
+    pub lat_deg: f64,
+    /// Longitude [deg], east positive.
+    pub lon_deg: f64,
+    /// Altitude, if given this way.
+    pub altitude: Option<Altitude>,
+}
+
+/// An altitude reference.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Altitude {
+    /// Metres above mean sea level (`alt_amsl_m`).
+    AmslM(f64),
+    /// Metres above the terrain there (`alt_agl_m`).
+    AglM(f64),
 }
 
 /// The initial heading ψ₀.
@@ -263,8 +303,22 @@ pub enum TerrainSource {
     /// The deterministic synthetic range of `[terrain.synthetic]`.
     Synthetic,
     /// An ESRI ASCII grid at `terrain.path` (as `solar-uav terrain` writes),
-    /// in the local frame [m].
+    /// in the local frame [m]; or, with `terrain.crs`, in that CRS, resampled.
     EsriAscii,
+    /// A GeoTIFF DEM at `terrain.path` (EPSG:4326 or UTM), resampled onto the local frame.
+    Geotiff,
+    /// SRTM `.hgt` tiles at `terrain.paths` (or one at `terrain.path`), resampled.
+    SrtmHgt,
+}
+
+/// What to do with DEM voids.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VoidHandling {
+    /// Fill each void with the mean of its non-void neighbours, in passes (docs/MODEL.md).
+    Fill,
+    /// Refuse a DEM with any void.
+    Refuse,
 }
 
 /// Terrain source and its parameters.
@@ -279,6 +333,54 @@ pub struct Terrain {
     /// Parameters of the synthetic range (required when `source = "synthetic"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub synthetic: Option<SyntheticTerrain>,
+    /// Several DEM tiles side by side (`srtm-hgt`), relative to the scenario file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub paths: Option<Vec<String>>,
+    /// CRS of an `esri-ascii` grid ("EPSG:4326" or "EPSG:326zz"/"EPSG:327zz");
+    /// absent: the grid is in the local frame [m].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crs: Option<String>,
+    /// DEM voids: "fill" (default) or "refuse".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub voids: Option<VoidHandling>,
+    /// Spacing of the local grid a DEM is resampled onto [m]; default: the DEM's own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell_size_m: Option<f64>,
+    /// West edge of the local grid [m]; default: as far as the DEM reaches.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x_min_m: Option<f64>,
+    /// East edge of the local grid [m]; default: as far as the DEM reaches.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x_max_m: Option<f64>,
+    /// South edge of the local grid [m]; default: as far as the DEM reaches.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y_min_m: Option<f64>,
+    /// North edge of the local grid [m]; default: as far as the DEM reaches.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y_max_m: Option<f64>,
+}
+
+impl Terrain {
+    /// A terrain source with only `source`, `path` and `synthetic` set.
+    pub fn basic(
+        source: TerrainSource,
+        path: Option<String>,
+        synthetic: Option<SyntheticTerrain>,
+    ) -> Terrain {
+        Terrain {
+            source,
+            path,
+            synthetic,
+            paths: None,
+            crs: None,
+            voids: None,
+            cell_size_m: None,
+            x_min_m: None,
+            x_max_m: None,
+            y_min_m: None,
+            y_max_m: None,
+        }
+    }
 }
 
 /// A Gaussian peak of the synthetic range.
@@ -437,9 +539,14 @@ impl Planner {
     }
 }
 
-/// A site to survey.
+/// A site to survey, in the local frame or (`lat_deg`, `lon_deg`, optional
+/// `alt_amsl_m` or `alt_agl_m`) geographically: then `x_m`, `y_m` are NaN
+/// until [`crate::geography::resolve_positions`] computes them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    try_from = "crate::geography::SiteRepr",
+    into = "crate::geography::SiteRepr"
+)]
 pub struct Site {
     /// Unique name.
     pub name: String,
@@ -448,8 +555,9 @@ pub struct Site {
     /// North [m].
     pub y_m: f64,
     /// Optional altitude [m above sea level]; the terrain height if omitted.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub z_m: Option<f64>,
+    /// The geographic position the file gave, if any.
+    pub geo: Option<GeoPosition>,
 }
 
 impl Scenario {
@@ -635,9 +743,13 @@ impl Scenario {
                 a.theta_max_deg
             ),
         )?;
-        v.finite("mission.depot.x_m", m.depot.x_m)?;
-        v.finite("mission.depot.y_m", m.depot.y_m)?;
-        v.finite("mission.depot.z_m", m.depot.z_m)?;
+        if let Some(g) = &m.depot.geo {
+            crate::geography::check_geo(file, "mission.depot", g, true)?;
+        } else {
+            v.finite("mission.depot.x_m", m.depot.x_m)?;
+            v.finite("mission.depot.y_m", m.depot.y_m)?;
+            v.finite("mission.depot.z_m", m.depot.z_m)?;
+        }
         v.finite("mission.ceiling_m", m.ceiling_m)?;
         if m.depot.z_m > m.ceiling_m {
             return Err(ScenarioError::value(
@@ -665,6 +777,7 @@ impl Scenario {
         // terrain
         match self.terrain.source {
             TerrainSource::Synthetic => {
+                crate::geography::check_dem_terrain(file, &self.terrain)?;
                 let s = self.terrain.synthetic.as_ref().ok_or_else(|| {
                     ScenarioError::value(
                         file,
@@ -718,15 +831,8 @@ impl Scenario {
                     v.positive(&f("half_width_m"), r.half_width_m, "metres")?;
                 }
             }
-            TerrainSource::EsriAscii => {
-                if self.terrain.path.as_deref().is_none_or(str::is_empty) {
-                    return Err(ScenarioError::value(
-                        file,
-                        "terrain.path",
-                        "missing",
-                        "a file path when terrain.source = \"esri-ascii\"",
-                    ));
-                }
+            TerrainSource::EsriAscii | TerrainSource::Geotiff | TerrainSource::SrtmHgt => {
+                crate::geography::check_dem_terrain(file, &self.terrain)?;
             }
         }
         // planner
@@ -833,8 +939,12 @@ impl Scenario {
                     format!("a name not used by another site (sites[{j}] has it)"),
                 ));
             }
-            v.finite(&format!("sites[{i}].x_m"), s.x_m)?;
-            v.finite(&format!("sites[{i}].y_m"), s.y_m)?;
+            if let Some(g) = &s.geo {
+                crate::geography::check_geo(file, &format!("sites[{i}]"), g, false)?;
+            } else {
+                v.finite(&format!("sites[{i}].x_m"), s.x_m)?;
+                v.finite(&format!("sites[{i}].y_m"), s.y_m)?;
+            }
             if let Some(z) = s.z_m {
                 v.finite(&format!("sites[{i}].z_m"), z)?;
             }

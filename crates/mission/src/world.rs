@@ -87,6 +87,12 @@ pub fn load_terrain(scenario: &Scenario, file: &str) -> Result<HeightField, Scen
                 .generate_height_field()
                 .map_err(|e| ScenarioError::value(file, "terrain.synthetic", "(the range)", e))
         }
+        TerrainSource::Geotiff | TerrainSource::SrtmHgt => {
+            crate::geography::load_dem_terrain(scenario, file)
+        }
+        TerrainSource::EsriAscii if scenario.terrain.crs.is_some() => {
+            crate::geography::load_dem_terrain(scenario, file)
+        }
         TerrainSource::EsriAscii => {
             let rel = scenario.terrain.path.clone().unwrap_or_default();
             let base = Path::new(file).parent().unwrap_or(Path::new("."));
@@ -117,9 +123,32 @@ pub fn load_terrain(scenario: &Scenario, file: &str) -> Result<HeightField, Scen
 
 /// Builds the world of a validated scenario and checks what needs the
 /// terrain: every site inside the terrain and not below its surface, the
-/// depot inside the terrain and at least d_s from it.
+/// depot inside the terrain and at least d_s from it. Geographic positions
+/// are resolved on a copy of the scenario (use [`build_world_resolving`] to
+/// have them written into it, as planning needs).
 pub fn build_world(scenario: &Scenario, file: &str) -> Result<World, ScenarioError> {
     let terrain = load_terrain(scenario, file)?;
+    if crate::geography::has_geographic_positions(scenario) {
+        let mut s = scenario.clone();
+        crate::geography::resolve_positions(&mut s, &terrain, file)?;
+        return build_world_with_terrain(&s, file, terrain);
+    }
+    build_world_with_terrain(scenario, file, terrain)
+}
+
+/// [`build_world`] that also writes the local coordinates of every
+/// geographic position (depot and sites) into `scenario`, loading the terrain once.
+pub fn build_world_resolving(scenario: &mut Scenario, file: &str) -> Result<World, ScenarioError> {
+    let terrain = load_terrain(scenario, file)?;
+    crate::geography::resolve_positions(scenario, &terrain, file)?;
+    build_world_with_terrain(scenario, file, terrain)
+}
+
+fn build_world_with_terrain(
+    scenario: &Scenario,
+    file: &str,
+    terrain: HeightField,
+) -> Result<World, ScenarioError> {
     let d_s = scenario.mission.safety_distance_m;
     let (x0, x1, y0, y1) = terrain.extent_m();
     let extent = format!("x from {x0} to {x1} m and y from {y0} to {y1} m");

@@ -22,11 +22,7 @@ fn small_scenario(
     let mut s = Scenario::paper();
     s.clouds.enabled = false;
     s.mission.ceiling_m = 9000.0;
-    s.mission.depot = Point {
-        x_m: 6000.0,
-        y_m: 6000.0,
-        z_m: 7000.0,
-    };
+    s.mission.depot = Point::xyz(6000.0, 6000.0, 7000.0);
     s.time.start_local = format!("2021-01-01T{start_hour:02}:00:00");
     s.planner.k = 250;
     s.planner.seed = seed;
@@ -57,6 +53,7 @@ fn small_scenario(
             x_m: x,
             y_m: y,
             z_m: Some(6700.0),
+            geo: None,
         })
         .collect();
     s
