@@ -29,6 +29,8 @@ enum Command {
     Plan(commands::PlanArgs),
     /// Re-simulate a planned tour independently and check constraints (10a)-(10e).
     Validate(commands::ValidateArgs),
+    /// Write a planned tour for a ground station: QGroundControl .plan, QGC WPL 110, KML, GeoJSON.
+    Export(commands::ExportArgs),
 }
 
 /// Writes to standard output; a closed pipe (`solar-uav scenario | head`)
@@ -93,6 +95,7 @@ fn main() -> ExitCode {
         Command::Terrain(a) => commands::terrain(a),
         Command::Plan(a) => commands::plan(a),
         Command::Validate(a) => commands::validate(a),
+        Command::Export(a) => commands::export(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -10,6 +10,7 @@
 mod annotate;
 pub mod atomic;
 pub mod error;
+pub mod export;
 pub mod geography;
 pub mod outputs;
 mod paper;
