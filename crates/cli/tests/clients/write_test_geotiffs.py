@@ -1,0 +1,78 @@
+"""Writes GeoTIFF DEMs with rasterio (GDAL) for the reader tests.
+
+    python write_test_geotiffs.py OUTDIR
+
+Heights are the analytic surface h(lat, lon) below, sampled at each pixel
+centre (for the UTM files at the pixel centre's latitude and longitude, from
+rasterio.warp.transform, i.e. PROJ): the Rust test samples the same surface
+into an SRTM tile and an ESRI grid and compares all of them at the same
+geographic points.
+
+Files (all single band, region lat 47.30..47.70, lon 11.30..11.70):
+  geo_int16.tif      EPSG:4326, Int16, strips, Deflate, nodata -32768
+  geo_float64.tif    EPSG:4326, Float64, strips, uncompressed
+  utm_float32.tif    EPSG:32632, Float32, 256 x 256 tiles, LZW, nodata -9999
+  utm_int32.tif      EPSG:32632, Int32, 128 x 128 tiles, Deflate
+"""
+
+import math
+import pathlib
+import sys
+
+import numpy as np
+import rasterio
+from rasterio.transform import from_origin
+from rasterio.warp import transform as warp
+
+
+def h(lat, lon):
+    return (
+        1000.0
+        + 400.0 * np.sin(2 * math.pi * (lon - 11.0) / 0.2) * np.cos(2 * math.pi * (lat - 47.0) / 0.15)
+        + 200.0 * (lat - 47.0)
+    )
+
+
+def write(path, z, crs, transform, dtype, **kw):
+    with rasterio.open(
+        path, "w", driver="GTiff", width=z.shape[1], height=z.shape[0], count=1,
+        dtype=dtype, crs=crs, transform=transform, **kw,
+    ) as out:
+        out.write(z.astype(dtype), 1)
+
+
+def main():
+    out = pathlib.Path(sys.argv[1])
+    out.mkdir(parents=True, exist_ok=True)
+    # Geographic: 0.001 deg pixels, west 11.30, north 47.70 (pixel corners).
+    step = 0.001
+    n = 400
+    lons = 11.30 + (np.arange(n) + 0.5) * step
+    lats = 47.70 - (np.arange(n) + 0.5) * step
+    lon_g, lat_g = np.meshgrid(lons, lats)
+    zg = h(lat_g, lon_g)
+    t = from_origin(11.30, 47.70, step, step)
+    write(out / "geo_int16.tif", np.round(zg), "EPSG:4326", t, "int16", nodata=-32768, compress="deflate")
+    write(out / "geo_float64.tif", zg, "EPSG:4326", t, "float64")
+    # UTM zone 32N: 50 m pixels over the region's UTM bounding box, inside the region.
+    xs, ys = warp("EPSG:4326", "EPSG:32632", [11.30, 11.70, 11.30, 11.70], [47.30, 47.30, 47.70, 47.70])
+    west, east = min(xs), max(xs)
+    south, north = min(ys), max(ys)
+    px = 50.0
+    cols = int((east - west) // px)
+    rows = int((north - south) // px)
+    ex = west + (np.arange(cols) + 0.5) * px
+    ny = north - (np.arange(rows) + 0.5) * px
+    e_g, n_g = np.meshgrid(ex, ny)
+    lon_u, lat_u = warp("EPSG:32632", "EPSG:4326", e_g.ravel(), n_g.ravel())
+    zu = h(np.array(lat_u), np.array(lon_u)).reshape(rows, cols)
+    tu = from_origin(west, north, px, px)
+    write(out / "utm_float32.tif", zu, "EPSG:32632", tu, "float32", nodata=-9999,
+          tiled=True, blockxsize=256, blockysize=256, compress="lzw")
+    write(out / "utm_int32.tif", np.round(zu), "EPSG:32632", tu, "int32",
+          tiled=True, blockxsize=128, blockysize=128, compress="deflate")
+    print(f"wrote 4 GeoTIFFs to {out}")
+
+
+if __name__ == "__main__":
+    main()
