@@ -1,0 +1,318 @@
+//! Real terrain, geographic coordinates and ground-station exports, checked
+//! end to end and by real clients: the example on a real DEM plans,
+//! validates and exports; pymavlink, fastkml and geojson (and the
+//! QGroundControl loader's rules) accept the exports; GeoTIFFs written by
+//! rasterio agree with an SRTM tile and an ESRI grid of the same surface.
+//!
+//! The Python clients run from the venv `.ci/run` makes (`.ci/venv`, or
+//! `SOLAR_UAV_PYTHON`). Without it the client checks are skipped with a
+//! message, except under CI (`CI=true`), where a missing venv fails.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use solar_uav_world::dem::{self, Crs, GeoRaster};
+use solar_uav_world::geodesy::LocalFrame;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_solar-uav"))
+}
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("solar-uav-real-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// The venv's Python, or `None` (skip) outside CI; panics under CI=true.
+fn venv_python() -> Option<PathBuf> {
+    if let Ok(p) = std::env::var("SOLAR_UAV_PYTHON") {
+        return Some(PathBuf::from(p));
+    }
+    let p = workspace().join(".ci/venv/bin/python");
+    if p.exists() {
+        return Some(p);
+    }
+    if std::env::var("CI").as_deref() == Ok("true") {
+        panic!(
+            "CI=true but there is no Python venv at {} (bash .ci/run creates it): the real-client checks cannot be skipped under CI",
+            p.display()
+        );
+    }
+    eprintln!(
+        "SKIPPED: no Python venv at {} (run bash .ci/run, or set SOLAR_UAV_PYTHON)",
+        p.display()
+    );
+    None
+}
+
+fn python(py: &Path, script: &str, args: &[&Path]) -> Output {
+    Command::new(py)
+        .arg(workspace().join("crates/cli/tests/clients").join(script))
+        .args(args)
+        .output()
+        .expect("python runs")
+}
+
+const ALGORITHMS: [&str; 3] = ["rrt", "rrt_star", "shortened"];
+const EXPORTS: [(&str, &str); 4] = [
+    ("plan", "tour.plan"),
+    ("waypoints", "tour.waypoints"),
+    ("kml", "tour.kml"),
+    ("geojson", "tour.geojson"),
+];
+
+#[test]
+fn real_terrain_example_plans_validates_and_exports() {
+    let scenario = workspace().join("examples/jacksboro/scenario.toml");
+    let out = scratch("example");
+    // A small K keeps the test fast; the example plans with its own K = 5000 too.
+    let o = bin()
+        .args(["plan", scenario.to_str().unwrap(), "--k", "1000", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let frame = LocalFrame::new(36.5896, -84.2458).unwrap();
+    let mut feasible = 0;
+    for alg in ALGORITHMS {
+        if summary["algorithms"][alg]["feasible"].as_bool() != Some(true) {
+            continue;
+        }
+        feasible += 1;
+        let dir = out.join(alg);
+        let v = bin().arg("validate").arg(&dir).output().unwrap();
+        assert!(v.status.success(), "{alg}: {}", text(&v));
+        // trajectory.csv: the geographic columns are the frame's view of x, y, z.
+        let traj = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+        let mut lines = traj.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(
+            header[header.len() - 3..],
+            ["lat_deg", "lon_deg", "alt_amsl_m"]
+        );
+        for line in lines.step_by(97) {
+            let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            let n = f.len();
+            let (x, y) = frame.to_local_xy(f[n - 3], f[n - 2]);
+            assert!((x - f[1]).abs() < 0.01 && (y - f[2]).abs() < 0.01, "{line}");
+            assert_eq!(f[n - 1], f[3]);
+        }
+        // The first row is the depot given by latitude and longitude in the scenario.
+        let first: Vec<f64> = traj
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let n = first.len();
+        assert!((first[n - 3] - 36.5925).abs() < 1e-7 && (first[n - 2] + 84.21333).abs() < 1e-7);
+        assert_eq!(first[n - 1], 1300.0);
+        // `export` writes the same files as `plan`.
+        for (fmt, file) in EXPORTS {
+            let planned = std::fs::read(dir.join(file)).unwrap();
+            let again = out.join(format!("{alg}-{file}"));
+            let e = bin()
+                .arg("export")
+                .arg(&dir)
+                .args(["--format", fmt, "--out"])
+                .arg(&again)
+                .output()
+                .unwrap();
+            assert!(e.status.success(), "{}", text(&e));
+            assert_eq!(std::fs::read(&again).unwrap(), planned, "{alg} {fmt}");
+        }
+        // Waypoints keep every site visit: the waypoint at each entry time is inside N_i.
+        let gj: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("tour.geojson")).unwrap())
+                .unwrap();
+        let visits = gj["features"][0]["properties"]["visits"]
+            .as_array()
+            .unwrap();
+        let entries = summary["algorithms"][alg]["site_entry_times_s"]
+            .as_array()
+            .unwrap();
+        assert_eq!(visits.len(), entries.len());
+        for (v, t) in visits.iter().zip(entries) {
+            assert!(
+                (v["t_s"].as_f64().unwrap() - t.as_f64().unwrap()).abs() < 0.5,
+                "{v} {t}"
+            );
+        }
+    }
+    assert!(feasible >= 1, "no feasible tour at K = 1000: {}", text(&o));
+    let Some(py) = venv_python() else { return };
+    for alg in ALGORITHMS {
+        let dir = out.join(alg);
+        if !dir.join("tour.plan").exists() {
+            continue;
+        }
+        let c = python(&py, "check_exports.py", &[&dir]);
+        assert!(c.status.success(), "{alg}: {}", text(&c));
+        assert_eq!(text(&c).matches("ok ").count(), 4, "{}", text(&c));
+    }
+    // The checks can fail: a broken copy of each file is refused.
+    let alg = ALGORITHMS
+        .iter()
+        .find(|a| out.join(a).join("tour.plan").exists())
+        .unwrap();
+    let src = out.join(alg);
+    let breakages: [(&str, fn(String) -> String); 4] = [
+        ("tour.waypoints", |t| {
+            t.replacen("QGC WPL 110", "QGC WPL 100", 1)
+        }),
+        ("tour.kml", |t| {
+            t.replacen(
+                "<altitudeMode>absolute</altitudeMode>",
+                "<altitudeMode>sideways</altitudeMode>",
+                1,
+            )
+        }),
+        ("tour.geojson", |t| {
+            t.replacen("\"LineString\"", "\"Line\"", 1)
+        }),
+        ("tour.plan", |t| {
+            t.replacen("\"fileType\": \"Plan\"", "\"fileType\": \"Mission\"", 1)
+        }),
+    ];
+    for (file, breakage) in breakages {
+        let broken = scratch(&format!("broken-{file}"));
+        for (_, f) in EXPORTS {
+            std::fs::copy(src.join(f), broken.join(f)).unwrap();
+        }
+        let t = std::fs::read_to_string(broken.join(file)).unwrap();
+        std::fs::write(broken.join(file), breakage(t)).unwrap();
+        let c = python(&py, "check_exports.py", &[&broken]);
+        assert!(
+            !c.status.success(),
+            "{file}: the broken copy passed: {}",
+            text(&c)
+        );
+        let _ = std::fs::remove_dir_all(&broken);
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The surface every test DEM samples (as `write_test_geotiffs.py`'s `h`).
+fn h(lat: f64, lon: f64) -> f64 {
+    use std::f64::consts::PI;
+    1000.0
+        + 400.0 * (2.0 * PI * (lon - 11.0) / 0.2).sin() * (2.0 * PI * (lat - 47.0) / 0.15).cos()
+        + 200.0 * (lat - 47.0)
+}
+
+#[test]
+fn rasterio_geotiffs_agree_with_srtm_and_esri() {
+    let Some(py) = venv_python() else { return };
+    let d = scratch("dems");
+    let o = python(&py, "write_test_geotiffs.py", &[&d]);
+    assert!(o.status.success(), "{}", text(&o));
+    // The same surface as an SRTM 3″ tile and as an ESRI grid in EPSG:4326.
+    let hgt = d.join("N47E011.hgt");
+    dem::srtm_hgt::write_srtm_hgt(&hgt, 1201, |lat, lon| Some(h(lat, lon))).unwrap();
+    let asc = d.join("geo.asc");
+    let (n, step) = (401usize, 0.001);
+    let mut t = format!(
+        "ncols {n}\nnrows {n}\nxllcorner {}\nyllcorner {}\ncellsize {step}\nNODATA_value -9999\n",
+        11.3 - step / 2.0,
+        47.3 - step / 2.0
+    );
+    for row in (0..n).rev() {
+        let line: Vec<String> = (0..n)
+            .map(|col| {
+                format!(
+                    "{:.2}",
+                    h(47.3 + row as f64 * step, 11.3 + col as f64 * step)
+                )
+            })
+            .collect();
+        t.push_str(&line.join(" "));
+        t.push('\n');
+    }
+    std::fs::write(&asc, t).unwrap();
+    let mut rasters: Vec<(&str, GeoRaster)> = vec![
+        ("srtm", dem::srtm_hgt::read_srtm_hgt(&hgt).unwrap()),
+        (
+            "esri",
+            dem::esri::read_esri_dem(&asc, Crs::Wgs84Geographic).unwrap(),
+        ),
+    ];
+    for name in ["geo_int16", "geo_float64", "utm_float32", "utm_int32"] {
+        let r = dem::geotiff::read_geotiff(&d.join(format!("{name}.tif"))).unwrap();
+        let want = if name.starts_with("utm") {
+            Crs::from_epsg(32632).unwrap()
+        } else {
+            Crs::Wgs84Geographic
+        };
+        assert_eq!(r.crs, want, "{name}");
+        assert_eq!(r.void_count(), 0, "{name}");
+        rasters.push((name, r));
+    }
+    // At the same geographic points every raster gives the surface to within
+    // interpolation: |h''| ≤ 400 (2π/15.1 km)² = 6.9e-5 /m, so bilinear
+    // interpolation over the coarsest cells (SRTM 3″: 93 m × 63 m) is off by
+    // at most 6.9e-5 (93² + 63²) / 8 = 0.11 m, plus 0.5 m where heights were
+    // rounded to whole metres (SRTM, Int16, Int32): 0.7 m in all.
+    let mut worst = [0.0f64; 6];
+    for k in 0..400 {
+        let lat = 47.35 + 0.3 * ((k * 37 % 400) as f64 / 400.0);
+        let lon = 11.35 + 0.3 * ((k * 151 % 400) as f64 / 400.0);
+        for (i, (name, r)) in rasters.iter().enumerate() {
+            let got = r.sample_geographic(lat, lon).unwrap_or(f64::NAN);
+            let err = (got - h(lat, lon)).abs();
+            assert!(
+                err < 0.7,
+                "{name} at ({lat}, {lon}): {got} against {}",
+                h(lat, lon)
+            );
+            worst[i] = worst[i].max(err);
+        }
+    }
+    eprintln!("largest differences from the surface [m]: {worst:?}");
+    // Resampled onto one local grid (100 m), they agree with each other to the
+    // sum of two such errors plus the local grid's own interpolation
+    // (6.9e-5 · 2 · 100² / 8 = 0.17 m).
+    let frame = LocalFrame::new(47.5, 11.5).unwrap();
+    let spec = dem::LocalGridSpec {
+        cell_size_m: Some(100.0),
+        x_min_m: Some(-10_000.0),
+        x_max_m: Some(10_000.0),
+        y_min_m: Some(-10_000.0),
+        y_max_m: Some(10_000.0),
+    };
+    let fields: Vec<_> = rasters
+        .iter()
+        .map(|(name, r)| (name, dem::resample_to_local(r, &frame, &spec).unwrap()))
+        .collect();
+    let base = &fields[0].1;
+    for (name, f) in &fields[1..] {
+        assert_eq!(f.ncols(), base.ncols());
+        let worst = f
+            .heights_m()
+            .iter()
+            .zip(base.heights_m())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f32, f32::max);
+        assert!(
+            worst < 1.5,
+            "{name} differs from the SRTM tile by up to {worst} m"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
