@@ -173,7 +173,8 @@ fn real_terrain_example_plans_validates_and_exports() {
         .find(|a| out.join(a).join("tour.plan").exists())
         .unwrap();
     let src = out.join(alg);
-    let breakages: [(&str, fn(String) -> String); 4] = [
+    type Breakage = fn(String) -> String;
+    let breakages: [(&str, Breakage); 4] = [
         ("tour.waypoints", |t| {
             t.replacen("QGC WPL 110", "QGC WPL 100", 1)
         }),
