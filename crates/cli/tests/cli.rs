@@ -314,7 +314,14 @@ fn plan_writes_validated_tours_byte_identical_for_the_same_seed() {
         if s["feasible"] != true {
             continue;
         }
-        for f in ["controls.csv", "trajectory.csv"] {
+        for f in [
+            "controls.csv",
+            "trajectory.csv",
+            "tour.plan",
+            "tour.waypoints",
+            "tour.kml",
+            "tour.geojson",
+        ] {
             assert_eq!(
                 std::fs::read(a.join(alg).join(f)).unwrap(),
                 std::fs::read(b.join(alg).join(f)).unwrap(),
@@ -322,7 +329,7 @@ fn plan_writes_validated_tours_byte_identical_for_the_same_seed() {
             );
         }
         let traj = std::fs::read_to_string(a.join(alg).join("trajectory.csv")).unwrap();
-        assert!(traj.starts_with("t_s,x_m,y_m,z_m,theta_rad,psi_rad,mu_rad_s,phi_rad,energy_wh,p_solar_w,p_motor_w,lit,clearance_m\n"));
+        assert!(traj.starts_with("t_s,x_m,y_m,z_m,theta_rad,psi_rad,mu_rad_s,phi_rad,energy_wh,p_solar_w,p_motor_w,lit,clearance_m,lat_deg,lon_deg,alt_amsl_m\n"));
         let v = run(&["validate", a.join(alg).to_str().unwrap()]);
         assert!(v.status.success(), "{alg}: {}{}", stdout(&v), stderr(&v));
         // Energy bookkeeping: residual = E_0 + harvested − consumed − wasted.

@@ -56,7 +56,21 @@ fn comment_for(section: &str, key: &str) -> Option<&'static str> {
         }
         ("neighbourhood", "radius_m") => "m",
         ("neighbourhood", "height_m") => "m, cylinder only",
-        ("terrain", "source") => "\"synthetic\" or \"esri-ascii\" (with path = \"FILE.asc\")",
+        ("terrain", "source") => {
+            "\"synthetic\", \"esri-ascii\" (path = \"FILE.asc\"), \"geotiff\" (path) or \"srtm-hgt\" (paths)"
+        }
+        ("terrain", "path") => "file, relative to this scenario file",
+        ("terrain", "paths") => "SRTM tiles side by side, relative to this scenario file",
+        ("terrain", "crs") => "optional, esri-ascii only: \"EPSG:4326\" or \"EPSG:326zz\"/\"EPSG:327zz\" (UTM)",
+        ("terrain", "voids") => "optional: \"fill\" (neighbour mean, default) or \"refuse\"",
+        ("terrain", "cell_size_m") => "optional, m: local grid spacing (default: the DEM's)",
+        ("terrain", "x_min_m") | ("terrain", "x_max_m") | ("terrain", "y_min_m") | ("terrain", "y_max_m") => {
+            "optional, m: local grid bounds (default: as far as the DEM reaches)"
+        }
+        ("mission.depot", "lat_deg") | ("sites", "lat_deg") => "deg, WGS 84 (instead of x_m, y_m)",
+        ("mission.depot", "lon_deg") | ("sites", "lon_deg") => "deg, WGS 84",
+        ("mission.depot", "alt_amsl_m") | ("sites", "alt_amsl_m") => "m above mean sea level",
+        ("mission.depot", "alt_agl_m") | ("sites", "alt_agl_m") => "m above the terrain there",
         ("terrain.synthetic", "cell_size_m") => "m, grid spacing",
         ("terrain.synthetic", "base_height_m") => "m above sea level",
         ("terrain.synthetic", "noise_amplitude_m") => "m, fractal roughness",

@@ -292,7 +292,7 @@ pub fn check_dem_terrain(file: &str, t: &Terrain) -> Result<(), ScenarioError> {
                 .paths
                 .as_ref()
                 .is_some_and(|p| !p.is_empty() && p.iter().all(|s| !s.is_empty()));
-            if path_missing == list_ok {
+            if path_missing != list_ok {
                 // Neither or both.
                 return Err(ScenarioError::value(
                     file,
@@ -588,9 +588,13 @@ pub fn resolve_positions(
     let d = &mut s.mission.depot;
     if let Some(g) = d.geo {
         resolve_xy(&frame, file, "mission.depot", &g, &mut d.x_m, &mut d.y_m)?;
-        if let Some(Altitude::AglM(h)) = g.altitude {
-            let ground = ground_at(terrain, file, "mission.depot", d.x_m, d.y_m)?;
-            d.z_m = agreeing(file, "mission.depot", finite(d.z_m), ground + h)?;
+        match g.altitude {
+            Some(Altitude::AglM(h)) => {
+                let ground = ground_at(terrain, file, "mission.depot", d.x_m, d.y_m)?;
+                d.z_m = agreeing(file, "mission.depot", finite(d.z_m), ground + h)?;
+            }
+            Some(Altitude::AmslM(a)) => d.z_m = a,
+            None => {}
         }
         if d.z_m > s.mission.ceiling_m {
             return Err(ScenarioError::value(
@@ -605,9 +609,13 @@ pub fn resolve_positions(
         let Some(g) = site.geo else { continue };
         let field = format!("sites[{i}]");
         resolve_xy(&frame, file, &field, &g, &mut site.x_m, &mut site.y_m)?;
-        if let Some(Altitude::AglM(h)) = g.altitude {
-            let ground = ground_at(terrain, file, &field, site.x_m, site.y_m)?;
-            site.z_m = Some(agreeing(file, &field, site.z_m, ground + h)?);
+        match g.altitude {
+            Some(Altitude::AglM(h)) => {
+                let ground = ground_at(terrain, file, &field, site.x_m, site.y_m)?;
+                site.z_m = Some(agreeing(file, &field, site.z_m, ground + h)?);
+            }
+            Some(Altitude::AmslM(a)) => site.z_m = Some(a),
+            None => {}
         }
     }
     Ok(())

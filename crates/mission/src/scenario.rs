@@ -150,7 +150,7 @@ pub struct Clouds {
 /// longitude instead (`lat_deg`, `lon_deg` with `alt_amsl_m` or `alt_agl_m`):
 /// then `x_m`, `y_m` (and `z_m`) are NaN until
 /// [`crate::geography::resolve_positions`] computes them.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 #[serde(
     try_from = "crate::geography::PointRepr",
     into = "crate::geography::PointRepr"
@@ -164,6 +164,27 @@ pub struct Point {
     pub z_m: f64,
     /// The geographic position the file gave, if any.
     pub geo: Option<GeoPosition>,
+}
+
+/// Equal coordinates, where NaN (not yet resolved) equals NaN.
+fn same(a: f64, b: f64) -> bool {
+    a == b || (a.is_nan() && b.is_nan())
+}
+
+impl PartialEq for Point {
+    fn eq(&self, o: &Point) -> bool {
+        same(self.x_m, o.x_m) && same(self.y_m, o.y_m) && same(self.z_m, o.z_m) && self.geo == o.geo
+    }
+}
+
+impl PartialEq for Site {
+    fn eq(&self, o: &Site) -> bool {
+        self.name == o.name
+            && same(self.x_m, o.x_m)
+            && same(self.y_m, o.y_m)
+            && self.z_m == o.z_m
+            && self.geo == o.geo
+    }
 }
 
 impl Point {
@@ -542,7 +563,7 @@ impl Planner {
 /// A site to survey, in the local frame or (`lat_deg`, `lon_deg`, optional
 /// `alt_amsl_m` or `alt_agl_m`) geographically: then `x_m`, `y_m` are NaN
 /// until [`crate::geography::resolve_positions`] computes them.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(
     try_from = "crate::geography::SiteRepr",
     into = "crate::geography::SiteRepr"

@@ -508,4 +508,63 @@ mod tests {
         assert_eq!(r.values[19], 119.0);
         std::fs::remove_dir_all(&d).unwrap();
     }
+
+    /// A UTM GeoTIFF georeferenced by ModelTransformation, PixelIsPoint, Float32
+    /// samples; and the same with a rotation term, refused (tiles: the rasterio files).
+    #[test]
+    fn model_transformation_and_pixel_is_point() {
+        use tiff::encoder::{colortype, TiffEncoder};
+        let d = std::env::temp_dir().join(format!("solar-uav-gtiff-mt-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let write = |name: &str, rot: f64| {
+            let p = d.join(name);
+            let mut enc = TiffEncoder::new(std::fs::File::create(&p).unwrap()).unwrap();
+            let mut img = enc.new_image::<colortype::Gray32Float>(3, 3).unwrap();
+            let e = img.encoder();
+            // x = 500000 + 30 col, y = 4100000 − 30 row at pixel centres (PixelIsPoint).
+            e.write_tag(
+                Tag::Unknown(TAG_MODEL_TRANSFORMATION),
+                &[
+                    30.0,
+                    rot,
+                    0.0,
+                    500_000.0,
+                    0.0,
+                    -30.0,
+                    0.0,
+                    4_100_000.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    1.0,
+                ][..],
+            )
+            .unwrap();
+            e.write_tag(
+                Tag::Unknown(TAG_GEO_KEY_DIRECTORY),
+                &[
+                    1u16, 1, 0, 3, 1024, 0, 1, 1, 1025, 0, 1, 2, 3072, 0, 1, 32616,
+                ][..],
+            )
+            .unwrap();
+            img.write_data(&[1.0f32, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, f32::NAN])
+                .unwrap();
+            p
+        };
+        let r = read_geotiff(&write("mt.tif", 0.0)).unwrap();
+        assert_eq!(r.crs, Crs::from_epsg(32616).unwrap());
+        assert_eq!(
+            (r.x0, r.y0, r.dx, r.dy),
+            (500_000.0, 4_100_000.0, 30.0, -30.0)
+        );
+        assert_eq!(r.sample(500_015.0, 4_099_985.0), Some(3.0)); // mean of 1, 2, 4, 5
+        assert!(r.values[8].is_nan());
+        let e = read_geotiff(&write("rot.tif", 0.5)).unwrap_err();
+        assert!(e.to_string().contains("rotation"), "{e}");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
 }
