@@ -120,6 +120,39 @@ fn geotiff_claiming_a_billion_by_a_billion_fails_fast() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
+/// Within the budget (8000² = 64 M samples) but compressed into 16 bytes:
+/// refused before the 256 MiB of samples are allocated.
+#[test]
+fn compressed_geotiff_too_small_for_its_claim_fails_fast() {
+    let d = scratch("deflate-claim");
+    let p = d.join("claim.tif");
+    std::fs::write(
+        &p,
+        tiff_bytes(
+            &[
+                (256, LONG, 1, 8000),
+                (257, LONG, 1, 8000),
+                (258, SHORT, 1, 16),
+                (259, SHORT, 1, 8), // Deflate
+                (262, SHORT, 1, 1),
+                (273, LONG, 1, 256),
+                (277, SHORT, 1, 1),
+                (278, LONG, 1, 8000),
+                (279, LONG, 1, 16),
+                (339, SHORT, 1, 2),
+            ],
+            16,
+        ),
+    )
+    .unwrap();
+    let (r, largest) = largest_allocation(|| read_geotiff(&p));
+    let e = r.unwrap_err();
+    assert!(matches!(e, DemError::Truncated { actual: 16, .. }), "{e}");
+    assert!(e.to_string().contains("4096:1"), "{e}");
+    assert!(largest < SANE_BYTES, "largest allocation {largest} bytes");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
 #[test]
 fn esri_grid_claiming_a_billion_by_a_billion_fails_fast() {
     let d = scratch("huge-esri");

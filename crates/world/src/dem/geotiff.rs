@@ -13,8 +13,9 @@
 //!
 //! Before any sample is allocated, the dimensions are checked against
 //! [`super::MAX_DEM_SAMPLES`], and every strip or tile's byte range against
-//! the file's length (and, uncompressed, their total against the image's
-//! size), so that a header claiming 10⁹ × 10⁹ samples or a truncated file
+//! the file's length, and their total against the image's size (uncompressed:
+//! at least the image's bytes; compressed: at least a [`MAX_COMPRESSION_RATIO`]th
+//! of them), so that a header claiming 10⁹ × 10⁹ samples or a truncated file
 //! fails at once with a message naming the file.
 
 use std::io::{BufReader, Seek};
@@ -35,6 +36,10 @@ const KEY_MODEL_TYPE: u16 = 1024;
 const KEY_RASTER_TYPE: u16 = 1025;
 const KEY_GEOGRAPHIC_TYPE: u16 = 2048;
 const KEY_PROJECTED_CS_TYPE: u16 = 3072;
+
+/// Largest compression ratio believed before allocating: above LZW's ~2730:1
+/// and Deflate's ~1032:1 ceilings.
+pub const MAX_COMPRESSION_RATIO: u64 = 4096;
 
 const ALLOWED_SAMPLES: &str = "one band of Int16, Int32, Float32 or Float64 samples";
 
@@ -151,17 +156,27 @@ pub fn read_geotiff_from<R: std::io::Read + Seek>(
         .find_tag_unsigned(Tag::Compression)
         .map_err(tiff_err(file, "tag Compression (259)"))?
         .unwrap_or(1);
-    if compression == 1 {
-        let need = w as u64 * h as u64 * bytes_per_sample;
-        let have: u64 = counts.iter().sum();
-        if have < need {
-            return Err(DemError::Truncated {
-                file: file.to_string(),
-                what: format!("{w} × {h} uncompressed {fmt_name}{b} samples"),
-                expected: need,
-                actual: have,
-            });
-        }
+    let need = w as u64 * h as u64 * bytes_per_sample;
+    let have: u64 = counts.iter().sum();
+    if compression != 1 && have.saturating_mul(MAX_COMPRESSION_RATIO) < need {
+        // No codec the tiff crate reads packs more than ~2730:1 (LZW), so a
+        // compressed image this small cannot hold the samples its header claims.
+        return Err(DemError::Truncated {
+            file: file.to_string(),
+            what: format!(
+                "{w} × {h} {fmt_name}{b} samples compressed at most {MAX_COMPRESSION_RATIO}:1"
+            ),
+            expected: need.div_ceil(MAX_COMPRESSION_RATIO),
+            actual: have,
+        });
+    }
+    if compression == 1 && have < need {
+        return Err(DemError::Truncated {
+            file: file.to_string(),
+            what: format!("{w} × {h} uncompressed {fmt_name}{b} samples"),
+            expected: need,
+            actual: have,
+        });
     }
     // Georeferencing.
     let geo = read_georeferencing(&mut dec, file)?;
