@@ -317,3 +317,31 @@ fn rasterio_geotiffs_agree_with_srtm_and_esri() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn export_refuses_bad_input_with_exit_code_2() {
+    let d = scratch("export-bad");
+    let o = bin().arg("export").arg(d.join("rrt")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("summary.json"), "{}", text(&o));
+    let o = bin()
+        .arg("export")
+        .arg(d.join("rrt"))
+        .args(["--format", "gpx"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o).contains("allowed: plan, waypoints, kml, geojson or all"),
+        "{}",
+        text(&o)
+    );
+    let o = bin()
+        .arg("export")
+        .arg(d.join("rrt"))
+        .args(["--out", "x.kml"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -657,6 +657,8 @@ impl Scenario {
             180.0,
             "a longitude in degrees from -180 to 180",
         )?;
+        // The local frame's origin (its axes degenerate at the poles).
+        crate::geography::local_frame(self, file)?;
         v.finite("place.utc_offset_h", self.place.utc_offset_h)?;
         self.start_time().map_err(|e| e.in_file(file))?;
         // aircraft
