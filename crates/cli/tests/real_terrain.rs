@@ -124,6 +124,50 @@ fn real_terrain_example_plans_validates_and_exports() {
         let n = first.len();
         assert!((first[n - 3] - 36.5925).abs() < 1e-7 && (first[n - 2] + 84.21333).abs() < 1e-7);
         assert_eq!(first[n - 1], 1300.0);
+        // Every trajectory sample lies within 50 m of the exported legs (independently of
+        // the exporter: the .waypoints file's positions mapped back into the frame).
+        let wps: Vec<[f64; 3]> = std::fs::read_to_string(dir.join("tour.waypoints"))
+            .unwrap()
+            .lines()
+            .skip(2) // the header and the home row
+            .map(|l| {
+                let f: Vec<f64> = l.split('\t').map(|x| x.parse().unwrap()).collect();
+                let (x, y) = frame.to_local_xy(f[8], f[9]);
+                [x, y, f[10]]
+            })
+            .collect();
+        let seg = |p: [f64; 3], a: [f64; 3], b: [f64; 3]| {
+            let ab: Vec<f64> = (0..3).map(|k| b[k] - a[k]).collect();
+            let ap: Vec<f64> = (0..3).map(|k| p[k] - a[k]).collect();
+            let l2: f64 = ab.iter().map(|v| v * v).sum();
+            let t = if l2 > 0.0 {
+                (ap.iter().zip(&ab).map(|(u, v)| u * v).sum::<f64>() / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (0..3)
+                .map(|k| (ap[k] - t * ab[k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        for line in traj.lines().skip(1) {
+            let f: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            let p = [f[1], f[2], f[3]];
+            let d = wps
+                .windows(2)
+                .map(|w| seg(p, w[0], w[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                d <= 50.0,
+                "{alg}: sample at t = {} s is {d:.1} m from the legs",
+                f[0]
+            );
+        }
+        assert!(
+            wps.len() * 10 < traj.lines().count(),
+            "{alg}: {} waypoints",
+            wps.len()
+        );
         // `export` writes the same files as `plan`.
         for (fmt, file) in EXPORTS {
             let planned = std::fs::read(dir.join(file)).unwrap();
