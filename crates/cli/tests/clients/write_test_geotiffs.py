@@ -9,9 +9,9 @@ into an SRTM tile and an ESRI grid and compares all of them at the same
 geographic points.
 
 Files (all single band, region lat 47.30..47.70, lon 11.30..11.70):
-  geo_int16.tif      EPSG:4326, Int16, strips, Deflate, nodata -32768
+  geo_int16.tif      EPSG:4326, Int16, strips, Deflate + horizontal predictor, nodata -32768
   geo_float64.tif    EPSG:4326, Float64, strips, uncompressed
-  utm_float32.tif    EPSG:32632, Float32, 256 x 256 tiles, LZW, nodata -9999
+  utm_float32.tif    EPSG:32632, Float32, 256 x 256 tiles, LZW + floating-point predictor, nodata -9999
   utm_int32.tif      EPSG:32632, Int32, 128 x 128 tiles, Deflate
 """
 
@@ -52,7 +52,7 @@ def main():
     lon_g, lat_g = np.meshgrid(lons, lats)
     zg = h(lat_g, lon_g)
     t = from_origin(11.30, 47.70, step, step)
-    write(out / "geo_int16.tif", np.round(zg), "EPSG:4326", t, "int16", nodata=-32768, compress="deflate")
+    write(out / "geo_int16.tif", np.round(zg), "EPSG:4326", t, "int16", nodata=-32768, compress="deflate", predictor=2)
     write(out / "geo_float64.tif", zg, "EPSG:4326", t, "float64")
     # UTM zone 32N: 50 m pixels over the region's UTM bounding box, inside the region.
     xs, ys = warp("EPSG:4326", "EPSG:32632", [11.30, 11.70, 11.30, 11.70], [47.30, 47.30, 47.70, 47.70])
@@ -68,7 +68,7 @@ def main():
     zu = h(np.array(lat_u), np.array(lon_u)).reshape(rows, cols)
     tu = from_origin(west, north, px, px)
     write(out / "utm_float32.tif", zu, "EPSG:32632", tu, "float32", nodata=-9999,
-          tiled=True, blockxsize=256, blockysize=256, compress="lzw")
+          tiled=True, blockxsize=256, blockysize=256, compress="lzw", predictor=3)
     write(out / "utm_int32.tif", np.round(zu), "EPSG:32632", tu, "int32",
           tiled=True, blockxsize=128, blockysize=128, compress="deflate")
     print(f"wrote 4 GeoTIFFs to {out}")
