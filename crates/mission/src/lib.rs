@@ -10,6 +10,8 @@
 mod annotate;
 pub mod atomic;
 pub mod error;
+pub mod export;
+pub mod geography;
 pub mod outputs;
 mod paper;
 pub mod planning;
