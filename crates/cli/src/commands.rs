@@ -189,7 +189,25 @@ pub struct PlanArgs {
     /// With --min-initial-energy: the tour must be complete within this many hours.
     #[arg(long = "deadline-h", requires = "min_initial_energy")]
     pub deadline_h: Option<f64>,
+    /// Wall-clock limit [s] for the whole command: the trees stop sampling when it is reached
+    /// and the best validated tours found so far are reported (exit 1 if none).
+    #[arg(
+        long = "time-limit",
+        value_name = "SECONDS",
+        conflicts_with = "min_initial_energy"
+    )]
+    pub time_limit: Option<f64>,
+    /// Refuse (exit 2), before allocating, a run estimated to need more memory than this [MiB].
+    #[arg(long = "memory-budget-mb", value_name = "MB", default_value_t = solar_uav_mission::budget::DEFAULT_MEMORY_BUDGET_MB)]
+    pub memory_budget_mb: u64,
 }
+
+/// Part of `--time-limit` (counted from the command's start) after which the trees stop:
+/// the rest is for Algorithm 3, validating the tours found and writing them.
+pub const TREES_SHARE_OF_TIME_LIMIT: f64 = 0.75;
+
+/// Longest `--time-limit` accepted [s] (one week).
+pub const MAX_TIME_LIMIT_S: f64 = 7.0 * 86_400.0;
 
 /// Resolution of `--min-initial-energy` [Wh].
 pub const MIN_ENERGY_TOLERANCE_WH: f64 = 0.1;
@@ -202,6 +220,19 @@ pub const ALGORITHMS: [&str; 3] = ["rrt", "rrt_star", "shortened"];
 
 /// `solar-uav plan`: Algorithms 1, 2 and 3, validated, with Table 3 and the output files.
 pub fn plan(args: PlanArgs) -> Result<(), Failure> {
+    let started = std::time::Instant::now();
+    if let Some(t) = args.time_limit {
+        if !(t.is_finite() && t > 0.0 && t <= MAX_TIME_LIMIT_S) {
+            return Err(Failure::input(format!(
+                "--time-limit {t}: allowed: a wall-clock limit in seconds above 0 and at most {MAX_TIME_LIMIT_S} (one week)"
+            )));
+        }
+    }
+    if args.memory_budget_mb == 0 {
+        return Err(Failure::input(
+            "--memory-budget-mb 0: allowed: a budget of at least 1 MiB",
+        ));
+    }
     let (mut s, file) = load_scenario(args.scenario.as_ref())?;
     if let Some(seed) = args.seed {
         s.planner.seed = seed;
@@ -241,7 +272,9 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
             )));
         }
     }
+    solar_uav_mission::budget::check_before_loading(&s, args.memory_budget_mb, &file)?;
     let world = solar_uav_mission::world::build_world(&s, &file)?;
+    solar_uav_mission::budget::check_loaded(&s, &world.terrain, args.memory_budget_mb, &file)?;
     let mut planning = solar_uav_mission::planning::prepare(&s, &world, &file)?;
     let mut min_energy_json = None;
     if args.min_initial_energy {
@@ -287,7 +320,22 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
         }
     }
     let problem = planning.problem();
-    let runs = problem.run_all();
+    let termination = match args.time_limit {
+        Some(t) => solar_uav_plan::termination::Termination::at(
+            started + std::time::Duration::from_secs_f64(t * TREES_SHARE_OF_TIME_LIMIT),
+        ),
+        None => solar_uav_plan::termination::Termination::never(),
+    };
+    let runs = problem.run_all_until(&termination);
+    let limit_reached = termination.reached();
+    if limit_reached {
+        eprintln!(
+            "time limit: the trees were stopped before their K samples after {:.1} s ({}% of --time-limit {} s, the rest is for validation)",
+            started.elapsed().as_secs_f64(),
+            TREES_SHARE_OF_TIME_LIMIT * 100.0,
+            args.time_limit.unwrap_or_default()
+        );
+    }
     let setup = planning.validation_setup(&s, &world);
     let mut verdicts = Vec::new();
     let mut any_feasible = false;
@@ -362,6 +410,12 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     if let Some(m) = min_energy_json {
         summary["min_initial_energy"] = m;
     }
+    if let Some(t) = args.time_limit {
+        summary["time_limit"] = serde_json::json!({
+            "seconds": t,
+            "reached": limit_reached,
+        });
+    }
     // A tour that failed the independent check is not reported as feasible.
     for (name, _, verdict) in &runs_named {
         if *verdict == Some(false) {
@@ -378,6 +432,14 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     eprintln!("wrote {}", args.out.display());
     if any_feasible {
         Ok(())
+    } else if limit_reached {
+        Err(Failure {
+            code: 1,
+            message: format!(
+                "no tour within the limit of {} s (--time-limit; see summary.json)",
+                args.time_limit.unwrap_or_default()
+            ),
+        })
     } else {
         Err(Failure {
             code: 1,
@@ -450,16 +512,12 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
         .unwrap_or_else(|| PathBuf::from("."));
     let summary_path = parent.join("summary.json");
     let read = |p: &std::path::Path| {
-        std::fs::read_to_string(p)
-            .map_err(|e| Failure::input(format!("{}: cannot read: {e}", p.display())))
+        solar_uav_mission::summary_reader::read_input_file(p).map_err(Failure::input)
     };
     let summary_text = read(&summary_path)?;
-    let summary: serde_json::Value = serde_json::from_str(&summary_text)
-        .map_err(|e| Failure::input(format!("{}: not JSON: {e}", summary_path.display())))?;
     let name = summary_path.display().to_string();
-    let scenario: Scenario = serde_json::from_value(summary["scenario"].clone())
-        .map_err(|e| Failure::input(format!("{name}: key \"scenario\": not a scenario: {e}")))?;
-    scenario.validate(&format!("{name} (scenario)"))?;
+    let scenario = solar_uav_mission::summary_reader::read_summary_scenario(&summary_text, &name)
+        .map_err(Failure::input)?;
     let world = solar_uav_mission::world::build_world(&scenario, &name)?;
     let planning = solar_uav_mission::planning::prepare(&scenario, &world, &name)?;
     let controls_path = dir.join("controls.csv");
@@ -469,12 +527,12 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
     )
     .map_err(Failure::input)?;
     let traj_path = dir.join("trajectory.csv");
-    let samples = match std::fs::read_to_string(&traj_path) {
-        Ok(t) => {
+    let samples = match traj_path.exists().then(|| read(&traj_path)).transpose()? {
+        Some(t) => {
             solar_uav_mission::outputs::read_trajectory_csv(&t, &traj_path.display().to_string())
                 .map_err(Failure::input)?
         }
-        Err(_) => Vec::new(),
+        None => Vec::new(),
     };
     let setup = planning.validation_setup(&scenario, &world);
     let report = solar_uav_plan::validate::validate_tour(&setup, &segments, &samples);

@@ -81,3 +81,36 @@ fn line_and_column(text: &str, offset: usize) -> (usize, usize) {
     let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, col)
 }
+
+/// A number as shown in messages: plain decimal in the usual range, scientific
+/// notation when very large or very small (so that `1e300` is not printed with
+/// 300 digits).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shown(pub f64);
+
+impl fmt::Display for Shown {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x.is_finite() && x != 0.0 && !(1e-6..1e15).contains(&x.abs()) {
+            write!(f, "{x:e}")
+        } else {
+            write!(f, "{x}")
+        }
+    }
+}
+
+#[cfg(test)]
+mod shown_tests {
+    use super::Shown;
+
+    #[test]
+    fn extreme_numbers_are_shown_in_scientific_notation() {
+        assert_eq!(Shown(25.0).to_string(), "25");
+        assert_eq!(Shown(-0.5).to_string(), "-0.5");
+        assert_eq!(Shown(1e300).to_string(), "1e300");
+        assert_eq!(Shown(-1e-300).to_string(), "-1e-300");
+        assert_eq!(Shown(f64::NAN).to_string(), "NaN");
+        assert_eq!(Shown(f64::NEG_INFINITY).to_string(), "-inf");
+        assert_eq!(Shown(0.0).to_string(), "0");
+    }
+}

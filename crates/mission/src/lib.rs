@@ -9,11 +9,15 @@
 
 mod annotate;
 pub mod atomic;
+pub mod budget;
 pub mod error;
+pub mod limits;
 pub mod outputs;
 mod paper;
 pub mod planning;
+pub mod robustness;
 pub mod scenario;
+pub mod summary_reader;
 pub mod world;
 
 pub use error::ScenarioError;

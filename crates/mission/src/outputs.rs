@@ -115,6 +115,13 @@ pub fn read_controls_csv(text: &str, file: &str) -> Result<Vec<Segment>, String>
             duration_s: r[1],
         });
         t = r[0] + r[1];
+        if t > crate::summary_reader::MAX_TOUR_DURATION_S {
+            return Err(format!(
+                "{file}:{}: the tour lasts {t} s up to this row; allowed: at most {} s (48 h, the longest planning horizon)",
+                i + 2,
+                crate::summary_reader::MAX_TOUR_DURATION_S
+            ));
+        }
     }
     if out.is_empty() {
         return Err(format!("{file}: no control rows"));

@@ -316,7 +316,7 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
             Err(_) => (0.0, -1.0),
         }
     });
-    Ok(Planning {
+    let planning = Planning {
         start,
         ordered_sites,
         goals,
@@ -326,7 +326,9 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
         settings,
         initial,
         sun_direct,
-    })
+    };
+    crate::limits::check_goals_enterable(&planning, s, file)?;
+    Ok(planning)
 }
 
 impl Planning {

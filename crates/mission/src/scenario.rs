@@ -9,7 +9,7 @@
 use chrono::{DateTime, FixedOffset, NaiveDateTime};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::error::ScenarioError;
+use crate::error::{ScenarioError, Shown};
 
 /// A complete scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -530,6 +530,7 @@ impl Scenario {
         )?;
         v.finite("place.utc_offset_h", self.place.utc_offset_h)?;
         self.start_time().map_err(|e| e.in_file(file))?;
+        crate::limits::check_sun_range(self, file)?;
         // aircraft
         let a = &self.aircraft;
         v.unit_interval("aircraft.motor_efficiency", a.motor_efficiency)?;
@@ -538,7 +539,17 @@ impl Scenario {
         v.non_negative("aircraft.panel_area_m2", a.panel_area_m2, "square metres")?;
         v.positive("aircraft.weight_n", a.weight_n, "newtons")?;
         v.non_negative("aircraft.static_power_w", a.static_power_w, "watts")?;
-        v.positive("aircraft.speed_m_s", a.speed_m_s, "metres per second")?;
+        v.range(
+            "aircraft.speed_m_s",
+            a.speed_m_s,
+            crate::limits::MIN_SPEED_M_S,
+            crate::limits::MAX_SPEED_M_S,
+            &format!(
+                "an airspeed from {} to {} m/s",
+                crate::limits::MIN_SPEED_M_S,
+                crate::limits::MAX_SPEED_M_S
+            ),
+        )?;
         v.non_negative(
             "aircraft.parasitic_drag_coefficient",
             a.parasitic_drag_coefficient,
@@ -604,8 +615,8 @@ impl Scenario {
         )?;
         // clouds
         let c = &self.clouds;
-        v.finite("clouds.z_low_m", c.z_low_m)?;
-        v.finite("clouds.z_up_m", c.z_up_m)?;
+        v.altitude("clouds.z_low_m", c.z_low_m)?;
+        v.altitude("clouds.z_up_m", c.z_up_m)?;
         if c.z_up_m < c.z_low_m {
             return Err(ScenarioError::value(
                 file,
@@ -622,8 +633,25 @@ impl Scenario {
         // mission
         let m = &self.mission;
         v.positive("mission.safety_distance_m", m.safety_distance_m, "metres")?;
+        if m.safety_distance_m > crate::limits::MAX_SAFETY_DISTANCE_M {
+            return Err(ScenarioError::value(
+                file,
+                "mission.safety_distance_m",
+                Shown(m.safety_distance_m),
+                format!(
+                    "a safety distance above 0 and at most {} m",
+                    crate::limits::MAX_SAFETY_DISTANCE_M
+                ),
+            ));
+        }
         if let InitialHeading::Degrees(d) = m.initial_psi_deg {
-            v.finite("mission.initial_psi_deg", d)?;
+            v.range(
+                "mission.initial_psi_deg",
+                d,
+                -360.0,
+                360.0,
+                "a heading in degrees from -360 to 360",
+            )?;
         }
         v.range(
             "mission.initial_theta_deg",
@@ -635,10 +663,10 @@ impl Scenario {
                 a.theta_max_deg
             ),
         )?;
-        v.finite("mission.depot.x_m", m.depot.x_m)?;
-        v.finite("mission.depot.y_m", m.depot.y_m)?;
-        v.finite("mission.depot.z_m", m.depot.z_m)?;
-        v.finite("mission.ceiling_m", m.ceiling_m)?;
+        v.coordinate("mission.depot.x_m", m.depot.x_m)?;
+        v.coordinate("mission.depot.y_m", m.depot.y_m)?;
+        v.altitude("mission.depot.z_m", m.depot.z_m)?;
+        v.altitude("mission.ceiling_m", m.ceiling_m)?;
         if m.depot.z_m > m.ceiling_m {
             return Err(ScenarioError::value(
                 file,
@@ -648,17 +676,9 @@ impl Scenario {
             ));
         }
         // neighbourhood
-        v.positive(
-            "neighbourhood.radius_m",
-            self.neighbourhood.radius_m,
-            "metres",
-        )?;
+        v.length("neighbourhood.radius_m", self.neighbourhood.radius_m)?;
         if self.neighbourhood.shape == ShapeKind::Cylinder {
-            v.positive(
-                "neighbourhood.height_m",
-                self.neighbourhood.height_m,
-                "metres",
-            )?;
+            v.length("neighbourhood.height_m", self.neighbourhood.height_m)?;
         } else {
             v.finite("neighbourhood.height_m", self.neighbourhood.height_m)?;
         }
@@ -673,10 +693,12 @@ impl Scenario {
                         "a [terrain.synthetic] table when terrain.source = \"synthetic\"",
                     )
                 })?;
-                v.finite("terrain.synthetic.x_min_m", s.x_min_m)?;
-                v.finite("terrain.synthetic.y_min_m", s.y_min_m)?;
+                v.coordinate("terrain.synthetic.x_min_m", s.x_min_m)?;
+                v.coordinate("terrain.synthetic.y_min_m", s.y_min_m)?;
                 v.positive("terrain.synthetic.width_m", s.width_m, "metres")?;
                 v.positive("terrain.synthetic.depth_m", s.depth_m, "metres")?;
+                v.coordinate("terrain.synthetic.width_m", s.x_min_m + s.width_m)?;
+                v.coordinate("terrain.synthetic.depth_m", s.y_min_m + s.depth_m)?;
                 v.positive("terrain.synthetic.cell_size_m", s.cell_size_m, "metres")?;
                 let cells = (s.width_m / s.cell_size_m + 1.0) * (s.depth_m / s.cell_size_m + 1.0);
                 let grid_ok = cells <= MAX_GRID_NODES as f64
@@ -686,16 +708,17 @@ impl Scenario {
                     return Err(ScenarioError::value(
                         file,
                         "terrain.synthetic.cell_size_m",
-                        s.cell_size_m,
-                        format!("a spacing giving at least 2 nodes per axis and at most {MAX_GRID_NODES} nodes in all (this gives {cells:.0})"),
+                        Shown(s.cell_size_m),
+                        format!("a spacing giving at least 2 nodes per axis and at most {MAX_GRID_NODES} nodes in all (this gives {})", Shown(cells.round())),
                     ));
                 }
-                v.finite("terrain.synthetic.base_height_m", s.base_height_m)?;
+                v.altitude("terrain.synthetic.base_height_m", s.base_height_m)?;
                 v.non_negative(
                     "terrain.synthetic.noise_amplitude_m",
                     s.noise_amplitude_m,
                     "metres",
                 )?;
+                v.altitude("terrain.synthetic.noise_amplitude_m", s.noise_amplitude_m)?;
                 v.positive(
                     "terrain.synthetic.noise_wavelength_m",
                     s.noise_wavelength_m,
@@ -703,19 +726,19 @@ impl Scenario {
                 )?;
                 for (i, p) in s.peaks.iter().enumerate() {
                     let f = |k: &str| format!("terrain.synthetic.peaks[{i}].{k}");
-                    v.finite(&f("x_m"), p.x_m)?;
-                    v.finite(&f("y_m"), p.y_m)?;
-                    v.finite(&f("height_m"), p.height_m)?;
-                    v.positive(&f("radius_m"), p.radius_m, "metres")?;
+                    v.coordinate(&f("x_m"), p.x_m)?;
+                    v.coordinate(&f("y_m"), p.y_m)?;
+                    v.altitude(&f("height_m"), p.height_m)?;
+                    v.length(&f("radius_m"), p.radius_m)?;
                 }
                 for (i, r) in s.ridges.iter().enumerate() {
                     let f = |k: &str| format!("terrain.synthetic.ridges[{i}].{k}");
-                    v.finite(&f("x0_m"), r.x0_m)?;
-                    v.finite(&f("y0_m"), r.y0_m)?;
-                    v.finite(&f("x1_m"), r.x1_m)?;
-                    v.finite(&f("y1_m"), r.y1_m)?;
-                    v.finite(&f("height_m"), r.height_m)?;
-                    v.positive(&f("half_width_m"), r.half_width_m, "metres")?;
+                    v.coordinate(&f("x0_m"), r.x0_m)?;
+                    v.coordinate(&f("y0_m"), r.y0_m)?;
+                    v.coordinate(&f("x1_m"), r.x1_m)?;
+                    v.coordinate(&f("y1_m"), r.y1_m)?;
+                    v.altitude(&f("height_m"), r.height_m)?;
+                    v.length(&f("half_width_m"), r.half_width_m)?;
                 }
             }
             TerrainSource::EsriAscii => {
@@ -750,10 +773,18 @@ impl Scenario {
             ));
         }
         if let Some(z) = p.sample_z_min_m {
-            v.finite("planner.sample_z_min_m", z)?;
+            v.altitude("planner.sample_z_min_m", z)?;
+            if z >= m.ceiling_m {
+                return Err(ScenarioError::value(
+                    file,
+                    "planner.sample_z_min_m",
+                    Shown(z),
+                    format!("below mission.ceiling_m = {}", Shown(m.ceiling_m)),
+                ));
+            }
         }
         if let Some(z) = p.sample_z_max_m {
-            v.finite("planner.sample_z_max_m", z)?;
+            v.altitude("planner.sample_z_max_m", z)?;
             if let Some(lo) = p.sample_z_min_m {
                 if z <= lo {
                     return Err(ScenarioError::value(
@@ -833,10 +864,10 @@ impl Scenario {
                     format!("a name not used by another site (sites[{j}] has it)"),
                 ));
             }
-            v.finite(&format!("sites[{i}].x_m"), s.x_m)?;
-            v.finite(&format!("sites[{i}].y_m"), s.y_m)?;
+            v.coordinate(&format!("sites[{i}].x_m"), s.x_m)?;
+            v.coordinate(&format!("sites[{i}].y_m"), s.y_m)?;
             if let Some(z) = s.z_m {
-                v.finite(&format!("sites[{i}].z_m"), z)?;
+                v.altitude(&format!("sites[{i}].z_m"), z)?;
             }
         }
         Ok(())
@@ -871,7 +902,12 @@ impl Checker<'_> {
         if x.is_finite() {
             Ok(())
         } else {
-            Err(ScenarioError::value(self.file, field, x, "a finite number"))
+            Err(ScenarioError::value(
+                self.file,
+                field,
+                Shown(x),
+                "a finite number",
+            ))
         }
     }
     fn positive(&self, field: &str, x: f64, unit: &str) -> Result<(), ScenarioError> {
@@ -881,7 +917,7 @@ impl Checker<'_> {
             Err(ScenarioError::value(
                 self.file,
                 field,
-                x,
+                Shown(x),
                 format!("a positive finite number ({unit})"),
             ))
         }
@@ -893,7 +929,7 @@ impl Checker<'_> {
             Err(ScenarioError::value(
                 self.file,
                 field,
-                x,
+                Shown(x),
                 format!("a finite number ≥ 0 ({unit})"),
             ))
         }
@@ -905,7 +941,7 @@ impl Checker<'_> {
             Err(ScenarioError::value(
                 self.file,
                 field,
-                x,
+                Shown(x),
                 "an efficiency above 0 and at most 1",
             ))
         }
@@ -921,7 +957,7 @@ impl Checker<'_> {
         if x.is_finite() && x >= lo && x <= hi {
             Ok(())
         } else {
-            Err(ScenarioError::value(self.file, field, x, what))
+            Err(ScenarioError::value(self.file, field, Shown(x), what))
         }
     }
     fn open_range(
@@ -935,8 +971,49 @@ impl Checker<'_> {
         if x.is_finite() && x > lo && x < hi {
             Ok(())
         } else {
-            Err(ScenarioError::value(self.file, field, x, what))
+            Err(ScenarioError::value(self.file, field, Shown(x), what))
         }
+    }
+    /// A horizontal coordinate of the local frame: finite, within ±[`crate::limits::MAX_COORDINATE_M`].
+    fn coordinate(&self, field: &str, x: f64) -> Result<(), ScenarioError> {
+        let lim = crate::limits::MAX_COORDINATE_M;
+        self.range(
+            field,
+            x,
+            -lim,
+            lim,
+            &format!(
+                "a coordinate in metres from {} to {}",
+                Shown(-lim),
+                Shown(lim)
+            ),
+        )
+    }
+    /// An altitude or height: finite, within ±[`crate::limits::MAX_ALTITUDE_M`].
+    fn altitude(&self, field: &str, x: f64) -> Result<(), ScenarioError> {
+        let lim = crate::limits::MAX_ALTITUDE_M;
+        self.range(
+            field,
+            x,
+            -lim,
+            lim,
+            &format!(
+                "an altitude in metres from {} to {}",
+                Shown(-lim),
+                Shown(lim)
+            ),
+        )
+    }
+    /// A size: at least [`crate::limits::MIN_LENGTH_M`], at most [`crate::limits::MAX_COORDINATE_M`].
+    fn length(&self, field: &str, x: f64) -> Result<(), ScenarioError> {
+        let (lo, hi) = (crate::limits::MIN_LENGTH_M, crate::limits::MAX_COORDINATE_M);
+        self.range(
+            field,
+            x,
+            lo,
+            hi,
+            &format!("a length in metres from {lo} to {}", Shown(hi)),
+        )
     }
     fn count(&self, field: &str, n: u64, lo: u64, hi: u64) -> Result<(), ScenarioError> {
         if (lo..=hi).contains(&n) {

@@ -116,7 +116,7 @@ fn wrong_type_is_named_with_position() {
 fn nan_and_infinity_are_refused() {
     let m = error_of(&with_value(&paper_toml(), "aircraft", "speed_m_s", "nan"));
     assert!(
-        m.contains("aircraft.speed_m_s = NaN") && m.contains("positive finite"),
+        m.contains("aircraft.speed_m_s = NaN") && m.contains("an airspeed from 1 to 100 m/s"),
         "{m}"
     );
     let m = error_of(&with_value(&paper_toml(), "clouds", "z_up_m", "inf"));

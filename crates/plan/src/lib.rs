@@ -6,6 +6,7 @@ pub mod grid_index;
 pub mod order;
 pub mod planner;
 pub mod shorten;
+pub mod termination;
 pub mod tour;
 pub mod trees;
 pub mod validate;

@@ -8,8 +8,11 @@ use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 
 use crate::flight::{EdgeStart, Environment, FlightModel, Totals};
 use crate::shorten::shorten_tour;
+use crate::termination::Termination;
 use crate::tour::{replay_tour, tour_segments_from_trees, Replay, Segment};
-use crate::trees::{grow_chained_trees, Algorithm, ChainedTrees, GoalRegion, TreeSettings, Vertex};
+use crate::trees::{
+    grow_chained_trees_until, Algorithm, ChainedTrees, GoalRegion, TreeSettings, Vertex,
+};
 
 /// A neighbourhood as a goal of the trees.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,14 +137,24 @@ impl MissionProblem<'_> {
 
     /// Algorithm 1 or 2 and the replay of its tour.
     pub fn run_trees(&self, algorithm: Algorithm) -> (AlgorithmRun, ChainedTrees) {
+        self.run_trees_until(algorithm, &Termination::never())
+    }
+
+    /// [`Self::run_trees`] whose trees stop sampling once `term` is reached.
+    pub fn run_trees_until(
+        &self,
+        algorithm: Algorithm,
+        term: &Termination,
+    ) -> (AlgorithmRun, ChainedTrees) {
         let t0 = Instant::now();
-        let trees = grow_chained_trees(
+        let trees = grow_chained_trees_until(
             self.model,
             self.env,
             &self.goals,
             &self.settings,
             self.root(),
             algorithm,
+            term,
         );
         let outcome = self.outcome_of(&trees);
         let vertices = trees.legs.iter().map(|l| l.tree.vertices.len()).sum();
@@ -207,9 +220,17 @@ impl MissionProblem<'_> {
     /// two threads at once (each is sequential, so the results do not depend
     /// on it; they share the lazily built shadow maps); Algorithm 3 follows.
     pub fn run_all(&self) -> MethodRuns {
+        self.run_all_until(&Termination::never())
+    }
+
+    /// [`Self::run_all`] under a wall-clock deadline: the trees stop sampling
+    /// once it is reached (each leg with its share of the time left, see
+    /// [`Termination`]); Algorithm 3 then runs on whatever Algorithm 2 found
+    /// (its cost depends on the tour, not on K).
+    pub fn run_all_until(&self, term: &Termination) -> MethodRuns {
         let ((rrt, _), (rrt_star, star_trees)) = std::thread::scope(|scope| {
-            let one = scope.spawn(|| self.run_trees(Algorithm::Rrt));
-            let two = self.run_trees(Algorithm::EnergyRrtStar);
+            let one = scope.spawn(|| self.run_trees_until(Algorithm::Rrt, term));
+            let two = self.run_trees_until(Algorithm::EnergyRrtStar, term);
             (one.join().expect("Algorithm 1 does not panic"), two)
         });
         let t0 = Instant::now();

@@ -17,6 +17,7 @@ use solar_uav_model::kinematics::{heading_rate_rad_s, propagate_exact, Control, 
 
 use crate::flight::{fly_edge, Edge, EdgeStart, Environment, FlightModel};
 use crate::grid_index::GridIndex;
+use crate::termination::Termination;
 
 /// Which tree-building algorithm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -499,6 +500,17 @@ pub fn choose_goal_vertex(tree: &Tree, last_leg: bool, root_energy_wh: f64) -> O
 
 /// Grows one tree of Algorithm 1 or 2 from `root` with K samples.
 pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: bool) -> LegResult {
+    grow_tree_until(p, root, algorithm, last_leg, &Termination::never())
+}
+
+/// [`grow_tree`], stopping before K samples once `term` is reached.
+pub fn grow_tree_until(
+    p: &LegProblem,
+    root: Vertex,
+    algorithm: Algorithm,
+    last_leg: bool,
+    term: &Termination,
+) -> LegResult {
     let s = p.settings;
     let mut tree = Tree::new(root, &s.sample_box);
     let mut rng = sample_stream(s.seed, p.leg);
@@ -509,7 +521,12 @@ pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: b
         tree.vertices[0].goal_entry_s = Some(root.t_s);
         tree.vertices[0].goal_entry_energy_wh = root.energy_wh;
     }
+    let (mut drawn, mut entered) = (0, tree.vertices[0].goal_entry_s.is_some());
     for _ in 0..s.k {
+        if term.should_stop(entered) {
+            break;
+        }
+        drawn += 1;
         let q = draw_sample(&mut rng, &s.sample_box, p.goal, s.goal_bias);
         let Some(nearest) = tree.nearest(q, s.horizon_s, s.delta_s) else {
             continue;
@@ -548,6 +565,7 @@ pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: b
             }
         }
         let new_id = tree.push(Vertex::from_edge(parent, control, &edge));
+        entered |= tree.vertices[new_id as usize].goal_entry_s.is_some();
         if algorithm == Algorithm::EnergyRrtStar {
             let r = near_radius_m(s, tree.vertices.len());
             let new_v = tree.vertices[new_id as usize];
@@ -573,7 +591,7 @@ pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: b
     LegResult {
         tree,
         goal_vertex,
-        samples: s.k,
+        samples: drawn,
         parent_improvements: improvements,
         rewires,
         rewires_refused: refused,
@@ -657,6 +675,21 @@ pub fn grow_chained_trees(
     initial: Vertex,
     algorithm: Algorithm,
 ) -> ChainedTrees {
+    let never = Termination::never();
+    grow_chained_trees_until(model, env, goals, settings, initial, algorithm, &never)
+}
+
+/// [`grow_chained_trees`] under a deadline: each leg's tree gets an equal
+/// share of the time left ([`Termination::share`]).
+pub fn grow_chained_trees_until(
+    model: &FlightModel,
+    env: &dyn Environment,
+    goals: &[&dyn GoalRegion],
+    settings: &TreeSettings,
+    initial: Vertex,
+    algorithm: Algorithm,
+    term: &Termination,
+) -> ChainedTrees {
     let mut legs = Vec::with_capacity(goals.len());
     let mut root = initial;
     for (i, goal) in goals.iter().enumerate() {
@@ -667,7 +700,8 @@ pub fn grow_chained_trees(
             settings,
             leg: i,
         };
-        let result = grow_tree(&problem, root, algorithm, i + 1 == goals.len());
+        let leg_term = term.share(goals.len() - i);
+        let result = grow_tree_until(&problem, root, algorithm, i + 1 == goals.len(), &leg_term);
         let next = result.goal_vertex;
         legs.push(result);
         match next {

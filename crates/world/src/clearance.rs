@@ -132,6 +132,10 @@ pub const MAX_MAP_NODES: u64 = 1 << 28;
 /// The default map spacing is at most `d_s / DEFAULT_SPACING_DIVISOR`.
 pub const DEFAULT_SPACING_DIVISOR: f64 = 4.0;
 
+/// Largest safety distance a map is built for, in map cells: its scatter
+/// tables hold the square of this many entries.
+pub const MAX_RADIUS_IN_MAP_CELLS: f64 = 4096.0;
+
 /// The minimum safe altitude map of eq. (3): `z ≥ map(x, y)` guarantees a
 /// Euclidean distance of at least `d_s` to the bilinear terrain surface.
 #[derive(Clone)]
@@ -780,6 +784,14 @@ impl ClearanceMap {
         let c = field.cell_size_m();
         let k = subdivision;
         let s = c / k as f64;
+        if d / s > MAX_RADIUS_IN_MAP_CELLS {
+            // The scatter tables hold (d/s)² entries and each node's work grows with it.
+            return Err(WorldError::InvalidParameter {
+                name: "safety_distance_m",
+                value: d,
+                allowed: "a distance of at most 4096 map cells (cell size / subdivision)",
+            });
+        }
         let (cells_x, cells_y) = (field.ncols() - 1, field.nrows() - 1);
 
         // Step 1: upper triangulation, slopes and twists per cell (rounded

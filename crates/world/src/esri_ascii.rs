@@ -136,13 +136,45 @@ fn parse_header_real(key: &str, value: &str) -> Result<f64, WorldError> {
     }
 }
 
-/// Reads an ESRI ASCII grid (see the module documentation for what is
-/// accepted) into a [`HeightField`] whose nodes are the cell centres.
-pub fn read_esri_ascii(input: impl Read) -> Result<HeightField, WorldError> {
+/// Smallest cell size accepted [m].
+pub const MIN_CELL_SIZE_M: f64 = 1e-3;
+/// Largest cell size accepted [m].
+pub const MAX_CELL_SIZE_M: f64 = 1e5;
+/// Largest |coordinate| of any node [m] (10 000 km, which holds UTM northings).
+pub const MAX_ABS_COORDINATE_M: f64 = 1e7;
+/// Largest |height| of any node [m] (100 km).
+pub const MAX_ABS_HEIGHT_M: f64 = 1e5;
+
+/// The header of an ESRI ASCII grid, in node terms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EsriHeader {
+    /// Node columns.
+    pub ncols: usize,
+    /// Node rows.
+    pub nrows: usize,
+    /// x of the south-west node (a cell centre) [m].
+    pub x0_m: f64,
+    /// y of the south-west node [m].
+    pub y0_m: f64,
+    /// Cell size [m].
+    pub cell_size_m: f64,
+    /// The NODATA value, if declared.
+    pub nodata: Option<f64>,
+}
+
+/// Reads and checks the header only (nothing is allocated for the heights), so
+/// that a caller can refuse a grid too large for its memory budget before
+/// reading it.
+pub fn read_esri_ascii_header(input: impl Read) -> Result<EsriHeader, WorldError> {
     let mut tokens = Tokens {
         reader: BufReader::new(input),
         token: Vec::new(),
     };
+    read_header(&mut tokens).map(|(h, _)| h)
+}
+
+/// The header, and the first height token.
+fn read_header<R: BufRead>(tokens: &mut Tokens<R>) -> Result<(EsriHeader, String), WorldError> {
     let mut ncols: Option<u64> = None;
     let mut nrows: Option<u64> = None;
     let mut x_ll: Option<(f64, bool)> = None; // (value, is_corner)
@@ -231,8 +263,45 @@ pub fn read_esri_ascii(input: impl Read) -> Result<HeightField, WorldError> {
     let (nc, nr) = (ncols as usize, nrows as usize);
     let x0 = if x_is_corner { x_ll + 0.5 * c } else { x_ll };
     let y0 = if y_is_corner { y_ll + 0.5 * c } else { y_ll };
+    if !(MIN_CELL_SIZE_M..=MAX_CELL_SIZE_M).contains(&c) {
+        return Err(WorldError::EsriFormat(format!(
+            "header `cellsize` = {c}: allowed: from {MIN_CELL_SIZE_M} to {MAX_CELL_SIZE_M} m"
+        )));
+    }
+    let x1 = x0 + (nc - 1) as f64 * c;
+    let y1 = y0 + (nr - 1) as f64 * c;
+    let lim = MAX_ABS_COORDINATE_M;
+    if [x0, x1, y0, y1].iter().any(|v| v.is_nan() || v.abs() > lim) {
+        return Err(WorldError::EsriFormat(format!(
+            "the grid spans x from {x0} to {x1} m and y from {y0} to {y1} m: allowed: node coordinates within ±{lim} m"
+        )));
+    }
+    Ok((
+        EsriHeader {
+            ncols: nc,
+            nrows: nr,
+            x0_m: x0,
+            y0_m: y0,
+            cell_size_m: c,
+            nodata,
+        },
+        first_value,
+    ))
+}
+
+/// Reads an ESRI ASCII grid (see the module documentation for what is
+/// accepted) into a [`HeightField`] whose nodes are the cell centres.
+pub fn read_esri_ascii(input: impl Read) -> Result<HeightField, WorldError> {
+    let mut tokens = Tokens {
+        reader: BufReader::new(input),
+        token: Vec::new(),
+    };
+    let (header, first_value) = read_header(&mut tokens)?;
+    let (nc, nr, nodata) = (header.ncols, header.nrows, header.nodata);
     let expected = nc * nr;
-    let mut heights = vec![0f32; expected];
+    // Grown as values arrive (in file order, north row first), so that a
+    // header promising more than the file holds allocates no more than it holds.
+    let mut heights: Vec<f32> = Vec::with_capacity(expected.min(1 << 20));
     let mut value = Some(first_value);
     for k in 0..expected {
         let token = match value.take() {
@@ -267,15 +336,31 @@ pub fn read_esri_ascii(input: impl Read) -> Result<HeightField, WorldError> {
                 "value {token:?} at data row {row_from_north} (0-based, from the north), column {col} is not finite"
             )));
         }
-        let row_from_south = nr - 1 - row_from_north;
-        heights[row_from_south * nc + col] = v as f32;
+        if v.abs() > MAX_ABS_HEIGHT_M {
+            return Err(WorldError::EsriFormat(format!(
+                "value {token:?} at data row {row_from_north} (0-based, from the north), column {col}: allowed: a height within ±{MAX_ABS_HEIGHT_M} m"
+            )));
+        }
+        heights.push(v as f32);
     }
     if let Some(extra) = tokens.next_token()? {
         return Err(WorldError::EsriFormat(format!(
             "unexpected {extra:?} after the {expected} height values the header promises"
         )));
     }
-    HeightField::new(x0, y0, c, nc, nr, heights)
+    // File order is north row first; the field's is south row first: swap rows in place.
+    for r in 0..nr / 2 {
+        let (north, south) = heights.split_at_mut((nr - 1 - r) * nc);
+        north[r * nc..(r + 1) * nc].swap_with_slice(&mut south[..nc]);
+    }
+    HeightField::new(
+        header.x0_m,
+        header.y0_m,
+        header.cell_size_m,
+        nc,
+        nr,
+        heights,
+    )
 }
 
 #[cfg(test)]
