@@ -518,8 +518,6 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
     let name = summary_path.display().to_string();
     let scenario = solar_uav_mission::summary_reader::read_summary_scenario(&summary_text, &name)
         .map_err(Failure::input)?;
-    let world = solar_uav_mission::world::build_world(&scenario, &name)?;
-    let planning = solar_uav_mission::planning::prepare(&scenario, &world, &name)?;
     let controls_path = dir.join("controls.csv");
     let segments = solar_uav_mission::outputs::read_controls_csv(
         &read(&controls_path)?,
@@ -534,6 +532,9 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
         }
         None => Vec::new(),
     };
+    // The world (clearance map) only once every input file has been read and checked.
+    let world = solar_uav_mission::world::build_world(&scenario, &name)?;
+    let planning = solar_uav_mission::planning::prepare(&scenario, &world, &name)?;
     let setup = planning.validation_setup(&scenario, &world);
     let report = solar_uav_plan::validate::validate_tour(&setup, &segments, &samples);
     if let Some(v) = &report.violation {

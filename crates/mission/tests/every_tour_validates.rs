@@ -1,7 +1,9 @@
 //! Property: every tour the planner returns passes the independent validator,
 //! for random small scenarios (random terrain seed and roughness, site
-//! positions, start time and planner seed), and a tour with one control
-//! altered so that it breaks a constraint is rejected.
+//! positions, start time and planner seed), every one of its replayed samples
+//! keeps d_s (brute-force distance) and its energy within (reserve, E_max],
+//! and a tour with one control altered so that it breaks a constraint is
+//! rejected.
 
 use proptest::prelude::*;
 use solar_uav_mission::planning::prepare;
@@ -93,6 +95,16 @@ proptest! {
                 let samples: Vec<_> = rows.iter().map(|(s, _)| *s).collect();
                 let report = validate_tour(&setup, &t.segments, &samples);
                 prop_assert!(report.violation.is_none(), "{:?}", report.violation);
+                // Every replayed sample, directly: energy within (reserve, E_max] and at
+                // least d_s from the terrain by the brute-force distance.
+                let d_s = s.mission.safety_distance_m;
+                for q in &samples {
+                    prop_assert!(q.energy_wh <= s.energy.e_max_wh + 1e-12 && q.energy_wh > s.energy.reserve_wh,
+                        "E = {} at t = {}", q.energy_wh, q.t_s);
+                    let st = &q.state;
+                    let d = solar_uav_plan::validate::terrain_distance_m(&world.terrain, st.x_m, st.y_m, st.z_m, d_s);
+                    prop_assert!(d >= d_s, "clearance {d} m < d_s at t = {}", q.t_s);
+                }
                 prop_assert!(report.max_position_difference_m < 0.05, "replay differs by {} m", report.max_position_difference_m);
                 prop_assert!(report.max_energy_difference_wh < 0.1, "energy differs by {} Wh", report.max_energy_difference_wh);
                 if t.segments.is_empty() {

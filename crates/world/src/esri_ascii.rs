@@ -265,7 +265,7 @@ fn read_header<R: BufRead>(tokens: &mut Tokens<R>) -> Result<(EsriHeader, String
     let y0 = if y_is_corner { y_ll + 0.5 * c } else { y_ll };
     if !(MIN_CELL_SIZE_M..=MAX_CELL_SIZE_M).contains(&c) {
         return Err(WorldError::EsriFormat(format!(
-            "header `cellsize` = {c}: allowed: from {MIN_CELL_SIZE_M} to {MAX_CELL_SIZE_M} m"
+            "header `cellsize` = {c:e}: allowed: from {MIN_CELL_SIZE_M} to {MAX_CELL_SIZE_M} m"
         )));
     }
     let x1 = x0 + (nc - 1) as f64 * c;

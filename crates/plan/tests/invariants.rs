@@ -1,0 +1,155 @@
+//! Property tests of the canonical dynamics (`flight::fly_edge_observed`), the
+//! whole state — position, attitude, energy, time, totals — not only the
+//! kinematics (whose composition `model::kinematics` tests on its own):
+//!
+//! * flying a control for t1 then t2 equals flying it for t1 + t2;
+//! * energy stays within [lower bound, E_max] at every sub-step boundary,
+//!   the lower bound being E_0 minus the most the motor and avionics can draw
+//!   in that time with no harvest at all.
+//!
+//! The clearance of replayed samples and "every returned tour validates" are
+//! checked on real scenarios in `crates/mission/tests/every_tour_validates.rs`.
+
+use proptest::prelude::*;
+use solar_uav_model::harvest::peak_solar_power_w;
+use solar_uav_model::kinematics::State;
+use solar_uav_model::power::{motor_power_w, Airframe, NegativeThrustPolicy};
+use solar_uav_model::sun::SunTrack;
+use solar_uav_plan::flight::{fly_edge_observed, EdgeStart, Environment, FlightModel};
+
+/// Clear everywhere; lit east of x = 0 (so that random flights cross the edge
+/// of a shadow), the sun's own elevation deciding the rest.
+struct HalfLit;
+
+impl Environment for HalfLit {
+    fn is_clear(&self, _x: f64, _y: f64, _z: f64) -> bool {
+        true
+    }
+    fn is_lit(&self, x: f64, _y: f64, _z: f64, _t: f64) -> bool {
+        x >= 0.0
+    }
+}
+
+fn model(start_hour: u32) -> FlightModel {
+    let start =
+        chrono::DateTime::parse_from_rfc3339(&format!("2021-01-01T{start_hour:02}:00:00+11:00"))
+            .unwrap();
+    FlightModel {
+        airframe: Airframe {
+            motor_efficiency: 0.65,
+            wing_area_m2: 0.787,
+            weight_n: 25.0,
+            speed_m_s: 15.0,
+            parasitic_drag_coefficient: 0.011,
+            aspect_ratio: 3.2,
+            oswald_efficiency: 0.8,
+            air_density_kg_m3: 1.29,
+        },
+        negative_thrust: NegativeThrustPolicy::FloorAtZero,
+        static_power_w: 3.9,
+        peak_solar_power_w: peak_solar_power_w(0.17, 0.525, 1367.0),
+        clouds: None,
+        e_max_wh: 20.0,
+        theta_max_rad: 10f64.to_radians(),
+        controls: FlightModel::control_set(1f64.to_radians() / 60.0, 5f64.to_radians(), 2, 2),
+        sun: SunTrack::compute(-33.87, 151.21, &start, 8.0 * 3600.0, 60.0).unwrap(),
+        max_substep_s: 1.0,
+        ceiling_m: f64::INFINITY,
+        mu_max_rad_s: 1f64.to_radians() / 60.0,
+    }
+}
+
+fn start(theta: f64, psi: f64, energy_wh: f64, t_s: f64) -> EdgeStart {
+    EdgeStart {
+        state: State {
+            x_m: -300.0,
+            y_m: 0.0,
+            z_m: 5000.0,
+            theta_rad: theta,
+            psi_rad: psi,
+        },
+        energy_wh,
+        t_s,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(7),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// Whole seconds, so that the sub-steps of the two flights and of the one
+    /// coincide (the dynamics are defined on 1 s sub-steps).
+    #[test]
+    fn flying_t1_then_t2_equals_flying_t1_plus_t2(
+        control in 0usize..25,
+        theta in -0.1f64..0.1, psi in -7.0f64..7.0,
+        e0 in 0.5f64..20.0, t0 in 0.0f64..3600.0,
+        t1 in 1u32..400, t2 in 1u32..400,
+        start_hour in 5u32..21,
+    ) {
+        let m = model(start_hour);
+        let c = m.controls[control];
+        let s = start(theta, psi, e0, t0.floor());
+        let floor = f64::NEG_INFINITY;
+        let mut none = |_: &_| false;
+        let a = fly_edge_observed(&m, &HalfLit, &s, &c, t1 as f64, floor, &mut none);
+        let mid = EdgeStart { state: a.end, energy_wh: a.energy_wh, t_s: a.t_end_s };
+        let b = fly_edge_observed(&m, &HalfLit, &mid, &c, t2 as f64, floor, &mut none);
+        let whole = fly_edge_observed(&m, &HalfLit, &s, &c, (t1 + t2) as f64, floor, &mut none);
+        // A violation would make the comparison meaningless: the pitch bound is the only one here.
+        prop_assume!(a.violation.is_none() && b.violation.is_none() && whole.violation.is_none());
+        prop_assert!((b.t_end_s - whole.t_end_s).abs() < 1e-9);
+        for (u, v) in [
+            (b.end.x_m, whole.end.x_m), (b.end.y_m, whole.end.y_m), (b.end.z_m, whole.end.z_m),
+        ] {
+            prop_assert!((u - v).abs() < 1e-6, "position {u} vs {v}");
+        }
+        prop_assert!((b.end.theta_rad - whole.end.theta_rad).abs() < 1e-12);
+        prop_assert!((b.end.psi_rad - whole.end.psi_rad).abs() < 1e-9);
+        prop_assert!((b.energy_wh - whole.energy_wh).abs() < 1e-6, "{} vs {}", b.energy_wh, whole.energy_wh);
+        let sum = a.totals.plus(&b.totals);
+        prop_assert!((sum.consumed_wh - whole.totals.consumed_wh).abs() < 1e-9);
+        prop_assert!((sum.harvested_wh - whole.totals.harvested_wh).abs() < 1e-6);
+        prop_assert!((sum.shadow_s - whole.totals.shadow_s).abs() < 1e-6);
+    }
+
+    /// A random sequence of controls of U with random durations: at every
+    /// boundary E ≤ E_max and E ≥ E_0 − (P_m,max + P_0)·t, P_m,max the motor
+    /// power at the steepest climb allowed (eq. (8) grows with θ over ±θ_max).
+    #[test]
+    fn energy_stays_between_the_no_harvest_bound_and_e_max(
+        controls in proptest::collection::vec((0usize..25, 1.0f64..400.0), 1..12),
+        e0 in 0.5f64..20.0,
+        start_hour in 4u32..22,
+    ) {
+        let m = model(start_hour);
+        let p_max = (0..=2000)
+            .map(|i| -m.theta_max_rad + 2.0 * m.theta_max_rad * i as f64 / 2000.0)
+            .map(|th| motor_power_w(&m.airframe, th, m.negative_thrust))
+            .fold(f64::NEG_INFINITY, f64::max);
+        prop_assert!((p_max - motor_power_w(&m.airframe, m.theta_max_rad, m.negative_thrust)).abs() < 1e-9);
+        let drain_w = p_max + m.static_power_w;
+        let mut s = start(0.0, 0.3, e0, 0.0);
+        for (ci, duration) in controls {
+            let c = m.controls[ci];
+            let mut worst: Option<String> = None;
+            let mut observe = |b: &solar_uav_plan::flight::Boundary| {
+                let lower = e0 - drain_w * b.t_s / 3600.0;
+                if b.energy_wh > m.e_max_wh + 1e-12 || b.energy_wh < lower - 1e-9 {
+                    worst.get_or_insert(format!("E = {} at t = {} (bounds {lower}, {})", b.energy_wh, b.t_s, m.e_max_wh));
+                }
+                false
+            };
+            let e = fly_edge_observed(&m, &HalfLit, &s, &c, duration, f64::NEG_INFINITY, &mut observe);
+            prop_assert!(worst.is_none(), "{}", worst.unwrap());
+            if e.violation.is_some() {
+                break; // the pitch bound: the sequence ends here
+            }
+            s = EdgeStart { state: e.end, energy_wh: e.energy_wh, t_s: e.t_end_s };
+        }
+    }
+}
