@@ -278,7 +278,7 @@ fn scenario_cases() -> Vec<Case> {
         (
             "syntax error",
             e("weight_n = 25.0", "weight_n = = 25.0"),
-            vec!["s.toml:", "weight_n"],
+            vec!["s.toml:", "extra `=`"],
         ),
         (
             "duplicate key",
