@@ -36,7 +36,11 @@ pub struct ScenarioArgs {
 /// `solar-uav scenario`: prints the scenario as annotated TOML.
 pub fn scenario(args: ScenarioArgs) -> Result<(), Failure> {
     let (s, file) = load_scenario(args.scenario.as_ref())?;
-    solar_uav_mission::world::build_world(&s, &file)?;
+    let world = solar_uav_mission::world::build_world(&s, &file)?;
+    if args.scenario.is_some() {
+        // Also what needs the planner's world: every neighbourhood can be entered.
+        solar_uav_mission::planning::prepare(&s, &world, &file)?;
+    }
     crate::write_stdout(&s.to_toml_string());
     Ok(())
 }

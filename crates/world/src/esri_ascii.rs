@@ -145,6 +145,15 @@ pub const MAX_ABS_COORDINATE_M: f64 = 1e7;
 /// Largest |height| of any node [m] (100 km).
 pub const MAX_ABS_HEIGHT_M: f64 = 1e5;
 
+/// A number for a message: scientific notation when very large or very small.
+fn shown(x: f64) -> String {
+    if x.is_finite() && x != 0.0 && !(1e-6..1e15).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// The header of an ESRI ASCII grid, in node terms.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EsriHeader {
@@ -265,7 +274,8 @@ fn read_header<R: BufRead>(tokens: &mut Tokens<R>) -> Result<(EsriHeader, String
     let y0 = if y_is_corner { y_ll + 0.5 * c } else { y_ll };
     if !(MIN_CELL_SIZE_M..=MAX_CELL_SIZE_M).contains(&c) {
         return Err(WorldError::EsriFormat(format!(
-            "header `cellsize` = {c:e}: allowed: from {MIN_CELL_SIZE_M} to {MAX_CELL_SIZE_M} m"
+            "header `cellsize` = {}: allowed: from {MIN_CELL_SIZE_M} to {MAX_CELL_SIZE_M} m",
+            shown(c)
         )));
     }
     let x1 = x0 + (nc - 1) as f64 * c;
@@ -273,7 +283,11 @@ fn read_header<R: BufRead>(tokens: &mut Tokens<R>) -> Result<(EsriHeader, String
     let lim = MAX_ABS_COORDINATE_M;
     if [x0, x1, y0, y1].iter().any(|v| v.is_nan() || v.abs() > lim) {
         return Err(WorldError::EsriFormat(format!(
-            "the grid spans x from {x0} to {x1} m and y from {y0} to {y1} m: allowed: node coordinates within ±{lim} m"
+            "the grid spans x from {} to {} m and y from {} to {} m: allowed: node coordinates within ±{lim} m",
+            shown(x0),
+            shown(x1),
+            shown(y0),
+            shown(y1)
         )));
     }
     Ok((
