@@ -818,3 +818,69 @@ fn every_class_of_bad_validate_input_is_refused_naming_file_and_position() {
         assert_one_line(&o, case);
     }
 }
+
+/// Two sites on the built-in terrain, no clouds, K = 400 (as `cli.rs`'s quick scenario).
+fn quick_scenario(dir: &Path) -> PathBuf {
+    let t = built_in_toml();
+    let cut = t.find("[[sites]]").unwrap();
+    let s = t[..cut]
+        .replace("enabled = true", "enabled = false")
+        .replace("k = 5000", "k = 400")
+        .replace("ceiling_m = 8000.0", "ceiling_m = 9500.0");
+    let f = dir.join("quick.toml");
+    std::fs::write(
+        &f,
+        format!("{s}[[sites]]\nname = \"A\"\nx_m = 16000.0\ny_m = 20000.0\nz_m = 7400.0\n\n[[sites]]\nname = \"B\"\nx_m = 24000.0\ny_m = 20000.0\nz_m = 7400.0\n"),
+    )
+    .unwrap();
+    f
+}
+
+#[test]
+fn a_time_limit_reports_validated_tours_or_no_tour_within_the_limit() {
+    let d = scratch("limit");
+    let f = quick_scenario(&d);
+    // A limit that is not reached changes nothing: the same files as without one.
+    let (free, limited) = (d.join("free"), d.join("limited"));
+    let a = run(&["plan", f.to_str().unwrap(), "--out", free.to_str().unwrap()]);
+    let b = run(&[
+        "plan",
+        f.to_str().unwrap(),
+        "--out",
+        limited.to_str().unwrap(),
+        "--time-limit",
+        "3600",
+    ]);
+    assert_eq!(a.status.code(), Some(0), "{}", stderr(&a));
+    assert_eq!(b.status.code(), Some(0), "{}", stderr(&b));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(limited.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["time_limit"]["seconds"], 3600.0);
+    assert_eq!(summary["time_limit"]["reached"], false);
+    for alg in ["rrt", "rrt_star", "shortened"] {
+        for file in ["controls.csv", "trajectory.csv"] {
+            let p = |o: &Path| std::fs::read(o.join(alg).join(file)).ok();
+            assert_eq!(p(&free), p(&limited), "{alg}/{file}");
+        }
+    }
+    // A limit shorter than the clearance map takes to build: the trees get no time at all.
+    let out = d.join("none");
+    let o = run(&[
+        "plan",
+        "--out",
+        out.to_str().unwrap(),
+        "--time-limit",
+        "0.01",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("no tour within the limit of 0.01 s"),
+        "{}",
+        stderr(&o)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["time_limit"]["reached"], true);
+    assert!(!out.join("rrt").join("controls.csv").exists());
+}

@@ -19,7 +19,7 @@
 //!   `VERTEX_BYTES` allows for each vector's doubling growth.
 //!
 //! Peak = terrain + max(clearance map while built, kept map + shadow + trees).
-//! On the built-in scenario this estimates 481 MiB; its measured peak resident
+//! On the built-in scenario this estimates 461 MiB; its measured peak resident
 //! size is 236 MiB (`/usr/bin/time -v solar-uav plan`), since not every shadow
 //! slice of the 10 h horizon is used (see docs/RELIABILITY.md).
 
