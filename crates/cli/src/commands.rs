@@ -14,7 +14,7 @@ use solar_uav_mission::atomic::write_atomically;
 const BUILT_IN: &str = "<built-in>";
 
 /// Loads and validates the scenario at `path`, or the built-in one.
-fn load_scenario(path: Option<&PathBuf>) -> Result<(Scenario, String), Failure> {
+pub(crate) fn load_scenario(path: Option<&PathBuf>) -> Result<(Scenario, String), Failure> {
     match path {
         None => Ok((Scenario::paper(), BUILT_IN.to_string())),
         Some(p) => {
@@ -189,6 +189,9 @@ pub struct PlanArgs {
     /// With --min-initial-energy: the tour must be complete within this many hours.
     #[arg(long = "deadline-h", requires = "min_initial_energy")]
     pub deadline_h: Option<f64>,
+    /// Skip the plots (DIR/*.png, *.svg) and DIR/report.html.
+    #[arg(long = "no-report")]
+    pub no_report: bool,
 }
 
 /// Resolution of `--min-initial-energy` [Wh].
@@ -290,6 +293,7 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     let runs = problem.run_all();
     let setup = planning.validation_setup(&s, &world);
     let mut verdicts = Vec::new();
+    let mut tour_rows = Vec::new();
     let mut any_feasible = false;
     for (name, run) in ALGORITHMS
         .iter()
@@ -333,6 +337,7 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
                     solar_uav_mission::outputs::write_trajectory_csv(w, &rows, &clearance)
                 })
                 .map_err(Failure::io)?;
+                tour_rows.push((*name, rows));
             }
             solar_uav_plan::planner::Outcome::Infeasible {
                 failed_leg,
@@ -375,6 +380,11 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     })
     .map_err(Failure::io)?;
     print_table3(&summary);
+    if !args.no_report {
+        crate::report::write_plan_report(
+            &args.out, &s, &world, &planning, &summary, &tour_rows, &verdicts,
+        )?;
+    }
     eprintln!("wrote {}", args.out.display());
     if any_feasible {
         Ok(())

@@ -4,6 +4,8 @@
 //! or invalid tour), 2 bad input (a message naming file, field and value).
 
 mod commands;
+mod report;
+mod sweep;
 
 use std::process::ExitCode;
 
@@ -29,6 +31,8 @@ enum Command {
     Plan(commands::PlanArgs),
     /// Re-simulate a planned tour independently and check constraints (10a)-(10e).
     Validate(commands::ValidateArgs),
+    /// Sweeps of section 5: `sweep k` (Figure 12) and `sweep start-time` (Figure 13).
+    Sweep(sweep::SweepArgs),
 }
 
 /// Writes to standard output; a closed pipe (`solar-uav scenario | head`)
@@ -93,6 +97,7 @@ fn main() -> ExitCode {
         Command::Terrain(a) => commands::terrain(a),
         Command::Plan(a) => commands::plan(a),
         Command::Validate(a) => commands::validate(a),
+        Command::Sweep(a) => sweep::sweep(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,322 @@
+//! `report.html`: one self-contained page (no network, no other file) with
+//! the run's Table 3, the validation verdict of each tour, an interactive 3D
+//! view of the terrain and the trajectories (plotly.js, gl3d bundle, inlined),
+//! the plots (PNG, inlined as data URIs) and the scenario.
+//!
+//! For tests and tools, the page marks itself on its `<html>` element:
+//! `data-js-errors` collects every JavaScript error, `data-view3d="drawn"`
+//! once the 3D view is drawn, and `data-view3d-rect="x,y,w,h"` (CSS pixels,
+//! page coordinates) says where it is. Table 3's cells carry `data-alg` and
+//! `data-key` (the keys of `summary.json`'s `algorithms.<name>`).
+
+use std::fmt::Write as _;
+
+use crate::plots::{algorithm_colour, algorithm_label, MissionData};
+
+/// plotly.js, gl3d partial bundle, minified: npm package
+/// `plotly.js-gl3d-dist-min` 4.1.1, MIT licence (`vendor/plotly/LICENSE`).
+pub static PLOTLY_GL3D: &str = include_str!("../vendor/plotly/plotly-gl3d.min.js");
+
+/// Version of the inlined plotly.js bundle.
+pub const PLOTLY_VERSION: &str = "4.1.1";
+
+/// The verdict of one tour.
+pub struct TourVerdict {
+    /// Algorithm name.
+    pub name: String,
+    /// `Some(true)` accepted by the independent validator, `Some(false)` rejected, `None` no tour.
+    pub verdict: Option<bool>,
+}
+
+/// What the page shows.
+pub struct ReportPage<'a> {
+    /// The scenario as TOML.
+    pub scenario_toml: String,
+    /// `summary.json`.
+    pub summary: &'a serde_json::Value,
+    /// Verdicts, in the order rrt, rrt_star, shortened.
+    pub verdicts: &'a [TourVerdict],
+    /// Terrain, sites and trajectories (for the 3D view).
+    pub data: &'a MissionData<'a>,
+    /// Figures: caption and PNG bytes.
+    pub images: Vec<(&'a str, Vec<u8>)>,
+}
+
+/// Standard base64 (RFC 4648, with padding).
+pub fn base64(bytes: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for c in bytes.chunks(3) {
+        let b = [c[0], *c.get(1).unwrap_or(&0), *c.get(2).unwrap_or(&0)];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        out.push(A[(n >> 18) as usize & 63] as char);
+        out.push(A[(n >> 12) as usize & 63] as char);
+        out.push(if c.len() > 1 {
+            A[(n >> 6) as usize & 63] as char
+        } else {
+            '='
+        });
+        out.push(if c.len() > 2 {
+            A[n as usize & 63] as char
+        } else {
+            '='
+        });
+    }
+    out
+}
+
+/// Escapes text for HTML.
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Table 3's rows: label, key of `summary.json`, scale, decimals (as `solar-uav plan` prints them).
+pub const TABLE3_ROWS: [(&str, &str, f64, usize); 6] = [
+    ("Completion time [h]", "completion_time_h", 1.0, 2),
+    ("Residual energy [Wh]", "residual_energy_wh", 1.0, 1),
+    ("Energy consumption [Wh]", "energy_consumed_wh", 1.0, 1),
+    ("Energy harvesting [Wh]", "energy_harvested_wh", 1.0, 1),
+    ("In-shadow ratio [%]", "in_shadow_ratio", 100.0, 1),
+    ("Planning time [s]", "planning_time_s", 1.0, 2),
+];
+
+/// A cell of Table 3, formatted as on screen (`—` without a value).
+pub fn table3_cell(
+    summary: &serde_json::Value,
+    alg: &str,
+    key: &str,
+    scale: f64,
+    decimals: usize,
+) -> String {
+    let a = &summary["algorithms"][alg];
+    match a[key].as_f64() {
+        Some(v) if a["feasible"].as_bool() == Some(true) || key == "planning_time_s" => {
+            format!("{:.*}", decimals, v * scale)
+        }
+        _ => "—".to_string(),
+    }
+}
+
+fn json_numbers(v: impl Iterator<Item = f64>, decimals: usize) -> String {
+    let mut s = String::from("[");
+    for (i, x) in v.enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        if x.is_finite() {
+            let _ = write!(s, "{x:.decimals$}");
+        } else {
+            s.push_str("null");
+        }
+    }
+    s.push(']');
+    s
+}
+
+/// Largest side of the terrain grid in the 3D view [nodes].
+pub const VIEW3D_GRID: usize = 160;
+/// Trajectory sample step in the 3D view [samples, i.e. s].
+pub const VIEW3D_STEP: usize = 10;
+
+/// The plotly traces and layout of the 3D view, as a JavaScript object literal.
+fn view3d_json(d: &MissionData) -> String {
+    let t = d.terrain;
+    let step = t.ncols().max(t.nrows()).div_ceil(VIEW3D_GRID).max(1);
+    let cols: Vec<usize> = (0..t.ncols()).step_by(step).collect();
+    let rows: Vec<usize> = (0..t.nrows()).step_by(step).collect();
+    let xs = json_numbers(cols.iter().map(|&c| t.node_x_m(c) / 1000.0), 3);
+    let ys = json_numbers(rows.iter().map(|&r| t.node_y_m(r) / 1000.0), 3);
+    let mut zs = String::from("[");
+    for (k, &r) in rows.iter().enumerate() {
+        if k > 0 {
+            zs.push(',');
+        }
+        zs.push_str(&json_numbers(
+            cols.iter().map(|&c| t.node_height_m(c, r)),
+            0,
+        ));
+    }
+    zs.push(']');
+    let mut traces = format!(
+        "{{type:'surface',name:'terrain',x:{xs},y:{ys},z:{zs},colorscale:[[0,'rgb(70,130,70)'],[0.3,'rgb(165,175,95)'],[0.6,'rgb(160,120,80)'],[0.85,'rgb(200,190,180)'],[1,'rgb(255,255,255)']],showscale:true,colorbar:{{title:{{text:'height [m]'}},len:0.6}},hovertemplate:'x %{{x:.2f}} km<br>y %{{y:.2f}} km<br>%{{z:.0f}} m<extra>terrain</extra>'}}"
+    );
+    for tr in &d.traces {
+        let idx: Vec<usize> = (0..tr.t_h.len())
+            .step_by(VIEW3D_STEP)
+            .chain(tr.t_h.len().checked_sub(1))
+            .collect();
+        let c = algorithm_colour(&tr.name);
+        let _ = write!(
+            traces,
+            ",{{type:'scatter3d',mode:'lines',name:'{}',x:{},y:{},z:{},line:{{color:'rgb({},{},{})',width:5}},hovertemplate:'%{{z:.0f}} m<extra>{}</extra>'}}",
+            algorithm_label(&tr.name),
+            json_numbers(idx.iter().map(|&i| tr.x_m[i] / 1000.0), 3),
+            json_numbers(idx.iter().map(|&i| tr.y_m[i] / 1000.0), 3),
+            json_numbers(idx.iter().map(|&i| tr.z_m[i]), 1),
+            c.0,
+            c.1,
+            c.2,
+            tr.name
+        );
+    }
+    let names: Vec<String> = d
+        .sites
+        .iter()
+        .enumerate()
+        .map(|(i, (n, _))| format!("'{} {}'", i + 1, n.replace(['\\', '\''], "")))
+        .collect();
+    let _ = write!(
+        traces,
+        ",{{type:'scatter3d',mode:'markers+text',name:'sites',x:{},y:{},z:{},text:[{}],marker:{{size:5,color:'black'}},textposition:'top center'}}",
+        json_numbers(d.sites.iter().map(|s| s.1[0] / 1000.0), 3),
+        json_numbers(d.sites.iter().map(|s| s.1[1] / 1000.0), 3),
+        json_numbers(d.sites.iter().map(|s| s.1[2]), 1),
+        names.join(",")
+    );
+    let _ = write!(
+        traces,
+        ",{{type:'scatter3d',mode:'markers+text',name:'depot',x:[{:.3}],y:[{:.3}],z:[{:.1}],text:['depot'],marker:{{size:6,color:'black',symbol:'diamond'}},textposition:'top center'}}",
+        d.depot_m[0] / 1000.0,
+        d.depot_m[1] / 1000.0,
+        d.depot_m[2]
+    );
+    let (x0, x1, y0, y1) = t.extent_m();
+    let aspect_x = (x1 - x0) / (y1 - y0).max(1.0);
+    format!(
+        "{{traces:[{traces}],layout:{{margin:{{l:0,r:0,t:30,b:0}},paper_bgcolor:'white',legend:{{x:0,y:1}},scene:{{aspectmode:'manual',aspectratio:{{x:{aspect_x:.3},y:1,z:0.35}},xaxis:{{title:{{text:'x [km east]'}}}},yaxis:{{title:{{text:'y [km north]'}}}},zaxis:{{title:{{text:'altitude [m]'}}}},camera:{{eye:{{x:-0.9,y:-1.5,z:0.9}}}}}}}}}}"
+    )
+}
+
+const STYLE: &str = "body{font-family:'DejaVu Sans',Arial,sans-serif;margin:20px auto;max-width:1200px;color:#222}\
+table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #bbb;padding:4px 10px}td{text-align:right}\
+th{background:#f2f2f2}td.label{text-align:left}#view3d{width:1150px;height:700px;border:1px solid #ccc}\
+img{max-width:100%;border:1px solid #ddd}pre{background:#f7f7f7;padding:10px;overflow:auto;font-size:12px}\
+.ok{color:#176b17;font-weight:bold}.bad{color:#b00;font-weight:bold}.none{color:#777}";
+
+/// The whole page.
+pub fn report_html(p: &ReportPage) -> String {
+    let s = p.summary;
+    let mut h = String::with_capacity(PLOTLY_GL3D.len() + 2_000_000);
+    h.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>solar-uav mission report</title>\n");
+    let _ = writeln!(h, "<style>{STYLE}</style>");
+    // Error capture first, so that an error anywhere later is recorded.
+    h.push_str("<script>window.__reportErrors=[];function __reportError(m){window.__reportErrors.push(String(m));document.documentElement.setAttribute('data-js-errors',window.__reportErrors.join(' | '));}\nwindow.addEventListener('error',function(e){__reportError(e.message||e);});window.addEventListener('unhandledrejection',function(e){__reportError(e.reason);});</script>\n</head>\n<body>\n");
+    let start = s["initial_state"]["start_time"].as_str().unwrap_or("");
+    let _ = write!(
+        h,
+        "<h1>Mission report</h1>\n<p>Start {}; {} sites; seed {}, K = {}. Generated by <code>solar-uav plan</code>.</p>\n",
+        escape(start),
+        p.data.sites.len(),
+        s["scenario"]["planner"]["seed"],
+        s["scenario"]["planner"]["k"]
+    );
+    h.push_str("<h2>Table 3</h2>\n<table id=\"table3\">\n<tr><th></th>");
+    for name in ["rrt", "rrt_star", "shortened"] {
+        let _ = write!(h, "<th>{}</th>", escape(algorithm_label(name)));
+    }
+    h.push_str("</tr>\n");
+    for (label, key, scale, dec) in TABLE3_ROWS {
+        let _ = write!(h, "<tr><td class=\"label\">{}</td>", escape(label));
+        for name in ["rrt", "rrt_star", "shortened"] {
+            let _ = write!(
+                h,
+                "<td data-alg=\"{name}\" data-key=\"{key}\">{}</td>",
+                table3_cell(s, name, key, scale, dec)
+            );
+        }
+        h.push_str("</tr>\n");
+    }
+    let lb = s["algorithms"]["rrt"]["lower_bound_h"]
+        .as_f64()
+        .unwrap_or(f64::NAN);
+    let _ = write!(
+        h,
+        "<tr><td class=\"label\">Lower bound [h] (proven, this visiting order)</td><td colspan=\"3\" data-key=\"lower_bound_h\">{lb:.2}</td></tr>\n</table>\n"
+    );
+    h.push_str("<h2>Validation</h2>\n<p>Each tour is re-simulated independently (RK4, the sun at every step, ray-marched shadow, brute-force clearance) and checked against (10a)–(10e) before it is reported.</p>\n<ul id=\"verdicts\">\n");
+    for v in p.verdicts {
+        let (class, text) = match v.verdict {
+            Some(true) => ("ok", "valid: passes the independent check"),
+            Some(false) => ("bad", "rejected by the independent check (not reported)"),
+            None => ("none", "no tour found"),
+        };
+        let _ = writeln!(
+            h,
+            "<li data-alg=\"{}\">{}: <span class=\"{class}\">{text}</span></li>",
+            escape(&v.name),
+            escape(algorithm_label(&v.name))
+        );
+    }
+    h.push_str("</ul>\n<h2>3D view</h2>\n<p>Drag to rotate, scroll to zoom; click a legend entry to hide it. Heights are exaggerated.</p>\n<div id=\"view3d\"></div>\n");
+    for (caption, png) in &p.images {
+        let _ = write!(
+            h,
+            "<h2>{}</h2>\n<img alt=\"{}\" src=\"data:image/png;base64,{}\">\n",
+            escape(caption),
+            escape(caption),
+            base64(png)
+        );
+    }
+    let _ = write!(
+        h,
+        "<h2>Scenario</h2>\n<pre id=\"scenario\">{}</pre>\n",
+        escape(&p.scenario_toml)
+    );
+    let _ = writeln!(
+        h,
+        "<p>3D view: plotly.js {PLOTLY_VERSION} (gl3d bundle, MIT licence), inlined.</p>"
+    );
+    h.push_str("<script>");
+    h.push_str(PLOTLY_GL3D);
+    h.push_str("</script>\n<script>\n(function(){\ntry{\nvar v=");
+    h.push_str(&view3d_json(p.data));
+    h.push_str(";\nvar el=document.getElementById('view3d');\nPlotly.newPlot(el,v.traces,v.layout,{displaylogo:false,responsive:false}).then(function(){\nvar r=el.getBoundingClientRect();\nvar d=document.documentElement;\nd.setAttribute('data-view3d-rect',[r.left+window.scrollX,r.top+window.scrollY,r.width,r.height].map(Math.round).join(','));\nd.setAttribute('data-view3d-canvas',el.querySelector('canvas')?'yes':'no');\nd.setAttribute('data-view3d','drawn');\n}).catch(function(e){__reportError(e);});\n}catch(e){__reportError(e);}\n})();\n</script>\n</body>\n</html>\n");
+    h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_matches_rfc4648_examples() {
+        // RFC 4648, section 10.
+        for (i, o) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(i.as_bytes()), o);
+        }
+    }
+
+    #[test]
+    fn the_bundle_cannot_end_its_script_element_early() {
+        assert!(!PLOTLY_GL3D.contains("</script"));
+        assert!(PLOTLY_GL3D.contains(PLOTLY_VERSION));
+    }
+
+    #[test]
+    fn table_cells_follow_the_feasibility() {
+        let s = serde_json::json!({"algorithms": {
+            "rrt": {"feasible": true, "completion_time_h": 2.346, "planning_time_s": 1.0},
+            "rrt_star": {"feasible": false, "completion_time_h": null, "planning_time_s": 1.234},
+        }});
+        assert_eq!(table3_cell(&s, "rrt", "completion_time_h", 1.0, 2), "2.35");
+        assert_eq!(
+            table3_cell(&s, "rrt_star", "completion_time_h", 1.0, 2),
+            "—"
+        );
+        assert_eq!(
+            table3_cell(&s, "rrt_star", "planning_time_s", 1.0, 2),
+            "1.23"
+        );
+    }
+}

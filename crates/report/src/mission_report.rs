@@ -1,0 +1,133 @@
+//! The mission report of `solar-uav plan`: the plots of Figures 10 and 11
+//! (`mission_map`, `altitude_profile`, `power_energy`, each `.png` and `.svg`)
+//! and `report.html`, one self-contained page that works offline.
+
+use std::path::{Path, PathBuf};
+
+use solar_uav_mission::planning::Planning;
+use solar_uav_mission::world::World;
+use solar_uav_mission::Scenario;
+use solar_uav_plan::flight::SubstepPowers;
+use solar_uav_plan::tour::Sample;
+
+use crate::error::ReportError;
+use crate::html::{report_html, ReportPage, TourVerdict};
+use crate::plots::{write_figure, AltitudeProfile, MissionData, MissionMap, PowerEnergy, Trace};
+
+/// One algorithm's tour as `solar-uav plan` reported it.
+pub struct TourInput<'a> {
+    /// `rrt`, `rrt_star` or `shortened`.
+    pub name: &'a str,
+    /// The trajectory samples (`trajectory.csv`'s rows) when the tour is reported.
+    pub rows: Option<&'a [(Sample, SubstepPowers)]>,
+    /// The independent validator's verdict: `Some(true)` accepted,
+    /// `Some(false)` rejected, `None` no tour.
+    pub verdict: Option<bool>,
+}
+
+/// The trace of a tour for the plots: every sample, with the terrain under it.
+pub fn trace_of(
+    name: &str,
+    rows: &[(Sample, SubstepPowers)],
+    world: &World,
+    static_power_w: f64,
+) -> Trace {
+    let mut t = Trace {
+        name: name.to_string(),
+        ..Trace::default()
+    };
+    for (s, p) in rows {
+        let st = &s.state;
+        t.t_h.push(s.t_s / 3600.0);
+        t.x_m.push(st.x_m);
+        t.y_m.push(st.y_m);
+        t.z_m.push(st.z_m);
+        t.ground_m.push(
+            world
+                .terrain
+                .height_at_m(st.x_m, st.y_m)
+                .unwrap_or(f64::NAN),
+        );
+        t.energy_wh.push(s.energy_wh);
+        t.consumed_w.push(p.motor_w + static_power_w);
+        t.solar_w.push(p.solar_w);
+    }
+    t
+}
+
+/// Writes the plots and `report.html` of a plan into `out_dir`; returns the files written.
+pub fn write_plan_report(
+    out_dir: &Path,
+    scenario: &Scenario,
+    world: &World,
+    planning: &Planning,
+    summary: &serde_json::Value,
+    tours: &[TourInput],
+) -> Result<Vec<PathBuf>, ReportError> {
+    let traces: Vec<Trace> = tours
+        .iter()
+        .filter_map(|t| {
+            t.rows
+                .map(|r| trace_of(t.name, r, world, planning.model.static_power_w))
+        })
+        .collect();
+    let terrain = &world.terrain;
+    let shadow = &planning.env.shadow;
+    let lit = |x: f64, y: f64| match terrain.height_at_m(x, y) {
+        // The surface is lit when the lowest lit altitude there is not above it (1 m tolerance).
+        Some(h) => shadow.is_lit(x, y, h + 1.0, 0.0),
+        None => true,
+    };
+    let data = MissionData {
+        terrain,
+        surface_lit_at_start: &lit,
+        start_label: planning.start.format("%Y-%m-%d %H:%M").to_string(),
+        clouds_m: scenario
+            .clouds
+            .enabled
+            .then_some((scenario.clouds.z_low_m, scenario.clouds.z_up_m)),
+        depot_m: [
+            scenario.mission.depot.x_m,
+            scenario.mission.depot.y_m,
+            scenario.mission.depot.z_m,
+        ],
+        sites: planning
+            .ordered_sites
+            .iter()
+            .map(|s| (s.name.clone(), s.position_m))
+            .collect(),
+        neighbourhood_radius_m: scenario.neighbourhood.radius_m,
+        traces,
+    };
+    let mut files = Vec::new();
+    let (f, map_png) = write_figure(out_dir, "mission_map", &MissionMap(&data))?;
+    files.extend(f);
+    let (f, profile_png) = write_figure(out_dir, "altitude_profile", &AltitudeProfile(&data))?;
+    files.extend(f);
+    let (f, power_png) = write_figure(out_dir, "power_energy", &PowerEnergy(&data))?;
+    files.extend(f);
+    let verdicts: Vec<TourVerdict> = tours
+        .iter()
+        .map(|t| TourVerdict {
+            name: t.name.to_string(),
+            verdict: t.verdict,
+        })
+        .collect();
+    let page = ReportPage {
+        scenario_toml: scenario.to_toml_string(),
+        summary,
+        verdicts: &verdicts,
+        data: &data,
+        images: vec![
+            ("Mission map (Figure 10, top view)", map_png),
+            ("Altitude profile (Figure 10, side view)", profile_png),
+            ("Power and energy (Figure 11)", power_png),
+        ],
+    };
+    let html = report_html(&page);
+    let path = out_dir.join("report.html");
+    solar_uav_mission::atomic::write_atomically(&path, |w| w.write_all(html.as_bytes()))
+        .map_err(ReportError::Write)?;
+    files.push(path);
+    Ok(files)
+}

@@ -1,0 +1,1168 @@
+//! The plots, as PNG and SVG, drawn with plotters and the bundled font:
+//! the mission map and the altitude profile (Figure 10), power and energy
+//! (Figure 11), and the sweeps (Figures 12 and 13).
+//!
+//! Every figure is drawn twice by the same code (a [`Figure`]), on a bitmap
+//! (encoded as PNG) and on an SVG string; both are written atomically. SVG
+//! text names the font family `sans-serif` (the viewer's font); the PNG uses
+//! the bundled DejaVu Sans. Raster layers (the hillshade) are embedded in the
+//! SVG as a PNG image.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use solar_uav_world::height_field::HeightField;
+
+use crate::error::ReportError;
+use crate::font::{ensure_registered, FAMILY};
+use crate::sweep::{hhmm, KPoint, StartPoint};
+
+/// Colours of the three algorithms (rrt, rrt_star, shortened): blue, yellow,
+/// black — distinct on the terrain's greens and browns and nested legibly
+/// where the tours coincide (see [`algorithm_width`]).
+pub const ALGORITHM_COLOURS: [RGBColor; 3] = [
+    RGBColor(20, 90, 255),
+    RGBColor(245, 180, 0),
+    RGBColor(0, 0, 0),
+];
+
+/// Display label of an algorithm name.
+pub fn algorithm_label(name: &str) -> &'static str {
+    match name {
+        "rrt" => "Algorithm 1 (RRT)",
+        "rrt_star" => "Algorithm 2 (energy RRT*)",
+        "shortened" => "Algorithm 3 (shortened)",
+        _ => "?",
+    }
+}
+
+/// Colour of an algorithm name.
+pub fn algorithm_colour(name: &str) -> RGBColor {
+    match name {
+        "rrt" => ALGORITHM_COLOURS[0],
+        "rrt_star" => ALGORITHM_COLOURS[1],
+        _ => ALGORITHM_COLOURS[2],
+    }
+}
+
+/// A figure drawn the same way on any plotters backend.
+pub trait Figure {
+    /// Size [px].
+    fn size(&self) -> (u32, u32);
+    /// Draws on `root` (already filled white).
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+fn err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+/// Renders `fig` to PNG bytes.
+pub fn render_png<F: Figure>(fig: &F) -> Result<Vec<u8>, String> {
+    ensure_registered();
+    let (w, h) = fig.size();
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        fig.draw(&root)?;
+        root.present().map_err(err)?;
+    }
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut wr = enc.write_header().map_err(err)?;
+        wr.write_image_data(&buf).map_err(err)?;
+    }
+    Ok(out)
+}
+
+/// Renders `fig` to an SVG document.
+pub fn render_svg<F: Figure>(fig: &F) -> Result<String, String> {
+    ensure_registered();
+    let (w, h) = fig.size();
+    let mut s = String::new();
+    {
+        let root = SVGBackend::with_string(&mut s, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        fig.draw(&root)?;
+        root.present().map_err(err)?;
+    }
+    Ok(s)
+}
+
+/// Writes `DIR/STEM.png` and `DIR/STEM.svg`; returns the paths and the PNG bytes.
+pub fn write_figure<F: Figure>(
+    dir: &Path,
+    stem: &str,
+    fig: &F,
+) -> Result<(Vec<PathBuf>, Vec<u8>), ReportError> {
+    let png_path = dir.join(format!("{stem}.png"));
+    let svg_path = dir.join(format!("{stem}.svg"));
+    let plot_err = |p: &Path, message: String| ReportError::Plot {
+        path: p.display().to_string(),
+        message,
+    };
+    let png = render_png(fig).map_err(|m| plot_err(&png_path, m))?;
+    let svg = render_svg(fig).map_err(|m| plot_err(&svg_path, m))?;
+    solar_uav_mission::atomic::write_atomically(&png_path, |w| w.write_all(&png))
+        .map_err(ReportError::Write)?;
+    solar_uav_mission::atomic::write_atomically(&svg_path, |w| w.write_all(svg.as_bytes()))
+        .map_err(ReportError::Write)?;
+    Ok((vec![png_path, svg_path], png))
+}
+
+/// One trajectory for the plots: samples at every second (or decimated).
+#[derive(Debug, Clone, Default)]
+pub struct Trace {
+    /// Algorithm name (`rrt`, `rrt_star`, `shortened`).
+    pub name: String,
+    /// Time since the start [h].
+    pub t_h: Vec<f64>,
+    /// East [m].
+    pub x_m: Vec<f64>,
+    /// North [m].
+    pub y_m: Vec<f64>,
+    /// Altitude [m].
+    pub z_m: Vec<f64>,
+    /// Terrain height under the UAV [m] (NaN outside the terrain).
+    pub ground_m: Vec<f64>,
+    /// Residual energy [Wh].
+    pub energy_wh: Vec<f64>,
+    /// Consumption power P_m + P_0 [W].
+    pub consumed_w: Vec<f64>,
+    /// Harvesting power [W] (0 in the shadow).
+    pub solar_w: Vec<f64>,
+}
+
+/// What the mission figures show.
+pub struct MissionData<'a> {
+    /// The terrain.
+    pub terrain: &'a HeightField,
+    /// Whether the terrain surface at (x, y) [m] is lit at the start.
+    pub surface_lit_at_start: &'a (dyn Fn(f64, f64) -> bool + Sync),
+    /// Local start time, for labels (`2021-01-01 13:00`).
+    pub start_label: String,
+    /// Cloud layer (Z_low, Z_up) [m], if clouds are on.
+    pub clouds_m: Option<(f64, f64)>,
+    /// Depot [m].
+    pub depot_m: [f64; 3],
+    /// Sites in visiting order: name and position [m].
+    pub sites: Vec<(String, [f64; 3])>,
+    /// Horizontal radius of the neighbourhoods [m].
+    pub neighbourhood_radius_m: f64,
+    /// The tours (feasible ones only).
+    pub traces: Vec<Trace>,
+}
+
+fn lerp(a: (f64, f64, f64), b: (f64, f64, f64), t: f64) -> (f64, f64, f64) {
+    (
+        a.0 + (b.0 - a.0) * t,
+        a.1 + (b.1 - a.1) * t,
+        a.2 + (b.2 - a.2) * t,
+    )
+}
+
+/// Hypsometric tint for a height fraction in [0, 1]: green, olive, brown, grey, white.
+pub fn terrain_colour(f: f64) -> (f64, f64, f64) {
+    const STOPS: [(f64, (f64, f64, f64)); 5] = [
+        (0.0, (70.0, 130.0, 70.0)),
+        (0.3, (165.0, 175.0, 95.0)),
+        (0.6, (160.0, 120.0, 80.0)),
+        (0.85, (200.0, 190.0, 180.0)),
+        (1.0, (255.0, 255.0, 255.0)),
+    ];
+    let f = f.clamp(0.0, 1.0);
+    for w in STOPS.windows(2) {
+        if f <= w[1].0 {
+            return lerp(w[0].1, w[1].1, (f - w[0].0) / (w[1].0 - w[0].0));
+        }
+    }
+    STOPS[4].1
+}
+
+/// Spacing of the thin terrain contours on the map [m].
+pub const CONTOUR_STEP_M: f64 = 250.0;
+
+/// The raster of the mission map: hillshade (sun from the north-west at 45°)
+/// over a hypsometric tint, the terrain shadow at the start darkened blue,
+/// contours every [`CONTOUR_STEP_M`] and the cloud-top contour in cyan.
+/// `w × h` pixels covering `extent` (x0, x1, y0, y1) [m], RGB rows from the north.
+pub fn map_raster(d: &MissionData, extent: (f64, f64, f64, f64), w: u32, h: u32) -> Vec<u8> {
+    let (x0, x1, y0, y1) = extent;
+    let t = d.terrain;
+    let (hmin, hmax) = (t.min_height_m(), t.max_height_m());
+    let span = (hmax - hmin).max(1.0);
+    let (w, h) = (w as usize, h as usize);
+    let px = (x1 - x0) / w as f64;
+    let py = (y1 - y0) / h as f64;
+    let mut height = vec![f64::NAN; w * h];
+    for j in 0..h {
+        let y = y1 - (j as f64 + 0.5) * py;
+        for i in 0..w {
+            let x = x0 + (i as f64 + 0.5) * px;
+            height[j * w + i] = t.height_at_m(x, y).unwrap_or(f64::NAN);
+        }
+    }
+    let at = |i: usize, j: usize| height[j.min(h - 1) * w + i.min(w - 1)];
+    // Sun for the hillshade: azimuth 315° (north-west), elevation 45°.
+    let (az, el) = (315f64.to_radians(), 45f64.to_radians());
+    let sun = (az.sin() * el.cos(), az.cos() * el.cos(), el.sin());
+    let mut out = vec![255u8; w * h * 3];
+    for j in 0..h {
+        let y = y1 - (j as f64 + 0.5) * py;
+        for i in 0..w {
+            let z = at(i, j);
+            if !z.is_finite() {
+                continue;
+            }
+            let x = x0 + (i as f64 + 0.5) * px;
+            let dzdx = (at(i + 1, j) - at(i.saturating_sub(1), j)) / (2.0 * px);
+            let dzdy = (at(i, j.saturating_sub(1)) - at(i, j + 1)) / (2.0 * py);
+            let (nx, ny, nz) = (-dzdx, -dzdy, 1.0);
+            let n = (nx * nx + ny * ny + nz * nz).sqrt();
+            let shade = ((nx * sun.0 + ny * sun.1 + nz * sun.2) / n).max(0.0);
+            let (mut r, mut g, mut b) = terrain_colour((z - hmin) / span);
+            let k = 0.35 + 0.75 * shade;
+            r *= k;
+            g *= k;
+            b *= k;
+            if !(d.surface_lit_at_start)(x, y) {
+                (r, g, b) = lerp((r, g, b), (25.0, 25.0, 90.0), 0.6);
+            }
+            let band = |v: f64| (v / CONTOUR_STEP_M).floor();
+            let zr = at(i + 1, j);
+            let zd = at(i, j + 1);
+            if (zr.is_finite() && band(zr) != band(z)) || (zd.is_finite() && band(zd) != band(z)) {
+                (r, g, b) = lerp((r, g, b), (40.0, 30.0, 20.0), 0.35);
+            }
+            if let Some((_, top)) = d.clouds_m {
+                let above = |v: f64| v >= top;
+                let mut edge = false;
+                for (di, dj) in [(1usize, 0usize), (0, 1), (2, 0), (0, 2)] {
+                    let v = at(i + di, j + dj);
+                    if v.is_finite() && above(v) != above(z) {
+                        edge = true;
+                    }
+                }
+                if edge {
+                    (r, g, b) = (0.0, 230.0, 255.0);
+                }
+            }
+            let o = (j * w + i) * 3;
+            out[o] = r.clamp(0.0, 255.0) as u8;
+            out[o + 1] = g.clamp(0.0, 255.0) as u8;
+            out[o + 2] = b.clamp(0.0, 255.0) as u8;
+        }
+    }
+    out
+}
+
+fn circle_km(c: [f64; 3], r_m: f64) -> Vec<(f64, f64)> {
+    (0..=72)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 72.0;
+            (
+                (c[0] + r_m * a.cos()) / 1000.0,
+                (c[1] + r_m * a.sin()) / 1000.0,
+            )
+        })
+        .collect()
+}
+
+fn font(size: f64) -> TextStyle<'static> {
+    (FAMILY, size).into_font().into()
+}
+
+/// A symbol of a figure's own legend.
+#[derive(Debug, Clone, Copy)]
+pub enum Symbol {
+    /// A line of this colour and width.
+    Line(RGBColor, u32),
+    /// A filled box.
+    Band(RGBColor),
+    /// A filled dot.
+    Dot(RGBColor),
+    /// A ring.
+    Ring(RGBColor),
+    /// A filled triangle.
+    Triangle(RGBColor),
+    /// A cross.
+    Cross(RGBColor),
+}
+
+/// Draws a legend as a grid of `columns` entries per row on `area` (outside
+/// the plots, so that it never hides data).
+pub fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, Symbol)],
+    columns: usize,
+) -> Result<(), String> {
+    let (w, _) = area.dim_in_pixel();
+    let cw = (w as i32 - 20) / columns.max(1) as i32;
+    for (k, (label, sym)) in entries.iter().enumerate() {
+        let x = 10 + (k % columns) as i32 * cw;
+        let y = 6 + (k / columns) as i32 * 20;
+        let (xm, ym) = (x + 13, y + 8);
+        match *sym {
+            Symbol::Line(c, width) => area
+                .draw(&PathElement::new(
+                    vec![(x, ym), (x + 26, ym)],
+                    c.stroke_width(width.max(1) + 1),
+                ))
+                .map_err(err)?,
+            Symbol::Band(c) => area
+                .draw(&Rectangle::new([(x, y + 2), (x + 26, y + 14)], c.filled()))
+                .map_err(err)?,
+            Symbol::Dot(c) => area
+                .draw(&Circle::new((xm, ym), 5, c.filled()))
+                .map_err(err)?,
+            Symbol::Ring(c) => area
+                .draw(&Circle::new((xm, ym), 6, c.stroke_width(2)))
+                .map_err(err)?,
+            Symbol::Triangle(c) => area
+                .draw(&TriangleMarker::new((xm, ym), 7, c.filled()))
+                .map_err(err)?,
+            Symbol::Cross(c) => area
+                .draw(&Cross::new((xm, ym), 5, c.stroke_width(2)))
+                .map_err(err)?,
+        }
+        area.draw(&Text::new(label.clone(), (x + 34, y), font(13.0)))
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Line width of an algorithm's trace: Algorithm 3 widest and drawn first,
+/// Algorithm 1 thinnest and drawn last, so that where tours coincide all
+/// three stay visible as nested stripes.
+pub fn algorithm_width(name: &str) -> u32 {
+    match name {
+        "rrt" => 2,
+        "rrt_star" => 4,
+        _ => 7,
+    }
+}
+
+/// The traces in drawing order: Algorithm 3, then 2, then 1.
+fn drawing_order(traces: &[Trace]) -> Vec<&Trace> {
+    let mut v: Vec<&Trace> = traces.iter().collect();
+    v.sort_by_key(|t| std::cmp::Reverse(algorithm_width(&t.name)));
+    v
+}
+
+fn trace_legend(traces: &[Trace]) -> Vec<(String, Symbol)> {
+    traces
+        .iter()
+        .map(|t| {
+            (
+                algorithm_label(&t.name).to_string(),
+                Symbol::Line(algorithm_colour(&t.name), algorithm_width(&t.name).min(4)),
+            )
+        })
+        .collect()
+}
+
+/// Figure 10, top view: the mission map.
+pub struct MissionMap<'a>(pub &'a MissionData<'a>);
+
+const MAP_PLOT_W: u32 = 900;
+const MAP_LEFT: u32 = 70;
+const MAP_RIGHT: u32 = 150;
+const MAP_TOP: u32 = 50;
+const MAP_BOTTOM: u32 = 55;
+const MAP_LEGEND_H: u32 = 84;
+
+impl MissionMap<'_> {
+    fn extent_m(&self) -> (f64, f64, f64, f64) {
+        self.0.terrain.extent_m()
+    }
+    fn plot_h(&self) -> u32 {
+        let (x0, x1, y0, y1) = self.extent_m();
+        ((MAP_PLOT_W as f64) * (y1 - y0) / (x1 - x0))
+            .round()
+            .max(100.0) as u32
+    }
+    fn legend(&self) -> Vec<(String, Symbol)> {
+        let d = self.0;
+        let mut v = vec![
+            ("depot (start and end)".to_string(), Symbol::Triangle(BLACK)),
+            ("site, in visiting order".to_string(), Symbol::Dot(BLACK)),
+            (
+                format!(
+                    "site neighbourhood (radius {:.1} km)",
+                    d.neighbourhood_radius_m / 1000.0
+                ),
+                Symbol::Ring(RGBColor(120, 120, 120)),
+            ),
+            (
+                format!("terrain in shadow at {}", d.start_label),
+                Symbol::Band(RGBColor(40, 40, 110)),
+            ),
+        ];
+        if let Some((_, top)) = d.clouds_m {
+            v.push((
+                format!("cloud-top contour ({top:.0} m)"),
+                Symbol::Line(RGBColor(0, 210, 240), 2),
+            ));
+        }
+        v.push((
+            format!("terrain contours every {CONTOUR_STEP_M:.0} m"),
+            Symbol::Line(RGBColor(90, 70, 50), 0),
+        ));
+        v.extend(trace_legend(&d.traces));
+        v
+    }
+}
+
+impl Figure for MissionMap<'_> {
+    fn size(&self) -> (u32, u32) {
+        (
+            MAP_LEFT + MAP_PLOT_W + MAP_RIGHT + 20,
+            MAP_TOP + self.plot_h() + MAP_BOTTOM + 10 + MAP_LEGEND_H,
+        )
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let d = self.0;
+        let (x0, x1, y0, y1) = self.extent_m();
+        let (w, h) = self.size();
+        let (top, legend_area) = root.split_vertically(h - MAP_LEGEND_H);
+        draw_legend(&legend_area, &self.legend(), 3)?;
+        let (main, bar) = top.split_horizontally(w - MAP_RIGHT);
+        let mut chart = ChartBuilder::on(&main)
+            .caption(
+                format!(
+                    "Mission map: terrain, its shadow at the start ({}), trajectories",
+                    d.start_label
+                ),
+                font(19.0),
+            )
+            .margin_top(10)
+            .margin_left(10)
+            .margin_right(10)
+            .x_label_area_size(MAP_BOTTOM - 10)
+            .y_label_area_size(MAP_LEFT - 10)
+            .build_cartesian_2d(x0 / 1000.0..x1 / 1000.0, y0 / 1000.0..y1 / 1000.0)
+            .map_err(err)?;
+        let (pw, ph) = chart.plotting_area().dim_in_pixel();
+        let raster = map_raster(d, (x0, x1, y0, y1), pw, ph);
+        if let Some(img) =
+            BitMapElement::with_owned_buffer((x0 / 1000.0, y1 / 1000.0), (pw, ph), raster)
+        {
+            chart.draw_series(std::iter::once(img)).map_err(err)?;
+        }
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("x [km east]")
+            .y_desc("y [km north]")
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .label_style(font(14.0))
+            .axis_desc_style(font(15.0))
+            .draw()
+            .map_err(err)?;
+        // Neighbourhoods.
+        for (_, p) in &d.sites {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    circle_km(*p, d.neighbourhood_radius_m),
+                    WHITE.stroke_width(2),
+                )))
+                .map_err(err)?;
+        }
+        // Trajectories: Algorithm 3 widest and first.
+        for tr in drawing_order(&d.traces) {
+            let c = algorithm_colour(&tr.name);
+            let pts: Vec<(f64, f64)> = tr
+                .x_m
+                .iter()
+                .zip(&tr.y_m)
+                .step_by(2)
+                .map(|(x, y)| (x / 1000.0, y / 1000.0))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(
+                    pts,
+                    c.stroke_width(algorithm_width(&tr.name)),
+                ))
+                .map_err(err)?;
+        }
+        // Sites (with a label on a light box) and depot.
+        let km_per_px = (x1 - x0) / 1000.0 / pw as f64;
+        for (k, (name, p)) in d.sites.iter().enumerate() {
+            let at = (p[0] / 1000.0, p[1] / 1000.0);
+            chart
+                .draw_series(std::iter::once(Circle::new(at, 5, BLACK.filled())))
+                .map_err(err)?;
+            let label = format!("{} {}", k + 1, name);
+            let wpx = 7.3 * label.chars().count() as f64 + 6.0;
+            let (lx, ly) = (at.0 + 8.0 * km_per_px, at.1 + 8.0 * km_per_px);
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(lx, ly + 20.0 * km_per_px), (lx + wpx * km_per_px, ly)],
+                    WHITE.mix(0.8).filled(),
+                )))
+                .map_err(err)?;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    label,
+                    (lx + 3.0 * km_per_px, ly + 18.0 * km_per_px),
+                    font(14.0).color(&BLACK),
+                )))
+                .map_err(err)?;
+        }
+        let depot = (d.depot_m[0] / 1000.0, d.depot_m[1] / 1000.0);
+        chart
+            .draw_series(std::iter::once(TriangleMarker::new(
+                depot,
+                9,
+                BLACK.filled(),
+            )))
+            .map_err(err)?;
+        // Colour bar.
+        let (hmin, hmax) = (d.terrain.min_height_m(), d.terrain.max_height_m());
+        let mut cb = ChartBuilder::on(&bar)
+            .margin_top(MAP_TOP + 10)
+            .margin_bottom(MAP_BOTTOM + 10)
+            .margin_right(70)
+            .y_label_area_size(0)
+            .right_y_label_area_size(60)
+            .caption("height [m]", font(14.0))
+            .build_cartesian_2d(0.0..1.0, hmin..hmax)
+            .map_err(err)?
+            .set_secondary_coord(0.0..1.0, hmin..hmax);
+        let steps = 120;
+        cb.draw_series((0..steps).map(|k| {
+            let a = hmin + (hmax - hmin) * k as f64 / steps as f64;
+            let b = hmin + (hmax - hmin) * (k + 1) as f64 / steps as f64;
+            let (r, g, bl) = terrain_colour((k as f64 + 0.5) / steps as f64);
+            Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                RGBColor(r as u8, g as u8, bl as u8).filled(),
+            )
+        }))
+        .map_err(err)?;
+        if let Some((_, top)) = d.clouds_m {
+            if top > hmin && top < hmax {
+                cb.draw_series(std::iter::once(PathElement::new(
+                    vec![(0.0, top), (1.0, top)],
+                    RGBColor(0, 200, 230).stroke_width(3),
+                )))
+                .map_err(err)?;
+            }
+        }
+        cb.configure_secondary_axes()
+            .label_style(font(13.0))
+            .y_labels(8)
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .draw()
+            .map_err(err)?;
+        Ok(())
+    }
+}
+
+/// The y range [m] of the altitude profile.
+fn profile_range(d: &MissionData) -> (f64, f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for tr in &d.traces {
+        for v in tr.z_m.iter().chain(tr.ground_m.iter()) {
+            if v.is_finite() {
+                lo = lo.min(*v);
+                hi = hi.max(*v);
+            }
+        }
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if let Some((_, top)) = d.clouds_m {
+        hi = hi.max(top);
+    }
+    let pad = 0.05 * (hi - lo).max(100.0);
+    (lo - pad, hi + pad)
+}
+
+fn max_t_h(traces: &[Trace]) -> f64 {
+    traces
+        .iter()
+        .filter_map(|t| t.t_h.last().copied())
+        .fold(0.1, f64::max)
+}
+
+/// A lighter tone of `c` (towards white by `f`).
+fn lighter(c: RGBColor, f: f64) -> RGBColor {
+    let m = |v: u8| (f64::from(v) + (255.0 - f64::from(v)) * f) as u8;
+    RGBColor(m(c.0), m(c.1), m(c.2))
+}
+
+const GRID_LIGHT: RGBColor = RGBColor(246, 246, 246);
+const GRID_BOLD: RGBColor = RGBColor(215, 215, 215);
+
+/// Figure 10, side view: altitude against time, the terrain under the UAV and the cloud layer.
+pub struct AltitudeProfile<'a>(pub &'a MissionData<'a>);
+
+impl Figure for AltitudeProfile<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1100, 600)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let d = self.0;
+        let (lo, hi) = profile_range(d);
+        let t_max = max_t_h(&d.traces) * 1.02;
+        let (title, rest) = root.split_vertically(34);
+        title
+            .titled(
+                &format!("Altitude profile (start {})", d.start_label),
+                font(19.0),
+            )
+            .map_err(err)?;
+        let (legend_area, plot) = rest.split_vertically(70);
+        let cloud = RGBColor(200, 212, 228);
+        let mut entries = Vec::new();
+        for tr in drawing_order(&d.traces).into_iter().rev() {
+            entries.push((
+                format!("UAV, {}", algorithm_label(&tr.name)),
+                Symbol::Line(algorithm_colour(&tr.name), algorithm_width(&tr.name).min(4)),
+            ));
+        }
+        for tr in drawing_order(&d.traces).into_iter().rev() {
+            entries.push((
+                format!(
+                    "terrain under it, {}",
+                    algorithm_label(&tr.name)
+                        .split(' ')
+                        .take(2)
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                ),
+                Symbol::Line(lighter(algorithm_colour(&tr.name), 0.45), 0),
+            ));
+        }
+        if let Some((low, top)) = d.clouds_m {
+            entries.push((
+                format!("cloud layer {low:.0}–{top:.0} m (harvest attenuated below its top)"),
+                Symbol::Band(cloud),
+            ));
+        }
+        draw_legend(&legend_area, &entries, 3)?;
+        let mut chart = ChartBuilder::on(&plot)
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..t_max, lo..hi)
+            .map_err(err)?;
+        if let Some((low, top)) = d.clouds_m {
+            let (a, b) = (low.max(lo), top.min(hi));
+            if b > a {
+                chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(0.0, a), (t_max, b)],
+                        cloud.mix(0.5).filled(),
+                    )))
+                    .map_err(err)?;
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(0.0, b), (t_max, b)],
+                        RGBColor(110, 130, 160).stroke_width(1),
+                    )))
+                    .map_err(err)?;
+            }
+        }
+        chart
+            .configure_mesh()
+            .x_desc("time since the start [h]")
+            .y_desc("altitude [m above sea level]")
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .label_style(font(14.0))
+            .axis_desc_style(font(15.0))
+            .light_line_style(GRID_LIGHT.mix(0.0))
+            .bold_line_style(GRID_BOLD)
+            .draw()
+            .map_err(err)?;
+        for tr in drawing_order(&d.traces) {
+            let c = lighter(algorithm_colour(&tr.name), 0.45);
+            let ground = simplify(&tr.t_h, &tr.ground_m, (hi - lo) * 0.001);
+            chart
+                .draw_series(LineSeries::new(
+                    ground.into_iter().filter(|(_, g)| g.is_finite()),
+                    c.stroke_width(1),
+                ))
+                .map_err(err)?;
+        }
+        for tr in drawing_order(&d.traces) {
+            let c = algorithm_colour(&tr.name);
+            let pts = simplify(&tr.t_h, &tr.z_m, (hi - lo) * 0.0005);
+            chart
+                .draw_series(LineSeries::new(
+                    pts,
+                    c.stroke_width(algorithm_width(&tr.name)),
+                ))
+                .map_err(err)?;
+        }
+        Ok(())
+    }
+}
+
+/// Figure 11: consumption power, harvesting power and residual energy on one time axis.
+pub struct PowerEnergy<'a>(pub &'a MissionData<'a>);
+
+impl Figure for PowerEnergy<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1100, 1000)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let d = self.0;
+        let t_max = max_t_h(&d.traces) * 1.02;
+        let (title, rest) = root.split_vertically(34);
+        title
+            .titled(
+                &format!("Power and energy (start {})", d.start_label),
+                font(19.0),
+            )
+            .map_err(err)?;
+        let (legend_area, rest) = rest.split_vertically(30);
+        draw_legend(&legend_area, &trace_legend(&d.traces), 3)?;
+        let panels = rest.split_evenly((3, 1));
+        type Pick = fn(&Trace) -> &Vec<f64>;
+        let specs: [(&str, &str, Pick); 3] = [
+            (
+                "(a) consumption power P_m + P_0",
+                "power [W]",
+                |t: &Trace| &t.consumed_w,
+            ),
+            (
+                "(b) harvesting power (0: in the terrain's shadow)",
+                "power [W]",
+                |t: &Trace| &t.solar_w,
+            ),
+            ("(c) residual energy", "energy [Wh]", |t: &Trace| {
+                &t.energy_wh
+            }),
+        ];
+        for (k, (panel, (caption, ydesc, pick))) in panels.iter().zip(specs).enumerate() {
+            let mut lo = f64::INFINITY;
+            let mut hi = f64::NEG_INFINITY;
+            for tr in &d.traces {
+                for v in pick(tr) {
+                    if v.is_finite() {
+                        lo = lo.min(*v);
+                        hi = hi.max(*v);
+                    }
+                }
+            }
+            if !lo.is_finite() {
+                (lo, hi) = (0.0, 1.0);
+            }
+            lo = lo.min(0.0);
+            let hi = hi + 0.08 * (hi - lo).max(1.0);
+            let mut chart = ChartBuilder::on(panel)
+                .caption(caption, font(16.0))
+                .margin(8)
+                .margin_left(12)
+                .x_label_area_size(if k == 2 { 42 } else { 30 })
+                .y_label_area_size(70)
+                .build_cartesian_2d(0.0..t_max, lo..hi)
+                .map_err(err)?;
+            let mut mesh = chart.configure_mesh();
+            mesh.y_desc(ydesc)
+                .y_label_formatter(&|v| format!("{v:.0}"))
+                .label_style(font(13.0))
+                .axis_desc_style(font(14.0))
+                .light_line_style(GRID_LIGHT.mix(0.0))
+                .bold_line_style(GRID_BOLD);
+            if k == 2 {
+                mesh.x_desc("time since the start [h]");
+            }
+            mesh.draw().map_err(err)?;
+            for tr in drawing_order(&d.traces) {
+                let c = algorithm_colour(&tr.name);
+                let pts = simplify(&tr.t_h, pick(tr), (hi - lo) * 0.002);
+                let w = if k == 2 {
+                    algorithm_width(&tr.name)
+                } else {
+                    algorithm_width(&tr.name).div_ceil(2)
+                };
+                chart
+                    .draw_series(LineSeries::new(pts, c.stroke_width(w)))
+                    .map_err(err)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Drops the points of a polyline that lie within `tol` (in y) of the chord
+/// between their neighbours kept (Ramer–Douglas–Peucker in y), keeping the
+/// first and last: a 1 s trace of several hours becomes a few thousand points
+/// without losing a shadow dip.
+pub fn simplify(x: &[f64], y: &[f64], tol: f64) -> Vec<(f64, f64)> {
+    let n = x.len().min(y.len());
+    if n < 3 {
+        return (0..n).map(|i| (x[i], y[i])).collect();
+    }
+    let mut keep = vec![false; n];
+    keep[0] = true;
+    keep[n - 1] = true;
+    let mut stack = vec![(0usize, n - 1)];
+    while let Some((a, b)) = stack.pop() {
+        if b <= a + 1 {
+            continue;
+        }
+        let (xa, ya, xb, yb) = (x[a], y[a], x[b], y[b]);
+        let mut worst = (0.0, a);
+        for i in a + 1..b {
+            let t = if xb > xa {
+                (x[i] - xa) / (xb - xa)
+            } else {
+                0.0
+            };
+            let dev = (y[i] - (ya + t * (yb - ya))).abs();
+            if dev > worst.0 || !dev.is_finite() {
+                worst = (if dev.is_finite() { dev } else { f64::INFINITY }, i);
+            }
+        }
+        if worst.0 > tol {
+            keep[worst.1] = true;
+            stack.push((a, worst.1));
+            stack.push((worst.1, b));
+        }
+    }
+    (0..n).filter(|&i| keep[i]).map(|i| (x[i], y[i])).collect()
+}
+
+/// Figure 12 from the K sweep.
+pub struct Figure12<'a>(pub &'a [KPoint]);
+
+fn spread_range(points: impl Iterator<Item = (f64, f64)>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (a, b) in points {
+        if a.is_finite() {
+            lo = lo.min(a);
+        }
+        if b.is_finite() {
+            hi = hi.max(b);
+        }
+    }
+    if !lo.is_finite() || !hi.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = 0.1 * (hi - lo).max(0.5);
+    (lo - pad, hi + pad)
+}
+
+impl Figure for Figure12<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1200, 520)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let pts = self.0;
+        let k_max = pts.iter().map(|p| p.k).max().unwrap_or(1) as f64;
+        let seeds = pts.iter().map(|p| p.cases).max().unwrap_or(0);
+        let (title, rest) = root.split_vertically(40);
+        title
+            .titled(
+                &format!("Impact of K ({seeds} seeds per point: mean, bars from min to max)"),
+                font(18.0),
+            )
+            .map_err(err)?;
+        let (left, right) = rest.split_horizontally(600);
+        type Stat = fn(&KPoint) -> (f64, f64, f64, f64);
+        let panels: [(&DrawingArea<DB, Shift>, &str, &str, Stat); 2] = [
+            (
+                &left,
+                "(a) residual energy",
+                "residual energy [Wh]",
+                |p: &KPoint| p.residual,
+            ),
+            (
+                &right,
+                "(b) computation time",
+                "computation time [s]",
+                |p: &KPoint| p.time,
+            ),
+        ];
+        for (area, caption, ydesc, stat) in panels {
+            let (lo, hi) = spread_range(pts.iter().map(|p| (stat(p).2, stat(p).3)));
+            let lo = if ydesc.starts_with("computation") {
+                0.0
+            } else {
+                lo
+            };
+            let mut chart = ChartBuilder::on(area)
+                .caption(caption, font(16.0))
+                .margin(10)
+                .x_label_area_size(45)
+                .y_label_area_size(65)
+                .build_cartesian_2d(0.0..k_max * 1.06, lo..hi)
+                .map_err(err)?;
+            chart
+                .configure_mesh()
+                .x_desc("K, samples per tree")
+                .y_desc(ydesc)
+                .label_style(font(13.0))
+                .axis_desc_style(font(14.0))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()
+                .map_err(err)?;
+            for (j, name) in ["rrt", "rrt_star"].iter().enumerate() {
+                let c = algorithm_colour(name);
+                let mine: Vec<&KPoint> = pts.iter().filter(|p| p.algorithm == *name).collect();
+                // Offset the two algorithms slightly so their bars do not hide each other.
+                let dx = (j as f64 - 0.5) * k_max * 0.008;
+                let line: Vec<(f64, f64)> = mine
+                    .iter()
+                    .filter(|p| stat(p).0.is_finite())
+                    .map(|p| (p.k as f64 + dx, stat(p).0))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))
+                    .map_err(err)?
+                    .label(algorithm_label(name))
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(3))
+                    });
+                chart
+                    .draw_series(
+                        line.iter()
+                            .map(|&(x, y)| Circle::new((x, y), 4, c.filled())),
+                    )
+                    .map_err(err)?;
+                chart
+                    .draw_series(
+                        mine.iter()
+                            .filter(|p| stat(p).2.is_finite() && stat(p).3 > stat(p).2)
+                            .map(|p| {
+                                let s = stat(p);
+                                ErrorBar::new_vertical(
+                                    p.k as f64 + dx,
+                                    s.2,
+                                    s.0,
+                                    s.3,
+                                    c.stroke_width(1),
+                                    8,
+                                )
+                            }),
+                    )
+                    .map_err(err)?;
+                // Feasible counts below the cases, written by the point.
+                for p in &mine {
+                    if p.feasible < p.cases && stat(p).0.is_finite() && caption.starts_with("(a)") {
+                        chart
+                            .draw_series(std::iter::once(Text::new(
+                                format!("{}/{}", p.feasible, p.cases),
+                                (p.k as f64 + dx, stat(p).0),
+                                font(11.0).color(&c),
+                            )))
+                            .map_err(err)?;
+                    }
+                }
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(font(12.0))
+                .draw()
+                .map_err(err)?;
+        }
+        Ok(())
+    }
+}
+
+/// Figure 13 from the start-time sweep.
+pub struct Figure13<'a>(pub &'a [StartPoint]);
+
+impl Figure for Figure13<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1200, 540)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let pts = self.0;
+        let t0 = pts.iter().map(|p| p.start_min).min().unwrap_or(0) as f64 - 30.0;
+        let t1 = pts.iter().map(|p| p.start_min).max().unwrap_or(1440) as f64 + 30.0;
+        let seeds = pts.iter().map(|p| p.cases).max().unwrap_or(0);
+        let (title, rest) = root.split_vertically(40);
+        let spread = if seeds > 1 {
+            format!("{seeds} seeds per start: mean, bars from min to max; ")
+        } else {
+            String::new()
+        };
+        title
+            .titled(
+                &format!("Impact of the start time ({spread}× and shading: no tour)"),
+                font(18.0),
+            )
+            .map_err(err)?;
+        let (left, right) = rest.split_horizontally(600);
+        type Stat = fn(&StartPoint) -> (f64, f64, f64, f64);
+        let panels: [(&DrawingArea<DB, Shift>, &str, &str, Stat); 2] = [
+            (
+                &left,
+                "(a) residual energy",
+                "residual energy [Wh]",
+                |p: &StartPoint| p.residual,
+            ),
+            (
+                &right,
+                "(b) completion time",
+                "completion time [h]",
+                |p: &StartPoint| p.completion,
+            ),
+        ];
+        for (area, caption, ydesc, stat) in panels {
+            let (lo, hi) = spread_range(pts.iter().map(|p| (stat(p).2, stat(p).3)));
+            let lo = lo.min(0.0);
+            let mut chart = ChartBuilder::on(area)
+                .caption(caption, font(16.0))
+                .margin(10)
+                .margin_right(20)
+                .x_label_area_size(45)
+                .y_label_area_size(60)
+                .build_cartesian_2d(t0..t1, lo..hi)
+                .map_err(err)?;
+            // Starts where neither algorithm has a tour: shaded.
+            let mut starts: Vec<u32> = pts.iter().map(|p| p.start_min).collect();
+            starts.dedup();
+            let step = starts.windows(2).map(|w| w[1] - w[0]).min().unwrap_or(30) as f64;
+            let none: Vec<u32> = starts
+                .iter()
+                .copied()
+                .filter(|m| {
+                    pts.iter()
+                        .filter(|p| p.start_min == *m)
+                        .all(|p| p.feasible == 0)
+                })
+                .collect();
+            let shade = RGBColor(230, 120, 120);
+            chart
+                .draw_series(none.iter().map(|&m| {
+                    Rectangle::new(
+                        [(m as f64 - step / 2.0, lo), (m as f64 + step / 2.0, hi)],
+                        shade.mix(0.18).filled(),
+                    )
+                }))
+                .map_err(err)?;
+            chart
+                .configure_mesh()
+                .x_desc("start time [local]")
+                .y_desc(ydesc)
+                .x_labels(8)
+                .x_label_formatter(&|v| hhmm(v.max(0.0).round() as u32))
+                .label_style(font(13.0))
+                .axis_desc_style(font(14.0))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()
+                .map_err(err)?;
+            for (j, name) in ["rrt_star", "shortened"].iter().enumerate() {
+                let c = algorithm_colour(name);
+                let mine: Vec<&StartPoint> = pts.iter().filter(|p| p.algorithm == *name).collect();
+                let dx = (j as f64 - 0.5) * 3.0;
+                // Lines broken where a start has no tour.
+                let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+                for p in &mine {
+                    if stat(p).0.is_finite() {
+                        runs.last_mut()
+                            .expect("one run")
+                            .push((p.start_min as f64 + dx, stat(p).0));
+                    } else if !runs.last().expect("one run").is_empty() {
+                        runs.push(Vec::new());
+                    }
+                }
+                for (r, run) in runs.iter().enumerate() {
+                    let s = chart
+                        .draw_series(LineSeries::new(run.clone(), c.stroke_width(2)))
+                        .map_err(err)?;
+                    if r == 0 {
+                        s.label(algorithm_label(name)).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(3))
+                        });
+                    }
+                    chart
+                        .draw_series(run.iter().map(|&(x, y)| Circle::new((x, y), 4, c.filled())))
+                        .map_err(err)?;
+                }
+                chart
+                    .draw_series(
+                        mine.iter()
+                            .filter(|p| stat(p).2.is_finite() && stat(p).3 > stat(p).2)
+                            .map(|p| {
+                                let s = stat(p);
+                                ErrorBar::new_vertical(
+                                    p.start_min as f64 + dx,
+                                    s.2,
+                                    s.0,
+                                    s.3,
+                                    c.stroke_width(1),
+                                    6,
+                                )
+                            }),
+                    )
+                    .map_err(err)?;
+                let ymark = lo + 0.04 * (hi - lo) + j as f64 * 0.05 * (hi - lo);
+                let crosses = chart
+                    .draw_series(
+                        mine.iter()
+                            .filter(|p| p.feasible == 0)
+                            .map(|p| Cross::new((p.start_min as f64, ymark), 6, c.stroke_width(2))),
+                    )
+                    .map_err(err)?;
+                crosses
+                    .label(format!("no tour, {}", algorithm_label(name)))
+                    .legend(move |(x, y)| Cross::new((x + 9, y), 5, c.stroke_width(2)));
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(font(12.0))
+                .draw()
+                .map_err(err)?;
+        }
+        Ok(())
+    }
+}
+
+/// Writes Figure 12 (`fig12_k.{png,svg}`) into `dir`.
+pub fn figure12(dir: &Path, points: &[KPoint]) -> Result<Vec<PathBuf>, ReportError> {
+    Ok(write_figure(dir, "fig12_k", &Figure12(points))?.0)
+}
+
+/// Writes Figure 13 (`fig13_start_time.{png,svg}`) into `dir`.
+pub fn figure13(dir: &Path, points: &[StartPoint]) -> Result<Vec<PathBuf>, ReportError> {
+    Ok(write_figure(dir, "fig13_start_time", &Figure13(points))?.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn simplify_keeps_ends_and_dips_and_drops_flat_runs() {
+        // A flat line at 100 W with a 5-sample dip to 0 (a shadow) in the middle.
+        let x: Vec<f64> = (0..1000).map(f64::from).collect();
+        let y: Vec<f64> = (0..1000)
+            .map(|i| if (500..505).contains(&i) { 0.0 } else { 100.0 })
+            .collect();
+        let s = simplify(&x, &y, 0.2);
+        assert_eq!(s.first(), Some(&(0.0, 100.0)));
+        assert_eq!(s.last(), Some(&(999.0, 100.0)));
+        assert!(s.iter().any(|p| p.1 == 0.0), "the dip survives");
+        // Flat runs collapse: the ends, and the two corners at each side of the dip.
+        assert!(s.len() <= 8, "{} points", s.len());
+    }
+
+    #[test]
+    fn tint_runs_from_green_to_white() {
+        assert_eq!(terrain_colour(0.0), (70.0, 130.0, 70.0));
+        assert_eq!(terrain_colour(1.0), (255.0, 255.0, 255.0));
+        assert_eq!(terrain_colour(2.0), (255.0, 255.0, 255.0));
+    }
+}
