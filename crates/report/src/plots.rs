@@ -858,31 +858,47 @@ fn spread_range(points: impl Iterator<Item = (f64, f64)>) -> (f64, f64) {
 
 impl Figure for Figure12<'_> {
     fn size(&self) -> (u32, u32) {
-        (1200, 520)
+        (1200, 560)
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let pts = self.0;
         let k_max = pts.iter().map(|p| p.k).max().unwrap_or(1) as f64;
         let seeds = pts.iter().map(|p| p.cases).max().unwrap_or(0);
-        let (title, rest) = root.split_vertically(40);
+        let (title, rest) = root.split_vertically(34);
         title
             .titled(
-                &format!("Impact of K ({seeds} seeds per point: mean, bars from min to max)"),
+                &format!("Impact of K: {seeds} seeds per point, mean with bars from min to max"),
                 font(18.0),
             )
             .map_err(err)?;
+        let (legend_area, rest) = rest.split_vertically(30);
+        let names = ["rrt", "rrt_star"];
+        let mut entries: Vec<(String, Symbol)> = names
+            .iter()
+            .map(|n| {
+                (
+                    algorithm_label(n).to_string(),
+                    Symbol::Line(algorithm_colour(n), 2),
+                )
+            })
+            .collect();
+        entries.push((
+            "n/m: tours found in n of m seeds".to_string(),
+            Symbol::Dot(RGBColor(120, 120, 120)),
+        ));
+        draw_legend(&legend_area, &entries, 3)?;
         let (left, right) = rest.split_horizontally(600);
         type Stat = fn(&KPoint) -> (f64, f64, f64, f64);
         let panels: [(&DrawingArea<DB, Shift>, &str, &str, Stat); 2] = [
             (
                 &left,
-                "(a) residual energy",
+                "(a) residual energy at the end of the tour",
                 "residual energy [Wh]",
                 |p: &KPoint| p.residual,
             ),
             (
                 &right,
-                "(b) computation time",
+                "(b) computation time of the trees (measured)",
                 "computation time [s]",
                 |p: &KPoint| p.time,
             ),
@@ -905,16 +921,18 @@ impl Figure for Figure12<'_> {
                 .configure_mesh()
                 .x_desc("K, samples per tree")
                 .y_desc(ydesc)
+                .x_label_formatter(&|v| format!("{v:.0}"))
                 .label_style(font(13.0))
                 .axis_desc_style(font(14.0))
-                .light_line_style(RGBColor(235, 235, 235))
+                .light_line_style(GRID_LIGHT.mix(0.0))
+                .bold_line_style(GRID_BOLD)
                 .draw()
                 .map_err(err)?;
-            for (j, name) in ["rrt", "rrt_star"].iter().enumerate() {
+            for (j, name) in names.iter().enumerate() {
                 let c = algorithm_colour(name);
                 let mine: Vec<&KPoint> = pts.iter().filter(|p| p.algorithm == *name).collect();
                 // Offset the two algorithms slightly so their bars do not hide each other.
-                let dx = (j as f64 - 0.5) * k_max * 0.008;
+                let dx = (j as f64 - 0.5) * k_max * 0.01;
                 let line: Vec<(f64, f64)> = mine
                     .iter()
                     .filter(|p| stat(p).0.is_finite())
@@ -922,11 +940,7 @@ impl Figure for Figure12<'_> {
                     .collect();
                 chart
                     .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))
-                    .map_err(err)?
-                    .label(algorithm_label(name))
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(3))
-                    });
+                    .map_err(err)?;
                 chart
                     .draw_series(
                         line.iter()
@@ -950,27 +964,20 @@ impl Figure for Figure12<'_> {
                             }),
                     )
                     .map_err(err)?;
-                // Feasible counts below the cases, written by the point.
-                for p in &mine {
-                    if p.feasible < p.cases && stat(p).0.is_finite() && caption.starts_with("(a)") {
-                        chart
-                            .draw_series(std::iter::once(Text::new(
-                                format!("{}/{}", p.feasible, p.cases),
-                                (p.k as f64 + dx, stat(p).0),
-                                font(11.0).color(&c),
-                            )))
-                            .map_err(err)?;
+                if caption.starts_with("(a)") {
+                    for p in &mine {
+                        if p.feasible < p.cases && stat(p).0.is_finite() {
+                            chart
+                                .draw_series(std::iter::once(Text::new(
+                                    format!("{}/{}", p.feasible, p.cases),
+                                    (p.k as f64 + dx + k_max * 0.01, stat(p).0),
+                                    font(12.0).color(&RGBColor(90, 90, 90)),
+                                )))
+                                .map_err(err)?;
+                        }
                     }
                 }
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(font(12.0))
-                .draw()
-                .map_err(err)?;
         }
         Ok(())
     }
@@ -979,33 +986,65 @@ impl Figure for Figure12<'_> {
 /// Figure 13 from the start-time sweep.
 pub struct Figure13<'a>(pub &'a [StartPoint]);
 
+/// `HH:MM` of a time of day in hours.
+fn clock(h: f64) -> String {
+    hhmm((h * 60.0).round().max(0.0) as u32)
+}
+
 impl Figure for Figure13<'_> {
     fn size(&self) -> (u32, u32) {
-        (1200, 540)
+        (1200, 580)
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let pts = self.0;
-        let t0 = pts.iter().map(|p| p.start_min).min().unwrap_or(0) as f64 - 30.0;
-        let t1 = pts.iter().map(|p| p.start_min).max().unwrap_or(1440) as f64 + 30.0;
+        let h = |p: &StartPoint| f64::from(p.start_min) / 60.0;
+        let mut starts: Vec<u32> = pts.iter().map(|p| p.start_min).collect();
+        starts.dedup();
+        let step_h = starts.windows(2).map(|w| w[1] - w[0]).min().unwrap_or(30) as f64 / 60.0;
+        let t0 = pts.iter().map(h).fold(f64::INFINITY, f64::min) - step_h;
+        let t1 = pts.iter().map(h).fold(f64::NEG_INFINITY, f64::max) + step_h;
+        let (t0, t1) = if t0.is_finite() {
+            (t0, t1)
+        } else {
+            (0.0, 24.0)
+        };
         let seeds = pts.iter().map(|p| p.cases).max().unwrap_or(0);
-        let (title, rest) = root.split_vertically(40);
+        let (title, rest) = root.split_vertically(34);
         let spread = if seeds > 1 {
-            format!("{seeds} seeds per start: mean, bars from min to max; ")
+            format!(": {seeds} seeds per start, mean with bars from min to max")
         } else {
             String::new()
         };
         title
-            .titled(
-                &format!("Impact of the start time ({spread}× and shading: no tour)"),
-                font(18.0),
-            )
+            .titled(&format!("Impact of the start time{spread}"), font(18.0))
             .map_err(err)?;
+        let (legend_area, rest) = rest.split_vertically(50);
+        let names = ["rrt_star", "shortened"];
+        let shade = RGBColor(230, 120, 120);
+        let mut entries = Vec::new();
+        for n in names {
+            entries.push((
+                algorithm_label(n).to_string(),
+                Symbol::Line(algorithm_colour(n), 2),
+            ));
+        }
+        entries.push((
+            "start without any tour".to_string(),
+            Symbol::Band(lighter(shade, 0.6)),
+        ));
+        for n in names {
+            entries.push((
+                format!("no tour, {}", algorithm_label(n)),
+                Symbol::Cross(algorithm_colour(n)),
+            ));
+        }
+        draw_legend(&legend_area, &entries, 3)?;
         let (left, right) = rest.split_horizontally(600);
         type Stat = fn(&StartPoint) -> (f64, f64, f64, f64);
         let panels: [(&DrawingArea<DB, Shift>, &str, &str, Stat); 2] = [
             (
                 &left,
-                "(a) residual energy",
+                "(a) residual energy at the end of the tour",
                 "residual energy [Wh]",
                 |p: &StartPoint| p.residual,
             ),
@@ -1028,9 +1067,6 @@ impl Figure for Figure13<'_> {
                 .build_cartesian_2d(t0..t1, lo..hi)
                 .map_err(err)?;
             // Starts where neither algorithm has a tour: shaded.
-            let mut starts: Vec<u32> = pts.iter().map(|p| p.start_min).collect();
-            starts.dedup();
-            let step = starts.windows(2).map(|w| w[1] - w[0]).min().unwrap_or(30) as f64;
             let none: Vec<u32> = starts
                 .iter()
                 .copied()
@@ -1040,12 +1076,12 @@ impl Figure for Figure13<'_> {
                         .all(|p| p.feasible == 0)
                 })
                 .collect();
-            let shade = RGBColor(230, 120, 120);
             chart
                 .draw_series(none.iter().map(|&m| {
+                    let x = f64::from(m) / 60.0;
                     Rectangle::new(
-                        [(m as f64 - step / 2.0, lo), (m as f64 + step / 2.0, hi)],
-                        shade.mix(0.18).filled(),
+                        [(x - step_h / 2.0, lo), (x + step_h / 2.0, hi)],
+                        lighter(shade, 0.6).filled(),
                     )
                 }))
                 .map_err(err)?;
@@ -1053,37 +1089,32 @@ impl Figure for Figure13<'_> {
                 .configure_mesh()
                 .x_desc("start time [local]")
                 .y_desc(ydesc)
-                .x_labels(8)
-                .x_label_formatter(&|v| hhmm(v.max(0.0).round() as u32))
+                .x_label_formatter(&|v| clock(*v))
                 .label_style(font(13.0))
                 .axis_desc_style(font(14.0))
-                .light_line_style(RGBColor(235, 235, 235))
+                .light_line_style(GRID_LIGHT.mix(0.0))
+                .bold_line_style(GRID_BOLD)
                 .draw()
                 .map_err(err)?;
-            for (j, name) in ["rrt_star", "shortened"].iter().enumerate() {
+            for (j, name) in names.iter().enumerate() {
                 let c = algorithm_colour(name);
                 let mine: Vec<&StartPoint> = pts.iter().filter(|p| p.algorithm == *name).collect();
-                let dx = (j as f64 - 0.5) * 3.0;
+                let dx = (j as f64 - 0.5) * 0.05;
                 // Lines broken where a start has no tour.
                 let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
                 for p in &mine {
                     if stat(p).0.is_finite() {
-                        runs.last_mut()
-                            .expect("one run")
-                            .push((p.start_min as f64 + dx, stat(p).0));
-                    } else if !runs.last().expect("one run").is_empty() {
+                        if let Some(r) = runs.last_mut() {
+                            r.push((h(p) + dx, stat(p).0));
+                        }
+                    } else if runs.last().is_some_and(|r| !r.is_empty()) {
                         runs.push(Vec::new());
                     }
                 }
-                for (r, run) in runs.iter().enumerate() {
-                    let s = chart
+                for run in &runs {
+                    chart
                         .draw_series(LineSeries::new(run.clone(), c.stroke_width(2)))
                         .map_err(err)?;
-                    if r == 0 {
-                        s.label(algorithm_label(name)).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(3))
-                        });
-                    }
                     chart
                         .draw_series(run.iter().map(|&(x, y)| Circle::new((x, y), 4, c.filled())))
                         .map_err(err)?;
@@ -1095,7 +1126,7 @@ impl Figure for Figure13<'_> {
                             .map(|p| {
                                 let s = stat(p);
                                 ErrorBar::new_vertical(
-                                    p.start_min as f64 + dx,
+                                    h(p) + dx,
                                     s.2,
                                     s.0,
                                     s.3,
@@ -1105,26 +1136,15 @@ impl Figure for Figure13<'_> {
                             }),
                     )
                     .map_err(err)?;
-                let ymark = lo + 0.04 * (hi - lo) + j as f64 * 0.05 * (hi - lo);
-                let crosses = chart
+                let ymark = lo + (0.04 + j as f64 * 0.05) * (hi - lo);
+                chart
                     .draw_series(
                         mine.iter()
                             .filter(|p| p.feasible == 0)
-                            .map(|p| Cross::new((p.start_min as f64, ymark), 6, c.stroke_width(2))),
+                            .map(|p| Cross::new((h(p), ymark), 5, c.stroke_width(2))),
                     )
                     .map_err(err)?;
-                crosses
-                    .label(format!("no tour, {}", algorithm_label(name)))
-                    .legend(move |(x, y)| Cross::new((x + 9, y), 5, c.stroke_width(2)));
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(font(12.0))
-                .draw()
-                .map_err(err)?;
         }
         Ok(())
     }

@@ -138,6 +138,8 @@ trait Spec: Sync {
     /// A rough relative cost of case `i`, to start the long ones first.
     fn cost(&self, i: usize) -> f64;
     fn run_case(&self, i: usize) -> Result<Vec<String>, ReportError>;
+    /// Called once before the first case runs (not when every case is in the journal).
+    fn before_cases(&self) {}
 }
 
 /// 64-bit FNV-1a of `text` (a stable fingerprint; not a security hash).
@@ -237,6 +239,9 @@ fn run_spec(
     // Longest first (a better packing on few cores); ties in grid order.
     todo.sort_by(|a, b| spec.cost(*b).total_cmp(&spec.cost(*a)).then(a.cmp(b)));
     let ran = todo.len();
+    if ran > 0 && !opts.stop.load(Ordering::SeqCst) {
+        spec.before_cases();
+    }
     type CaseResult = Result<Option<(usize, Vec<String>)>, ReportError>;
     let results: Vec<CaseResult> = todo
         .par_iter()
@@ -418,6 +423,16 @@ impl Spec for KSpec<'_> {
             } else {
                 1.0
             }
+    }
+    /// Every terrain-shadow map of the horizon is built once, in parallel, before the
+    /// cases, so that the measured computation times are those of the trees alone and
+    /// comparable between cases (otherwise the first case to reach a time slice pays for
+    /// its map).
+    fn before_cases(&self) {
+        let shadow = &self.planning.env.shadow;
+        (0..shadow.slice_count()).into_par_iter().for_each(|i| {
+            shadow.map_for_slice(i);
+        });
     }
     fn run_case(&self, i: usize) -> Result<Vec<String>, ReportError> {
         let (k, seed, algorithm) = self.case(i);
