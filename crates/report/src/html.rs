@@ -186,7 +186,7 @@ fn view3d_json(d: &MissionData) -> String {
     let (x0, x1, y0, y1) = t.extent_m();
     let aspect_x = (x1 - x0) / (y1 - y0).max(1.0);
     format!(
-        "{{traces:[{traces}],layout:{{margin:{{l:0,r:0,t:30,b:0}},paper_bgcolor:'white',legend:{{x:0,y:1}},scene:{{aspectmode:'manual',aspectratio:{{x:{aspect_x:.3},y:1,z:0.35}},xaxis:{{title:{{text:'x [km east]'}}}},yaxis:{{title:{{text:'y [km north]'}}}},zaxis:{{title:{{text:'altitude [m]'}}}},camera:{{eye:{{x:-0.9,y:-1.5,z:0.9}}}}}}}}}}"
+        "{{traces:[{traces}],layout:{{margin:{{l:0,r:0,t:30,b:0}},paper_bgcolor:'white',legend:{{x:0,y:1}},scene:{{aspectmode:'manual',aspectratio:{{x:{aspect_x:.3},y:1,z:0.3}},xaxis:{{title:{{text:'x [km east]'}}}},yaxis:{{title:{{text:'y [km north]'}}}},zaxis:{{title:{{text:'altitude [m]'}}}},camera:{{eye:{{x:-0.8,y:-1.4,z:1.4}}}}}}}}}}"
     )
 }
 
