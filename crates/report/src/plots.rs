@@ -80,7 +80,12 @@ pub fn render_png<F: Figure>(fig: &F) -> Result<Vec<u8>, String> {
     Ok(out)
 }
 
-/// Renders `fig` to an SVG document.
+/// Name under which SVGs embed the bundled font.
+pub const SVG_FONT_FAMILY: &str = "solar-uav DejaVu Sans";
+
+/// Renders `fig` to an SVG document whose text uses the bundled font,
+/// embedded once as a `@font-face` data URI (so no system font is needed
+/// there either; about 1 MB per file).
 pub fn render_svg<F: Figure>(fig: &F) -> Result<String, String> {
     ensure_registered();
     let (w, h) = fig.size();
@@ -91,7 +96,26 @@ pub fn render_svg<F: Figure>(fig: &F) -> Result<String, String> {
         fig.draw(&root)?;
         root.present().map_err(err)?;
     }
-    Ok(s)
+    Ok(embed_font(&s))
+}
+
+/// Adds the bundled font to an SVG document from plotters and points its text at it.
+pub fn embed_font(svg: &str) -> String {
+    let Some(open) = svg.find("<svg") else {
+        return svg.to_string();
+    };
+    let Some(end) = svg[open..].find('>').map(|i| open + i + 1) else {
+        return svg.to_string();
+    };
+    let style = format!(
+        "\n<defs><style>@font-face{{font-family:'{SVG_FONT_FAMILY}';src:url(data:font/ttf;base64,{})}}</style></defs>",
+        crate::html::base64(crate::font::DEJAVU_SANS)
+    );
+    let body = svg[end..].replace(
+        &format!("font-family=\"{FAMILY}\""),
+        &format!("font-family=\"'{SVG_FONT_FAMILY}', {FAMILY}\""),
+    );
+    format!("{}{style}{body}", &svg[..end])
 }
 
 /// Writes `DIR/STEM.png` and `DIR/STEM.svg`; returns the paths and the PNG bytes.
@@ -1177,6 +1201,13 @@ mod tests {
         assert!(s.iter().any(|p| p.1 == 0.0), "the dip survives");
         // Flat runs collapse: the ends, and the two corners at each side of the dip.
         assert!(s.len() <= 8, "{} points", s.len());
+    }
+
+    #[test]
+    fn svg_text_uses_the_embedded_font() {
+        let s = embed_font("<svg width=\"10\">\n<text font-family=\"sans-serif\">a</text>\n</svg>");
+        assert!(s.starts_with("<svg width=\"10\">\n<defs><style>@font-face{font-family:'solar-uav DejaVu Sans';src:url(data:font/ttf;base64,AAEAAA"));
+        assert!(s.contains("<text font-family=\"'solar-uav DejaVu Sans', sans-serif\">a</text>"));
     }
 
     #[test]
