@@ -111,10 +111,12 @@ fn sweeps_give_the_same_results_on_one_thread_and_on_two() {
                 "--out",
             ])
             .arg(&out)
+            .arg("--quiet")
             .env("RAYON_NUM_THREADS", threads)
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", text(&o));
+        assert_eq!(text(&o), "", "--quiet prints nothing");
         let o = bin()
             .args([
                 "sweep",
