@@ -11,7 +11,7 @@
 
 use std::fmt::Write as _;
 
-use crate::plots::{algorithm_colour, algorithm_label, MissionData};
+use crate::plots::{algorithm_colour, algorithm_label, algorithm_width, MissionData};
 
 /// plotly.js, gl3d partial bundle, minified: npm package
 /// `plotly.js-gl3d-dist-min` 4.1.1, MIT licence (`vendor/plotly/LICENSE`).
@@ -143,7 +143,10 @@ fn view3d_json(d: &MissionData) -> String {
     let mut traces = format!(
         "{{type:'surface',name:'terrain',x:{xs},y:{ys},z:{zs},colorscale:[[0,'rgb(70,130,70)'],[0.3,'rgb(165,175,95)'],[0.6,'rgb(160,120,80)'],[0.85,'rgb(200,190,180)'],[1,'rgb(255,255,255)']],showscale:true,colorbar:{{title:{{text:'height [m]'}},len:0.6}},hovertemplate:'x %{{x:.2f}} km<br>y %{{y:.2f}} km<br>%{{z:.0f}} m<extra>terrain</extra>'}}"
     );
-    for tr in &d.traces {
+    // Algorithm 3 widest and first, as on the map, so that coinciding tours stay visible.
+    let mut order: Vec<&crate::plots::Trace> = d.traces.iter().collect();
+    order.sort_by_key(|t| std::cmp::Reverse(algorithm_width(&t.name)));
+    for tr in order {
         let idx: Vec<usize> = (0..tr.t_h.len())
             .step_by(VIEW3D_STEP)
             .chain(tr.t_h.len().checked_sub(1))
@@ -151,7 +154,7 @@ fn view3d_json(d: &MissionData) -> String {
         let c = algorithm_colour(&tr.name);
         let _ = write!(
             traces,
-            ",{{type:'scatter3d',mode:'lines',name:'{}',x:{},y:{},z:{},line:{{color:'rgb({},{},{})',width:5}},hovertemplate:'%{{z:.0f}} m<extra>{}</extra>'}}",
+            ",{{type:'scatter3d',mode:'lines',name:'{}',x:{},y:{},z:{},line:{{color:'rgb({},{},{})',width:{}}},hovertemplate:'%{{z:.0f}} m<extra>{}</extra>'}}",
             algorithm_label(&tr.name),
             json_numbers(idx.iter().map(|&i| tr.x_m[i] / 1000.0), 3),
             json_numbers(idx.iter().map(|&i| tr.y_m[i] / 1000.0), 3),
@@ -159,6 +162,7 @@ fn view3d_json(d: &MissionData) -> String {
             c.0,
             c.1,
             c.2,
+            algorithm_width(&tr.name) + 2,
             tr.name
         );
     }
