@@ -33,6 +33,8 @@ enum Command {
     Validate(commands::ValidateArgs),
     /// Sweeps of section 5: `sweep k` (Figure 12) and `sweep start-time` (Figure 13).
     Sweep(sweep::SweepArgs),
+    /// Write a planned tour for a ground station: QGroundControl .plan, QGC WPL 110, KML, GeoJSON.
+    Export(commands::ExportArgs),
 }
 
 /// Writes to standard output; a closed pipe (`solar-uav scenario | head`)
@@ -98,6 +100,7 @@ fn main() -> ExitCode {
         Command::Plan(a) => commands::plan(a),
         Command::Validate(a) => commands::validate(a),
         Command::Sweep(a) => sweep::sweep(a),
+        Command::Export(a) => commands::export(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

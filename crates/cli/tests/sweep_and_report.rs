@@ -38,6 +38,7 @@ fn small_scenario(dir: &Path) -> PathBuf {
         x_m: 6000.0,
         y_m: 6000.0,
         z_m: 7000.0,
+        geo: None,
     };
     s.planner.horizon_h = 4.0;
     s.planner.k = 120;
@@ -66,6 +67,7 @@ fn small_scenario(dir: &Path) -> PathBuf {
             x_m: x,
             y_m: y,
             z_m: Some(6700.0),
+            geo: None,
         })
         .collect();
     let p = dir.join("small.toml");

@@ -20,6 +20,7 @@ fn small() -> Scenario {
         x_m: 6000.0,
         y_m: 6000.0,
         z_m: 7000.0,
+        geo: None,
     };
     s.planner.horizon_h = 4.0;
     s.terrain.synthetic = Some(SyntheticTerrain {
@@ -47,6 +48,7 @@ fn small() -> Scenario {
             x_m: x,
             y_m: y,
             z_m: Some(6700.0),
+            geo: None,
         })
         .collect();
     s

@@ -93,6 +93,7 @@ use std::sync::{Arc, OnceLock};
 
 use crate::error::WorldError;
 use crate::height_field::HeightField;
+use crate::tile_maxima::TileMaxima;
 
 /// Extra ray rows stored beyond each field edge (in cells).
 const PADDING_ROWS: i64 = 5;
@@ -115,6 +116,10 @@ pub struct LowestLitAltitudeMap {
     drop_per_step_m: f64,
     k_lo: Vec<i64>,
     values_m: Vec<f32>,
+    /// Maxima of `values_m` over tiles (rays × columns).
+    value_tiles: TileMaxima,
+    /// Maxima of the terrain's nodes over tiles.
+    ground_tiles: TileMaxima,
 }
 
 impl std::fmt::Debug for LowestLitAltitudeMap {
@@ -152,6 +157,8 @@ impl LowestLitAltitudeMap {
             drop_per_step_m: 0.0,
             k_lo: Vec::new(),
             values_m: Vec::new(),
+            value_tiles: TileMaxima::of_grid(&[], 0, 0),
+            ground_tiles: TileMaxima::of_grid(&[], 0, 0),
         }
     }
 
@@ -199,40 +206,74 @@ impl LowestLitAltitudeMap {
         let k_lo: Vec<i64> = (0..na)
             .map(|j| (-(j as f64) * shear).floor() as i64 - PADDING_ROWS)
             .collect();
-        let field_ref: &HeightField = &field;
-        // Heights at grid coordinates (ga, gb) in the (a, b) frame, in cells.
-        let height_ab = |ga: f64, gb: f64| {
+        // Every sample of the sweep lies between two grid columns (a = j and a = j ± 1), where
+        // the bilinear surface is `(1 − f)·H_j(b) + f·H_{j±1}(b)` with `H_j` the linear
+        // interpolation along column j. All nodes of a column share the sample's fractional b
+        // position (`b = k + (j + σ f)·q` with k integer), so the weights are computed once per
+        // column and sample, and the inner loop over the rays is a few multiply-adds.
+        let column = |j: usize, out: &mut Vec<f64>| {
+            out.clear();
             if primary_is_x {
-                field_ref.height_at_grid_coordinates_m(ga, gb)
+                out.extend((0..nb).map(|r| field.node_height_m(j, r)));
             } else {
-                field_ref.height_at_grid_coordinates_m(gb, ga)
+                out.extend(
+                    field.heights_m()[j * nb..(j + 1) * nb]
+                        .iter()
+                        .map(|&h| h as f64),
+                );
             }
+            // One copy of the last node, so that b = nb − 1 (w = 0) reads in range.
+            out.push(out[nb - 1]);
         };
-        let (ga_max, gb_max) = ((na - 1) as f64, (nb - 1) as f64);
-        let clamped_height_ab = |ga: f64, gb: f64| {
-            height_ab(ga.clamp(0.0, ga_max), gb.clamp(0.0, gb_max)).unwrap_or(f64::NEG_INFINITY)
+        let nb_last = (nb - 1) as i64;
+        // H_col(b) at integer row `row` plus fraction `w`, or None outside [0, nb − 1].
+        let lerp_column = |col: &[f64], row: i64, w: f64| -> Option<f64> {
+            if row < 0 || row > nb_last || (row == nb_last && w > 0.0) {
+                None
+            } else {
+                let r = row as usize;
+                Some(col[r] + (col[r + 1] - col[r]) * w)
+            }
         };
         let mut values_m = vec![0f32; na * nk];
         let mut upstream = vec![f64::NEG_INFINITY; nk];
         let mut current = vec![f64::NEG_INFINITY; nk];
+        let mut col_here: Vec<f64> = Vec::with_capacity(nb + 1);
+        let mut col_sun: Vec<f64> = Vec::with_capacity(nb + 1);
+        // (f, row offset, w) of each sample between the columns, for the current column.
+        let mut samples: Vec<(f64, i64, f64)> = Vec::with_capacity(substeps);
         for sweep in 0..na {
             let j = if sigma > 0 { na - 1 - sweep } else { sweep };
+            std::mem::swap(&mut col_here, &mut col_sun);
+            column(j, &mut col_here);
             let upstream_shift = if sweep > 0 {
                 Some(k_lo[j] - k_lo[(j as i64 + sigma) as usize])
             } else {
                 None
             };
-            let ga = j as f64;
             let sun = sigma as f64;
-            for (kk, slot) in current.iter_mut().enumerate() {
-                let k = k_lo[j] + kk as i64;
-                let gb = k as f64 + j as f64 * shear;
-                let here = height_ab(ga, gb);
-                let mut best = here.unwrap_or(f64::NEG_INFINITY);
+            let here_phase = j as f64 * shear;
+            let (here_offset, here_w) = (here_phase.floor(), here_phase - here_phase.floor());
+            samples.clear();
+            if sweep > 0 {
+                // The column on the sun's side exists (it was the previous sweep's).
                 for i in 1..substeps {
                     let f = i as f64 / substeps as f64;
-                    if let Some(h) = height_ab(ga + sun * f, gb + sun * f * shear) {
-                        best = best.max(h - f * drop_per_step_m);
+                    let phase = (j as f64 + sun * f) * shear;
+                    samples.push((f, phase.floor() as i64, phase - phase.floor()));
+                }
+            }
+            for (kk, slot) in current.iter_mut().enumerate() {
+                let k = k_lo[j] + kk as i64;
+                let here = lerp_column(&col_here, k + here_offset as i64, here_w);
+                let mut best = here.unwrap_or(f64::NEG_INFINITY);
+                for &(f, offset, w) in &samples {
+                    let row = k + offset;
+                    if let (Some(a), Some(b)) = (
+                        lerp_column(&col_here, row, w),
+                        lerp_column(&col_sun, row, w),
+                    ) {
+                        best = best.max(a + (b - a) * f - f * drop_per_step_m);
                     }
                 }
                 if let Some(shift) = upstream_shift {
@@ -245,12 +286,19 @@ impl LowestLitAltitudeMap {
                 let display = if here.is_some() {
                     best
                 } else {
-                    best.max(clamped_height_ab(ga, gb))
+                    // A padding node: the clamped edge height keeps interpolation tame.
+                    let b = (k as f64 + here_phase).clamp(0.0, nb_last as f64);
+                    let row = (b.floor() as i64).min(nb_last);
+                    best.max(
+                        lerp_column(&col_here, row, b - row as f64).unwrap_or(f64::NEG_INFINITY),
+                    )
                 };
                 values_m[j * nk + kk] = display as f32;
             }
             std::mem::swap(&mut upstream, &mut current);
         }
+        let value_tiles = TileMaxima::of_grid(&values_m, nk, na);
+        let ground_tiles = TileMaxima::of_grid(field.heights_m(), field.ncols(), field.nrows());
         Ok(Self {
             field,
             azimuth_rad,
@@ -264,6 +312,8 @@ impl LowestLitAltitudeMap {
             sun_side: sigma,
             drop_per_step_m,
             k_lo,
+            value_tiles,
+            ground_tiles,
             values_m,
         })
     }
@@ -336,8 +386,38 @@ impl LowestLitAltitudeMap {
     }
 
     /// Line of sight to the sun from `(x, y, z)` [m]: `z ≥ L(x, y)`.
+    ///
+    /// First asks the tile maxima: L is the larger of the bilinear ground
+    /// (at most its cell's highest node) and an interpolation of two map
+    /// values lowered by a non-negative drop (at most the larger value), so a
+    /// point at or above both tiles' maxima is lit, exactly as the full query
+    /// would say, without reading the large grids.
     #[inline]
     pub fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64) -> bool {
+        if self.sun_above_horizon && self.field.contains_xy(x_m, y_m) {
+            let field = &*self.field;
+            let gx = ((x_m - field.x0_m()) * self.inverse_cell_size)
+                .clamp(0.0, (field.ncols() - 1) as f64);
+            let gy = ((y_m - field.y0_m()) * self.inverse_cell_size)
+                .clamp(0.0, (field.nrows() - 1) as f64);
+            let col = (gx as usize).min(field.ncols() - 2);
+            let row = (gy as usize).min(field.nrows() - 2);
+            if self.ground_tiles.is_at_or_above(col, row, z_m) {
+                let (fa, fb) = if self.primary_is_x {
+                    (gx, gy)
+                } else {
+                    (gy, gx)
+                };
+                let j0 = (fa as usize).min(self.na - 2);
+                let k0 = (fb - fa * self.shear).floor() as i64;
+                let js = if self.sun_side > 0 { j0 + 1 } else { j0 };
+                let last = self.nk as i64 - 2;
+                let kk = (k0 - self.k_lo[js]).clamp(0, last) as usize;
+                if self.value_tiles.is_at_or_above(kk, js, z_m) {
+                    return true;
+                }
+            }
+        }
         z_m >= self.lowest_lit_altitude_m(x_m, y_m)
     }
 }
@@ -575,6 +655,45 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+    /// The tile early-out of `is_lit` never changes an answer: random points at
+    /// every altitude from under the ground to far above the peaks, many at
+    /// the map's own L, for suns from every side.
+    #[test]
+    fn is_lit_with_tiles_equals_the_full_query() {
+        let field = Arc::new(
+            crate::clearance::tests::rough_range()
+                .generate_height_field()
+                .unwrap(),
+        );
+        let (x0, x1, y0, y1) = field.extent_m();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut early = 0;
+        for case in 0..24 {
+            let az = case as f64 * 0.27;
+            let el = [0.05, 0.3, 0.8, 1.3][case % 4];
+            let map = LowestLitAltitudeMap::build(field.clone(), az, el).unwrap();
+            for n in 0..4000 {
+                let x = rng.random_range(x0..=x1);
+                let y = rng.random_range(y0..=y1);
+                let l = map.lowest_lit_altitude_m(x, y);
+                let z = if n % 2 == 0 {
+                    l + rng.random_range(-3.0..3.0)
+                } else {
+                    rng.random_range(field.min_height_m() - 50.0..field.max_height_m() + 500.0)
+                };
+                if z > field.max_height_m() {
+                    early += 1;
+                }
+                assert_eq!(
+                    map.is_lit(x, y, z),
+                    z >= l,
+                    "({x}, {y}, {z}) az {az} el {el}"
+                );
+            }
+        }
+        assert!(early > 1000);
+    }
 
     /// Flat ground at 0 m with one line of nodes at 100 m: along column
     /// 20 (x = 1000 m) if `north_south`, else along row 20 (y = 1000 m).
