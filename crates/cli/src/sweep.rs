@@ -58,8 +58,8 @@ struct KArgs {
     /// K values: a list such as 500,1000,2000 (ranges a-b count by one).
     #[arg(long, default_value = "500,1000,2000,3000,5000,7500,10000")]
     k: String,
-    /// Seeds: a list or range, e.g. 1-3 or 1,4,9.
-    #[arg(long, default_value = "1-3")]
+    /// Seeds: a list or range, e.g. 1-5 or 1,4,9.
+    #[arg(long, default_value = "1-5")]
     seeds: String,
 }
 
@@ -77,7 +77,7 @@ struct StartArgs {
     #[arg(long = "step-min", default_value_t = DEFAULT_START_STEP_MIN)]
     step_min: u32,
     /// Seeds: a list or range, e.g. 1 or 1-3.
-    #[arg(long, default_value = "1")]
+    #[arg(long, default_value = "1-3")]
     seeds: String,
     /// Samples per tree K for every case (default: the scenario's planner.k).
     #[arg(long)]

@@ -1056,6 +1056,12 @@ impl Figure for Figure13<'_> {
             "start without any tour".to_string(),
             Symbol::Band(lighter(shade, 0.6)),
         ));
+        if seeds > 1 {
+            entries.push((
+                "n/m: tours found in n of m seeds".to_string(),
+                Symbol::Dot(RGBColor(120, 120, 120)),
+            ));
+        }
         for n in names {
             entries.push((
                 format!("no tour, {}", algorithm_label(n)),
@@ -1160,6 +1166,21 @@ impl Figure for Figure13<'_> {
                             }),
                     )
                     .map_err(err)?;
+                // Algorithm 3 has a tour exactly when Algorithm 2 has (it shortens Algorithm 2's
+                // or keeps it): one label per start, by Algorithm 3's points.
+                if caption.starts_with("(a)") && *name == "shortened" {
+                    for p in &mine {
+                        if p.feasible > 0 && p.feasible < p.cases && stat(p).0.is_finite() {
+                            chart
+                                .draw_series(std::iter::once(Text::new(
+                                    format!("{}/{}", p.feasible, p.cases),
+                                    (h(p) + dx + 0.1, stat(p).0 + 0.02 * (hi - lo)),
+                                    font(12.0).color(&RGBColor(90, 90, 90)),
+                                )))
+                                .map_err(err)?;
+                        }
+                    }
+                }
                 let ymark = lo + (0.04 + j as f64 * 0.05) * (hi - lo);
                 chart
                     .draw_series(

@@ -43,7 +43,9 @@ pub const START_SUMMARY_HEADER: &str = "start_local,algorithm,cases,feasible,res
 /// Default K values of `sweep k` (the issue's 500 … 10 000).
 pub const DEFAULT_K_VALUES: [u64; 7] = [500, 1000, 2000, 3000, 5000, 7500, 10_000];
 /// Default seeds of `sweep k`.
-pub const DEFAULT_K_SEEDS: [u64; 3] = [1, 2, 3];
+pub const DEFAULT_K_SEEDS: [u64; 5] = [1, 2, 3, 4, 5];
+/// Default seeds of `sweep start-time`.
+pub const DEFAULT_START_SEEDS: [u64; 3] = [1, 2, 3];
 /// Default first start of `sweep start-time` [minutes after local midnight] (06:00).
 pub const DEFAULT_START_FROM_MIN: u32 = 6 * 60;
 /// Default last start [minutes after local midnight] (20:00).
