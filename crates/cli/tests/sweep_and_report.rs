@@ -130,6 +130,8 @@ fn sweeps_give_the_same_results_on_one_thread_and_on_two() {
                 "20:00",
                 "--step-min",
                 "420",
+                "--seeds",
+                "1-2",
                 "--out",
             ])
             .arg(&out)
@@ -152,7 +154,8 @@ fn sweeps_give_the_same_results_on_one_thread_and_on_two() {
         without_two(&read(&b.join("sweep_k_summary.csv")))
     );
     let st = read(&a.join("sweep_start_time.csv"));
-    assert_eq!(st.lines().count(), 1 + 3 * 2);
+    // 3 starts × 2 seeds × 2 algorithms.
+    assert_eq!(st.lines().count(), 1 + 3 * 2 * 2);
     assert_eq!(
         without_time(&st),
         without_time(&read(&b.join("sweep_start_time.csv")))
