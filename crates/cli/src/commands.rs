@@ -14,7 +14,7 @@ use solar_uav_mission::atomic::write_atomically;
 const BUILT_IN: &str = "<built-in>";
 
 /// Loads and validates the scenario at `path`, or the built-in one.
-fn load_scenario(path: Option<&PathBuf>) -> Result<(Scenario, String), Failure> {
+pub(crate) fn load_scenario(path: Option<&PathBuf>) -> Result<(Scenario, String), Failure> {
     match path {
         None => Ok((Scenario::paper(), BUILT_IN.to_string())),
         Some(p) => {
@@ -204,6 +204,9 @@ pub struct PlanArgs {
     /// Refuse (exit 2), before allocating, a run estimated to need more memory than this [MiB].
     #[arg(long = "memory-budget-mb", value_name = "MB", default_value_t = solar_uav_mission::budget::DEFAULT_MEMORY_BUDGET_MB)]
     pub memory_budget_mb: u64,
+    /// Skip the plots (DIR/*.png, *.svg) and DIR/report.html.
+    #[arg(long = "no-report")]
+    pub no_report: bool,
 }
 
 /// Part of `--time-limit` (counted from the command's start) after which the trees stop:
@@ -343,6 +346,7 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     }
     let setup = planning.validation_setup(&s, &world);
     let mut verdicts = Vec::new();
+    let mut tour_rows = Vec::new();
     let mut any_feasible = false;
     for (name, run) in ALGORITHMS
         .iter()
@@ -387,6 +391,7 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
                     solar_uav_mission::outputs::write_trajectory_csv(w, &rows, &clearance, &frame)
                 })
                 .map_err(Failure::io)?;
+                tour_rows.push((*name, rows));
             }
             solar_uav_plan::planner::Outcome::Infeasible {
                 failed_leg,
@@ -449,6 +454,11 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
         }
     }
     print_table3(&summary);
+    if !args.no_report {
+        crate::report::write_plan_report(
+            &args.out, &s, &world, &planning, &summary, &tour_rows, &verdicts,
+        )?;
+    }
     eprintln!("wrote {}", args.out.display());
     if any_feasible {
         Ok(())

@@ -4,6 +4,8 @@
 //! or invalid tour), 2 bad input (a message naming file, field and value).
 
 mod commands;
+mod report;
+mod sweep;
 
 use std::process::ExitCode;
 
@@ -29,6 +31,8 @@ enum Command {
     Plan(commands::PlanArgs),
     /// Re-simulate a planned tour independently and check constraints (10a)-(10e).
     Validate(commands::ValidateArgs),
+    /// Sweeps of section 5: `sweep k` (Figure 12) and `sweep start-time` (Figure 13).
+    Sweep(sweep::SweepArgs),
     /// Write a planned tour for a ground station: QGroundControl .plan, QGC WPL 110, KML, GeoJSON.
     Export(commands::ExportArgs),
 }
@@ -95,6 +99,7 @@ fn main() -> ExitCode {
         Command::Terrain(a) => commands::terrain(a),
         Command::Plan(a) => commands::plan(a),
         Command::Validate(a) => commands::validate(a),
+        Command::Sweep(a) => sweep::sweep(a),
         Command::Export(a) => commands::export(a),
     };
     match result {
