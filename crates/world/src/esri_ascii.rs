@@ -136,8 +136,186 @@ fn parse_header_real(key: &str, value: &str) -> Result<f64, WorldError> {
     }
 }
 
+/// Smallest cell size accepted [m].
+pub const MIN_CELL_SIZE_M: f64 = 1e-3;
+/// Largest cell size accepted [m].
+pub const MAX_CELL_SIZE_M: f64 = 1e5;
+/// Largest |coordinate| of any node [m] (10 000 km, which holds UTM northings).
+pub const MAX_ABS_COORDINATE_M: f64 = 1e7;
+/// Largest |height| of any node [m] (100 km).
+pub const MAX_ABS_HEIGHT_M: f64 = 1e5;
+
+/// A number for a message: scientific notation when very large or very small.
+fn shown(x: f64) -> String {
+    if x.is_finite() && x != 0.0 && !(1e-6..1e15).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// The header of an ESRI ASCII grid, in node terms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EsriHeader {
+    /// Node columns.
+    pub ncols: usize,
+    /// Node rows.
+    pub nrows: usize,
+    /// x of the south-west node (a cell centre) [m].
+    pub x0_m: f64,
+    /// y of the south-west node [m].
+    pub y0_m: f64,
+    /// Cell size [m].
+    pub cell_size_m: f64,
+    /// The NODATA value, if declared.
+    pub nodata: Option<f64>,
+}
+
+/// Reads and checks the header only (nothing is allocated for the heights), so
+/// that a caller can refuse a grid too large for its memory budget before
+/// reading it.
+pub fn read_esri_ascii_header(input: impl Read) -> Result<EsriHeader, WorldError> {
+    let mut tokens = Tokens {
+        reader: BufReader::new(input),
+        token: Vec::new(),
+    };
+    read_header(&mut tokens).map(|(h, _)| h)
+}
+
+/// The checks of a grid in metres: cell size within
+/// [`MIN_CELL_SIZE_M`]..=[`MAX_CELL_SIZE_M`], every node within
+/// ±[`MAX_ABS_COORDINATE_M`].
+fn check_metric_grid(x0: f64, y0: f64, c: f64, nc: usize, nr: usize) -> Result<(), WorldError> {
+    if !(MIN_CELL_SIZE_M..=MAX_CELL_SIZE_M).contains(&c) {
+        return Err(WorldError::EsriFormat(format!(
+            "header `cellsize` = {}: allowed: from {MIN_CELL_SIZE_M} to {MAX_CELL_SIZE_M} m",
+            shown(c)
+        )));
+    }
+    let x1 = x0 + (nc - 1) as f64 * c;
+    let y1 = y0 + (nr - 1) as f64 * c;
+    let lim = MAX_ABS_COORDINATE_M;
+    if [x0, x1, y0, y1].iter().any(|v| v.is_nan() || v.abs() > lim) {
+        return Err(WorldError::EsriFormat(format!(
+            "the grid spans x from {} to {} m and y from {} to {} m: allowed: node coordinates within ±{lim} m",
+            shown(x0),
+            shown(x1),
+            shown(y0),
+            shown(y1)
+        )));
+    }
+    Ok(())
+}
+
+/// The header, and the first height token.
+fn read_header<R: BufRead>(tokens: &mut Tokens<R>) -> Result<(EsriHeader, String), WorldError> {
+    let mut ncols: Option<u64> = None;
+    let mut nrows: Option<u64> = None;
+    let mut x_ll: Option<(f64, bool)> = None; // (value, is_corner)
+    let mut y_ll: Option<(f64, bool)> = None;
+    let mut cellsize: Option<f64> = None;
+    let mut nodata: Option<f64> = None;
+    // Header: `key value` pairs while the token starts with a letter.
+    let first_value: String = loop {
+        let key = match tokens.next_token()? {
+            None => {
+                return Err(WorldError::EsriFormat(
+                    "the input ends inside the header (no height values)".into(),
+                ))
+            }
+            Some(t) => t.to_owned(),
+        };
+        if !key.as_bytes()[0].is_ascii_alphabetic() {
+            break key;
+        }
+        let lower = key.to_ascii_lowercase();
+        let value = match tokens.next_token()? {
+            None => {
+                return Err(WorldError::EsriFormat(format!(
+                    "header `{key}` has no value"
+                )))
+            }
+            Some(v) => v.to_owned(),
+        };
+        let duplicate = || WorldError::EsriFormat(format!("header `{key}` appears more than once"));
+        match lower.as_str() {
+            "ncols" => {
+                if ncols.replace(parse_header_count(&key, &value)?).is_some() {
+                    return Err(duplicate());
+                }
+            }
+            "nrows" => {
+                if nrows.replace(parse_header_count(&key, &value)?).is_some() {
+                    return Err(duplicate());
+                }
+            }
+            "xllcorner" | "xllcenter" | "xllcentre" => {
+                if x_ll.replace((parse_header_real(&key, &value)?, lower == "xllcorner")).is_some() {
+                    return Err(WorldError::EsriFormat("more than one of xllcorner / xllcenter".into()));
+                }
+            }
+            "yllcorner" | "yllcenter" | "yllcentre" => {
+                if y_ll.replace((parse_header_real(&key, &value)?, lower == "yllcorner")).is_some() {
+                    return Err(WorldError::EsriFormat("more than one of yllcorner / yllcenter".into()));
+                }
+            }
+            "cellsize" => {
+                let c = parse_header_real(&key, &value)?;
+                if c <= 0.0 {
+                    return Err(WorldError::EsriFormat(format!("header `cellsize` must be greater than 0, got {value}")));
+                }
+                if cellsize.replace(c).is_some() {
+                    return Err(duplicate());
+                }
+            }
+            "nodata_value" => {
+                if nodata.replace(parse_header_real(&key, &value)?).is_some() {
+                    return Err(duplicate());
+                }
+            }
+            "dx" | "dy" | "xdim" | "ydim" => {
+                return Err(WorldError::EsriFormat(format!(
+                    "header `{key}`: non-square cells are not supported, only `cellsize`"
+                )))
+            }
+            _ => {
+                return Err(WorldError::EsriFormat(format!(
+                    "unknown header key `{key}`; allowed: ncols, nrows, xllcorner/xllcenter, yllcorner/yllcenter, cellsize, NODATA_value"
+                )))
+            }
+        }
+    };
+    let missing = |k: &str| WorldError::EsriFormat(format!("header `{k}` is missing"));
+    let ncols = ncols.ok_or_else(|| missing("ncols"))?;
+    let nrows = nrows.ok_or_else(|| missing("nrows"))?;
+    let (x_ll, x_is_corner) = x_ll.ok_or_else(|| missing("xllcorner (or xllcenter)"))?;
+    let (y_ll, y_is_corner) = y_ll.ok_or_else(|| missing("yllcorner (or yllcenter)"))?;
+    let c = cellsize.ok_or_else(|| missing("cellsize"))?;
+    // Refuse absurd sizes before allocating anything.
+    validate_grid_dimensions(ncols, nrows)?;
+    debug_assert!(ncols * nrows <= MAX_GRID_NODES);
+    let (nc, nr) = (ncols as usize, nrows as usize);
+    let x0 = if x_is_corner { x_ll + 0.5 * c } else { x_ll };
+    let y0 = if y_is_corner { y_ll + 0.5 * c } else { y_ll };
+    check_metric_grid(x0, y0, c, nc, nr)?;
+    Ok((
+        EsriHeader {
+            ncols: nc,
+            nrows: nr,
+            x0_m: x0,
+            y0_m: y0,
+            cell_size_m: c,
+            nodata,
+        },
+        first_value,
+    ))
+}
+
 /// Reads an ESRI ASCII grid (see the module documentation for what is
-/// accepted) into a [`HeightField`] whose nodes are the cell centres.
+/// accepted) into a [`HeightField`] whose nodes are the cell centres, in
+/// metres: the header is checked as [`read_esri_ascii_header`] checks it
+/// (cell size, coordinates); every height, in any grid, must lie within
+/// ±[`MAX_ABS_HEIGHT_M`].
 pub fn read_esri_ascii(input: impl Read) -> Result<HeightField, WorldError> {
     let g = read_esri_ascii_grid(
         input,
@@ -147,6 +325,7 @@ pub fn read_esri_ascii(input: impl Read) -> Result<HeightField, WorldError> {
             byte_len: None,
         },
     )?;
+    check_metric_grid(g.x0, g.y0, g.cell_size, g.ncols, g.nrows)?;
     HeightField::new(g.x0, g.y0, g.cell_size, g.ncols, g.nrows, g.heights)
 }
 
@@ -331,6 +510,11 @@ pub fn read_esri_ascii_grid(
         if !v.is_finite() {
             return Err(WorldError::EsriFormat(format!(
                 "value {token:?} at data row {row_from_north} (0-based, from the north), column {col} is not finite"
+            )));
+        }
+        if v.abs() > MAX_ABS_HEIGHT_M {
+            return Err(WorldError::EsriFormat(format!(
+                "value {token:?} at data row {row_from_north} (0-based, from the north), column {col}: allowed: a height within ±{MAX_ABS_HEIGHT_M} m"
             )));
         }
         heights[row_from_south * nc + col] = v as f32;
