@@ -193,6 +193,9 @@ pub struct PlanArgs {
     /// With --min-initial-energy: the tour must be complete within this many hours.
     #[arg(long = "deadline-h", requires = "min_initial_energy")]
     pub deadline_h: Option<f64>,
+    /// Skip the plots (DIR/*.png, *.svg) and DIR/report.html.
+    #[arg(long = "no-report")]
+    pub no_report: bool,
     /// Wall-clock limit [s] for the whole command: the trees stop sampling when it is reached
     /// and the best validated tours found so far are reported (exit 1 if none).
     #[arg(
@@ -204,9 +207,6 @@ pub struct PlanArgs {
     /// Refuse (exit 2), before allocating, a run estimated to need more memory than this [MiB].
     #[arg(long = "memory-budget-mb", value_name = "MB", default_value_t = solar_uav_mission::budget::DEFAULT_MEMORY_BUDGET_MB)]
     pub memory_budget_mb: u64,
-    /// Skip the plots (DIR/*.png, *.svg) and DIR/report.html.
-    #[arg(long = "no-report")]
-    pub no_report: bool,
 }
 
 /// Part of `--time-limit` (counted from the command's start) after which the trees stop:
