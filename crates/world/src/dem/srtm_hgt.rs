@@ -57,31 +57,7 @@ pub fn read_srtm_hgt(path: &Path) -> Result<GeoRaster, DemError> {
         source,
     };
     let len = std::fs::metadata(path).map_err(io)?.len();
-    let Some(n) = SRTM_SIDES
-        .iter()
-        .copied()
-        .find(|&n| (n * n * 2) as u64 == len)
-    else {
-        // Say "truncated" when the file is shorter than the smaller tile.
-        let (small, big) = ((1201u64 * 1201 * 2), (3601u64 * 3601 * 2));
-        return Err(if len < small {
-            DemError::Truncated {
-                file,
-                what: "an SRTM tile of 1201 × 1201 samples".into(),
-                expected: small,
-                actual: len,
-            }
-        } else {
-            DemError::Format {
-                file,
-                position: "file size".into(),
-                message: format!(
-                    "{len} bytes; allowed: {small} (1201² samples, 3″) or {big} (3601², 1″) bytes of big-endian 16-bit heights"
-                ),
-            }
-        });
-    };
-    check_budget(&file, n as u64, n as u64)?;
+    let n = side_from_len(&file, len)?;
     let bytes = std::fs::read(path).map_err(io)?;
     if bytes.len() as u64 != len {
         return Err(DemError::Truncated {
@@ -91,6 +67,50 @@ pub fn read_srtm_hgt(path: &Path) -> Result<GeoRaster, DemError> {
             actual: bytes.len() as u64,
         });
     }
+    Ok(raster_from_bytes(file, lat0, lon0, n, &bytes))
+}
+
+/// Reads one tile already in memory: `bytes` are the file's contents and
+/// `path` its name (which gives the corner, as for [`read_srtm_hgt`]).
+pub fn read_srtm_hgt_bytes(path: &Path, bytes: &[u8]) -> Result<GeoRaster, DemError> {
+    let file = path.display().to_string();
+    let (lat0, lon0) = tile_corner_from_name(path)?;
+    let n = side_from_len(&file, bytes.len() as u64)?;
+    Ok(raster_from_bytes(file, lat0, lon0, n, bytes))
+}
+
+/// The tile's side from the file's length (checked before anything is read).
+fn side_from_len(file: &str, len: u64) -> Result<usize, DemError> {
+    let Some(n) = SRTM_SIDES
+        .iter()
+        .copied()
+        .find(|&n| (n * n * 2) as u64 == len)
+    else {
+        // Say "truncated" when the file is shorter than the smaller tile.
+        let (small, big) = ((1201u64 * 1201 * 2), (3601u64 * 3601 * 2));
+        return Err(if len < small {
+            DemError::Truncated {
+                file: file.to_string(),
+                what: "an SRTM tile of 1201 × 1201 samples".into(),
+                expected: small,
+                actual: len,
+            }
+        } else {
+            DemError::Format {
+                file: file.to_string(),
+                position: "file size".into(),
+                message: format!(
+                    "{len} bytes; allowed: {small} (1201² samples, 3″) or {big} (3601², 1″) bytes of big-endian 16-bit heights"
+                ),
+            }
+        });
+    };
+    check_budget(file, n as u64, n as u64)?;
+    Ok(n)
+}
+
+/// The raster of a tile of side `n` whose `bytes` are `n²` big-endian heights.
+fn raster_from_bytes(file: String, lat0: i32, lon0: i32, n: usize, bytes: &[u8]) -> GeoRaster {
     let values = bytes
         .chunks_exact(2)
         .map(|b| {
@@ -103,7 +123,7 @@ pub fn read_srtm_hgt(path: &Path) -> Result<GeoRaster, DemError> {
         })
         .collect();
     let step = 1.0 / (n - 1) as f64;
-    Ok(GeoRaster {
+    GeoRaster {
         source: file,
         crs: Crs::Wgs84Geographic,
         x0: lon0 as f64,
@@ -113,7 +133,7 @@ pub fn read_srtm_hgt(path: &Path) -> Result<GeoRaster, DemError> {
         ncols: n,
         nrows: n,
         values,
-    })
+    }
 }
 
 /// Reads several tiles and joins them ([`super::mosaic`]).
