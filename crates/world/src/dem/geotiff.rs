@@ -235,6 +235,17 @@ pub fn read_geotiff_from<R: std::io::Read + Seek>(
                 }
                 let v = get(r * stride + c);
                 let void = !v.is_finite() || nodata.is_some_and(|nd| v == nd);
+                if !void && !(v as f32).is_finite() {
+                    // A Float64 height beyond f32's range would become ±inf.
+                    return Err(DemError::Format {
+                        file: file.to_string(),
+                        position: format!("sample (col {col}, row {row})"),
+                        message: format!(
+                            "height {v}; allowed: a finite height within ±{:e} m, or the nodata value",
+                            f32::MAX
+                        ),
+                    });
+                }
                 values[row * w + col] = if void { f32::NAN } else { v as f32 };
             }
         }
