@@ -179,7 +179,9 @@ pub fn read_esri_ascii_header(input: impl Read) -> Result<EsriHeader, WorldError
         reader: BufReader::new(input),
         token: Vec::new(),
     };
-    read_header(&mut tokens).map(|(h, _)| h)
+    let (h, _) = read_header(&mut tokens)?;
+    check_metric_grid(h.x0_m, h.y0_m, h.cell_size_m, h.ncols, h.nrows)?;
+    Ok(h)
 }
 
 /// The checks of a grid in metres: cell size within
@@ -297,7 +299,6 @@ fn read_header<R: BufRead>(tokens: &mut Tokens<R>) -> Result<(EsriHeader, String
     let (nc, nr) = (ncols as usize, nrows as usize);
     let x0 = if x_is_corner { x_ll + 0.5 * c } else { x_ll };
     let y0 = if y_is_corner { y_ll + 0.5 * c } else { y_ll };
-    check_metric_grid(x0, y0, c, nc, nr)?;
     Ok((
         EsriHeader {
             ncols: nc,
@@ -369,90 +370,10 @@ pub fn read_esri_ascii_grid(
         reader: BufReader::new(input),
         token: Vec::new(),
     };
-    let mut ncols: Option<u64> = None;
-    let mut nrows: Option<u64> = None;
-    let mut x_ll: Option<(f64, bool)> = None; // (value, is_corner)
-    let mut y_ll: Option<(f64, bool)> = None;
-    let mut cellsize: Option<f64> = None;
-    let mut nodata: Option<f64> = None;
-    // Header: `key value` pairs while the token starts with a letter.
-    let first_value: String = loop {
-        let key = match tokens.next_token()? {
-            None => {
-                return Err(WorldError::EsriFormat(
-                    "the input ends inside the header (no height values)".into(),
-                ))
-            }
-            Some(t) => t.to_owned(),
-        };
-        if !key.as_bytes()[0].is_ascii_alphabetic() {
-            break key;
-        }
-        let lower = key.to_ascii_lowercase();
-        let value = match tokens.next_token()? {
-            None => {
-                return Err(WorldError::EsriFormat(format!(
-                    "header `{key}` has no value"
-                )))
-            }
-            Some(v) => v.to_owned(),
-        };
-        let duplicate = || WorldError::EsriFormat(format!("header `{key}` appears more than once"));
-        match lower.as_str() {
-            "ncols" => {
-                if ncols.replace(parse_header_count(&key, &value)?).is_some() {
-                    return Err(duplicate());
-                }
-            }
-            "nrows" => {
-                if nrows.replace(parse_header_count(&key, &value)?).is_some() {
-                    return Err(duplicate());
-                }
-            }
-            "xllcorner" | "xllcenter" | "xllcentre" => {
-                if x_ll.replace((parse_header_real(&key, &value)?, lower == "xllcorner")).is_some() {
-                    return Err(WorldError::EsriFormat("more than one of xllcorner / xllcenter".into()));
-                }
-            }
-            "yllcorner" | "yllcenter" | "yllcentre" => {
-                if y_ll.replace((parse_header_real(&key, &value)?, lower == "yllcorner")).is_some() {
-                    return Err(WorldError::EsriFormat("more than one of yllcorner / yllcenter".into()));
-                }
-            }
-            "cellsize" => {
-                let c = parse_header_real(&key, &value)?;
-                if c <= 0.0 {
-                    return Err(WorldError::EsriFormat(format!("header `cellsize` must be greater than 0, got {value}")));
-                }
-                if cellsize.replace(c).is_some() {
-                    return Err(duplicate());
-                }
-            }
-            "nodata_value" => {
-                if nodata.replace(parse_header_real(&key, &value)?).is_some() {
-                    return Err(duplicate());
-                }
-            }
-            "dx" | "dy" | "xdim" | "ydim" => {
-                return Err(WorldError::EsriFormat(format!(
-                    "header `{key}`: non-square cells are not supported, only `cellsize`"
-                )))
-            }
-            _ => {
-                return Err(WorldError::EsriFormat(format!(
-                    "unknown header key `{key}`; allowed: ncols, nrows, xllcorner/xllcenter, yllcorner/yllcenter, cellsize, NODATA_value"
-                )))
-            }
-        }
-    };
-    let missing = |k: &str| WorldError::EsriFormat(format!("header `{k}` is missing"));
-    let ncols = ncols.ok_or_else(|| missing("ncols"))?;
-    let nrows = nrows.ok_or_else(|| missing("nrows"))?;
-    let (x_ll, x_is_corner) = x_ll.ok_or_else(|| missing("xllcorner (or xllcenter)"))?;
-    let (y_ll, y_is_corner) = y_ll.ok_or_else(|| missing("yllcorner (or yllcenter)"))?;
-    let c = cellsize.ok_or_else(|| missing("cellsize"))?;
-    // Refuse absurd sizes before allocating anything.
-    validate_grid_dimensions(ncols, nrows)?;
+    let (header, first_value) = read_header(&mut tokens)?;
+    let (nc, nr, nodata) = (header.ncols, header.nrows, header.nodata);
+    let (ncols, nrows) = (nc as u64, nr as u64);
+    let (x0, y0, c) = (header.x0_m, header.y0_m, header.cell_size_m);
     if ncols * nrows > options.max_nodes {
         return Err(WorldError::GridTooLarge {
             ncols,
@@ -468,9 +389,6 @@ pub fn read_esri_ascii_grid(
             )));
         }
     }
-    let (nc, nr) = (ncols as usize, nrows as usize);
-    let x0 = if x_is_corner { x_ll + 0.5 * c } else { x_ll };
-    let y0 = if y_is_corner { y_ll + 0.5 * c } else { y_ll };
     let expected = nc * nr;
     let mut heights = vec![0f32; expected];
     let mut value = Some(first_value);
