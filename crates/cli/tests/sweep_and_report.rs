@@ -7,9 +7,6 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use solar_uav_mission::scenario::{PeakSpec, Point, Site, SyntheticTerrain};
-use solar_uav_mission::Scenario;
-
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_solar-uav"))
 }
@@ -31,45 +28,8 @@ fn text(o: &Output) -> String {
 
 /// A 12 km × 12 km plateau with one peak and two sites, clouds off, 4 h horizon, K = 120.
 fn small_scenario(dir: &Path) -> PathBuf {
-    let mut s = Scenario::paper();
-    s.clouds.enabled = false;
-    s.mission.ceiling_m = 9000.0;
-    s.mission.depot = Point {
-        x_m: 6000.0,
-        y_m: 6000.0,
-        z_m: 7000.0,
-        geo: None,
-    };
-    s.planner.horizon_h = 4.0;
+    let mut s = solar_uav_mission::fixtures::small_plateau();
     s.planner.k = 120;
-    s.terrain.synthetic = Some(SyntheticTerrain {
-        x_min_m: 0.0,
-        y_min_m: 0.0,
-        width_m: 12_000.0,
-        depth_m: 12_000.0,
-        cell_size_m: 100.0,
-        base_height_m: 6000.0,
-        noise_amplitude_m: 100.0,
-        noise_wavelength_m: 2000.0,
-        seed: 7,
-        peaks: vec![PeakSpec {
-            x_m: 3000.0,
-            y_m: 9000.0,
-            height_m: 1200.0,
-            radius_m: 900.0,
-        }],
-        ridges: vec![],
-    });
-    s.sites = [("A", 3000.0, 3000.0), ("B", 9000.0, 9000.0)]
-        .iter()
-        .map(|&(n, x, y)| Site {
-            name: n.to_string(),
-            x_m: x,
-            y_m: y,
-            z_m: Some(6700.0),
-            geo: None,
-        })
-        .collect();
     let p = dir.join("small.toml");
     std::fs::write(&p, s.to_toml_string()).unwrap();
     p

@@ -12,6 +12,7 @@ pub mod atomic;
 pub mod budget;
 pub mod error;
 pub mod export;
+pub mod fixtures;
 pub mod geography;
 pub mod limits;
 pub mod outputs;

@@ -5,7 +5,6 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use solar_uav_mission::scenario::{PeakSpec, Point, Site, SyntheticTerrain};
 use solar_uav_mission::world::build_world;
 use solar_uav_mission::Scenario;
 use solar_uav_report::sweep::*;
@@ -13,44 +12,7 @@ use solar_uav_report::ReportError;
 
 /// A 12 km × 12 km plateau with one peak and two sites, clouds off, 4 h horizon.
 fn small() -> Scenario {
-    let mut s = Scenario::paper();
-    s.clouds.enabled = false;
-    s.mission.ceiling_m = 9000.0;
-    s.mission.depot = Point {
-        x_m: 6000.0,
-        y_m: 6000.0,
-        z_m: 7000.0,
-        geo: None,
-    };
-    s.planner.horizon_h = 4.0;
-    s.terrain.synthetic = Some(SyntheticTerrain {
-        x_min_m: 0.0,
-        y_min_m: 0.0,
-        width_m: 12_000.0,
-        depth_m: 12_000.0,
-        cell_size_m: 100.0,
-        base_height_m: 6000.0,
-        noise_amplitude_m: 100.0,
-        noise_wavelength_m: 2000.0,
-        seed: 7,
-        peaks: vec![PeakSpec {
-            x_m: 3000.0,
-            y_m: 9000.0,
-            height_m: 1200.0,
-            radius_m: 900.0,
-        }],
-        ridges: vec![],
-    });
-    s.sites = [("A", 3000.0, 3000.0), ("B", 9000.0, 9000.0)]
-        .iter()
-        .map(|&(n, x, y)| Site {
-            name: n.to_string(),
-            x_m: x,
-            y_m: y,
-            z_m: Some(6700.0),
-            geo: None,
-        })
-        .collect();
+    let s = solar_uav_mission::fixtures::small_plateau();
     s.validate("<test>").unwrap();
     s
 }
