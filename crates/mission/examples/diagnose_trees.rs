@@ -1,7 +1,7 @@
 //! Prints the trees the planner grows on the built-in scenario, leg by leg
 //! (a development aid): vertex count, energy and altitude distributions.
 //!
-//! `cargo run --release -p solar-uav-mission --example diagnose_trees [SEED] [K]`
+//! `cargo run --release -p solar-uav-mission --example diagnose_trees [SEED] [K] [SCENARIO]`
 
 use solar_uav_mission::planning::prepare;
 use solar_uav_mission::world::build_world;
@@ -10,15 +10,25 @@ use solar_uav_plan::trees::{grow_chained_trees, Algorithm, GoalRegion, Vertex};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let mut s = Scenario::paper();
+    let file = args
+        .get(3)
+        .cloned()
+        .unwrap_or_else(|| "<built-in>".to_string());
+    let mut s = match args.get(3) {
+        Some(path) => {
+            Scenario::from_toml_str_validated(&std::fs::read_to_string(path).unwrap(), path)
+                .unwrap()
+        }
+        None => Scenario::paper(),
+    };
     if let Some(seed) = args.get(1) {
         s.planner.seed = seed.parse().unwrap();
     }
     if let Some(k) = args.get(2) {
         s.planner.k = k.parse().unwrap();
     }
-    let w = build_world(&s, "<built-in>").unwrap();
-    let p = prepare(&s, &w, "<built-in>").unwrap();
+    let w = build_world(&s, &file).unwrap();
+    let p = prepare(&s, &w, &file).unwrap();
     let goals: Vec<&dyn GoalRegion> = p.goals.iter().map(|g| g as &dyn GoalRegion).collect();
     let root = Vertex::root(&p.initial);
     {
@@ -83,7 +93,20 @@ fn main() {
                 first.0, first.1
             );
             let dead = leg.tree.dead.iter().filter(|d| **d).count();
-            println!("  t max {tmax:.0} s, dead {dead}");
+            let span = |f: &dyn Fn(&Vertex) -> f64| {
+                v.iter()
+                    .map(f)
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |a, b| {
+                        (a.0.min(b), a.1.max(b))
+                    })
+            };
+            println!(
+                "  t max {tmax:.0} s, dead {dead}, vertices {}, x {:.0?}, y {:.0?}, z {:.0?}",
+                v.len(),
+                span(&|x| x.state.x_m),
+                span(&|x| x.state.y_m),
+                span(&|x| x.state.z_m)
+            );
             let mut kinds = std::collections::BTreeMap::new();
             for (k, vx) in v
                 .iter()

@@ -89,6 +89,9 @@ fn comment_for(section: &str, key: &str) -> Option<&'static str> {
         ("planner", "sample_z_max_m") => {
             "optional, m: highest sample altitude (default: 500 m above the cloud top)"
         }
+        ("planner", "leg_sample_margin_m") => {
+            "optional, m: each leg samples within this of its start and goal (default: everywhere)"
+        }
         ("planner", "horizon_h") => "h, no vertex later than this",
         ("planner", "energy_margin_wh") => "Wh kept above the reserve for the independent check",
         ("planner", "suitable_tolerance_m") => {

@@ -309,6 +309,7 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
         goal_bias: s.planner.goal_bias,
         energy_floor_wh: s.energy.reserve_wh + s.planner.energy_margin_wh,
         sample_box,
+        leg_sample_margin_m: s.planner.leg_sample_margin_m,
         horizon_s,
         suitable_tolerance_m: s.planner.suitable_tolerance_m,
         suitable_candidates: 3,

@@ -485,6 +485,12 @@ pub struct Planner {
     /// the highest neighbourhood top without clouds).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sample_z_max_m: Option<f64>,
+    /// Optional [m], > 0: each leg draws its uniform samples only within this
+    /// margin of the box spanning the leg's start and its goal neighbourhood
+    /// (clipped to the terrain); absent: the whole terrain, as the paper. For
+    /// many short legs over a large area (docs/PLANNER.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub leg_sample_margin_m: Option<f64>,
     /// No tree vertex later than this after the start [h]; (0, 48], default 10.
     #[serde(default = "default_horizon_h")]
     pub horizon_h: f64,
@@ -548,6 +554,7 @@ impl Planner {
             goal_bias: 0.15,
             sample_z_min_m: None,
             sample_z_max_m: None,
+            leg_sample_margin_m: None,
             horizon_h: default_horizon_h(),
             energy_margin_wh: default_energy_margin_wh(),
             suitable_tolerance_m: default_suitable_tolerance_m(),
@@ -911,6 +918,9 @@ impl Scenario {
                     format!("below mission.ceiling_m = {}", Shown(m.ceiling_m)),
                 ));
             }
+        }
+        if let Some(m) = p.leg_sample_margin_m {
+            v.positive("planner.leg_sample_margin_m", m, "metres")?;
         }
         if let Some(z) = p.sample_z_max_m {
             v.altitude("planner.sample_z_max_m", z)?;

@@ -50,6 +50,14 @@ impl GoalRegion for NeighbourhoodGoal {
             }
         }
     }
+    fn bounding_box_xy_m(&self) -> Option<[f64; 4]> {
+        let [sx, sy, _] = self.0.site_m;
+        let r = match self.0.shape {
+            NeighbourhoodShape::Cylinder { radius_m, .. } => radius_m,
+            NeighbourhoodShape::Sphere { radius_m } => radius_m,
+        };
+        Some([sx - r, sx + r, sy - r, sy + r])
+    }
 }
 
 /// One algorithm's outcome.

@@ -53,6 +53,11 @@ pub trait GoalRegion: Sync {
     fn distance_m(&self, x_m: f64, y_m: f64, z_m: f64) -> f64;
     /// A point of the goal from three uniform numbers in [0, 1).
     fn sample(&self, u: [f64; 3]) -> [f64; 3];
+    /// The goal's horizontal bounding box `[x_min, x_max, y_min, y_max]` [m],
+    /// if known (used by [`TreeSettings::leg_sample_margin_m`]).
+    fn bounding_box_xy_m(&self) -> Option<[f64; 4]> {
+        None
+    }
 }
 
 /// Tunables of the trees. Each field states its range and default.
@@ -70,6 +75,13 @@ pub struct TreeSettings {
     pub energy_floor_wh: f64,
     /// Where samples are drawn.
     pub sample_box: SampleBox,
+    /// When set, each leg draws its uniform samples only from the part of
+    /// `sample_box` within this margin [m] of the horizontal box spanning the
+    /// leg's root and its goal's bounding box ([`leg_sample_box`]); `None`
+    /// (the default, as the paper) samples all of `sample_box`. > 0. For
+    /// tours whose legs are short against the terrain (many sites over a
+    /// large area), where most uniform samples would pull the tree away.
+    pub leg_sample_margin_m: Option<f64>,
     /// No vertex later than this [s after the start]; default 10 h.
     pub horizon_s: f64,
     /// SuitableInput: controls whose end point is within this of the best one's
@@ -240,6 +252,34 @@ pub fn sample_stream(seed: u64, leg: usize) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(leg as u64 + 1);
     rng
+}
+
+/// The box a leg's uniform samples come from: `b` itself without a margin
+/// (or a goal without a bounding box), else the horizontal box spanning the
+/// root's position and the goal's bounding box, grown by `margin_m` on every
+/// side and clipped to `b` (altitudes as `b`). Never empty: a box that the
+/// clip would empty (root and goal outside `b`) falls back to `b`.
+pub fn leg_sample_box(
+    b: &SampleBox,
+    root_xy_m: [f64; 2],
+    goal: &dyn GoalRegion,
+    margin_m: Option<f64>,
+) -> SampleBox {
+    let (Some(m), Some([gx0, gx1, gy0, gy1])) = (margin_m, goal.bounding_box_xy_m()) else {
+        return *b;
+    };
+    let leg = SampleBox {
+        x_min_m: (root_xy_m[0].min(gx0) - m).max(b.x_min_m),
+        x_max_m: (root_xy_m[0].max(gx1) + m).min(b.x_max_m),
+        y_min_m: (root_xy_m[1].min(gy0) - m).max(b.y_min_m),
+        y_max_m: (root_xy_m[1].max(gy1) + m).min(b.y_max_m),
+        ..*b
+    };
+    if leg.x_min_m < leg.x_max_m && leg.y_min_m < leg.y_max_m {
+        leg
+    } else {
+        *b
+    }
 }
 
 /// Draws τ_rand: always four numbers from the stream (a coin and three
@@ -484,7 +524,9 @@ fn fly(p: &LegProblem, from: &Vertex, c: &Control) -> Edge {
 /// * a leg before the last hands over at the end of the entering edge, where
 ///   the next tree starts: the **earliest** vertex whose energy there is at
 ///   least `root_energy_wh` (the leg leaves no less energy than it was given),
-///   or, if there is none, the one with the **most** energy;
+///   or, if there is none, the one with the **most** energy; in both, only
+///   vertices that `can_leave` accepts (the next tree can grow from them:
+///   [`can_recover`]) count, unless none does, when the rule applies to all;
 /// * the last leg ends the tour at the goal entry: the entry with the **most**
 ///   residual energy (the figure Algorithms 1 and 2 are judged by; Algorithm 3
 ///   then trades it for time).
@@ -494,39 +536,108 @@ fn fly(p: &LegProblem, from: &Vertex, c: &Control) -> Edge {
 /// because the tour completes at its path's first entry (the replay measures
 /// that one), not at a later one.
 ///
-/// Ties go to the earlier time, then the lower index.
-pub fn choose_goal_vertex(tree: &Tree, last_leg: bool, root_energy_wh: f64) -> Option<u32> {
+/// Ties go to the earlier time, then the lower index. `can_leave` is called
+/// only on the candidates in the rule's order until one is accepted.
+pub fn choose_goal_vertex(
+    tree: &Tree,
+    last_leg: bool,
+    root_energy_wh: f64,
+    can_leave: &dyn Fn(u32) -> bool,
+) -> Option<u32> {
     let first_entry = first_goal_entries(tree);
-    let handover = |i: usize, v: &Vertex| -> Option<(f64, f64)> {
-        if last_leg && !first_entry[i] {
-            return None;
-        }
-        let entry = v.goal_entry_s?;
-        Some(if last_leg {
-            (v.goal_entry_energy_wh, entry)
-        } else {
-            (v.energy_wh, v.t_s)
+    // (energy, time, index) of every candidate.
+    let candidates: Vec<(f64, f64, u32)> = tree
+        .vertices
+        .iter()
+        .enumerate()
+        .filter_map(|(i, v)| {
+            if last_leg && !first_entry[i] {
+                return None;
+            }
+            let entry = v.goal_entry_s?;
+            Some(if last_leg {
+                (v.goal_entry_energy_wh, entry, i as u32)
+            } else {
+                (v.energy_wh, v.t_s, i as u32)
+            })
         })
+        .collect();
+    let richest_first = |a: &(f64, f64, u32), b: &(f64, f64, u32)| {
+        b.0.total_cmp(&a.0)
+            .then(a.1.total_cmp(&b.1))
+            .then(a.2.cmp(&b.2))
     };
-    let mut earliest: Option<(f64, u32)> = None;
-    let mut richest: Option<(f64, f64, u32)> = None;
-    for (i, v) in tree.vertices.iter().enumerate() {
-        let Some((e, t)) = handover(i, v) else {
-            continue;
-        };
-        if e >= root_energy_wh && earliest.is_none_or(|(bt, _)| t < bt) {
-            earliest = Some((t, i as u32));
-        }
-        if richest.is_none_or(|(be, bt, _)| e > be || (e == be && t < bt)) {
-            richest = Some((e, t, i as u32));
-        }
-    }
-    let richest = richest.map(|(_, _, i)| i);
     if last_leg {
-        richest
-    } else {
-        earliest.map(|(_, i)| i).or(richest)
+        return candidates
+            .iter()
+            .min_by(|a, b| richest_first(a, b))
+            .map(|c| c.2);
     }
+    let mut keeping: Vec<(f64, f64, u32)> = candidates
+        .iter()
+        .copied()
+        .filter(|c| c.0 >= root_energy_wh)
+        .collect();
+    keeping.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.2.cmp(&b.2)));
+    if let Some(c) = keeping.iter().find(|c| can_leave(c.2)) {
+        return Some(c.2);
+    }
+    let mut by_energy = candidates;
+    by_energy.sort_by(richest_first);
+    if let Some(c) = by_energy.iter().find(|c| can_leave(c.2)) {
+        return Some(c.2);
+    }
+    keeping.first().or(by_energy.first()).map(|c| c.2)
+}
+
+/// Longest recovery [`can_recover`] flies [edges].
+pub const RECOVERY_MAX_EDGES: usize = 12;
+
+/// Whether a tree can grow from `v`: some bank of U (level, or the largest
+/// either way) held while the pitch rate of U that brings θ nearest to level
+/// is applied edge after edge,
+/// stays valid on every edge (no collision, ceiling, energy or pitch-bound
+/// violation); "level" is reached when no pitch rate of U brings θ nearer
+/// to 0, and two such edges are flown. A vertex that fails it — for example one diving at −8° some
+/// 500 m above the ground, which needs `V (1 − cos θ) / U_max` ≈ 500 m to
+/// level off — would hand the next tree a root all of whose edges crash.
+/// A sufficient test, not a necessary one: other control sequences may
+/// still leave a vertex that fails it.
+pub fn can_recover(p: &LegProblem, v: &Vertex) -> bool {
+    let controls = &p.model.controls;
+    let phi_max = controls.iter().map(|c| c.phi_rad).fold(0.0, f64::max);
+    let phi_min = controls.iter().map(|c| c.phi_rad).fold(0.0, f64::min);
+    let delta = p.settings.delta_s;
+    [0.0, phi_max, phi_min].iter().any(|&phi| {
+        let mut at = *v;
+        let mut level_edges = 0;
+        for _ in 0..RECOVERY_MAX_EDGES {
+            let theta = at.state.theta_rad;
+            let Some(c) = controls.iter().filter(|c| c.phi_rad == phi).min_by(|a, b| {
+                (theta + a.mu_rad_s * delta)
+                    .abs()
+                    .total_cmp(&(theta + b.mu_rad_s * delta).abs())
+                    .then(a.mu_rad_s.abs().total_cmp(&b.mu_rad_s.abs()))
+            }) else {
+                return false;
+            };
+            let edge = fly(p, &at, c);
+            if edge.violation.is_some() {
+                return false;
+            }
+            at.state = edge.end;
+            at.energy_wh = edge.energy_wh;
+            at.t_s = edge.t_end_s;
+            // μ = 0 chosen: no pitch rate of U brings θ nearer to level.
+            if c.mu_rad_s == 0.0 {
+                level_edges += 1;
+                if level_edges >= 2 {
+                    return true;
+                }
+            }
+        }
+        false
+    })
 }
 
 /// For each vertex: true when its edge entered the goal and no edge on its
@@ -565,6 +676,12 @@ pub fn grow_tree_until(
     let mut tree = Tree::new(root, &s.sample_box);
     tree.stops_at_goal = last_leg;
     let mut rng = sample_stream(s.seed, p.leg);
+    let sample_box = leg_sample_box(
+        &s.sample_box,
+        [root.state.x_m, root.state.y_m],
+        p.goal,
+        s.leg_sample_margin_m,
+    );
     let (mut improvements, mut rewires, mut refused) = (0, 0, 0);
     if p.goal
         .contains(root.state.x_m, root.state.y_m, root.state.z_m)
@@ -579,7 +696,7 @@ pub fn grow_tree_until(
             break;
         }
         drawn += 1;
-        let q = draw_sample(&mut rng, &s.sample_box, p.goal, s.goal_bias);
+        let q = draw_sample(&mut rng, &sample_box, p.goal, s.goal_bias);
         let Some(nearest) = tree.nearest(q, s.horizon_s, s.delta_s) else {
             continue;
         };
@@ -642,7 +759,9 @@ pub fn grow_tree_until(
             }
         }
     }
-    let goal_vertex = choose_goal_vertex(&tree, last_leg, root.energy_wh);
+    let goal_vertex = choose_goal_vertex(&tree, last_leg, root.energy_wh, &|i| {
+        can_recover(p, &tree.vertices[i as usize])
+    });
     LegResult {
         tree,
         goal_vertex,
@@ -856,10 +975,38 @@ mod tests {
         let c = tree.push(vertex(0, 3000.0, 120.0, 12.5, Some((110.0, 12.0))));
         let first = first_goal_entries(&tree);
         assert_eq!(first, vec![false, true, false, true]);
-        assert_eq!(choose_goal_vertex(&tree, true, 10.0), Some(c));
+        assert_eq!(choose_goal_vertex(&tree, true, 10.0, &|_| true), Some(c));
         // Before the last leg, a later vertex inside the goal may hand over (loitering there to
         // charge is a valid tour): earliest with energy ≥ the root's is `a`.
-        assert_eq!(choose_goal_vertex(&tree, false, 10.0), Some(a));
-        assert_eq!(choose_goal_vertex(&tree, false, 15.0), Some(a2));
+        assert_eq!(choose_goal_vertex(&tree, false, 10.0, &|_| true), Some(a));
+        assert_eq!(choose_goal_vertex(&tree, false, 15.0, &|_| true), Some(a2));
+    }
+
+    /// The hand-over rule skips an entry the next tree could not leave, in the rule's own
+    /// order: the earliest entry keeping the energy refused, the next earliest is taken; none
+    /// keeping the energy accepted, the richest accepted; none accepted, the rule as before.
+    #[test]
+    fn hand_over_skips_entries_that_cannot_be_left() {
+        let b = SampleBox {
+            x_min_m: 0.0,
+            x_max_m: 10_000.0,
+            y_min_m: -5000.0,
+            y_max_m: 5000.0,
+            z_min_m: 6000.0,
+            z_max_m: 8000.0,
+        };
+        let mut tree = Tree::new(vertex(NO_PARENT, 0.0, 0.0, 10.0, None), &b);
+        let a = tree.push(vertex(0, 1000.0, 120.0, 12.0, Some((60.0, 11.0))));
+        let b2 = tree.push(vertex(0, 2000.0, 240.0, 11.0, Some((180.0, 11.0))));
+        let c = tree.push(vertex(0, 3000.0, 360.0, 9.0, Some((300.0, 9.0))));
+        assert_eq!(choose_goal_vertex(&tree, false, 10.0, &|_| true), Some(a));
+        assert_eq!(
+            choose_goal_vertex(&tree, false, 10.0, &|i| i != a),
+            Some(b2)
+        );
+        assert_eq!(choose_goal_vertex(&tree, false, 10.0, &|i| i == c), Some(c));
+        assert_eq!(choose_goal_vertex(&tree, false, 10.0, &|_| false), Some(a));
+        // The last leg ignores the test (the tour ends there).
+        assert_eq!(choose_goal_vertex(&tree, true, 10.0, &|_| false), Some(a));
     }
 }

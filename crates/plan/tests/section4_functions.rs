@@ -77,6 +77,7 @@ fn settings(k: u64) -> TreeSettings {
             z_min_m: 300.0,
             z_max_m: 1500.0,
         },
+        leg_sample_margin_m: None,
         horizon_s: 5.0 * 3600.0,
         suitable_tolerance_m: 10.0,
         suitable_candidates: 3,
@@ -454,4 +455,83 @@ fn print_runs() {
             b.planning_time_s
         );
     }
+}
+
+/// A vertex diving at −8° 400 m above the flat ground cannot level off: at
+/// U_max = 1°/min the least height lost until level is V (1 − cos θ) / U_max
+/// = 15 · (1 − cos 8°) / (π / 10 800) ≈ 502 m, more than the 400 − 107.5 m
+/// left above the clearance floor; at 1400 m it can (and a level vertex at
+/// 1000 m trivially can). Guards the hand-over rule against roots whose
+/// every edge crashes (found on the 30-site benchmark scenario).
+#[test]
+fn can_recover_refuses_a_dive_too_low_to_level_off() {
+    use solar_uav_plan::trees::{can_recover, LegProblem, Vertex};
+    let m = model();
+    let s = settings(10);
+    let goal = NeighbourhoodGoal(Neighbourhood {
+        site_m: [9000.0, 0.0, 0.0],
+        shape: NeighbourhoodShape::Cylinder {
+            radius_m: 500.0,
+            height_m: 1000.0,
+        },
+    });
+    let p = LegProblem {
+        model: &m,
+        env: &TestWorld,
+        goal: &goal,
+        settings: &s,
+        leg: 0,
+    };
+    let vertex = |z: f64, theta_deg: f64| {
+        let mut st = level(-1000.0, 3000.0, z, std::f64::consts::PI);
+        st.theta_rad = theta_deg.to_radians();
+        Vertex::root(&EdgeStart {
+            state: st,
+            energy_wh: 15.0,
+            t_s: 0.0,
+        })
+    };
+    assert!(!can_recover(&p, &vertex(400.0, -8.0)));
+    assert!(can_recover(&p, &vertex(1400.0, -8.0)));
+    assert!(can_recover(&p, &vertex(1000.0, 0.0)));
+    // Level toward the wall (x 5000–5200 m, |y| ≤ 1000 m, below its 2000 m top), 1500 m
+    // short of it: straight on crashes within 100 s, but a full bank turns at
+    // g tan 5° / V ≈ 0.057 rad/s, a radius of 262 m, so the turning recovery stays clear.
+    let mut toward_wall = vertex(1000.0, 0.0);
+    toward_wall.state.x_m = 3500.0;
+    toward_wall.state.y_m = 0.0;
+    toward_wall.state.psi_rad = 0.0;
+    assert!(can_recover(&p, &toward_wall));
+}
+
+/// With a margin, a leg samples the box spanning its root and its goal's
+/// bounding box, grown by the margin and clipped to the whole box; without
+/// one (or without a goal box), the whole box, as the paper.
+#[test]
+fn leg_sample_box_spans_root_and_goal_plus_margin() {
+    use solar_uav_plan::trees::leg_sample_box;
+    let whole = settings(1).sample_box;
+    let goal = NeighbourhoodGoal(Neighbourhood {
+        site_m: [9000.0, 0.0, 0.0],
+        shape: NeighbourhoodShape::Cylinder {
+            radius_m: 500.0,
+            height_m: 1000.0,
+        },
+    });
+    assert_eq!(leg_sample_box(&whole, [0.0, 0.0], &goal, None), whole);
+    let b = leg_sample_box(&whole, [1000.0, 2000.0], &goal, Some(1500.0));
+    // x: min(1000, 8500) − 1500 = −500; max(1000, 9500) + 1500 = 11 000.
+    // y: min(2000, −500) − 1500 = −2000; max(2000, 500) + 1500 = 3500.
+    assert_eq!(
+        (b.x_min_m, b.x_max_m, b.y_min_m, b.y_max_m),
+        (-500.0, 11_000.0, -2000.0, 3500.0)
+    );
+    assert_eq!((b.z_min_m, b.z_max_m), (whole.z_min_m, whole.z_max_m));
+    // Clipped to the whole box: x −4000 → −2000, 14 500 → 12 000, y_max 7000 → 6000;
+    // y_min = −500 − 5000 = −5500 lies inside it.
+    let c = leg_sample_box(&whole, [1000.0, 2000.0], &goal, Some(5000.0));
+    assert_eq!(
+        (c.x_min_m, c.x_max_m, c.y_min_m, c.y_max_m),
+        (-2000.0, 12_000.0, -5500.0, 6000.0)
+    );
 }
