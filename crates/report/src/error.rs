@@ -32,6 +32,9 @@ pub enum ReportError {
     /// A sweep grid that is not allowed (the message names the flag).
     #[error("{0}")]
     Grid(String),
+    /// Shard CSVs that cannot be merged (the message names the file, or the missing shards).
+    #[error("{0}")]
+    Merge(String),
     /// A plot could not be drawn.
     #[error("{path}: cannot draw the plot: {message}")]
     Plot {

@@ -13,6 +13,13 @@
 //! resumes with `--resume`, which skips the cases in the journal and writes
 //! the same final CSV. The journal's first line is a fingerprint of the
 //! scenario and the grid, so a journal is never resumed with other settings.
+//!
+//! Beyond one machine: [`shard`] runs one share of a campaign's cases
+//! (`--shard I/N`) into its own CSV and journal, and [`merge`] joins the
+//! shards' CSVs into the files a single run writes.
+
+pub mod merge;
+pub mod shard;
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -142,6 +149,10 @@ trait Spec: Sync {
     fn run_case(&self, i: usize) -> Result<Vec<String>, ReportError>;
     /// Called once before the first case runs (not when every case is in the journal).
     fn before_cases(&self) {}
+    /// Stem of the journal's file name and first line (a shard's differs from the sweep's).
+    fn file_stem(&self) -> String {
+        self.stem().to_string()
+    }
 }
 
 /// 64-bit FNV-1a of `text` (a stable fingerprint; not a security hash).
@@ -158,7 +169,7 @@ pub fn fnv1a64(text: &str) -> u64 {
 fn journal_header(spec: &dyn Spec) -> String {
     format!(
         "# solar-uav {} journal v1 fingerprint {:016x}",
-        spec.stem(),
+        spec.file_stem(),
         fnv1a64(&spec.fingerprint_text())
     )
 }
@@ -211,7 +222,7 @@ fn run_spec(
     opts: &RunOptions,
 ) -> Result<(Option<Vec<String>>, usize, PathBuf), ReportError> {
     std::fs::create_dir_all(opts.out_dir).map_err(|e| ReportError::io(opts.out_dir, e))?;
-    let journal_path = opts.out_dir.join(format!("{}.journal", spec.stem()));
+    let journal_path = opts.out_dir.join(format!("{}.journal", spec.file_stem()));
     let mut done = if opts.resume {
         read_journal(&journal_path, spec)?
     } else {
