@@ -4,6 +4,7 @@
 //! or invalid tour), 2 bad input (a message naming file, field and value).
 
 mod commands;
+mod merge;
 mod report;
 mod sweep;
 
@@ -35,6 +36,8 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Write a planned tour for a ground station: QGroundControl .plan, QGC WPL 110, KML, GeoJSON.
     Export(commands::ExportArgs),
+    /// Join the CSVs of a sharded sweep (`sweep … --shard I/N`) into the unsharded sweep's CSV, summary and plots.
+    Merge(merge::MergeArgs),
 }
 
 /// Writes to standard output; a closed pipe (`solar-uav scenario | head`)
@@ -101,6 +104,7 @@ fn main() -> ExitCode {
         Command::Validate(a) => commands::validate(a),
         Command::Sweep(a) => sweep::sweep(a),
         Command::Export(a) => commands::export(a),
+        Command::Merge(a) => merge::merge(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

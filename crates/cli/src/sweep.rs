@@ -8,6 +8,7 @@ use std::sync::{Mutex, OnceLock};
 
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use solar_uav_report::sweep::shard::{run_k_shard, run_start_time_shard, Shard};
 use solar_uav_report::sweep::{
     parse_hhmm, parse_u64_list, run_k_sweep, run_start_time_sweep, KGrid, RunOptions, StartGrid,
     SweepEnd, DEFAULT_START_FROM_MIN, DEFAULT_START_STEP_MIN, DEFAULT_START_TO_MIN,
@@ -49,6 +50,14 @@ struct Common {
     /// Worker threads (default: RAYON_NUM_THREADS, else every core).
     #[arg(long)]
     threads: Option<usize>,
+    /// Run only shard I of N of the campaign (1-based: 1/4 … 4/4), e.g.
+    /// --shard $SLURM_ARRAY_TASK_ID/4 in a Slurm array job with --array=1-4, or
+    /// GNU parallel's {}/4 with ::: 1 2 3 4. Cases are dealt to the shards back and
+    /// forth in the order of the CSV. Writes DIR/<sweep>.shard-I-of-N.csv and its own
+    /// journal (--resume works per shard), no summary and no plot; `solar-uav merge`
+    /// joins the shards into the files the unsharded sweep writes.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -168,6 +177,14 @@ type RunSweep = dyn Fn(&RunOptions) -> Result<SweepEnd, Failure>;
 
 /// `solar-uav sweep …`.
 pub fn sweep(args: SweepArgs) -> Result<(), Failure> {
+    let shard = match &args.sweep {
+        SweepKind::K(a) => &a.common.shard,
+        SweepKind::StartTime(a) => &a.common.shard,
+    }
+    .as_deref()
+    .map(Shard::parse)
+    .transpose()
+    .map_err(Failure::input)?;
     let (common, run): (&Common, Box<RunSweep>) = match &args.sweep {
         SweepKind::K(a) => {
             let k_values = parse_list("--k", &a.k)?;
@@ -185,7 +202,11 @@ pub fn sweep(args: SweepArgs) -> Result<(), Failure> {
             (
                 &a.common,
                 Box::new(move |o: &RunOptions| {
-                    run_k_sweep(&s, &world, &file, &grid, o).map_err(Failure::input)
+                    match shard {
+                        Some(sh) => run_k_shard(&s, &world, &file, &grid, sh, o),
+                        None => run_k_sweep(&s, &world, &file, &grid, o),
+                    }
+                    .map_err(Failure::input)
                 }),
             )
         }
@@ -224,7 +245,11 @@ pub fn sweep(args: SweepArgs) -> Result<(), Failure> {
             (
                 &a.common,
                 Box::new(move |o: &RunOptions| {
-                    run_start_time_sweep(&s, &world, &file, &grid, o).map_err(Failure::input)
+                    match shard {
+                        Some(sh) => run_start_time_shard(&s, &world, &file, &grid, sh, o),
+                        None => run_start_time_sweep(&s, &world, &file, &grid, o),
+                    }
+                    .map_err(Failure::input)
                 }),
             )
         }
@@ -242,6 +267,7 @@ pub fn sweep(args: SweepArgs) -> Result<(), Failure> {
         SweepKind::K(_) => "sweep_k",
         SweepKind::StartTime(_) => "sweep_start_time",
     };
+    let stem = shard.map_or(stem.to_string(), |sh| sh.file_stem(stem));
     install_ctrl_c(common.out.join(format!("{stem}.journal")));
     let quiet = common.quiet;
     let on_case_done = |done: usize, total: usize| {
@@ -270,8 +296,9 @@ pub fn sweep(args: SweepArgs) -> Result<(), Failure> {
     match end? {
         SweepEnd::Complete { files, ran, total } => {
             if !quiet {
+                let of_shard = shard.map_or(String::new(), |sh| format!(" of shard {sh}"));
                 eprintln!(
-                    "{total} cases ({ran} run now, {} from the journal); wrote {}",
+                    "{total} cases{of_shard} ({ran} run now, {} from the journal); wrote {}",
                     total - ran,
                     files
                         .iter()
@@ -279,6 +306,12 @@ pub fn sweep(args: SweepArgs) -> Result<(), Failure> {
                         .collect::<Vec<_>>()
                         .join(", ")
                 );
+                if shard.is_some() {
+                    eprintln!(
+                        "no summary or plot for a shard: when every shard is done, `solar-uav merge {}` writes them",
+                        common.out.display()
+                    );
+                }
             }
             Ok(())
         }

@@ -1,0 +1,288 @@
+//! `solar-uav sweep … --shard I/N` and `solar-uav merge`, as a user of a batch
+//! system meets them: three shards in one shared folder, each on its own
+//! thread count, merged into the CSVs of the unsharded run (all but the
+//! measured `computation_time_s` columns byte-identical); a shard resumed
+//! from its own journal; merge refusing a missing shard, a duplicate, shards
+//! of two campaigns or of two sweeps, and an edited row; bad `--shard` values.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_solar-uav"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("solar-uav-shards-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// A 12 km × 12 km plateau with one peak and two sites, clouds off, 4 h horizon, K = 120.
+fn small_scenario(dir: &Path) -> PathBuf {
+    let mut s = solar_uav_mission::fixtures::small_plateau();
+    s.planner.k = 120;
+    let p = dir.join("small.toml");
+    std::fs::write(&p, s.to_toml_string()).unwrap();
+    p
+}
+
+/// The CSV without its last column (the measured computation time).
+fn without_time(csv: &str) -> String {
+    csv.lines()
+        .map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// `sweep_k_summary.csv` without its two measured-time columns.
+fn without_two(csv: &str) -> String {
+    csv.lines()
+        .map(|l| l.rsplitn(3, ',').last().unwrap_or(l))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Runs the binary; asserts success and returns standard error.
+fn ok(args: &[&str]) -> String {
+    let o = bin().args(args).output().unwrap();
+    assert!(o.status.success(), "{args:?}: {}", text(&o));
+    text(&o)
+}
+
+/// Runs the binary; asserts exit code 2 and a one-line message, which it returns.
+fn refused(args: &[&str]) -> String {
+    let o = bin().args(args).output().unwrap();
+    let msg = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {msg}");
+    assert_eq!(msg.trim_end().lines().count(), 1, "{args:?}: {msg}");
+    msg
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+const K_GRID: [&str; 4] = ["--k", "40,80,160", "--seeds", "1-2"];
+const START_GRID: [&str; 8] = [
+    "--from",
+    "06:00",
+    "--to",
+    "20:00",
+    "--step-min",
+    "420",
+    "--seeds",
+    "1-2",
+];
+
+#[test]
+fn three_shards_merged_give_the_unsharded_csvs_and_merge_refuses_the_rest() {
+    let d = scratch("merge");
+    let f = small_scenario(&d);
+    let (full, shards) = (d.join("full"), d.join("shards"));
+    for (sweep, grid) in [("k", &K_GRID[..]), ("start-time", &START_GRID[..])] {
+        let mut args = vec!["sweep", sweep, s(&f)];
+        args.extend(grid);
+        let mut unsharded = args.clone();
+        unsharded.extend(["--out", s(&full), "--quiet", "--threads", "2"]);
+        ok(&unsharded);
+        // Three shards sharing one folder, on 1, 2 and 1 threads.
+        for (shard, threads) in [("1/3", "1"), ("2/3", "2"), ("3/3", "1")] {
+            let mut sharded = args.clone();
+            sharded.extend(["--out", s(&shards), "--shard", shard, "--threads", threads]);
+            let msg = ok(&sharded);
+            assert!(msg.contains(&format!("of shard {shard}")), "{msg}");
+            assert!(msg.contains("solar-uav merge"), "{msg}");
+        }
+    }
+    // 12 cases of sweep k in 3 shards: 4 rows each, after the shard line and the header.
+    for i in 1..=3 {
+        let csv = read(&shards.join(format!("sweep_k.shard-{i}-of-3.csv")));
+        assert!(csv.starts_with(&format!(
+            "# solar-uav-shard v1 sweep=sweep_k shard={i}/3 cases=12 fingerprint="
+        )));
+        assert_eq!(
+            csv.lines().nth(1),
+            read(&full.join("sweep_k.csv")).lines().next()
+        );
+        assert_eq!(csv.lines().count(), 2 + 4);
+        assert!(shards
+            .join(format!("sweep_k.shard-{i}-of-3.journal"))
+            .exists());
+        // 6 start-time cases of 2 rows each: 2 cases, 4 rows per shard.
+        let st = read(&shards.join(format!("sweep_start_time.shard-{i}-of-3.csv")));
+        assert_eq!(st.lines().count(), 2 + 4);
+    }
+    // A shard pretends no summary and no figure.
+    for name in [
+        "sweep_k.csv",
+        "sweep_k_summary.csv",
+        "fig12_k.png",
+        "sweep_start_time_summary.csv",
+        "fig13_start_time.svg",
+    ] {
+        assert!(!shards.join(name).exists(), "{name} written by a shard");
+    }
+
+    let shard_file = |stem: &str, i: usize| shards.join(format!("{stem}.shard-{i}-of-3.csv"));
+    let merged = d.join("merged");
+    // Files in any order.
+    let msg = ok(&[
+        "merge",
+        s(&shard_file("sweep_k", 3)),
+        s(&shard_file("sweep_k", 1)),
+        s(&shard_file("sweep_k", 2)),
+        "--out",
+        s(&merged),
+    ]);
+    assert!(msg.contains("3 shards of 3 (12 cases of sweep_k)"), "{msg}");
+    let st: Vec<PathBuf> = (1..=3).map(|i| shard_file("sweep_start_time", i)).collect();
+    ok(&[
+        "merge",
+        s(&st[0]),
+        s(&st[1]),
+        s(&st[2]),
+        "--out",
+        s(&merged),
+    ]);
+    let csv = read(&merged.join("sweep_k.csv"));
+    assert_eq!(csv.lines().count(), 1 + 12);
+    assert_eq!(
+        without_time(&csv),
+        without_time(&read(&full.join("sweep_k.csv")))
+    );
+    assert_eq!(
+        without_two(&read(&merged.join("sweep_k_summary.csv"))),
+        without_two(&read(&full.join("sweep_k_summary.csv")))
+    );
+    assert_eq!(
+        without_time(&read(&merged.join("sweep_start_time.csv"))),
+        without_time(&read(&full.join("sweep_start_time.csv")))
+    );
+    // The start-time summary has no measured column: byte-identical.
+    assert_eq!(
+        read(&merged.join("sweep_start_time_summary.csv")),
+        read(&full.join("sweep_start_time_summary.csv"))
+    );
+    for name in [
+        "fig12_k.png",
+        "fig12_k.svg",
+        "fig13_start_time.png",
+        "fig13_start_time.svg",
+    ] {
+        assert!(merged.join(name).exists(), "{name}");
+    }
+
+    // A shard resumes from its own journal: nothing to run, the same rows.
+    let before = read(&shard_file("sweep_k", 2));
+    let mut resume = vec!["sweep", "k", s(&f)];
+    resume.extend(K_GRID);
+    resume.extend(["--out", s(&shards), "--shard", "2/3", "--resume"]);
+    let msg = ok(&resume);
+    assert!(msg.contains("(0 run now, 4 from the journal)"), "{msg}");
+    assert_eq!(
+        without_time(&read(&shard_file("sweep_k", 2))),
+        without_time(&before)
+    );
+
+    // Refusals: exit 2, one line naming the file (or the missing shard), nothing written.
+    let refused_out = d.join("refused");
+    let merge = |inputs: &[&Path]| {
+        let mut args = vec!["merge"];
+        args.extend(inputs.iter().map(|p| s(p)));
+        args.extend(["--out", s(&refused_out)]);
+        refused(&args)
+    };
+    let (k1, k2, k3) = (
+        shard_file("sweep_k", 1),
+        shard_file("sweep_k", 2),
+        shard_file("sweep_k", 3),
+    );
+    let msg = merge(&[&k1, &k3]);
+    assert!(msg.contains("missing shard 2 of 3"), "{msg}");
+    // Shard 2 of 3 of 12 cases holds cases 1, 4, 7, 10 (dealt 1 2 3, 3 2 1, 1 2 3, 3 2 1):
+    // 4 cases, the first K = 40, seed 1, Algorithm 2.
+    assert!(
+        msg.contains("4 of 12 cases (k=40 seed=1 rrt_star, "),
+        "{msg}"
+    );
+    assert!(msg.contains("2/3"), "{msg}");
+    let copy = d.join("copy");
+    std::fs::create_dir_all(&copy).unwrap();
+    let dup = copy.join("sweep_k.shard-2-of-3.csv");
+    std::fs::copy(&k2, &dup).unwrap();
+    let msg = merge(&[&k1, &k2, &k3, &dup]);
+    assert!(
+        msg.contains("shard 2/3 again") && msg.contains("duplicate"),
+        "{msg}"
+    );
+    assert!(msg.contains(s(&dup)), "{msg}");
+    // The shards' folder holds both sweeps.
+    let msg = merge(&[&shards]);
+    assert!(msg.contains("merge one sweep at a time"), "{msg}");
+    // Another campaign (seed 3 only): its shard 2 does not fit.
+    let other = d.join("other");
+    ok(&[
+        "sweep",
+        "k",
+        s(&f),
+        "--k",
+        "40",
+        "--seeds",
+        "3",
+        "--out",
+        s(&other),
+        "--shard",
+        "2/3",
+        "--quiet",
+    ]);
+    let stranger = other.join("sweep_k.shard-2-of-3.csv");
+    let msg = merge(&[&k1, &stranger, &k3]);
+    assert!(msg.contains(s(&stranger)), "{msg}");
+    assert!(msg.contains("shards of two campaigns"), "{msg}");
+    // An edited row: its file and line.
+    let edited = before.replacen(",rrt_star,", ",rrt,", 1);
+    assert_ne!(edited, before);
+    std::fs::write(&dup, edited).unwrap();
+    let msg = merge(&[&k1, &dup, &k3]);
+    assert!(msg.contains(&format!("{}:3: row ", s(&dup))), "{msg}");
+    // The unsharded CSV is not a shard.
+    let msg = merge(&[&full.join("sweep_k.csv")]);
+    assert!(msg.contains("sweep_k.csv:1: not a shard"), "{msg}");
+    assert!(
+        !refused_out.exists(),
+        "a refused merge wrote {}",
+        refused_out.display()
+    );
+}
+
+#[test]
+fn bad_shard_values_exit_with_code_2() {
+    for sweep in ["k", "start-time"] {
+        for bad in ["0/4", "5/4", "1/0", "x", "1/", "4", "/4", "1/4/4", "-1/4"] {
+            // `--shard=VALUE`, so that clap takes "-1/4" as the value, not as a flag.
+            let flag = format!("--shard={bad}");
+            let msg = refused(&["sweep", sweep, &flag, "--out", "/nonexistent"]);
+            assert!(
+                msg.contains(&format!("--shard {bad:?}: allowed: I/N")),
+                "{bad}: {msg}"
+            );
+        }
+    }
+    // No input at all is clap's refusal (exit code 2 too).
+    let o = bin().arg("merge").output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+}
