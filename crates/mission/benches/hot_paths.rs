@@ -13,7 +13,7 @@ use solar_uav_model::kinematics::{propagate_exact, Control, State};
 use solar_uav_plan::flight::{fly_edge, EdgeStart, Environment};
 use solar_uav_plan::grid_index::GridIndex;
 use solar_uav_plan::trees::{grow_tree, Algorithm, LegProblem, Vertex};
-use solar_uav_world::shadow::LowestLitAltitudeMap;
+use solar_uav_world::shadow::{is_lit_brute_force, LowestLitAltitudeMap};
 
 fn hot_paths(c: &mut Criterion) {
     let s = Scenario::paper();
@@ -64,6 +64,69 @@ fn hot_paths(c: &mut Criterion) {
             p.env.is_lit(q[0], q[1], q[2], 600.0)
         })
     });
+    // The reference the map is tested against (crates/world/src/shadow.rs): a ray march at a
+    // quarter cell toward the sun, on the same 1024 points and the same slice's sun direction.
+    let (az_slice, el_slice) = p.model.sun.azimuth_elevation_rad_at(
+        p.env
+            .shadow
+            .slice_mid_time_s(p.env.shadow.slice_index(600.0)),
+    );
+    c.bench_function("line of sight: brute-force ray march, one query", |b| {
+        let mut i = 0;
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            let q = points[i];
+            is_lit_brute_force(&w.terrain, q[0], q[1], q[2], az_slice, el_slice, 0.0)
+        })
+    });
+    // Points near the ground (0–1000 m above it), where shadows are: the ray march goes
+    // further before it can stop.
+    let low: Vec<[f64; 3]> = points
+        .iter()
+        .map(|q| {
+            let g = w.terrain.height_at_m(q[0], q[1]).unwrap_or(6000.0);
+            [q[0], q[1], g + (q[2] - 7500.0) * 2.0]
+        })
+        .collect();
+    let _ = p.env.is_lit(low[0][0], low[0][1], low[0][2], 600.0);
+    c.bench_function(
+        "line of sight: one query near the ground (map built)",
+        |b| {
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) & 1023;
+                let q = low[i];
+                p.env.is_lit(q[0], q[1], q[2], 600.0)
+            })
+        },
+    );
+    c.bench_function(
+        "line of sight: brute-force ray march, near the ground",
+        |b| {
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) & 1023;
+                let q = low[i];
+                is_lit_brute_force(&w.terrain, q[0], q[1], q[2], az_slice, el_slice, 0.0)
+            })
+        },
+    );
+    let agree_low = low
+        .iter()
+        .filter(|q| {
+            p.env.is_lit(q[0], q[1], q[2], 600.0)
+                == is_lit_brute_force(&w.terrain, q[0], q[1], q[2], az_slice, el_slice, 0.0)
+        })
+        .count();
+    println!("line of sight near the ground: map and ray march agree on {agree_low} of 1024");
+    let agree = points
+        .iter()
+        .filter(|q| {
+            p.env.is_lit(q[0], q[1], q[2], 600.0)
+                == is_lit_brute_force(&w.terrain, q[0], q[1], q[2], az_slice, el_slice, 0.0)
+        })
+        .count();
+    println!("line of sight: map and ray march agree on {agree} of 1024 bench points");
     c.bench_function("clearance: one query", |b| {
         let mut i = 0;
         b.iter(|| {
