@@ -51,7 +51,8 @@ pub fn geodetic_to_ecef(lat_deg: f64, lon_deg: f64, h_m: f64) -> [f64; 3] {
 
 /// Geodetic latitude, longitude [deg] and height above the ellipsoid [m] of
 /// an ECEF point (Bowring's initial value and Newton-like iteration on the
-/// latitude; converged to well under a micrometre near the surface).
+/// latitude, stopped once a step moves it by less than 1e-14 rad; converged to
+/// well under a micrometre near the surface).
 pub fn ecef_to_geodetic(p: [f64; 3]) -> (f64, f64, f64) {
     let [x, y, z] = p;
     let lon = y.atan2(x);
@@ -63,10 +64,17 @@ pub fn ecef_to_geodetic(p: [f64; 3]) -> (f64, f64, f64) {
     let beta = (WGS84_A_M * z).atan2(b * r);
     let (sb, cb) = beta.sin_cos();
     let mut lat = (z + ep2 * b * sb * sb * sb).atan2(r - e2 * WGS84_A_M * cb * cb * cb);
+    // Refine until a step moves the latitude by less than 1e-14 rad (60 nm);
+    // from Bowring's start near the surface that is one step, at most four.
     for _ in 0..4 {
         let sp = lat.sin();
         let n = WGS84_A_M / (1.0 - e2 * sp * sp).sqrt();
-        lat = (z + e2 * n * sp).atan2(r);
+        let next = (z + e2 * n * sp).atan2(r);
+        let moved = (next - lat).abs();
+        lat = next;
+        if moved < 1e-14 {
+            break;
+        }
     }
     let (sp, cp) = lat.sin_cos();
     let n = WGS84_A_M / (1.0 - e2 * sp * sp).sqrt();

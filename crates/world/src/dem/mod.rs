@@ -570,11 +570,61 @@ pub fn local_bounds_inside(raster: &GeoRaster, frame: &LocalFrame) -> (f64, f64,
     (x_min, x_max, y_min, y_max)
 }
 
+/// Nodes between two exact conversions in [`geographic_row`].
+pub const GEOGRAPHIC_ROW_STRIDE: usize = 8;
+
+/// The geographic positions `(lat, lon)` [deg] of the `n` nodes
+/// `(x0 + i c, y)` [m] of one local grid row, into `out`: exact
+/// ([`LocalFrame::to_geographic`]) at every [`GEOGRAPHIC_ROW_STRIDE`]-th node
+/// and at the last, linear in between. The map from the tangent plane to
+/// latitude and longitude is smooth: over 8 cells of 30 m the linear
+/// interpolation is off by millimetres 100 km from the frame's origin
+/// (tested: under 5 mm at (±100 km, ±100 km); a DEM cell is 30–90 m), while it saves 7 in 8 of the conversions, which
+/// were ~90 % of the time to load a DEM. `None` where a node has no
+/// geographic position (off the ellipsoid), and for its interpolated
+/// neighbours.
+pub fn geographic_row(
+    frame: &LocalFrame,
+    x0_m: f64,
+    c_m: f64,
+    n: usize,
+    y_m: f64,
+    out: &mut Vec<Option<(f64, f64)>>,
+) {
+    out.clear();
+    out.resize(n, None);
+    if n == 0 {
+        return;
+    }
+    let exact = |i: usize| frame.to_geographic(x0_m + i as f64 * c_m, y_m);
+    let mut a = 0usize;
+    let mut ga = exact(0);
+    out[0] = ga;
+    while a + 1 < n {
+        let b = (a + GEOGRAPHIC_ROW_STRIDE).min(n - 1);
+        let gb = exact(b);
+        out[b] = gb;
+        if let (Some((lat_a, lon_a)), Some((lat_b, lon_b))) = (ga, gb) {
+            for (k, slot) in out.iter_mut().enumerate().take(b).skip(a + 1) {
+                let f = (k - a) as f64 / (b - a) as f64;
+                *slot = Some((lat_a + (lat_b - lat_a) * f, lon_a + (lon_b - lon_a) * f));
+            }
+        } else {
+            for (k, slot) in out.iter_mut().enumerate().take(b).skip(a + 1) {
+                *slot = exact(k);
+            }
+        }
+        a = b;
+        ga = gb;
+    }
+}
+
 /// Resamples `raster` (voids filled) onto a regular grid of the local frame:
 /// node `(i, j)` at `(x_min + i·c, y_min + j·c)` gets the raster's bilinear
 /// height at that node's latitude and longitude. Default bounds are shrunk
 /// inward by a thousandth of a cell so that rounding never puts a node
 /// outside; a node outside the DEM is an error naming it.
+/// Node positions come from [`geographic_row`].
 pub fn resample_to_local(
     raster: &GeoRaster,
     frame: &LocalFrame,
@@ -623,8 +673,10 @@ pub fn resample_to_local(
     }
     let (nc, nr) = (ncols as usize, nrows as usize);
     let mut heights = Vec::with_capacity(nc * nr);
+    let mut row_geo = Vec::with_capacity(nc);
     for j in 0..nr {
         let y = y0 + j as f64 * c;
+        geographic_row(frame, x0, c, nc, y, &mut row_geo);
         for i in 0..nc {
             let x = x0 + i as f64 * c;
             let outside = |lat: f64, lon: f64| DemError::OutsideDem {
@@ -634,9 +686,7 @@ pub fn resample_to_local(
                 lat_deg: lat,
                 lon_deg: lon,
             };
-            let (lat, lon) = frame
-                .to_geographic(x, y)
-                .ok_or_else(|| outside(f64::NAN, f64::NAN))?;
+            let (lat, lon) = row_geo[i].ok_or_else(|| outside(f64::NAN, f64::NAN))?;
             let h = raster
                 .sample_geographic(lat, lon)
                 .ok_or_else(|| outside(lat, lon))?;
@@ -652,6 +702,34 @@ pub fn resample_to_local(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The interpolated row positions are within 5 mm of the exact conversion
+    /// out to (±100 km, ±100 km) from the origin, at low, mid and high
+    /// latitudes (with a stride of 16 it was 3.0 mm at 33.5° S and 11 mm at 69° N); nodes on the
+    /// stride are exact.
+    #[test]
+    fn geographic_row_is_within_five_millimetres_of_the_exact_conversion() {
+        for (lat0, lon0) in [(-33.5, 151.5), (36.59, -84.25), (69.0, 18.9), (0.1, 10.0)] {
+            let frame = LocalFrame::new(lat0, lon0).unwrap();
+            let mut row = Vec::new();
+            for y in [-100_000.0, -3_000.0, 0.0, 55_555.5, 100_000.0] {
+                geographic_row(&frame, -100_000.0, 30.0, 6667, y, &mut row);
+                let mut worst: f64 = 0.0;
+                for (i, g) in row.iter().enumerate() {
+                    let x = -100_000.0 + i as f64 * 30.0;
+                    let (lat, lon) = g.unwrap();
+                    let (elat, elon) = frame.to_geographic(x, y).unwrap();
+                    if i % GEOGRAPHIC_ROW_STRIDE == 0 || i == row.len() - 1 {
+                        assert_eq!((lat, lon), (elat, elon));
+                    }
+                    let dn = (lat - elat).to_radians() * 6_371_000.0;
+                    let de = (lon - elon).to_radians() * 6_371_000.0 * elat.to_radians().cos();
+                    worst = worst.max(dn.hypot(de));
+                }
+                assert!(worst < 5e-3, "({lat0}, {lon0}) y {y}: {worst} m");
+            }
+        }
+    }
 
     fn geo(values: Vec<f32>, ncols: usize, nrows: usize) -> GeoRaster {
         GeoRaster {
