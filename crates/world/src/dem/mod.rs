@@ -677,7 +677,7 @@ pub fn resample_to_local(
     for j in 0..nr {
         let y = y0 + j as f64 * c;
         geographic_row(frame, x0, c, nc, y, &mut row_geo);
-        for i in 0..nc {
+        for (i, geo) in row_geo.iter().enumerate() {
             let x = x0 + i as f64 * c;
             let outside = |lat: f64, lon: f64| DemError::OutsideDem {
                 file: file.clone(),
@@ -686,7 +686,7 @@ pub fn resample_to_local(
                 lat_deg: lat,
                 lon_deg: lon,
             };
-            let (lat, lon) = row_geo[i].ok_or_else(|| outside(f64::NAN, f64::NAN))?;
+            let (lat, lon) = geo.ok_or_else(|| outside(f64::NAN, f64::NAN))?;
             let h = raster
                 .sample_geographic(lat, lon)
                 .ok_or_else(|| outside(lat, lon))?;
