@@ -52,8 +52,25 @@ fn main() {
         bytes += cache.map_for_slice(i).memory_bytes();
     }
     let shadow_s = t1.elapsed().as_secs_f64();
+    // A fingerprint of the maps' answers (FNV-1a over the bits of L at a lattice of points
+    // and every slice), to check that a faster build gives the same maps.
+    let (x0, x1, y0, y1) = w.terrain.extent_m();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for i in 0..cache.slice_count() {
+        let t = cache.slice_mid_time_s(i);
+        for a in 0..97 {
+            for b in 0..89 {
+                let x = x0 + (x1 - x0) * (a as f64 + 0.37) / 97.0;
+                let y = y0 + (y1 - y0) * (b as f64 + 0.61) / 89.0;
+                let l = cache.lowest_lit_altitude_m(x, y, t);
+                for byte in l.to_bits().to_le_bytes() {
+                    h = (h ^ byte as u64).wrapping_mul(0x0000_0100_0000_01b3);
+                }
+            }
+        }
+    }
     println!(
-        "nodes={}x{} load_s={load_s:.3} slices={} shadow_s={shadow_s:.3} total_s={:.3} shadow_mib={:.0}",
+        "nodes={}x{} load_s={load_s:.3} slices={} shadow_s={shadow_s:.3} total_s={:.3} shadow_mib={:.0} answers_fnv={h:016x}",
         w.terrain.ncols(),
         w.terrain.nrows(),
         cache.slice_count(),

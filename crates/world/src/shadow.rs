@@ -263,27 +263,46 @@ impl LowestLitAltitudeMap {
                     samples.push((f, phase.floor() as i64, phase - phase.floor()));
                 }
             }
+            // Sample-major: for one sample (f, offset, w) the rows k + offset of consecutive rays
+            // are consecutive, so each pass is a straight loop over slices (vectorisable). The
+            // terms are the same as node by node and `max` is exact, so the values are too.
+            let kj = k_lo[j];
+            let here_off = here_offset as i64;
             for (kk, slot) in current.iter_mut().enumerate() {
-                let k = k_lo[j] + kk as i64;
-                let here = lerp_column(&col_here, k + here_offset as i64, here_w);
-                let mut best = here.unwrap_or(f64::NEG_INFINITY);
-                for &(f, offset, w) in &samples {
-                    let row = k + offset;
-                    if let (Some(a), Some(b)) = (
-                        lerp_column(&col_here, row, w),
-                        lerp_column(&col_sun, row, w),
-                    ) {
-                        best = best.max(a + (b - a) * f - f * drop_per_step_m);
-                    }
+                *slot = lerp_column(&col_here, kj + kk as i64 + here_off, here_w)
+                    .unwrap_or(f64::NEG_INFINITY);
+            }
+            for &(f, offset, w) in &samples {
+                // Rows where lerp_column is Some: 0 ≤ row < nb − 1, and row = nb − 1 when w = 0.
+                let row_max = if w > 0.0 { nb_last - 1 } else { nb_last };
+                let kk_lo = (-(kj + offset)).max(0);
+                let kk_hi = (row_max - kj - offset).min(nk as i64 - 1);
+                if kk_hi < kk_lo {
+                    continue;
                 }
-                if let Some(shift) = upstream_shift {
-                    let u = kk as i64 + shift;
-                    if u >= 0 && (u as usize) < nk {
-                        best = best.max(upstream[u as usize] - drop_per_step_m);
-                    }
+                let n = (kk_hi - kk_lo + 1) as usize;
+                let r0 = (kj + kk_lo + offset) as usize;
+                let here_rows = &col_here[r0..r0 + n + 1];
+                let sun_rows = &col_sun[r0..r0 + n + 1];
+                let out = &mut current[kk_lo as usize..kk_lo as usize + n];
+                let fd = f * drop_per_step_m;
+                for (i, slot) in out.iter_mut().enumerate() {
+                    let a = here_rows[i] + (here_rows[i + 1] - here_rows[i]) * w;
+                    let b = sun_rows[i] + (sun_rows[i + 1] - sun_rows[i]) * w;
+                    *slot = slot.max(a + (b - a) * f - fd);
                 }
-                *slot = best;
-                let display = if here.is_some() {
+            }
+            if let Some(shift) = upstream_shift {
+                let lo = (-shift).max(0).min(nk as i64) as usize;
+                let hi = (nk as i64 - shift).clamp(0, nk as i64) as usize;
+                let from = (lo as i64 + shift) as usize;
+                for (slot, &up) in current[lo..hi].iter_mut().zip(&upstream[from..]) {
+                    *slot = slot.max(up - drop_per_step_m);
+                }
+            }
+            for (kk, &best) in current.iter().enumerate() {
+                let k = kj + kk as i64;
+                let display = if lerp_column(&col_here, k + here_off, here_w).is_some() {
                     best
                 } else {
                     // A padding node: the clamped edge height keeps interpolation tame.

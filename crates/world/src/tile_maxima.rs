@@ -26,7 +26,23 @@ impl TileMaxima {
         let tiles_i = ni.div_ceil(TILE_NODES).max(1);
         let tiles_j = nj.div_ceil(TILE_NODES).max(1);
         let mut max_m = vec![f32::NEG_INFINITY; tiles_i * tiles_j];
+        // Row by row: the maximum of each tile's span of the row (NaN noted apart, since
+        // `f32::max` skips it), then into the one or two tile rows the row belongs to.
+        let mut row_max = vec![f32::NEG_INFINITY; tiles_i];
         for j in 0..nj {
+            let row = &values[j * ni..(j + 1) * ni];
+            for (ti, m) in row_max.iter_mut().enumerate() {
+                let lo = ti * TILE_NODES;
+                let hi = (lo + TILE_NODES).min(ni - 1);
+                let span = &row[lo..=hi];
+                let top = span.iter().fold(f32::NEG_INFINITY, |a, &v| a.max(v));
+                // A NaN node makes its tile +∞: the tile then always says "look closer".
+                *m = if span.iter().any(|v| v.is_nan()) {
+                    f32::INFINITY
+                } else {
+                    top
+                };
+            }
             // A node on a tile border belongs to both tiles (the overlap).
             let tj_hi = j / TILE_NODES;
             let tj_lo = if j % TILE_NODES == 0 && j > 0 {
@@ -34,23 +50,12 @@ impl TileMaxima {
             } else {
                 tj_hi
             };
-            for i in 0..ni {
-                let v = values[j * ni + i];
-                let ti_hi = i / TILE_NODES;
-                let ti_lo = if i % TILE_NODES == 0 && i > 0 {
-                    ti_hi - 1
-                } else {
-                    ti_hi
-                };
-                for tj in tj_lo..=tj_hi.min(tiles_j - 1) {
-                    for ti in ti_lo..=ti_hi.min(tiles_i - 1) {
-                        let m = &mut max_m[tj * tiles_i + ti];
-                        // NaN never becomes the maximum, so a NaN node makes the tile
-                        // answer "look closer" only if it is the only value: see `is_at_or_above`.
-                        if v > *m || v.is_nan() {
-                            *m = if v.is_nan() { f32::INFINITY } else { v };
-                        }
-                    }
+            for tj in tj_lo..=tj_hi.min(tiles_j - 1) {
+                for (m, &r) in max_m[tj * tiles_i..(tj + 1) * tiles_i]
+                    .iter_mut()
+                    .zip(&row_max)
+                {
+                    *m = m.max(r);
                 }
             }
         }
@@ -76,6 +81,55 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    /// Each tile's value is exactly the maximum over its nodes (`ti·T ..= ti·T + T`
+    /// clipped to the grid, likewise in j), +∞ if one of them is NaN: a brute-force
+    /// scan per tile, on random grids with NaNs sprinkled in, including sizes on and
+    /// off the tile edge.
+    #[test]
+    fn tile_values_equal_a_brute_force_scan_of_each_tile() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for &(ni, nj) in &[
+            (2, 2),
+            (32, 32),
+            (33, 33),
+            (64, 65),
+            (97, 31),
+            (1, 5),
+            (130, 3),
+        ] {
+            let values: Vec<f32> = (0..ni * nj)
+                .map(|_| {
+                    if rng.random_bool(0.002) {
+                        f32::NAN
+                    } else {
+                        rng.random_range(-500.0..9000.0)
+                    }
+                })
+                .collect();
+            let t = TileMaxima::of_grid(&values, ni, nj);
+            for tj in 0..t.tiles_j {
+                for ti in 0..t.tiles_i {
+                    let mut want = f32::NEG_INFINITY;
+                    for j in tj * TILE_NODES..=(tj * TILE_NODES + TILE_NODES).min(nj - 1) {
+                        for i in ti * TILE_NODES..=(ti * TILE_NODES + TILE_NODES).min(ni - 1) {
+                            let v = values[j * ni + i];
+                            want = if v.is_nan() || want == f32::INFINITY {
+                                f32::INFINITY
+                            } else {
+                                want.max(v)
+                            };
+                        }
+                    }
+                    assert_eq!(
+                        t.max_m[tj * t.tiles_i + ti],
+                        want,
+                        "{ni}x{nj} tile ({ti}, {tj})"
+                    );
+                }
+            }
+        }
+    }
 
     /// Against a brute-force maximum over each cell's four nodes: whenever the
     /// tile says "at or above", the cell's nodes are all at most z.
