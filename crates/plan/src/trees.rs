@@ -312,8 +312,21 @@ pub fn controls_by_distance(
     from: &State,
     target: [f64; 3],
 ) -> Vec<(f64, Control)> {
+    controls_by_distance_with_ends(model, settings, from, target)
+        .into_iter()
+        .map(|(d, c, _)| (d, c))
+        .collect()
+}
+
+/// [`controls_by_distance`] with each control's closed-form end state after δ.
+pub fn controls_by_distance_with_ends(
+    model: &FlightModel,
+    settings: &TreeSettings,
+    from: &State,
+    target: [f64; 3],
+) -> Vec<(f64, Control, State)> {
     let v = model.airframe.speed_m_s;
-    let mut scored: Vec<(f64, usize)> = model
+    let mut scored: Vec<(f64, usize, State)> = model
         .controls
         .iter()
         .enumerate()
@@ -325,14 +338,26 @@ pub fn controls_by_distance(
             let d2 = (e.x_m - target[0]).powi(2)
                 + (e.y_m - target[1]).powi(2)
                 + (e.z_m - target[2]).powi(2);
-            (d2.sqrt(), i)
+            (d2.sqrt(), i, e)
         })
         .collect();
     scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     scored
         .into_iter()
-        .map(|(d, i)| (d, model.controls[i]))
+        .map(|(d, i, e)| (d, model.controls[i], e))
         .collect()
+}
+
+/// True when an edge ending (in closed form, eq. (1)) at `end` is certainly
+/// invalid, so that flying it can be skipped: its end is not clear of the
+/// terrain, or lies above the ceiling or cannot avoid it, by more than 1 µm
+/// (the sub-stepped flight ends within 1e-9 m of the closed form). `fly_edge`
+/// checks the same two conditions at every sub-step boundary, the end
+/// included, so it would reject the edge too; skipping only saves the flight.
+pub fn edge_end_certainly_invalid(p: &LegProblem, end: &State) -> bool {
+    let m = p.model;
+    !m.can_stay_below_ceiling_at(end.z_m - 1e-6, end.theta_rad, end.theta_rad.cos())
+        || !p.env.is_clear(end.x_m, end.y_m, end.z_m)
 }
 
 /// SuitableInput(τ₁, τ₂): the controls ordered by how close they bring
@@ -367,16 +392,20 @@ pub fn suitable_input(p: &LegProblem, from: &Vertex, target: [f64; 3]) -> Option
     let mut best: Option<(Control, Edge, f64)> = None;
     let mut first_valid_distance = f64::INFINITY;
     let mut flown_after_valid = 0;
-    for (d, c) in controls_by_distance(p.model, s, &from.state, target) {
+    for (d, c, end) in controls_by_distance_with_ends(p.model, s, &from.state, target) {
         if d > first_valid_distance + s.suitable_tolerance_m
             || flown_after_valid >= s.suitable_candidates.max(1)
         {
             break;
         }
-        let e = fly(p, from, &c);
         if best.is_some() {
             flown_after_valid += 1;
         }
+        // An edge that would certainly be refused counts as flown, unflown.
+        if edge_end_certainly_invalid(p, &end) {
+            continue;
+        }
+        let e = fly(p, from, &c);
         if e.violation.is_some() {
             continue;
         }
