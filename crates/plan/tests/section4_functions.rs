@@ -535,3 +535,70 @@ fn leg_sample_box_spans_root_and_goal_plus_margin() {
         (-2000.0, 12_000.0, -5500.0, 6000.0)
     );
 }
+
+/// SuitableInput's shortcut is sound: whenever `edge_end_certainly_invalid`
+/// says an edge need not be flown, flying it (fly_edge at 1 s sub-steps) is
+/// refused too. 4000 seeded random vertices in the test world (flat ground,
+/// the wall, a 1200 m ceiling), every control of U; the shortcut must also
+/// fire sometimes, or the test would prove nothing.
+#[test]
+fn skipped_candidates_are_edges_fly_edge_refuses() {
+    use rand::{Rng, SeedableRng};
+    use solar_uav_plan::trees::{
+        controls_by_distance_with_ends, edge_end_certainly_invalid, LegProblem,
+    };
+    let mut m = model();
+    m.ceiling_m = 1200.0;
+    let s = settings(10);
+    let goal = NeighbourhoodGoal(Neighbourhood {
+        site_m: [9000.0, 0.0, 0.0],
+        shape: NeighbourhoodShape::Cylinder {
+            radius_m: 500.0,
+            height_m: 1000.0,
+        },
+    });
+    let p = LegProblem {
+        model: &m,
+        env: &TestWorld,
+        goal: &goal,
+        settings: &s,
+        leg: 0,
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+    let (mut skipped, mut flown) = (0, 0);
+    for _ in 0..4000 {
+        let st = State {
+            x_m: rng.random_range(2000.0..7000.0),
+            y_m: rng.random_range(-1500.0..1500.0),
+            z_m: rng.random_range(110.0..1200.0),
+            theta_rad: (rng.random_range(-10i32..=10) as f64).to_radians(),
+            psi_rad: rng.random_range(-3.2..3.2),
+        };
+        let from = EdgeStart {
+            state: st,
+            energy_wh: 15.0,
+            t_s: 0.0,
+        };
+        for (_, c, end) in controls_by_distance_with_ends(&m, &s, &st, [9000.0, 0.0, 500.0]) {
+            if edge_end_certainly_invalid(&p, &end) {
+                skipped += 1;
+                let e = fly_edge(
+                    &m,
+                    &TestWorld,
+                    &from,
+                    &c,
+                    s.delta_s,
+                    s.energy_floor_wh,
+                    None,
+                );
+                assert!(e.violation.is_some(), "{st:?} {c:?}: skipped but valid");
+            } else {
+                flown += 1;
+            }
+        }
+    }
+    assert!(
+        skipped > 1000 && flown > 1000,
+        "skipped {skipped}, flown {flown}"
+    );
+}
