@@ -127,6 +127,80 @@ fn hot_paths(c: &mut Criterion) {
         })
         .count();
     println!("line of sight: map and ray march agree on {agree} of 1024 bench points");
+    // The shadow test's own comparison (crates/world/src/shadow.rs,
+    // agrees_with_brute_force_on_100k_random_points): the rough range, the test's day of sun
+    // (elevation 5° → 80° → 5° over 12 h, 5-minute slices), half the points in the lowest 300 m.
+    {
+        use solar_uav_world::shadow::ShadowCache;
+        use solar_uav_world::synthetic::SyntheticRange;
+        use std::sync::Arc;
+        let field = Arc::new(
+            SyntheticRange::rough_shadow_test_range()
+                .generate_height_field()
+                .unwrap(),
+        );
+        let test_sun = |t_s: f64| {
+            let f = (t_s / 43_200.0).clamp(0.0, 1.0);
+            let elevation = (5.0 + 75.0 * (std::f64::consts::PI * f).sin()).to_radians();
+            ((100.0 - 200.0 * f).to_radians(), elevation)
+        };
+        let cache = ShadowCache::new(field.clone(), Box::new(test_sun), 300.0, 43_200.0).unwrap();
+        let top = field.max_height_m() + 100.0;
+        let mut trng = rand_chacha::ChaCha8Rng::seed_from_u64(4242);
+        let queries: Vec<[f64; 4]> = (0..4096)
+            .map(|_| {
+                let t = trng.random_range(0.0..43_200.0);
+                let x = trng.random_range(0.0..=10_000.0);
+                let y = trng.random_range(0.0..=8_000.0);
+                let g = field.height_at_m(x, y).unwrap();
+                let z = if trng.random_bool(0.5) {
+                    trng.random_range(g..g + 300.0)
+                } else {
+                    trng.random_range(g..top)
+                };
+                [x, y, z, t]
+            })
+            .collect();
+        for q in &queries {
+            let _ = cache.is_lit(q[0], q[1], q[2], q[3]); // build every map first
+        }
+        let dirs: Vec<(f64, f64)> = queries
+            .iter()
+            .map(|q| {
+                let m = cache.map_at_time(q[3]);
+                (m.azimuth_rad(), m.elevation_rad())
+            })
+            .collect();
+        let c50 = field.cell_size_m() / 4.0;
+        let agree = queries
+            .iter()
+            .zip(&dirs)
+            .filter(|(q, d)| {
+                cache.is_lit(q[0], q[1], q[2], q[3])
+                    == is_lit_brute_force(&field, q[0], q[1], q[2], d.0, d.1, c50)
+            })
+            .count();
+        println!("line of sight, shadow test's points: map and ray march agree on {agree} of 4096");
+        c.bench_function("line of sight: shadow test's points, map", |b| {
+            let mut i = 0;
+            b.iter(|| {
+                i = (i + 1) & 4095;
+                let q = queries[i];
+                cache.is_lit(q[0], q[1], q[2], q[3])
+            })
+        });
+        c.bench_function(
+            "line of sight: shadow test's points, brute-force ray march",
+            |b| {
+                let mut i = 0;
+                b.iter(|| {
+                    i = (i + 1) & 4095;
+                    let q = queries[i];
+                    is_lit_brute_force(&field, q[0], q[1], q[2], dirs[i].0, dirs[i].1, c50)
+                })
+            },
+        );
+    }
     c.bench_function("clearance: one query", |b| {
         let mut i = 0;
         b.iter(|| {

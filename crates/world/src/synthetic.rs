@@ -233,6 +233,52 @@ fn check_positive(name: &'static str, value: f64) -> Result<(), WorldError> {
 }
 
 impl SyntheticRange {
+    /// The rough 10 km × 8 km range (50 m cells, three peaks of 0.9–1.3 km, a
+    /// 600 m diagonal ridge, 150 m noise at 700 m) on which the shadow map is
+    /// compared with the brute-force ray march, in the tests and in the
+    /// `line of sight` benchmarks, so that both measure the same terrain.
+    pub fn rough_shadow_test_range() -> SyntheticRange {
+        SyntheticRange {
+            x_min_m: 0.0,
+            y_min_m: 0.0,
+            width_m: 10_000.0,
+            depth_m: 8_000.0,
+            cell_size_m: 50.0,
+            base_height_m: 200.0,
+            peaks: vec![
+                Peak {
+                    x_m: 3000.0,
+                    y_m: 4000.0,
+                    height_m: 1300.0,
+                    radius_m: 700.0,
+                },
+                Peak {
+                    x_m: 7000.0,
+                    y_m: 2500.0,
+                    height_m: 900.0,
+                    radius_m: 400.0,
+                },
+                Peak {
+                    x_m: 6500.0,
+                    y_m: 6000.0,
+                    height_m: 1000.0,
+                    radius_m: 500.0,
+                },
+            ],
+            ridges: vec![Ridge {
+                x0_m: 1000.0,
+                y0_m: 1000.0,
+                x1_m: 9000.0,
+                y1_m: 7000.0,
+                height_m: 600.0,
+                half_width_m: 200.0,
+            }],
+            noise_amplitude_m: 150.0,
+            noise_wavelength_m: 700.0,
+            seed: 77,
+        }
+    }
+
     /// The analytic height [m] at `(x, y)` [m]: the formula of the module
     /// documentation, evaluated anywhere (also off the grid).
     pub fn height_at_analytic_m(&self, x_m: f64, y_m: f64) -> f64 {
