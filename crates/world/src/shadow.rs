@@ -93,10 +93,32 @@ use std::sync::{Arc, OnceLock};
 
 use crate::error::WorldError;
 use crate::height_field::HeightField;
-use crate::tile_maxima::TileMaxima;
+use crate::tile_maxima::{TileMaxima, TILE_NODES};
 
 /// Extra ray rows stored beyond each field edge (in cells).
 const PADDING_ROWS: i64 = 5;
+
+/// Columns (j) per storage block of the lattice (a power of two).
+const BLOCK_COLUMNS: usize = 16;
+/// Rays (kk) per storage block of the lattice (a power of two).
+const BLOCK_RAYS: usize = 16;
+/// Nodes of one stored block, column-major (`(j % BLOCK_COLUMNS) · BLOCK_RAYS + kk % BLOCK_RAYS`).
+const BLOCK_NODES: usize = BLOCK_COLUMNS * BLOCK_RAYS;
+/// The slot of a block that is not stored: every node's value is its ground value.
+const GROUND_LIT_BLOCK: u32 = u32::MAX;
+
+/// One column j of the lattice.
+#[derive(Clone, Copy, Debug)]
+struct LatticeColumn {
+    /// The ray index k of the column's first node (kk = 0).
+    k_lo: i64,
+    /// The row of the field's line `a = j` at or below that node's b (`k_lo + ⌊j q⌋`), for
+    /// the ground value of a node (see `ground_node_value_m`).
+    ground_row0: i64,
+    /// The fraction `j q − ⌊j q⌋` of the way from that row to the next (the same for all
+    /// nodes of the column).
+    ground_w: f64,
+}
 
 /// The lowest lit altitude L(x, y) for one sun direction.
 #[derive(Clone)]
@@ -114,9 +136,21 @@ pub struct LowestLitAltitudeMap {
     sun_side: i64,
     /// `Δ tan e`: how much a ray rises over one column [m].
     drop_per_step_m: f64,
-    k_lo: Vec<i64>,
-    values_m: Vec<f32>,
-    /// Maxima of `values_m` over tiles (rays × columns).
+    /// Per column j: its lowest ray and where its nodes lie on the field's line `a = j`.
+    columns: Vec<LatticeColumn>,
+    /// The last row index of the field's lines `a = j` (nodes along b, minus one).
+    nb_last: i64,
+    /// Index steps in the field's heights from line `a = j` to `j + 1` and from row `r` to `r + 1`.
+    stride_j: usize,
+    stride_r: usize,
+    /// Blocks per block column: `⌈nk / BLOCK_RAYS⌉`.
+    blocks_per_column: usize,
+    /// Per block (`(j / BLOCK_COLUMNS) · blocks_per_column + kk / BLOCK_RAYS`): the slot of its
+    /// values in `block_values_m`, or `GROUND_LIT_BLOCK` when every node equals its ground value.
+    block_slots: Vec<u32>,
+    /// The stored blocks' node values, `BLOCK_NODES` per slot.
+    block_values_m: Vec<f32>,
+    /// Maxima of the node values over tiles (rays × columns).
     value_tiles: TileMaxima,
     /// Maxima of the terrain's nodes over tiles.
     ground_tiles: TileMaxima,
@@ -155,8 +189,13 @@ impl LowestLitAltitudeMap {
             shear: 0.0,
             sun_side: 1,
             drop_per_step_m: 0.0,
-            k_lo: Vec::new(),
-            values_m: Vec::new(),
+            columns: Vec::new(),
+            nb_last: 0,
+            stride_j: 0,
+            stride_r: 0,
+            blocks_per_column: 0,
+            block_slots: Vec::new(),
+            block_values_m: Vec::new(),
             value_tiles: TileMaxima::of_grid(&[], 0, 0),
             ground_tiles: TileMaxima::of_grid(&[], 0, 0),
         }
@@ -171,6 +210,17 @@ impl LowestLitAltitudeMap {
         azimuth_rad: f64,
         elevation_rad: f64,
     ) -> Result<Self, WorldError> {
+        Self::build_with_dense_values(field, azimuth_rad, elevation_rad).map(|(map, _)| map)
+    }
+
+    /// [`Self::build`], also returning the dense node values of the sweep
+    /// (`na × nk`, column-major; empty for a dark map), from which the map's
+    /// blocks were taken.
+    fn build_with_dense_values(
+        field: Arc<HeightField>,
+        azimuth_rad: f64,
+        elevation_rad: f64,
+    ) -> Result<(Self, Vec<f32>), WorldError> {
         if !azimuth_rad.is_finite() {
             return Err(WorldError::InvalidParameter {
                 name: "azimuth_rad",
@@ -186,7 +236,7 @@ impl LowestLitAltitudeMap {
             });
         }
         if elevation_rad <= 0.0 {
-            return Ok(Self::dark(field, azimuth_rad, elevation_rad));
+            return Ok((Self::dark(field, azimuth_rad, elevation_rad), Vec::new()));
         }
         let (ux, uy) = horizontal_unit_vector_toward_sun(azimuth_rad);
         let primary_is_x = ux.abs() >= uy.abs();
@@ -299,7 +349,24 @@ impl LowestLitAltitudeMap {
         }
         let value_tiles = TileMaxima::of_grid(&values_m, nk, na);
         let ground_tiles = TileMaxima::of_grid(field.heights_m(), field.ncols(), field.nrows());
-        Ok(Self {
+        // The row and fraction of each column's `here` sample, as the sweep computes them.
+        let columns: Vec<LatticeColumn> = (0..na)
+            .map(|j| {
+                let here_phase = j as f64 * shear;
+                let here_offset = here_phase.floor();
+                LatticeColumn {
+                    k_lo: k_lo[j],
+                    ground_row0: k_lo[j] + here_offset as i64,
+                    ground_w: here_phase - here_offset,
+                }
+            })
+            .collect();
+        let (stride_j, stride_r) = if primary_is_x {
+            (1, field.ncols())
+        } else {
+            (field.ncols(), 1)
+        };
+        let mut map = Self {
             field,
             azimuth_rad,
             elevation_rad,
@@ -311,11 +378,168 @@ impl LowestLitAltitudeMap {
             shear,
             sun_side: sigma,
             drop_per_step_m,
-            k_lo,
+            columns,
+            nb_last,
+            stride_j,
+            stride_r,
+            blocks_per_column: nk.div_ceil(BLOCK_RAYS),
+            block_slots: Vec::new(),
+            block_values_m: Vec::new(),
             value_tiles,
             ground_tiles,
-            values_m,
-        })
+        };
+        map.store_blocks(&values_m);
+        Ok((map, values_m))
+    }
+
+    /// Keeps the blocks of `dense` (`na × nk` node values, column-major) in
+    /// which some node's value differs, bit for bit, from its ground value
+    /// (`ground_node_value_m`); the others are not stored. Reading a node
+    /// through `node_value_m` then gives exactly `dense`'s value.
+    fn store_blocks(&mut self, dense: &[f32]) {
+        let (na, nk) = (self.na, self.nk);
+        let blocks_j = na.div_ceil(BLOCK_COLUMNS);
+        let blocks_k = self.blocks_per_column;
+        let mut slots = vec![GROUND_LIT_BLOCK; blocks_j * blocks_k];
+        let mut kept = 0u32;
+        for bj in 0..blocks_j {
+            let columns = bj * BLOCK_COLUMNS..(bj * BLOCK_COLUMNS + BLOCK_COLUMNS).min(na);
+            for bk in 0..blocks_k {
+                let rays = bk * BLOCK_RAYS..(bk * BLOCK_RAYS + BLOCK_RAYS).min(nk);
+                let reproducible = columns.clone().all(|j| {
+                    rays.clone().all(|kk| {
+                        dense[j * nk + kk].to_bits() == self.ground_node_value_m(j, kk).to_bits()
+                    })
+                });
+                if !reproducible {
+                    // At most na·nk / BLOCK_NODES blocks (MAX_GRID_NODES bounds the field), far
+                    // below u32::MAX, the marker of a block that is not stored.
+                    slots[bj * blocks_k + bk] = kept;
+                    kept += 1;
+                }
+            }
+        }
+        let mut values = vec![0f32; kept as usize * BLOCK_NODES];
+        for bj in 0..blocks_j {
+            let columns = bj * BLOCK_COLUMNS..(bj * BLOCK_COLUMNS + BLOCK_COLUMNS).min(na);
+            for bk in 0..blocks_k {
+                let slot = slots[bj * blocks_k + bk];
+                if slot == GROUND_LIT_BLOCK {
+                    continue;
+                }
+                let rays = bk * BLOCK_RAYS..(bk * BLOCK_RAYS + BLOCK_RAYS).min(nk);
+                for j in columns.clone() {
+                    let to = slot as usize * BLOCK_NODES + (j % BLOCK_COLUMNS) * BLOCK_RAYS;
+                    values[to..to + rays.len()]
+                        .copy_from_slice(&dense[j * nk + rays.start..j * nk + rays.end]);
+                }
+            }
+        }
+        self.block_slots = slots;
+        self.block_values_m = values;
+    }
+
+    /// The value of lattice node (j, kk) that the sweep stores where no
+    /// terrain rises above the node's ray: the terrain's own height at the
+    /// node, `(col[r] + (col[r+1] − col[r])·w) as f32` on the field's line
+    /// `a = j` (the sweep's `here`), or for a padding node the height at the
+    /// clamped edge. Same arithmetic as the sweep, so usually bit-equal to
+    /// the sweep's value there; `store_blocks` checks it bit for bit.
+    #[inline]
+    fn ground_node_value_m(&self, j: usize, kk: usize) -> f32 {
+        let nb_last = self.nb_last;
+        let column = &self.columns[j];
+        let row = column.ground_row0 + kk as i64;
+        let w = column.ground_w;
+        if row < 0 || row > nb_last || (row == nb_last && w > 0.0) {
+            return self.padding_node_value_m(j, kk);
+        }
+        let heights = self.field.heights_m();
+        let r = row as usize;
+        let i = j * self.stride_j + r * self.stride_r;
+        let h0 = heights[i] as f64;
+        // The sweep's column repeats its last node past the end.
+        let h1 = if row < nb_last {
+            heights[i + self.stride_r] as f64
+        } else {
+            h0
+        };
+        (h0 + (h1 - h0) * w) as f32
+    }
+
+    /// `ground_node_value_m` of a padding node (its ray coordinate outside
+    /// the field): the height at the clamped edge, as the sweep stores it
+    /// when the ray meets no terrain.
+    #[cold]
+    fn padding_node_value_m(&self, j: usize, kk: usize) -> f32 {
+        let nb_last = self.nb_last;
+        let k = self.columns[j].k_lo + kk as i64;
+        let b = (k as f64 + j as f64 * self.shear).clamp(0.0, nb_last as f64);
+        let row = (b.floor() as i64).min(nb_last);
+        let w = b - row as f64;
+        if row == nb_last && w > 0.0 {
+            // Not reached (b ≤ nb_last); a NaN keeps any block holding it stored.
+            return f32::NAN;
+        }
+        let heights = self.field.heights_m();
+        let i = j * self.stride_j + row as usize * self.stride_r;
+        let h0 = heights[i] as f64;
+        let h1 = if row < nb_last {
+            heights[i + self.stride_r] as f64
+        } else {
+            h0
+        };
+        (h0 + (h1 - h0) * w) as f32
+    }
+
+    /// Blocks whose values are stored (the others are ground-lit).
+    #[cfg(test)]
+    fn stored_block_count(&self) -> usize {
+        self.block_values_m.len() / BLOCK_NODES
+    }
+
+    /// The values of lattice nodes (j, kk) and (j, kk + 1) (`kk + 1 < nk`):
+    /// `node_value_m` of each, with one block look-up and three terrain
+    /// reads when both lie in one ground-lit block away from the field's edges.
+    #[inline]
+    fn node_pair_m(&self, j: usize, kk: usize) -> (f32, f32) {
+        if kk % BLOCK_RAYS != BLOCK_RAYS - 1 {
+            let slot =
+                self.block_slots[(j / BLOCK_COLUMNS) * self.blocks_per_column + kk / BLOCK_RAYS];
+            if slot != GROUND_LIT_BLOCK {
+                let i = slot as usize * BLOCK_NODES
+                    + (j % BLOCK_COLUMNS) * BLOCK_RAYS
+                    + kk % BLOCK_RAYS;
+                return (self.block_values_m[i], self.block_values_m[i + 1]);
+            }
+            let column = &self.columns[j];
+            let row = column.ground_row0 + kk as i64;
+            if row >= 0 && row + 2 <= self.nb_last {
+                // Both nodes inside the field, and the second one's next row too: the
+                // arithmetic of `ground_node_value_m` for each.
+                let heights = self.field.heights_m();
+                let i = j * self.stride_j + row as usize * self.stride_r;
+                let h0 = heights[i] as f64;
+                let h1 = heights[i + self.stride_r] as f64;
+                let h2 = heights[i + 2 * self.stride_r] as f64;
+                let w = column.ground_w;
+                return ((h0 + (h1 - h0) * w) as f32, (h1 + (h2 - h1) * w) as f32);
+            }
+        }
+        (self.node_value_m(j, kk), self.node_value_m(j, kk + 1))
+    }
+
+    /// The value of lattice node (j, kk): the stored block's, or the ground
+    /// value where the block is not stored (bit-equal to the sweep's value).
+    #[inline]
+    fn node_value_m(&self, j: usize, kk: usize) -> f32 {
+        let slot = self.block_slots[(j / BLOCK_COLUMNS) * self.blocks_per_column + kk / BLOCK_RAYS];
+        if slot == GROUND_LIT_BLOCK {
+            self.ground_node_value_m(j, kk)
+        } else {
+            self.block_values_m
+                [slot as usize * BLOCK_NODES + (j % BLOCK_COLUMNS) * BLOCK_RAYS + kk % BLOCK_RAYS]
+        }
     }
 
     /// Sun azimuth the map was built for [rad, clockwise from north].
@@ -333,10 +557,22 @@ impl LowestLitAltitudeMap {
         self.sun_above_horizon
     }
 
-    /// Bytes of the stored map.
+    /// Bytes the map holds: the stored blocks, the block index, the
+    /// per-column tables and the two tile tables (the terrain is shared, not
+    /// counted). The dense lattice would take `4·na·nk` bytes.
     pub fn memory_bytes(&self) -> usize {
-        self.values_m.len() * std::mem::size_of::<f32>()
-            + self.k_lo.len() * std::mem::size_of::<i64>()
+        // TileMaxima keeps one f32 per tile of TILE_NODES × TILE_NODES nodes.
+        let tiles = |ni: usize, nj: usize| {
+            ni.div_ceil(TILE_NODES).max(1)
+                * nj.div_ceil(TILE_NODES).max(1)
+                * std::mem::size_of::<f32>()
+        };
+        std::mem::size_of::<Self>()
+            + self.block_values_m.capacity() * std::mem::size_of::<f32>()
+            + self.block_slots.capacity() * std::mem::size_of::<u32>()
+            + self.columns.capacity() * std::mem::size_of::<LatticeColumn>()
+            + tiles(self.nk, self.na)
+            + tiles(self.field.ncols(), self.field.nrows())
     }
 
     /// L(x, y) [m]: points at or above it see the sun. `+∞` when the sun is
@@ -344,6 +580,18 @@ impl LowestLitAltitudeMap {
     /// where the map has no terrain to look through.
     #[inline]
     pub fn lowest_lit_altitude_m(&self, x_m: f64, y_m: f64) -> f64 {
+        self.lowest_lit_altitude_with(x_m, y_m, |j, kk| self.node_pair_m(j, kk))
+    }
+
+    /// `lowest_lit_altitude_m` reading the values of lattice nodes (j, kk) and
+    /// (j, kk + 1) through `node`.
+    #[inline(always)]
+    fn lowest_lit_altitude_with(
+        &self,
+        x_m: f64,
+        y_m: f64,
+        node: impl Fn(usize, usize) -> (f32, f32),
+    ) -> f64 {
         if !self.sun_above_horizon {
             return f64::INFINITY;
         }
@@ -378,10 +626,12 @@ impl LowestLitAltitudeMap {
             (j0, t)
         };
         let last = self.nk as i64 - 2;
-        debug_assert!(k0 - self.k_lo[js] >= 0 && k0 - self.k_lo[js] <= last);
-        let i = (k0 - self.k_lo[js]).clamp(0, last) as usize + js * self.nk;
-        let v = &self.values_m;
-        let upstream = v[i] as f64 + (v[i + 1] as f64 - v[i] as f64) * w;
+        let k_lo = self.columns[js].k_lo;
+        debug_assert!(k0 - k_lo >= 0 && k0 - k_lo <= last);
+        let kk = (k0 - k_lo).clamp(0, last) as usize;
+        let (v0, v1) = node(js, kk);
+        let (v0, v1) = (v0 as f64, v1 as f64);
+        let upstream = v0 + (v1 - v0) * w;
         ground_m.max(upstream - columns_to_sun * self.drop_per_step_m)
     }
 
@@ -412,7 +662,7 @@ impl LowestLitAltitudeMap {
                 let k0 = (fb - fa * self.shear).floor() as i64;
                 let js = if self.sun_side > 0 { j0 + 1 } else { j0 };
                 let last = self.nk as i64 - 2;
-                let kk = (k0 - self.k_lo[js]).clamp(0, last) as usize;
+                let kk = (k0 - self.columns[js].k_lo).clamp(0, last) as usize;
                 if self.value_tiles.is_at_or_above(kk, js, z_m) {
                     return true;
                 }
@@ -655,6 +905,172 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+    /// Flat ground at 0 m (zeros are where a sign bit could slip), on an
+    /// oblong grid whose origin is off the coordinate axes.
+    fn flat_field() -> HeightField {
+        HeightField::from_fn(-1234.5, 777.25, 30.0, 120, 90, |_, _| 0.0).unwrap()
+    }
+
+    /// A 900 m cliff along an oblique line over 0 m ground, plus a single
+    /// 1500 m spike on the high side.
+    fn cliff_field() -> HeightField {
+        HeightField::from_fn(0.0, 0.0, 40.0, 150, 130, |x, y| {
+            if x == 4000.0 && y == 3000.0 {
+                1500.0
+            } else if x + 0.6 * y < 4000.0 {
+                0.0
+            } else {
+                900.0
+            }
+        })
+        .unwrap()
+    }
+
+    /// Suns from every quadrant, on both primary axes and on the diagonals,
+    /// low and high: (azimuth, elevation) [rad].
+    fn sun_directions() -> Vec<(f64, f64)> {
+        let mut suns = Vec::new();
+        for az_deg in [
+            0.0, 20.0, 45.0, 70.0, 90.0, 110.0, 160.0, 180.0, 200.0, 250.0, 270.0, 290.0, 315.0,
+            340.0,
+        ] {
+            for el_deg in [1.5f64, 8.0, 35.0, 75.0] {
+                suns.push((f64::to_radians(az_deg), el_deg.to_radians()));
+            }
+        }
+        suns
+    }
+
+    /// The block storage is exact: on random points (some on nodes, some just
+    /// outside the field) over three terrains and 56 suns, the map's L and
+    /// `is_lit` are bit-identical to the same query reading the sweep's dense
+    /// node values; the test exercises both stored and ground-lit blocks.
+    #[test]
+    fn sparse_map_answers_bit_identically_to_its_dense_values() {
+        let mut rng = ChaCha8Rng::seed_from_u64(606);
+        let mut queries = 0usize;
+        for (name, field) in [
+            ("rough", rough_field()),
+            ("flat", flat_field()),
+            ("cliff", cliff_field()),
+        ] {
+            let field = Arc::new(field);
+            let (x0, x1, y0, y1) = field.extent_m();
+            let c = field.cell_size_m();
+            let (mut stored, mut ground_lit) = (0usize, 0usize);
+            for (az, el) in sun_directions() {
+                let (map, dense) =
+                    LowestLitAltitudeMap::build_with_dense_values(field.clone(), az, el).unwrap();
+                assert_eq!(dense.len(), map.na * map.nk);
+                stored += map.stored_block_count();
+                ground_lit += map.block_slots.len() - map.stored_block_count();
+                for n in 0..700 {
+                    let (mut x, mut y) = (
+                        rng.random_range(x0 - c..=x1 + c),
+                        rng.random_range(y0 - c..=y1 + c),
+                    );
+                    if n % 10 == 0 {
+                        // On a node (or a cell edge) of the field.
+                        x = x0 + ((x - x0) / c).round() * c;
+                        y = y0 + ((y - y0) / c).round() * c;
+                    }
+                    let l = map.lowest_lit_altitude_m(x, y);
+                    let l_dense = map.lowest_lit_altitude_with(x, y, |j, kk| {
+                        (dense[j * map.nk + kk], dense[j * map.nk + kk + 1])
+                    });
+                    assert_eq!(
+                        l.to_bits(),
+                        l_dense.to_bits(),
+                        "{name}: ({x}, {y}) az {az} el {el}: {l} vs dense {l_dense}"
+                    );
+                    let z = match n % 3 {
+                        0 => l_dense,
+                        1 => l_dense + rng.random_range(-2.0..2.0),
+                        _ => rng.random_range(
+                            field.min_height_m() - 10.0..field.max_height_m() + 200.0,
+                        ),
+                    };
+                    assert_eq!(map.is_lit(x, y, z), z >= l_dense, "{name}: ({x}, {y}, {z})");
+                    queries += 1;
+                }
+            }
+            println!("{name}: {stored} stored blocks, {ground_lit} ground-lit");
+            assert!(ground_lit > 0, "{name}: no ground-lit block");
+            if name != "flat" {
+                assert!(stored > 0, "{name}: no stored block");
+            }
+        }
+        assert!(queries >= 100_000, "{queries}");
+    }
+
+    /// Every lattice node reads back exactly the sweep's value, for every
+    /// terrain and sun of the test above.
+    #[test]
+    fn every_lattice_node_reads_back_its_dense_value() {
+        for field in [rough_field(), flat_field(), cliff_field()] {
+            let field = Arc::new(field);
+            for (az, el) in sun_directions() {
+                let (map, dense) =
+                    LowestLitAltitudeMap::build_with_dense_values(field.clone(), az, el).unwrap();
+                for j in 0..map.na {
+                    for kk in 0..map.nk {
+                        assert_eq!(
+                            map.node_value_m(j, kk).to_bits(),
+                            dense[j * map.nk + kk].to_bits(),
+                            "node ({j}, {kk}), az {az} el {el}"
+                        );
+                        if kk + 1 < map.nk {
+                            let (v0, v1) = map.node_pair_m(j, kk);
+                            assert_eq!(
+                                (v0.to_bits(), v1.to_bits()),
+                                (
+                                    dense[j * map.nk + kk].to_bits(),
+                                    dense[j * map.nk + kk + 1].to_bits()
+                                ),
+                                "pair ({j}, {kk}), az {az} el {el}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Gentle hills (slope below 0.04) under a 60° sun (tan e = 1.73): a
+    /// ray toward the sun rises faster than the terrain anywhere, so L is the
+    /// ground itself at every node, also at the padding nodes (the edge
+    /// height beats any upstream value lowered by the ray's rise), and no
+    /// block is stored. What remains is 24 B per column (its first ray, the
+    /// ground row and fraction), 4 B per 256-node block and the tile tables:
+    /// 2.1–2.6 % of the dense `4·na·nk` bytes for 401 × 301 nodes (measured),
+    /// asserted below 5 %.
+    #[test]
+    fn gentle_terrain_under_a_high_sun_stores_no_block() {
+        let field = Arc::new(
+            HeightField::from_fn(0.0, 0.0, 25.0, 401, 301, |x, y| {
+                500.0 + 40.0 * (x / 3000.0).sin() * (y / 2500.0).cos()
+            })
+            .unwrap(),
+        );
+        assert!(max_slope(&field) < 0.04);
+        for az_deg in [30.0f64, 100.0, 200.0, 290.0] {
+            let map =
+                LowestLitAltitudeMap::build(field.clone(), az_deg.to_radians(), 60f64.to_radians())
+                    .unwrap();
+            let dense_bytes = 4 * map.na * map.nk;
+            println!(
+                "az {az_deg}: {} B against {dense_bytes} B dense",
+                map.memory_bytes()
+            );
+            assert_eq!(map.stored_block_count(), 0, "az {az_deg}");
+            assert!(
+                map.memory_bytes() * 20 < dense_bytes,
+                "az {az_deg}: {} B against {dense_bytes} B dense",
+                map.memory_bytes()
+            );
+        }
+    }
 
     /// The tile early-out of `is_lit` never changes an answer: random points at
     /// every altitude from under the ground to far above the peaks, many at
