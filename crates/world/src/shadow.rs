@@ -407,9 +407,11 @@ impl LowestLitAltitudeMap {
             for bk in 0..blocks_k {
                 let rays = bk * BLOCK_RAYS..(bk * BLOCK_RAYS + BLOCK_RAYS).min(nk);
                 let reproducible = columns.clone().all(|j| {
-                    rays.clone().all(|kk| {
-                        dense[j * nk + kk].to_bits() == self.ground_node_value_m(j, kk).to_bits()
-                    })
+                    self.ground_run_matches(
+                        j,
+                        rays.clone(),
+                        &dense[j * nk + rays.start..j * nk + rays.end],
+                    )
                 });
                 if !reproducible {
                     // At most na·nk / BLOCK_NODES blocks (MAX_GRID_NODES bounds the field), far
@@ -439,6 +441,38 @@ impl LowestLitAltitudeMap {
         self.block_values_m = values;
     }
 
+    /// True when `ground_node_value_m(j, kk)` is bit-equal to `values[kk − rays.start]`
+    /// for every kk in `rays`. Away from the field's edges it walks the
+    /// field's line `a = j` once (each row read once) with `ground_lerp_m`,
+    /// the arithmetic of `ground_node_value_m`.
+    fn ground_run_matches(&self, j: usize, rays: std::ops::Range<usize>, values: &[f32]) -> bool {
+        let column = self.columns[j];
+        let first = column.ground_row0 + rays.start as i64;
+        let last = column.ground_row0 + rays.end as i64 - 1;
+        if first >= 0 && last < self.nb_last {
+            // Every node inside the field, and its next row too.
+            let heights = self.field.heights_m();
+            let start = j * self.stride_j + first as usize * self.stride_r;
+            let mut rows = heights[start..]
+                .iter()
+                .step_by(self.stride_r)
+                .map(|&h| h as f64);
+            let Some(mut h0) = rows.next() else {
+                return false;
+            };
+            for (&v, h1) in values.iter().zip(rows) {
+                if ground_lerp_m(h0, h1, column.ground_w).to_bits() != v.to_bits() {
+                    return false;
+                }
+                h0 = h1;
+            }
+            true
+        } else {
+            rays.zip(values)
+                .all(|(kk, &v)| self.ground_node_value_m(j, kk).to_bits() == v.to_bits())
+        }
+    }
+
     /// The value of lattice node (j, kk) that the sweep stores where no
     /// terrain rises above the node's ray: the terrain's own height at the
     /// node, `(col[r] + (col[r+1] − col[r])·w) as f32` on the field's line
@@ -464,7 +498,7 @@ impl LowestLitAltitudeMap {
         } else {
             h0
         };
-        (h0 + (h1 - h0) * w) as f32
+        ground_lerp_m(h0, h1, w)
     }
 
     /// `ground_node_value_m` of a padding node (its ray coordinate outside
@@ -489,7 +523,7 @@ impl LowestLitAltitudeMap {
         } else {
             h0
         };
-        (h0 + (h1 - h0) * w) as f32
+        ground_lerp_m(h0, h1, w)
     }
 
     /// Blocks whose values are stored (the others are ground-lit).
@@ -523,7 +557,7 @@ impl LowestLitAltitudeMap {
                 let h1 = heights[i + self.stride_r] as f64;
                 let h2 = heights[i + 2 * self.stride_r] as f64;
                 let w = column.ground_w;
-                return ((h0 + (h1 - h0) * w) as f32, (h1 + (h2 - h1) * w) as f32);
+                return (ground_lerp_m(h0, h1, w), ground_lerp_m(h1, h2, w));
             }
         }
         (self.node_value_m(j, kk), self.node_value_m(j, kk + 1))
@@ -670,6 +704,13 @@ impl LowestLitAltitudeMap {
         }
         z_m >= self.lowest_lit_altitude_m(x_m, y_m)
     }
+}
+
+/// The sweep's `here` on a field line between rows of heights `h0` and `h1`
+/// at fraction `w`, as stored (`f32`): the one formula of every ground value.
+#[inline(always)]
+fn ground_lerp_m(h0: f64, h1: f64, w: f64) -> f32 {
+    (h0 + (h1 - h0) * w) as f32
 }
 
 /// The interval of ray parameters `s ≥ 0` for which `(x, y) + s (ux, uy)`
