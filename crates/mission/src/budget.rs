@@ -13,15 +13,22 @@
 //!   scatter table `8 (d/s + 1)²`; kept afterwards: `4 M + 4` per cell;
 //! * shadow maps: `S (4 (N + 10 max(ncols, nrows)) + 8 max(ncols, nrows))`,
 //!   every slice of the horizon counted as built (they are built lazily and
-//!   kept);
+//!   kept) at its dense size, which a map holds only while it is built: a
+//!   built map keeps only the blocks of its lattice where terrain rises above
+//!   the rays toward the sun, usually far less (0.33 MiB instead of 43.6 MiB
+//!   a map on a 3080 × 3694-node tile under a sun above 50°; at most a few
+//!   per cent more than dense if every block were stored; see
+//!   `solar_uav_world::shadow`);
 //! * trees: Algorithms 1 and 2 together, `2 L (K + 1) · VERTEX_BYTES` plus the
 //!   per-tree bucket index, `2 L · 24 B` per 1 km bucket of the terrain;
 //!   `VERTEX_BYTES` allows for each vector's doubling growth.
 //!
 //! Peak = terrain + max(clearance map while built, kept map + shadow + trees).
 //! On the built-in scenario this estimates 461 MiB; its measured peak resident
-//! size is 236 MiB (`/usr/bin/time -v solar-uav plan`), since not every shadow
-//! slice of the 10 h horizon is used (see docs/RELIABILITY.md).
+//! size is 100 MiB (240 MiB before the shadow maps were stored sparsely; both
+//! `/usr/bin/time -v solar-uav plan --seed 1 --no-report`), since not every
+//! shadow slice of the 10 h horizon is used and the built ones are small (see
+//! docs/RELIABILITY.md).
 
 use solar_uav_world::clearance::{DEFAULT_MAX_MAP_NODES, DEFAULT_SPACING_DIVISOR};
 use solar_uav_world::HeightField;

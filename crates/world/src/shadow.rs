@@ -32,7 +32,8 @@
 //! diffusion however long the shadow): the first term is sampled at
 //! `⌈4Δ/c⌉` equal steps (≤ c/4, as the brute force), the second is the stored
 //! value of the next node of the same ray. O(cells · Δ/(c/4)) work, no
-//! allocation besides the map (`ncols × (nrows + 10)` `f32` when a = x).
+//! allocation besides the dense lattice (`ncols × (nrows + 10)` `f32` when
+//! a = x), of which the map keeps only the blocks it needs (see Cost).
 //! Padding rows beyond the field edges keep every query's four nodes inside
 //! the map; a padding node whose ray never meets the terrain stores the
 //! clamped edge height so that interpolation stays tame.
@@ -78,9 +79,32 @@
 //! # Cost
 //!
 //! One map: O(cells), about 55 ms for 801 × 601 nodes and 2 s for
-//! 3601 × 3601 (test profile, one core); memory `4·(n_a)(n_b + 10)` bytes
-//! (2 MB for the built-in range, 52 MB for a 3601² tile: choose the slice
-//! length accordingly). A query: one bilinear height, two map values.
+//! 3601 × 3601 (test profile, one core), plus one pass comparing the lattice
+//! with the terrain (31 ms for 3080 × 3694 nodes, release, measured with a
+//! temporary timer). A query: one
+//! bilinear height and two node values.
+//!
+//! Memory. While it is built a map holds the dense lattice,
+//! `4·(n_a)(n_b + 10)` bytes (2 MB for the built-in range, 52 MB for a 3601²
+//! tile), freed once built. It keeps the lattice in blocks of 16 columns ×
+//! 16 rays, and stores a block (1 KiB) only if some node's value differs,
+//! bit for bit, from its *ground value*: the terrain's height at the node,
+//! recomputed from the height field with the sweep's own arithmetic. The two
+//! differ only where terrain toward the sun rises above the node's ray (in
+//! and near shadows); every node of an unstored block is recomputed from
+//! the field when read (two or three terrain nodes), so every answer is the
+//! dense map's, bit for bit (tested on every lattice node and on random
+//! queries). To the stored blocks add 4 B per block, 24 B per column and
+//! the tile tables (8 B per 32 × 32 nodes): a map with every block stored
+//! would exceed the dense size by a few per cent, one over gentle terrain
+//! under a high sun takes 2.1–2.6 % of it (test
+//! `gentle_terrain_under_a_high_sun_stores_no_block`). Measured on the 3080 × 3694-node
+//! SRTM-sized tile (`cargo run --release -p solar-uav-mission --example
+//! dem_load_and_shadow -- /tmp/bench-inputs/srtm_four_sites.toml 3`): the 60
+//! maps of its 3 h midday mission (sun 79°–52°) store no block and take
+//! 20 MiB in all, against 2613 MiB dense; with `8` (8 h, down to 2.5°)
+//! 160 maps take 265 MiB, the map at 2.5° keeping 44 % of its blocks (a
+//! temporary counter) and the one at 16° 0.1 %.
 //!
 //! # Time slices
 //!
