@@ -81,8 +81,7 @@
 //! One map: O(cells), about 55 ms for 801 × 601 nodes and 2 s for
 //! 3601 × 3601 (test profile, one core), plus one pass comparing the lattice
 //! with the terrain (31 ms for 3080 × 3694 nodes, release, measured with a
-//! temporary timer). A query: one
-//! bilinear height and two node values.
+//! temporary timer). A query: one bilinear height and two node values.
 //!
 //! Memory. While it is built a map holds the dense lattice,
 //! `4·(n_a)(n_b + 10)` bytes (2 MB for the built-in range, 52 MB for a 3601²
@@ -98,9 +97,10 @@
 //! the tile tables (8 B per 32 × 32 nodes): a map with every block stored
 //! would exceed the dense size by a few per cent, one over gentle terrain
 //! under a high sun takes 2.1–2.6 % of it (test
-//! `gentle_terrain_under_a_high_sun_stores_no_block`). Measured on the 3080 × 3694-node
-//! SRTM-sized tile (`cargo run --release -p solar-uav-mission --example
-//! dem_load_and_shadow -- /tmp/bench-inputs/srtm_four_sites.toml 3`): the 60
+//! `gentle_terrain_under_a_high_sun_stores_no_block`). Measured on the
+//! 3080 × 3694-node SRTM-sized tile (`cargo run --release -p
+//! solar-uav-mission --example dem_load_and_shadow --
+//! /tmp/bench-inputs/srtm_four_sites.toml 3`): the 60
 //! maps of its 3 h midday mission (sun 79°–52°) store no block and take
 //! 20 MiB in all, against 2613 MiB dense; with `8` (8 h, down to 2.5°)
 //! 160 maps take 265 MiB, the map at 2.5° keeping 44 % of its blocks (a
@@ -484,13 +484,16 @@ impl LowestLitAltitudeMap {
             let Some(mut h0) = rows.next() else {
                 return false;
             };
+            let mut compared = 0;
             for (&v, h1) in values.iter().zip(rows) {
                 if ground_lerp_m(h0, h1, column.ground_w).to_bits() != v.to_bits() {
                     return false;
                 }
                 h0 = h1;
+                compared += 1;
             }
-            true
+            // Every value compared (the rows exist: `last < nb_last`).
+            compared == values.len()
         } else {
             rays.zip(values)
                 .all(|(kk, &v)| self.ground_node_value_m(j, kk).to_bits() == v.to_bits())
@@ -630,7 +633,12 @@ impl LowestLitAltitudeMap {
             + self.block_slots.capacity() * std::mem::size_of::<u32>()
             + self.columns.capacity() * std::mem::size_of::<LatticeColumn>()
             + tiles(self.nk, self.na)
-            + tiles(self.field.ncols(), self.field.nrows())
+            + if self.sun_above_horizon {
+                tiles(self.field.ncols(), self.field.nrows())
+            } else {
+                // A dark map's tables are empty.
+                tiles(0, 0)
+            }
     }
 
     /// L(x, y) [m]: points at or above it see the sun. `+∞` when the sun is
