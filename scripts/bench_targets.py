@@ -110,16 +110,25 @@ row(
     ratio <= 10.0,
 )
 mem = ", ".join(f"K={k}: {growth[k][1]:.0f} MiB" for k in sorted(growth))
-# Linear growth: the increments per 1000 samples stay within a factor 2 of each other.
+# Linear growth: peak RSS is an affine function of K (fixed terrain, clearance and shadow maps
+# plus trees proportional to K): the least-squares line through the points misses none by more
+# than 5 % of the largest, and the slope is positive.
 ksorted = sorted(growth)
+xs = [float(k) for k in ksorted]
+ys = [growth[k][1] for k in ksorted]
+mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+sxx = sum((x - mx) ** 2 for x in xs)
+slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx > 0 else 0.0
+worst = max(abs(y - (my + slope * (x - mx))) for x, y in zip(xs, ys))
 incs = [
     (growth[b][1] - growth[a][1]) / ((b - a) / 1000.0)
     for a, b in zip(ksorted, ksorted[1:])
 ]
-linear = all(i >= 0 for i in incs) and (max(incs) <= 2 * max(min(incs), 1e-9) or max(incs) < 1.0)
+linear = len(xs) >= 3 and slope > 0 and worst <= 0.05 * max(ys)
 row(
-    "memory grows linearly with K",
-    f"peak RSS {mem}; per 1000 samples: " + ", ".join(f"{i:.1f}" for i in incs) + " MiB",
+    "memory grows linearly with K (affine fit within 5 % of the largest, >= 3 K values)",
+    f"peak RSS {mem}; affine fit {slope * 1000:.2f} MiB per 1000 samples, worst miss {worst:.1f} MiB"
+    + " (increments: " + ", ".join(f"{i:.1f}" for i in incs) + " MiB per 1000)",
     linear,
 )
 

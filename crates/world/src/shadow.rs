@@ -993,7 +993,7 @@ impl ShadowCache {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::synthetic::{Peak, Ridge, SyntheticRange};
+    use crate::synthetic::SyntheticRange;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
@@ -1336,47 +1336,9 @@ mod tests {
     }
 
     pub(crate) fn rough_field() -> HeightField {
-        SyntheticRange {
-            x_min_m: 0.0,
-            y_min_m: 0.0,
-            width_m: 10_000.0,
-            depth_m: 8_000.0,
-            cell_size_m: 50.0,
-            base_height_m: 200.0,
-            peaks: vec![
-                Peak {
-                    x_m: 3000.0,
-                    y_m: 4000.0,
-                    height_m: 1300.0,
-                    radius_m: 700.0,
-                },
-                Peak {
-                    x_m: 7000.0,
-                    y_m: 2500.0,
-                    height_m: 900.0,
-                    radius_m: 400.0,
-                },
-                Peak {
-                    x_m: 6500.0,
-                    y_m: 6000.0,
-                    height_m: 1000.0,
-                    radius_m: 500.0,
-                },
-            ],
-            ridges: vec![Ridge {
-                x0_m: 1000.0,
-                y0_m: 1000.0,
-                x1_m: 9000.0,
-                y1_m: 7000.0,
-                height_m: 600.0,
-                half_width_m: 200.0,
-            }],
-            noise_amplitude_m: 150.0,
-            noise_wavelength_m: 700.0,
-            seed: 77,
-        }
-        .generate_height_field()
-        .unwrap()
+        SyntheticRange::rough_shadow_test_range()
+            .generate_height_field()
+            .unwrap()
     }
 
     /// A day of sun: elevation 5° → 80° → 5°, azimuth from 100° through
