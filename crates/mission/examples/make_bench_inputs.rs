@@ -75,9 +75,12 @@ fn lattice_peaks(side_m: f64, seed: u64) -> Vec<Peak> {
         .collect()
 }
 
-/// Sites on a jittered lattice, each more than 2.5 σ from every peak (so on
-/// the plain) and at least `spacing_m` apart.
+/// `count` sites drawn uniformly in the square of side `side_m` with its
+/// south-west corner at `(x0_m, y0_m)`, 4 km in from its edges, each more
+/// than 2.5 σ from every peak (so on the plain) and at least `spacing_m`
+/// from the sites before it.
 fn plain_sites(
+    (x0_m, y0_m): (f64, f64),
     side_m: f64,
     peaks: &[Peak],
     count: usize,
@@ -88,8 +91,8 @@ fn plain_sites(
     let margin = 4000.0;
     let mut i = 0u64;
     while sites.len() < count {
-        let x = margin + (side_m - 2.0 * margin) * uniform(seed, 2 * i);
-        let y = margin + (side_m - 2.0 * margin) * uniform(seed, 2 * i + 1);
+        let x = margin + (side_m - 2.0 * margin) * uniform(seed, 2 * i) + x0_m;
+        let y = margin + (side_m - 2.0 * margin) * uniform(seed, 2 * i + 1) + y0_m;
         i += 1;
         let off_peaks = peaks
             .iter()
@@ -124,25 +127,7 @@ fn thirty_sites(dir: &Path) {
     let peaks = lattice_peaks(side, 30);
     // The sites in the middle 50 km x 50 km: spread over all of it, the
     // tour (~0.71 sqrt(n A) = 390 km) would outlast the day at 15 m/s.
-    let sites: Vec<(f64, f64)> = plain_sites(50_000.0 + 8_000.0, &[], 2000, 0.0, 31)
-        .into_iter()
-        .map(|(x, y)| (x + 21_000.0, y + 21_000.0))
-        .filter(|&(x, y)| {
-            peaks
-                .iter()
-                .all(|p| ((x - p.x_m).powi(2) + (y - p.y_m).powi(2)).sqrt() > 2.5 * p.radius_m)
-        })
-        .fold(Vec::new(), |mut kept: Vec<(f64, f64)>, s| {
-            if kept.len() < 30
-                && kept
-                    .iter()
-                    .all(|k| ((k.0 - s.0).powi(2) + (k.1 - s.1).powi(2)).sqrt() > 5_000.0)
-            {
-                kept.push(s);
-            }
-            kept
-        });
-    assert_eq!(sites.len(), 30, "room for 30 sites");
+    let sites = plain_sites((21_000.0, 21_000.0), 58_000.0, &peaks, 30, 5_000.0, 31);
     let mut v: Value = toml::from_str(&Scenario::paper().to_toml_string()).expect("paper TOML");
     table(&mut v, &["time"]).insert(
         "start_local".into(),
@@ -253,9 +238,8 @@ fn srtm_tile(dir: &Path) {
     depot.insert("x_m".into(), Value::Float(0.0));
     depot.insert("y_m".into(), Value::Float(0.0));
     depot.insert("z_m".into(), Value::Float(7850.0));
-    let sites = plain_sites(40_000.0, &[], 4, 12_000.0, 35)
+    let sites = plain_sites((-20_000.0, -20_000.0), 40_000.0, &[], 4, 12_000.0, 35)
         .into_iter()
-        .map(|(x, y)| (x - 20_000.0, y - 20_000.0))
         .enumerate()
         .map(|(i, (x, y))| site_value(&format!("site {}", i + 1), x, y))
         .collect();
