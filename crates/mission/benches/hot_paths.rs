@@ -9,7 +9,7 @@ use rand::{Rng, SeedableRng};
 use solar_uav_mission::planning::prepare;
 use solar_uav_mission::world::build_world;
 use solar_uav_mission::Scenario;
-use solar_uav_model::kinematics::{propagate_exact, Control, State};
+use solar_uav_model::kinematics::{propagate_exact, Control, State, UniformArcStepper};
 use solar_uav_plan::flight::{fly_edge, EdgeStart, Environment};
 use solar_uav_plan::grid_index::GridIndex;
 use solar_uav_plan::trees::{grow_tree, Algorithm, LegProblem, Vertex};
@@ -43,6 +43,20 @@ fn hot_paths(c: &mut Criterion) {
                 t_s: 600.0,
             };
             b.iter(|| fly_edge(&p.model, &p.env, black_box(&from), &turn, 120.0, 0.2, None))
+        },
+    );
+    // CollisionFree alone, as fly_edge does it: the arc stepped at 1 s by the phasor stepper,
+    // the inflated clearance map asked at each of the 120 sub-step boundaries.
+    c.bench_function(
+        "collision check: one 120 s edge (120 clearance queries on its arc)",
+        |b| {
+            b.iter(|| {
+                let mut arc = UniformArcStepper::new(black_box(&start), &turn, 15.0, 1.0);
+                (0..120).all(|_| {
+                    let q = arc.step().end_m;
+                    p.env.is_clear(q[0], q[1], q[2])
+                })
+            })
         },
     );
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
