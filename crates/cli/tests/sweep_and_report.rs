@@ -4,55 +4,14 @@
 //! `--no-report`.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_solar-uav"))
-}
+mod sweep_common;
+use sweep_common::{bin, read, small_scenario, text, without_time, without_two};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("solar-uav-sweep-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
-/// A 12 km × 12 km plateau with one peak and two sites, clouds off, 4 h horizon, K = 120.
-fn small_scenario(dir: &Path) -> PathBuf {
-    let mut s = solar_uav_mission::fixtures::small_plateau();
-    s.planner.k = 120;
-    let p = dir.join("small.toml");
-    std::fs::write(&p, s.to_toml_string()).unwrap();
-    p
-}
-
-/// The CSV without its last column (the measured computation time).
-fn without_time(csv: &str) -> String {
-    csv.lines()
-        .map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a))
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-/// `sweep_k_summary.csv` without its two measured-time columns.
-fn without_two(csv: &str) -> String {
-    csv.lines()
-        .map(|l| l.rsplitn(3, ',').last().unwrap_or(l))
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+    sweep_common::scratch("sweep-cli", name)
 }
 
 #[test]

@@ -611,6 +611,31 @@ pub fn run_k_sweep(
     Ok(SweepEnd::Complete { files, ran, total })
 }
 
+/// The checks of a start-time grid before any case runs (the same for the
+/// whole sweep and for each of its shards, so that every shard of a campaign
+/// refuses the same bad grid): at least one start and one seed, and every
+/// start (with the grid's K) a valid scenario.
+pub(crate) fn check_start_grid(
+    scenario: &Scenario,
+    file: &str,
+    grid: &StartGrid,
+) -> Result<(), ReportError> {
+    check_grid(
+        grid.starts_min.is_empty(),
+        "--from/--to",
+        "at least one start time",
+    )?;
+    check_grid(grid.seeds.is_empty(), "--seeds", "at least one seed")?;
+    for &m in &grid.starts_min {
+        let mut s = with_start(scenario, m);
+        if let Some(k) = grid.k {
+            s.planner.k = k;
+        }
+        s.validate(file)?;
+    }
+    Ok(())
+}
+
 /// `sweep start-time`: Algorithms 2 and 3 for every start and seed of `grid`.
 /// Writes `sweep_start_time.csv`, `sweep_start_time_summary.csv` and
 /// Figure 13 (`fig13_start_time.{png,svg}`).
@@ -621,20 +646,7 @@ pub fn run_start_time_sweep(
     grid: &StartGrid,
     opts: &RunOptions,
 ) -> Result<SweepEnd, ReportError> {
-    check_grid(
-        grid.starts_min.is_empty(),
-        "--from/--to",
-        "at least one start time",
-    )?;
-    check_grid(grid.seeds.is_empty(), "--seeds", "at least one seed")?;
-    // Every start must make a valid scenario (checked before any case runs).
-    for &m in &grid.starts_min {
-        let mut s = with_start(scenario, m);
-        if let Some(k) = grid.k {
-            s.planner.k = k;
-        }
-        s.validate(file)?;
-    }
+    check_start_grid(scenario, file, grid)?;
     let spec = StartSpec {
         scenario,
         world,

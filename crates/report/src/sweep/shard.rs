@@ -19,8 +19,8 @@
 use std::path::Path;
 
 use super::{
-    check_grid, fnv1a64, hhmm, parse_hhmm, parse_u64_list, prepare, run_spec, stopped, with_start,
-    KGrid, KSpec, ReportError, RunOptions, Scenario, Spec, StartGrid, StartSpec, SweepEnd, World,
+    check_grid, fnv1a64, hhmm, parse_hhmm, parse_u64_list, prepare, run_spec, stopped, KGrid,
+    KSpec, ReportError, RunOptions, Scenario, Spec, StartGrid, StartSpec, SweepEnd, World,
     K_HEADER, START_HEADER,
 };
 
@@ -457,21 +457,7 @@ pub fn run_start_time_shard(
     shard: Shard,
     opts: &RunOptions,
 ) -> Result<SweepEnd, ReportError> {
-    check_grid(
-        grid.starts_min.is_empty(),
-        "--from/--to",
-        "at least one start time",
-    )?;
-    check_grid(grid.seeds.is_empty(), "--seeds", "at least one seed")?;
-    // Every start must make a valid scenario, as in the unsharded sweep (so that
-    // every shard of a campaign refuses the same bad grid).
-    for &m in &grid.starts_min {
-        let mut s = with_start(scenario, m);
-        if let Some(k) = grid.k {
-            s.planner.k = k;
-        }
-        s.validate(file)?;
-    }
+    super::check_start_grid(scenario, file, grid)?;
     let spec = StartSpec {
         scenario,
         world,
