@@ -982,20 +982,25 @@ mod tests {
         }
     }
 
-    /// Regression: the last leg picked the richest vertex whose edge was in the goal even
-    /// when its path had entered the goal earlier, so the tour (which completes at the first
-    /// entry) reported far less energy than the rule promised (seed 12: 20 Wh chosen, 11.5 Wh
-    /// flown). Only first entries count on the last leg.
-    #[test]
-    fn last_leg_picks_the_richest_first_entry_not_a_later_pass_through_the_goal() {
-        let b = SampleBox {
+    /// The sample box of the hand-over tests.
+    fn test_box() -> SampleBox {
+        SampleBox {
             x_min_m: 0.0,
             x_max_m: 10_000.0,
             y_min_m: -5000.0,
             y_max_m: 5000.0,
             z_min_m: 6000.0,
             z_max_m: 8000.0,
-        };
+        }
+    }
+
+    /// Regression: the last leg picked the richest vertex whose edge was in the goal even
+    /// when its path had entered the goal earlier, so the tour (which completes at the first
+    /// entry) reported far less energy than the rule promised (seed 12: 20 Wh chosen, 11.5 Wh
+    /// flown). Only first entries count on the last leg.
+    #[test]
+    fn last_leg_picks_the_richest_first_entry_not_a_later_pass_through_the_goal() {
+        let b = test_box();
         let mut tree = Tree::new(vertex(NO_PARENT, 0.0, 0.0, 10.0, None), &b);
         // Path root → a (enters with 11 Wh) → a2 (inside again, 20 Wh): a2 is no first entry.
         let a = tree.push(vertex(0, 1000.0, 120.0, 11.5, Some((100.0, 11.0))));
@@ -1016,14 +1021,7 @@ mod tests {
     /// keeping the energy accepted, the richest accepted; none accepted, the rule as before.
     #[test]
     fn hand_over_skips_entries_that_cannot_be_left() {
-        let b = SampleBox {
-            x_min_m: 0.0,
-            x_max_m: 10_000.0,
-            y_min_m: -5000.0,
-            y_max_m: 5000.0,
-            z_min_m: 6000.0,
-            z_max_m: 8000.0,
-        };
+        let b = test_box();
         let mut tree = Tree::new(vertex(NO_PARENT, 0.0, 0.0, 10.0, None), &b);
         let a = tree.push(vertex(0, 1000.0, 120.0, 12.0, Some((60.0, 11.0))));
         let b2 = tree.push(vertex(0, 2000.0, 240.0, 11.0, Some((180.0, 11.0))));

@@ -457,6 +457,17 @@ fn print_runs() {
     }
 }
 
+/// A 500 m × 1000 m cylinder around a site 9 km east of the origin, on the ground.
+fn goal_9_km_east() -> NeighbourhoodGoal {
+    NeighbourhoodGoal(Neighbourhood {
+        site_m: [9000.0, 0.0, 0.0],
+        shape: NeighbourhoodShape::Cylinder {
+            radius_m: 500.0,
+            height_m: 1000.0,
+        },
+    })
+}
+
 /// A vertex diving at −8° 400 m above the flat ground cannot level off: at
 /// U_max = 1°/min the least height lost until level is V (1 − cos θ) / U_max
 /// = 15 · (1 − cos 8°) / (π / 10 800) ≈ 502 m, more than the 400 − 107.5 m
@@ -468,13 +479,7 @@ fn can_recover_refuses_a_dive_too_low_to_level_off() {
     use solar_uav_plan::trees::{can_recover, LegProblem, Vertex};
     let m = model();
     let s = settings(10);
-    let goal = NeighbourhoodGoal(Neighbourhood {
-        site_m: [9000.0, 0.0, 0.0],
-        shape: NeighbourhoodShape::Cylinder {
-            radius_m: 500.0,
-            height_m: 1000.0,
-        },
-    });
+    let goal = goal_9_km_east();
     let p = LegProblem {
         model: &m,
         env: &TestWorld,
@@ -511,13 +516,7 @@ fn can_recover_refuses_a_dive_too_low_to_level_off() {
 fn leg_sample_box_spans_root_and_goal_plus_margin() {
     use solar_uav_plan::trees::leg_sample_box;
     let whole = settings(1).sample_box;
-    let goal = NeighbourhoodGoal(Neighbourhood {
-        site_m: [9000.0, 0.0, 0.0],
-        shape: NeighbourhoodShape::Cylinder {
-            radius_m: 500.0,
-            height_m: 1000.0,
-        },
-    });
+    let goal = goal_9_km_east();
     assert_eq!(leg_sample_box(&whole, [0.0, 0.0], &goal, None), whole);
     let b = leg_sample_box(&whole, [1000.0, 2000.0], &goal, Some(1500.0));
     // x: min(1000, 8500) − 1500 = −500; max(1000, 9500) + 1500 = 11 000.
@@ -550,13 +549,7 @@ fn skipped_candidates_are_edges_fly_edge_refuses() {
     let mut m = model();
     m.ceiling_m = 1200.0;
     let s = settings(10);
-    let goal = NeighbourhoodGoal(Neighbourhood {
-        site_m: [9000.0, 0.0, 0.0],
-        shape: NeighbourhoodShape::Cylinder {
-            radius_m: 500.0,
-            height_m: 1000.0,
-        },
-    });
+    let goal = goal_9_km_east();
     let p = LegProblem {
         model: &m,
         env: &TestWorld,
