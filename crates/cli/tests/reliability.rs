@@ -263,6 +263,14 @@ fn scenario_cases() -> Vec<Case> {
             vec!["planner.sample_z_min_m = 9000", "below mission.ceiling_m"],
         ),
         (
+            "leg sample margin not positive",
+            e(
+                "horizon_h = 10.0",
+                "horizon_h = 10.0\nleg_sample_margin_m = -5.0",
+            ),
+            vec!["planner.leg_sample_margin_m = -5", "a positive finite number"],
+        ),
+        (
             "unknown enum value",
             e("shape = \"cylinder\"", "shape = \"cube\""),
             vec!["neighbourhood.shape", "unknown variant `cube`"],
