@@ -268,7 +268,10 @@ fn scenario_cases() -> Vec<Case> {
                 "horizon_h = 10.0",
                 "horizon_h = 10.0\nleg_sample_margin_m = -5.0",
             ),
-            vec!["planner.leg_sample_margin_m = -5", "a positive finite number"],
+            vec![
+                "planner.leg_sample_margin_m = -5",
+                "a positive finite number",
+            ],
         ),
         (
             "unknown enum value",
