@@ -8,7 +8,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 mod sweep_common;
-use sweep_common::{bin, read, small_scenario, text, without_time, without_two};
+use sweep_common::{assert_same_sweep_outputs, bin, read, small_scenario, text, without_time};
 
 fn scratch(name: &str) -> PathBuf {
     sweep_common::scratch("sweep-cli", name)
@@ -62,35 +62,13 @@ fn sweeps_give_the_same_results_on_one_thread_and_on_two() {
         assert!(!text(&o).contains("ETA"), "{}", text(&o));
     }
     let (a, b) = (d.join("t1"), d.join("t2"));
-    let csv = read(&a.join("sweep_k.csv"));
-    assert_eq!(csv.lines().count(), 1 + 3 * 2 * 2);
-    assert_eq!(
-        without_time(&csv),
-        without_time(&read(&b.join("sweep_k.csv")))
-    );
-    assert_eq!(
-        without_two(&read(&a.join("sweep_k_summary.csv"))),
-        without_two(&read(&b.join("sweep_k_summary.csv")))
-    );
-    let st = read(&a.join("sweep_start_time.csv"));
+    assert_eq!(read(&a.join("sweep_k.csv")).lines().count(), 1 + 3 * 2 * 2);
     // 3 starts × 2 seeds × 2 algorithms.
-    assert_eq!(st.lines().count(), 1 + 3 * 2 * 2);
     assert_eq!(
-        without_time(&st),
-        without_time(&read(&b.join("sweep_start_time.csv")))
+        read(&a.join("sweep_start_time.csv")).lines().count(),
+        1 + 3 * 2 * 2
     );
-    assert_eq!(
-        read(&a.join("sweep_start_time_summary.csv")),
-        read(&b.join("sweep_start_time_summary.csv"))
-    );
-    for f in [
-        "fig12_k.png",
-        "fig12_k.svg",
-        "fig13_start_time.png",
-        "fig13_start_time.svg",
-    ] {
-        assert!(a.join(f).exists(), "{f}");
-    }
+    assert_same_sweep_outputs(&a, &b);
 }
 
 #[test]

@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 
 mod sweep_common;
-use sweep_common::{bin, read, small_scenario, text, without_time, without_two};
+use sweep_common::{assert_same_sweep_outputs, bin, read, small_scenario, text, without_time};
 
 fn scratch(name: &str) -> PathBuf {
     sweep_common::scratch("shards", name)
@@ -116,33 +116,8 @@ fn three_shards_merged_give_the_unsharded_csvs_and_merge_refuses_the_rest() {
         "--out",
         s(&merged),
     ]);
-    let csv = read(&merged.join("sweep_k.csv"));
-    assert_eq!(csv.lines().count(), 1 + 12);
-    assert_eq!(
-        without_time(&csv),
-        without_time(&read(&full.join("sweep_k.csv")))
-    );
-    assert_eq!(
-        without_two(&read(&merged.join("sweep_k_summary.csv"))),
-        without_two(&read(&full.join("sweep_k_summary.csv")))
-    );
-    assert_eq!(
-        without_time(&read(&merged.join("sweep_start_time.csv"))),
-        without_time(&read(&full.join("sweep_start_time.csv")))
-    );
-    // The start-time summary has no measured column: byte-identical.
-    assert_eq!(
-        read(&merged.join("sweep_start_time_summary.csv")),
-        read(&full.join("sweep_start_time_summary.csv"))
-    );
-    for name in [
-        "fig12_k.png",
-        "fig12_k.svg",
-        "fig13_start_time.png",
-        "fig13_start_time.svg",
-    ] {
-        assert!(merged.join(name).exists(), "{name}");
-    }
+    assert_eq!(read(&merged.join("sweep_k.csv")).lines().count(), 1 + 12);
+    assert_same_sweep_outputs(&merged, &full);
 
     // A shard resumes from its own journal: nothing to run, the same rows.
     let before = read(&shard_file("sweep_k", 2));

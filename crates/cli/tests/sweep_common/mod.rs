@@ -57,3 +57,34 @@ pub fn without_two(csv: &str) -> String {
         .collect::<Vec<_>>()
         .join("\n")
 }
+
+/// Both sweeps' outputs in `got` equal those in `want`: `sweep_k.csv` and
+/// `sweep_start_time.csv` but for their measured time column, `sweep_k_summary.csv`
+/// but for its two, `sweep_start_time_summary.csv` byte for byte (it has no
+/// measured column); and `got` holds both figures.
+pub fn assert_same_sweep_outputs(got: &Path, want: &Path) {
+    assert_eq!(
+        without_time(&read(&got.join("sweep_k.csv"))),
+        without_time(&read(&want.join("sweep_k.csv")))
+    );
+    assert_eq!(
+        without_two(&read(&got.join("sweep_k_summary.csv"))),
+        without_two(&read(&want.join("sweep_k_summary.csv")))
+    );
+    assert_eq!(
+        without_time(&read(&got.join("sweep_start_time.csv"))),
+        without_time(&read(&want.join("sweep_start_time.csv")))
+    );
+    assert_eq!(
+        read(&got.join("sweep_start_time_summary.csv")),
+        read(&want.join("sweep_start_time_summary.csv"))
+    );
+    for name in [
+        "fig12_k.png",
+        "fig12_k.svg",
+        "fig13_start_time.png",
+        "fig13_start_time.svg",
+    ] {
+        assert!(got.join(name).exists(), "{name}");
+    }
+}
