@@ -346,6 +346,7 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     }
     let setup = planning.validation_setup(&s, &world);
     let mut verdicts = Vec::new();
+    let mut rejections = Vec::new();
     let mut tour_rows = Vec::new();
     let mut any_feasible = false;
     for (name, run) in ALGORITHMS
@@ -366,6 +367,7 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
                     solar_uav_plan::validate::validate_tour(&setup, &tour.segments, &samples);
                 if let Some(v) = &report.violation {
                     eprintln!("{name}: the planner's tour fails the independent check ({v}); not reported");
+                    rejections.push((*name, v.to_string()));
                     verdicts.push(Some(false));
                     remove_tour_files(&dir);
                     continue;
@@ -427,11 +429,10 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
             "reached": limit_reached,
         });
     }
-    // A tour that failed the independent check is not reported as feasible.
-    for (name, _, verdict) in &runs_named {
-        if *verdict == Some(false) {
-            summary["algorithms"][*name]["feasible"] = serde_json::Value::Bool(false);
-        }
+    // A tour that failed the independent check is not reported (`algorithm_json` leaves
+    // out its metrics); the check's finding says why.
+    for (name, v) in &rejections {
+        summary["algorithms"][*name]["rejection"] = serde_json::Value::String(v.clone());
     }
     let text = serde_json::to_string_pretty(&summary).expect("summary serialises");
     write_atomically(&args.out.join("summary.json"), |w| {

@@ -3,7 +3,8 @@
 //! and the cloud factor at visiting altitudes. Used to design the synthetic
 //! range (docs/MODEL.md, "The built-in scenario").
 //!
-//! `cargo run --release -p solar-uav-mission --example survey_built_in`
+//! `cargo run --release -p solar-uav-mission --example survey_built_in [SCENARIO]`
+//! (default: the built-in scenario).
 
 use solar_uav_mission::planning::prepare;
 use solar_uav_mission::world::build_world;
@@ -12,9 +13,18 @@ use solar_uav_model::harvest::cloud_attenuation_factor;
 use solar_uav_plan::flight::Environment;
 
 fn main() {
-    let s = Scenario::paper();
-    let w = build_world(&s, "<built-in>").expect("built-in world");
-    let p = prepare(&s, &w, "<built-in>").expect("built-in planning");
+    let (s, file) = match std::env::args().nth(1) {
+        Some(path) => {
+            let text = std::fs::read_to_string(&path).expect("readable scenario file");
+            (
+                Scenario::from_toml_str_validated(&text, &path).expect("valid scenario"),
+                path,
+            )
+        }
+        None => (Scenario::paper(), "<built-in>".to_string()),
+    };
+    let w = build_world(&s, &file).expect("world");
+    let p = prepare(&s, &w, &file).expect("planning");
     println!(
         "planner's clearance map: {} m spacing for {} m",
         p.env.clearance.map_cell_size_m(),
@@ -41,7 +51,7 @@ fn main() {
             .map(|o| o.name.as_str())
             .collect::<Vec<_>>()
     );
-    let hours = [0.0, 1.0, 2.0, 2.5, 3.0];
+    let hours = [0.0, 1.0, 1.5, 2.0, 2.5, 3.0];
     for site in &p.ordered_sites {
         let [sx, sy, sz] = site.position_m;
         let mut line = format!(
@@ -73,10 +83,12 @@ fn main() {
         }
         println!("{line}");
     }
-    // Share of the flight band 7.5–8.0 km (clear points) in shadow, over the whole range.
+    // Share of the flight band 7.5–8.0 km (clear points) in shadow, over the whole range,
+    // and of the cloud-top layer 7.9–8.0 km where the tours spend most of their time.
     for h in hours {
         let t = h * 3600.0;
         let (mut n, mut dark) = (0, 0);
+        let (mut n_top, mut dark_top) = (0, 0);
         let mut x = x0;
         while x <= x1 {
             let mut y = y0;
@@ -89,16 +101,23 @@ fn main() {
                         }
                     }
                 }
+                if p.env.is_clear(x, y, 7950.0) {
+                    n_top += 1;
+                    if !p.env.is_lit(x, y, 7950.0, t) {
+                        dark_top += 1;
+                    }
+                }
                 y += 200.0;
             }
             x += 200.0;
         }
         let (az, el) = p.model.sun.azimuth_elevation_rad_at(t);
         println!(
-            "t = +{h} h: sun az {:.1}°, el {:.1}°; shadow in the 7.5–8 km band: {:.2}%",
+            "t = +{h} h: sun az {:.1}°, el {:.1}°; shadow in the 7.5–8 km band: {:.2}%, at 7.95 km: {:.2}%",
             az.to_degrees(),
             el.to_degrees(),
-            100.0 * dark as f64 / n.max(1) as f64
+            100.0 * dark as f64 / n.max(1) as f64,
+            100.0 * dark_top as f64 / n_top.max(1) as f64
         );
     }
 }

@@ -218,6 +218,22 @@ pub fn lower_bound_h(p: &Planning) -> f64 {
 /// The `algorithms.<name>` object of `summary.json`.
 pub fn algorithm_json(run: &AlgorithmRun, lower_bound_h: f64, validated: Option<bool>) -> Value {
     match &run.outcome {
+        // A tour the independent check rejected is not reported: no metrics.
+        Outcome::Feasible(_) if validated == Some(false) => json!({
+            "feasible": false,
+            "failed_leg": null,
+            "completion_time_h": null,
+            "residual_energy_wh": null,
+            "energy_consumed_wh": null,
+            "energy_harvested_wh": null,
+            "energy_wasted_wh": null,
+            "in_shadow_ratio": null,
+            "site_entry_times_s": [],
+            "planning_time_s": run.planning_time_s,
+            "vertices": run.vertices,
+            "lower_bound_h": lower_bound_h,
+            "validated": false,
+        }),
         Outcome::Feasible(t) => {
             let tot = t.totals();
             let flight_s = t.completion_s();

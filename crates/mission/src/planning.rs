@@ -250,8 +250,14 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
             - 0.5 * air.speed_m_s * SUBSTEP_S * s.aircraft.theta_max_deg.to_radians().sin(),
         mu_max_rad_s: mu_max_rad_s(s),
     };
-    // Clearance proven along arcs: the map is built for d_s plus half a sub-step's travel.
-    let inflated = s.mission.safety_distance_m + 0.5 * air.speed_m_s * SUBSTEP_S;
+    // Clearance proven along arcs: the map is built for d_s plus half a sub-step's travel,
+    // plus the independent check's search error (`brute_force_overestimate_m`: its nearest-
+    // surface search may overstate a distance by that much, so it asks for d_s plus it). Without
+    // the second term a tour grazing the map's bound on steep terrain (slope 6: 9.2 m > 7.5 m)
+    // is proven safe by the planner and then rejected by the check.
+    let inflated = s.mission.safety_distance_m
+        + 0.5 * air.speed_m_s * SUBSTEP_S
+        + solar_uav_plan::validate::brute_force_overestimate_m(&world.terrain);
     let clearance = ClearanceMap::build_with_subdivision(
         &world.terrain,
         inflated,

@@ -122,3 +122,67 @@ proptest! {
         }
     }
 }
+
+/// Regression: on steep terrain the independent check's nearest-surface search
+/// may overstate a distance by `brute_force_overestimate_m` (9.2 m at slope 6),
+/// more than the half sub-step (7.5 m) the planner's map was inflated by, so a
+/// tour grazing the map's bound was proven safe and then rejected. The map is
+/// now inflated by both.
+#[test]
+fn planner_clearance_covers_the_checks_search_error_on_steep_terrain() {
+    let mut s = small_scenario(7, 100.0, [(3000.0, 3000.0), (9000.0, 9000.0)], 13, 1);
+    if let Some(t) = s.terrain.synthetic.as_mut() {
+        // A needle: slope up to 3000 m / 150 m · e^(-1/2) ≈ 12.
+        t.peaks.push(PeakSpec {
+            x_m: 9000.0,
+            y_m: 3000.0,
+            height_m: 3000.0,
+            radius_m: 150.0,
+        });
+    }
+    let world = build_world(&s, "<test>").unwrap();
+    let p = prepare(&s, &world, "<test>").unwrap();
+    let search_error = solar_uav_plan::validate::brute_force_overestimate_m(&world.terrain);
+    assert!(
+        search_error > 7.5,
+        "the needle should make the search error exceed 7.5 m: {search_error}"
+    );
+    let half_substep = 0.5 * s.aircraft.speed_m_s * solar_uav_mission::planning::SUBSTEP_S;
+    assert!(
+        p.env.clearance.safety_distance_m()
+            >= s.mission.safety_distance_m + half_substep + search_error - 1e-9,
+        "map for {} m",
+        p.env.clearance.safety_distance_m()
+    );
+}
+
+/// A tour the independent check rejected is not reported: `summary.json`
+/// marks it infeasible and carries none of its metrics.
+#[test]
+fn a_rejected_tour_has_no_metrics_in_the_summary() {
+    let s = small_scenario(3, 50.0, [(3000.0, 4000.0), (8000.0, 8000.0)], 12, 2);
+    let world = build_world(&s, "<test>").unwrap();
+    let p = prepare(&s, &world, "<test>").unwrap();
+    let runs = p.problem().run_all();
+    assert!(
+        matches!(runs.rrt.outcome, Outcome::Feasible(_)),
+        "the test needs a tour"
+    );
+    let accepted = solar_uav_mission::outputs::algorithm_json(&runs.rrt, 1.0, Some(true));
+    assert_eq!(accepted["feasible"], true);
+    assert!(accepted["completion_time_h"].is_number());
+    let rejected = solar_uav_mission::outputs::algorithm_json(&runs.rrt, 1.0, Some(false));
+    assert_eq!(rejected["feasible"], false);
+    assert_eq!(rejected["validated"], false);
+    for key in [
+        "completion_time_h",
+        "residual_energy_wh",
+        "energy_consumed_wh",
+        "energy_harvested_wh",
+        "energy_wasted_wh",
+        "in_shadow_ratio",
+    ] {
+        assert!(rejected[key].is_null(), "{key} = {}", rejected[key]);
+    }
+    assert_eq!(rejected["site_entry_times_s"], serde_json::json!([]));
+}
