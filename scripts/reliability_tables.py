@@ -53,7 +53,7 @@ S=[
  ("empty site list", lambda t: "sites = []\n"+t[:t.find("[[sites]]")]),
  ("no site list", lambda t: t[:t.find("[[sites]]")]),
  ("more than 1000 sites", lambda t: t+"".join(f'\n[[sites]]\nname = "x{i}"\nx_m = 20000.0\ny_m = 15000.0\n' for i in range(1000))),
- ("site outside the terrain", e("x_m = 27975.0","x_m = 99975.0")),
+ ("site outside the terrain", e("x_m = 28085.0","x_m = 99085.0")),
  ("site under the ground", e("y_m = 7500.0\n","y_m = 7500.0\nz_m = 1000.0\n")),
  ("depot outside the terrain", e("x_m = 20000.0  # m east","x_m = -5.0")),
  ("depot under the ground", e("z_m = 7850.0","z_m = 6000.0")),

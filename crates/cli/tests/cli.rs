@@ -184,7 +184,7 @@ fn terrain_writes_an_esri_grid_in_the_local_frame() {
             .unwrap();
     for (x, y) in [
         (0.0, 0.0),
-        (12_990.0, 22_500.0),
+        (13_100.0, 22_500.0),
         (20_000.0, 15_000.0),
         (40_000.0, 30_000.0),
     ] {
@@ -236,7 +236,7 @@ fn malformed_scenarios_exit_2_with_one_line_naming_the_field() {
             "place.latitude_deg = 95",
         ),
         (
-            Box::new(|t: String| t.replacen("x_m = 12990.0", "x_m = 99000.0", 1)),
+            Box::new(|t: String| t.replacen("x_m = 13100.0", "x_m = 99000.0", 1)),
             "inside the terrain",
         ),
         (

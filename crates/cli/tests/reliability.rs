@@ -208,8 +208,8 @@ fn scenario_cases() -> Vec<Case> {
         ),
         (
             "site outside the terrain",
-            e("x_m = 27975.0", "x_m = 99975.0"),
-            vec!["sites[2]", "(99975, 7500)", "inside the terrain"],
+            e("x_m = 28085.0", "x_m = 99085.0"),
+            vec!["sites[2]", "(99085, 7500)", "inside the terrain"],
         ),
         (
             "site under the ground",

@@ -62,12 +62,7 @@ impl Scenario {
             },
             terrain: Terrain::basic(TerrainSource::Synthetic, None, Some(paper_range())),
             planner: Planner::paper(1),
-            sites: vec![
-                site("north-west flank", 12_990.0, 22_500.0),
-                site("south-west flank", 12_990.0, 7_500.0),
-                site("south-east flank", 27_975.0, 7_500.0),
-                site("north-east flank", 27_975.0, 22_500.0),
-            ],
+            sites: paper_sites(),
         }
     }
 }
@@ -83,12 +78,23 @@ fn site(name: &str, x_m: f64, y_m: f64) -> Site {
 }
 
 /// The synthetic range of the built-in scenario: 40 km × 30 km at 50 m on a
-/// 6 km plateau. Two steep north–south ridges (crests 8.6–8.9 km, above the
-/// cloud top) at x = 12.5 km and x = 27.5 km, each cut by a deep gap at
-/// y ≈ 15 km; the sites lie on their east flanks at 7.2–7.4 km, in the lee of
-/// the afternoon sun; the depot flies from a col at 7.35 km between two
-/// central peaks. `docs/MODEL.md` gives the reasoning and the measurements.
+/// 6 km plateau. Two steep north–south ridges (crests ~10 km, 2 km above the
+/// cloud top) at x = 12.5 km and x = 27.5 km, each cut by a gap at
+/// y ≈ 15 km; the sites lie on their east flanks at ~7.3 km, in the lee of
+/// the afternoon sun; the depot flies from a col at 7.3 km between two
+/// central peaks; a field of towers (narrow peaks rising to ~10 km) stands on
+/// a triangular lattice between them and casts the afternoon shadows the
+/// tours fly through. `docs/MODEL.md` gives the reasoning and the measurements.
 fn paper_range() -> SyntheticTerrain {
+    let mut peaks = vec![
+        // The depot's col between two central peaks.
+        peak(18_000.0, 15_000.0, 2_200.0, 1_300.0),
+        peak(22_000.0, 15_000.0, 2_200.0, 1_300.0),
+        // Summits on the ridges.
+        peak(12_500.0, 21_000.0, 300.0, 900.0),
+        peak(27_500.0, 9_000.0, 300.0, 900.0),
+    ];
+    peaks.extend(paper_towers());
     SyntheticTerrain {
         x_min_m: 0.0,
         y_min_m: 0.0,
@@ -99,22 +105,110 @@ fn paper_range() -> SyntheticTerrain {
         noise_amplitude_m: 120.0,
         noise_wavelength_m: 2_500.0,
         seed: 2021,
-        peaks: vec![
-            // The depot's col between two central peaks.
-            peak(18_000.0, 15_000.0, 2_200.0, 1_300.0),
-            peak(22_000.0, 15_000.0, 2_200.0, 1_300.0),
-            // Summits on the ridges.
-            peak(12_500.0, 21_000.0, 300.0, 900.0),
-            peak(27_500.0, 9_000.0, 300.0, 900.0),
-        ],
+        peaks,
         ridges: vec![
-            ridge(12_500.0, 2_000.0, 12_500.0, 12_800.0, 2_700.0, 400.0),
-            ridge(12_500.0, 17_200.0, 12_500.0, 28_000.0, 2_700.0, 400.0),
-            ridge(27_500.0, 2_000.0, 27_500.0, 12_800.0, 2_600.0, 400.0),
-            ridge(27_500.0, 17_200.0, 27_500.0, 28_000.0, 2_600.0, 400.0),
+            ridge(12_500.0, 2_000.0, 12_500.0, 12_800.0, RIDGE_HEIGHT_M, 400.0),
+            ridge(
+                12_500.0,
+                17_200.0,
+                12_500.0,
+                28_000.0,
+                RIDGE_HEIGHT_M,
+                400.0,
+            ),
+            ridge(
+                27_500.0,
+                2_000.0,
+                27_500.0,
+                12_800.0,
+                RIDGE_HEIGHT_M - 100.0,
+                400.0,
+            ),
+            ridge(
+                27_500.0,
+                17_200.0,
+                27_500.0,
+                28_000.0,
+                RIDGE_HEIGHT_M - 100.0,
+                400.0,
+            ),
         ],
     }
 }
+
+/// Height of the western ridge above the plateau [m] (the eastern one is 100 m lower).
+const RIDGE_HEIGHT_M: f64 = 4_000.0;
+/// Sites' distance east of their ridge's crest line [m]: ground at ~7.3 km.
+const SITE_EAST_OF_CREST_M: f64 = 600.0;
+/// Tower lattice spacing [m] (triangular: rows `spacing·√3/2` apart, odd rows offset by half).
+const TOWER_SPACING_M: f64 = 3_000.0;
+/// Tower height above the plateau [m].
+const TOWER_HEIGHT_M: f64 = 4_000.0;
+/// Tower Gaussian σ [m].
+const TOWER_RADIUS_M: f64 = 250.0;
+/// No tower within this distance of a site [m], of the depot [m], or of a ridge's crest line [m].
+const TOWER_CLEAR_OF_SITE_M: f64 = 2_500.0;
+const TOWER_CLEAR_OF_DEPOT_M: f64 = 3_500.0;
+const TOWER_CLEAR_OF_RIDGE_M: f64 = 1_500.0;
+
+/// The towers of the built-in range: the nodes of a triangular lattice over
+/// the range (1.5 km from its edges) that keep clear of the ridges, the
+/// sites and the depot.
+fn paper_towers() -> Vec<PeakSpec> {
+    let sites = paper_sites();
+    let row_step_m = (TOWER_SPACING_M * 3f64.sqrt() / 2.0).round();
+    let mut towers = Vec::new();
+    let mut row = 0u32;
+    loop {
+        let y = 1_500.0 + row as f64 * row_step_m;
+        if y >= 29_000.0 {
+            break;
+        }
+        let mut x = 1_500.0
+            + if row % 2 == 1 {
+                TOWER_SPACING_M / 2.0
+            } else {
+                0.0
+            };
+        while x < 39_000.0 {
+            let clear_of_ridges = (x - 12_500.0).abs() > TOWER_CLEAR_OF_RIDGE_M
+                && (x - 27_500.0).abs() > TOWER_CLEAR_OF_RIDGE_M;
+            let clear_of_depot = (x - 20_000.0).hypot(y - 15_000.0) > TOWER_CLEAR_OF_DEPOT_M;
+            let clear_of_sites = sites
+                .iter()
+                .all(|s| (x - s.x_m).hypot(y - s.y_m) > TOWER_CLEAR_OF_SITE_M);
+            if clear_of_ridges && clear_of_depot && clear_of_sites {
+                towers.push(peak(x, y, TOWER_HEIGHT_M, TOWER_RADIUS_M));
+            }
+            x += TOWER_SPACING_M;
+        }
+        row += 1;
+    }
+    towers
+}
+
+/// The built-in sites, on the ridges' east flanks.
+fn paper_sites() -> Vec<Site> {
+    vec![
+        site(
+            "north-west flank",
+            12_500.0 + SITE_EAST_OF_CREST_M,
+            22_500.0,
+        ),
+        site("south-west flank", 12_500.0 + SITE_EAST_OF_CREST_M, 7_500.0),
+        site(
+            "south-east flank",
+            27_500.0 + SITE_EAST_OF_CREST_M - 15.0,
+            7_500.0,
+        ),
+        site(
+            "north-east flank",
+            27_500.0 + SITE_EAST_OF_CREST_M - 15.0,
+            22_500.0,
+        ),
+    ]
+}
+
 fn peak(x_m: f64, y_m: f64, height_m: f64, radius_m: f64) -> PeakSpec {
     PeakSpec {
         x_m,
