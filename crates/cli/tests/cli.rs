@@ -273,7 +273,7 @@ fn quick_scenario(dir: &Path) -> PathBuf {
             .replace("enabled = true", "enabled = false")
             .replace("k = 5000", "k = 400")
             .replace("ceiling_m = 7950.0", "ceiling_m = 9500.0");
-        s.push_str("[[sites]]\nname = \"A\"\nx_m = 16000.0\ny_m = 20000.0\nz_m = 7400.0\n\n[[sites]]\nname = \"B\"\nx_m = 24000.0\ny_m = 20000.0\nz_m = 7400.0\n");
+        s.push_str("[[sites]]\nname = \"A\"\nx_m = 16000.0\ny_m = 20000.0\nz_m = 7400.0\n\n[[sites]]\nname = \"B\"\nx_m = 24000.0\ny_m = 21000.0\nz_m = 7400.0\n");
         s
     })
 }

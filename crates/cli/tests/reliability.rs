@@ -841,7 +841,7 @@ fn quick_scenario(dir: &Path) -> PathBuf {
     let f = dir.join("quick.toml");
     std::fs::write(
         &f,
-        format!("{s}[[sites]]\nname = \"A\"\nx_m = 16000.0\ny_m = 20000.0\nz_m = 7400.0\n\n[[sites]]\nname = \"B\"\nx_m = 24000.0\ny_m = 20000.0\nz_m = 7400.0\n"),
+        format!("{s}[[sites]]\nname = \"A\"\nx_m = 16000.0\ny_m = 20000.0\nz_m = 7400.0\n\n[[sites]]\nname = \"B\"\nx_m = 24000.0\ny_m = 21000.0\nz_m = 7400.0\n"),
     )
     .unwrap();
     f
