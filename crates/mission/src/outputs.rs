@@ -219,21 +219,14 @@ pub fn lower_bound_h(p: &Planning) -> f64 {
 pub fn algorithm_json(run: &AlgorithmRun, lower_bound_h: f64, validated: Option<bool>) -> Value {
     match &run.outcome {
         // A tour the independent check rejected is not reported: no metrics.
-        Outcome::Feasible(_) if validated == Some(false) => json!({
-            "feasible": false,
-            "failed_leg": null,
-            "completion_time_h": null,
-            "residual_energy_wh": null,
-            "energy_consumed_wh": null,
-            "energy_harvested_wh": null,
-            "energy_wasted_wh": null,
-            "in_shadow_ratio": null,
-            "site_entry_times_s": [],
-            "planning_time_s": run.planning_time_s,
-            "vertices": run.vertices,
-            "lower_bound_h": lower_bound_h,
-            "validated": false,
-        }),
+        Outcome::Feasible(_) if validated == Some(false) => no_tour_json(
+            run,
+            lower_bound_h,
+            validated,
+            Value::Null,
+            Value::Null,
+            Value::Null,
+        ),
         Outcome::Feasible(t) => {
             let tot = t.totals();
             let flight_s = t.completion_s();
@@ -256,24 +249,43 @@ pub fn algorithm_json(run: &AlgorithmRun, lower_bound_h: f64, validated: Option<
             failed_leg,
             best_energy_wh,
             closest_approach_m,
-        } => json!({
-            "feasible": false,
-            "failed_leg": failed_leg,
-            "best_energy_wh": finite_or_null(*best_energy_wh),
-            "closest_approach_m": finite_or_null(*closest_approach_m),
-            "completion_time_h": null,
-            "residual_energy_wh": null,
-            "energy_consumed_wh": null,
-            "energy_harvested_wh": null,
-            "energy_wasted_wh": null,
-            "in_shadow_ratio": null,
-            "site_entry_times_s": [],
-            "planning_time_s": run.planning_time_s,
-            "vertices": run.vertices,
-            "lower_bound_h": lower_bound_h,
-            "validated": validated,
-        }),
+        } => no_tour_json(
+            run,
+            lower_bound_h,
+            validated,
+            json!(failed_leg),
+            finite_or_null(*best_energy_wh),
+            finite_or_null(*closest_approach_m),
+        ),
     }
+}
+
+/// The entry of an algorithm without a reported tour: every metric null.
+fn no_tour_json(
+    run: &AlgorithmRun,
+    lower_bound_h: f64,
+    validated: Option<bool>,
+    failed_leg: Value,
+    best_energy_wh: Value,
+    closest_approach_m: Value,
+) -> Value {
+    json!({
+        "feasible": false,
+        "failed_leg": failed_leg,
+        "best_energy_wh": best_energy_wh,
+        "closest_approach_m": closest_approach_m,
+        "completion_time_h": null,
+        "residual_energy_wh": null,
+        "energy_consumed_wh": null,
+        "energy_harvested_wh": null,
+        "energy_wasted_wh": null,
+        "in_shadow_ratio": null,
+        "site_entry_times_s": [],
+        "planning_time_s": run.planning_time_s,
+        "vertices": run.vertices,
+        "lower_bound_h": lower_bound_h,
+        "validated": validated,
+    })
 }
 
 fn finite_or_null(x: f64) -> Value {
