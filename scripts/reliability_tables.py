@@ -76,6 +76,7 @@ S=[
  ("neighbourhood radius absurd", e("radius_m = 2000.0","radius_m = 1e300")),
  ("sample band above the ceiling", e("horizon_h = 10.0","horizon_h = 10.0\nsample_z_min_m = 9000.0")),
  ("sample band inverted", e("horizon_h = 10.0","horizon_h = 10.0\nsample_z_min_m = 7000.0\nsample_z_max_m = 6000.0")),
+ ("leg sample margin not positive", e("horizon_h = 10.0","horizon_h = 10.0\nleg_sample_margin_m = -5.0")),
  ("horizon beyond 48 h", e("horizon_h = 10.0","horizon_h = 49")),
  ("goal bias 1", e("goal_bias = 0.15","goal_bias = 1.0")),
  ("unknown enum value", e('shape = "cylinder"','shape = "cube"')),
