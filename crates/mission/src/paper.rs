@@ -53,7 +53,7 @@ impl Scenario {
                 initial_psi_deg: InitialHeading::TowardFirstSite,
                 initial_theta_deg: 0.0,
                 visiting_order: VisitingOrder::Tsp,
-                depot: Point::xyz(20_000.0, 15_000.0, 7_850.0),
+                depot: Point::xyz(DEPOT_X_M, DEPOT_Y_M, 7_850.0),
             },
             neighbourhood: NeighbourhoodSpec {
                 shape: ShapeKind::Cylinder,
@@ -88,11 +88,11 @@ fn site(name: &str, x_m: f64, y_m: f64) -> Site {
 fn paper_range() -> SyntheticTerrain {
     let mut peaks = vec![
         // The depot's col between two central peaks.
-        peak(18_000.0, 15_000.0, 2_200.0, 1_300.0),
-        peak(22_000.0, 15_000.0, 2_200.0, 1_300.0),
+        peak(DEPOT_X_M - 2_000.0, DEPOT_Y_M, 2_200.0, 1_300.0),
+        peak(DEPOT_X_M + 2_000.0, DEPOT_Y_M, 2_200.0, 1_300.0),
         // Summits on the ridges.
-        peak(12_500.0, 21_000.0, 300.0, 900.0),
-        peak(27_500.0, 9_000.0, 300.0, 900.0),
+        peak(WEST_RIDGE_X_M, 21_000.0, 300.0, 900.0),
+        peak(EAST_RIDGE_X_M, 9_000.0, 300.0, 900.0),
     ];
     peaks.extend(paper_towers());
     SyntheticTerrain {
@@ -107,27 +107,34 @@ fn paper_range() -> SyntheticTerrain {
         seed: 2021,
         peaks,
         ridges: vec![
-            ridge(12_500.0, 2_000.0, 12_500.0, 12_800.0, RIDGE_HEIGHT_M, 400.0),
             ridge(
-                12_500.0,
+                WEST_RIDGE_X_M,
+                2_000.0,
+                WEST_RIDGE_X_M,
+                12_800.0,
+                RIDGE_HEIGHT_M,
+                400.0,
+            ),
+            ridge(
+                WEST_RIDGE_X_M,
                 17_200.0,
-                12_500.0,
+                WEST_RIDGE_X_M,
                 28_000.0,
                 RIDGE_HEIGHT_M,
                 400.0,
             ),
             ridge(
-                27_500.0,
+                EAST_RIDGE_X_M,
                 2_000.0,
-                27_500.0,
+                EAST_RIDGE_X_M,
                 12_800.0,
                 RIDGE_HEIGHT_M - 100.0,
                 400.0,
             ),
             ridge(
-                27_500.0,
+                EAST_RIDGE_X_M,
                 17_200.0,
-                27_500.0,
+                EAST_RIDGE_X_M,
                 28_000.0,
                 RIDGE_HEIGHT_M - 100.0,
                 400.0,
@@ -136,6 +143,12 @@ fn paper_range() -> SyntheticTerrain {
     }
 }
 
+/// The depot's position [m east, m north], on the col between the central peaks.
+const DEPOT_X_M: f64 = 20_000.0;
+const DEPOT_Y_M: f64 = 15_000.0;
+/// Crest lines of the western and eastern ridges [m east].
+const WEST_RIDGE_X_M: f64 = 12_500.0;
+const EAST_RIDGE_X_M: f64 = 27_500.0;
 /// Height of the western ridge above the plateau [m] (the eastern one is 100 m lower).
 const RIDGE_HEIGHT_M: f64 = 4_000.0;
 /// Sites' distance east of their ridge's crest line [m]: ground at ~7.3 km.
@@ -171,9 +184,9 @@ fn paper_towers() -> Vec<PeakSpec> {
                 0.0
             };
         while x < 39_000.0 {
-            let clear_of_ridges = (x - 12_500.0).abs() > TOWER_CLEAR_OF_RIDGE_M
-                && (x - 27_500.0).abs() > TOWER_CLEAR_OF_RIDGE_M;
-            let clear_of_depot = (x - 20_000.0).hypot(y - 15_000.0) > TOWER_CLEAR_OF_DEPOT_M;
+            let clear_of_ridges = (x - WEST_RIDGE_X_M).abs() > TOWER_CLEAR_OF_RIDGE_M
+                && (x - EAST_RIDGE_X_M).abs() > TOWER_CLEAR_OF_RIDGE_M;
+            let clear_of_depot = (x - DEPOT_X_M).hypot(y - DEPOT_Y_M) > TOWER_CLEAR_OF_DEPOT_M;
             let clear_of_sites = sites
                 .iter()
                 .all(|s| (x - s.x_m).hypot(y - s.y_m) > TOWER_CLEAR_OF_SITE_M);
@@ -192,18 +205,22 @@ fn paper_sites() -> Vec<Site> {
     vec![
         site(
             "north-west flank",
-            12_500.0 + SITE_EAST_OF_CREST_M,
+            WEST_RIDGE_X_M + SITE_EAST_OF_CREST_M,
             22_500.0,
         ),
-        site("south-west flank", 12_500.0 + SITE_EAST_OF_CREST_M, 7_500.0),
+        site(
+            "south-west flank",
+            WEST_RIDGE_X_M + SITE_EAST_OF_CREST_M,
+            7_500.0,
+        ),
         site(
             "south-east flank",
-            27_500.0 + SITE_EAST_OF_CREST_M - 15.0,
+            EAST_RIDGE_X_M + SITE_EAST_OF_CREST_M - 15.0,
             7_500.0,
         ),
         site(
             "north-east flank",
-            27_500.0 + SITE_EAST_OF_CREST_M - 15.0,
+            EAST_RIDGE_X_M + SITE_EAST_OF_CREST_M - 15.0,
             22_500.0,
         ),
     ]
