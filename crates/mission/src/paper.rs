@@ -200,7 +200,8 @@ fn paper_towers() -> Vec<PeakSpec> {
     towers
 }
 
-/// The built-in sites, on the ridges' east flanks.
+/// The built-in sites, on the ridges' east flanks (15 m nearer the crest on the
+/// eastern ridge, which is 100 m lower).
 fn paper_sites() -> Vec<Site> {
     vec![
         site(
