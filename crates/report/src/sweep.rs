@@ -576,6 +576,13 @@ impl Spec for StartSpec<'_> {
     }
 }
 
+/// The checks of a K grid before anything runs (shared by the whole sweep and
+/// each of its shards): at least one K and one seed.
+pub(crate) fn check_k_grid(grid: &KGrid) -> Result<(), ReportError> {
+    check_grid(grid.k_values.is_empty(), "--k", "at least one K")?;
+    check_grid(grid.seeds.is_empty(), "--seeds", "at least one seed")
+}
+
 /// `sweep k`: Algorithms 1 and 2 for every K and seed of `grid`, on the same
 /// samples (a larger K extends the same sample streams). Writes
 /// `sweep_k.csv`, `sweep_k_summary.csv` and Figure 12 (`fig12_k.{png,svg}`).
@@ -586,8 +593,7 @@ pub fn run_k_sweep(
     grid: &KGrid,
     opts: &RunOptions,
 ) -> Result<SweepEnd, ReportError> {
-    check_grid(grid.k_values.is_empty(), "--k", "at least one K")?;
-    check_grid(grid.seeds.is_empty(), "--seeds", "at least one seed")?;
+    check_k_grid(grid)?;
     let planning = prepare(scenario, world, file)?;
     let spec = KSpec {
         scenario,

@@ -19,9 +19,9 @@
 use std::path::Path;
 
 use super::{
-    check_grid, fnv1a64, hhmm, parse_hhmm, parse_u64_list, prepare, run_spec, stopped, KGrid,
-    KSpec, ReportError, RunOptions, Scenario, Spec, StartGrid, StartSpec, SweepEnd, World,
-    K_HEADER, START_HEADER,
+    fnv1a64, hhmm, parse_hhmm, parse_u64_list, prepare, run_spec, stopped, KGrid, KSpec,
+    ReportError, RunOptions, Scenario, Spec, StartGrid, StartSpec, SweepEnd, World, K_HEADER,
+    START_HEADER,
 };
 
 /// Shard `index` of `count` (1-based: 1/4, 2/4, 3/4, 4/4).
@@ -434,8 +434,7 @@ pub fn run_k_shard(
     shard: Shard,
     opts: &RunOptions,
 ) -> Result<SweepEnd, ReportError> {
-    check_grid(grid.k_values.is_empty(), "--k", "at least one K")?;
-    check_grid(grid.seeds.is_empty(), "--seeds", "at least one seed")?;
+    super::check_k_grid(grid)?;
     let planning = prepare(scenario, world, file)?;
     let spec = KSpec {
         scenario,
