@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Measures the targets of issue 6 that are whole runs rather than hot paths
-(criterion has those: `cargo bench -p solar-uav-mission --bench hot_paths`),
+(criterion has those: `cargo bench -p solar-uav-setup --bench hot_paths`),
 and prints a Markdown table with each target marked met or not met.
 
     cargo build --release -p solar-uav
-    cargo build --release -p solar-uav-mission --example make_bench_inputs --example dem_load_and_shadow
+    cargo build --release -p solar-uav-setup --example make_bench_inputs --example dem_load_and_shadow
     python3 scripts/bench_targets.py [--out out/bench] [--quick]
 
 Every run is pinned to one core with `taskset -c 0` (the targets are for one

@@ -1,8 +1,8 @@
-//! Fuzz target: see `solar_uav_mission::robustness::srtm_hgt` and docs/RELIABILITY.md.
+//! Fuzz target: see `solar_uav_testkit::robustness::srtm_hgt` and docs/RELIABILITY.md.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    solar_uav_mission::robustness::srtm_hgt(data);
+    solar_uav_testkit::robustness::srtm_hgt(data);
 });

@@ -1,8 +1,8 @@
-//! Fuzz target: see `solar_uav_mission::robustness::summary_json` and docs/RELIABILITY.md.
+//! Fuzz target: see `solar_uav_testkit::robustness::summary_json` and docs/RELIABILITY.md.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    solar_uav_mission::robustness::summary_json(data);
+    solar_uav_testkit::robustness::summary_json(data);
 });

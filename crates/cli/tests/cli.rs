@@ -179,9 +179,11 @@ fn terrain_writes_an_esri_grid_in_the_local_frame() {
         ]
     );
     let field = solar_uav_world::esri_ascii::read_esri_ascii(text.as_bytes()).unwrap();
-    let built =
-        solar_uav_mission::world::load_terrain(&solar_uav_mission::Scenario::paper(), "<built-in>")
-            .unwrap();
+    let built = solar_uav_setup::terrain::load_terrain(
+        &solar_uav_scenario::Scenario::paper(),
+        "<built-in>",
+    )
+    .unwrap();
     for (x, y) in [
         (0.0, 0.0),
         (13_100.0, 22_500.0),

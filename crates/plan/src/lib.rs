@@ -3,6 +3,7 @@
 
 pub mod flight;
 pub mod grid_index;
+pub mod method;
 pub mod order;
 pub mod planner;
 pub mod shorten;
@@ -10,3 +11,5 @@ pub mod termination;
 pub mod tour;
 pub mod trees;
 pub mod validate;
+
+pub use method::Method;

@@ -7,6 +7,7 @@ use std::time::Instant;
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 
 use crate::flight::{EdgeStart, Environment, FlightModel, Totals};
+use crate::method::Method;
 use crate::shorten::shorten_tour;
 use crate::termination::Termination;
 use crate::tour::{replay_tour, tour_segments_from_trees, Replay, Segment};
@@ -236,37 +237,64 @@ impl MissionProblem<'_> {
     /// [`Termination`]); Algorithm 3 then runs on whatever Algorithm 2 found
     /// (its cost depends on the tour, not on K).
     pub fn run_all_until(&self, term: &Termination) -> MethodRuns {
-        let ((rrt, _), (rrt_star, star_trees)) = std::thread::scope(|scope| {
+        let ((rrt, _), (rrt_star, shortened)) = std::thread::scope(|scope| {
             let one = scope.spawn(|| self.run_trees_until(Algorithm::Rrt, term));
-            let two = self.run_trees_until(Algorithm::EnergyRrtStar, term);
-            (one.join().expect("Algorithm 1 does not panic"), two)
+            let two_then_three = self.run_rrt_star_then_shortened(term);
+            (
+                one.join().expect("Algorithm 1 does not panic"),
+                two_then_three,
+            )
         });
-        let t0 = Instant::now();
-        let shortened_outcome = match &rrt_star.outcome {
-            Outcome::Feasible(_) => {
-                match shorten_tour(
-                    self.model,
-                    self.env,
-                    &self.goals,
-                    &self.settings,
-                    &star_trees,
-                    &self.initial,
-                ) {
-                    Some(s) => self.feasible_or_not(&s.segments, self.goals.len()),
-                    None => rrt_star.outcome.clone(),
-                }
-            }
-            other => other.clone(),
-        };
-        let shortened = AlgorithmRun {
-            outcome: shortened_outcome,
-            planning_time_s: rrt_star.planning_time_s + t0.elapsed().as_secs_f64(),
-            vertices: rrt_star.vertices,
-        };
         MethodRuns {
             rrt,
             rrt_star,
             shortened,
+        }
+    }
+
+    /// Algorithm 2, then Algorithm 3 on its tour (its trees stop sampling once
+    /// `term` is reached; Algorithm 3's cost depends on the tour, not on K).
+    /// Algorithm 3's planning time includes Algorithm 2's, whose trees it
+    /// needs; where Algorithm 2 finds no tour, or Algorithm 3 no shorter one,
+    /// Algorithm 3's outcome is Algorithm 2's.
+    pub fn run_rrt_star_then_shortened(&self, term: &Termination) -> (AlgorithmRun, AlgorithmRun) {
+        let (rrt_star, star_trees) = self.run_trees_until(Algorithm::EnergyRrtStar, term);
+        let shortened = self.shorten(&rrt_star, &star_trees);
+        (rrt_star, shortened)
+    }
+
+    /// Algorithm 3 on the tour of Algorithm 2's run `rrt_star` and its trees.
+    fn shorten(&self, rrt_star: &AlgorithmRun, star_trees: &ChainedTrees) -> AlgorithmRun {
+        let t0 = Instant::now();
+        let outcome = match &rrt_star.outcome {
+            Outcome::Feasible(_) => match shorten_tour(
+                self.model,
+                self.env,
+                &self.goals,
+                &self.settings,
+                star_trees,
+                &self.initial,
+            ) {
+                Some(s) => self.feasible_or_not(&s.segments, self.goals.len()),
+                None => rrt_star.outcome.clone(),
+            },
+            other => other.clone(),
+        };
+        AlgorithmRun {
+            outcome,
+            planning_time_s: rrt_star.planning_time_s + t0.elapsed().as_secs_f64(),
+            vertices: rrt_star.vertices,
+        }
+    }
+}
+
+impl MethodRuns {
+    /// The run of method `m`.
+    pub fn get(&self, m: Method) -> &AlgorithmRun {
+        match m {
+            Method::Rrt => &self.rrt,
+            Method::RrtStar => &self.rrt_star,
+            Method::Shortened => &self.shortened,
         }
     }
 }
@@ -294,15 +322,9 @@ impl MissionProblem<'_> {
             initial: self.initial,
         };
         p.initial.energy_wh = energy_wh;
+        let in_time = |run: &AlgorithmRun| matches!(&run.outcome, Outcome::Feasible(t) if t.completion_s() <= deadline_s);
         let (star, trees) = p.run_trees(Algorithm::EnergyRrtStar);
-        let Outcome::Feasible(t) = &star.outcome else {
-            return false;
-        };
-        if t.completion_s() <= deadline_s {
-            return true;
-        }
-        shorten_tour(p.model, p.env, &p.goals, &p.settings, &trees, &p.initial)
-            .is_some_and(|s| matches!(p.feasible_or_not(&s.segments, p.goals.len()), Outcome::Feasible(ref f) if f.completion_s() <= deadline_s))
+        in_time(&star) || in_time(&p.shorten(&star, &trees))
     }
 
     /// The variant of (10) that minimises E(t₀): bisection on E_0 over

@@ -2,10 +2,11 @@
 //! from its summary.json and trajectory.csv files, without planning again
 //! (for working on the figures): `cargo run --release -p solar-uav-report --example replot DIR`.
 
-use solar_uav_mission::outputs::read_trajectory_csv;
-use solar_uav_mission::Scenario;
+use solar_uav_io::outputs::read_trajectory_csv;
 use solar_uav_plan::flight::SubstepPowers;
+use solar_uav_plan::Method;
 use solar_uav_report::mission_report::{write_plan_report, TourInput};
+use solar_uav_scenario::Scenario;
 
 fn main() {
     let dir = std::path::PathBuf::from(std::env::args().nth(1).expect("usage: replot DIR"));
@@ -13,12 +14,11 @@ fn main() {
     let summary: serde_json::Value = serde_json::from_str(&text).expect("JSON");
     let scenario: Scenario =
         serde_json::from_value(summary["scenario"].clone()).expect("a scenario");
-    let world = solar_uav_mission::world::build_world(&scenario, "summary.json").expect("world");
-    let planning =
-        solar_uav_mission::planning::prepare(&scenario, &world, "summary.json").expect("planning");
+    let world = solar_uav_setup::world::build_world(&scenario, "summary.json").expect("world");
+    let planning = solar_uav_setup::prepare(&scenario, &world, "summary.json").expect("planning");
     let mut rows = Vec::new();
-    for name in ["rrt", "rrt_star", "shortened"] {
-        let path = dir.join(name).join("trajectory.csv");
+    for method in Method::ALL {
+        let path = dir.join(method.name()).join("trajectory.csv");
         let r = std::fs::read_to_string(&path).ok().map(|t| {
             let samples = read_trajectory_csv(&t, &path.display().to_string()).expect("CSV");
             let powers = t.lines().skip(1).map(|l| {
@@ -31,12 +31,12 @@ fn main() {
             });
             samples.into_iter().zip(powers).collect::<Vec<_>>()
         });
-        rows.push((name, r));
+        rows.push((method, r));
     }
     let tours: Vec<TourInput> = rows
         .iter()
-        .map(|(n, r)| TourInput {
-            name: n,
+        .map(|(m, r)| TourInput {
+            method: *m,
             rows: r.as_deref(),
             verdict: r.as_ref().map(|_| true),
         })

@@ -1,13 +1,10 @@
-//! Errors of the report layer, each on one line naming the file or flag.
+//! Errors of the report, each on one line naming the file.
 
 use std::path::Path;
 
-/// What can go wrong writing a sweep, a plot or the report.
+/// What can go wrong drawing a plot or writing the report.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
-    /// The scenario (or a scenario derived from it for one case) is not valid.
-    #[error("{0}")]
-    Scenario(solar_uav_mission::ScenarioError),
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {
@@ -18,23 +15,7 @@ pub enum ReportError {
     },
     /// An atomic write failed (the message names the file).
     #[error("{0}")]
-    Write(String),
-    /// A sweep journal that cannot be resumed.
-    #[error("{path}:{line}: {message}")]
-    Journal {
-        /// The journal.
-        path: String,
-        /// 1-based line.
-        line: usize,
-        /// Why, and what to do.
-        message: String,
-    },
-    /// A sweep grid that is not allowed (the message names the flag).
-    #[error("{0}")]
-    Grid(String),
-    /// Shard CSVs that cannot be merged (the message names the file, or the missing shards).
-    #[error("{0}")]
-    Merge(String),
+    Write(#[from] solar_uav_io::WriteError),
     /// A plot could not be drawn.
     #[error("{path}: cannot draw the plot: {message}")]
     Plot {

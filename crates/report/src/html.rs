@@ -11,7 +11,12 @@
 
 use std::fmt::Write as _;
 
-use crate::plots::{algorithm_colour, algorithm_label, algorithm_width, MissionData};
+use solar_uav_plan::Method;
+
+use solar_uav_io::table3::{table3_cell, table3_lower_bound_h, TABLE3_ROWS};
+
+use crate::encode::base64;
+use crate::mission_data::MissionData;
 
 /// plotly.js, gl3d partial bundle, minified: npm package
 /// `plotly.js-gl3d-dist-min` 4.1.1, MIT licence (`vendor/plotly/LICENSE`).
@@ -22,8 +27,8 @@ pub const PLOTLY_VERSION: &str = "4.1.1";
 
 /// The verdict of one tour.
 pub struct TourVerdict {
-    /// Algorithm name.
-    pub name: String,
+    /// The method that planned it.
+    pub method: Method,
     /// `Some(true)` accepted by the independent validator, `Some(false)` rejected, `None` no tour.
     pub verdict: Option<bool>,
 }
@@ -34,35 +39,12 @@ pub struct ReportPage<'a> {
     pub scenario_toml: String,
     /// `summary.json`.
     pub summary: &'a serde_json::Value,
-    /// Verdicts, in the order rrt, rrt_star, shortened.
+    /// Verdicts, in the order of [`Method::ALL`].
     pub verdicts: &'a [TourVerdict],
     /// Terrain, sites and trajectories (for the 3D view).
     pub data: &'a MissionData<'a>,
     /// Figures: caption and PNG bytes.
     pub images: Vec<(&'a str, Vec<u8>)>,
-}
-
-/// Standard base64 (RFC 4648, with padding).
-pub fn base64(bytes: &[u8]) -> String {
-    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for c in bytes.chunks(3) {
-        let b = [c[0], *c.get(1).unwrap_or(&0), *c.get(2).unwrap_or(&0)];
-        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
-        out.push(A[(n >> 18) as usize & 63] as char);
-        out.push(A[(n >> 12) as usize & 63] as char);
-        out.push(if c.len() > 1 {
-            A[(n >> 6) as usize & 63] as char
-        } else {
-            '='
-        });
-        out.push(if c.len() > 2 {
-            A[n as usize & 63] as char
-        } else {
-            '='
-        });
-    }
-    out
 }
 
 /// Escapes text for HTML.
@@ -71,33 +53,6 @@ pub fn escape(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
-}
-
-/// Table 3's rows: label, key of `summary.json`, scale, decimals (as `solar-uav plan` prints them).
-pub const TABLE3_ROWS: [(&str, &str, f64, usize); 6] = [
-    ("Completion time [h]", "completion_time_h", 1.0, 2),
-    ("Residual energy [Wh]", "residual_energy_wh", 1.0, 1),
-    ("Energy consumption [Wh]", "energy_consumed_wh", 1.0, 1),
-    ("Energy harvesting [Wh]", "energy_harvested_wh", 1.0, 1),
-    ("In-shadow ratio [%]", "in_shadow_ratio", 100.0, 1),
-    ("Planning time [s]", "planning_time_s", 1.0, 2),
-];
-
-/// A cell of Table 3, formatted as on screen (`—` without a value).
-pub fn table3_cell(
-    summary: &serde_json::Value,
-    alg: &str,
-    key: &str,
-    scale: f64,
-    decimals: usize,
-) -> String {
-    let a = &summary["algorithms"][alg];
-    match a[key].as_f64() {
-        Some(v) if a["feasible"].as_bool() == Some(true) || key == "planning_time_s" => {
-            format!("{:.*}", decimals, v * scale)
-        }
-        _ => "—".to_string(),
-    }
 }
 
 fn json_numbers(v: impl Iterator<Item = f64>, decimals: usize) -> String {
@@ -144,26 +99,26 @@ fn view3d_json(d: &MissionData) -> String {
         "{{type:'surface',name:'terrain',x:{xs},y:{ys},z:{zs},colorscale:[[0,'rgb(70,130,70)'],[0.3,'rgb(165,175,95)'],[0.6,'rgb(160,120,80)'],[0.85,'rgb(200,190,180)'],[1,'rgb(255,255,255)']],showscale:true,colorbar:{{title:{{text:'height [m]'}},len:0.6}},hovertemplate:'x %{{x:.2f}} km<br>y %{{y:.2f}} km<br>%{{z:.0f}} m<extra>terrain</extra>'}}"
     );
     // Algorithm 3 widest and first, as on the map, so that coinciding tours stay visible.
-    let mut order: Vec<&crate::plots::Trace> = d.traces.iter().collect();
-    order.sort_by_key(|t| std::cmp::Reverse(algorithm_width(&t.name)));
+    let mut order: Vec<&crate::mission_data::Trace> = d.traces.iter().collect();
+    order.sort_by_key(|t| std::cmp::Reverse(t.method.line_width_px()));
     for tr in order {
         let idx: Vec<usize> = (0..tr.t_h.len())
             .step_by(VIEW3D_STEP)
             .chain(tr.t_h.len().checked_sub(1))
             .collect();
-        let c = algorithm_colour(&tr.name);
+        let c = tr.method.rgb();
         let _ = write!(
             traces,
             ",{{type:'scatter3d',mode:'lines',name:'{}',x:{},y:{},z:{},line:{{color:'rgb({},{},{})',width:{}}},hovertemplate:'%{{z:.0f}} m<extra>{}</extra>'}}",
-            algorithm_label(&tr.name),
+            tr.method.label(),
             json_numbers(idx.iter().map(|&i| tr.x_m[i] / 1000.0), 3),
             json_numbers(idx.iter().map(|&i| tr.y_m[i] / 1000.0), 3),
             json_numbers(idx.iter().map(|&i| tr.z_m[i]), 1),
-            c.0,
-            c.1,
-            c.2,
-            algorithm_width(&tr.name) + 2,
-            tr.name
+            c[0],
+            c[1],
+            c[2],
+            tr.method.line_width_px() + 2,
+            tr.method.name()
         );
     }
     let names: Vec<String> = d
@@ -218,24 +173,22 @@ pub fn report_html(p: &ReportPage) -> String {
         s["scenario"]["planner"]["k"]
     );
     h.push_str("<h2>Table 3</h2>\n<table id=\"table3\">\n<tr><th></th>");
-    for name in ["rrt", "rrt_star", "shortened"] {
-        let _ = write!(h, "<th>{}</th>", escape(algorithm_label(name)));
+    for m in Method::ALL {
+        let _ = write!(h, "<th>{}</th>", escape(m.label()));
     }
     h.push_str("</tr>\n");
     for (label, key, scale, dec) in TABLE3_ROWS {
         let _ = write!(h, "<tr><td class=\"label\">{}</td>", escape(label));
-        for name in ["rrt", "rrt_star", "shortened"] {
+        for m in Method::ALL {
             let _ = write!(
                 h,
-                "<td data-alg=\"{name}\" data-key=\"{key}\">{}</td>",
-                table3_cell(s, name, key, scale, dec)
+                "<td data-alg=\"{m}\" data-key=\"{key}\">{}</td>",
+                table3_cell(s, m, key, scale, dec)
             );
         }
         h.push_str("</tr>\n");
     }
-    let lb = s["algorithms"]["rrt"]["lower_bound_h"]
-        .as_f64()
-        .unwrap_or(f64::NAN);
+    let lb = table3_lower_bound_h(s);
     let _ = write!(
         h,
         "<tr><td class=\"label\">Lower bound [h] (proven, this visiting order)</td><td colspan=\"3\" data-key=\"lower_bound_h\">{lb:.2}</td></tr>\n</table>\n"
@@ -250,8 +203,8 @@ pub fn report_html(p: &ReportPage) -> String {
         let _ = writeln!(
             h,
             "<li data-alg=\"{}\">{}: <span class=\"{class}\">{text}</span></li>",
-            escape(&v.name),
-            escape(algorithm_label(&v.name))
+            v.method,
+            escape(v.method.label())
         );
     }
     h.push_str("</ul>\n<h2>3D view</h2>\n<p>Drag to rotate, scroll to zoom; click a legend entry to hide it. Heights are exaggerated.</p>\n<div id=\"view3d\"></div>\n");
@@ -305,22 +258,5 @@ mod tests {
     fn the_bundle_cannot_end_its_script_element_early() {
         assert!(!PLOTLY_GL3D.contains("</script"));
         assert!(PLOTLY_GL3D.contains(PLOTLY_VERSION));
-    }
-
-    #[test]
-    fn table_cells_follow_the_feasibility() {
-        let s = serde_json::json!({"algorithms": {
-            "rrt": {"feasible": true, "completion_time_h": 2.346, "planning_time_s": 1.0},
-            "rrt_star": {"feasible": false, "completion_time_h": null, "planning_time_s": 1.234},
-        }});
-        assert_eq!(table3_cell(&s, "rrt", "completion_time_h", 1.0, 2), "2.35");
-        assert_eq!(
-            table3_cell(&s, "rrt_star", "completion_time_h", 1.0, 2),
-            "—"
-        );
-        assert_eq!(
-            table3_cell(&s, "rrt_star", "planning_time_s", 1.0, 2),
-            "1.23"
-        );
     }
 }

@@ -1,18 +1,28 @@
 #![warn(missing_docs)]
-//! Layer 5 of solar-uav: experiments and reports, on the public APIs of the
-//! layers below.
+//! The reports of solar-uav: drawing only, on the results of the layers below.
 //!
-//! * [`sweep`]: `solar-uav sweep k` and `sweep start-time` (the paper's
-//!   Figures 12 and 13): cases in parallel (rayon), deterministic CSVs, a
-//!   journal so that an interrupted sweep resumes;
-//! * [`plots`]: the figures as PNG and SVG with the bundled font ([`font`]);
-//! * [`mission_report`] and [`html`]: the plots of a plan and `report.html`.
+//! * [`plots`]: the figures as PNG and SVG with the bundled font ([`font`]),
+//!   every one a [`plots::Figure`] drawn the same way on any backend: the
+//!   mission map, altitude profile and power/energy of a plan (the paper's
+//!   Figures 10 and 11) and the sweeps' Figures 12 and 13
+//!   ([`plots::sweep_figure`]);
+//! * [`mission_report`]: the plots of a plan and `report.html` ([`html`]),
+//!   one self-contained page that works offline;
+//! * [`mission_data`]: what the mission figures show, apart from how.
+//!
+//! ```
+//! use solar_uav_report::encode::base64;
+//!
+//! // Images and the font are embedded in the page and the SVGs as base64.
+//! assert_eq!(base64(b"solar"), "c29sYXI=");
+//! ```
 
+pub mod encode;
 pub mod error;
 pub mod font;
 pub mod html;
+pub mod mission_data;
 pub mod mission_report;
 pub mod plots;
-pub mod sweep;
 
 pub use error::ReportError;

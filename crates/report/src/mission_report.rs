@@ -4,20 +4,21 @@
 
 use std::path::{Path, PathBuf};
 
-use solar_uav_mission::planning::Planning;
-use solar_uav_mission::world::World;
-use solar_uav_mission::Scenario;
 use solar_uav_plan::flight::SubstepPowers;
 use solar_uav_plan::tour::Sample;
+use solar_uav_plan::Method;
+use solar_uav_scenario::Scenario;
+use solar_uav_setup::{Planning, World};
 
 use crate::error::ReportError;
 use crate::html::{report_html, ReportPage, TourVerdict};
-use crate::plots::{write_figure, AltitudeProfile, MissionData, MissionMap, PowerEnergy, Trace};
+use crate::mission_data::{MissionData, Trace};
+use crate::plots::{write_figure, AltitudeProfile, MissionMap, PowerEnergy};
 
-/// One algorithm's tour as `solar-uav plan` reported it.
+/// One method's tour as `solar-uav plan` reported it.
 pub struct TourInput<'a> {
-    /// `rrt`, `rrt_star` or `shortened`.
-    pub name: &'a str,
+    /// The method.
+    pub method: Method,
     /// The trajectory samples (`trajectory.csv`'s rows) when the tour is reported.
     pub rows: Option<&'a [(Sample, SubstepPowers)]>,
     /// The independent validator's verdict: `Some(true)` accepted,
@@ -27,14 +28,21 @@ pub struct TourInput<'a> {
 
 /// The trace of a tour for the plots: every sample, with the terrain under it.
 pub fn trace_of(
-    name: &str,
+    method: Method,
     rows: &[(Sample, SubstepPowers)],
     world: &World,
     static_power_w: f64,
 ) -> Trace {
     let mut t = Trace {
-        name: name.to_string(),
-        ..Trace::default()
+        method,
+        t_h: Vec::new(),
+        x_m: Vec::new(),
+        y_m: Vec::new(),
+        z_m: Vec::new(),
+        ground_m: Vec::new(),
+        energy_wh: Vec::new(),
+        consumed_w: Vec::new(),
+        solar_w: Vec::new(),
     };
     for (s, p) in rows {
         let st = &s.state;
@@ -68,7 +76,7 @@ pub fn write_plan_report(
         .iter()
         .filter_map(|t| {
             t.rows
-                .map(|r| trace_of(t.name, r, world, planning.model.static_power_w))
+                .map(|r| trace_of(t.method, r, world, planning.model.static_power_w))
         })
         .collect();
     let terrain = &world.terrain;
@@ -109,7 +117,7 @@ pub fn write_plan_report(
     let verdicts: Vec<TourVerdict> = tours
         .iter()
         .map(|t| TourVerdict {
-            name: t.name.to_string(),
+            method: t.method,
             verdict: t.verdict,
         })
         .collect();
@@ -126,8 +134,7 @@ pub fn write_plan_report(
     };
     let html = report_html(&page);
     let path = out_dir.join("report.html");
-    solar_uav_mission::atomic::write_atomically(&path, |w| w.write_all(html.as_bytes()))
-        .map_err(ReportError::Write)?;
+    solar_uav_io::write_atomically(&path, |w| w.write_all(html.as_bytes()))?;
     files.push(path);
     Ok(files)
 }

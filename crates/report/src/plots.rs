@@ -12,38 +12,20 @@ use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use solar_uav_world::height_field::HeightField;
 
 use crate::error::ReportError;
 use crate::font::{ensure_registered, FAMILY};
-use crate::sweep::{hhmm, KPoint, StartPoint};
+use solar_uav_experiments::sweep::{
+    hhmm, KPoint, StartPoint, SweepFigure, K_METHODS, START_METHODS,
+};
+use solar_uav_plan::Method;
 
-/// Colours of the three algorithms (rrt, rrt_star, shortened): blue, yellow,
-/// black — distinct on the terrain's greens and browns and nested legibly
-/// where the tours coincide (see [`algorithm_width`]).
-pub const ALGORITHM_COLOURS: [RGBColor; 3] = [
-    RGBColor(20, 90, 255),
-    RGBColor(245, 180, 0),
-    RGBColor(0, 0, 0),
-];
+use crate::mission_data::{MissionData, Trace};
 
-/// Display label of an algorithm name.
-pub fn algorithm_label(name: &str) -> &'static str {
-    match name {
-        "rrt" => "Algorithm 1 (RRT)",
-        "rrt_star" => "Algorithm 2 (energy RRT*)",
-        "shortened" => "Algorithm 3 (shortened)",
-        _ => "?",
-    }
-}
-
-/// Colour of an algorithm name.
-pub fn algorithm_colour(name: &str) -> RGBColor {
-    match name {
-        "rrt" => ALGORITHM_COLOURS[0],
-        "rrt_star" => ALGORITHM_COLOURS[1],
-        _ => ALGORITHM_COLOURS[2],
-    }
+/// The colour of method `m` in the figures.
+pub fn method_colour(m: Method) -> RGBColor {
+    let [r, g, b] = m.rgb();
+    RGBColor(r, g, b)
 }
 
 /// A figure drawn the same way on any plotters backend.
@@ -109,7 +91,7 @@ pub fn embed_font(svg: &str) -> String {
     };
     let style = format!(
         "\n<defs><style>@font-face{{font-family:'{SVG_FONT_FAMILY}';src:url(data:font/ttf;base64,{})}}</style></defs>",
-        crate::html::base64(crate::font::DEJAVU_SANS)
+        crate::encode::base64(crate::font::DEJAVU_SANS)
     );
     let body = svg[end..].replace(
         &format!("font-family=\"{FAMILY}\""),
@@ -132,54 +114,10 @@ pub fn write_figure<F: Figure>(
     };
     let png = render_png(fig).map_err(|m| plot_err(&png_path, m))?;
     let svg = render_svg(fig).map_err(|m| plot_err(&svg_path, m))?;
-    solar_uav_mission::atomic::write_atomically(&png_path, |w| w.write_all(&png))
-        .map_err(ReportError::Write)?;
-    solar_uav_mission::atomic::write_atomically(&svg_path, |w| w.write_all(svg.as_bytes()))
+    solar_uav_io::write_atomically(&png_path, |w| w.write_all(&png)).map_err(ReportError::Write)?;
+    solar_uav_io::write_atomically(&svg_path, |w| w.write_all(svg.as_bytes()))
         .map_err(ReportError::Write)?;
     Ok((vec![png_path, svg_path], png))
-}
-
-/// One trajectory for the plots: samples at every second (or decimated).
-#[derive(Debug, Clone, Default)]
-pub struct Trace {
-    /// Algorithm name (`rrt`, `rrt_star`, `shortened`).
-    pub name: String,
-    /// Time since the start [h].
-    pub t_h: Vec<f64>,
-    /// East [m].
-    pub x_m: Vec<f64>,
-    /// North [m].
-    pub y_m: Vec<f64>,
-    /// Altitude [m].
-    pub z_m: Vec<f64>,
-    /// Terrain height under the UAV [m] (NaN outside the terrain).
-    pub ground_m: Vec<f64>,
-    /// Residual energy [Wh].
-    pub energy_wh: Vec<f64>,
-    /// Consumption power P_m + P_0 [W].
-    pub consumed_w: Vec<f64>,
-    /// Harvesting power [W] (0 in the shadow).
-    pub solar_w: Vec<f64>,
-}
-
-/// What the mission figures show.
-pub struct MissionData<'a> {
-    /// The terrain.
-    pub terrain: &'a HeightField,
-    /// Whether the terrain surface at (x, y) [m] is lit at the start.
-    pub surface_lit_at_start: &'a (dyn Fn(f64, f64) -> bool + Sync),
-    /// Local start time, for labels (`2021-01-01 13:00`).
-    pub start_label: String,
-    /// Cloud layer (Z_low, Z_up) [m], if clouds are on.
-    pub clouds_m: Option<(f64, f64)>,
-    /// Depot [m].
-    pub depot_m: [f64; 3],
-    /// Sites in visiting order: name and position [m].
-    pub sites: Vec<(String, [f64; 3])>,
-    /// Horizontal radius of the neighbourhoods [m].
-    pub neighbourhood_radius_m: f64,
-    /// The tours (feasible ones only).
-    pub traces: Vec<Trace>,
 }
 
 fn lerp(a: (f64, f64, f64), b: (f64, f64, f64), t: f64) -> (f64, f64, f64) {
@@ -360,21 +298,10 @@ pub fn draw_legend<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Line width of an algorithm's trace: Algorithm 3 widest and drawn first,
-/// Algorithm 1 thinnest and drawn last, so that where tours coincide all
-/// three stay visible as nested stripes.
-pub fn algorithm_width(name: &str) -> u32 {
-    match name {
-        "rrt" => 2,
-        "rrt_star" => 4,
-        _ => 7,
-    }
-}
-
 /// The traces in drawing order: Algorithm 3, then 2, then 1.
 fn drawing_order(traces: &[Trace]) -> Vec<&Trace> {
     let mut v: Vec<&Trace> = traces.iter().collect();
-    v.sort_by_key(|t| std::cmp::Reverse(algorithm_width(&t.name)));
+    v.sort_by_key(|t| std::cmp::Reverse(t.method.line_width_px()));
     v
 }
 
@@ -383,8 +310,8 @@ fn trace_legend(traces: &[Trace]) -> Vec<(String, Symbol)> {
         .iter()
         .map(|t| {
             (
-                algorithm_label(&t.name).to_string(),
-                Symbol::Line(algorithm_colour(&t.name), algorithm_width(&t.name).min(4)),
+                t.method.label().to_string(),
+                Symbol::Line(method_colour(t.method), t.method.line_width_px().min(4)),
             )
         })
         .collect()
@@ -501,7 +428,7 @@ impl Figure for MissionMap<'_> {
         }
         // Trajectories: Algorithm 3 widest and first.
         for tr in drawing_order(&d.traces) {
-            let c = algorithm_colour(&tr.name);
+            let c = method_colour(tr.method);
             let pts: Vec<(f64, f64)> = tr
                 .x_m
                 .iter()
@@ -512,7 +439,7 @@ impl Figure for MissionMap<'_> {
             chart
                 .draw_series(LineSeries::new(
                     pts,
-                    c.stroke_width(algorithm_width(&tr.name)),
+                    c.stroke_width(tr.method.line_width_px()),
                 ))
                 .map_err(err)?;
         }
@@ -651,21 +578,22 @@ impl Figure for AltitudeProfile<'_> {
         let mut entries = Vec::new();
         for tr in drawing_order(&d.traces).into_iter().rev() {
             entries.push((
-                format!("UAV, {}", algorithm_label(&tr.name)),
-                Symbol::Line(algorithm_colour(&tr.name), algorithm_width(&tr.name).min(4)),
+                format!("UAV, {}", tr.method.label()),
+                Symbol::Line(method_colour(tr.method), tr.method.line_width_px().min(4)),
             ));
         }
         for tr in drawing_order(&d.traces).into_iter().rev() {
             entries.push((
                 format!(
                     "terrain under it, {}",
-                    algorithm_label(&tr.name)
+                    tr.method
+                        .label()
                         .split(' ')
                         .take(2)
                         .collect::<Vec<_>>()
                         .join(" ")
                 ),
-                Symbol::Line(lighter(algorithm_colour(&tr.name), 0.45), 0),
+                Symbol::Line(lighter(method_colour(tr.method), 0.45), 0),
             ));
         }
         if let Some((low, top)) = d.clouds_m {
@@ -710,7 +638,7 @@ impl Figure for AltitudeProfile<'_> {
             .draw()
             .map_err(err)?;
         for tr in drawing_order(&d.traces) {
-            let c = lighter(algorithm_colour(&tr.name), 0.45);
+            let c = lighter(method_colour(tr.method), 0.45);
             let ground = simplify(&tr.t_h, &tr.ground_m, (hi - lo) * 0.001);
             chart
                 .draw_series(LineSeries::new(
@@ -720,12 +648,12 @@ impl Figure for AltitudeProfile<'_> {
                 .map_err(err)?;
         }
         for tr in drawing_order(&d.traces) {
-            let c = algorithm_colour(&tr.name);
+            let c = method_colour(tr.method);
             let pts = simplify(&tr.t_h, &tr.z_m, (hi - lo) * 0.0005);
             chart
                 .draw_series(LineSeries::new(
                     pts,
-                    c.stroke_width(algorithm_width(&tr.name)),
+                    c.stroke_width(tr.method.line_width_px()),
                 ))
                 .map_err(err)?;
         }
@@ -805,12 +733,12 @@ impl Figure for PowerEnergy<'_> {
             }
             mesh.draw().map_err(err)?;
             for tr in drawing_order(&d.traces) {
-                let c = algorithm_colour(&tr.name);
+                let c = method_colour(tr.method);
                 let pts = simplify(&tr.t_h, pick(tr), (hi - lo) * 0.002);
                 let w = if k == 2 {
-                    algorithm_width(&tr.name)
+                    tr.method.line_width_px()
                 } else {
-                    algorithm_width(&tr.name).div_ceil(2)
+                    tr.method.line_width_px().div_ceil(2)
                 };
                 chart
                     .draw_series(LineSeries::new(pts, c.stroke_width(w)))
@@ -896,15 +824,10 @@ impl Figure for Figure12<'_> {
             )
             .map_err(err)?;
         let (legend_area, rest) = rest.split_vertically(30);
-        let names = ["rrt", "rrt_star"];
+        let names = K_METHODS;
         let mut entries: Vec<(String, Symbol)> = names
             .iter()
-            .map(|n| {
-                (
-                    algorithm_label(n).to_string(),
-                    Symbol::Line(algorithm_colour(n), 2),
-                )
-            })
+            .map(|n| (n.label().to_string(), Symbol::Line(method_colour(*n), 2)))
             .collect();
         entries.push((
             "n/m: tours found in n of m seeds".to_string(),
@@ -953,8 +876,8 @@ impl Figure for Figure12<'_> {
                 .draw()
                 .map_err(err)?;
             for (j, name) in names.iter().enumerate() {
-                let c = algorithm_colour(name);
-                let mine: Vec<&KPoint> = pts.iter().filter(|p| p.algorithm == *name).collect();
+                let c = method_colour(*name);
+                let mine: Vec<&KPoint> = pts.iter().filter(|p| p.method == *name).collect();
                 // Offset the two algorithms slightly so their bars do not hide each other.
                 let dx = (j as f64 - 0.5) * k_max * 0.01;
                 let line: Vec<(f64, f64)> = mine
@@ -1043,14 +966,11 @@ impl Figure for Figure13<'_> {
             .titled(&format!("Impact of the start time{spread}"), font(18.0))
             .map_err(err)?;
         let (legend_area, rest) = rest.split_vertically(50);
-        let names = ["rrt_star", "shortened"];
+        let names = START_METHODS;
         let shade = RGBColor(230, 120, 120);
         let mut entries = Vec::new();
         for n in names {
-            entries.push((
-                algorithm_label(n).to_string(),
-                Symbol::Line(algorithm_colour(n), 2),
-            ));
+            entries.push((n.label().to_string(), Symbol::Line(method_colour(n), 2)));
         }
         entries.push((
             "start without any tour".to_string(),
@@ -1064,8 +984,8 @@ impl Figure for Figure13<'_> {
         }
         for n in names {
             entries.push((
-                format!("no tour, {}", algorithm_label(n)),
-                Symbol::Cross(algorithm_colour(n)),
+                format!("no tour, {}", n.label()),
+                Symbol::Cross(method_colour(n)),
             ));
         }
         draw_legend(&legend_area, &entries, 3)?;
@@ -1127,8 +1047,8 @@ impl Figure for Figure13<'_> {
                 .draw()
                 .map_err(err)?;
             for (j, name) in names.iter().enumerate() {
-                let c = algorithm_colour(name);
-                let mine: Vec<&StartPoint> = pts.iter().filter(|p| p.algorithm == *name).collect();
+                let c = method_colour(*name);
+                let mine: Vec<&StartPoint> = pts.iter().filter(|p| p.method == *name).collect();
                 let dx = (j as f64 - 0.5) * 0.05;
                 // Lines broken where a start has no tour.
                 let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
@@ -1168,7 +1088,7 @@ impl Figure for Figure13<'_> {
                     .map_err(err)?;
                 // Algorithm 3 has a tour exactly when Algorithm 2 has (it shortens Algorithm 2's
                 // or keeps it): one label per start, by Algorithm 3's points.
-                if caption.starts_with("(a)") && *name == "shortened" {
+                if caption.starts_with("(a)") && *name == Method::Shortened {
                     for p in &mine {
                         if p.feasible > 0 && p.feasible < p.cases && stat(p).0.is_finite() {
                             chart
@@ -1203,6 +1123,14 @@ pub fn figure12(dir: &Path, points: &[KPoint]) -> Result<Vec<PathBuf>, ReportErr
 /// Writes Figure 13 (`fig13_start_time.{png,svg}`) into `dir`.
 pub fn figure13(dir: &Path, points: &[StartPoint]) -> Result<Vec<PathBuf>, ReportError> {
     Ok(write_figure(dir, "fig13_start_time", &Figure13(points))?.0)
+}
+
+/// Writes the figure of a sweep (Figure 12 or 13) into `dir`; returns the files written.
+pub fn sweep_figure(dir: &Path, figure: &SweepFigure) -> Result<Vec<PathBuf>, ReportError> {
+    match figure {
+        SweepFigure::K(points) => figure12(dir, points),
+        SweepFigure::StartTime(points) => figure13(dir, points),
+    }
 }
 
 #[cfg(test)]

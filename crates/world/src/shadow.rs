@@ -99,7 +99,7 @@
 //! under a high sun takes 2.1–2.6 % of it (test
 //! `gentle_terrain_under_a_high_sun_stores_no_block`). Measured on the
 //! 3080 × 3694-node SRTM-sized tile (`cargo run --release -p
-//! solar-uav-mission --example dem_load_and_shadow --
+//! solar-uav-setup --example dem_load_and_shadow --
 //! /tmp/bench-inputs/srtm_four_sites.toml 3`): the 60
 //! maps of its 3 h midday mission (sun 79°–52°) store no block and take
 //! 20 MiB in all, against 2613 MiB dense; with `8` (8 h, down to 2.5°)

@@ -23,6 +23,11 @@ use crate::height_field::HeightField;
 
 /// A Gaussian peak: `height_m · exp(−r² / (2 radius_m²))` added to the base.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Peak {
     /// x of the summit [m].
     pub x_m: f64,
@@ -38,6 +43,11 @@ pub struct Peak {
 /// `(x0_m, y0_m)` to `(x1_m, y1_m)`: `height_m · exp(−d² / (2 half_width_m²))`
 /// with `d` the distance to the segment (so its ends are rounded).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Ridge {
     /// x of the first end [m].
     pub x0_m: f64,

@@ -35,7 +35,7 @@ pub fn read(p: &Path) -> String {
 
 /// A 12 km × 12 km plateau with one peak and two sites, clouds off, 4 h horizon, K = 120.
 pub fn small_scenario(dir: &Path) -> PathBuf {
-    let mut s = solar_uav_mission::fixtures::small_plateau();
+    let mut s = solar_uav_testkit::fixtures::small_plateau();
     s.planner.k = 120;
     let p = dir.join("small.toml");
     std::fs::write(&p, s.to_toml_string()).unwrap();

@@ -1,0 +1,11 @@
+//! One module per subcommand: its arguments and the wiring of library calls.
+
+pub mod export;
+pub mod merge;
+pub mod plan;
+mod plan_report;
+pub mod scenario;
+pub mod sun;
+pub mod sweep;
+pub mod terrain;
+pub mod validate;

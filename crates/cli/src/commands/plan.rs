@@ -1,0 +1,416 @@
+//! `solar-uav plan`: every method on the scenario, each tour checked by the
+//! independent validator before it is reported; Table 3 on screen, the tours,
+//! `summary.json`, the ground-station exports and the report in DIR.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use solar_uav_io::export::{tour_export_from_dir, write_exports, ExportFormat};
+use solar_uav_io::outputs::{summary_json, write_controls_csv, write_trajectory_csv};
+use solar_uav_io::table3::{table3_cell, table3_lower_bound_h, TABLE3_ROWS};
+use solar_uav_io::write_atomically;
+use solar_uav_model::kinematics::State;
+use solar_uav_plan::flight::SubstepPowers;
+use solar_uav_plan::planner::{MethodRuns, Outcome};
+use solar_uav_plan::termination::Termination;
+use solar_uav_plan::tour::Sample;
+use solar_uav_plan::validate::clearance_for_report_m;
+use solar_uav_plan::Method;
+use solar_uav_scenario::Scenario;
+use solar_uav_setup::budget;
+use solar_uav_setup::terrain::absolutize_terrain_paths;
+use solar_uav_setup::world::build_world_resolving;
+use solar_uav_setup::{prepare, Prepared};
+
+use super::plan_report;
+use crate::input::load_scenario;
+use crate::outln;
+use crate::Failure;
+
+/// Arguments of `solar-uav plan`.
+#[derive(Args, Debug)]
+pub struct PlanArgs {
+    /// Scenario file (default: the built-in paper scenario).
+    pub scenario: Option<PathBuf>,
+    /// Output folder.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Seed of the sample streams (overrides planner.seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Samples per tree K (overrides planner.k).
+    #[arg(long)]
+    pub k: Option<u64>,
+    /// Energy reserve [Wh]: require E(t) ≥ R instead of E(t) > 0 (overrides energy.reserve_wh).
+    #[arg(long = "reserve-wh")]
+    pub reserve_wh: Option<f64>,
+    /// Find the least initial energy E_0 (to 0.1 Wh) for which a tour exists, then plan with it.
+    #[arg(long = "min-initial-energy")]
+    pub min_initial_energy: bool,
+    /// With --min-initial-energy: the tour must be complete within this many hours.
+    #[arg(long = "deadline-h", requires = "min_initial_energy")]
+    pub deadline_h: Option<f64>,
+    /// Skip the plots (DIR/*.png, *.svg) and DIR/report.html.
+    #[arg(long = "no-report")]
+    pub no_report: bool,
+    /// Wall-clock limit [s] for the whole command: the trees stop sampling when it is reached
+    /// and the best validated tours found so far are reported (exit 1 if none).
+    #[arg(
+        long = "time-limit",
+        value_name = "SECONDS",
+        conflicts_with = "min_initial_energy"
+    )]
+    pub time_limit: Option<f64>,
+    /// Refuse (exit 2), before allocating, a run estimated to need more memory than this [MiB].
+    #[arg(long = "memory-budget-mb", value_name = "MB", default_value_t = budget::DEFAULT_MEMORY_BUDGET_MB)]
+    pub memory_budget_mb: u64,
+}
+
+/// Part of `--time-limit` (counted from the command's start) after which the trees stop:
+/// the rest is for Algorithm 3, validating the tours found and writing them.
+pub const TREES_SHARE_OF_TIME_LIMIT: f64 = 0.75;
+
+/// Longest `--time-limit` accepted [s] (one week).
+pub const MAX_TIME_LIMIT_S: f64 = 7.0 * 86_400.0;
+
+/// Resolution of `--min-initial-energy` [Wh].
+pub const MIN_ENERGY_TOLERANCE_WH: f64 = 0.1;
+
+/// `clearance_m` in `trajectory.csv` is exact below this and capped at it [m].
+pub const CLEARANCE_REPORT_CAP_M: f64 = 500.0;
+
+/// `solar-uav plan`: the methods, each tour validated, with Table 3 and the output files.
+pub fn plan(args: PlanArgs) -> Result<(), Failure> {
+    let started = Instant::now();
+    check_flags(&args)?;
+    let (mut s, file) = load_scenario(args.scenario.as_ref())?;
+    apply_overrides(&mut s, &args, &file)?;
+    let mut prepared = prepare_within_budget(s, &args, &file)?;
+    let min_energy_json = if args.min_initial_energy {
+        Some(find_min_initial_energy(&mut prepared, &args)?)
+    } else {
+        None
+    };
+    let termination = match args.time_limit {
+        Some(t) => {
+            Termination::at(started + Duration::from_secs_f64(t * TREES_SHARE_OF_TIME_LIMIT))
+        }
+        None => Termination::never(),
+    };
+    let runs = prepared.planning.problem().run_all_until(&termination);
+    let limit_reached = termination.reached();
+    if limit_reached {
+        eprintln!(
+            "time limit: the trees were stopped before their K samples after {:.1} s ({}% of --time-limit {} s, the rest is for validation)",
+            started.elapsed().as_secs_f64(),
+            TREES_SHARE_OF_TIME_LIMIT * 100.0,
+            args.time_limit.unwrap_or_default()
+        );
+    }
+    let reported = write_tours(&prepared, &runs, &args.out, &file)?;
+    let summary = write_summary(
+        &prepared,
+        &runs,
+        &reported,
+        min_energy_json,
+        &args,
+        limit_reached,
+    )?;
+    write_ground_station_exports(&reported, &args.out)?;
+    print_table3(&summary);
+    if !args.no_report {
+        plan_report::write_plan_report(&args.out, &prepared, &summary, &reported)?;
+    }
+    eprintln!("wrote {}", args.out.display());
+    if reported.iter().any(|r| r.verdict == Some(true)) {
+        Ok(())
+    } else if limit_reached {
+        Err(Failure {
+            code: 1,
+            message: format!(
+                "no tour within the limit of {} s (--time-limit; see summary.json)",
+                args.time_limit.unwrap_or_default()
+            ),
+        })
+    } else {
+        Err(Failure {
+            code: 1,
+            message: "no feasible tour (see summary.json)".to_string(),
+        })
+    }
+}
+
+/// The flags checked on their own, before anything is read.
+fn check_flags(args: &PlanArgs) -> Result<(), Failure> {
+    if let Some(t) = args.time_limit {
+        if !(t.is_finite() && t > 0.0 && t <= MAX_TIME_LIMIT_S) {
+            return Err(Failure::input(format!(
+                "--time-limit {t}: allowed: a wall-clock limit in seconds above 0 and at most {MAX_TIME_LIMIT_S} (one week)"
+            )));
+        }
+    }
+    if args.memory_budget_mb == 0 {
+        return Err(Failure::input(
+            "--memory-budget-mb 0: allowed: a budget of at least 1 MiB",
+        ));
+    }
+    Ok(())
+}
+
+/// `--seed`, `--k` and `--reserve-wh` into the scenario, checked again, and
+/// `--deadline-h`.
+fn apply_overrides(s: &mut Scenario, args: &PlanArgs, file: &str) -> Result<(), Failure> {
+    if let Some(seed) = args.seed {
+        s.planner.seed = seed;
+    }
+    if let Some(k) = args.k {
+        s.planner.k = k;
+    }
+    if let Some(r) = args.reserve_wh {
+        s.energy.reserve_wh = r;
+    }
+    s.validate(file).map_err(|e| {
+        Failure::input(format!(
+            "{e} (after the command-line overrides --seed/--k/--reserve-wh)"
+        ))
+    })?;
+    if let Some(h) = args.deadline_h {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Failure::input(format!(
+                "--deadline-h {h}: allowed: a positive number of hours"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The world and the planning problem, refused before allocating when the
+/// memory estimate exceeds `--memory-budget-mb`. Terrain files are recorded
+/// by their absolute paths, so that summary.json's scenario (which
+/// `validate` rebuilds the world from) does not depend on where the scenario
+/// file was.
+fn prepare_within_budget(
+    mut s: Scenario,
+    args: &PlanArgs,
+    file: &str,
+) -> Result<Prepared, Failure> {
+    absolutize_terrain_paths(&mut s, args.scenario.as_deref());
+    budget::check_before_loading(&s, args.memory_budget_mb, file)?;
+    let world = build_world_resolving(&mut s, file)?;
+    budget::check_loaded(&s, &world.terrain, args.memory_budget_mb, file)?;
+    let planning = prepare(&s, &world, file)?;
+    Ok(Prepared {
+        scenario: s,
+        world,
+        planning,
+    })
+}
+
+/// `--min-initial-energy`: the least E_0 for which Algorithms 2 and 3 find a
+/// tour (within `--deadline-h`), set as the scenario's E_0; its figures for
+/// summary.json.
+fn find_min_initial_energy(
+    prepared: &mut Prepared,
+    args: &PlanArgs,
+) -> Result<serde_json::Value, Failure> {
+    let planning = &prepared.planning;
+    let deadline_s = args
+        .deadline_h
+        .map_or(planning.settings.horizon_s, |h| h * 3600.0);
+    let e_max_wh = prepared.scenario.energy.e_max_wh;
+    let found = planning.problem().minimum_initial_energy(
+        planning.settings.energy_floor_wh,
+        e_max_wh,
+        MIN_ENERGY_TOLERANCE_WH,
+        deadline_s,
+    );
+    let Some(m) = found else {
+        let within = args
+            .deadline_h
+            .map(|h| format!(" within {h} h"))
+            .unwrap_or_default();
+        return Err(Failure {
+            code: 1,
+            message: format!("no tour{within} even with E_0 = E_max = {e_max_wh} Wh"),
+        });
+    };
+    eprintln!(
+        "least initial energy: E_0 = {:.2} Wh (a tour exists; none found at {:.2} Wh; {} probes of Algorithms 2 and 3 on the same samples)",
+        m.energy_wh, m.infeasible_below_wh, m.probes
+    );
+    prepared.scenario.energy.e0_wh = m.energy_wh;
+    prepared.planning.initial.energy_wh = m.energy_wh;
+    Ok(serde_json::json!({
+        "energy_wh": m.energy_wh,
+        "infeasible_below_wh": m.infeasible_below_wh,
+        "tolerance_wh": MIN_ENERGY_TOLERANCE_WH,
+        "deadline_h": args.deadline_h,
+        "probes": m.probes,
+    }))
+}
+
+/// One method's result as `plan` reports it.
+pub(crate) struct ReportedTour {
+    /// The method.
+    pub method: Method,
+    /// The independent check's verdict: `Some(true)` accepted, `Some(false)`
+    /// rejected (with the finding in `rejection`), `None` no tour.
+    pub verdict: Option<bool>,
+    /// The check's finding on a rejected tour.
+    pub rejection: Option<String>,
+    /// The trajectory samples of an accepted tour.
+    pub rows: Option<Vec<(Sample, SubstepPowers)>>,
+}
+
+/// Samples and checks every method's tour; writes `DIR/METHOD/controls.csv`
+/// and `trajectory.csv` of each accepted one, and removes the tour files of
+/// the others.
+fn write_tours(
+    prepared: &Prepared,
+    runs: &MethodRuns,
+    out: &Path,
+    file: &str,
+) -> Result<Vec<ReportedTour>, Failure> {
+    let frame = prepared.scenario.local_frame(file)?;
+    let terrain = &prepared.world.terrain;
+    let clearance = |st: &State| {
+        clearance_for_report_m(terrain, st.x_m, st.y_m, st.z_m, CLEARANCE_REPORT_CAP_M)
+    };
+    let mut reported = Vec::new();
+    for method in Method::ALL {
+        let name = method.name();
+        let dir = out.join(name);
+        let mut tour = ReportedTour {
+            method,
+            verdict: None,
+            rejection: None,
+            rows: None,
+        };
+        match &runs.get(method).outcome {
+            Outcome::Feasible(feasible) => {
+                let checked = prepared.sample_and_check(&feasible.segments);
+                if let Some(v) = &checked.report.violation {
+                    eprintln!("{name}: the planner's tour fails the independent check ({v}); not reported");
+                    tour.verdict = Some(false);
+                    tour.rejection = Some(v.to_string());
+                    remove_tour_files(&dir);
+                } else {
+                    write_atomically(&dir.join("controls.csv"), |w| {
+                        write_controls_csv(w, &feasible.segments)
+                    })?;
+                    write_atomically(&dir.join("trajectory.csv"), |w| {
+                        write_trajectory_csv(w, &checked.rows, &clearance, &frame)
+                    })?;
+                    tour.verdict = Some(true);
+                    tour.rows = Some(checked.rows);
+                }
+            }
+            Outcome::Infeasible {
+                failed_leg,
+                best_energy_wh,
+                ..
+            } => {
+                let to = prepared
+                    .planning
+                    .goal_names
+                    .get(*failed_leg)
+                    .cloned()
+                    .unwrap_or_default();
+                eprintln!(
+                    "{name}: no tour: leg {} (to {to}) never entered its neighbourhood; best residual energy reached there {best_energy_wh:.2} Wh",
+                    failed_leg + 1
+                );
+                remove_tour_files(&dir);
+            }
+        }
+        reported.push(tour);
+    }
+    Ok(reported)
+}
+
+/// Writes `DIR/summary.json`: the scenario as planned, each method's figures
+/// (a rejected tour with the check's finding instead), and the
+/// `--min-initial-energy` and `--time-limit` results.
+fn write_summary(
+    prepared: &Prepared,
+    runs: &MethodRuns,
+    reported: &[ReportedTour],
+    min_energy_json: Option<serde_json::Value>,
+    args: &PlanArgs,
+    limit_reached: bool,
+) -> Result<serde_json::Value, Failure> {
+    let runs_named: Vec<_> = reported
+        .iter()
+        .map(|r| (r.method, runs.get(r.method), r.verdict))
+        .collect();
+    let mut summary = summary_json(&prepared.scenario, &prepared.planning, &runs_named);
+    if let Some(m) = min_energy_json {
+        summary["min_initial_energy"] = m;
+    }
+    if let Some(t) = args.time_limit {
+        summary["time_limit"] = serde_json::json!({
+            "seconds": t,
+            "reached": limit_reached,
+        });
+    }
+    for r in reported {
+        if let Some(v) = &r.rejection {
+            summary["algorithms"][r.method.name()]["rejection"] =
+                serde_json::Value::String(v.clone());
+        }
+    }
+    let text = serde_json::to_string_pretty(&summary).expect("summary serialises");
+    write_atomically(&args.out.join("summary.json"), |w| {
+        w.write_all(text.as_bytes())?;
+        w.write_all(b"\n")
+    })?;
+    Ok(summary)
+}
+
+/// The ground-station exports of every accepted tour (they read summary.json back).
+fn write_ground_station_exports(reported: &[ReportedTour], out: &Path) -> Result<(), Failure> {
+    for r in reported.iter().filter(|r| r.verdict == Some(true)) {
+        let dir = out.join(r.method.name());
+        let tour = tour_export_from_dir(&dir).map_err(Failure::io)?;
+        write_exports(&dir, &tour, &ExportFormat::ALL)?;
+    }
+    Ok(())
+}
+
+/// The files `plan` writes into a method's folder.
+const TOUR_FILES: [&str; 6] = [
+    "controls.csv",
+    "trajectory.csv",
+    "tour.plan",
+    "tour.waypoints",
+    "tour.kml",
+    "tour.geojson",
+];
+
+fn remove_tour_files(dir: &Path) {
+    for f in TOUR_FILES {
+        let _ = std::fs::remove_file(dir.join(f));
+    }
+}
+
+/// Prints the paper's Table 3 for every method.
+fn print_table3(summary: &serde_json::Value) {
+    let mut heading = format!("{:<26}", "Table 3");
+    for m in Method::ALL {
+        heading.push_str(&format!("{:>15}", m.column_heading()));
+    }
+    outln!("{heading}");
+    for (label, key, scale, dec) in TABLE3_ROWS {
+        let mut line = format!("{label:<26}");
+        for m in Method::ALL {
+            line.push_str(&format!("{:>15}", table3_cell(summary, m, key, scale, dec)));
+        }
+        outln!("{line}");
+    }
+    outln!(
+        "{:<26}{:>15.2}  (proven, for this visiting order)",
+        "Lower bound [h]",
+        table3_lower_bound_h(summary)
+    );
+}

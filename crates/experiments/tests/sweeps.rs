@@ -1,0 +1,273 @@
+//! The sweeps on a reduced grid over a small scenario: the CSVs' rows, order
+//! and summaries, a stopped sweep resumed to the same CSV, and a journal of
+//! another grid refused.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use solar_uav_experiments::sweep::*;
+use solar_uav_experiments::ExperimentError;
+use solar_uav_plan::Method;
+use solar_uav_scenario::Scenario;
+use solar_uav_setup::world::build_world;
+
+/// A 12 km × 12 km plateau with one peak and two sites, clouds off, 4 h horizon.
+fn small() -> Scenario {
+    let s = solar_uav_testkit::fixtures::small_plateau();
+    s.validate("<test>").unwrap();
+    s
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("solar-uav-sweeps-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// The CSV without its last column (the measured computation time).
+fn without_time(csv: &str) -> String {
+    csv.lines()
+        .map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn grid() -> KGrid {
+    KGrid {
+        k_values: vec![40, 120],
+        seeds: vec![1, 2],
+    }
+}
+
+fn run_k(dir: &Path, resume: bool, stop_after: Option<usize>) -> Result<SweepEnd, ExperimentError> {
+    let s = small();
+    let world = build_world(&s, "<test>").unwrap();
+    let stop = AtomicBool::new(false);
+    let on_done = |done: usize, _total: usize| {
+        if stop_after.is_some_and(|n| done >= n) {
+            stop.store(true, Ordering::SeqCst);
+        }
+    };
+    let opts = RunOptions {
+        out_dir: dir,
+        resume,
+        stop: &stop,
+        on_case_done: &on_done,
+    };
+    run_k_sweep(&s, &world, "<test>", &grid(), &opts)
+}
+
+#[test]
+fn k_sweep_writes_every_case_in_grid_order_and_the_mean_of_the_feasible_ones() {
+    let d = scratch("k");
+    let end = run_k(&d, false, None).unwrap();
+    assert!(
+        matches!(
+            end,
+            SweepEnd::Complete {
+                ran: 8,
+                total: 8,
+                ..
+            }
+        ),
+        "{end:?}"
+    );
+    let csv = read(&d.join("sweep_k.csv"));
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some(K_HEADER));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    // Grid order: K slowest, then seed, then algorithm.
+    let keys: Vec<(&str, &str, &str)> = rows.iter().map(|r| (r[0], r[1], r[2])).collect();
+    let mut expected = Vec::new();
+    for k in ["40", "120"] {
+        for seed in ["1", "2"] {
+            for a in ["rrt", "rrt_star"] {
+                expected.push((k, seed, a));
+            }
+        }
+    }
+    assert_eq!(keys, expected);
+    for r in &rows {
+        assert_eq!(r.len(), 10);
+        assert!(
+            [STATUS_FEASIBLE, STATUS_NO_TOUR, STATUS_REJECTED].contains(&r[3]),
+            "{r:?}"
+        );
+        // Numbers exactly when there is a validated tour.
+        assert_eq!(r[3] == STATUS_FEASIBLE, !r[5].is_empty(), "{r:?}");
+        assert!(r[9].parse::<f64>().unwrap() >= 0.0);
+    }
+    assert!(
+        rows.iter().any(|r| r[3] == STATUS_FEASIBLE),
+        "some case finds a tour:\n{csv}"
+    );
+    // The summary's mean is the mean of the feasible rows, recomputed here from the CSV.
+    let summary = read(&d.join("sweep_k_summary.csv"));
+    let mut slines = summary.lines();
+    assert_eq!(slines.next(), Some(K_SUMMARY_HEADER));
+    let srows: Vec<Vec<&str>> = slines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(srows.len(), 4);
+    for s in &srows {
+        let mine: Vec<f64> = rows
+            .iter()
+            .filter(|r| r[0] == s[0] && r[2] == s[1] && r[3] == STATUS_FEASIBLE)
+            .map(|r| r[5].parse().unwrap())
+            .collect();
+        assert_eq!(s[2], "2");
+        assert_eq!(s[3], mine.len().to_string());
+        if mine.is_empty() {
+            assert_eq!(s[4], "");
+        } else {
+            let mean = mine.iter().sum::<f64>() / mine.len() as f64;
+            let got: f64 = s[4].parse().unwrap();
+            assert!((got - mean).abs() < 2e-6, "{s:?} vs {mean}");
+            let lo = mine.iter().copied().fold(f64::INFINITY, f64::min);
+            assert!((s[6].parse::<f64>().unwrap() - lo).abs() < 2e-6);
+        }
+    }
+    // Figure 12's points: one per K and method, in the summary's order.
+    let Some(SweepFigure::K(points)) = figure_of(&end) else {
+        panic!("{end:?}")
+    };
+    let keys: Vec<(u64, Method)> = points.iter().map(|p| (p.k, p.method)).collect();
+    assert_eq!(
+        keys,
+        [
+            (40, Method::Rrt),
+            (40, Method::RrtStar),
+            (120, Method::Rrt),
+            (120, Method::RrtStar)
+        ]
+    );
+}
+
+fn figure_of(end: &SweepEnd) -> Option<&SweepFigure> {
+    match end {
+        SweepEnd::Complete { figure, .. } => figure.as_ref(),
+        SweepEnd::Stopped { .. } => None,
+    }
+}
+
+#[test]
+fn a_stopped_k_sweep_keeps_its_cases_and_resumes_to_the_same_csv() {
+    let full = scratch("full");
+    run_k(&full, false, None).unwrap();
+    let d = scratch("stopped");
+    let end = run_k(&d, false, Some(1)).unwrap();
+    let SweepEnd::Stopped {
+        done,
+        total,
+        journal,
+    } = end
+    else {
+        panic!("expected a stop: {end:?}");
+    };
+    assert_eq!(total, 8);
+    assert!((1..8).contains(&done), "{done}");
+    assert!(!d.join("sweep_k.csv").exists(), "no CSV before the end");
+    let j = read(&journal);
+    assert_eq!(
+        j.lines().count(),
+        done + 1,
+        "header and one line per case:\n{j}"
+    );
+    // A line cut by a kill is dropped on resume.
+    {
+        use std::io::Write;
+        let mut f = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&journal)
+            .unwrap();
+        f.write_all(b"7\t120,2,rrt_star,feas").unwrap();
+    }
+    let end = run_k(&d, true, None).unwrap();
+    assert!(
+        matches!(end, SweepEnd::Complete { ran, total: 8, .. } if ran == 8 - done),
+        "{end:?}"
+    );
+    assert_eq!(
+        without_time(&read(&d.join("sweep_k.csv"))),
+        without_time(&read(&full.join("sweep_k.csv")))
+    );
+    // Resuming a complete sweep runs nothing and writes the same CSV again.
+    let end = run_k(&d, true, None).unwrap();
+    assert!(matches!(end, SweepEnd::Complete { ran: 0, .. }), "{end:?}");
+}
+
+#[test]
+fn a_journal_of_another_grid_is_not_resumed() {
+    let d = scratch("other");
+    run_k(&d, false, Some(1)).unwrap();
+    let s = small();
+    let world = build_world(&s, "<test>").unwrap();
+    let stop = AtomicBool::new(false);
+    let opts = RunOptions {
+        out_dir: &d,
+        resume: true,
+        stop: &stop,
+        on_case_done: &|_, _| {},
+    };
+    let other = KGrid {
+        k_values: vec![40, 120],
+        seeds: vec![1, 3],
+    };
+    let e = run_k_sweep(&s, &world, "<test>", &other, &opts).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("sweep_k.journal:1:"), "{msg}");
+    assert!(msg.contains("without --resume"), "{msg}");
+}
+
+#[test]
+fn start_time_sweep_marks_the_night_infeasible_and_shortening_never_lengthens() {
+    let d = scratch("start");
+    let s = small();
+    let world = build_world(&s, "<test>").unwrap();
+    let stop = AtomicBool::new(false);
+    let opts = RunOptions {
+        out_dir: &d,
+        resume: false,
+        stop: &stop,
+        on_case_done: &|_, _| {},
+    };
+    // 06:00, 13:00 and 20:00 (step 7 h), K = 120.
+    let g = StartGrid::every(6 * 60, 20 * 60, 7 * 60, vec![1], Some(120));
+    assert_eq!(g.starts_min, vec![360, 780, 1200]);
+    let end = run_start_time_sweep(&s, &world, "<test>", &g, &opts).unwrap();
+    assert!(
+        matches!(end, SweepEnd::Complete { total: 3, .. }),
+        "{end:?}"
+    );
+    let csv = read(&d.join("sweep_start_time.csv"));
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some(START_HEADER));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 6);
+    let get = |start: &str, alg: &str| {
+        rows.iter()
+            .find(|r| r[0] == start && r[2] == alg)
+            .unwrap_or_else(|| panic!("{start} {alg}"))
+            .clone()
+    };
+    // At 20:00 the sun sets 9 minutes later (Sydney, 1 January: 20:09 local) and
+    // E_0 = 10 Wh lasts about 12 minutes of level flight (48.6 W): no tour of
+    // 0.3 h or more can be flown.
+    for alg in ["rrt_star", "shortened"] {
+        assert_eq!(get("20:00", alg)[3], STATUS_NO_TOUR, "{csv}");
+    }
+    let (star, short) = (get("13:00", "rrt_star"), get("13:00", "shortened"));
+    assert_eq!(star[3], STATUS_FEASIBLE, "{csv}");
+    assert_eq!(short[3], STATUS_FEASIBLE, "{csv}");
+    assert!(short[4].parse::<f64>().unwrap() <= star[4].parse::<f64>().unwrap());
+    let summary = read(&d.join("sweep_start_time_summary.csv"));
+    assert!(summary.starts_with(START_SUMMARY_HEADER));
+    assert!(summary.contains("\n20:00,rrt_star,1,0,"), "{summary}");
+    assert!(
+        matches!(figure_of(&end), Some(SweepFigure::StartTime(p)) if p.len() == 6),
+        "{end:?}"
+    );
+}

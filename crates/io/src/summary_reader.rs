@@ -1,0 +1,63 @@
+//! Reading back `summary.json` for `solar-uav validate`: the JSON itself, its
+//! `scenario` key as a [`Scenario`], and that scenario's values. Every error is
+//! one line naming the file, the key and what was expected.
+
+use solar_uav_scenario::Scenario;
+
+/// Largest input file `validate` reads [bytes]: `summary.json`, `controls.csv`
+/// or `trajectory.csv` (a 48 h tour sampled every second gives about 30 MB of
+/// trajectory).
+pub const MAX_INPUT_BYTES: u64 = 256 * 1024 * 1024;
+
+/// Longest tour `validate` re-simulates [s]: the largest planning horizon (48 h).
+pub const MAX_TOUR_DURATION_S: f64 = 48.0 * 3600.0;
+
+/// Parses `summary.json` text and returns its validated scenario. `file` names it in errors.
+pub fn read_summary_scenario(text: &str, file: &str) -> Result<Scenario, String> {
+    let summary: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| format!("{file}: not JSON: {e}"))?;
+    let Some(value) = summary.get("scenario") else {
+        return Err(format!(
+            "{file}: key \"scenario\" is missing; expected the summary.json written by `solar-uav plan`"
+        ));
+    };
+    let scenario: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = e.path().to_string();
+        format!(
+            "{file}: key \"scenario.{path}\": not a scenario: {}",
+            e.inner()
+        )
+    })?;
+    scenario
+        .validate(&format!("{file} (scenario)"))
+        .map_err(|e| e.to_string())?;
+    Ok(scenario)
+}
+
+/// Reads a file `validate` needs as text, refusing one larger than
+/// [`MAX_INPUT_BYTES`] before reading it. The error names the path.
+pub fn read_input_file(path: &std::path::Path) -> Result<String, String> {
+    let meta =
+        std::fs::metadata(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    if !meta.is_file() {
+        return Err(format!(
+            "{}: cannot read: not a regular file",
+            path.display()
+        ));
+    }
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(format!(
+            "{}: {} bytes; allowed: at most {MAX_INPUT_BYTES} bytes",
+            path.display(),
+            meta.len()
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    String::from_utf8(bytes).map_err(|e| {
+        format!(
+            "{}: not UTF-8 text (invalid byte at offset {})",
+            path.display(),
+            e.utf8_error().valid_up_to()
+        )
+    })
+}

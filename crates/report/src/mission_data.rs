@@ -1,0 +1,48 @@
+//! What the mission figures and the report page show: the terrain, the
+//! sites and the tours, independent of how they are drawn.
+
+use solar_uav_plan::Method;
+use solar_uav_world::height_field::HeightField;
+
+/// One trajectory for the plots: samples at every second (or decimated).
+#[derive(Debug, Clone)]
+pub struct Trace {
+    /// The method that planned it.
+    pub method: Method,
+    /// Time since the start [h].
+    pub t_h: Vec<f64>,
+    /// East [m].
+    pub x_m: Vec<f64>,
+    /// North [m].
+    pub y_m: Vec<f64>,
+    /// Altitude [m].
+    pub z_m: Vec<f64>,
+    /// Terrain height under the UAV [m] (NaN outside the terrain).
+    pub ground_m: Vec<f64>,
+    /// Residual energy [Wh].
+    pub energy_wh: Vec<f64>,
+    /// Consumption power P_m + P_0 [W].
+    pub consumed_w: Vec<f64>,
+    /// Harvesting power [W] (0 in the shadow).
+    pub solar_w: Vec<f64>,
+}
+
+/// What the mission figures show.
+pub struct MissionData<'a> {
+    /// The terrain.
+    pub terrain: &'a HeightField,
+    /// Whether the terrain surface at (x, y) [m] is lit at the start.
+    pub surface_lit_at_start: &'a (dyn Fn(f64, f64) -> bool + Sync),
+    /// Local start time, for labels (`2021-01-01 13:00`).
+    pub start_label: String,
+    /// Cloud layer (Z_low, Z_up) [m], if clouds are on.
+    pub clouds_m: Option<(f64, f64)>,
+    /// Depot [m].
+    pub depot_m: [f64; 3],
+    /// Sites in visiting order: name and position [m].
+    pub sites: Vec<(String, [f64; 3])>,
+    /// Horizontal radius of the neighbourhoods [m].
+    pub neighbourhood_radius_m: f64,
+    /// The tours (feasible ones only).
+    pub traces: Vec<Trace>,
+}

@@ -1,0 +1,544 @@
+//! Wiring a scenario to the planner: the flight model, the world as the
+//! planner sees it (inflated clearance map and shadow cache), the goals in
+//! visiting order, the tree settings, and the validation setup.
+
+use std::sync::Arc;
+
+use chrono::{DateTime, FixedOffset};
+use solar_uav_model::harvest::{peak_solar_power_w, CloudLayer};
+use solar_uav_model::kinematics::State;
+use solar_uav_model::power::{Airframe, NegativeThrustPolicy};
+use solar_uav_model::sun::SunTrack;
+use solar_uav_plan::flight::SubstepPowers;
+use solar_uav_plan::flight::{EdgeStart, Environment, FlightModel};
+use solar_uav_plan::order::visiting_order_tsp;
+use solar_uav_plan::planner::NeighbourhoodGoal;
+use solar_uav_plan::tour::{sample_tour, Sample, Segment};
+use solar_uav_plan::trees::{SampleBox, TreeSettings};
+use solar_uav_plan::validate::{validate_tour, ValidationReport, ValidationSetup};
+use solar_uav_world::clearance::ClearanceMap;
+use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
+use solar_uav_world::shadow::ShadowCache;
+
+use crate::world::{ResolvedSite, World};
+use solar_uav_scenario::ScenarioError;
+use solar_uav_scenario::{defaults, InitialHeading, NegativeThrust, Scenario, VisitingOrder};
+
+/// Longest sub-step of the canonical dynamics [s].
+pub const SUBSTEP_S: f64 = 1.0;
+/// Length of a shadow-map time slice [s]: the sun moves about 0.25° per
+/// minute, so within a 180 s slice (its maps for the sun at the slice's
+/// middle) the sun is off by at most ~0.4°.
+pub const SHADOW_SLICE_S: f64 = 180.0;
+/// Step of the sun table [s].
+pub const SUN_TABLE_STEP_S: f64 = 60.0;
+
+/// The planner's view of the world: clearance for `d_s + V·Δt/2` and the
+/// terrain shadow per time slice.
+pub struct PlanningWorld {
+    /// Clearance map at the inflated distance.
+    pub clearance: ClearanceMap,
+    /// Shadow maps.
+    pub shadow: ShadowCache,
+}
+
+impl Environment for PlanningWorld {
+    fn is_clear(&self, x_m: f64, y_m: f64, z_m: f64) -> bool {
+        self.clearance.is_clear(x_m, y_m, z_m)
+    }
+    fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> bool {
+        self.shadow.is_lit(x_m, y_m, z_m, t_s)
+    }
+}
+
+/// The part of a cylinder neighbourhood inside the flight space: its top cut
+/// at the ceiling `ceiling_m` [m] (nothing above it can be flown, so the goal
+/// set the trees can enter is the same), so that goal-biased samples, drawn in
+/// the upper half of the cylinder, lie where the UAV can fly instead of
+/// pulling branches against the ceiling. Spheres, and cylinders whose base is
+/// at or above the ceiling, are kept as they are.
+pub fn within_flight_space(n: Neighbourhood, ceiling_m: f64) -> Neighbourhood {
+    match n.shape {
+        NeighbourhoodShape::Cylinder { radius_m, height_m }
+            if ceiling_m.is_finite() && ceiling_m > n.site_m[2] =>
+        {
+            Neighbourhood {
+                site_m: n.site_m,
+                shape: NeighbourhoodShape::Cylinder {
+                    radius_m,
+                    height_m: height_m.min(ceiling_m - n.site_m[2]),
+                },
+            }
+        }
+        _ => n,
+    }
+}
+
+/// Everything needed to plan one scenario.
+pub struct Planning {
+    /// Start instant.
+    pub start: DateTime<FixedOffset>,
+    /// Sites in visiting order.
+    pub ordered_sites: Vec<ResolvedSite>,
+    /// Goals: the sites' neighbourhoods in order, then the depot's.
+    pub goals: Vec<NeighbourhoodGoal>,
+    /// Names of the goals.
+    pub goal_names: Vec<String>,
+    /// Dynamics.
+    pub model: FlightModel,
+    /// Planner's world.
+    pub env: PlanningWorld,
+    /// Tree tunables.
+    pub settings: TreeSettings,
+    /// Initial state.
+    pub initial: EdgeStart,
+    /// The sun, for the validator: SPA per call (azimuth, elevation) [rad].
+    pub sun_direct: Arc<dyn Fn(f64) -> (f64, f64) + Send + Sync>,
+}
+
+/// Spacing the planner's clearance map aims at [m]. The map's conservative
+/// interpolation margin grows with the square of its spacing on steep
+/// terrain; on the built-in range, 12.5 m instead of the default 25 m cuts
+/// the median overshoot within 1 km of the ridges from 62 m to 18 m
+/// (`cargo run --release -p solar-uav-setup --example clearance_margins [4]`).
+pub const PLANNER_CLEARANCE_SPACING_M: f64 = 12.5;
+/// Largest planner clearance map [nodes] before falling back to the default spacing.
+pub const PLANNER_CLEARANCE_MAX_NODES: u64 = 20_000_000;
+
+/// Subdivision of the terrain cells for the planner's clearance map.
+pub fn planner_clearance_subdivision(terrain: &solar_uav_world::HeightField) -> usize {
+    let k = ((terrain.cell_size_m() / PLANNER_CLEARANCE_SPACING_M).ceil() as usize).clamp(1, 16);
+    let nodes = ((terrain.ncols() as u64 - 1) * k as u64 + 1)
+        * ((terrain.nrows() as u64 - 1) * k as u64 + 1);
+    if nodes <= PLANNER_CLEARANCE_MAX_NODES {
+        k
+    } else {
+        ClearanceMap::default_subdivision(terrain, 100.0)
+    }
+}
+
+/// Highest altitude [m] of a neighbourhood: the cylinder's top, or the
+/// sphere's centre plus half its radius (the upper part a UAV enters from).
+pub fn neighbourhood_top_m(n: &Neighbourhood) -> f64 {
+    match n.shape {
+        solar_uav_world::neighbourhood::NeighbourhoodShape::Cylinder { height_m, .. } => {
+            n.site_m[2] + height_m
+        }
+        solar_uav_world::neighbourhood::NeighbourhoodShape::Sphere { radius_m } => {
+            n.site_m[2] + 0.5 * radius_m
+        }
+    }
+}
+
+/// The airframe of eq. (8) from the scenario.
+pub fn airframe(s: &Scenario) -> Airframe {
+    let a = &s.aircraft;
+    Airframe {
+        motor_efficiency: a.motor_efficiency,
+        wing_area_m2: a.wing_area_m2,
+        weight_n: a.weight_n,
+        speed_m_s: a.speed_m_s,
+        parasitic_drag_coefficient: a.parasitic_drag_coefficient,
+        aspect_ratio: a.aspect_ratio,
+        oswald_efficiency: a.oswald_efficiency,
+        air_density_kg_m3: a.air_density_kg_m3,
+    }
+}
+
+/// The negative-thrust policy.
+pub fn negative_thrust(s: &Scenario) -> NegativeThrustPolicy {
+    match s.aircraft.negative_thrust {
+        NegativeThrust::FloorAtZero => NegativeThrustPolicy::FloorAtZero,
+        NegativeThrust::AsWritten => NegativeThrustPolicy::AsWritten,
+    }
+}
+
+/// The cloud layer, or `None` when clouds are off.
+pub fn clouds(s: &Scenario) -> Option<CloudLayer> {
+    s.clouds.enabled.then_some(CloudLayer {
+        z_low_m: s.clouds.z_low_m,
+        z_up_m: s.clouds.z_up_m,
+        beta_c_per_m: s.clouds.beta_c_per_m,
+    })
+}
+
+/// U_max [rad/s].
+pub fn mu_max_rad_s(s: &Scenario) -> f64 {
+    s.aircraft.pitch_rate_max_deg_per_min.to_radians() / 60.0
+}
+
+/// The visiting order (indices into the file's sites).
+pub fn visiting_order(s: &Scenario, world: &World) -> Vec<usize> {
+    match s.mission.visiting_order {
+        VisitingOrder::Given => (0..world.sites.len()).collect(),
+        VisitingOrder::Tsp => {
+            let d = s.mission.depot;
+            let pts: Vec<[f64; 3]> = world.sites.iter().map(|w| w.position_m).collect();
+            visiting_order_tsp(&[d.x_m, d.y_m, d.z_m], &pts)
+        }
+    }
+}
+
+/// The initial heading ψ₀ [rad].
+pub fn initial_psi_rad(s: &Scenario, first_site: &[f64; 3]) -> f64 {
+    match s.mission.initial_psi_deg {
+        InitialHeading::Degrees(d) => d.to_radians(),
+        InitialHeading::TowardFirstSite => {
+            let d = s.mission.depot;
+            (first_site[1] - d.y_m).atan2(first_site[0] - d.x_m)
+        }
+    }
+}
+
+/// Builds everything needed to plan `s` over `world`. `file` names the scenario in errors.
+pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, ScenarioError> {
+    let start = s.start_time()?.fixed_offset();
+    let horizon_s = s.planner.horizon_h * 3600.0;
+    let sun = SunTrack::compute(
+        s.place.latitude_deg,
+        s.place.longitude_deg,
+        &start,
+        horizon_s + 3600.0,
+        SUN_TABLE_STEP_S,
+    )
+    .map_err(|e| {
+        ScenarioError::value(
+            file,
+            "place",
+            format!("({}, {})", s.place.latitude_deg, s.place.longitude_deg),
+            e,
+        )
+    })?;
+    let order = visiting_order(s, world);
+    let ordered_sites: Vec<ResolvedSite> = order.iter().map(|&i| world.sites[i].clone()).collect();
+    let d = s.mission.depot;
+    let depot_goal = Neighbourhood {
+        site_m: [d.x_m, d.y_m, d.z_m],
+        shape: ordered_sites[0].neighbourhood.shape,
+    };
+    let mut goals: Vec<NeighbourhoodGoal> = ordered_sites
+        .iter()
+        .map(|r| NeighbourhoodGoal(within_flight_space(r.neighbourhood, s.mission.ceiling_m)))
+        .collect();
+    goals.push(NeighbourhoodGoal(within_flight_space(
+        depot_goal,
+        s.mission.ceiling_m,
+    )));
+    let mut goal_names: Vec<String> = ordered_sites.iter().map(|r| r.name.clone()).collect();
+    goal_names.push("the depot".to_string());
+    let air = airframe(s);
+    let model = FlightModel {
+        airframe: air,
+        negative_thrust: negative_thrust(s),
+        static_power_w: s.aircraft.static_power_w,
+        peak_solar_power_w: peak_solar_power_w(
+            s.aircraft.panel_efficiency,
+            s.aircraft.panel_area_m2,
+            s.energy.irradiance_w_m2,
+        ),
+        clouds: clouds(s),
+        e_max_wh: s.energy.e_max_wh,
+        theta_max_rad: s.aircraft.theta_max_deg.to_radians(),
+        controls: FlightModel::control_set(
+            mu_max_rad_s(s),
+            s.aircraft.bank_max_deg.to_radians(),
+            s.aircraft.n_mu,
+            s.aircraft.n_phi,
+        ),
+        sun: sun.clone(),
+        max_substep_s: SUBSTEP_S,
+        // Between two boundaries Δt apart the altitude can exceed both ends by at most
+        // V·Δt/2 · sin θ_max (|ż| ≤ V sin θ_max): the ceiling is lowered by that.
+        ceiling_m: s.mission.ceiling_m
+            - 0.5 * air.speed_m_s * SUBSTEP_S * s.aircraft.theta_max_deg.to_radians().sin(),
+        mu_max_rad_s: mu_max_rad_s(s),
+    };
+    // Clearance proven along arcs: the map is built for d_s plus half a sub-step's travel,
+    // plus the independent check's search error (`brute_force_overestimate_m`: its nearest-
+    // surface search may overstate a distance by that much, so it asks for d_s plus it). Without
+    // the second term a tour grazing the map's bound on steep terrain (slope 6: 9.2 m > 7.5 m)
+    // is proven safe by the planner and then rejected by the check.
+    let inflated = s.mission.safety_distance_m
+        + 0.5 * air.speed_m_s * SUBSTEP_S
+        + solar_uav_plan::validate::brute_force_overestimate_m(&world.terrain);
+    let clearance = ClearanceMap::build_with_subdivision(
+        &world.terrain,
+        inflated,
+        planner_clearance_subdivision(&world.terrain),
+    )
+    .map_err(|e| {
+        ScenarioError::value(
+            file,
+            "mission.safety_distance_m",
+            s.mission.safety_distance_m,
+            e,
+        )
+    })?;
+    let sun_for_shadow = sun.clone();
+    let shadow = ShadowCache::new(
+        Arc::clone(&world.terrain),
+        Box::new(move |t| sun_for_shadow.azimuth_elevation_rad_at(t)),
+        SHADOW_SLICE_S,
+        horizon_s + 3600.0,
+    )
+    .map_err(|e| ScenarioError::value(file, "planner.horizon_h", s.planner.horizon_h, e))?;
+    let env = PlanningWorld { clearance, shadow };
+    let (x0, x1, y0, y1) = world.terrain.extent_m();
+    // Default sample band: from the lowest neighbourhood top (or the depot) up to 500 m above
+    // the cloud top (or above the highest neighbourhood top without clouds). Samples lower
+    // than every neighbourhood's top only drag branches into the cloud; the goal bias still
+    // draws samples inside the neighbourhoods, down to the sites.
+    let tops: Vec<f64> = ordered_sites
+        .iter()
+        .map(|r| neighbourhood_top_m(&r.neighbourhood))
+        .collect();
+    let z_lo = tops
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+        .min(d.z_m);
+    let highest_top = tops.iter().copied().fold(d.z_m, f64::max);
+    let z_hi = s.mission.ceiling_m.min(if s.clouds.enabled {
+        (s.clouds.z_up_m + 500.0).max(highest_top)
+    } else {
+        highest_top + 500.0
+    });
+    let sample_box = SampleBox {
+        x_min_m: x0,
+        x_max_m: x1,
+        y_min_m: y0,
+        y_max_m: y1,
+        z_min_m: s.planner.sample_z_min_m.unwrap_or(z_lo),
+        z_max_m: s.planner.sample_z_max_m.unwrap_or(z_hi),
+    };
+    let settings = TreeSettings {
+        delta_s: s.planner.delta_s,
+        k: s.planner.k,
+        seed: s.planner.seed,
+        goal_bias: s.planner.goal_bias,
+        energy_floor_wh: s.energy.reserve_wh + s.planner.energy_margin_wh,
+        sample_box,
+        leg_sample_margin_m: s.planner.leg_sample_margin_m,
+        horizon_s,
+        suitable_tolerance_m: s.planner.suitable_tolerance_m,
+        suitable_candidates: defaults::SUITABLE_CANDIDATES,
+        connect_position_tolerance_m: s.planner.connect_position_tolerance_m,
+        connect_heading_tolerance_rad: s.planner.connect_heading_tolerance_deg.to_radians(),
+        connect_theta_tolerance_rad: defaults::CONNECT_THETA_TOLERANCE_DEG.to_radians(),
+        near_gamma_m: s.planner.near_gamma_m,
+        near_radius_max_m: s.planner.near_radius_max_m,
+        rewire_subtree_limit: s.planner.rewire_subtree_limit as usize,
+        min_improvement_wh: defaults::MIN_IMPROVEMENT_WH,
+        shorten_position_tolerance_m: defaults::SHORTEN_POSITION_TOLERANCE_M,
+        shorten_heading_tolerance_rad: defaults::SHORTEN_HEADING_TOLERANCE_DEG.to_radians(),
+    };
+    let psi0 = initial_psi_rad(s, &ordered_sites[0].position_m);
+    let initial = EdgeStart {
+        state: State {
+            x_m: d.x_m,
+            y_m: d.y_m,
+            z_m: d.z_m,
+            theta_rad: s.mission.initial_theta_deg.to_radians(),
+            psi_rad: psi0,
+        },
+        energy_wh: s.energy.e0_wh,
+        t_s: 0.0,
+    };
+    let (lat, lon) = (s.place.latitude_deg, s.place.longitude_deg);
+    let sun_direct: Arc<dyn Fn(f64) -> (f64, f64) + Send + Sync> = Arc::new(move |t: f64| {
+        let when = start + chrono::Duration::microseconds((t * 1e6).round() as i64);
+        match solar_uav_model::sun::sun_position(lat, lon, 0.0, &when) {
+            Ok(p) => (p.azimuth_deg.to_radians(), p.elevation_deg.to_radians()),
+            Err(_) => (0.0, -1.0),
+        }
+    });
+    let planning = Planning {
+        start,
+        ordered_sites,
+        goals,
+        goal_names,
+        model,
+        env,
+        settings,
+        initial,
+        sun_direct,
+    };
+    crate::enterable::check_goals_enterable(&planning, s, file)?;
+    Ok(planning)
+}
+
+impl Planning {
+    /// The planner's problem: dynamics, world, goals in order, tunables and initial state.
+    pub fn problem(&self) -> solar_uav_plan::planner::MissionProblem<'_> {
+        solar_uav_plan::planner::MissionProblem {
+            model: &self.model,
+            env: &self.env,
+            goals: self
+                .goals
+                .iter()
+                .map(|g| g as &dyn solar_uav_plan::trees::GoalRegion)
+                .collect(),
+            settings: self.settings.clone(),
+            initial: self.initial,
+        }
+    }
+
+    /// The independent validator's setup for this scenario.
+    pub fn validation_setup<'a>(&'a self, s: &Scenario, world: &'a World) -> ValidationSetup<'a> {
+        ValidationSetup {
+            terrain: &world.terrain,
+            safety_distance_m: s.mission.safety_distance_m,
+            airframe: self.model.airframe,
+            negative_thrust: self.model.negative_thrust,
+            static_power_w: self.model.static_power_w,
+            peak_solar_power_w: self.model.peak_solar_power_w,
+            clouds: self.model.clouds,
+            e_max_wh: s.energy.e_max_wh,
+            e0_wh: s.energy.e0_wh,
+            reserve_wh: s.energy.reserve_wh,
+            theta_max_rad: self.model.theta_max_rad,
+            mu_max_rad_s: mu_max_rad_s(s),
+            phi_max_rad: s.aircraft.bank_max_deg.to_radians(),
+            initial: self.initial.state,
+            ceiling_m: s.mission.ceiling_m,
+            // The scenario's neighbourhoods, not the planner's (cut at the ceiling): the
+            // validator checks the ceiling itself. Every site and the depot share one shape.
+            goals: self
+                .goals
+                .iter()
+                .map(|g| match self.ordered_sites.first() {
+                    Some(r) => Neighbourhood {
+                        site_m: g.0.site_m,
+                        shape: r.neighbourhood.shape,
+                    },
+                    None => g.0,
+                })
+                .collect(),
+            goal_names: self.goal_names.clone(),
+            sun: &*self.sun_direct,
+            step_s: 1.0,
+        }
+    }
+}
+
+/// A tour sampled every second by the planner's dynamics and checked by the
+/// independent validator.
+pub struct CheckedTour {
+    /// The samples with their powers: the rows of `trajectory.csv`.
+    pub rows: Vec<(Sample, SubstepPowers)>,
+    /// The validator's verdict and figures.
+    pub report: ValidationReport,
+}
+
+impl CheckedTour {
+    /// Whether the independent validator accepted the tour.
+    pub fn is_valid(&self) -> bool {
+        self.report.violation.is_none()
+    }
+}
+
+/// A scenario ready to plan: the scenario with every position resolved, its
+/// world and its planning problem, which every step after setup needs together.
+pub struct Prepared {
+    /// The scenario, geographic positions resolved into the local frame.
+    pub scenario: Scenario,
+    /// Its world.
+    pub world: World,
+    /// Its planning problem.
+    pub planning: Planning,
+}
+
+impl Prepared {
+    /// Builds the world of `scenario` (resolving its geographic positions) and
+    /// its planning problem. `file` names the scenario in errors.
+    pub fn new(mut scenario: Scenario, file: &str) -> Result<Prepared, ScenarioError> {
+        let world = crate::world::build_world_resolving(&mut scenario, file)?;
+        let planning = prepare(&scenario, &world, file)?;
+        Ok(Prepared {
+            scenario,
+            world,
+            planning,
+        })
+    }
+
+    /// The independent validator's setup.
+    pub fn validation_setup(&self) -> ValidationSetup<'_> {
+        self.planning.validation_setup(&self.scenario, &self.world)
+    }
+
+    /// Samples the tour `segments` every second and runs the independent check on it.
+    pub fn sample_and_check(&self, segments: &[Segment]) -> CheckedTour {
+        self.planning
+            .sample_and_check(&self.scenario, &self.world, segments)
+    }
+}
+
+impl Planning {
+    /// Samples the tour `segments` every second with the planner's dynamics
+    /// and runs the independent check of `scenario` over `world` on it.
+    pub fn sample_and_check(
+        &self,
+        scenario: &Scenario,
+        world: &World,
+        segments: &[Segment],
+    ) -> CheckedTour {
+        let rows = sample_tour(&self.model, &self.env, &self.initial, segments);
+        let samples: Vec<Sample> = rows.iter().map(|(s, _)| *s).collect();
+        let setup = self.validation_setup(scenario, world);
+        let report = validate_tour(&setup, segments, &samples);
+        CheckedTour { rows, report }
+    }
+}
+
+#[cfg(test)]
+mod within_flight_space_tests {
+    use super::*;
+
+    fn cylinder(z: f64, h: f64) -> Neighbourhood {
+        Neighbourhood {
+            site_m: [0.0, 0.0, z],
+            shape: NeighbourhoodShape::Cylinder {
+                radius_m: 2000.0,
+                height_m: h,
+            },
+        }
+    }
+
+    #[test]
+    fn cylinder_is_cut_at_the_ceiling_and_nothing_flyable_is_lost() {
+        // Depot at 7850 m, 500 m high, ceiling 8000 m: the planner's goal is 150 m high.
+        let cut = within_flight_space(cylinder(7850.0, 500.0), 8000.0);
+        assert_eq!(cut, cylinder(7850.0, 150.0));
+        // Every point under the ceiling is in the cut goal iff it is in the original.
+        for z in [7849.0, 7850.0, 7900.0, 7999.9, 8000.0] {
+            for x in [0.0, 1999.0, 2001.0] {
+                assert_eq!(
+                    cut.contains_point(x, 0.0, z),
+                    cylinder(7850.0, 500.0).contains_point(x, 0.0, z)
+                );
+            }
+        }
+        assert!(!cut.contains_point(0.0, 0.0, 8000.1));
+    }
+
+    #[test]
+    fn low_cylinders_spheres_and_no_ceiling_are_kept() {
+        assert_eq!(
+            within_flight_space(cylinder(7000.0, 500.0), 8000.0),
+            cylinder(7000.0, 500.0)
+        );
+        assert_eq!(
+            within_flight_space(cylinder(8100.0, 500.0), 8000.0),
+            cylinder(8100.0, 500.0)
+        );
+        assert_eq!(
+            within_flight_space(cylinder(7850.0, 500.0), f64::INFINITY),
+            cylinder(7850.0, 500.0)
+        );
+        let sphere = Neighbourhood {
+            site_m: [0.0, 0.0, 7900.0],
+            shape: NeighbourhoodShape::Sphere { radius_m: 500.0 },
+        };
+        assert_eq!(within_flight_space(sphere, 8000.0), sphere);
+    }
+}

@@ -1,0 +1,204 @@
+//! The scenario's terrain: generated (the synthetic range) or read from DEM
+//! files (GeoTIFF, SRTM `.hgt`, ESRI ASCII) and resampled onto the local
+//! frame. Files are taken relative to the scenario file's folder.
+
+use std::path::{Path, PathBuf};
+
+use solar_uav_scenario::{Scenario, ScenarioError, SyntheticTerrain, TerrainSource, VoidHandling};
+use solar_uav_world::dem::{self, Crs, LocalGridSpec, VoidPolicy};
+use solar_uav_world::height_field::HeightField;
+use solar_uav_world::synthetic::{Peak, Ridge, SyntheticRange};
+
+/// The synthetic generator's parameters from the scenario's table.
+pub fn synthetic_range(s: &SyntheticTerrain) -> SyntheticRange {
+    SyntheticRange {
+        x_min_m: s.x_min_m,
+        y_min_m: s.y_min_m,
+        width_m: s.width_m,
+        depth_m: s.depth_m,
+        cell_size_m: s.cell_size_m,
+        base_height_m: s.base_height_m,
+        peaks: s
+            .peaks
+            .iter()
+            .map(|p| Peak {
+                x_m: p.x_m,
+                y_m: p.y_m,
+                height_m: p.height_m,
+                radius_m: p.radius_m,
+            })
+            .collect(),
+        ridges: s
+            .ridges
+            .iter()
+            .map(|r| Ridge {
+                x0_m: r.x0_m,
+                y0_m: r.y0_m,
+                x1_m: r.x1_m,
+                y1_m: r.y1_m,
+                height_m: r.height_m,
+                half_width_m: r.half_width_m,
+            })
+            .collect(),
+        noise_amplitude_m: s.noise_amplitude_m,
+        noise_wavelength_m: s.noise_wavelength_m,
+        seed: s.seed,
+    }
+}
+
+/// Loads or generates the scenario's terrain. `file` is the scenario's path
+/// (file sources are relative to its folder) or `<built-in>`.
+pub fn load_terrain(scenario: &Scenario, file: &str) -> Result<HeightField, ScenarioError> {
+    match scenario.terrain.source {
+        TerrainSource::Synthetic => {
+            let s = scenario.terrain.synthetic.as_ref().ok_or_else(|| {
+                ScenarioError::value(
+                    file,
+                    "terrain.synthetic",
+                    "missing",
+                    "a [terrain.synthetic] table",
+                )
+            })?;
+            synthetic_range(s)
+                .generate_height_field()
+                .map_err(|e| ScenarioError::value(file, "terrain.synthetic", "(the range)", e))
+        }
+        TerrainSource::Geotiff | TerrainSource::SrtmHgt => load_dem_terrain(scenario, file),
+        TerrainSource::EsriAscii if scenario.terrain.crs.is_some() => {
+            load_dem_terrain(scenario, file)
+        }
+        TerrainSource::EsriAscii => {
+            let rel = scenario.terrain.path.clone().unwrap_or_default();
+            let path = relative_to_scenario(file, &rel);
+            let f = std::fs::File::open(&path).map_err(|e| {
+                ScenarioError::value(
+                    file,
+                    "terrain.path",
+                    format!("{:?}", rel),
+                    format!("a readable ESRI ASCII grid ({}: {e})", path.display()),
+                )
+            })?;
+            solar_uav_world::esri_ascii::read_esri_ascii(std::io::BufReader::new(f)).map_err(|e| {
+                ScenarioError::value(
+                    file,
+                    "terrain.path",
+                    format!("{:?}", rel),
+                    format!("a valid ESRI ASCII grid ({}: {e})", path.display()),
+                )
+            })
+        }
+    }
+}
+
+/// `rel` relative to the folder of the scenario `file` (unless absolute).
+pub fn relative_to_scenario(file: &str, rel: &str) -> PathBuf {
+    let base = Path::new(file).parent().unwrap_or(Path::new("."));
+    if Path::new(rel).is_absolute() {
+        PathBuf::from(rel)
+    } else {
+        base.join(rel)
+    }
+}
+
+/// Rewrites the terrain files of `s` (`terrain.path`, `terrain.paths`) as
+/// absolute paths, taken relative to the folder of `scenario_file`; paths
+/// that do not exist are left as they are (the loader reports them).
+pub fn absolutize_terrain_paths(s: &mut Scenario, scenario_file: Option<&Path>) {
+    let base = scenario_file
+        .and_then(|p| p.parent().map(Path::to_path_buf))
+        .unwrap_or_default();
+    let fix = |rel: &str| -> String {
+        let joined = if Path::new(rel).is_absolute() {
+            PathBuf::from(rel)
+        } else {
+            base.join(rel)
+        };
+        std::fs::canonicalize(&joined)
+            .map(|a| a.display().to_string())
+            .unwrap_or_else(|_| rel.to_string())
+    };
+    if let Some(p) = s.terrain.path.clone() {
+        s.terrain.path = Some(fix(&p));
+    }
+    if let Some(ps) = s.terrain.paths.clone() {
+        s.terrain.paths = Some(ps.iter().map(|p| fix(p)).collect());
+    }
+}
+
+fn dem_error(file: &str, field: &str, shown: &str, e: dem::DemError) -> ScenarioError {
+    ScenarioError::value(file, field, shown, format!("a usable DEM ({e})"))
+}
+
+/// Reads the scenario's DEM file(s) in their own CRS, voids filled or refused.
+pub fn load_dem_raster(s: &Scenario, file: &str) -> Result<dem::GeoRaster, ScenarioError> {
+    let t = &s.terrain;
+    let policy = match t.voids.unwrap_or(VoidHandling::Fill) {
+        VoidHandling::Fill => VoidPolicy::Fill,
+        VoidHandling::Refuse => VoidPolicy::Refuse,
+    };
+    let rel = t.path.clone().unwrap_or_default();
+    let shown = format!("{rel:?}");
+    let mut raster = match t.source {
+        TerrainSource::Geotiff => dem::geotiff::read_geotiff(&relative_to_scenario(file, &rel))
+            .map_err(|e| dem_error(file, "terrain.path", &shown, e))?,
+        TerrainSource::EsriAscii => {
+            let crs = t.crs.as_deref().and_then(Crs::parse).ok_or_else(|| {
+                ScenarioError::value(
+                    file,
+                    "terrain.crs",
+                    format!("{:?}", t.crs),
+                    "\"EPSG:4326\" or \"EPSG:326zz\"/\"EPSG:327zz\"",
+                )
+            })?;
+            dem::esri::read_esri_dem(&relative_to_scenario(file, &rel), crs)
+                .map_err(|e| dem_error(file, "terrain.path", &shown, e))?
+        }
+        TerrainSource::SrtmHgt => {
+            let (field, list) = match &t.paths {
+                Some(p) => ("terrain.paths", p.clone()),
+                None => ("terrain.path", vec![rel.clone()]),
+            };
+            let paths: Vec<PathBuf> = list.iter().map(|p| relative_to_scenario(file, p)).collect();
+            let refs: Vec<&Path> = paths.iter().map(PathBuf::as_path).collect();
+            dem::srtm_hgt::read_srtm_tiles(&refs)
+                .map_err(|e| dem_error(file, field, &format!("{list:?}"), e))?
+        }
+        TerrainSource::Synthetic => {
+            return Err(ScenarioError::value(
+                file,
+                "terrain.source",
+                "synthetic",
+                "a DEM source (geotiff, srtm-hgt, esri-ascii)",
+            ))
+        }
+    };
+    raster
+        .fill_voids(policy)
+        .map_err(|e| dem_error(file, "terrain.voids", &format!("{:?}", t.voids), e))?;
+    Ok(raster)
+}
+
+/// Loads a DEM terrain source and resamples it onto the local frame.
+pub fn load_dem_terrain(s: &Scenario, file: &str) -> Result<HeightField, ScenarioError> {
+    let raster = load_dem_raster(s, file)?;
+    let frame = s.local_frame(file)?;
+    let t = &s.terrain;
+    let spec = LocalGridSpec {
+        cell_size_m: t.cell_size_m,
+        x_min_m: t.x_min_m,
+        x_max_m: t.x_max_m,
+        y_min_m: t.y_min_m,
+        y_max_m: t.y_max_m,
+    };
+    dem::resample_to_local(&raster, &frame, &spec).map_err(|e| {
+        ScenarioError::value(
+            file,
+            "terrain",
+            format!(
+                "{:?}",
+                t.path.as_ref().or(t.paths.as_ref().and_then(|p| p.first()))
+            ),
+            format!("a DEM covering the local grid ({e})"),
+        )
+    })
+}

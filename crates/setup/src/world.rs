@@ -1,0 +1,140 @@
+//! Building the world of a scenario: the terrain height field, the sites on
+//! the terrain and their neighbourhoods (2), and every check that needs the
+//! terrain (the depot's clearance (3) among them). The planner's clearance map
+//! is built once, by `planning::prepare`.
+
+use std::sync::Arc;
+
+use solar_uav_world::clearance::minimum_safe_altitude_brute_force_m;
+use solar_uav_world::height_field::HeightField;
+use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
+
+use solar_uav_scenario::{Scenario, ScenarioError, ShapeKind};
+
+use crate::terrain::load_terrain;
+
+/// A site placed in the world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResolvedSite {
+    /// Name from the scenario.
+    pub name: String,
+    /// Position [m], ENU; `z_m` is the terrain height when the file omits it.
+    pub position_m: [f64; 3],
+    /// Its neighbourhood N_i.
+    pub neighbourhood: Neighbourhood,
+}
+
+/// The terrain-dependent part of a scenario, ready for planning.
+pub struct World {
+    /// Terrain heights [m above sea level].
+    pub terrain: Arc<HeightField>,
+    /// The sites in file order.
+    pub sites: Vec<ResolvedSite>,
+}
+
+/// Builds the world of a validated scenario and checks what needs the
+/// terrain: every site inside the terrain and not below its surface, the
+/// depot inside the terrain and at least d_s from it. Geographic positions
+/// are resolved on a copy of the scenario (use [`build_world_resolving`] to
+/// have them written into it, as planning needs).
+pub fn build_world(scenario: &Scenario, file: &str) -> Result<World, ScenarioError> {
+    let terrain = load_terrain(scenario, file)?;
+    if scenario.has_geographic_positions() {
+        let mut s = scenario.clone();
+        crate::positions::resolve_positions(&mut s, &terrain, file)?;
+        return build_world_with_terrain(&s, file, terrain);
+    }
+    build_world_with_terrain(scenario, file, terrain)
+}
+
+/// [`build_world`] that also writes the local coordinates of every
+/// geographic position (depot and sites) into `scenario`, loading the terrain once.
+pub fn build_world_resolving(scenario: &mut Scenario, file: &str) -> Result<World, ScenarioError> {
+    let terrain = load_terrain(scenario, file)?;
+    crate::positions::resolve_positions(scenario, &terrain, file)?;
+    build_world_with_terrain(scenario, file, terrain)
+}
+
+fn build_world_with_terrain(
+    scenario: &Scenario,
+    file: &str,
+    terrain: HeightField,
+) -> Result<World, ScenarioError> {
+    let d_s = scenario.mission.safety_distance_m;
+    let (x0, x1, y0, y1) = terrain.extent_m();
+    let extent = format!("x from {x0} to {x1} m and y from {y0} to {y1} m");
+    let shape = match scenario.neighbourhood.shape {
+        ShapeKind::Cylinder => NeighbourhoodShape::Cylinder {
+            radius_m: scenario.neighbourhood.radius_m,
+            height_m: scenario.neighbourhood.height_m,
+        },
+        ShapeKind::Sphere => NeighbourhoodShape::Sphere {
+            radius_m: scenario.neighbourhood.radius_m,
+        },
+    };
+    let mut sites = Vec::with_capacity(scenario.sites.len());
+    for (i, s) in scenario.sites.iter().enumerate() {
+        let ground = terrain.height_at_m(s.x_m, s.y_m).ok_or_else(|| {
+            ScenarioError::value(
+                file,
+                &format!("sites[{i}] ({:?})", s.name),
+                format!("({}, {})", s.x_m, s.y_m),
+                format!("a position inside the terrain: {extent}"),
+            )
+        })?;
+        let z = match s.z_m {
+            Some(z) if z < ground - SITE_BELOW_GROUND_TOLERANCE_M => {
+                return Err(ScenarioError::value(
+                    file,
+                    &format!("sites[{i}].z_m ({:?})", s.name),
+                    z,
+                    format!("an altitude not below the terrain there ({ground:.1} m): the site is inside a mountain"),
+                ))
+            }
+            Some(z) => z,
+            None => ground,
+        };
+        sites.push(ResolvedSite {
+            name: s.name.clone(),
+            position_m: [s.x_m, s.y_m, z],
+            neighbourhood: Neighbourhood {
+                site_m: [s.x_m, s.y_m, z],
+                shape,
+            },
+        });
+    }
+    let d = scenario.mission.depot;
+    let ground = terrain.height_at_m(d.x_m, d.y_m).ok_or_else(|| {
+        ScenarioError::value(
+            file,
+            "mission.depot",
+            format!("({}, {})", d.x_m, d.y_m),
+            format!("a position inside the terrain: {extent}"),
+        )
+    })?;
+    // One point: the max-filter of eq. (3) evaluated there directly, on a
+    // 0.5 m lattice (within G·0.35 m of the exact bound, G the local slope).
+    let need = minimum_safe_altitude_brute_force_m(&terrain, d.x_m, d.y_m, d_s, DEPOT_CHECK_STEP_M)
+        .unwrap_or(f64::INFINITY);
+    if d.z_m < need {
+        return Err(ScenarioError::value(
+            file,
+            "mission.depot.z_m",
+            d.z_m,
+            format!(
+                "an altitude at least d_s = {d_s} m from the terrain (ground {ground:.1} m; at least {need:.1} m here)"
+            ),
+        ));
+    }
+    Ok(World {
+        terrain: Arc::new(terrain),
+        sites,
+    })
+}
+
+/// Lattice step of the depot's clearance check [m].
+pub const DEPOT_CHECK_STEP_M: f64 = 0.5;
+
+/// How far below the interpolated terrain a given site altitude may be [m]
+/// before it counts as inside the mountain (rounding in surveyed heights).
+pub const SITE_BELOW_GROUND_TOLERANCE_M: f64 = 1.0;
