@@ -439,7 +439,15 @@ mod tests {
             summary.contains("\n80,rrt,2,1,4.000000,,4.000000,4.000000,0.250,0.000\n"),
             "{summary}"
         );
-        assert!(d.join("out/fig12_k.png").exists() && d.join("out/fig12_k.svg").exists());
+        // Figure 12's point of that K and method says the same.
+        let SweepFigure::K(points) = &m.figure else {
+            panic!("{:?}", m.figure)
+        };
+        let p = points
+            .iter()
+            .find(|p| p.k == 80 && p.method == solar_uav_plan::Method::Rrt)
+            .unwrap();
+        assert_eq!((p.cases, p.feasible, p.residual.0), (2, 1, 4.0));
     }
 
     #[test]
