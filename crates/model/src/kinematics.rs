@@ -296,6 +296,26 @@ mod tests {
 
     const V: f64 = 15.0;
 
+    /// Level at the origin, heading east (θ = ψ = 0).
+    fn origin_heading_east() -> State {
+        State {
+            x_m: 0.0,
+            y_m: 0.0,
+            z_m: 0.0,
+            theta_rad: 0.0,
+            psi_rad: 0.0,
+        }
+    }
+
+    fn control(mu_rad_s: f64, phi_rad: f64) -> Control {
+        Control { mu_rad_s, phi_rad }
+    }
+
+    /// Straight-line distance between two states' positions [m].
+    fn distance_m(a: &State, b: &State) -> f64 {
+        ((a.x_m - b.x_m).powi(2) + (a.y_m - b.y_m).powi(2) + (a.z_m - b.z_m).powi(2)).sqrt()
+    }
+
     fn s0() -> State {
         State {
             x_m: 100.0,
@@ -309,17 +329,8 @@ mod tests {
     #[test]
     fn straight_level_flight_golden() {
         // θ = 0, ψ = 0, μ = φ = 0: x grows by V t = 15 · 120 = 1800 m, nothing else moves.
-        let s = State {
-            x_m: 0.0,
-            y_m: 0.0,
-            z_m: 0.0,
-            theta_rad: 0.0,
-            psi_rad: 0.0,
-        };
-        let c = Control {
-            mu_rad_s: 0.0,
-            phi_rad: 0.0,
-        };
+        let s = origin_heading_east();
+        let c = control(0.0, 0.0);
         let e = propagate_exact(&s, &c, V, 120.0);
         assert!((e.x_m - 1800.0).abs() < 1e-9 && e.y_m.abs() < 1e-9 && e.z_m.abs() < 1e-9);
     }
@@ -329,17 +340,8 @@ mod tests {
         // θ = 0, φ = 5°: ω = g tan 5° / V = 9.80665 · 0.0874887 / 15 = 0.0571985 rad/s,
         // radius R = V/ω = 262.245 m; after a half turn (t = π/ω) the UAV has moved
         // 2R to the left of its heading: from heading east, to y = 2R, x = 0.
-        let s = State {
-            x_m: 0.0,
-            y_m: 0.0,
-            z_m: 0.0,
-            theta_rad: 0.0,
-            psi_rad: 0.0,
-        };
-        let c = Control {
-            mu_rad_s: 0.0,
-            phi_rad: 5f64.to_radians(),
-        };
+        let s = origin_heading_east();
+        let c = control(0.0, 5f64.to_radians());
         let w = heading_rate_rad_s(c.phi_rad, V);
         assert!((w - 0.057_198_5).abs() < 1e-6);
         let r = turn_radius_m(c.phi_rad, V);
@@ -354,23 +356,9 @@ mod tests {
     fn climb_with_pitch_rate_golden() {
         // ψ = 0, θ₀ = 0, μ = 1°/min, t = 120 s: θ(t) = 2°, z = V (1 − cos θ(t)) / μ
         // = 15 · (1 − cos 2°) / (π/180/60) = 15 · 6.0917e-4 / 2.90888e-4 = 31.412 m.
-        let s = State {
-            x_m: 0.0,
-            y_m: 0.0,
-            z_m: 0.0,
-            theta_rad: 0.0,
-            psi_rad: 0.0,
-        };
+        let s = origin_heading_east();
         let mu = 1f64.to_radians() / 60.0;
-        let e = propagate_exact(
-            &s,
-            &Control {
-                mu_rad_s: mu,
-                phi_rad: 0.0,
-            },
-            V,
-            120.0,
-        );
+        let e = propagate_exact(&s, &control(mu, 0.0), V, 120.0);
         let expected_z = V * (1.0 - 2f64.to_radians().cos()) / mu;
         assert!((e.z_m - expected_z).abs() < 1e-9);
         assert!((expected_z - 31.412).abs() < 1e-3, "{expected_z}");
@@ -382,8 +370,7 @@ mod tests {
         for c in discrete_control_set(1f64.to_radians() / 60.0, 5f64.to_radians(), 2, 2) {
             let a = propagate_exact(&s0(), &c, V, 120.0);
             let b = propagate_rk4(&s0(), &c, V, 120.0, 12_000);
-            let d = ((a.x_m - b.x_m).powi(2) + (a.y_m - b.y_m).powi(2) + (a.z_m - b.z_m).powi(2))
-                .sqrt();
+            let d = distance_m(&a, &b);
             assert!(d < 1e-6, "control {c:?}: {d} m");
             assert!((a.theta_rad - b.theta_rad).abs() < 1e-12);
             assert!((a.psi_rad - b.psi_rad).abs() < 1e-9);
@@ -397,27 +384,17 @@ mod tests {
         assert!(u
             .iter()
             .all(|c| c.mu_rad_s.abs() <= 0.5 + 1e-15 && c.phi_rad.abs() <= 0.1 + 1e-15));
-        assert!(u.contains(&Control {
-            mu_rad_s: 0.0,
-            phi_rad: 0.0
-        }));
-        assert!(u.contains(&Control {
-            mu_rad_s: -0.25,
-            phi_rad: 0.05
-        }));
+        assert!(u.contains(&control(0.0, 0.0)));
+        assert!(u.contains(&control(-0.25, 0.05)));
     }
 
     #[test]
     fn speed_is_constant_along_the_exact_arc() {
         // |ṗ| = V: the chord of a short piece of arc approaches V·dt.
-        let c = Control {
-            mu_rad_s: 2.9e-4,
-            phi_rad: -0.06,
-        };
+        let c = control(2.9e-4, -0.06);
         let a = propagate_exact(&s0(), &c, V, 60.0);
         let b = propagate_exact(&a, &c, V, 1e-3);
-        let d =
-            ((a.x_m - b.x_m).powi(2) + (a.y_m - b.y_m).powi(2) + (a.z_m - b.z_m).powi(2)).sqrt();
+        let d = distance_m(&a, &b);
         assert!((d / 1e-3 - V).abs() < 1e-5);
     }
 

@@ -141,17 +141,18 @@ mod tests {
         assert!(r > 0.002 && r < 0.005, "{r}");
     }
 
+    /// Sunrise and sunset on 2021-01-01 (UTC+11) at Sydney's latitude
+    /// (−33.87°) and `longitude_deg`.
+    fn new_year_2021_events_at_sydney_latitude(longitude_deg: f64) -> SunEvents {
+        let off = FixedOffset::east_opt(11 * 3600).unwrap();
+        let day = NaiveDate::from_ymd_opt(2021, 1, 1).unwrap();
+        sun_events(-33.87, longitude_deg, day, &off).unwrap()
+    }
+
     #[test]
     fn sydney_new_year_sunrise_and_sunset_match_pvlib() {
         // pvlib (SPA, −0.8333°): sunrise 05:47:40, sunset 20:09:25 local.
-        let off = FixedOffset::east_opt(11 * 3600).unwrap();
-        let e = sun_events(
-            -33.87,
-            151.21,
-            NaiveDate::from_ymd_opt(2021, 1, 1).unwrap(),
-            &off,
-        )
-        .unwrap();
+        let e = new_year_2021_events_at_sydney_latitude(151.21);
         let rise = e.sunrise.unwrap();
         let set = e.sunset.unwrap();
         let want_rise = DateTime::parse_from_rfc3339("2021-01-01T05:47:40+11:00").unwrap();
@@ -166,14 +167,7 @@ mod tests {
     fn the_paper_longitude_115_21_is_a_typo() {
         // At 115.21° E (Perth's meridian) with UTC+11 the sun would rise near 08:27,
         // not the paper's 5:47.
-        let off = FixedOffset::east_opt(11 * 3600).unwrap();
-        let e = sun_events(
-            -33.87,
-            115.21,
-            NaiveDate::from_ymd_opt(2021, 1, 1).unwrap(),
-            &off,
-        )
-        .unwrap();
+        let e = new_year_2021_events_at_sydney_latitude(115.21);
         let rise = e.sunrise.unwrap();
         let paper = DateTime::parse_from_rfc3339("2021-01-01T05:47:00+11:00").unwrap();
         assert!((rise - paper).num_minutes() > 120, "{rise}");

@@ -160,17 +160,13 @@ pub struct ClearanceMap {
     max_interpolation_margin_m: f64,
 }
 
-impl std::fmt::Debug for ClearanceMap {
-    /// Parameters and sizes (not the stored values).
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ClearanceMap")
-            .field("safety_distance_m", &self.safety_distance_m)
-            .field("map_cell_size_m", &self.map_cell_size_m)
-            .field("map_dimensions", &(self.ni, self.nj))
-            .field("discretisation_margin_m", &self.max_margin_bound_m)
-            .finish()
-    }
-}
+// Debug shows parameters and sizes (not the stored values).
+summary_debug!(ClearanceMap, |this| {
+    safety_distance_m: this.safety_distance_m,
+    map_cell_size_m: this.map_cell_size_m,
+    map_dimensions: (this.ni, this.nj),
+    discretisation_margin_m: this.max_margin_bound_m,
+});
 
 /// One of the four triangles a cell of T⁺ can have, named by where it lies
 /// in the cell (local coordinates ξ east, ζ north, both in [0, 1]).
@@ -707,6 +703,235 @@ impl ScatterContext<'_> {
     }
 }
 
+/// Step 1: the slope and the twist of the upper triangulation of each
+/// terrain cell (row-major), rounded up to f32: a larger slope only
+/// enlarges radii and margins.
+fn cell_slopes_and_twists(field: &HeightField) -> (Vec<f32>, Vec<f32>) {
+    let c = field.cell_size_m();
+    let (cells_x, cells_y) = (field.ncols() - 1, field.nrows() - 1);
+    let mut slope = Vec::with_capacity(cells_x * cells_y);
+    let mut twist = Vec::with_capacity(cells_x * cells_y);
+    for row in 0..cells_y {
+        for col in 0..cells_x {
+            let t = upper_triangulation_of_cell(field.cell_corner_heights_m(col, row), c);
+            slope.push(round_up_to_f32(
+                t.triangles[0].slope().max(t.triangles[1].slope()),
+            ));
+            twist.push(round_up_to_f32(t.twist_abs_m));
+        }
+    }
+    (slope, twist)
+}
+
+/// The map's nodes over a terrain: safety distance, spacing and sizes.
+struct MapGrid {
+    /// Safety distance d [m].
+    d: f64,
+    /// Map node spacing s = c / k [m].
+    s: f64,
+    /// Subdivision k (map cells per terrain cell edge).
+    k: usize,
+    /// Map nodes along x and y.
+    ni: usize,
+    nj: usize,
+    /// Terrain cells along x and y.
+    cells_x: usize,
+    cells_y: usize,
+}
+
+/// The stated margins of a map (`ClearanceMap::discretisation_margin_at_m`).
+struct StatedMargins {
+    /// Per terrain cell, row-major [m].
+    per_cell_m: Vec<f32>,
+    /// The largest of them [m].
+    max_m: f64,
+    /// The largest interpolation margin m(G) added anywhere [m].
+    max_interpolation_m: f64,
+}
+
+impl MapGrid {
+    /// The grid for `safety_distance_m` (finite, > 0) and `subdivision`
+    /// (1 to 64, at most [`MAX_MAP_NODES`] nodes, d at most
+    /// [`MAX_RADIUS_IN_MAP_CELLS`] map cells).
+    fn checked(
+        field: &HeightField,
+        safety_distance_m: f64,
+        subdivision: usize,
+    ) -> Result<Self, WorldError> {
+        if !(safety_distance_m.is_finite() && safety_distance_m > 0.0) {
+            return Err(WorldError::InvalidParameter {
+                name: "safety_distance_m",
+                value: safety_distance_m,
+                allowed: "a finite distance greater than 0 m",
+            });
+        }
+        if !(1..=64).contains(&subdivision)
+            || ClearanceMap::map_node_count(field, subdivision) > MAX_MAP_NODES
+        {
+            return Err(WorldError::InvalidParameter {
+                name: "subdivision",
+                value: subdivision as f64,
+                allowed: "a whole number from 1 to 64 giving at most 2^28 map nodes",
+            });
+        }
+        let d = safety_distance_m;
+        let k = subdivision;
+        let s = field.cell_size_m() / k as f64;
+        if d / s > MAX_RADIUS_IN_MAP_CELLS {
+            // The scatter tables hold (d/s)² entries and each node's work grows with it.
+            return Err(WorldError::InvalidParameter {
+                name: "safety_distance_m",
+                value: d,
+                allowed: "a distance of at most 4096 map cells (cell size / subdivision)",
+            });
+        }
+        let (cells_x, cells_y) = (field.ncols() - 1, field.nrows() - 1);
+        Ok(Self {
+            d,
+            s,
+            k,
+            ni: cells_x * k + 1,
+            nj: cells_y * k + 1,
+            cells_x,
+            cells_y,
+        })
+    }
+
+    /// Steps 2–3: the exact H of T⁺ at the map nodes (row-major), scattered
+    /// from every primitive on `threads` threads, one band of map rows each.
+    /// `slope` is step 1's per-cell slope.
+    fn exact_heights(&self, field: &HeightField, slope: &[f32], threads: usize) -> Vec<f64> {
+        let (d, s, ni, nj) = (self.d, self.s, self.ni, self.nj);
+        let c = field.cell_size_m();
+        // Slopes within d of each cell's neighbours (pruning, step 3).
+        let pruning_slope =
+            square_window_maximum(slope, self.cells_x, self.cells_y, (d / c).ceil() as usize);
+        let dmax = (d / s).floor() as usize;
+        let width = dmax + 1;
+        let mut phi_table = vec![0.0; width * width];
+        for dj in 0..width {
+            for di in 0..width {
+                let r2 = ((di * di + dj * dj) as f64) * s * s;
+                phi_table[dj * width + di] = (d * d - r2).max(0.0).sqrt();
+            }
+        }
+        let nmax = (d * std::f64::consts::SQRT_2 / s).floor() as usize;
+        let diagonal_r_table: Vec<f64> = (0..=nmax)
+            .map(|n| (d * d - (n as f64 * s).powi(2) / 2.0).max(0.0).sqrt())
+            .collect();
+        let mut exact_h = vec![f64::NEG_INFINITY; ni * nj];
+        let context = ScatterContext {
+            field,
+            d,
+            s,
+            k: self.k as i64,
+            phi_table,
+            phi_table_width: width,
+            diagonal_r_table,
+            local_slope: &pruning_slope,
+        };
+        // Bands of map rows, one per thread; each thread writes only its own.
+        let rows_per_band = nj.div_ceil(threads.max(1)).max(1);
+        std::thread::scope(|scope| {
+            for (b, chunk) in exact_h.chunks_mut(rows_per_band * ni).enumerate() {
+                let context = &context;
+                let j_lo = (b * rows_per_band) as i64;
+                let j_hi = j_lo + (chunk.len() / ni) as i64;
+                scope.spawn(move || {
+                    let mut band = MapBand {
+                        ni: ni as i64,
+                        j_lo,
+                        j_hi,
+                        values: chunk,
+                    };
+                    context.scatter_all_candidates_into(&mut band);
+                });
+            }
+        });
+        exact_h
+    }
+
+    /// Terrain cells of the (up to two) map cells on either side of each of
+    /// `n` map columns (or rows) over `cells` terrain cells.
+    fn adjacent_terrain_cells(&self, n: usize, cells: usize) -> Vec<(usize, usize)> {
+        let k = self.k;
+        (0..n)
+            .map(|i| {
+                let before = if i > 0 { (i - 1) / k } else { 0 };
+                let after = if i + 1 < n { i / k } else { cells - 1 };
+                (before.min(cells - 1), after.min(cells - 1))
+            })
+            .collect()
+    }
+
+    /// Step 4: the stored values, `exact_h` plus the largest interpolation
+    /// margin of the terrain cells around each node plus the rounding
+    /// allowance, rounded up to f32.
+    fn add_interpolation_margins(&self, exact_h: Vec<f64>, cell_margin: &[f32]) -> Vec<f32> {
+        let (ni, nj, cells_x) = (self.ni, self.nj, self.cells_x);
+        let columns = self.adjacent_terrain_cells(ni, cells_x);
+        let rows = self.adjacent_terrain_cells(nj, self.cells_y);
+        let mut values_m = vec![0f32; ni * nj];
+        for (j, (out_row, h_row)) in values_m.chunks_mut(ni).zip(exact_h.chunks(ni)).enumerate() {
+            let (r0, r1) = rows[j];
+            for (i, (out, &h)) in out_row.iter_mut().zip(h_row).enumerate() {
+                debug_assert!(h.is_finite(), "map node ({i}, {j}) received no candidate");
+                let (c0, c1) = columns[i];
+                let add = cell_margin[r0 * cells_x + c0]
+                    .max(cell_margin[r0 * cells_x + c1])
+                    .max(cell_margin[r1 * cells_x + c0])
+                    .max(cell_margin[r1 * cells_x + c1]);
+                *out = round_up_to_f32(h + add as f64 + ROUNDING_ALLOWANCE_M);
+            }
+        }
+        values_m
+    }
+
+    /// The stated margin per terrain cell: the neighbouring cells' largest
+    /// interpolation margin, the across-cell slope and twist terms, the
+    /// rounding allowance and the f32 rounding of the stored values.
+    fn stated_margins(
+        &self,
+        field: &HeightField,
+        cell_margin: &[f32],
+        local_slope: &[f32],
+        local_twist: &[f32],
+    ) -> StatedMargins {
+        let (cells_x, cells_y, d, s) = (self.cells_x, self.cells_y, self.d, self.s);
+        let max_abs_height = field.max_height_m().abs().max(field.min_height_m().abs()) + d;
+        let mut margin_bound_m = Vec::with_capacity(cells_x * cells_y);
+        let mut max_margin_bound_m: f64 = 0.0;
+        let mut max_interpolation_margin_m: f64 = 0.0;
+        for row in 0..cells_y {
+            for col in 0..cells_x {
+                let mut m_neighbours: f64 = 0.0;
+                for cy in row.saturating_sub(1)..=(row + 1).min(cells_y - 1) {
+                    for cx in col.saturating_sub(1)..=(col + 1).min(cells_x - 1) {
+                        m_neighbours = m_neighbours.max(cell_margin[cy * cells_x + cx] as f64);
+                    }
+                }
+                let index = row * cells_x + col;
+                let f32_rounding = (max_abs_height + m_neighbours) * f32::EPSILON as f64;
+                let bound = m_neighbours
+                    + local_slope[index] as f64 * s / std::f64::consts::SQRT_2
+                    + local_twist[index] as f64 / 4.0
+                    + ROUNDING_ALLOWANCE_M
+                    + f32_rounding;
+                let stored = round_up_to_f32(bound);
+                max_margin_bound_m = max_margin_bound_m.max(stored as f64);
+                max_interpolation_margin_m =
+                    max_interpolation_margin_m.max(cell_margin[index] as f64);
+                margin_bound_m.push(stored);
+            }
+        }
+        StatedMargins {
+            per_cell_m: margin_bound_m,
+            max_m: max_margin_bound_m,
+            max_interpolation_m: max_interpolation_margin_m,
+        }
+    }
+}
+
 impl ClearanceMap {
     /// The subdivision `k` that [`Self::build`] uses: the smallest with
     /// `c/k ≤ d_s/4`, reduced (down to 1) until the map has at most
@@ -758,177 +983,34 @@ impl ClearanceMap {
     }
 
     /// [`Self::build_with_subdivision`] on `threads` threads (bands of map
-    /// rows); the result does not depend on `threads`.
+    /// rows); the result does not depend on `threads`. The steps are those of
+    /// the module doc.
     fn build_with_threads(
         field: &HeightField,
         safety_distance_m: f64,
         subdivision: usize,
         threads: usize,
     ) -> Result<Self, WorldError> {
-        if !(safety_distance_m.is_finite() && safety_distance_m > 0.0) {
-            return Err(WorldError::InvalidParameter {
-                name: "safety_distance_m",
-                value: safety_distance_m,
-                allowed: "a finite distance greater than 0 m",
-            });
-        }
-        if !(1..=64).contains(&subdivision)
-            || Self::map_node_count(field, subdivision) > MAX_MAP_NODES
-        {
-            return Err(WorldError::InvalidParameter {
-                name: "subdivision",
-                value: subdivision as f64,
-                allowed: "a whole number from 1 to 64 giving at most 2^28 map nodes",
-            });
-        }
-        let d = safety_distance_m;
+        let grid = MapGrid::checked(field, safety_distance_m, subdivision)?;
+        let (d, s) = (grid.d, grid.s);
         let c = field.cell_size_m();
-        let k = subdivision;
-        let s = c / k as f64;
-        if d / s > MAX_RADIUS_IN_MAP_CELLS {
-            // The scatter tables hold (d/s)² entries and each node's work grows with it.
-            return Err(WorldError::InvalidParameter {
-                name: "safety_distance_m",
-                value: d,
-                allowed: "a distance of at most 4096 map cells (cell size / subdivision)",
-            });
-        }
-        let (cells_x, cells_y) = (field.ncols() - 1, field.nrows() - 1);
-
-        // Step 1: upper triangulation, slopes and twists per cell (rounded
-        // up to f32: a larger slope only enlarges radii and margins).
-        let mut slope = Vec::with_capacity(cells_x * cells_y);
-        let mut twist = Vec::with_capacity(cells_x * cells_y);
-        for row in 0..cells_y {
-            for col in 0..cells_x {
-                let t = upper_triangulation_of_cell(field.cell_corner_heights_m(col, row), c);
-                slope.push(round_up_to_f32(
-                    t.triangles[0].slope().max(t.triangles[1].slope()),
-                ));
-                twist.push(round_up_to_f32(t.twist_abs_m));
-            }
-        }
-        // Slopes within d of each cell's neighbours (pruning, step 3).
-        let pruning_slope =
-            square_window_maximum(&slope, cells_x, cells_y, (d / c).ceil() as usize);
-
-        // Steps 2–3: exact H of T⁺ at the map nodes.
-        let dmax = (d / s).floor() as usize;
-        let width = dmax + 1;
-        let mut phi_table = vec![0.0; width * width];
-        for dj in 0..width {
-            for di in 0..width {
-                let r2 = ((di * di + dj * dj) as f64) * s * s;
-                phi_table[dj * width + di] = (d * d - r2).max(0.0).sqrt();
-            }
-        }
-        let nmax = (d * std::f64::consts::SQRT_2 / s).floor() as usize;
-        let diagonal_r_table: Vec<f64> = (0..=nmax)
-            .map(|n| (d * d - (n as f64 * s).powi(2) / 2.0).max(0.0).sqrt())
-            .collect();
-        let ni = cells_x * k + 1;
-        let nj = cells_y * k + 1;
-        let mut exact_h = vec![f64::NEG_INFINITY; ni * nj];
-        let context = ScatterContext {
-            field,
-            d,
-            s,
-            k: k as i64,
-            phi_table,
-            phi_table_width: width,
-            diagonal_r_table,
-            local_slope: &pruning_slope,
-        };
-        // Bands of map rows, one per thread; each thread writes only its own.
-        let rows_per_band = nj.div_ceil(threads.max(1)).max(1);
-        std::thread::scope(|scope| {
-            for (b, chunk) in exact_h.chunks_mut(rows_per_band * ni).enumerate() {
-                let context = &context;
-                let j_lo = (b * rows_per_band) as i64;
-                let j_hi = j_lo + (chunk.len() / ni) as i64;
-                scope.spawn(move || {
-                    let mut band = MapBand {
-                        ni: ni as i64,
-                        j_lo,
-                        j_hi,
-                        values: chunk,
-                    };
-                    context.scatter_all_candidates_into(&mut band);
-                });
-            }
-        });
-
-        drop(context);
-        drop(pruning_slope);
-
+        let (slope, twist) = cell_slopes_and_twists(field);
+        let exact_h = grid.exact_heights(field, &slope, threads);
         // Step 4: interpolation margin per terrain cell, folded into nodes.
         // Slopes and twists within d + s√2 of each cell.
         let window = ((d + s * std::f64::consts::SQRT_2) / c).ceil() as usize;
-        let local_slope = square_window_maximum(&slope, cells_x, cells_y, window);
+        let local_slope = square_window_maximum(&slope, grid.cells_x, grid.cells_y, window);
         drop(slope);
-        let local_twist = square_window_maximum(&twist, cells_x, cells_y, window);
+        let local_twist = square_window_maximum(&twist, grid.cells_x, grid.cells_y, window);
         drop(twist);
         let cell_margin: Vec<f32> = local_slope
             .iter()
             .map(|&g| round_up_to_f32(interpolation_margin_m(d, s, g as f64)))
             .collect();
-        // Terrain cells of the (up to two) map cells on either side of each
-        // map column / row.
-        let adjacent_terrain_cells = |n: usize, cells: usize| -> Vec<(usize, usize)> {
-            (0..n)
-                .map(|i| {
-                    let before = if i > 0 { (i - 1) / k } else { 0 };
-                    let after = if i + 1 < n { i / k } else { cells - 1 };
-                    (before.min(cells - 1), after.min(cells - 1))
-                })
-                .collect()
-        };
-        let columns = adjacent_terrain_cells(ni, cells_x);
-        let rows = adjacent_terrain_cells(nj, cells_y);
-        let mut values_m = vec![0f32; ni * nj];
-        for (j, (out_row, h_row)) in values_m.chunks_mut(ni).zip(exact_h.chunks(ni)).enumerate() {
-            let (r0, r1) = rows[j];
-            for (i, (out, &h)) in out_row.iter_mut().zip(h_row).enumerate() {
-                debug_assert!(h.is_finite(), "map node ({i}, {j}) received no candidate");
-                let (c0, c1) = columns[i];
-                let add = cell_margin[r0 * cells_x + c0]
-                    .max(cell_margin[r0 * cells_x + c1])
-                    .max(cell_margin[r1 * cells_x + c0])
-                    .max(cell_margin[r1 * cells_x + c1]);
-                *out = round_up_to_f32(h + add as f64 + ROUNDING_ALLOWANCE_M);
-            }
-        }
-        drop(exact_h);
-
-        // The stated margin per terrain cell.
-        let max_abs_height = field.max_height_m().abs().max(field.min_height_m().abs()) + d;
-        let mut margin_bound_m = Vec::with_capacity(cells_x * cells_y);
-        let mut max_margin_bound_m: f64 = 0.0;
-        let mut max_interpolation_margin_m: f64 = 0.0;
-        for row in 0..cells_y {
-            for col in 0..cells_x {
-                let mut m_neighbours: f64 = 0.0;
-                for cy in row.saturating_sub(1)..=(row + 1).min(cells_y - 1) {
-                    for cx in col.saturating_sub(1)..=(col + 1).min(cells_x - 1) {
-                        m_neighbours = m_neighbours.max(cell_margin[cy * cells_x + cx] as f64);
-                    }
-                }
-                let index = row * cells_x + col;
-                let f32_rounding = (max_abs_height + m_neighbours) * f32::EPSILON as f64;
-                let bound = m_neighbours
-                    + local_slope[index] as f64 * s / std::f64::consts::SQRT_2
-                    + local_twist[index] as f64 / 4.0
-                    + ROUNDING_ALLOWANCE_M
-                    + f32_rounding;
-                let stored = round_up_to_f32(bound);
-                max_margin_bound_m = max_margin_bound_m.max(stored as f64);
-                max_interpolation_margin_m =
-                    max_interpolation_margin_m.max(cell_margin[index] as f64);
-                margin_bound_m.push(stored);
-            }
-        }
+        let values_m = grid.add_interpolation_margins(exact_h, &cell_margin);
+        let margins = grid.stated_margins(field, &cell_margin, &local_slope, &local_twist);
         let (_, x_max_m, _, y_max_m) = field.extent_m();
-        let tiles = crate::tile_maxima::TileMaxima::of_grid(&values_m, ni, nj);
+        let tiles = crate::tile_maxima::TileMaxima::of_grid(&values_m, grid.ni, grid.nj);
         Ok(Self {
             safety_distance_m: d,
             x0_m: field.x0_m(),
@@ -937,17 +1019,17 @@ impl ClearanceMap {
             y_max_m,
             map_cell_size_m: s,
             inverse_map_cell_size: 1.0 / s,
-            subdivision: k,
-            ni,
-            nj,
+            subdivision: grid.k,
+            ni: grid.ni,
+            nj: grid.nj,
             values_m,
             tiles,
             terrain_cell_size_m: c,
-            terrain_cells_x: cells_x,
-            terrain_cells_y: cells_y,
-            margin_bound_m,
-            max_margin_bound_m,
-            max_interpolation_margin_m,
+            terrain_cells_x: grid.cells_x,
+            terrain_cells_y: grid.cells_y,
+            margin_bound_m: margins.per_cell_m,
+            max_margin_bound_m: margins.max_m,
+            max_interpolation_margin_m: margins.max_interpolation_m,
         })
     }
 
@@ -1065,34 +1147,96 @@ pub fn distance_to_surface_brute_force_m(
     search_radius_m: f64,
     step_m: f64,
 ) -> f64 {
-    assert!(
-        step_m > 0.0 && search_radius_m >= 0.0,
-        "step_m must be > 0 and search_radius_m ≥ 0"
-    );
-    let (x_min, x_max, y_min, y_max) = field.extent_m();
-    let n = (search_radius_m / step_m).ceil() as i64 + 1;
-    let r2 = search_radius_m * search_radius_m;
+    let lattice = SampleLattice::new(field, (x_m, y_m, z_m), search_radius_m, step_m);
+    let n = lattice.n;
     let mut best2 = f64::INFINITY;
     for b in -n..=n {
-        let qy = (y_m + b as f64 * step_m).clamp(y_min, y_max);
-        let dy = qy - y_m;
-        if dy * dy > r2 {
+        let dy2 = lattice.row_offset2(b);
+        if dy2 > lattice.r2 {
             continue;
         }
         for a in -n..=n {
-            let qx = (x_m + a as f64 * step_m).clamp(x_min, x_max);
-            let dx = qx - x_m;
-            let h2 = dx * dx + dy * dy;
-            if h2 > r2 {
-                continue;
-            }
-            if let Some(h) = field.height_at_m(qx, qy) {
-                let dz = z_m - h;
-                best2 = best2.min(h2 + dz * dz);
+            if let Some((_, d2)) = lattice.sample(a, b) {
+                best2 = best2.min(d2);
             }
         }
     }
     best2.sqrt()
+}
+
+/// The square lattice of samples of the distance references: points
+/// `step_m` apart centred on `(x, y)`, their coordinates clamped into the
+/// field, within horizontal distance `search_radius_m`, at lattice offsets
+/// `-n..=n` on each axis.
+struct SampleLattice<'a> {
+    field: &'a HeightField,
+    /// The point the distance is measured from [m].
+    x_m: f64,
+    y_m: f64,
+    z_m: f64,
+    step_m: f64,
+    /// Squared search radius [m²].
+    r2: f64,
+    n: i64,
+    /// The field's extent (x min, x max, y min, y max) [m].
+    extent: (f64, f64, f64, f64),
+}
+
+impl<'a> SampleLattice<'a> {
+    fn new(
+        field: &'a HeightField,
+        (x_m, y_m, z_m): (f64, f64, f64),
+        search_radius_m: f64,
+        step_m: f64,
+    ) -> Self {
+        assert!(
+            step_m > 0.0 && search_radius_m >= 0.0,
+            "step_m must be > 0 and search_radius_m ≥ 0"
+        );
+        Self {
+            field,
+            x_m,
+            y_m,
+            z_m,
+            step_m,
+            r2: search_radius_m * search_radius_m,
+            n: (search_radius_m / step_m).ceil() as i64 + 1,
+            extent: field.extent_m(),
+        }
+    }
+
+    /// The squared horizontal offset of lattice row `b` (clamped) [m²].
+    #[inline]
+    fn row_offset2(&self, b: i64) -> f64 {
+        let (_, _, y_min, y_max) = self.extent;
+        let dy = (self.y_m + b as f64 * self.step_m).clamp(y_min, y_max) - self.y_m;
+        dy * dy
+    }
+
+    /// The squared horizontal offset of lattice column `a` (clamped) [m²].
+    #[inline]
+    fn col_offset2(&self, a: i64) -> f64 {
+        let (x_min, x_max, _, _) = self.extent;
+        let dx = (self.x_m + a as f64 * self.step_m).clamp(x_min, x_max) - self.x_m;
+        dx * dx
+    }
+
+    /// Sample (a, b): its squared horizontal and squared 3-D distance from
+    /// the point [m²], or None outside the search radius or the surface.
+    #[inline]
+    fn sample(&self, a: i64, b: i64) -> Option<(f64, f64)> {
+        let (x_min, x_max, y_min, y_max) = self.extent;
+        let qy = (self.y_m + b as f64 * self.step_m).clamp(y_min, y_max);
+        let qx = (self.x_m + a as f64 * self.step_m).clamp(x_min, x_max);
+        let (dx, dy) = (qx - self.x_m, qy - self.y_m);
+        let h2 = dx * dx + dy * dy;
+        if h2 > self.r2 {
+            return None;
+        }
+        let h = self.field.height_at_m(qx, qy)?;
+        let dz = self.z_m - h;
+        Some((h2, h2 + dz * dz))
+    }
 }
 
 /// The value of [`distance_to_surface_brute_force_m`] — the minimum over the
@@ -1111,32 +1255,16 @@ pub fn distance_to_surface_lattice_pruned_m(
     search_radius_m: f64,
     step_m: f64,
 ) -> f64 {
-    assert!(
-        step_m > 0.0 && search_radius_m >= 0.0,
-        "step_m must be > 0 and search_radius_m ≥ 0"
-    );
-    let (x_min, x_max, y_min, y_max) = field.extent_m();
-    let n = (search_radius_m / step_m).ceil() as i64 + 1;
-    let r2 = search_radius_m * search_radius_m;
+    let lattice = SampleLattice::new(field, (x_m, y_m, z_m), search_radius_m, step_m);
+    let (n, r2) = (lattice.n, lattice.r2);
     let mut best2 = f64::INFINITY;
-    let sample = |a: i64, b: i64| -> Option<(f64, f64)> {
-        let qy = (y_m + b as f64 * step_m).clamp(y_min, y_max);
-        let qx = (x_m + a as f64 * step_m).clamp(x_min, x_max);
-        let (dx, dy) = (qx - x_m, qy - y_m);
-        let h2 = dx * dx + dy * dy;
-        if h2 > r2 {
-            return None;
-        }
-        let h = field.height_at_m(qx, qy)?;
-        Some((h2, h2 + (z_m - h) * (z_m - h)))
-    };
     // Coarse pass: lattice lines that are multiples of 4.
     let coarse = 4;
     let mut b = -(n / coarse) * coarse;
     while b <= n {
         let mut a = -(n / coarse) * coarse;
         while a <= n {
-            if let Some((_, d2)) = sample(a, b) {
+            if let Some((_, d2)) = lattice.sample(a, b) {
                 best2 = best2.min(d2);
             }
             a += coarse;
@@ -1144,29 +1272,21 @@ pub fn distance_to_surface_lattice_pruned_m(
         b += coarse;
     }
     // Full pass, outward from the centre.
-    let row_offset2 = |b: i64| {
-        let dy = (y_m + b as f64 * step_m).clamp(y_min, y_max) - y_m;
-        dy * dy
-    };
-    let col_offset2 = |a: i64| {
-        let dx = (x_m + a as f64 * step_m).clamp(x_min, x_max) - x_m;
-        dx * dx
-    };
     for dir_b in [1i64, -1] {
         let mut b: i64 = if dir_b > 0 { 0 } else { -1 };
         while b.abs() <= n {
-            let dy2 = row_offset2(b);
+            let dy2 = lattice.row_offset2(b);
             if dy2 >= best2 || dy2 > r2 {
                 break;
             }
             for dir_a in [1i64, -1] {
                 let mut a: i64 = if dir_a > 0 { 0 } else { -1 };
                 while a.abs() <= n {
-                    let h2 = dy2 + col_offset2(a);
+                    let h2 = dy2 + lattice.col_offset2(a);
                     if h2 >= best2 || h2 > r2 {
                         break;
                     }
-                    if let Some((_, d2)) = sample(a, b) {
+                    if let Some((_, d2)) = lattice.sample(a, b) {
                         best2 = best2.min(d2);
                     }
                     a += dir_a;

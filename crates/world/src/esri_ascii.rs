@@ -505,6 +505,13 @@ mod tests {
         assert_eq!(f.node_height_m(1, 0), 4.0);
     }
 
+    /// Asserts that reading `text` fails with a message containing `needle`.
+    #[track_caller]
+    fn assert_refused_with(text: &str, needle: &str) {
+        let e = read_esri_ascii(text.as_bytes()).unwrap_err().to_string();
+        assert!(e.contains(needle), "{e:?} lacks {needle:?}");
+    }
+
     #[test]
     fn refuses_nodata_cells_naming_the_position() {
         let text = "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n1 2 3\n4 -9999 6\n";
@@ -553,10 +560,7 @@ mod tests {
             "{e}"
         );
         let text = "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2\n3 4 5\n";
-        assert!(read_esri_ascii(text.as_bytes())
-            .unwrap_err()
-            .to_string()
-            .contains("after the 4"));
+        assert_refused_with(text, "after the 4");
         let text = "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n";
         assert!(matches!(
             read_esri_ascii(text.as_bytes()).unwrap_err(),
@@ -567,35 +571,20 @@ mod tests {
     #[test]
     fn refuses_bad_headers() {
         let missing = "ncols 2\nnrows 2\nxllcorner 0\ncellsize 1\n1 2 3 4\n";
-        assert!(read_esri_ascii(missing.as_bytes())
-            .unwrap_err()
-            .to_string()
-            .contains("yllcorner"));
+        assert_refused_with(missing, "yllcorner");
         let bad = "ncols 2.5\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3 4\n";
-        assert!(read_esri_ascii(bad.as_bytes())
-            .unwrap_err()
-            .to_string()
-            .contains("whole number"));
+        assert_refused_with(bad, "whole number");
         let neg = "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize -1\n1 2 3 4\n";
-        assert!(read_esri_ascii(neg.as_bytes())
-            .unwrap_err()
-            .to_string()
-            .contains("greater than 0"));
+        assert_refused_with(neg, "greater than 0");
         let dx = "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ndx 1\n1 2 3 4\n";
-        assert!(read_esri_ascii(dx.as_bytes())
-            .unwrap_err()
-            .to_string()
-            .contains("non-square"));
+        assert_refused_with(dx, "non-square");
         let small = "ncols 1\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2\n";
         assert!(matches!(
             read_esri_ascii(small.as_bytes()).unwrap_err(),
             WorldError::GridTooSmall { .. }
         ));
         let word = "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 x 4\n";
-        assert!(read_esri_ascii(word.as_bytes())
-            .unwrap_err()
-            .to_string()
-            .contains("not a number"));
+        assert_refused_with(word, "not a number");
     }
 
     #[test]

@@ -33,19 +33,15 @@ pub struct HeightField {
     max_height_m: f64,
 }
 
-impl std::fmt::Debug for HeightField {
-    /// Dimensions, extent and height range (not the heights themselves).
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("HeightField")
-            .field("ncols", &self.ncols)
-            .field("nrows", &self.nrows)
-            .field("cell_size_m", &self.cell_size_m)
-            .field("extent_m", &self.extent_m())
-            .field("min_height_m", &self.min_height_m)
-            .field("max_height_m", &self.max_height_m)
-            .finish()
-    }
-}
+// Debug shows dimensions, extent and height range (not the heights themselves).
+summary_debug!(HeightField, |this| {
+    ncols: this.ncols,
+    nrows: this.nrows,
+    cell_size_m: this.cell_size_m,
+    extent_m: this.extent_m(),
+    min_height_m: this.min_height_m,
+    max_height_m: this.max_height_m,
+});
 
 /// Checks grid dimensions before anything is allocated.
 pub(crate) fn validate_grid_dimensions(ncols: u64, nrows: u64) -> Result<(), WorldError> {

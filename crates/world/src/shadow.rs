@@ -180,15 +180,285 @@ pub struct LowestLitAltitudeMap {
     ground_tiles: TileMaxima,
 }
 
-impl std::fmt::Debug for LowestLitAltitudeMap {
-    /// The sun direction and sizes (not the stored values).
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("LowestLitAltitudeMap")
-            .field("azimuth_rad", &self.azimuth_rad)
-            .field("elevation_rad", &self.elevation_rad)
-            .field("sun_above_horizon", &self.sun_above_horizon)
-            .field("memory_bytes", &self.memory_bytes())
-            .finish()
+// Debug shows the sun direction and sizes (not the stored values).
+summary_debug!(LowestLitAltitudeMap, |this| {
+    azimuth_rad: this.azimuth_rad,
+    elevation_rad: this.elevation_rad,
+    sun_above_horizon: this.sun_above_horizon,
+    memory_bytes: this.memory_bytes(),
+});
+
+/// `Ok` for a finite angle, else the error naming the parameter.
+fn check_finite_angle(name: &'static str, value: f64) -> Result<(), WorldError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(WorldError::InvalidParameter {
+            name,
+            value,
+            allowed: "a finite angle",
+        })
+    }
+}
+
+/// The sheared lattice of rays for one sun direction above the horizon
+/// (module doc, "Scheme").
+struct Lattice {
+    /// True when a is the x axis.
+    primary_is_x: bool,
+    /// Grid lines along a (the lattice's columns) and nodes along b.
+    na: usize,
+    nb: usize,
+    /// The last row index along b (`nb − 1`).
+    nb_last: i64,
+    /// Rays per column: `nb` plus the padding rows on both sides.
+    nk: usize,
+    /// `q = u_b / u_a`.
+    shear: f64,
+    /// σ: +1 when the sun is toward increasing a, −1 otherwise.
+    sigma: i64,
+    /// `Δ tan e`: how much a ray rises over one column [m].
+    drop_per_step_m: f64,
+    /// Samples of the terrain between two columns (`⌈4Δ/c⌉`, at least 4).
+    substeps: usize,
+    /// Per column j: the ray index k of its first node.
+    k_lo: Vec<i64>,
+}
+
+impl Lattice {
+    fn new(field: &HeightField, azimuth_rad: f64, elevation_rad: f64) -> Self {
+        let (ux, uy) = horizontal_unit_vector_toward_sun(azimuth_rad);
+        let primary_is_x = ux.abs() >= uy.abs();
+        let (ua, ub) = if primary_is_x { (ux, uy) } else { (uy, ux) };
+        let (na, nb) = if primary_is_x {
+            (field.ncols(), field.nrows())
+        } else {
+            (field.nrows(), field.ncols())
+        };
+        let c = field.cell_size_m();
+        let shear = ub / ua;
+        let sigma: i64 = if ua > 0.0 { 1 } else { -1 };
+        let step_m = c * (1.0 + shear * shear).sqrt();
+        let drop_per_step_m = step_m * elevation_rad.tan();
+        let substeps = ((4.0 * step_m / c).ceil() as usize).max(4);
+        let nk = nb + 2 * PADDING_ROWS as usize;
+        let k_lo: Vec<i64> = (0..na)
+            .map(|j| (-(j as f64) * shear).floor() as i64 - PADDING_ROWS)
+            .collect();
+        Self {
+            primary_is_x,
+            na,
+            nb,
+            nb_last: (nb - 1) as i64,
+            nk,
+            shear,
+            sigma,
+            drop_per_step_m,
+            substeps,
+            k_lo,
+        }
+    }
+
+    /// Where column j's own nodes lie on the field's line `a = j`: the phase
+    /// `j q`, and its floor (a row offset) and fraction, as the sweep uses them.
+    fn column_phase(&self, j: usize) -> (f64, i64, f64) {
+        let here_phase = j as f64 * self.shear;
+        let here_offset = here_phase.floor();
+        (here_phase, here_offset as i64, here_phase - here_offset)
+    }
+
+    /// The map's per-column table: each column's first ray and the row and
+    /// fraction of its nodes on the field's line `a = j`, as the sweep computes them.
+    fn columns(&self) -> Vec<LatticeColumn> {
+        (0..self.na)
+            .map(|j| {
+                let (_, here_offset, here_w) = self.column_phase(j);
+                LatticeColumn {
+                    k_lo: self.k_lo[j],
+                    ground_row0: self.k_lo[j] + here_offset,
+                    ground_w: here_w,
+                }
+            })
+            .collect()
+    }
+
+    /// H_col(b) at integer row `row` plus fraction `w`, or None outside [0, nb − 1]
+    /// (`col` holds one copy of its last node past the end).
+    #[inline]
+    fn lerp_column(&self, col: &[f64], row: i64, w: f64) -> Option<f64> {
+        if row < 0 || row > self.nb_last || (row == self.nb_last && w > 0.0) {
+            None
+        } else {
+            let r = row as usize;
+            Some(col[r] + (col[r + 1] - col[r]) * w)
+        }
+    }
+}
+
+/// The sweep over the lattice's columns from the sun's side, evaluating the
+/// recurrence of the module doc along each ray.
+///
+/// Every sample of the sweep lies between two grid columns (a = j and a = j ± 1), where
+/// the bilinear surface is `(1 − f)·H_j(b) + f·H_{j±1}(b)` with `H_j` the linear
+/// interpolation along column j. All nodes of a column share the sample's fractional b
+/// position (`b = k + (j + σ f)·q` with k integer), so the weights are computed once per
+/// column and sample, and the inner loop over the rays is a few multiply-adds.
+struct Sweep<'a> {
+    field: &'a HeightField,
+    lattice: &'a Lattice,
+    /// L of the previous column's nodes (the next node of each ray toward the sun).
+    upstream: Vec<f64>,
+    /// L of the current column's nodes, being computed.
+    current: Vec<f64>,
+    /// `H_j` along the current column and the previous one, each with one
+    /// copy of its last node so that b = nb − 1 (w = 0) reads in range.
+    col_here: Vec<f64>,
+    col_sun: Vec<f64>,
+    /// (f, row offset, w) of each sample between the columns, for the current column.
+    samples: Vec<(f64, i64, f64)>,
+}
+
+impl<'a> Sweep<'a> {
+    fn new(field: &'a HeightField, lattice: &'a Lattice) -> Self {
+        let (nb, nk) = (lattice.nb, lattice.nk);
+        Self {
+            field,
+            lattice,
+            upstream: vec![f64::NEG_INFINITY; nk],
+            current: vec![f64::NEG_INFINITY; nk],
+            col_here: Vec::with_capacity(nb + 1),
+            col_sun: Vec::with_capacity(nb + 1),
+            samples: Vec::with_capacity(lattice.substeps),
+        }
+    }
+
+    /// The dense node values (`na × nk`, column-major).
+    fn run(mut self) -> Vec<f32> {
+        let (na, nk, sigma) = (self.lattice.na, self.lattice.nk, self.lattice.sigma);
+        let mut values_m = vec![0f32; na * nk];
+        for sweep in 0..na {
+            let j = if sigma > 0 { na - 1 - sweep } else { sweep };
+            std::mem::swap(&mut self.col_here, &mut self.col_sun);
+            self.load_column(j);
+            self.take_terrain_at_nodes(j);
+            if sweep > 0 {
+                // The column on the sun's side exists (it was the previous sweep's).
+                self.take_terrain_between_columns(j);
+                self.take_upstream(j);
+            }
+            self.write_column(j, &mut values_m[j * nk..(j + 1) * nk]);
+            std::mem::swap(&mut self.upstream, &mut self.current);
+        }
+        values_m
+    }
+
+    /// `col_here` = the heights along the field's line `a = j`.
+    fn load_column(&mut self, j: usize) {
+        let (field, nb) = (self.field, self.lattice.nb);
+        let out = &mut self.col_here;
+        out.clear();
+        if self.lattice.primary_is_x {
+            out.extend((0..nb).map(|r| field.node_height_m(j, r)));
+        } else {
+            out.extend(
+                field.heights_m()[j * nb..(j + 1) * nb]
+                    .iter()
+                    .map(|&h| h as f64),
+            );
+        }
+        out.push(out[nb - 1]);
+    }
+
+    /// `current` = the terrain at each node of column j (s = 0), −∞ off the field.
+    fn take_terrain_at_nodes(&mut self, j: usize) {
+        let lattice = self.lattice;
+        let (_, here_off, here_w) = lattice.column_phase(j);
+        let kj = lattice.k_lo[j];
+        for (kk, slot) in self.current.iter_mut().enumerate() {
+            *slot = lattice
+                .lerp_column(&self.col_here, kj + kk as i64 + here_off, here_w)
+                .unwrap_or(f64::NEG_INFINITY);
+        }
+    }
+
+    /// The first term of the recurrence: the terrain sampled between column
+    /// j and the one on the sun's side, each sample's height less its rise.
+    fn take_terrain_between_columns(&mut self, j: usize) {
+        let lattice = self.lattice;
+        let (nk, nb_last, substeps) = (lattice.nk, lattice.nb_last, lattice.substeps);
+        let sun = lattice.sigma as f64;
+        self.samples.clear();
+        for i in 1..substeps {
+            let f = i as f64 / substeps as f64;
+            let phase = (j as f64 + sun * f) * lattice.shear;
+            self.samples
+                .push((f, phase.floor() as i64, phase - phase.floor()));
+        }
+        // Sample-major: for one sample (f, offset, w) the rows k + offset of consecutive rays
+        // are consecutive, so each pass is a straight loop over slices (vectorisable). The
+        // terms are the same as node by node and `max` is exact, so the values are too.
+        let kj = lattice.k_lo[j];
+        for &(f, offset, w) in &self.samples {
+            // Rows where lerp_column is Some: 0 ≤ row < nb − 1, and row = nb − 1 when w = 0.
+            let row_max = if w > 0.0 { nb_last - 1 } else { nb_last };
+            let kk_lo = (-(kj + offset)).max(0);
+            let kk_hi = (row_max - kj - offset).min(nk as i64 - 1);
+            if kk_hi < kk_lo {
+                continue;
+            }
+            let n = (kk_hi - kk_lo + 1) as usize;
+            let r0 = (kj + kk_lo + offset) as usize;
+            let here_rows = &self.col_here[r0..r0 + n + 1];
+            let sun_rows = &self.col_sun[r0..r0 + n + 1];
+            let out = &mut self.current[kk_lo as usize..kk_lo as usize + n];
+            let fd = f * lattice.drop_per_step_m;
+            for (i, slot) in out.iter_mut().enumerate() {
+                let a = here_rows[i] + (here_rows[i + 1] - here_rows[i]) * w;
+                let b = sun_rows[i] + (sun_rows[i + 1] - sun_rows[i]) * w;
+                *slot = slot.max(a + (b - a) * f - fd);
+            }
+        }
+    }
+
+    /// The second term of the recurrence: the next node of the same ray, in
+    /// the column on the sun's side, less one column's rise.
+    fn take_upstream(&mut self, j: usize) {
+        let lattice = self.lattice;
+        let nk = lattice.nk as i64;
+        let shift = lattice.k_lo[j] - lattice.k_lo[(j as i64 + lattice.sigma) as usize];
+        let lo = (-shift).max(0).min(nk) as usize;
+        let hi = (nk - shift).clamp(0, nk) as usize;
+        let from = (lo as i64 + shift) as usize;
+        for (slot, &up) in self.current[lo..hi].iter_mut().zip(&self.upstream[from..]) {
+            *slot = slot.max(up - lattice.drop_per_step_m);
+        }
+    }
+
+    /// Column j's stored values: `current`, and for a padding node at least
+    /// the clamped edge height, which keeps interpolation tame.
+    fn write_column(&self, j: usize, out: &mut [f32]) {
+        let lattice = self.lattice;
+        let nb_last = lattice.nb_last;
+        let (here_phase, here_off, here_w) = lattice.column_phase(j);
+        let kj = lattice.k_lo[j];
+        for (kk, &best) in self.current.iter().enumerate() {
+            let k = kj + kk as i64;
+            let display = if lattice
+                .lerp_column(&self.col_here, k + here_off, here_w)
+                .is_some()
+            {
+                best
+            } else {
+                let b = (k as f64 + here_phase).clamp(0.0, nb_last as f64);
+                let row = (b.floor() as i64).min(nb_last);
+                best.max(
+                    lattice
+                        .lerp_column(&self.col_here, row, b - row as f64)
+                        .unwrap_or(f64::NEG_INFINITY),
+                )
+            };
+            out[kk] = display as f32;
+        }
     }
 }
 
@@ -245,187 +515,39 @@ impl LowestLitAltitudeMap {
         azimuth_rad: f64,
         elevation_rad: f64,
     ) -> Result<(Self, Vec<f32>), WorldError> {
-        if !azimuth_rad.is_finite() {
-            return Err(WorldError::InvalidParameter {
-                name: "azimuth_rad",
-                value: azimuth_rad,
-                allowed: "a finite angle",
-            });
-        }
-        if !elevation_rad.is_finite() {
-            return Err(WorldError::InvalidParameter {
-                name: "elevation_rad",
-                value: elevation_rad,
-                allowed: "a finite angle",
-            });
-        }
+        check_finite_angle("azimuth_rad", azimuth_rad)?;
+        check_finite_angle("elevation_rad", elevation_rad)?;
         if elevation_rad <= 0.0 {
             return Ok((Self::dark(field, azimuth_rad, elevation_rad), Vec::new()));
         }
-        let (ux, uy) = horizontal_unit_vector_toward_sun(azimuth_rad);
-        let primary_is_x = ux.abs() >= uy.abs();
-        let (ua, ub) = if primary_is_x { (ux, uy) } else { (uy, ux) };
-        let (na, nb) = if primary_is_x {
-            (field.ncols(), field.nrows())
-        } else {
-            (field.nrows(), field.ncols())
-        };
-        let c = field.cell_size_m();
-        let shear = ub / ua;
-        let sigma: i64 = if ua > 0.0 { 1 } else { -1 };
-        let step_m = c * (1.0 + shear * shear).sqrt();
-        let drop_per_step_m = step_m * elevation_rad.tan();
-        let substeps = ((4.0 * step_m / c).ceil() as usize).max(4);
-        let nk = nb + 2 * PADDING_ROWS as usize;
-        let k_lo: Vec<i64> = (0..na)
-            .map(|j| (-(j as f64) * shear).floor() as i64 - PADDING_ROWS)
-            .collect();
-        // Every sample of the sweep lies between two grid columns (a = j and a = j ± 1), where
-        // the bilinear surface is `(1 − f)·H_j(b) + f·H_{j±1}(b)` with `H_j` the linear
-        // interpolation along column j. All nodes of a column share the sample's fractional b
-        // position (`b = k + (j + σ f)·q` with k integer), so the weights are computed once per
-        // column and sample, and the inner loop over the rays is a few multiply-adds.
-        let column = |j: usize, out: &mut Vec<f64>| {
-            out.clear();
-            if primary_is_x {
-                out.extend((0..nb).map(|r| field.node_height_m(j, r)));
-            } else {
-                out.extend(
-                    field.heights_m()[j * nb..(j + 1) * nb]
-                        .iter()
-                        .map(|&h| h as f64),
-                );
-            }
-            // One copy of the last node, so that b = nb − 1 (w = 0) reads in range.
-            out.push(out[nb - 1]);
-        };
-        let nb_last = (nb - 1) as i64;
-        // H_col(b) at integer row `row` plus fraction `w`, or None outside [0, nb − 1].
-        let lerp_column = |col: &[f64], row: i64, w: f64| -> Option<f64> {
-            if row < 0 || row > nb_last || (row == nb_last && w > 0.0) {
-                None
-            } else {
-                let r = row as usize;
-                Some(col[r] + (col[r + 1] - col[r]) * w)
-            }
-        };
-        let mut values_m = vec![0f32; na * nk];
-        let mut upstream = vec![f64::NEG_INFINITY; nk];
-        let mut current = vec![f64::NEG_INFINITY; nk];
-        let mut col_here: Vec<f64> = Vec::with_capacity(nb + 1);
-        let mut col_sun: Vec<f64> = Vec::with_capacity(nb + 1);
-        // (f, row offset, w) of each sample between the columns, for the current column.
-        let mut samples: Vec<(f64, i64, f64)> = Vec::with_capacity(substeps);
-        for sweep in 0..na {
-            let j = if sigma > 0 { na - 1 - sweep } else { sweep };
-            std::mem::swap(&mut col_here, &mut col_sun);
-            column(j, &mut col_here);
-            let upstream_shift = if sweep > 0 {
-                Some(k_lo[j] - k_lo[(j as i64 + sigma) as usize])
-            } else {
-                None
-            };
-            let sun = sigma as f64;
-            let here_phase = j as f64 * shear;
-            let (here_offset, here_w) = (here_phase.floor(), here_phase - here_phase.floor());
-            samples.clear();
-            if sweep > 0 {
-                // The column on the sun's side exists (it was the previous sweep's).
-                for i in 1..substeps {
-                    let f = i as f64 / substeps as f64;
-                    let phase = (j as f64 + sun * f) * shear;
-                    samples.push((f, phase.floor() as i64, phase - phase.floor()));
-                }
-            }
-            // Sample-major: for one sample (f, offset, w) the rows k + offset of consecutive rays
-            // are consecutive, so each pass is a straight loop over slices (vectorisable). The
-            // terms are the same as node by node and `max` is exact, so the values are too.
-            let kj = k_lo[j];
-            let here_off = here_offset as i64;
-            for (kk, slot) in current.iter_mut().enumerate() {
-                *slot = lerp_column(&col_here, kj + kk as i64 + here_off, here_w)
-                    .unwrap_or(f64::NEG_INFINITY);
-            }
-            for &(f, offset, w) in &samples {
-                // Rows where lerp_column is Some: 0 ≤ row < nb − 1, and row = nb − 1 when w = 0.
-                let row_max = if w > 0.0 { nb_last - 1 } else { nb_last };
-                let kk_lo = (-(kj + offset)).max(0);
-                let kk_hi = (row_max - kj - offset).min(nk as i64 - 1);
-                if kk_hi < kk_lo {
-                    continue;
-                }
-                let n = (kk_hi - kk_lo + 1) as usize;
-                let r0 = (kj + kk_lo + offset) as usize;
-                let here_rows = &col_here[r0..r0 + n + 1];
-                let sun_rows = &col_sun[r0..r0 + n + 1];
-                let out = &mut current[kk_lo as usize..kk_lo as usize + n];
-                let fd = f * drop_per_step_m;
-                for (i, slot) in out.iter_mut().enumerate() {
-                    let a = here_rows[i] + (here_rows[i + 1] - here_rows[i]) * w;
-                    let b = sun_rows[i] + (sun_rows[i + 1] - sun_rows[i]) * w;
-                    *slot = slot.max(a + (b - a) * f - fd);
-                }
-            }
-            if let Some(shift) = upstream_shift {
-                let lo = (-shift).max(0).min(nk as i64) as usize;
-                let hi = (nk as i64 - shift).clamp(0, nk as i64) as usize;
-                let from = (lo as i64 + shift) as usize;
-                for (slot, &up) in current[lo..hi].iter_mut().zip(&upstream[from..]) {
-                    *slot = slot.max(up - drop_per_step_m);
-                }
-            }
-            for (kk, &best) in current.iter().enumerate() {
-                let k = kj + kk as i64;
-                let display = if lerp_column(&col_here, k + here_off, here_w).is_some() {
-                    best
-                } else {
-                    // A padding node: the clamped edge height keeps interpolation tame.
-                    let b = (k as f64 + here_phase).clamp(0.0, nb_last as f64);
-                    let row = (b.floor() as i64).min(nb_last);
-                    best.max(
-                        lerp_column(&col_here, row, b - row as f64).unwrap_or(f64::NEG_INFINITY),
-                    )
-                };
-                values_m[j * nk + kk] = display as f32;
-            }
-            std::mem::swap(&mut upstream, &mut current);
-        }
-        let value_tiles = TileMaxima::of_grid(&values_m, nk, na);
+        let lattice = Lattice::new(&field, azimuth_rad, elevation_rad);
+        let values_m = Sweep::new(&field, &lattice).run();
+        let value_tiles = TileMaxima::of_grid(&values_m, lattice.nk, lattice.na);
         let ground_tiles = TileMaxima::of_grid(field.heights_m(), field.ncols(), field.nrows());
-        // The row and fraction of each column's `here` sample, as the sweep computes them.
-        let columns: Vec<LatticeColumn> = (0..na)
-            .map(|j| {
-                let here_phase = j as f64 * shear;
-                let here_offset = here_phase.floor();
-                LatticeColumn {
-                    k_lo: k_lo[j],
-                    ground_row0: k_lo[j] + here_offset as i64,
-                    ground_w: here_phase - here_offset,
-                }
-            })
-            .collect();
-        let (stride_j, stride_r) = if primary_is_x {
+        let columns = lattice.columns();
+        let (stride_j, stride_r) = if lattice.primary_is_x {
             (1, field.ncols())
         } else {
             (field.ncols(), 1)
         };
+        let inverse_cell_size = 1.0 / field.cell_size_m();
         let mut map = Self {
             field,
             azimuth_rad,
             elevation_rad,
             sun_above_horizon: true,
-            primary_is_x,
-            inverse_cell_size: 1.0 / c,
-            na,
-            nk,
-            shear,
-            sun_side: sigma,
-            drop_per_step_m,
+            primary_is_x: lattice.primary_is_x,
+            inverse_cell_size,
+            na: lattice.na,
+            nk: lattice.nk,
+            shear: lattice.shear,
+            sun_side: lattice.sigma,
+            drop_per_step_m: lattice.drop_per_step_m,
             columns,
-            nb_last,
+            nb_last: lattice.nb_last,
             stride_j,
             stride_r,
-            blocks_per_column: nk.div_ceil(BLOCK_RAYS),
+            blocks_per_column: lattice.nk.div_ceil(BLOCK_RAYS),
             block_slots: Vec::new(),
             block_values_m: Vec::new(),
             value_tiles,
@@ -864,16 +986,13 @@ pub struct ShadowCache {
     slices: Vec<OnceLock<LowestLitAltitudeMap>>,
 }
 
-impl std::fmt::Debug for ShadowCache {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ShadowCache")
-            .field("slice_duration_s", &self.slice_duration_s)
-            .field("horizon_s", &self.horizon_s)
-            .field("slices", &self.slices.len())
-            .field("built", &self.built_slice_count())
-            .finish()
-    }
-}
+// Debug shows the slices and how many are built (not their maps).
+summary_debug!(ShadowCache, |this| {
+    slice_duration_s: this.slice_duration_s,
+    horizon_s: this.horizon_s,
+    slices: this.slices.len(),
+    built: this.built_slice_count(),
+});
 
 impl ShadowCache {
     /// A cache over `[0, horizon_s]` [s] in slices of `slice_duration_s` [s]

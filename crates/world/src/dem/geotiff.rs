@@ -66,26 +66,72 @@ fn tiff_err(file: &str, position: &str) -> impl Fn(tiff::TiffError) -> DemError 
 }
 
 /// Reads a GeoTIFF from any seekable reader of `len` bytes; `file` names it in errors.
+///
+/// The checks run in this order, each before anything it guards is
+/// allocated: dimensions against the budget, the sample type, the chunks'
+/// byte ranges against `len` and their total against the image's size, the
+/// georeferencing and nodata tags; then the samples are decoded.
 pub fn read_geotiff_from<R: std::io::Read + Seek>(
     reader: R,
     len: u64,
     file: &str,
 ) -> Result<GeoRaster, DemError> {
-    let limits = {
-        let mut l = Limits::default();
-        // One chunk at a time is decoded; a chunk as large as the whole budget is allowed.
-        l.decoding_buffer_size = (super::MAX_DEM_SAMPLES * 8) as usize;
-        l.ifd_value_size = 64 * 1024 * 1024;
-        l
-    };
     let mut dec = Decoder::new(reader)
         .map_err(tiff_err(file, "TIFF header and first image directory"))?
-        .with_limits(limits);
+        .with_limits(decoding_limits());
     let (w, h) = dec
         .dimensions()
         .map_err(tiff_err(file, "ImageWidth/ImageLength"))?;
     check_budget(file, w as u64, h as u64)?;
-    // Sample type.
+    let sample = read_sample_type(&mut dec, file)?;
+    let chunks = read_chunk_table(&mut dec, file, len)?;
+    check_chunk_total(&mut dec, file, &chunks, (w, h), &sample)?;
+    let geo = read_georeferencing(&mut dec, file)?;
+    let nodata = read_nodata(&mut dec, file)?;
+    let (w, h) = (w as usize, h as usize);
+    let values = read_samples(&mut dec, file, &chunks, (w, h), &sample, nodata)?;
+    Ok(GeoRaster {
+        source: file.to_string(),
+        crs: geo.crs,
+        x0: geo.x0,
+        y0: geo.y0,
+        dx: geo.dx,
+        dy: geo.dy,
+        ncols: w,
+        nrows: h,
+        values,
+    })
+}
+
+/// The decoder's limits: one chunk at a time is decoded, and a chunk as large
+/// as the whole sample budget is allowed.
+fn decoding_limits() -> Limits {
+    let mut l = Limits::default();
+    l.decoding_buffer_size = (super::MAX_DEM_SAMPLES * 8) as usize;
+    l.ifd_value_size = 64 * 1024 * 1024;
+    l
+}
+
+/// An accepted sample type: Int16, Int32, Float32 or Float64.
+struct SampleType {
+    /// Bits per sample.
+    bits: u64,
+    /// "Int" or "Float", for messages.
+    format_name: &'static str,
+}
+
+impl SampleType {
+    fn bytes(&self) -> u64 {
+        self.bits / 8
+    }
+}
+
+/// SamplesPerPixel, BitsPerSample and SampleFormat, checked against
+/// [`ALLOWED_SAMPLES`].
+fn read_sample_type<R: std::io::Read + Seek>(
+    dec: &mut Decoder<R>,
+    file: &str,
+) -> Result<SampleType, DemError> {
     let spp: u64 = dec
         .find_tag_unsigned(Tag::SamplesPerPixel)
         .map_err(tiff_err(file, "tag SamplesPerPixel (277)"))?
@@ -102,7 +148,7 @@ pub fn read_geotiff_from<R: std::io::Read + Seek>(
         bits.first().copied().unwrap_or(1),
         format.first().copied().unwrap_or(1),
     );
-    let fmt_name = match fmt {
+    let format_name = match fmt {
         1 => "UInt",
         2 => "Int",
         3 => "Float",
@@ -112,12 +158,31 @@ pub fn read_geotiff_from<R: std::io::Read + Seek>(
     if !sample_ok {
         return Err(DemError::SampleType {
             file: file.to_string(),
-            found: format!("{spp} band(s) of {fmt_name}{b}"),
+            found: format!("{spp} band(s) of {format_name}{b}"),
             allowed: ALLOWED_SAMPLES,
         });
     }
-    let bytes_per_sample = b / 8;
-    // Byte ranges of the chunks against the file length.
+    Ok(SampleType {
+        bits: b,
+        format_name,
+    })
+}
+
+/// The strips or tiles of the image: where they are and how long.
+struct ChunkTable {
+    /// "strip" or "tile", for messages.
+    what: &'static str,
+    offsets: Vec<u64>,
+    counts: Vec<u64>,
+}
+
+/// The chunk offsets and byte counts, each chunk's byte range checked
+/// against the file's `len`.
+fn read_chunk_table<R: std::io::Read + Seek>(
+    dec: &mut Decoder<R>,
+    file: &str,
+    len: u64,
+) -> Result<ChunkTable, DemError> {
     let (off_tag, count_tag, what) = match dec.get_chunk_type() {
         ChunkType::Strip => (Tag::StripOffsets, Tag::StripByteCounts, "strip"),
         ChunkType::Tile => (Tag::TileOffsets, Tag::TileByteCounts, "tile"),
@@ -152,12 +217,29 @@ pub fn read_geotiff_from<R: std::io::Read + Seek>(
             });
         }
     }
+    Ok(ChunkTable {
+        what,
+        offsets,
+        counts,
+    })
+}
+
+/// The chunks' total length against the `w` × `h` image's size: uncompressed,
+/// at least its bytes; compressed, at least a [`MAX_COMPRESSION_RATIO`]th.
+fn check_chunk_total<R: std::io::Read + Seek>(
+    dec: &mut Decoder<R>,
+    file: &str,
+    chunks: &ChunkTable,
+    (w, h): (u32, u32),
+    sample: &SampleType,
+) -> Result<(), DemError> {
     let compression: u64 = dec
         .find_tag_unsigned(Tag::Compression)
         .map_err(tiff_err(file, "tag Compression (259)"))?
         .unwrap_or(1);
-    let need = w as u64 * h as u64 * bytes_per_sample;
-    let have: u64 = counts.iter().sum();
+    let (fmt_name, b) = (sample.format_name, sample.bits);
+    let need = w as u64 * h as u64 * sample.bytes();
+    let have: u64 = chunks.counts.iter().sum();
     if compression != 1 && have.saturating_mul(MAX_COMPRESSION_RATIO) < need {
         // No codec the tiff crate reads packs more than ~2730:1 (LZW), so a
         // compressed image this small cannot hold the samples its header claims.
@@ -178,42 +260,36 @@ pub fn read_geotiff_from<R: std::io::Read + Seek>(
             actual: have,
         });
     }
-    // Georeferencing.
-    let geo = read_georeferencing(&mut dec, file)?;
-    let nodata = read_nodata(&mut dec, file)?;
-    // Samples, one chunk at a time, into a buffer allocated after the checks.
-    let (w, h) = (w as usize, h as usize);
+    Ok(())
+}
+
+/// The `w` × `h` samples, one chunk at a time, into a buffer allocated after
+/// every check; voids (NaN and `nodata`) become NaN.
+fn read_samples<R: std::io::Read + Seek>(
+    dec: &mut Decoder<R>,
+    file: &str,
+    chunks: &ChunkTable,
+    (w, h): (usize, usize),
+    sample: &SampleType,
+    nodata: Option<f64>,
+) -> Result<Vec<f32>, DemError> {
+    let what = chunks.what;
+    let bytes_per_sample = sample.bytes();
     let mut values = vec![f32::NAN; w * h];
     let (cw, ch) = dec.chunk_dimensions();
     let (cw, ch) = (cw as usize, ch as usize);
-    let chunks = offsets.len();
     let across = match dec.get_chunk_type() {
         ChunkType::Strip => 1,
         ChunkType::Tile => w.div_ceil(cw.max(1)),
     };
-    for i in 0..chunks {
+    for i in 0..chunks.offsets.len() {
         let (dw, dh) = dec.chunk_data_dimensions(i as u32);
         let (dw, dh) = (dw as usize, dh as usize);
         let (c0, r0) = ((i % across) * cw, (i / across) * ch);
         let data = dec
             .read_chunk(i as u32)
             .map_err(tiff_err(file, &format!("{what} {i}")))?;
-        let get = |k: usize| -> f64 {
-            match &data {
-                DecodingResult::I16(v) => v[k] as f64,
-                DecodingResult::I32(v) => v[k] as f64,
-                DecodingResult::F32(v) => v[k] as f64,
-                DecodingResult::F64(v) => v[k],
-                _ => f64::NAN,
-            }
-        };
-        let n = match &data {
-            DecodingResult::I16(v) => v.len(),
-            DecodingResult::I32(v) => v.len(),
-            DecodingResult::F32(v) => v.len(),
-            DecodingResult::F64(v) => v.len(),
-            _ => 0,
-        };
+        let n = decoded_len(&data);
         if n < dw * dh {
             return Err(DemError::Truncated {
                 file: file.to_string(),
@@ -233,7 +309,7 @@ pub fn read_geotiff_from<R: std::io::Read + Seek>(
                 if col >= w {
                     break;
                 }
-                let v = get(r * stride + c);
+                let v = decoded_sample(&data, r * stride + c);
                 let void = !v.is_finite() || nodata.is_some_and(|nd| v == nd);
                 if !void && !(v as f32).is_finite() {
                     // A Float64 height beyond f32's range would become ±inf.
@@ -250,17 +326,29 @@ pub fn read_geotiff_from<R: std::io::Read + Seek>(
             }
         }
     }
-    Ok(GeoRaster {
-        source: file.to_string(),
-        crs: geo.crs,
-        x0: geo.x0,
-        y0: geo.y0,
-        dx: geo.dx,
-        dy: geo.dy,
-        ncols: w,
-        nrows: h,
-        values,
-    })
+    Ok(values)
+}
+
+/// Sample `k` of a decoded chunk of an accepted sample type (NaN for another).
+fn decoded_sample(data: &DecodingResult, k: usize) -> f64 {
+    match data {
+        DecodingResult::I16(v) => v[k] as f64,
+        DecodingResult::I32(v) => v[k] as f64,
+        DecodingResult::F32(v) => v[k] as f64,
+        DecodingResult::F64(v) => v[k],
+        _ => f64::NAN,
+    }
+}
+
+/// How many samples a decoded chunk of an accepted sample type holds (0 for another).
+fn decoded_len(data: &DecodingResult) -> usize {
+    match data {
+        DecodingResult::I16(v) => v.len(),
+        DecodingResult::I32(v) => v.len(),
+        DecodingResult::F32(v) => v.len(),
+        DecodingResult::F64(v) => v.len(),
+        _ => 0,
+    }
 }
 
 struct Georef {
