@@ -24,7 +24,10 @@
 
 use crate::flight::{EdgeStart, Environment, FlightModel};
 use crate::tour::{replay_tour, Segment};
-use crate::trees::{position, reachable, ChainedTrees, GoalRegion, TreeSettings, NO_PARENT};
+use crate::trees::{
+    position, reachable, ChainedTrees, GoalRegion, Tree, TreeSettings, Vertex, NO_PARENT,
+};
+use solar_uav_model::kinematics::Control;
 
 /// Outcome of Algorithm 3.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,9 +55,6 @@ pub fn shorten_tour(
     initial: &EdgeStart,
 ) -> Option<Shortened> {
     let delta = settings.delta_s;
-    let mut reach = settings.clone();
-    reach.connect_position_tolerance_m = settings.shorten_position_tolerance_m;
-    reach.connect_heading_tolerance_rad = settings.shorten_heading_tolerance_rad;
     let floor = settings.energy_floor_wh;
     let n_legs = trees.legs.len();
     if trees.failed_leg.is_some() || n_legs != goals.len() {
@@ -64,153 +64,22 @@ pub fn shorten_tour(
     let original = crate::tour::tour_segments_from_trees(trees, delta);
     let base = replay_tour(model, env, goals, 0, initial, &original, floor);
     let completion_before = base.completion_s?;
-    let mut best_completion = completion_before;
-    // σ_fixed as segments from the current τ on (full δ edges; the replay cuts the last).
-    let mut suffix: Vec<Segment> = Vec::new();
-    let (mut replacements, mut replays) = (0usize, 0usize);
+    let mut pass = BackwardPass::new(model, env, goals, settings, trees, completion_before);
     // A vertex of tree i taken as the predecessor of tree i+1's first edge: the backward
     // pass goes on in tree i from it instead of from tree i's goal vertex.
     let mut carried: Option<u32> = None;
     for i in (0..n_legs).rev() {
-        let tree = &trees.legs[i].tree;
         let mut goal_vertex = trees.legs[i].goal_vertex?;
         if let Some(c) = carried.take() {
             goal_vertex = c;
         }
         if i + 1 == n_legs {
-            // The last sub-tour ends at its goal entry: the earliest entry of the last tree
-            // (every tree path is valid, energy above the floor) spends the energy the
-            // richest entry kept, for time.
-            if let Some((t, v)) = tree
-                .vertices
-                .iter()
-                .enumerate()
-                .filter_map(|(k, v)| v.goal_entry_s.map(|t| (t, k as u32)))
-                .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
-            {
-                if t < best_completion - 1e-9 {
-                    goal_vertex = v;
-                    best_completion = t;
-                    replacements += 1;
-                }
-            }
+            goal_vertex = pass.end_at_earliest_goal_entry(&trees.legs[i].tree, goal_vertex);
         }
-        // τ: current last vertex of σ_i (a vertex of tree i with its tree state).
-        let mut tau = goal_vertex;
-        loop {
-            let tv = tree.vertices[tau as usize];
-            if tv.parent == NO_PARENT {
-                break;
-            }
-            // Whether σ_i up to a vertex already entered N_i (then the suffix starts at goal i+1).
-            let entered_before = |v: u32| -> bool {
-                tree.path_to(v)
-                    .iter()
-                    .any(|&u| tree.vertices[u as usize].goal_entry_s.is_some())
-            };
-            let parent_t = tree.vertices[tv.parent as usize].t_s;
-            // Candidates: vertices earlier than τ's parent, within one edge's reach of τ.
-            // (time, vertex, leg of its tree).
-            let mut cands: Vec<(f64, u32, usize)> = tree
-                .near(position(&tv.state), model.airframe.speed_m_s * delta)
-                .into_iter()
-                .filter(|&c| tree.vertices[c as usize].t_s < parent_t - 1e-9)
-                .map(|c| (tree.vertices[c as usize].t_s, c, i))
-                .collect();
-            // The first edge of σ_i (its parent is the root, the hand-over vertex of tree
-            // i−1): vertices of tree i−1 that are earlier and whose path already entered
-            // N_{i−1} may precede it too, cutting across the hand-over.
-            if tv.parent == 0 && i > 0 {
-                let prev = &trees.legs[i - 1].tree;
-                let first = crate::trees::first_goal_entries(prev);
-                let mut entered = vec![false; prev.vertices.len()];
-                for (v, &f) in first.iter().enumerate() {
-                    if f {
-                        // Mark the subtree of a first entry: every vertex there has visited.
-                        let mut stack = vec![v as u32];
-                        while let Some(u) = stack.pop() {
-                            entered[u as usize] = true;
-                            stack.extend_from_slice(&prev.children[u as usize]);
-                        }
-                    }
-                }
-                cands.extend(
-                    prev.near(position(&tv.state), model.airframe.speed_m_s * delta)
-                        .into_iter()
-                        .filter(|&c| {
-                            entered[c as usize] && prev.vertices[c as usize].t_s < parent_t - 1e-9
-                        })
-                        .map(|c| (prev.vertices[c as usize].t_s, c, i - 1)),
-                );
-            }
-            cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)).then(a.1.cmp(&b.1)));
-            let mut taken = None;
-            for (_, c, leg) in cands {
-                let cv = trees.legs[leg].tree.vertices[c as usize];
-                let Some((control, _)) = reachable(model, &reach, &cv.state, &tv.state) else {
-                    continue;
-                };
-                let mut segs = Vec::with_capacity(suffix.len() + 1);
-                segs.push(Segment {
-                    control,
-                    duration_s: delta,
-                });
-                segs.extend_from_slice(&suffix);
-                // A vertex of tree i−1 has visited N_{i−1}: the suffix starts with N_i.
-                let first_goal = if leg == i && entered_before(c) {
-                    i + 1
-                } else {
-                    i
-                };
-                let start = EdgeStart {
-                    state: cv.state,
-                    energy_wh: cv.energy_wh,
-                    t_s: cv.t_s,
-                };
-                replays += 1;
-                let r = replay_tour(model, env, goals, first_goal, &start, &segs, floor);
-                if r.violation.is_none() {
-                    if let Some(done) = r.completion_s {
-                        if done < best_completion - 1e-9 {
-                            taken = Some((c, control, done, leg));
-                            break;
-                        }
-                    }
-                }
-            }
-            match taken {
-                Some((c, control, done, leg)) => {
-                    suffix.insert(
-                        0,
-                        Segment {
-                            control,
-                            duration_s: delta,
-                        },
-                    );
-                    best_completion = done;
-                    replacements += 1;
-                    if leg < i {
-                        // The pass goes on in tree i−1 from c.
-                        carried = Some(c);
-                        break;
-                    }
-                    tau = c;
-                }
-                None => {
-                    suffix.insert(
-                        0,
-                        Segment {
-                            control: tv.control,
-                            duration_s: delta,
-                        },
-                    );
-                    tau = tv.parent;
-                }
-            }
-        }
+        carried = pass.shorten_sub_tour(i, goal_vertex);
     }
     // The shortened tour from the very start, replayed: the proof.
-    let r = replay_tour(model, env, goals, 0, initial, &suffix, floor);
+    let r = replay_tour(model, env, goals, 0, initial, &pass.suffix, floor);
     let completion_after = r.completion_s?;
     if r.violation.is_some() || completion_after > completion_before + 1e-9 {
         // Cannot happen if every accepted step was valid; refuse to report otherwise.
@@ -219,14 +88,255 @@ pub fn shorten_tour(
             completion_before_s: completion_before,
             completion_after_s: completion_before,
             replacements: 0,
-            replays,
+            replays: pass.replays,
         });
     }
     Some(Shortened {
         segments: r.flown,
         completion_before_s: completion_before,
         completion_after_s: completion_after,
-        replacements,
-        replays,
+        replacements: pass.replacements,
+        replays: pass.replays,
     })
+}
+
+/// A candidate predecessor of τ: (time, vertex, leg of its tree).
+type Candidate = (f64, u32, usize);
+
+/// The predecessor replacement accepted for τ.
+struct Replacement {
+    /// The new predecessor and the leg of its tree.
+    vertex: u32,
+    leg: usize,
+    /// The control of its edge to τ.
+    control: Control,
+    /// The tour's completion through it [s].
+    completion_s: f64,
+}
+
+/// The state of the backward pass over the sub-tours, last to first.
+struct BackwardPass<'a> {
+    model: &'a FlightModel,
+    env: &'a dyn Environment,
+    goals: &'a [&'a dyn GoalRegion],
+    trees: &'a ChainedTrees,
+    /// The trees' settings with Algorithm 3's looser connection tolerances.
+    reach: TreeSettings,
+    delta_s: f64,
+    floor_wh: f64,
+    /// σ_fixed as segments from the current τ on (full δ edges; the replay cuts the last).
+    suffix: Vec<Segment>,
+    /// Completion of the current tour [s].
+    best_completion_s: f64,
+    replacements: usize,
+    replays: usize,
+}
+
+impl<'a> BackwardPass<'a> {
+    fn new(
+        model: &'a FlightModel,
+        env: &'a dyn Environment,
+        goals: &'a [&'a dyn GoalRegion],
+        settings: &TreeSettings,
+        trees: &'a ChainedTrees,
+        completion_s: f64,
+    ) -> Self {
+        let mut reach = settings.clone();
+        reach.connect_position_tolerance_m = settings.shorten_position_tolerance_m;
+        reach.connect_heading_tolerance_rad = settings.shorten_heading_tolerance_rad;
+        Self {
+            model,
+            env,
+            goals,
+            trees,
+            reach,
+            delta_s: settings.delta_s,
+            floor_wh: settings.energy_floor_wh,
+            suffix: Vec::new(),
+            best_completion_s: completion_s,
+            replacements: 0,
+            replays: 0,
+        }
+    }
+
+    /// The vertex the last sub-tour ends at: the earliest entry of the last tree
+    /// (every tree path is valid, energy above the floor) when it is earlier than
+    /// the tour's completion, which spends the energy the richest entry kept, for
+    /// time; else `goal_vertex`.
+    fn end_at_earliest_goal_entry(&mut self, tree: &Tree, goal_vertex: u32) -> u32 {
+        let earliest = tree
+            .vertices
+            .iter()
+            .enumerate()
+            .filter_map(|(k, v)| v.goal_entry_s.map(|t| (t, k as u32)))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        match earliest {
+            Some((t, v)) if t < self.best_completion_s - 1e-9 => {
+                self.best_completion_s = t;
+                self.replacements += 1;
+                v
+            }
+            _ => goal_vertex,
+        }
+    }
+
+    /// Walks σ_i back from `goal_vertex` to tree i's root, moving each τ into
+    /// the suffix with the first valid earlier predecessor, or its own parent.
+    /// Returns the vertex of tree i−1 to go on from when one was taken as the
+    /// predecessor of σ_i's first edge.
+    fn shorten_sub_tour(&mut self, i: usize, goal_vertex: u32) -> Option<u32> {
+        let tree = &self.trees.legs[i].tree;
+        // τ: current last vertex of σ_i (a vertex of tree i with its tree state).
+        let mut tau = goal_vertex;
+        loop {
+            let tv = tree.vertices[tau as usize];
+            if tv.parent == NO_PARENT {
+                return None;
+            }
+            let candidates = self.candidates(i, &tv);
+            match self.first_valid_replacement(i, &tv, candidates) {
+                Some(r) => {
+                    self.push_front(r.control);
+                    self.best_completion_s = r.completion_s;
+                    self.replacements += 1;
+                    if r.leg < i {
+                        // The pass goes on in tree i−1 from it.
+                        return Some(r.vertex);
+                    }
+                    tau = r.vertex;
+                }
+                None => {
+                    self.push_front(tv.control);
+                    tau = tv.parent;
+                }
+            }
+        }
+    }
+
+    /// σ_fixed gains a full δ edge with `control` at its front.
+    fn push_front(&mut self, control: Control) {
+        self.suffix.insert(
+            0,
+            Segment {
+                control,
+                duration_s: self.delta_s,
+            },
+        );
+    }
+
+    /// Candidate predecessors of τ (vertex `tv` of tree i), in the order they
+    /// are tried: time, then leg, then vertex.
+    fn candidates(&self, i: usize, tv: &Vertex) -> Vec<Candidate> {
+        let tree = &self.trees.legs[i].tree;
+        let radius_m = self.model.airframe.speed_m_s * self.delta_s;
+        let parent_t = tree.vertices[tv.parent as usize].t_s;
+        // Vertices earlier than τ's parent, within one edge's reach of τ.
+        let mut cands: Vec<Candidate> = tree
+            .near(position(&tv.state), radius_m)
+            .into_iter()
+            .filter(|&c| tree.vertices[c as usize].t_s < parent_t - 1e-9)
+            .map(|c| (tree.vertices[c as usize].t_s, c, i))
+            .collect();
+        // The first edge of σ_i (its parent is the root, the hand-over vertex of tree
+        // i−1): vertices of tree i−1 that are earlier and whose path already entered
+        // N_{i−1} may precede it too, cutting across the hand-over.
+        if tv.parent == 0 && i > 0 {
+            let prev = &self.trees.legs[i - 1].tree;
+            let entered = vertices_past_first_goal_entry(prev);
+            cands.extend(
+                prev.near(position(&tv.state), radius_m)
+                    .into_iter()
+                    .filter(|&c| {
+                        entered[c as usize] && prev.vertices[c as usize].t_s < parent_t - 1e-9
+                    })
+                    .map(|c| (prev.vertices[c as usize].t_s, c, i - 1)),
+            );
+        }
+        cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)).then(a.1.cmp(&b.1)));
+        cands
+    }
+
+    /// The first candidate that reaches τ (vertex `tv` of tree i) in one edge
+    /// and whose replay of that edge and the suffix stays valid and completes
+    /// earlier than the current tour.
+    fn first_valid_replacement(
+        &mut self,
+        i: usize,
+        tv: &Vertex,
+        candidates: Vec<Candidate>,
+    ) -> Option<Replacement> {
+        let tree = &self.trees.legs[i].tree;
+        for (_, c, leg) in candidates {
+            let cv = self.trees.legs[leg].tree.vertices[c as usize];
+            let Some((control, _)) = reachable(self.model, &self.reach, &cv.state, &tv.state)
+            else {
+                continue;
+            };
+            let mut segs = Vec::with_capacity(self.suffix.len() + 1);
+            segs.push(Segment {
+                control,
+                duration_s: self.delta_s,
+            });
+            segs.extend_from_slice(&self.suffix);
+            // A vertex of tree i−1 has visited N_{i−1}: the suffix starts with N_i.
+            let first_goal = if leg == i && path_entered_goal(tree, c) {
+                i + 1
+            } else {
+                i
+            };
+            let start = EdgeStart {
+                state: cv.state,
+                energy_wh: cv.energy_wh,
+                t_s: cv.t_s,
+            };
+            self.replays += 1;
+            let r = replay_tour(
+                self.model,
+                self.env,
+                self.goals,
+                first_goal,
+                &start,
+                &segs,
+                self.floor_wh,
+            );
+            if r.violation.is_none() {
+                if let Some(done) = r.completion_s {
+                    if done < self.best_completion_s - 1e-9 {
+                        return Some(Replacement {
+                            vertex: c,
+                            leg,
+                            control,
+                            completion_s: done,
+                        });
+                    }
+                }
+            }
+        }
+        None
+    }
+}
+
+/// Whether the path of `tree` up to `v` already entered the tree's goal
+/// (then a suffix from `v` starts at the next goal).
+fn path_entered_goal(tree: &Tree, v: u32) -> bool {
+    tree.path_to(v)
+        .iter()
+        .any(|&u| tree.vertices[u as usize].goal_entry_s.is_some())
+}
+
+/// Per vertex of `tree`: whether it lies in the subtree of a first goal
+/// entry, i.e. its path has visited the tree's goal.
+fn vertices_past_first_goal_entry(tree: &Tree) -> Vec<bool> {
+    let first = crate::trees::first_goal_entries(tree);
+    let mut entered = vec![false; tree.vertices.len()];
+    for (v, &f) in first.iter().enumerate() {
+        if f {
+            let mut stack = vec![v as u32];
+            while let Some(u) = stack.pop() {
+                entered[u as usize] = true;
+                stack.extend_from_slice(&tree.children[u as usize]);
+            }
+        }
+    }
+    entered
 }

@@ -204,178 +204,267 @@ pub fn validate_tour(
     segments: &[Segment],
     samples: &[Sample],
 ) -> ValidationReport {
-    let h_max = setup.step_s.clamp(1e-3, 1.0);
-    let v = setup.airframe.speed_m_s;
-    let mut state = setup.initial;
-    let mut energy = setup.e0_wh;
-    let mut t = 0.0f64;
-    let mut next_goal = 0usize;
-    let mut entries = Vec::new();
-    let mut report = ValidationReport {
-        violation: None,
-        goal_entries_s: Vec::new(),
-        final_energy_wh: energy,
-        min_energy_wh: energy,
-        min_clearance_m: f64::INFINITY,
-        max_position_difference_m: 0.0,
-        max_energy_difference_wh: 0.0,
-        steps: 0,
-    };
-    let mut sample_idx = 0usize;
-    let need_m = setup.safety_distance_m + brute_force_overestimate_m(setup.terrain);
-    let fail = |t: f64, constraint: &'static str, message: String| {
-        Some(Violation {
-            t_s: t,
-            constraint,
-            message,
-        })
-    };
-    let mut violation: Option<Violation> = None;
+    let mut check = Check::new(setup, samples);
     // (10a) the start: the tour begins at the initial state with E_0 (this is how it is
     // simulated), which must itself be clear of the terrain.
-    let d0 = terrain_distance_m(setup.terrain, state.x_m, state.y_m, state.z_m, need_m);
-    if d0 < need_m {
-        violation = fail(
-            0.0,
-            "(10a)/(10d)",
-            format!(
-                "the initial position is {d0:.1} m from the terrain, below d_s = {} m",
-                setup.safety_distance_m
-            ),
-        );
-    }
-    let compare =
-        |t: f64, s: &State, e: f64, report: &mut ValidationReport, sample_idx: &mut usize| {
-            while *sample_idx < samples.len() && samples[*sample_idx].t_s < t - 1e-6 {
-                *sample_idx += 1;
-            }
-            if let Some(row) = samples.get(*sample_idx) {
-                if (row.t_s - t).abs() <= 1e-6 {
-                    let dp = ((row.state.x_m - s.x_m).powi(2)
-                        + (row.state.y_m - s.y_m).powi(2)
-                        + (row.state.z_m - s.z_m).powi(2))
-                    .sqrt();
-                    report.max_position_difference_m = report.max_position_difference_m.max(dp);
-                    report.max_energy_difference_wh = report
-                        .max_energy_difference_wh
-                        .max((row.energy_wh - e).abs());
-                }
-            }
-        };
-    compare(0.0, &state, energy, &mut report, &mut sample_idx);
-    while next_goal < setup.goals.len()
-        && setup.goals[next_goal].contains_point(state.x_m, state.y_m, state.z_m)
-    {
-        entries.push(0.0);
-        next_goal += 1;
-    }
-    'segments: for (i, seg) in segments.iter().enumerate() {
+    let mut violation = check.start_violation();
+    check.compare_with_samples();
+    check.enter_goals();
+    for (i, seg) in segments.iter().enumerate() {
         if violation.is_some() {
             break;
         }
-        let c = seg.control;
+        violation = check.control_violation(i, seg);
+        if violation.is_some() {
+            break;
+        }
+        violation = check.fly_segment(seg);
+    }
+    if violation.is_none() {
+        violation = check.unvisited_goal_violation();
+    }
+    check.report.violation = violation;
+    check.report.goal_entries_s = check.entries;
+    check.report.final_energy_wh = check.energy;
+    check.report
+}
+
+/// The violation of `constraint` at `t` [s], found as `message`.
+fn violation_at(t: f64, constraint: &'static str, message: String) -> Option<Violation> {
+    Some(Violation {
+        t_s: t,
+        constraint,
+        message,
+    })
+}
+
+/// The re-simulation under way: the state, energy and time reached, the
+/// goals entered, and the report's running figures.
+struct Check<'a> {
+    setup: &'a ValidationSetup<'a>,
+    /// The planner's trajectory samples to compare with, in time order.
+    samples: &'a [Sample],
+    /// The next sample not yet passed.
+    sample_idx: usize,
+    /// Largest step [s].
+    h_max: f64,
+    /// The distance to the terrain demanded: d_s plus the search's overestimate [m].
+    need_m: f64,
+    state: State,
+    energy: f64,
+    t: f64,
+    /// The next goal to enter, and the entry times so far.
+    next_goal: usize,
+    entries: Vec<f64>,
+    report: ValidationReport,
+}
+
+impl<'a> Check<'a> {
+    fn new(setup: &'a ValidationSetup<'a>, samples: &'a [Sample]) -> Self {
+        let energy = setup.e0_wh;
+        Self {
+            setup,
+            samples,
+            sample_idx: 0,
+            h_max: setup.step_s.clamp(1e-3, 1.0),
+            need_m: setup.safety_distance_m + brute_force_overestimate_m(setup.terrain),
+            state: setup.initial,
+            energy,
+            t: 0.0,
+            next_goal: 0,
+            entries: Vec::new(),
+            report: ValidationReport {
+                violation: None,
+                goal_entries_s: Vec::new(),
+                final_energy_wh: energy,
+                min_energy_wh: energy,
+                min_clearance_m: f64::INFINITY,
+                max_position_difference_m: 0.0,
+                max_energy_difference_wh: 0.0,
+                steps: 0,
+            },
+        }
+    }
+
+    /// The initial position too close to the terrain, if it is.
+    fn start_violation(&self) -> Option<Violation> {
+        let s = &self.state;
+        let d0 = terrain_distance_m(self.setup.terrain, s.x_m, s.y_m, s.z_m, self.need_m);
+        if d0 < self.need_m {
+            return violation_at(
+                0.0,
+                "(10a)/(10d)",
+                format!(
+                    "the initial position is {d0:.1} m from the terrain, below d_s = {} m",
+                    self.setup.safety_distance_m
+                ),
+            );
+        }
+        None
+    }
+
+    /// Compares the state and energy now with the sample at this instant, if any.
+    fn compare_with_samples(&mut self) {
+        let (t, s, e) = (self.t, &self.state, self.energy);
+        let samples = self.samples;
+        while self.sample_idx < samples.len() && samples[self.sample_idx].t_s < t - 1e-6 {
+            self.sample_idx += 1;
+        }
+        if let Some(row) = samples.get(self.sample_idx) {
+            if (row.t_s - t).abs() <= 1e-6 {
+                let dp = ((row.state.x_m - s.x_m).powi(2)
+                    + (row.state.y_m - s.y_m).powi(2)
+                    + (row.state.z_m - s.z_m).powi(2))
+                .sqrt();
+                let report = &mut self.report;
+                report.max_position_difference_m = report.max_position_difference_m.max(dp);
+                report.max_energy_difference_wh = report
+                    .max_energy_difference_wh
+                    .max((row.energy_wh - e).abs());
+            }
+        }
+    }
+
+    /// Records the entry, now, into every goal in order that contains the position.
+    fn enter_goals(&mut self) {
+        let (goals, s) = (&self.setup.goals, &self.state);
+        while self.next_goal < goals.len()
+            && goals[self.next_goal].contains_point(s.x_m, s.y_m, s.z_m)
+        {
+            self.entries.push(self.t);
+            self.next_goal += 1;
+        }
+    }
+
+    /// Segment `i`'s control outside the bounds, or its duration not positive.
+    fn control_violation(&self, i: usize, seg: &Segment) -> Option<Violation> {
+        let (setup, c) = (self.setup, seg.control);
         let within_bounds = c.mu_rad_s.abs() <= setup.mu_max_rad_s * (1.0 + 1e-9)
             && c.phi_rad.abs() <= setup.phi_max_rad * (1.0 + 1e-9)
             && seg.duration_s > 0.0;
         if !within_bounds {
-            violation = fail(t, "(controls)", format!("segment {i}: μ = {} rad/s, φ = {} rad, duration {} s outside |μ| ≤ U_max, |φ| ≤ Φ_max, duration > 0", c.mu_rad_s, c.phi_rad, seg.duration_s));
-            break;
+            return violation_at(self.t, "(controls)", format!("segment {i}: μ = {} rad/s, φ = {} rad, duration {} s outside |μ| ≤ U_max, |φ| ≤ Φ_max, duration > 0", c.mu_rad_s, c.phi_rad, seg.duration_s));
         }
-        let n = (seg.duration_s / h_max - 1e-9).ceil().max(1.0) as usize;
+        None
+    }
+
+    /// Flies `seg` in equal steps of at most `h_max`, checking after each; the
+    /// first violation ends it.
+    fn fly_segment(&mut self, seg: &Segment) -> Option<Violation> {
+        let n = (seg.duration_s / self.h_max - 1e-9).ceil().max(1.0) as usize;
         let h = seg.duration_s / n as f64;
         for _ in 0..n {
-            let mid = propagate_rk4(&state, &c, v, 0.5 * h, 2);
-            let p_m = motor_power_w(&setup.airframe, mid.theta_rad, setup.negative_thrust);
-            let (p_s, _) = solar_and_lit(setup, &mid, c.phi_rad, t + 0.5 * h);
-            let step = battery_step(
-                energy,
-                battery_net_power_w(p_s, p_m, setup.static_power_w),
-                h,
-                setup.e_max_wh,
-            );
-            energy = step.energy_wh;
-            state = propagate_rk4(&state, &c, v, h, 4);
-            t += h;
-            report.steps += 1;
-            compare(t, &state, energy, &mut report, &mut sample_idx);
-            report.min_energy_wh = report.min_energy_wh.min(energy);
-            if energy <= setup.reserve_wh {
-                violation = fail(
-                    t,
-                    "(10e)",
-                    format!("energy {energy:.4} Wh is not above {} Wh", setup.reserve_wh),
-                );
-                break 'segments;
+            self.step(seg, h);
+            self.compare_with_samples();
+            self.report.min_energy_wh = self.report.min_energy_wh.min(self.energy);
+            let found = self
+                .state_violation()
+                .or_else(|| self.clearance_violation());
+            if found.is_some() {
+                return found;
             }
-            if energy > setup.e_max_wh + 1e-9 {
-                violation = fail(
-                    t,
-                    "(E ≤ E_max)",
-                    format!("energy {energy:.4} Wh above E_max = {} Wh", setup.e_max_wh),
-                );
-                break 'segments;
-            }
-            if state.theta_rad.abs() > setup.theta_max_rad + 1e-9 {
-                violation = fail(
-                    t,
-                    "(|θ| ≤ θ_max)",
-                    format!(
-                        "θ = {:.3}° beyond ±{:.3}°",
-                        state.theta_rad.to_degrees(),
-                        setup.theta_max_rad.to_degrees()
-                    ),
-                );
-                break 'segments;
-            }
-            if state.z_m > setup.ceiling_m + 1e-6 {
-                violation = fail(
-                    t,
-                    "(X)",
-                    format!(
-                        "altitude {:.2} m above the ceiling of the flight space, {} m",
-                        state.z_m, setup.ceiling_m
-                    ),
-                );
-                break 'segments;
-            }
-            let d = terrain_distance_m(setup.terrain, state.x_m, state.y_m, state.z_m, need_m);
-            report.min_clearance_m = report.min_clearance_m.min(d);
-            if d < need_m {
-                violation = fail(
-                    t,
-                    "(10d)",
-                    format!(
-                        "distance to the terrain {d:.1} m < d_s = {} m (+{:.2} m search error) at ({:.1}, {:.1}, {:.1})",
-                        setup.safety_distance_m,
-                        need_m - setup.safety_distance_m,
-                        state.x_m,
-                        state.y_m,
-                        state.z_m
-                    ),
-                );
-                break 'segments;
-            }
-            while next_goal < setup.goals.len()
-                && setup.goals[next_goal].contains_point(state.x_m, state.y_m, state.z_m)
-            {
-                entries.push(t);
-                next_goal += 1;
-            }
+            self.enter_goals();
         }
+        None
     }
-    if violation.is_none() && next_goal < setup.goals.len() {
-        let name = setup.goal_names.get(next_goal).cloned().unwrap_or_default();
-        let constraint = if next_goal + 1 == setup.goals.len() {
-            "(10b)"
-        } else {
-            "(10c)"
-        };
-        violation = fail(t, constraint, format!("the tour ends without entering the neighbourhood of {name} (goal {} of {} in order)", next_goal + 1, setup.goals.len()));
+
+    /// One step of `h` [s] with `seg`'s control: energy by the powers at the
+    /// step's mid-point, state by RK4.
+    fn step(&mut self, seg: &Segment, h: f64) {
+        let (setup, c) = (self.setup, seg.control);
+        let v = setup.airframe.speed_m_s;
+        let mid = propagate_rk4(&self.state, &c, v, 0.5 * h, 2);
+        let p_m = motor_power_w(&setup.airframe, mid.theta_rad, setup.negative_thrust);
+        let (p_s, _) = solar_and_lit(setup, &mid, c.phi_rad, self.t + 0.5 * h);
+        let step = battery_step(
+            self.energy,
+            battery_net_power_w(p_s, p_m, setup.static_power_w),
+            h,
+            setup.e_max_wh,
+        );
+        self.energy = step.energy_wh;
+        self.state = propagate_rk4(&self.state, &c, v, h, 4);
+        self.t += h;
+        self.report.steps += 1;
     }
-    report.violation = violation;
-    report.goal_entries_s = entries;
-    report.final_energy_wh = energy;
-    report
+
+    /// (10e), E ≤ E_max, |θ| ≤ θ_max and the ceiling of X, in that order, now.
+    fn state_violation(&self) -> Option<Violation> {
+        let (setup, t, energy, state) = (self.setup, self.t, self.energy, &self.state);
+        if energy <= setup.reserve_wh {
+            return violation_at(
+                t,
+                "(10e)",
+                format!("energy {energy:.4} Wh is not above {} Wh", setup.reserve_wh),
+            );
+        }
+        if energy > setup.e_max_wh + 1e-9 {
+            return violation_at(
+                t,
+                "(E ≤ E_max)",
+                format!("energy {energy:.4} Wh above E_max = {} Wh", setup.e_max_wh),
+            );
+        }
+        if state.theta_rad.abs() > setup.theta_max_rad + 1e-9 {
+            return violation_at(
+                t,
+                "(|θ| ≤ θ_max)",
+                format!(
+                    "θ = {:.3}° beyond ±{:.3}°",
+                    state.theta_rad.to_degrees(),
+                    setup.theta_max_rad.to_degrees()
+                ),
+            );
+        }
+        if state.z_m > setup.ceiling_m + 1e-6 {
+            return violation_at(
+                t,
+                "(X)",
+                format!(
+                    "altitude {:.2} m above the ceiling of the flight space, {} m",
+                    state.z_m, setup.ceiling_m
+                ),
+            );
+        }
+        None
+    }
+
+    /// (10d) now, recording the least distance to the terrain.
+    fn clearance_violation(&mut self) -> Option<Violation> {
+        let (setup, need_m, state) = (self.setup, self.need_m, &self.state);
+        let d = terrain_distance_m(setup.terrain, state.x_m, state.y_m, state.z_m, need_m);
+        self.report.min_clearance_m = self.report.min_clearance_m.min(d);
+        if d < need_m {
+            return violation_at(
+                self.t,
+                "(10d)",
+                format!(
+                    "distance to the terrain {d:.1} m < d_s = {} m (+{:.2} m search error) at ({:.1}, {:.1}, {:.1})",
+                    setup.safety_distance_m,
+                    need_m - setup.safety_distance_m,
+                    state.x_m,
+                    state.y_m,
+                    state.z_m
+                ),
+            );
+        }
+        None
+    }
+
+    /// (10b) or (10c): a goal the tour did not enter, in order.
+    fn unvisited_goal_violation(&self) -> Option<Violation> {
+        let (setup, next_goal) = (self.setup, self.next_goal);
+        if next_goal < setup.goals.len() {
+            let name = setup.goal_names.get(next_goal).cloned().unwrap_or_default();
+            let constraint = if next_goal + 1 == setup.goals.len() {
+                "(10b)"
+            } else {
+                "(10c)"
+            };
+            return violation_at(self.t, constraint, format!("the tour ends without entering the neighbourhood of {name} (goal {} of {} in order)", next_goal + 1, setup.goals.len()));
+        }
+        None
+    }
 }
 
 /// Distance to the terrain [m] for reports (`trajectory.csv`'s `clearance_m`),
