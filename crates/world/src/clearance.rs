@@ -110,7 +110,7 @@
 //! within ρ_G ≤ d — plus separable max-filters, on all cores (bands of map
 //! rows; the result does not depend on the number of threads); query O(1),
 //! one bilinear interpolation, no allocation. Measured in the test profile
-//! (opt-level 2, debug assertions), on a shared 2-core machine: 0.35 s for
+//! (opt-level 2, debug assertions) on 2 cores: 0.35 s for
 //! the built-in 801 × 601 range (1601 × 1201 map nodes), 0.6 s for a rough
 //! 801 × 801 range, 8.8 s for a 3601 × 3601 grid at 30 m (k = 1); a query
 //! 18 ns along a path, about 45 ns at random places (cache misses).

@@ -80,8 +80,8 @@
 //!
 //! One map: O(cells), about 55 ms for 801 × 601 nodes and 2 s for
 //! 3601 × 3601 (test profile, one core), plus one pass comparing the lattice
-//! with the terrain (31 ms for 3080 × 3694 nodes, release, measured with a
-//! temporary timer). A query: one bilinear height and two node values.
+//! with the terrain (31 ms for 3080 × 3694 nodes, release). A query: one
+//! bilinear height and two node values.
 //!
 //! Memory. While it is built a map holds the dense lattice,
 //! `4·(n_a)(n_b + 10)` bytes (2 MB for the built-in range, 52 MB for a 3601²
@@ -100,18 +100,20 @@
 //! `gentle_terrain_under_a_high_sun_stores_no_block`). Measured on the
 //! 3080 × 3694-node SRTM-sized tile (`cargo run --release -p
 //! solar-uav-mission --example dem_load_and_shadow --
-//! /tmp/bench-inputs/srtm_four_sites.toml 3`): the 60
+//! out/bench-inputs/srtm_four_sites.toml 3`, its input written by the
+//! `make_bench_inputs` example): the 60
 //! maps of its 3 h midday mission (sun 79°–52°) store no block and take
 //! 20 MiB in all, against 2613 MiB dense; with `8` (8 h, down to 2.5°)
-//! 160 maps take 265 MiB, the map at 2.5° keeping 44 % of its blocks (a
-//! temporary counter) and the one at 16° 0.1 %.
+//! 160 maps take 265 MiB, the map at 2.5° keeping 44 % of its blocks and
+//! the one at 16° 0.1 %.
 //!
 //! # Time slices
 //!
 //! [`ShadowCache`] keeps one map per time slice (sun direction at the slice's
 //! mid-time), built on first use behind a `OnceLock`, so planners on several
-//! threads share them. The sun moves about 0.25° a minute; with one-minute
-//! slices the direction used is at most 30 s off.
+//! threads share them. The sun moves about 0.25° a minute, and the direction
+//! used is that of a time at most half a slice away: for the mission layer's
+//! 180 s slices, 90 s, about 0.4°.
 
 use std::sync::{Arc, OnceLock};
 

@@ -579,8 +579,8 @@ pub const GEOGRAPHIC_ROW_STRIDE: usize = 8;
 /// and at the last, linear in between. The map from the tangent plane to
 /// latitude and longitude is smooth: over 8 cells of 30 m the linear
 /// interpolation is off by millimetres 100 km from the frame's origin
-/// (tested: under 5 mm at (±100 km, ±100 km); a DEM cell is 30–90 m), while it saves 7 in 8 of the conversions, which
-/// were ~90 % of the time to load a DEM. `None` where a node has no
+/// (tested: under 5 mm at (±100 km, ±100 km); a DEM cell is 30–90 m), while it saves 7 in 8 of
+/// the conversions, which would otherwise take ~90 % of the time to load a DEM. `None` where a node has no
 /// geographic position (off the ellipsoid), and for its interpolated
 /// neighbours.
 pub fn geographic_row(
@@ -705,7 +705,7 @@ mod tests {
 
     /// The interpolated row positions are within 5 mm of the exact conversion
     /// out to (±100 km, ±100 km) from the origin, at low, mid and high
-    /// latitudes (with a stride of 16 it was 3.0 mm at 33.5° S and 11 mm at 69° N); nodes on the
+    /// latitudes (a stride of 16 would give 3.0 mm at 33.5° S and 11 mm at 69° N); nodes on the
     /// stride are exact.
     #[test]
     fn geographic_row_is_within_five_millimetres_of_the_exact_conversion() {
