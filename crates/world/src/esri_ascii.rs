@@ -11,7 +11,7 @@
 //! The writer always writes the corner form and `NODATA_value -9999`.
 //!
 //! The reader accepts keys in any letter case and any order, refuses grids
-//! of more than [`crate::error::MAX_GRID_NODES`] nodes before allocating,
+//! of more than [`crate::MAX_GRID_NODES`] nodes before allocating,
 //! refuses NODATA cells (naming the cell), truncated data, non-square
 //! cells (`dx`/`dy`), and anything after the last row.
 

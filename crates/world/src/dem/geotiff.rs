@@ -491,7 +491,7 @@ fn read_nodata<R: std::io::Read + Seek>(
     })
 }
 
-/// What [`write_geotiff`] writes.
+/// What [`write_geotiff_i16`] writes.
 #[derive(Debug, Clone)]
 pub struct GeoTiffSpec {
     /// CRS (written as GeoKeys).
