@@ -64,7 +64,19 @@ pub fn shorten_tour(
     let original = crate::tour::tour_segments_from_trees(trees, delta);
     let base = replay_tour(model, env, goals, 0, initial, &original, floor);
     let completion_before = base.completion_s?;
-    let mut pass = BackwardPass::new(model, env, goals, settings, trees, completion_before);
+    let mut pass = BackwardPass {
+        model,
+        env,
+        goals,
+        trees,
+        reach: shortening_reach(settings),
+        delta_s: delta,
+        floor_wh: floor,
+        suffix: Vec::new(),
+        best_completion_s: completion_before,
+        replacements: 0,
+        replays: 0,
+    };
     // A vertex of tree i taken as the predecessor of tree i+1's first edge: the backward
     // pass goes on in tree i from it instead of from tree i's goal vertex.
     let mut carried: Option<u32> = None;
@@ -100,6 +112,15 @@ pub fn shorten_tour(
     })
 }
 
+/// The trees' settings with Algorithm 3's connection tolerances, looser than
+/// the trees' since each candidate is proven by replay.
+fn shortening_reach(settings: &TreeSettings) -> TreeSettings {
+    let mut reach = settings.clone();
+    reach.connect_position_tolerance_m = settings.shorten_position_tolerance_m;
+    reach.connect_heading_tolerance_rad = settings.shorten_heading_tolerance_rad;
+    reach
+}
+
 /// A candidate predecessor of τ: (time, vertex, leg of its tree).
 type Candidate = (f64, u32, usize);
 
@@ -133,32 +154,6 @@ struct BackwardPass<'a> {
 }
 
 impl<'a> BackwardPass<'a> {
-    fn new(
-        model: &'a FlightModel,
-        env: &'a dyn Environment,
-        goals: &'a [&'a dyn GoalRegion],
-        settings: &TreeSettings,
-        trees: &'a ChainedTrees,
-        completion_s: f64,
-    ) -> Self {
-        let mut reach = settings.clone();
-        reach.connect_position_tolerance_m = settings.shorten_position_tolerance_m;
-        reach.connect_heading_tolerance_rad = settings.shorten_heading_tolerance_rad;
-        Self {
-            model,
-            env,
-            goals,
-            trees,
-            reach,
-            delta_s: settings.delta_s,
-            floor_wh: settings.energy_floor_wh,
-            suffix: Vec::new(),
-            best_completion_s: completion_s,
-            replacements: 0,
-            replays: 0,
-        }
-    }
-
     /// The vertex the last sub-tour ends at: the earliest entry of the last tree
     /// (every tree path is valid, energy above the floor) when it is earlier than
     /// the tour's completion, which spends the energy the richest entry kept, for

@@ -196,7 +196,12 @@ fn pow2(k: i64) -> f64 {
     f64::from_bits(((k + 1023) as u64) << 52)
 }
 
-fn squared_distance_to_segment(px: f64, py: f64, ax: f64, ay: f64, bx: f64, by: f64) -> f64 {
+/// Squared distance from point `p` to the segment from `a` to `b` (x, y) [m²].
+fn squared_distance_to_segment(
+    (px, py): (f64, f64),
+    (ax, ay): (f64, f64),
+    (bx, by): (f64, f64),
+) -> f64 {
     let (dx, dy) = (bx - ax, by - ay);
     let len2 = dx * dx + dy * dy;
     let t = if len2 > 0.0 {
@@ -289,7 +294,7 @@ impl SyntheticRange {
                 * deterministic_exp(-(dx * dx + dy * dy) / (2.0 * p.radius_m * p.radius_m));
         }
         for r in &self.ridges {
-            let d2 = squared_distance_to_segment(x_m, y_m, r.x0_m, r.y0_m, r.x1_m, r.y1_m);
+            let d2 = squared_distance_to_segment((x_m, y_m), (r.x0_m, r.y0_m), (r.x1_m, r.y1_m));
             h += r.height_m * deterministic_exp(-d2 / (2.0 * r.half_width_m * r.half_width_m));
         }
         if self.noise_amplitude_m != 0.0 {

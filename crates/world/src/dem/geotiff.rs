@@ -83,13 +83,16 @@ pub fn read_geotiff_from<R: std::io::Read + Seek>(
         .dimensions()
         .map_err(tiff_err(file, "ImageWidth/ImageLength"))?;
     check_budget(file, w as u64, h as u64)?;
-    let sample = read_sample_type(&mut dec, file)?;
-    let chunks = read_chunk_table(&mut dec, file, len)?;
-    check_chunk_total(&mut dec, file, &chunks, (w, h), &sample)?;
+    let image = Image {
+        width: w,
+        height: h,
+        sample: read_sample_type(&mut dec, file)?,
+        chunks: read_chunk_table(&mut dec, file, len)?,
+    };
+    check_chunk_total(&mut dec, file, &image)?;
     let geo = read_georeferencing(&mut dec, file)?;
     let nodata = read_nodata(&mut dec, file)?;
-    let (w, h) = (w as usize, h as usize);
-    let values = read_samples(&mut dec, file, &chunks, (w, h), &sample, nodata)?;
+    let values = read_samples(&mut dec, file, &image, nodata)?;
     Ok(GeoRaster {
         source: file.to_string(),
         crs: geo.crs,
@@ -97,8 +100,8 @@ pub fn read_geotiff_from<R: std::io::Read + Seek>(
         y0: geo.y0,
         dx: geo.dx,
         dy: geo.dy,
-        ncols: w,
-        nrows: h,
+        ncols: w as usize,
+        nrows: h as usize,
         values,
     })
 }
@@ -224,22 +227,30 @@ fn read_chunk_table<R: std::io::Read + Seek>(
     })
 }
 
-/// The chunks' total length against the `w` × `h` image's size: uncompressed,
-/// at least its bytes; compressed, at least a [`MAX_COMPRESSION_RATIO`]th.
+/// The image's size and layout, as checked before any sample is read.
+struct Image {
+    /// ImageWidth and ImageLength [samples].
+    width: u32,
+    height: u32,
+    sample: SampleType,
+    chunks: ChunkTable,
+}
+
+/// The chunks' total length against the image's size: uncompressed, at
+/// least its bytes; compressed, at least a [`MAX_COMPRESSION_RATIO`]th.
 fn check_chunk_total<R: std::io::Read + Seek>(
     dec: &mut Decoder<R>,
     file: &str,
-    chunks: &ChunkTable,
-    (w, h): (u32, u32),
-    sample: &SampleType,
+    image: &Image,
 ) -> Result<(), DemError> {
     let compression: u64 = dec
         .find_tag_unsigned(Tag::Compression)
         .map_err(tiff_err(file, "tag Compression (259)"))?
         .unwrap_or(1);
+    let (w, h, sample) = (image.width, image.height, &image.sample);
     let (fmt_name, b) = (sample.format_name, sample.bits);
     let need = w as u64 * h as u64 * sample.bytes();
-    let have: u64 = chunks.counts.iter().sum();
+    let have: u64 = image.chunks.counts.iter().sum();
     if compression != 1 && have.saturating_mul(MAX_COMPRESSION_RATIO) < need {
         // No codec the tiff crate reads packs more than ~2730:1 (LZW), so a
         // compressed image this small cannot hold the samples its header claims.
@@ -263,18 +274,18 @@ fn check_chunk_total<R: std::io::Read + Seek>(
     Ok(())
 }
 
-/// The `w` × `h` samples, one chunk at a time, into a buffer allocated after
-/// every check; voids (NaN and `nodata`) become NaN.
+/// The image's samples (row-major), one chunk at a time, into a buffer
+/// allocated after every check; voids (NaN and `nodata`) become NaN.
 fn read_samples<R: std::io::Read + Seek>(
     dec: &mut Decoder<R>,
     file: &str,
-    chunks: &ChunkTable,
-    (w, h): (usize, usize),
-    sample: &SampleType,
+    image: &Image,
     nodata: Option<f64>,
 ) -> Result<Vec<f32>, DemError> {
+    let (w, h) = (image.width as usize, image.height as usize);
+    let chunks = &image.chunks;
     let what = chunks.what;
-    let bytes_per_sample = sample.bytes();
+    let bytes_per_sample = image.sample.bytes();
     let mut values = vec![f32::NAN; w * h];
     let (cw, ch) = dec.chunk_dimensions();
     let (cw, ch) = (cw as usize, ch as usize);
