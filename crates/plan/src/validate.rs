@@ -13,8 +13,7 @@ use solar_uav_model::harvest::{
 };
 use solar_uav_model::kinematics::{propagate_rk4, State};
 use solar_uav_model::power::{motor_power_w, Airframe, NegativeThrustPolicy};
-use solar_uav_world::height_field::HeightField;
-use solar_uav_world::neighbourhood::Neighbourhood;
+use solar_uav_world::{HeightField, Neighbourhood};
 
 use crate::tour::{Sample, Segment};
 
