@@ -6,7 +6,10 @@ use solar_uav_scenario::limits::MAX_COORDINATE_M;
 use solar_uav_scenario::{Scenario, ScenarioError, Shown};
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 
-use crate::planning::Planning;
+use solar_uav_plan::planner::NeighbourhoodGoal;
+use solar_uav_world::clearance::ClearanceMap;
+
+use crate::world::ResolvedSite;
 
 /// Largest number of grid points examined per neighbourhood by
 /// [`check_goals_enterable`] (along each axis).
@@ -33,9 +36,7 @@ fn vertical_extent_m(n: &Neighbourhood, rho: f64) -> Option<(f64, f64)> {
 /// bottom) minus the highest it may reach there (the neighbourhood's top and
 /// the ceiling); the least over the points. ≤ 0 means enterable. `None` if
 /// no grid point of the footprint lies inside the terrain.
-pub fn enterable_shortfall_m(planning: &Planning, n: &Neighbourhood) -> Option<f64> {
-    let map = &planning.env.clearance;
-    let ceiling = planning.model.ceiling_m;
+pub fn enterable_shortfall_m(map: &ClearanceMap, ceiling: f64, n: &Neighbourhood) -> Option<f64> {
     let (ball_centre, ball_radius) = n.bounding_ball();
     let r = ball_radius.min(MAX_COORDINATE_M);
     let step = map
@@ -64,23 +65,31 @@ pub fn enterable_shortfall_m(planning: &Planning, n: &Neighbourhood) -> Option<f
     best
 }
 
+/// The goals of a planning problem as the enterable check needs them.
+pub struct Goals<'a> {
+    /// The planner's clearance map (for d_s + V·Δt/2).
+    pub clearance: &'a ClearanceMap,
+    /// The planner's ceiling [m].
+    pub ceiling_m: f64,
+    /// The goals in visiting order, the depot's last.
+    pub goals: &'a [NeighbourhoodGoal],
+    /// The sites in visiting order (one fewer than the goals).
+    pub ordered_sites: &'a [ResolvedSite],
+}
+
 /// Refuses a scenario with a neighbourhood (a site's or the depot's) that
 /// cannot be entered without coming closer than d_s to the terrain or
 /// passing the ceiling, before any tree is grown.
-pub fn check_goals_enterable(
-    planning: &Planning,
-    s: &Scenario,
-    file: &str,
-) -> Result<(), ScenarioError> {
+pub fn check_goals_enterable(g: &Goals, s: &Scenario, file: &str) -> Result<(), ScenarioError> {
     let d_s = s.mission.safety_distance_m;
-    let inflated = planning.env.clearance.safety_distance_m();
-    for (k, goal) in planning.goals.iter().enumerate() {
+    let inflated = g.clearance.safety_distance_m();
+    for (k, goal) in g.goals.iter().enumerate() {
         let n = &goal.0;
-        let shortfall = enterable_shortfall_m(planning, n);
+        let shortfall = enterable_shortfall_m(g.clearance, g.ceiling_m, n);
         if shortfall.is_some_and(|m| m <= 0.0) {
             continue;
         }
-        let field = match planning.ordered_sites.get(k) {
+        let field = match g.ordered_sites.get(k) {
             Some(o) => {
                 let i = s.sites.iter().position(|site| site.name == o.name);
                 format!("sites[{}] ({:?})", i.unwrap_or(k), o.name)

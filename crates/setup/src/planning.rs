@@ -20,6 +20,7 @@ use solar_uav_world::clearance::ClearanceMap;
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 use solar_uav_world::shadow::ShadowCache;
 
+use crate::enterable::{check_goals_enterable, Goals};
 use crate::world::{ResolvedSite, World};
 use solar_uav_scenario::ScenarioError;
 use solar_uav_scenario::{defaults, InitialHeading, NegativeThrust, Scenario, VisitingOrder};
@@ -363,7 +364,13 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
         initial,
         sun_direct,
     };
-    crate::enterable::check_goals_enterable(&planning, s, file)?;
+    let goals = Goals {
+        clearance: &planning.env.clearance,
+        ceiling_m: planning.model.ceiling_m,
+        goals: &planning.goals,
+        ordered_sites: &planning.ordered_sites,
+    };
+    check_goals_enterable(&goals, s, file)?;
     Ok(planning)
 }
 

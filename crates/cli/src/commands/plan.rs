@@ -17,6 +17,7 @@ use solar_uav_plan::termination::Termination;
 use solar_uav_plan::tour::Sample;
 use solar_uav_plan::validate::clearance_for_report_m;
 use solar_uav_plan::Method;
+use solar_uav_report::mission_report::TourInput;
 use solar_uav_scenario::Scenario;
 use solar_uav_setup::budget;
 use solar_uav_setup::terrain::absolutize_terrain_paths;
@@ -120,7 +121,15 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     write_ground_station_exports(&reported, &args.out)?;
     print_table3(&summary);
     if !args.no_report {
-        plan_report::write_plan_report(&args.out, &prepared, &summary, &reported)?;
+        let tours: Vec<TourInput> = reported
+            .iter()
+            .map(|r| TourInput {
+                method: r.method,
+                rows: r.rows.as_deref(),
+                verdict: r.verdict,
+            })
+            .collect();
+        plan_report::write_plan_report(&args.out, &prepared, &summary, &tours)?;
     }
     eprintln!("wrote {}", args.out.display());
     if reported.iter().any(|r| r.verdict == Some(true)) {
@@ -251,16 +260,16 @@ fn find_min_initial_energy(
 }
 
 /// One method's result as `plan` reports it.
-pub(crate) struct ReportedTour {
+struct ReportedTour {
     /// The method.
-    pub method: Method,
+    method: Method,
     /// The independent check's verdict: `Some(true)` accepted, `Some(false)`
     /// rejected (with the finding in `rejection`), `None` no tour.
-    pub verdict: Option<bool>,
+    verdict: Option<bool>,
     /// The check's finding on a rejected tour.
-    pub rejection: Option<String>,
+    rejection: Option<String>,
     /// The trajectory samples of an accepted tour.
-    pub rows: Option<Vec<(Sample, SubstepPowers)>>,
+    rows: Option<Vec<(Sample, SubstepPowers)>>,
 }
 
 /// Samples and checks every method's tour; writes `DIR/METHOD/controls.csv`

@@ -6,7 +6,6 @@ use std::time::Instant;
 use solar_uav_report::mission_report::{write_plan_report as write_report, TourInput};
 use solar_uav_setup::Prepared;
 
-use super::plan::ReportedTour;
 use crate::Failure;
 
 /// Writes the plots and `report.html` of a plan into `out`.
@@ -14,24 +13,16 @@ pub(crate) fn write_plan_report(
     out: &Path,
     prepared: &Prepared,
     summary: &serde_json::Value,
-    reported: &[ReportedTour],
+    tours: &[TourInput],
 ) -> Result<(), Failure> {
     let t0 = Instant::now();
-    let tours: Vec<TourInput> = reported
-        .iter()
-        .map(|r| TourInput {
-            method: r.method,
-            rows: r.rows.as_deref(),
-            verdict: r.verdict,
-        })
-        .collect();
     let files = write_report(
         out,
         &prepared.scenario,
         &prepared.world,
         &prepared.planning,
         summary,
-        &tours,
+        tours,
     )
     .map_err(Failure::io)?;
     eprintln!(
