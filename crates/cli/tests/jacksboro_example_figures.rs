@@ -42,7 +42,11 @@ fn readme_table(readme: &str) -> (Vec<String>, Vec<(String, Vec<String>)>) {
         .find(|l| l.starts_with("solar-uav plan "))
         .expect("a `solar-uav plan …` command line above the README's Table 3");
     let command = command.split('#').next().unwrap();
-    let args: Vec<String> = command.split_whitespace().skip(1).map(String::from).collect();
+    let args: Vec<String> = command
+        .split_whitespace()
+        .skip(1)
+        .map(String::from)
+        .collect();
     let mut rows = Vec::new();
     for l in &lines[start + 2..] {
         if !l.trim_start().starts_with('|') {
@@ -74,7 +78,10 @@ fn jacksboro_readme_quotes_what_plan_prints() {
 
     // The README's command, with its output folder moved into a scratch directory and the
     // plots skipped (neither changes Table 3).
-    let out = std::env::temp_dir().join(format!("solar-uav-jacksboro-figures-{}", std::process::id()));
+    let out = std::env::temp_dir().join(format!(
+        "solar-uav-jacksboro-figures-{}",
+        std::process::id()
+    ));
     let _ = std::fs::remove_dir_all(&out);
     match args.iter().position(|a| a == "--out") {
         Some(i) => args[i + 1] = out.display().to_string(),
@@ -108,7 +115,9 @@ fn jacksboro_readme_quotes_what_plan_prints() {
         let printed: Vec<&str> = printed_line[label.len()..].split_whitespace().collect();
         assert_eq!(printed.len(), 3, "three cells in {printed_line:?}");
         if printed != *quoted {
-            drift.push(format!("{label}: README {quoted:?}, plan prints {printed:?}"));
+            drift.push(format!(
+                "{label}: README {quoted:?}, plan prints {printed:?}"
+            ));
         }
     }
     assert!(
