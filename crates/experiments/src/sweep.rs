@@ -431,7 +431,7 @@ impl Spec for KSpec<'_> {
     fn fingerprint_text(&self) -> String {
         format!(
             "k\n{}\n{:?}\n{:?}",
-            self.scenario.to_toml_string(),
+            self.scenario.to_plain_toml_string(),
             self.grid.k_values,
             self.grid.seeds
         )
@@ -520,7 +520,7 @@ impl Spec for StartSpec<'_> {
     fn fingerprint_text(&self) -> String {
         format!(
             "start-time\n{}\n{:?}\n{:?}\n{:?}",
-            self.scenario.to_toml_string(),
+            self.scenario.to_plain_toml_string(),
             self.grid.starts_min,
             self.grid.seeds,
             self.grid.k

@@ -41,7 +41,7 @@ fn comment_for(section: &str, key: &str) -> Option<&'static str> {
         ("clouds", "beta_c_per_m") => "β_c, 1/m (as in the paper's reference [23])",
         ("mission", "safety_distance_m") => "d_s, m: least Euclidean distance to the terrain",
         ("mission", "ceiling_m") => {
-            "m above sea level: top of the flight space X (here the cloud top)"
+            "m above sea level: top of the flight space X (the paper states none; docs/MODEL.md, interpretations)"
         }
         ("mission", "initial_psi_deg") => {
             "ψ_0: \"toward-first-site\" or deg from east, counter-clockwise"
@@ -84,7 +84,7 @@ fn comment_for(section: &str, key: &str) -> Option<&'static str> {
         ("planner", "seed") => "seed of every random stream",
         ("planner", "goal_bias") => "probability of sampling inside the goal neighbourhood, [0, 1)",
         ("planner", "sample_z_min_m") => {
-            "optional, m: lowest sample altitude (default: lowest neighbourhood top or the depot)"
+            "optional, m: lowest sample altitude (default: lowest neighbourhood top or the depot; the paper samples all of X)"
         }
         ("planner", "sample_z_max_m") => {
             "optional, m: highest sample altitude (default: 500 m above the cloud top)"
@@ -107,6 +107,17 @@ fn comment_for(section: &str, key: &str) -> Option<&'static str> {
     })
 }
 
+/// Comment block printed above the first `[[terrain.synthetic.peaks]]`.
+const PEAKS_COMMENT: &str = "\
+# Gaussian peaks added to the base. Most of the built-in scenario's are towers (σ = 250 m,
+# 4000 m above the 6000 m plateau: summits near 10 km, above Everest; flanks up to 84°,
+# the largest slope h/σ·e^(-1/2) = 9.7): an engineered shadow caster, not a stand-in for
+# real mountains. Under the paper's clouds (β_c = 0.01 /m) a UAV that must harvest stays
+# within a few hundred metres below the 8000 m cloud top, and the 13:00 sun stands 79° high:
+# only terrain rising far above that band, with flanks steeper than the sun, shades it.
+# docs/MODEL.md, \"The built-in scenario\".
+";
+
 /// Adds a header and `# comment`s to the plain TOML of a scenario.
 pub(crate) fn annotate_scenario_toml(plain: &str) -> String {
     let mut out = String::from(
@@ -120,8 +131,13 @@ pub(crate) fn annotate_scenario_toml(plain: &str) -> String {
             .strip_prefix("[[")
             .and_then(|s| s.strip_suffix("]]"))
         {
+            if name == "terrain.synthetic.peaks" && section != name {
+                out.push('\n');
+                out.push_str(PEAKS_COMMENT);
+            } else {
+                out.push('\n');
+            }
             section = name.to_string();
-            out.push('\n');
             out.push_str(line);
         } else if let Some(name) = trimmed.strip_prefix('[').and_then(|s| s.strip_suffix(']')) {
             section = name.to_string();

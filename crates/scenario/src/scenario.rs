@@ -545,8 +545,14 @@ impl Scenario {
     /// The scenario as TOML, with a comment beside each field giving its
     /// symbol and unit. Parsing the result gives back an equal scenario.
     pub fn to_toml_string(&self) -> String {
-        let plain = toml::to_string(self).expect("a scenario always serialises to TOML");
-        crate::annotate::annotate_scenario_toml(&plain)
+        crate::annotate::annotate_scenario_toml(&self.to_plain_toml_string())
+    }
+
+    /// The scenario as TOML without comments: the same values as
+    /// [`Scenario::to_toml_string`], for fingerprints that must not change
+    /// when only the comments do.
+    pub fn to_plain_toml_string(&self) -> String {
+        toml::to_string(self).expect("a scenario always serialises to TOML")
     }
 
     /// The mission start as an instant with the local offset.
