@@ -475,9 +475,19 @@ impl Figure for MissionMap<'_> {
                 BLACK.filled(),
             )))
             .map_err(err)?;
-        // Colour bar.
+        self.draw_height_bar(&bar)
+    }
+}
+
+impl MissionMap<'_> {
+    /// The colour bar of the terrain heights, with the cloud top marked.
+    fn draw_height_bar<DB: DrawingBackend>(
+        &self,
+        bar: &DrawingArea<DB, Shift>,
+    ) -> Result<(), String> {
+        let d = self.0;
         let (hmin, hmax) = (d.terrain.min_height_m(), d.terrain.max_height_m());
-        let mut cb = ChartBuilder::on(&bar)
+        let mut cb = ChartBuilder::on(bar)
             .margin_top(MAP_TOP + 10)
             .margin_bottom(MAP_BOTTOM + 10)
             .margin_right(70)
@@ -1005,111 +1015,147 @@ impl Figure for Figure13<'_> {
                 |p: &StartPoint| p.completion,
             ),
         ];
+        let panel = StartTimePanels {
+            pts,
+            starts: &starts,
+            step_h,
+            t0,
+            t1,
+            shade,
+        };
         for (area, caption, ydesc, stat) in panels {
-            let (lo, hi) = spread_range(pts.iter().map(|p| (stat(p).2, stat(p).3)));
-            let lo = lo.min(0.0);
-            let mut chart = ChartBuilder::on(area)
-                .caption(caption, font(16.0))
-                .margin(10)
-                .margin_right(20)
-                .x_label_area_size(45)
-                .y_label_area_size(60)
-                .build_cartesian_2d(t0..t1, lo..hi)
-                .map_err(err)?;
-            // Starts where neither algorithm has a tour: shaded.
-            let none: Vec<u32> = starts
-                .iter()
-                .copied()
-                .filter(|m| {
-                    pts.iter()
-                        .filter(|p| p.start_min == *m)
-                        .all(|p| p.feasible == 0)
-                })
-                .collect();
-            chart
-                .draw_series(none.iter().map(|&m| {
-                    let x = f64::from(m) / 60.0;
-                    Rectangle::new(
-                        [(x - step_h / 2.0, lo), (x + step_h / 2.0, hi)],
-                        lighter(shade, 0.6).filled(),
-                    )
-                }))
-                .map_err(err)?;
-            chart
-                .configure_mesh()
-                .x_desc("start time [local]")
-                .y_desc(ydesc)
-                .x_label_formatter(&|v| clock(*v))
-                .label_style(font(13.0))
-                .axis_desc_style(font(14.0))
-                .light_line_style(GRID_LIGHT.mix(0.0))
-                .bold_line_style(GRID_BOLD)
-                .draw()
-                .map_err(err)?;
-            for (j, name) in names.iter().enumerate() {
-                let c = method_colour(*name);
-                let mine: Vec<&StartPoint> = pts.iter().filter(|p| p.method == *name).collect();
-                let dx = (j as f64 - 0.5) * 0.05;
-                // Lines broken where a start has no tour.
-                let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
-                for p in &mine {
-                    if stat(p).0.is_finite() {
-                        if let Some(r) = runs.last_mut() {
-                            r.push((h(p) + dx, stat(p).0));
-                        }
-                    } else if runs.last().is_some_and(|r| !r.is_empty()) {
-                        runs.push(Vec::new());
+            panel.draw(area, caption, ydesc, stat)?;
+        }
+        Ok(())
+    }
+}
+
+/// What both panels of Figure 13 share.
+struct StartTimePanels<'a> {
+    pts: &'a [StartPoint],
+    starts: &'a [u32],
+    step_h: f64,
+    t0: f64,
+    t1: f64,
+    shade: RGBColor,
+}
+
+impl StartTimePanels<'_> {
+    /// One panel: `stat` of every method over the start time, starts without
+    /// any tour shaded, starts without a method's tour crossed.
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        caption: &str,
+        ydesc: &str,
+        stat: fn(&StartPoint) -> (f64, f64, f64, f64),
+    ) -> Result<(), String> {
+        let StartTimePanels {
+            pts,
+            starts,
+            step_h,
+            t0,
+            t1,
+            shade,
+        } = *self;
+        let h = |p: &StartPoint| f64::from(p.start_min) / 60.0;
+        let names = START_METHODS;
+        let (lo, hi) = spread_range(pts.iter().map(|p| (stat(p).2, stat(p).3)));
+        let lo = lo.min(0.0);
+        let mut chart = ChartBuilder::on(area)
+            .caption(caption, font(16.0))
+            .margin(10)
+            .margin_right(20)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(t0..t1, lo..hi)
+            .map_err(err)?;
+        // Starts where neither algorithm has a tour: shaded.
+        let none: Vec<u32> = starts
+            .iter()
+            .copied()
+            .filter(|m| {
+                pts.iter()
+                    .filter(|p| p.start_min == *m)
+                    .all(|p| p.feasible == 0)
+            })
+            .collect();
+        chart
+            .draw_series(none.iter().map(|&m| {
+                let x = f64::from(m) / 60.0;
+                Rectangle::new(
+                    [(x - step_h / 2.0, lo), (x + step_h / 2.0, hi)],
+                    lighter(shade, 0.6).filled(),
+                )
+            }))
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("start time [local]")
+            .y_desc(ydesc)
+            .x_label_formatter(&|v| clock(*v))
+            .label_style(font(13.0))
+            .axis_desc_style(font(14.0))
+            .light_line_style(GRID_LIGHT.mix(0.0))
+            .bold_line_style(GRID_BOLD)
+            .draw()
+            .map_err(err)?;
+        for (j, name) in names.iter().enumerate() {
+            let c = method_colour(*name);
+            let mine: Vec<&StartPoint> = pts.iter().filter(|p| p.method == *name).collect();
+            let dx = (j as f64 - 0.5) * 0.05;
+            // Lines broken where a start has no tour.
+            let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+            for p in &mine {
+                if stat(p).0.is_finite() {
+                    if let Some(r) = runs.last_mut() {
+                        r.push((h(p) + dx, stat(p).0));
                     }
+                } else if runs.last().is_some_and(|r| !r.is_empty()) {
+                    runs.push(Vec::new());
                 }
-                for run in &runs {
-                    chart
-                        .draw_series(LineSeries::new(run.clone(), c.stroke_width(2)))
-                        .map_err(err)?;
-                    chart
-                        .draw_series(run.iter().map(|&(x, y)| Circle::new((x, y), 4, c.filled())))
-                        .map_err(err)?;
-                }
+            }
+            for run in &runs {
                 chart
-                    .draw_series(
-                        mine.iter()
-                            .filter(|p| stat(p).2.is_finite() && stat(p).3 > stat(p).2)
-                            .map(|p| {
-                                let s = stat(p);
-                                ErrorBar::new_vertical(
-                                    h(p) + dx,
-                                    s.2,
-                                    s.0,
-                                    s.3,
-                                    c.stroke_width(1),
-                                    6,
-                                )
-                            }),
-                    )
+                    .draw_series(LineSeries::new(run.clone(), c.stroke_width(2)))
                     .map_err(err)?;
-                // Algorithm 3 has a tour exactly when Algorithm 2 has (it shortens Algorithm 2's
-                // or keeps it): one label per start, by Algorithm 3's points.
-                if caption.starts_with("(a)") && *name == Method::Shortened {
-                    for p in &mine {
-                        if p.feasible > 0 && p.feasible < p.cases && stat(p).0.is_finite() {
-                            chart
-                                .draw_series(std::iter::once(Text::new(
-                                    format!("{}/{}", p.feasible, p.cases),
-                                    (h(p) + dx + 0.1, stat(p).0 + 0.02 * (hi - lo)),
-                                    font(12.0).color(&RGBColor(90, 90, 90)),
-                                )))
-                                .map_err(err)?;
-                        }
-                    }
-                }
-                let ymark = lo + (0.04 + j as f64 * 0.05) * (hi - lo);
                 chart
-                    .draw_series(
-                        mine.iter()
-                            .filter(|p| p.feasible == 0)
-                            .map(|p| Cross::new((h(p), ymark), 5, c.stroke_width(2))),
-                    )
+                    .draw_series(run.iter().map(|&(x, y)| Circle::new((x, y), 4, c.filled())))
                     .map_err(err)?;
             }
+            chart
+                .draw_series(
+                    mine.iter()
+                        .filter(|p| stat(p).2.is_finite() && stat(p).3 > stat(p).2)
+                        .map(|p| {
+                            let s = stat(p);
+                            ErrorBar::new_vertical(h(p) + dx, s.2, s.0, s.3, c.stroke_width(1), 6)
+                        }),
+                )
+                .map_err(err)?;
+            // Algorithm 3 has a tour exactly when Algorithm 2 has (it shortens Algorithm 2's
+            // or keeps it): one label per start, by Algorithm 3's points.
+            if caption.starts_with("(a)") && *name == Method::Shortened {
+                for p in &mine {
+                    if p.feasible > 0 && p.feasible < p.cases && stat(p).0.is_finite() {
+                        chart
+                            .draw_series(std::iter::once(Text::new(
+                                format!("{}/{}", p.feasible, p.cases),
+                                (h(p) + dx + 0.1, stat(p).0 + 0.02 * (hi - lo)),
+                                font(12.0).color(&RGBColor(90, 90, 90)),
+                            )))
+                            .map_err(err)?;
+                    }
+                }
+            }
+            let ymark = lo + (0.04 + j as f64 * 0.05) * (hi - lo);
+            chart
+                .draw_series(
+                    mine.iter()
+                        .filter(|p| p.feasible == 0)
+                        .map(|p| Cross::new((h(p), ymark), 5, c.stroke_width(2))),
+                )
+                .map_err(err)?;
         }
         Ok(())
     }

@@ -237,7 +237,7 @@ fn check_terrain(t: &Terrain, v: &Checker) -> Result<(), ScenarioError> {
     let file = v.file;
     match t.source {
         TerrainSource::Synthetic => {
-            check_dem_terrain(file, &t)?;
+            check_dem_terrain(file, t)?;
             let s = t.synthetic.as_ref().ok_or_else(|| {
                 ScenarioError::value(
                     file,
@@ -295,7 +295,7 @@ fn check_terrain(t: &Terrain, v: &Checker) -> Result<(), ScenarioError> {
             }
         }
         TerrainSource::EsriAscii | TerrainSource::Geotiff | TerrainSource::SrtmHgt => {
-            check_dem_terrain(file, &t)?;
+            check_dem_terrain(file, t)?;
         }
     }
     Ok(())

@@ -195,10 +195,46 @@ pub fn initial_psi_rad(s: &Scenario, first_site: &[f64; 3]) -> f64 {
 pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, ScenarioError> {
     let start = s.start_time()?.fixed_offset();
     let horizon_s = s.planner.horizon_h * 3600.0;
-    let sun = SunTrack::compute(
+    let sun = sun_track(s, &start, horizon_s, file)?;
+    let order = visiting_order(s, world);
+    let ordered_sites: Vec<ResolvedSite> = order.iter().map(|&i| world.sites[i].clone()).collect();
+    let (goals, goal_names) = goals_in_order(s, &ordered_sites);
+    let model = flight_model(s, &sun);
+    let env = planning_world(s, world, &sun, horizon_s, file)?;
+    let settings = tree_settings(s, sample_box(s, world, &ordered_sites), horizon_s);
+    let initial = initial_edge_start(s, &ordered_sites[0].position_m);
+    let planning = Planning {
+        start,
+        ordered_sites,
+        goals,
+        goal_names,
+        model,
+        env,
+        settings,
+        initial,
+        sun_direct: sun_by_spa(s, start),
+    };
+    let goals = Goals {
+        clearance: &planning.env.clearance,
+        ceiling_m: planning.model.ceiling_m,
+        goals: &planning.goals,
+        ordered_sites: &planning.ordered_sites,
+    };
+    check_goals_enterable(&goals, s, file)?;
+    Ok(planning)
+}
+
+/// The sun table from the start to the horizon plus an hour.
+fn sun_track(
+    s: &Scenario,
+    start: &DateTime<FixedOffset>,
+    horizon_s: f64,
+    file: &str,
+) -> Result<SunTrack, ScenarioError> {
+    SunTrack::compute(
         s.place.latitude_deg,
         s.place.longitude_deg,
-        &start,
+        start,
         horizon_s + 3600.0,
         SUN_TABLE_STEP_S,
     )
@@ -209,9 +245,15 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
             format!("({}, {})", s.place.latitude_deg, s.place.longitude_deg),
             e,
         )
-    })?;
-    let order = visiting_order(s, world);
-    let ordered_sites: Vec<ResolvedSite> = order.iter().map(|&i| world.sites[i].clone()).collect();
+    })
+}
+
+/// The goals: the sites' neighbourhoods in visiting order, then the depot's
+/// (of the same shape), each within the flight space; and their names.
+fn goals_in_order(
+    s: &Scenario,
+    ordered_sites: &[ResolvedSite],
+) -> (Vec<NeighbourhoodGoal>, Vec<String>) {
     let d = s.mission.depot;
     let depot_goal = Neighbourhood {
         site_m: [d.x_m, d.y_m, d.z_m],
@@ -227,8 +269,15 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
     )));
     let mut goal_names: Vec<String> = ordered_sites.iter().map(|r| r.name.clone()).collect();
     goal_names.push("the depot".to_string());
+    (goals, goal_names)
+}
+
+/// The planner's dynamics: the airframe, power and sun of the scenario, the
+/// paper's control set, and the ceiling lowered by what the altitude can
+/// overshoot between two sub-step boundaries.
+fn flight_model(s: &Scenario, sun: &SunTrack) -> FlightModel {
     let air = airframe(s);
-    let model = FlightModel {
+    FlightModel {
         airframe: air,
         negative_thrust: negative_thrust(s),
         static_power_w: s.aircraft.static_power_w,
@@ -253,14 +302,24 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
         ceiling_m: s.mission.ceiling_m
             - 0.5 * air.speed_m_s * SUBSTEP_S * s.aircraft.theta_max_deg.to_radians().sin(),
         mu_max_rad_s: mu_max_rad_s(s),
-    };
+    }
+}
+
+/// The planner's world: the inflated clearance map and the shadow cache.
+fn planning_world(
+    s: &Scenario,
+    world: &World,
+    sun: &SunTrack,
+    horizon_s: f64,
+    file: &str,
+) -> Result<PlanningWorld, ScenarioError> {
     // Clearance proven along arcs: the map is built for d_s plus half a sub-step's travel,
     // plus the independent check's search error (`brute_force_overestimate_m`: its nearest-
     // surface search may overstate a distance by that much, so it asks for d_s plus it). Without
     // the second term a tour grazing the map's bound on steep terrain (slope 6: 9.2 m > 7.5 m)
     // is proven safe by the planner and then rejected by the check.
     let inflated = s.mission.safety_distance_m
-        + 0.5 * air.speed_m_s * SUBSTEP_S
+        + 0.5 * s.aircraft.speed_m_s * SUBSTEP_S
         + solar_uav_plan::validate::brute_force_overestimate_m(&world.terrain);
     let clearance = ClearanceMap::build_with_subdivision(
         &world.terrain,
@@ -283,12 +342,18 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
         horizon_s + 3600.0,
     )
     .map_err(|e| ScenarioError::value(file, "planner.horizon_h", s.planner.horizon_h, e))?;
-    let env = PlanningWorld { clearance, shadow };
+    Ok(PlanningWorld { clearance, shadow })
+}
+
+/// The box the trees sample from: the terrain's extent, and in altitude the
+/// scenario's band or by default from the lowest neighbourhood top (or the
+/// depot) up to 500 m above the cloud top (or above the highest neighbourhood
+/// top without clouds). Samples lower than every neighbourhood's top only drag
+/// branches into the cloud; the goal bias still draws samples inside the
+/// neighbourhoods, down to the sites.
+fn sample_box(s: &Scenario, world: &World, ordered_sites: &[ResolvedSite]) -> SampleBox {
+    let d = s.mission.depot;
     let (x0, x1, y0, y1) = world.terrain.extent_m();
-    // Default sample band: from the lowest neighbourhood top (or the depot) up to 500 m above
-    // the cloud top (or above the highest neighbourhood top without clouds). Samples lower
-    // than every neighbourhood's top only drag branches into the cloud; the goal bias still
-    // draws samples inside the neighbourhoods, down to the sites.
     let tops: Vec<f64> = ordered_sites
         .iter()
         .map(|r| neighbourhood_top_m(&r.neighbourhood))
@@ -304,15 +369,19 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
     } else {
         highest_top + 500.0
     });
-    let sample_box = SampleBox {
+    SampleBox {
         x_min_m: x0,
         x_max_m: x1,
         y_min_m: y0,
         y_max_m: y1,
         z_min_m: s.planner.sample_z_min_m.unwrap_or(z_lo),
         z_max_m: s.planner.sample_z_max_m.unwrap_or(z_hi),
-    };
-    let settings = TreeSettings {
+    }
+}
+
+/// The trees' tunables: the scenario's and the fixed ones of [`defaults`].
+fn tree_settings(s: &Scenario, sample_box: SampleBox, horizon_s: f64) -> TreeSettings {
+    TreeSettings {
         delta_s: s.planner.delta_s,
         k: s.planner.k,
         seed: s.planner.seed,
@@ -332,46 +401,39 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
         min_improvement_wh: defaults::MIN_IMPROVEMENT_WH,
         shorten_position_tolerance_m: defaults::SHORTEN_POSITION_TOLERANCE_M,
         shorten_heading_tolerance_rad: defaults::SHORTEN_HEADING_TOLERANCE_DEG.to_radians(),
-    };
-    let psi0 = initial_psi_rad(s, &ordered_sites[0].position_m);
-    let initial = EdgeStart {
+    }
+}
+
+/// The initial state: at the depot, heading ψ₀, pitch θ₀, energy E₀, time 0.
+fn initial_edge_start(s: &Scenario, first_site: &[f64; 3]) -> EdgeStart {
+    let d = s.mission.depot;
+    EdgeStart {
         state: State {
             x_m: d.x_m,
             y_m: d.y_m,
             z_m: d.z_m,
             theta_rad: s.mission.initial_theta_deg.to_radians(),
-            psi_rad: psi0,
+            psi_rad: initial_psi_rad(s, first_site),
         },
         energy_wh: s.energy.e0_wh,
         t_s: 0.0,
-    };
+    }
+}
+
+/// The sun for the validator: NREL SPA at every call, (azimuth, elevation) [rad]
+/// at `t` [s after `start`].
+fn sun_by_spa(
+    s: &Scenario,
+    start: DateTime<FixedOffset>,
+) -> Arc<dyn Fn(f64) -> (f64, f64) + Send + Sync> {
     let (lat, lon) = (s.place.latitude_deg, s.place.longitude_deg);
-    let sun_direct: Arc<dyn Fn(f64) -> (f64, f64) + Send + Sync> = Arc::new(move |t: f64| {
+    Arc::new(move |t: f64| {
         let when = start + chrono::Duration::microseconds((t * 1e6).round() as i64);
         match solar_uav_model::sun::sun_position(lat, lon, 0.0, &when) {
             Ok(p) => (p.azimuth_deg.to_radians(), p.elevation_deg.to_radians()),
             Err(_) => (0.0, -1.0),
         }
-    });
-    let planning = Planning {
-        start,
-        ordered_sites,
-        goals,
-        goal_names,
-        model,
-        env,
-        settings,
-        initial,
-        sun_direct,
-    };
-    let goals = Goals {
-        clearance: &planning.env.clearance,
-        ceiling_m: planning.model.ceiling_m,
-        goals: &planning.goals,
-        ordered_sites: &planning.ordered_sites,
-    };
-    check_goals_enterable(&goals, s, file)?;
-    Ok(planning)
+    })
 }
 
 impl Planning {

@@ -237,8 +237,65 @@ pub fn merge_shards(inputs: &[PathBuf], out_dir: &Path) -> Result<Merged, Experi
         .collect::<Result<Vec<_>, _>>()?;
     let first = &files[0];
     let (grid, count) = (&first.meta.grid, first.meta.shard.count());
-    let mut by_index: BTreeMap<usize, &ShardFile> = BTreeMap::new();
+    let by_index = one_campaign(&files)?;
+    let cases = first.meta.cases;
+    no_missing_shard(first, &by_index)?;
+    // Every case of the campaign, each from its one shard, in the unsharded order.
+    let per_case = grid.rows_per_case();
+    let mut by_case: Vec<Option<&[String]>> = vec![None; cases];
     for f in &files {
+        for (j, case) in f.meta.shard.cases(cases).into_iter().enumerate() {
+            by_case[case] = Some(&f.rows[j * per_case..(j + 1) * per_case]);
+        }
+    }
+    let mut rows = Vec::with_capacity(cases * per_case);
+    for (case, r) in by_case.iter().enumerate() {
+        let r = r.ok_or_else(|| {
+            fail(format!(
+                "case {} is in no shard file given",
+                grid.case_name(case)
+            ))
+        })?;
+        rows.extend(r.iter().cloned());
+    }
+    std::fs::create_dir_all(out_dir)
+        .map_err(|e| fail(format!("{}: cannot create folder: {e}", out_dir.display())))?;
+    let stem = grid.stem();
+    let csv = out_dir.join(format!("{stem}.csv"));
+    let summary_path = out_dir.join(format!("{stem}_summary.csv"));
+    let written = vec![csv.clone(), summary_path.clone()];
+    let figure = match grid {
+        ShardGrid::K(g) => {
+            write_csv(&csv, K_HEADER, &rows)?;
+            let summary = k_summary(&parse_k_rows(&rows), g);
+            write_csv(&summary_path, K_SUMMARY_HEADER, &summary.rows)?;
+            SweepFigure::K(summary.points)
+        }
+        ShardGrid::Start(g) => {
+            write_csv(&csv, START_HEADER, &rows)?;
+            let summary = start_summary(&parse_start_rows(&rows), g);
+            write_csv(&summary_path, START_SUMMARY_HEADER, &summary.rows)?;
+            SweepFigure::StartTime(summary.points)
+        }
+    };
+    Ok(Merged {
+        stem,
+        shards: files.len(),
+        count,
+        cases,
+        files: written,
+        figure,
+    })
+}
+
+/// The shards of `files` (at least one) indexed by their I, refused unless
+/// they are of one sweep and one campaign (fingerprint, grid and N) and each
+/// shard comes once.
+fn one_campaign(files: &[ShardFile]) -> Result<BTreeMap<usize, &ShardFile>, ExperimentError> {
+    let first = &files[0];
+    let (grid, count) = (&first.meta.grid, first.meta.shard.count());
+    let mut by_index: BTreeMap<usize, &ShardFile> = BTreeMap::new();
+    for f in files {
         let (shown, first_shown) = (f.path.display(), first.path.display());
         if f.meta.grid.stem() != grid.stem() {
             return Err(fail(format!(
@@ -272,6 +329,16 @@ pub fn merge_shards(inputs: &[PathBuf], out_dir: &Path) -> Result<Merged, Experi
             )));
         }
     }
+    Ok(by_index)
+}
+
+/// Refuses a campaign with a shard missing, naming the shards and some of
+/// their cases, and what to run.
+fn no_missing_shard(
+    first: &ShardFile,
+    by_index: &BTreeMap<usize, &ShardFile>,
+) -> Result<(), ExperimentError> {
+    let (grid, count) = (&first.meta.grid, first.meta.shard.count());
     let cases = first.meta.cases;
     let missing: Vec<Shard> = (1..=count)
         .filter(|i| !by_index.contains_key(i))
@@ -310,53 +377,7 @@ pub fn merge_shards(inputs: &[PathBuf], out_dir: &Path) -> Result<Merged, Experi
                 .join(", ")
         )));
     }
-    // Every case of the campaign, each from its one shard, in the unsharded order.
-    let per_case = grid.rows_per_case();
-    let mut by_case: Vec<Option<&[String]>> = vec![None; cases];
-    for f in &files {
-        for (j, case) in f.meta.shard.cases(cases).into_iter().enumerate() {
-            by_case[case] = Some(&f.rows[j * per_case..(j + 1) * per_case]);
-        }
-    }
-    let mut rows = Vec::with_capacity(cases * per_case);
-    for (case, r) in by_case.iter().enumerate() {
-        let r = r.ok_or_else(|| {
-            fail(format!(
-                "case {} is in no shard file given",
-                grid.case_name(case)
-            ))
-        })?;
-        rows.extend(r.iter().cloned());
-    }
-    std::fs::create_dir_all(out_dir)
-        .map_err(|e| fail(format!("{}: cannot create folder: {e}", out_dir.display())))?;
-    let stem = grid.stem();
-    let csv = out_dir.join(format!("{stem}.csv"));
-    let summary_path = out_dir.join(format!("{stem}_summary.csv"));
-    let written = vec![csv.clone(), summary_path.clone()];
-    let figure;
-    match grid {
-        ShardGrid::K(g) => {
-            write_csv(&csv, K_HEADER, &rows)?;
-            let summary = k_summary(&parse_k_rows(&rows), g);
-            write_csv(&summary_path, K_SUMMARY_HEADER, &summary.rows)?;
-            figure = SweepFigure::K(summary.points);
-        }
-        ShardGrid::Start(g) => {
-            write_csv(&csv, START_HEADER, &rows)?;
-            let summary = start_summary(&parse_start_rows(&rows), g);
-            write_csv(&summary_path, START_SUMMARY_HEADER, &summary.rows)?;
-            figure = SweepFigure::StartTime(summary.points);
-        }
-    }
-    Ok(Merged {
-        stem,
-        shards: files.len(),
-        count,
-        cases,
-        files: written,
-        figure,
-    })
+    Ok(())
 }
 
 #[cfg(test)]
