@@ -10,6 +10,27 @@
 //!   world, goals in visiting order, tunables, initial state) and the
 //!   independent validator's setup;
 //! * [`enterable`]: every neighbourhood can be entered at all.
+//!
+//! [`Prepared`] holds the three together (the scenario with its positions
+//! resolved, its world, its planning problem), as every step after setup
+//! needs them; [`Prepared::sample_and_check`] is the one place a tour is
+//! sampled and checked by the independent validator.
+//!
+//! ```
+//! use solar_uav_plan::planner::Outcome;
+//! use solar_uav_plan::termination::Termination;
+//! use solar_uav_setup::Prepared;
+//!
+//! // A small scenario: its world, its planning problem, Algorithms 1–3, the check.
+//! let mut scenario = solar_uav_testkit::fixtures::small_plateau();
+//! scenario.planner.k = 300;
+//! let prepared = Prepared::new(scenario, "small.toml").unwrap();
+//! let runs = prepared.planning.problem().run_all_until(&Termination::never());
+//! let Outcome::Feasible(tour) = &runs.shortened.outcome else {
+//!     panic!("the small scenario has a tour at K = 300")
+//! };
+//! assert!(prepared.sample_and_check(&tour.segments).is_valid());
+//! ```
 
 pub mod budget;
 pub mod enterable;

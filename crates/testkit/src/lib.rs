@@ -2,6 +2,14 @@
 //! Test and fuzz support for solar-uav (not published): small scenarios
 //! that plan in seconds ([`fixtures`]) and the entry points of the fuzz
 //! targets, also run as regression tests ([`robustness`]).
+//!
+//! ```
+//! use solar_uav_testkit::fixtures::small_plateau;
+//!
+//! let s = small_plateau();
+//! s.validate("<test>").unwrap();
+//! assert_eq!(s.sites.len(), 2);
+//! ```
 
 pub mod fixtures;
 pub mod robustness;
