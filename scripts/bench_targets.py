@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Measures the targets of issue 6 that are whole runs rather than hot paths
+"""Measures the performance targets that are whole runs rather than hot paths
 (criterion has those: `cargo bench -p solar-uav-setup --bench hot_paths`),
 and prints a Markdown table with each target marked met or not met.
 

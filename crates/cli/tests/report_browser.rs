@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// Flags of every Chromium run: the four, a software WebGL that
+/// Flags of every Chromium run: headless without sandbox, GPU or first-run
+/// network chores (as this machine needs), a software WebGL that
 /// newer Chromium versions no longer fall back to by themselves, a fixed
 /// device scale (screenshot pixels = CSS pixels), and no first-run chores.
 const CHROMIUM_FLAGS: [&str; 8] = [

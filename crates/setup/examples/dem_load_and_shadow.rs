@@ -1,4 +1,4 @@
-//! Issue 6's DEM target, first half: load a scenario's terrain and build
+//! The DEM target's first half (`scripts/bench_targets.py`): load a scenario's terrain and build
 //! the shadow structures for the first HOURS of its mission (one
 //! lowest-lit-altitude map per 3-minute slice, on this one thread), printing
 //! the time of each phase as one line of `key=value` pairs for

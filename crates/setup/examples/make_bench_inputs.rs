@@ -1,4 +1,4 @@
-//! Writes the inputs of the issue-6 performance targets that are larger than
+//! Writes the inputs of the performance targets that are larger than
 //! the built-in scenario (`scripts/bench_targets.py` runs them):
 //!
 //! * `thirty_sites.toml`: a synthetic range over 100 km × 100 km (100 m

@@ -197,7 +197,7 @@ pub fn grid_size_before_loading(
                 cell_size_m: header.cell_size_m,
             }))
         }
-        // Readers added later (GeoTIFF, SRTM: issue 5) are checked once loaded.
+        // GeoTIFF and SRTM grids are sized once loaded (`check_loaded`).
         _ => Ok(None),
     }
 }

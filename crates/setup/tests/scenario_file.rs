@@ -1,5 +1,5 @@
 //! The scenario file: round trip of the built-in scenario, and a clear one-line
-//! error for every kind of malformed file the foundation issue names.
+//! error for every kind of malformed file: syntax, types, unknown fields, values out of range.
 
 use solar_uav_scenario::Scenario;
 use solar_uav_setup::world::build_world;
