@@ -16,7 +16,7 @@
 //! assert_eq!(parse_hhmm("13:30").map(hhmm), Some("13:30".to_string()));
 //! ```
 
-pub mod error;
+mod error;
 pub mod sweep;
 
 pub use error::ExperimentError;

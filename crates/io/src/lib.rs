@@ -9,8 +9,8 @@
 //!   within stated size limits;
 //! * [`export`]: a tour for a ground station (QGroundControl `.plan`, `QGC
 //!   WPL 110`, KML, GeoJSON);
-//! * [`atomic`]: every file written to a temporary name and renamed, so that
-//!   nothing is ever half-written ([`WriteError`] names the path).
+//! * [`write_atomically`]: every file written to a temporary name and
+//!   renamed, so that nothing is ever half-written ([`WriteError`] names the path).
 //!
 //! ```
 //! use solar_uav_io::outputs::{read_controls_csv, write_controls_csv};
@@ -27,7 +27,7 @@
 //! assert_eq!(read_controls_csv(&text, "controls.csv").unwrap(), tour);
 //! ```
 
-pub mod atomic;
+mod atomic;
 pub mod export;
 pub mod outputs;
 pub mod summary_reader;

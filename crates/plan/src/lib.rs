@@ -29,7 +29,7 @@
 
 pub mod flight;
 pub mod grid_index;
-pub mod method;
+mod method;
 pub mod order;
 pub mod planner;
 pub mod shorten;

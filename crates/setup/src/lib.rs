@@ -9,7 +9,8 @@
 //! * [`planning`]: the [`Planning`] problem (flight model, the planner's
 //!   world, goals in visiting order, tunables, initial state) and the
 //!   independent validator's setup;
-//! * [`enterable`]: every neighbourhood can be entered at all.
+//! * every neighbourhood can be entered at all ([`check_goals_enterable`],
+//!   part of [`prepare`]).
 //!
 //! [`Prepared`] holds the three together (the scenario with its positions
 //! resolved, its world, its planning problem), as every step after setup
@@ -33,11 +34,12 @@
 //! ```
 
 pub mod budget;
-pub mod enterable;
+mod enterable;
 pub mod planning;
 pub mod positions;
 pub mod terrain;
 pub mod world;
 
+pub use enterable::{check_goals_enterable, enterable_shortfall_m, Goals};
 pub use planning::{prepare, CheckedTour, Planning, Prepared};
 pub use world::World;
