@@ -224,9 +224,7 @@ pub fn algorithm_json(run: &AlgorithmRun, lower_bound_h: f64, validated: Option<
             run,
             lower_bound_h,
             validated,
-            Value::Null,
-            Value::Null,
-            Value::Null,
+            [Value::Null, Value::Null, Value::Null],
         ),
         Outcome::Feasible(t) => {
             let tot = t.totals();
@@ -254,21 +252,22 @@ pub fn algorithm_json(run: &AlgorithmRun, lower_bound_h: f64, validated: Option<
             run,
             lower_bound_h,
             validated,
-            json!(failed_leg),
-            finite_or_null(*best_energy_wh),
-            finite_or_null(*closest_approach_m),
+            [
+                json!(failed_leg),
+                finite_or_null(*best_energy_wh),
+                finite_or_null(*closest_approach_m),
+            ],
         ),
     }
 }
 
-/// The entry of an algorithm without a reported tour: every metric null.
+/// The entry of an algorithm without a reported tour: every metric null;
+/// `[failed_leg, best_energy_wh, closest_approach_m]` say how far the planner got.
 fn no_tour_json(
     run: &AlgorithmRun,
     lower_bound_h: f64,
     validated: Option<bool>,
-    failed_leg: Value,
-    best_energy_wh: Value,
-    closest_approach_m: Value,
+    [failed_leg, best_energy_wh, closest_approach_m]: [Value; 3],
 ) -> Value {
     json!({
         "feasible": false,

@@ -14,8 +14,7 @@ fn main() {
     let summary: serde_json::Value = serde_json::from_str(&text).expect("JSON");
     let scenario: Scenario =
         serde_json::from_value(summary["scenario"].clone()).expect("a scenario");
-    let world = solar_uav_setup::world::build_world(&scenario, "summary.json").expect("world");
-    let planning = solar_uav_setup::prepare(&scenario, &world, "summary.json").expect("planning");
+    let prepared = solar_uav_setup::Prepared::new(scenario, "summary.json").expect("planning");
     let mut rows = Vec::new();
     for method in Method::ALL {
         let path = dir.join(method.name()).join("trajectory.csv");
@@ -42,8 +41,7 @@ fn main() {
         })
         .collect();
     let t0 = std::time::Instant::now();
-    let files =
-        write_plan_report(&dir, &scenario, &world, &planning, &summary, &tours).expect("report");
+    let files = write_plan_report(&dir, &prepared, &summary, &tours).expect("report");
     eprintln!(
         "{} files in {:.2} s",
         files.len(),

@@ -7,8 +7,7 @@ use std::path::{Path, PathBuf};
 use solar_uav_plan::flight::SubstepPowers;
 use solar_uav_plan::tour::Sample;
 use solar_uav_plan::Method;
-use solar_uav_scenario::Scenario;
-use solar_uav_setup::{Planning, World};
+use solar_uav_setup::{Prepared, World};
 
 use crate::error::ReportError;
 use crate::html::{report_html, ReportPage, TourVerdict};
@@ -66,12 +65,15 @@ pub fn trace_of(
 /// Writes the plots and `report.html` of a plan into `out_dir`; returns the files written.
 pub fn write_plan_report(
     out_dir: &Path,
-    scenario: &Scenario,
-    world: &World,
-    planning: &Planning,
+    prepared: &Prepared,
     summary: &serde_json::Value,
     tours: &[TourInput],
 ) -> Result<Vec<PathBuf>, ReportError> {
+    let Prepared {
+        scenario,
+        world,
+        planning,
+    } = prepared;
     let traces: Vec<Trace> = tours
         .iter()
         .filter_map(|t| {

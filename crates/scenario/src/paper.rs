@@ -107,38 +107,38 @@ fn paper_range() -> SyntheticTerrain {
         seed: 2021,
         peaks,
         ridges: vec![
-            ridge(
-                WEST_RIDGE_X_M,
-                2_000.0,
-                WEST_RIDGE_X_M,
-                12_800.0,
-                RIDGE_HEIGHT_M,
-                400.0,
-            ),
-            ridge(
-                WEST_RIDGE_X_M,
-                17_200.0,
-                WEST_RIDGE_X_M,
-                28_000.0,
-                RIDGE_HEIGHT_M,
-                400.0,
-            ),
-            ridge(
-                EAST_RIDGE_X_M,
-                2_000.0,
-                EAST_RIDGE_X_M,
-                12_800.0,
-                RIDGE_HEIGHT_M - 100.0,
-                400.0,
-            ),
-            ridge(
-                EAST_RIDGE_X_M,
-                17_200.0,
-                EAST_RIDGE_X_M,
-                28_000.0,
-                RIDGE_HEIGHT_M - 100.0,
-                400.0,
-            ),
+            Ridge {
+                x0_m: WEST_RIDGE_X_M,
+                y0_m: 2_000.0,
+                x1_m: WEST_RIDGE_X_M,
+                y1_m: 12_800.0,
+                height_m: RIDGE_HEIGHT_M,
+                half_width_m: 400.0,
+            },
+            Ridge {
+                x0_m: WEST_RIDGE_X_M,
+                y0_m: 17_200.0,
+                x1_m: WEST_RIDGE_X_M,
+                y1_m: 28_000.0,
+                height_m: RIDGE_HEIGHT_M,
+                half_width_m: 400.0,
+            },
+            Ridge {
+                x0_m: EAST_RIDGE_X_M,
+                y0_m: 2_000.0,
+                x1_m: EAST_RIDGE_X_M,
+                y1_m: 12_800.0,
+                height_m: RIDGE_HEIGHT_M - 100.0,
+                half_width_m: 400.0,
+            },
+            Ridge {
+                x0_m: EAST_RIDGE_X_M,
+                y0_m: 17_200.0,
+                x1_m: EAST_RIDGE_X_M,
+                y1_m: 28_000.0,
+                height_m: RIDGE_HEIGHT_M - 100.0,
+                half_width_m: 400.0,
+            },
         ],
     }
 }
@@ -233,16 +233,5 @@ fn peak(x_m: f64, y_m: f64, height_m: f64, radius_m: f64) -> Peak {
         y_m,
         height_m,
         radius_m,
-    }
-}
-
-fn ridge(x0_m: f64, y0_m: f64, x1_m: f64, y1_m: f64, height_m: f64, half_width_m: f64) -> Ridge {
-    Ridge {
-        x0_m,
-        y0_m,
-        x1_m,
-        y1_m,
-        height_m,
-        half_width_m,
     }
 }

@@ -8,16 +8,17 @@ use solar_uav_scenario::{Altitude, GeoPosition, Scenario, ScenarioError};
 use solar_uav_world::geodesy::LocalFrame;
 use solar_uav_world::height_field::HeightField;
 
+/// The local `(x, y)` [m] of the geographic position `g` of `field`, which
+/// must agree with the `given` `x_m`, `y_m` where they are finite.
 fn resolve_xy(
     frame: &LocalFrame,
     file: &str,
     field: &str,
     g: &GeoPosition,
-    x: &mut f64,
-    y: &mut f64,
-) -> Result<(), ScenarioError> {
+    given: (f64, f64),
+) -> Result<(f64, f64), ScenarioError> {
     let (px, py) = frame.to_local_xy(g.lat_deg, g.lon_deg);
-    for (name, given, value) in [("x_m", *x, px), ("y_m", *y, py)] {
+    for (name, given, value) in [("x_m", given.0, px), ("y_m", given.1, py)] {
         if given.is_finite() && (given - value).abs() > GEO_AGREEMENT_TOLERANCE_M {
             return Err(ScenarioError::value(
                 file,
@@ -30,9 +31,7 @@ fn resolve_xy(
             ));
         }
     }
-    *x = px;
-    *y = py;
-    Ok(())
+    Ok((px, py))
 }
 
 fn ground_at(
@@ -85,7 +84,7 @@ pub fn resolve_positions(
     let frame = s.local_frame(file)?;
     let d = &mut s.mission.depot;
     if let Some(g) = d.geo {
-        resolve_xy(&frame, file, "mission.depot", &g, &mut d.x_m, &mut d.y_m)?;
+        (d.x_m, d.y_m) = resolve_xy(&frame, file, "mission.depot", &g, (d.x_m, d.y_m))?;
         match g.altitude {
             Some(Altitude::AglM(h)) => {
                 let ground = ground_at(terrain, file, "mission.depot", d.x_m, d.y_m)?;
@@ -111,7 +110,7 @@ pub fn resolve_positions(
     for (i, site) in s.sites.iter_mut().enumerate() {
         let Some(g) = site.geo else { continue };
         let field = format!("sites[{i}]");
-        resolve_xy(&frame, file, &field, &g, &mut site.x_m, &mut site.y_m)?;
+        (site.x_m, site.y_m) = resolve_xy(&frame, file, &field, &g, (site.x_m, site.y_m))?;
         match g.altitude {
             Some(Altitude::AglM(h)) => {
                 let ground = ground_at(terrain, file, &field, site.x_m, site.y_m)?;

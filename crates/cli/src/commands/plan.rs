@@ -110,14 +110,11 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
         );
     }
     let reported = write_tours(&prepared, &runs, &args.out, &file)?;
-    let summary = write_summary(
-        &prepared,
-        &runs,
-        &reported,
-        min_energy_json,
-        &args,
-        limit_reached,
-    )?;
+    let extras = SummaryExtras {
+        min_initial_energy: min_energy_json,
+        time_limit: args.time_limit.map(|seconds| (seconds, limit_reached)),
+    };
+    let summary = write_summary(&prepared, &runs, &reported, extras, &args.out)?;
     write_ground_station_exports(&reported, &args.out)?;
     print_table3(&summary);
     if !args.no_report {
@@ -338,6 +335,14 @@ fn write_tours(
     Ok(reported)
 }
 
+/// What summary.json says beyond the scenario and the methods.
+struct SummaryExtras {
+    /// `--min-initial-energy`'s result.
+    min_initial_energy: Option<serde_json::Value>,
+    /// `--time-limit` [s] and whether it was reached.
+    time_limit: Option<(f64, bool)>,
+}
+
 /// Writes `DIR/summary.json`: the scenario as planned, each method's figures
 /// (a rejected tour with the check's finding instead), and the
 /// `--min-initial-energy` and `--time-limit` results.
@@ -345,22 +350,21 @@ fn write_summary(
     prepared: &Prepared,
     runs: &MethodRuns,
     reported: &[ReportedTour],
-    min_energy_json: Option<serde_json::Value>,
-    args: &PlanArgs,
-    limit_reached: bool,
+    extras: SummaryExtras,
+    out: &Path,
 ) -> Result<serde_json::Value, Failure> {
     let runs_named: Vec<_> = reported
         .iter()
         .map(|r| (r.method, runs.get(r.method), r.verdict))
         .collect();
     let mut summary = summary_json(&prepared.scenario, &prepared.planning, &runs_named);
-    if let Some(m) = min_energy_json {
+    if let Some(m) = extras.min_initial_energy {
         summary["min_initial_energy"] = m;
     }
-    if let Some(t) = args.time_limit {
+    if let Some((seconds, reached)) = extras.time_limit {
         summary["time_limit"] = serde_json::json!({
-            "seconds": t,
-            "reached": limit_reached,
+            "seconds": seconds,
+            "reached": reached,
         });
     }
     for r in reported {
@@ -370,7 +374,7 @@ fn write_summary(
         }
     }
     let text = serde_json::to_string_pretty(&summary).expect("summary serialises");
-    write_atomically(&args.out.join("summary.json"), |w| {
+    write_atomically(&out.join("summary.json"), |w| {
         w.write_all(text.as_bytes())?;
         w.write_all(b"\n")
     })?;

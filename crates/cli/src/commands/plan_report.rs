@@ -16,15 +16,7 @@ pub(crate) fn write_plan_report(
     tours: &[TourInput],
 ) -> Result<(), Failure> {
     let t0 = Instant::now();
-    let files = write_report(
-        out,
-        &prepared.scenario,
-        &prepared.world,
-        &prepared.planning,
-        summary,
-        tours,
-    )
-    .map_err(Failure::io)?;
+    let files = write_report(out, prepared, summary, tours).map_err(Failure::io)?;
     eprintln!(
         "wrote {} plots and {} in {:.2} s",
         files.len() - 1,
