@@ -30,10 +30,18 @@ pub fn table3_cell(
     }
 }
 
-/// The proven lower bound on the completion time of `summary.json` [h]
-/// (the same for every method; NaN if absent).
-pub fn table3_lower_bound_h(summary: &serde_json::Value) -> f64 {
-    summary["algorithms"][Method::Rrt.name()]["lower_bound_h"]
+/// The methods `summary.json` has an entry for, in the order of [`Method::ALL`].
+pub fn table3_methods(summary: &serde_json::Value) -> Vec<Method> {
+    Method::ALL
+        .into_iter()
+        .filter(|m| summary["algorithms"].get(m.name()).is_some())
+        .collect()
+}
+
+/// The proven lower bound on the completion time of `summary.json` [h], as
+/// method `m`'s entry gives it (the same for every method; NaN if absent).
+pub fn table3_lower_bound_h(summary: &serde_json::Value, m: Method) -> f64 {
+    summary["algorithms"][m.name()]["lower_bound_h"]
         .as_f64()
         .unwrap_or(f64::NAN)
 }

@@ -38,4 +38,4 @@ pub mod tour;
 pub mod trees;
 pub mod validate;
 
-pub use method::Method;
+pub use method::{Method, MethodSet};

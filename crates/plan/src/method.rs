@@ -86,6 +86,79 @@ impl Method {
     }
 }
 
+/// The methods a run uses: a set of [`Method`]s, each at most once, that a
+/// run can honour (Algorithm 3 shortens Algorithm 2's tour, so it comes
+/// with Algorithm 2).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MethodSet(Vec<Method>);
+
+impl MethodSet {
+    /// Every method.
+    pub fn all() -> MethodSet {
+        MethodSet(Method::ALL.to_vec())
+    }
+
+    /// The paper's three methods: Algorithms 1, 2 and 3.
+    pub fn paper() -> MethodSet {
+        MethodSet(vec![Method::Rrt, Method::RrtStar, Method::Shortened])
+    }
+
+    /// The set of `methods`, refused with a reason if Algorithm 3 comes without Algorithm 2.
+    pub fn new(methods: &[Method]) -> Result<MethodSet, String> {
+        let mut v: Vec<Method> = Method::ALL
+            .into_iter()
+            .filter(|m| methods.contains(m))
+            .collect();
+        v.dedup();
+        if v.is_empty() {
+            return Err("at least one method".to_string());
+        }
+        if v.contains(&Method::Shortened) && !v.contains(&Method::RrtStar) {
+            return Err(format!(
+                "{} shortens the tour of {}, so it needs {} in the list too",
+                Method::Shortened.name(),
+                Method::RrtStar.name(),
+                Method::RrtStar.name()
+            ));
+        }
+        Ok(MethodSet(v))
+    }
+
+    /// The set a comma-separated list of names gives (`rrt,rrt_star`), or why not.
+    pub fn parse(list: &str) -> Result<MethodSet, String> {
+        let mut methods = Vec::new();
+        for name in list.split(',').map(str::trim) {
+            let m = Method::from_name(name).ok_or_else(|| {
+                format!(
+                    "{name:?} is not a method; the methods are {}",
+                    Method::ALL.map(Method::name).join(", ")
+                )
+            })?;
+            methods.push(m);
+        }
+        MethodSet::new(&methods)
+    }
+
+    /// Whether `m` is in the set.
+    pub fn contains(&self, m: Method) -> bool {
+        self.0.contains(&m)
+    }
+
+    /// The methods, in the order of [`Method::ALL`].
+    pub fn methods(&self) -> &[Method] {
+        &self.0
+    }
+
+    /// The names, comma-separated (what [`MethodSet::parse`] reads).
+    pub fn names(&self) -> String {
+        self.0
+            .iter()
+            .map(|m| m.name())
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+}
+
 impl std::fmt::Display for Method {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
@@ -105,5 +178,27 @@ mod tests {
         let mut names: Vec<_> = Method::ALL.iter().map(|m| m.name()).collect();
         names.dedup();
         assert_eq!(names.len(), Method::ALL.len());
+    }
+
+    #[test]
+    fn method_lists_read_in_canonical_order_and_refuse_shortened_alone() {
+        let s = MethodSet::parse("shortened, rrt_star,rrt,rrt").unwrap();
+        assert_eq!(
+            s.methods(),
+            [Method::Rrt, Method::RrtStar, Method::Shortened]
+        );
+        assert_eq!(s.names(), "rrt,rrt_star,shortened");
+        assert_eq!(
+            MethodSet::parse(&MethodSet::all().names()),
+            Ok(MethodSet::all())
+        );
+        let e = MethodSet::parse("rrt,shortened").unwrap_err();
+        assert!(
+            e.contains("shortened") && e.contains("needs rrt_star"),
+            "{e}"
+        );
+        let e = MethodSet::parse("rrt,astar").unwrap_err();
+        assert!(e.contains("\"astar\" is not a method"), "{e}");
+        assert!(MethodSet::parse("").is_err());
     }
 }

@@ -7,7 +7,7 @@ use std::time::Instant;
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 
 use crate::flight::{EdgeStart, Environment, FlightModel, Totals};
-use crate::method::Method;
+use crate::method::{Method, MethodSet};
 use crate::shorten::shorten_tour;
 use crate::termination::Termination;
 use crate::tour::{replay_tour, tour_segments_from_trees, Replay, Segment};
@@ -237,18 +237,15 @@ impl MissionProblem<'_> {
     /// [`Termination`]); Algorithm 3 then runs on whatever Algorithm 2 found
     /// (its cost depends on the tour, not on K).
     pub fn run_all_until(&self, term: &Termination) -> MethodRuns {
-        let ((rrt, _), (rrt_star, shortened)) = std::thread::scope(|scope| {
-            let one = scope.spawn(|| self.run_trees_until(Algorithm::Rrt, term));
-            let two_then_three = self.run_rrt_star_then_shortened(term);
-            (
-                one.join().expect("Algorithm 1 does not panic"),
-                two_then_three,
-            )
-        });
+        let mut runs = self
+            .run_methods(&MethodSet::paper(), term)
+            .into_iter()
+            .map(|(_, run)| run);
+        let mut next = || runs.next().expect("the paper's three methods each ran");
         MethodRuns {
-            rrt,
-            rrt_star,
-            shortened,
+            rrt: next(),
+            rrt_star: next(),
+            shortened: next(),
         }
     }
 
@@ -285,6 +282,46 @@ impl MissionProblem<'_> {
             planning_time_s: rrt_star.planning_time_s + t0.elapsed().as_secs_f64(),
             vertices: rrt_star.vertices,
         }
+    }
+}
+
+impl MissionProblem<'_> {
+    /// The runs of the methods of `methods`, in their order. Algorithms 1 and
+    /// 2 run on two threads at once when both are asked for (each is
+    /// sequential, so the results do not depend on it); Algorithm 3 follows
+    /// Algorithm 2, whose trees it shortens. The trees stop sampling once
+    /// `term` is reached.
+    pub fn run_methods(
+        &self,
+        methods: &MethodSet,
+        term: &Termination,
+    ) -> Vec<(Method, AlgorithmRun)> {
+        let want = |m| methods.contains(m);
+        let (rrt, star) = std::thread::scope(|scope| {
+            let one = want(Method::Rrt)
+                .then(|| scope.spawn(|| self.run_trees_until(Algorithm::Rrt, term)));
+            let two =
+                want(Method::RrtStar).then(|| self.run_trees_until(Algorithm::EnergyRrtStar, term));
+            (
+                one.map(|h| h.join().expect("Algorithm 1 does not panic").0),
+                two,
+            )
+        });
+        let shortened = match (&star, want(Method::Shortened)) {
+            (Some((run, trees)), true) => Some(self.shorten(run, trees)),
+            _ => None,
+        };
+        let mut runs = Vec::new();
+        if let Some(r) = rrt {
+            runs.push((Method::Rrt, r));
+        }
+        if let Some((r, _)) = star {
+            runs.push((Method::RrtStar, r));
+        }
+        if let Some(r) = shortened {
+            runs.push((Method::Shortened, r));
+        }
+        runs
     }
 }
 

@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 
 use solar_uav_plan::Method;
 
-use solar_uav_io::table3::{table3_cell, table3_lower_bound_h, TABLE3_ROWS};
+use solar_uav_io::table3::{table3_cell, table3_lower_bound_h, table3_methods, TABLE3_ROWS};
 
 use crate::encode::base64;
 use crate::mission_data::MissionData;
@@ -173,13 +173,14 @@ pub fn report_html(p: &ReportPage) -> String {
         s["scenario"]["planner"]["k"]
     );
     h.push_str("<h2>Table 3</h2>\n<table id=\"table3\">\n<tr><th></th>");
-    for m in Method::ALL {
+    let methods = table3_methods(s);
+    for m in &methods {
         let _ = write!(h, "<th>{}</th>", escape(m.label()));
     }
     h.push_str("</tr>\n");
     for (label, key, scale, dec) in TABLE3_ROWS {
         let _ = write!(h, "<tr><td class=\"label\">{}</td>", escape(label));
-        for m in Method::ALL {
+        for &m in &methods {
             let _ = write!(
                 h,
                 "<td data-alg=\"{m}\" data-key=\"{key}\">{}</td>",
@@ -188,10 +189,13 @@ pub fn report_html(p: &ReportPage) -> String {
         }
         h.push_str("</tr>\n");
     }
-    let lb = table3_lower_bound_h(s);
+    let lb = methods
+        .first()
+        .map_or(f64::NAN, |&m| table3_lower_bound_h(s, m));
     let _ = write!(
         h,
-        "<tr><td class=\"label\">Lower bound [h] (proven, this visiting order)</td><td colspan=\"3\" data-key=\"lower_bound_h\">{lb:.2}</td></tr>\n</table>\n"
+        "<tr><td class=\"label\">Lower bound [h] (proven, this visiting order)</td><td colspan=\"{}\" data-key=\"lower_bound_h\">{lb:.2}</td></tr>\n</table>\n",
+        methods.len()
     );
     h.push_str("<h2>Validation</h2>\n<p>Each tour is re-simulated independently (RK4, the sun at every step, ray-marched shadow, brute-force clearance) and checked against (10a)–(10e) before it is reported.</p>\n<ul id=\"verdicts\">\n");
     for v in p.verdicts {

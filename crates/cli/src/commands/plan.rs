@@ -12,11 +12,11 @@ use solar_uav_io::table3::{table3_cell, table3_lower_bound_h, TABLE3_ROWS};
 use solar_uav_io::write_atomically;
 use solar_uav_model::kinematics::State;
 use solar_uav_plan::flight::SubstepPowers;
-use solar_uav_plan::planner::{MethodRuns, Outcome};
+use solar_uav_plan::planner::{AlgorithmRun, Outcome};
 use solar_uav_plan::termination::Termination;
 use solar_uav_plan::tour::Sample;
 use solar_uav_plan::validate::clearance_for_report_m;
-use solar_uav_plan::Method;
+use solar_uav_plan::{Method, MethodSet};
 use solar_uav_report::mission_report::TourInput;
 use solar_uav_scenario::Scenario;
 use solar_uav_setup::budget;
@@ -52,6 +52,10 @@ pub struct PlanArgs {
     /// With --min-initial-energy: the tour must be complete within this many hours.
     #[arg(long = "deadline-h", requires = "min_initial_energy")]
     pub deadline_h: Option<f64>,
+    /// The methods to run, comma-separated: rrt (Algorithm 1), rrt_star (Algorithm 2),
+    /// shortened (Algorithm 3, which needs rrt_star).
+    #[arg(long, value_name = "LIST", default_value_t = MethodSet::all().names())]
+    pub methods: String,
     /// Skip the plots (DIR/*.png, *.svg) and DIR/report.html.
     #[arg(long = "no-report")]
     pub no_report: bool,
@@ -84,7 +88,7 @@ pub const CLEARANCE_REPORT_CAP_M: f64 = 500.0;
 /// `solar-uav plan`: the methods, each tour validated, with Table 3 and the output files.
 pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     let started = Instant::now();
-    check_flags(&args)?;
+    let methods = check_flags(&args)?;
     let (mut s, file) = load_scenario(args.scenario.as_ref())?;
     apply_overrides(&mut s, &args, &file)?;
     let mut prepared = prepare_within_budget(s, &args, &file)?;
@@ -99,7 +103,10 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
         }
         None => Termination::never(),
     };
-    let runs = prepared.planning.problem().run_all_until(&termination);
+    let runs = prepared
+        .planning
+        .problem()
+        .run_methods(&methods, &termination);
     let limit_reached = termination.reached();
     if limit_reached {
         eprintln!(
@@ -116,7 +123,7 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     };
     let summary = write_summary(&prepared, &runs, &reported, extras, &args.out)?;
     write_ground_station_exports(&reported, &args.out)?;
-    print_table3(&summary);
+    print_table3(&summary, &methods);
     if !args.no_report {
         let tours: Vec<TourInput> = reported
             .iter()
@@ -147,8 +154,10 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     }
 }
 
-/// The flags checked on their own, before anything is read.
-fn check_flags(args: &PlanArgs) -> Result<(), Failure> {
+/// The flags checked on their own, before anything is read; the methods to run.
+fn check_flags(args: &PlanArgs) -> Result<MethodSet, Failure> {
+    let methods = MethodSet::parse(&args.methods)
+        .map_err(|why| Failure::input(format!("--methods {:?}: allowed: {why}", args.methods)))?;
     if let Some(t) = args.time_limit {
         if !(t.is_finite() && t > 0.0 && t <= MAX_TIME_LIMIT_S) {
             return Err(Failure::input(format!(
@@ -161,7 +170,7 @@ fn check_flags(args: &PlanArgs) -> Result<(), Failure> {
             "--memory-budget-mb 0: allowed: a budget of at least 1 MiB",
         ));
     }
-    Ok(())
+    Ok(methods)
 }
 
 /// `--seed`, `--k` and `--reserve-wh` into the scenario, checked again, and
@@ -274,7 +283,7 @@ struct ReportedTour {
 /// the others.
 fn write_tours(
     prepared: &Prepared,
-    runs: &MethodRuns,
+    runs: &[(Method, AlgorithmRun)],
     out: &Path,
     file: &str,
 ) -> Result<Vec<ReportedTour>, Failure> {
@@ -284,7 +293,14 @@ fn write_tours(
         clearance_for_report_m(terrain, st.x_m, st.y_m, st.z_m, CLEARANCE_REPORT_CAP_M)
     };
     let mut reported = Vec::new();
+    // A method not run leaves no tour of an earlier run behind.
     for method in Method::ALL {
+        if !runs.iter().any(|(m, _)| *m == method) {
+            remove_tour_files(&out.join(method.name()));
+        }
+    }
+    for (method, run) in runs {
+        let method = *method;
         let name = method.name();
         let dir = out.join(name);
         let mut tour = ReportedTour {
@@ -293,7 +309,7 @@ fn write_tours(
             rejection: None,
             rows: None,
         };
-        match &runs.get(method).outcome {
+        match &run.outcome {
             Outcome::Feasible(feasible) => {
                 let checked = prepared.sample_and_check(&feasible.segments);
                 if let Some(v) = &checked.report.violation {
@@ -348,14 +364,15 @@ struct SummaryExtras {
 /// `--min-initial-energy` and `--time-limit` results.
 fn write_summary(
     prepared: &Prepared,
-    runs: &MethodRuns,
+    runs: &[(Method, AlgorithmRun)],
     reported: &[ReportedTour],
     extras: SummaryExtras,
     out: &Path,
 ) -> Result<serde_json::Value, Failure> {
     let runs_named: Vec<_> = reported
         .iter()
-        .map(|r| (r.method, runs.get(r.method), r.verdict))
+        .zip(runs)
+        .map(|(r, (_, run))| (r.method, run, r.verdict))
         .collect();
     let mut summary = summary_json(&prepared.scenario, &prepared.planning, &runs_named);
     if let Some(m) = extras.min_initial_energy {
@@ -407,16 +424,16 @@ fn remove_tour_files(dir: &Path) {
     }
 }
 
-/// Prints the paper's Table 3 for every method.
-fn print_table3(summary: &serde_json::Value) {
+/// Prints the paper's Table 3 for the methods run.
+fn print_table3(summary: &serde_json::Value, methods: &MethodSet) {
     let mut heading = format!("{:<26}", "Table 3");
-    for m in Method::ALL {
+    for m in methods.methods() {
         heading.push_str(&format!("{:>15}", m.column_heading()));
     }
     outln!("{heading}");
     for (label, key, scale, dec) in TABLE3_ROWS {
         let mut line = format!("{label:<26}");
-        for m in Method::ALL {
+        for &m in methods.methods() {
             line.push_str(&format!("{:>15}", table3_cell(summary, m, key, scale, dec)));
         }
         outln!("{line}");
@@ -424,6 +441,6 @@ fn print_table3(summary: &serde_json::Value) {
     outln!(
         "{:<26}{:>15.2}  (proven, for this visiting order)",
         "Lower bound [h]",
-        table3_lower_bound_h(summary)
+        table3_lower_bound_h(summary, methods.methods()[0])
     );
 }
