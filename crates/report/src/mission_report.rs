@@ -62,6 +62,22 @@ pub fn trace_of(
     t
 }
 
+/// The stems of the plan's figures, each written as `.png` and `.svg`.
+pub const PLAN_FIGURES: [&str; 3] = ["mission_map", "altitude_profile", "power_energy"];
+
+/// The report page of a plan.
+pub const REPORT_PAGE: &str = "report.html";
+
+/// The files [`write_plan_report`] writes into a folder (names only).
+pub fn plan_report_files() -> Vec<String> {
+    let mut files: Vec<String> = PLAN_FIGURES
+        .iter()
+        .flat_map(|stem| [format!("{stem}.png"), format!("{stem}.svg")])
+        .collect();
+    files.push(REPORT_PAGE.to_string());
+    files
+}
+
 /// Writes the plots and `report.html` of a plan into `out_dir`; returns the files written.
 pub fn write_plan_report(
     out_dir: &Path,
@@ -110,11 +126,12 @@ pub fn write_plan_report(
         traces,
     };
     let mut files = Vec::new();
-    let (f, map_png) = write_figure(out_dir, "mission_map", &MissionMap(&data))?;
+    let [map, profile, power] = PLAN_FIGURES;
+    let (f, map_png) = write_figure(out_dir, map, &MissionMap(&data))?;
     files.extend(f);
-    let (f, profile_png) = write_figure(out_dir, "altitude_profile", &AltitudeProfile(&data))?;
+    let (f, profile_png) = write_figure(out_dir, profile, &AltitudeProfile(&data))?;
     files.extend(f);
-    let (f, power_png) = write_figure(out_dir, "power_energy", &PowerEnergy(&data))?;
+    let (f, power_png) = write_figure(out_dir, power, &PowerEnergy(&data))?;
     files.extend(f);
     let verdicts: Vec<TourVerdict> = tours
         .iter()
@@ -135,7 +152,7 @@ pub fn write_plan_report(
         ],
     };
     let html = report_html(&page);
-    let path = out_dir.join("report.html");
+    let path = out_dir.join(REPORT_PAGE);
     solar_uav_io::write_atomically(&path, |w| w.write_all(html.as_bytes()))?;
     files.push(path);
     Ok(files)

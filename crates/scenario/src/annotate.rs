@@ -59,8 +59,8 @@ fn comment_for(section: &str, key: &str) -> Option<&'static str> {
         ("terrain", "source") => {
             "\"synthetic\", \"esri-ascii\" (path = \"FILE.asc\"), \"geotiff\" (path) or \"srtm-hgt\" (paths)"
         }
-        ("terrain", "path") => "file, relative to this scenario file",
-        ("terrain", "paths") => "SRTM tiles side by side, relative to this scenario file",
+        ("terrain", "path") => "file; a relative path is taken from this scenario file's folder",
+        ("terrain", "paths") => "SRTM tiles side by side; relative paths from this scenario file's folder",
         ("terrain", "crs") => "optional, esri-ascii only: \"EPSG:4326\" or \"EPSG:326zz\"/\"EPSG:327zz\" (UTM)",
         ("terrain", "voids") => "optional: \"fill\" (neighbour mean, default) or \"refuse\"",
         ("terrain", "cell_size_m") => "optional, m: local grid spacing (default: the DEM's)",

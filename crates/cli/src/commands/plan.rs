@@ -17,7 +17,7 @@ use solar_uav_plan::termination::Termination;
 use solar_uav_plan::tour::Sample;
 use solar_uav_plan::validate::clearance_for_report_m;
 use solar_uav_plan::{Method, MethodSet};
-use solar_uav_report::mission_report::TourInput;
+use solar_uav_report::mission_report::{plan_report_files, TourInput};
 use solar_uav_scenario::Scenario;
 use solar_uav_setup::budget;
 use solar_uav_setup::terrain::absolutize_terrain_paths;
@@ -89,6 +89,7 @@ pub const CLEARANCE_REPORT_CAP_M: f64 = 500.0;
 pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     let started = Instant::now();
     let methods = check_flags(&args)?;
+    prepare_output_folder(&args.out)?;
     let (mut s, file) = load_scenario(args.scenario.as_ref())?;
     apply_overrides(&mut s, &args, &file)?;
     let mut prepared = prepare_within_budget(s, &args, &file)?;
@@ -124,7 +125,12 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     let summary = write_summary(&prepared, &runs, &reported, extras, &args.out)?;
     write_ground_station_exports(&reported, &args.out)?;
     print_table3(&summary, &methods);
-    if !args.no_report {
+    if args.no_report {
+        // No plots or page of an earlier run stay beside this run's summary.
+        for f in plan_report_files() {
+            let _ = std::fs::remove_file(args.out.join(f));
+        }
+    } else {
         let tours: Vec<TourInput> = reported
             .iter()
             .map(|r| TourInput {
@@ -171,6 +177,30 @@ fn check_flags(args: &PlanArgs) -> Result<MethodSet, Failure> {
         ));
     }
     Ok(methods)
+}
+
+/// Creates the output folder (and its parents) and checks that files can be
+/// written into it, before any planning: exit 2 at once if not.
+fn prepare_output_folder(out: &Path) -> Result<(), Failure> {
+    let shown = out.display();
+    if out.exists() && !out.is_dir() {
+        return Err(Failure::input(format!(
+            "--out {shown}: allowed: a folder (this is a file)"
+        )));
+    }
+    std::fs::create_dir_all(out).map_err(|e| {
+        Failure::input(format!(
+            "--out {shown}: allowed: a folder that can be created ({e})"
+        ))
+    })?;
+    let probe = out.join(format!(".solar-uav-write-test-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(|e| {
+        Failure::input(format!(
+            "--out {shown}: allowed: a folder this program can write in ({e})"
+        ))
+    })?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
 }
 
 /// `--seed`, `--k` and `--reserve-wh` into the scenario, checked again, and

@@ -3,6 +3,9 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use solar_uav_setup::terrain::absolutize_terrain_paths;
+use solar_uav_setup::world::build_world;
+use solar_uav_setup::Prepared;
 
 use crate::input::load_scenario;
 use crate::Failure;
@@ -14,13 +17,18 @@ pub struct ScenarioArgs {
     pub scenario: Option<PathBuf>,
 }
 
-/// `solar-uav scenario`: prints the scenario as annotated TOML.
+/// `solar-uav scenario`: prints the scenario as annotated TOML, as the file
+/// gave it (geographic positions stay geographic) but for its terrain files,
+/// which are printed as absolute paths so that the printed file plans from
+/// any folder. A file is first checked as `plan` would: its world built with
+/// every position resolved, and every neighbourhood enterable.
 pub fn scenario(args: ScenarioArgs) -> Result<(), Failure> {
-    let (s, file) = load_scenario(args.scenario.as_ref())?;
-    let world = solar_uav_setup::world::build_world(&s, &file)?;
+    let (mut s, file) = load_scenario(args.scenario.as_ref())?;
     if args.scenario.is_some() {
-        // Also what needs the planner's world: every neighbourhood can be entered.
-        solar_uav_setup::prepare(&s, &world, &file)?;
+        absolutize_terrain_paths(&mut s, args.scenario.as_deref());
+        Prepared::new(s.clone(), &file)?;
+    } else {
+        build_world(&s, &file)?;
     }
     crate::stdout::write_stdout(&s.to_toml_string());
     Ok(())
