@@ -462,7 +462,7 @@ impl Spec for KSpec<'_> {
         problem.settings.k = k;
         problem.settings.seed = seed;
         let trees = method.trees().expect("the K sweep's methods grow trees");
-        let (run, _trees) = problem.run_trees(trees);
+        let (run, _trees) = problem.run_trees(trees, &Termination::never());
         let f = figures(self.planning, self.scenario, self.world, &run.outcome);
         Ok(vec![format!(
             "{k},{seed},{},{},{},{},{},{},{},{:.3}",

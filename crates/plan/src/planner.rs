@@ -12,7 +12,7 @@ use crate::shorten::shorten_tour;
 use crate::termination::Termination;
 use crate::tour::{replay_tour, tour_segments_from_trees, Replay, Segment};
 use crate::trees::{
-    grow_chained_trees_until, Algorithm, ChainedTrees, GoalRegion, TreeSettings, Vertex,
+    grow_chained_trees, Algorithm, ChainProblem, ChainedTrees, GoalRegion, TreeSettings, Vertex,
 };
 
 /// A neighbourhood as a goal of the trees.
@@ -144,27 +144,25 @@ impl MissionProblem<'_> {
         Vertex::root(&self.initial)
     }
 
-    /// Algorithm 1 or 2 and the replay of its tour.
-    pub fn run_trees(&self, algorithm: Algorithm) -> (AlgorithmRun, ChainedTrees) {
-        self.run_trees_until(algorithm, &Termination::never())
+    /// The legs of the tour for the chained trees.
+    pub fn chain(&self) -> ChainProblem<'_> {
+        ChainProblem {
+            model: self.model,
+            env: self.env,
+            goals: &self.goals,
+            settings: &self.settings,
+        }
     }
 
-    /// [`Self::run_trees`] whose trees stop sampling once `term` is reached.
-    pub fn run_trees_until(
+    /// Algorithm 1 or 2 and the replay of its tour; the trees stop sampling
+    /// once `term` is reached ([`Termination::never`] for all K samples).
+    pub fn run_trees(
         &self,
         algorithm: Algorithm,
         term: &Termination,
     ) -> (AlgorithmRun, ChainedTrees) {
         let t0 = Instant::now();
-        let trees = grow_chained_trees_until(
-            self.model,
-            self.env,
-            &self.goals,
-            &self.settings,
-            self.root(),
-            algorithm,
-            term,
-        );
+        let trees = grow_chained_trees(&self.chain(), self.root(), algorithm, term);
         let outcome = self.outcome_of(&trees);
         let vertices = trees.legs.iter().map(|l| l.tree.vertices.len()).sum();
         (
@@ -225,18 +223,10 @@ impl MissionProblem<'_> {
         }
     }
 
-    /// Algorithms 1, 2 and 3 on the same samples. Algorithms 1 and 2 run on
+    /// Algorithms 1, 2 and 3 on the same samples, the trees stopping once `term` is reached. Algorithms 1 and 2 run on
     /// two threads at once (each is sequential, so the results do not depend
     /// on it; they share the lazily built shadow maps); Algorithm 3 follows.
-    pub fn run_all(&self) -> MethodRuns {
-        self.run_all_until(&Termination::never())
-    }
-
-    /// [`Self::run_all`] under a wall-clock deadline: the trees stop sampling
-    /// once it is reached (each leg with its share of the time left, see
-    /// [`Termination`]); Algorithm 3 then runs on whatever Algorithm 2 found
-    /// (its cost depends on the tour, not on K).
-    pub fn run_all_until(&self, term: &Termination) -> MethodRuns {
+    pub fn run_all(&self, term: &Termination) -> MethodRuns {
         let mut runs = self
             .run_methods(&MethodSet::paper(), term)
             .into_iter()
@@ -255,7 +245,7 @@ impl MissionProblem<'_> {
     /// needs; where Algorithm 2 finds no tour, or Algorithm 3 no shorter one,
     /// Algorithm 3's outcome is Algorithm 2's.
     pub fn run_rrt_star_then_shortened(&self, term: &Termination) -> (AlgorithmRun, AlgorithmRun) {
-        let (rrt_star, star_trees) = self.run_trees_until(Algorithm::EnergyRrtStar, term);
+        let (rrt_star, star_trees) = self.run_trees(Algorithm::EnergyRrtStar, term);
         let shortened = self.shorten(&rrt_star, &star_trees);
         (rrt_star, shortened)
     }
@@ -298,10 +288,9 @@ impl MissionProblem<'_> {
     ) -> Vec<(Method, AlgorithmRun)> {
         let want = |m| methods.contains(m);
         let (rrt, star) = std::thread::scope(|scope| {
-            let one = want(Method::Rrt)
-                .then(|| scope.spawn(|| self.run_trees_until(Algorithm::Rrt, term)));
-            let two =
-                want(Method::RrtStar).then(|| self.run_trees_until(Algorithm::EnergyRrtStar, term));
+            let one =
+                want(Method::Rrt).then(|| scope.spawn(|| self.run_trees(Algorithm::Rrt, term)));
+            let two = want(Method::RrtStar).then(|| self.run_trees(Algorithm::EnergyRrtStar, term));
             (
                 one.map(|h| h.join().expect("Algorithm 1 does not panic").0),
                 two,
@@ -360,7 +349,7 @@ impl MissionProblem<'_> {
         };
         p.initial.energy_wh = energy_wh;
         let in_time = |run: &AlgorithmRun| matches!(&run.outcome, Outcome::Feasible(t) if t.completion_s() <= deadline_s);
-        let (star, trees) = p.run_trees(Algorithm::EnergyRrtStar);
+        let (star, trees) = p.run_trees(Algorithm::EnergyRrtStar, &Termination::never());
         in_time(&star) || in_time(&p.shorten(&star, &trees))
     }
 

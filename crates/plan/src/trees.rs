@@ -688,13 +688,9 @@ pub fn first_goal_entries(tree: &Tree) -> Vec<bool> {
     first
 }
 
-/// Grows one tree of Algorithm 1 or 2 from `root` with K samples.
-pub fn grow_tree(p: &LegProblem, root: Vertex, algorithm: Algorithm, last_leg: bool) -> LegResult {
-    grow_tree_until(p, root, algorithm, last_leg, &Termination::never())
-}
-
-/// [`grow_tree`], stopping before K samples once `term` is reached.
-pub fn grow_tree_until(
+/// Grows one tree of Algorithm 1 or 2 from `root` with K samples, stopping
+/// before them once `term` is reached ([`Termination::never`] for all K).
+pub fn grow_tree(
     p: &LegProblem,
     root: Vertex,
     algorithm: Algorithm,
@@ -892,32 +888,37 @@ pub struct ChainedTrees {
     pub failed_leg: Option<usize>,
 }
 
-/// Algorithm 1 or 2: one tree per leg, chained through the chosen goal
-/// vertices. `goals[i]` is N_{i+1} (the last one the depot's). Stops at the
-/// first leg that does not reach its goal.
-pub fn grow_chained_trees(
-    model: &FlightModel,
-    env: &dyn Environment,
-    goals: &[&dyn GoalRegion],
-    settings: &TreeSettings,
-    initial: Vertex,
-    algorithm: Algorithm,
-) -> ChainedTrees {
-    let never = Termination::never();
-    grow_chained_trees_until(model, env, goals, settings, initial, algorithm, &never)
+/// The legs of a tour for the chained trees: the dynamics, the world, the
+/// goals in visiting order and the tunables.
+#[derive(Clone, Copy)]
+pub struct ChainProblem<'a> {
+    /// Dynamics.
+    pub model: &'a FlightModel,
+    /// World.
+    pub env: &'a dyn Environment,
+    /// Goals N_1 … N_{n+1} (the last one the depot's).
+    pub goals: &'a [&'a dyn GoalRegion],
+    /// Tunables.
+    pub settings: &'a TreeSettings,
 }
 
-/// [`grow_chained_trees`] under a deadline: each leg's tree gets an equal
-/// share of the time left ([`Termination::share`]).
-pub fn grow_chained_trees_until(
-    model: &FlightModel,
-    env: &dyn Environment,
-    goals: &[&dyn GoalRegion],
-    settings: &TreeSettings,
+/// Algorithm 1 or 2: one tree per leg, chained through the chosen goal
+/// vertices, from `initial`. Stops at the first leg that does not reach its
+/// goal. Under a deadline `term` each leg's tree gets an equal share of the
+/// time left ([`Termination::share`]); [`Termination::never`] grows every
+/// tree to its K samples.
+pub fn grow_chained_trees(
+    p: &ChainProblem,
     initial: Vertex,
     algorithm: Algorithm,
     term: &Termination,
 ) -> ChainedTrees {
+    let ChainProblem {
+        model,
+        env,
+        goals,
+        settings,
+    } = *p;
     let mut legs = Vec::with_capacity(goals.len());
     let mut root = initial;
     for (i, goal) in goals.iter().enumerate() {
@@ -929,7 +930,7 @@ pub fn grow_chained_trees_until(
             leg: i,
         };
         let leg_term = term.share(goals.len() - i);
-        let result = grow_tree_until(&problem, root, algorithm, i + 1 == goals.len(), &leg_term);
+        let result = grow_tree(&problem, root, algorithm, i + 1 == goals.len(), &leg_term);
         let next = result.goal_vertex;
         legs.push(result);
         match next {

@@ -8,6 +8,7 @@ use solar_uav_model::power::{motor_power_w, Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::SunTrack;
 use solar_uav_plan::flight::{fly_edge, EdgeStart, EdgeViolation, Environment, FlightModel};
 use solar_uav_plan::planner::{MissionProblem, NeighbourhoodGoal, Outcome};
+use solar_uav_plan::termination::Termination;
 use solar_uav_plan::tour::replay_tour;
 use solar_uav_plan::trees::{
     near_radius_m, reachable, suitable_inputs, GoalRegion, SampleBox, TreeSettings,
@@ -296,7 +297,7 @@ fn three_algorithms_find_tours_that_replay_exactly() {
         cylinder(0.0, 0.0, 800.0),
     ];
     let p = problem(&m, &goals, 1500);
-    let runs = p.run_all();
+    let runs = p.run_all(&Termination::never());
     let mut completions = Vec::new();
     for run in [&runs.rrt, &runs.rrt_star, &runs.shortened] {
         let Outcome::Feasible(t) = &run.outcome else {
@@ -330,8 +331,8 @@ fn three_algorithms_find_tours_that_replay_exactly() {
 fn same_seed_gives_identical_tours() {
     let m = model();
     let goals = [cylinder(6000.0, 2000.0, 600.0), cylinder(0.0, 0.0, 800.0)];
-    let a = problem(&m, &goals, 600).run_all();
-    let b = problem(&m, &goals, 600).run_all();
+    let a = problem(&m, &goals, 600).run_all(&Termination::never());
+    let b = problem(&m, &goals, 600).run_all(&Termination::never());
     for (x, y) in [
         (&a.rrt, &b.rrt),
         (&a.rrt_star, &b.rrt_star),
@@ -359,7 +360,7 @@ fn too_little_initial_energy_is_reported_infeasible_with_the_failing_leg() {
         energy_wh: 0.5,
         t_s: 0.0,
     };
-    let (run, _) = p.run_trees(solar_uav_plan::trees::Algorithm::Rrt);
+    let (run, _) = p.run_trees(solar_uav_plan::trees::Algorithm::Rrt, &Termination::never());
     match run.outcome {
         Outcome::Infeasible {
             failed_leg,
@@ -415,9 +416,12 @@ fn print_runs() {
     for seed in 1..=5 {
         let mut p = problem(&m, &goals, 1500);
         p.settings.seed = seed;
-        let (a, _) = p.run_trees(solar_uav_plan::trees::Algorithm::Rrt);
-        let (b, trees) = p.run_trees(solar_uav_plan::trees::Algorithm::EnergyRrtStar);
-        let runs = p.run_all();
+        let (a, _) = p.run_trees(solar_uav_plan::trees::Algorithm::Rrt, &Termination::never());
+        let (b, trees) = p.run_trees(
+            solar_uav_plan::trees::Algorithm::EnergyRrtStar,
+            &Termination::never(),
+        );
+        let runs = p.run_all(&Termination::never());
         let f = |o: &Outcome| match o {
             Outcome::Feasible(t) => {
                 format!("{:.0}s {:.2}Wh", t.completion_s(), t.residual_energy_wh())

@@ -2,6 +2,7 @@
 //! fixed inputs): `cargo bench -p solar-uav-setup --bench hot_paths`.
 //! Numbers go to docs/PERFORMANCE.md with the machine and the date.
 
+use solar_uav_plan::termination::Termination;
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -265,11 +266,19 @@ fn hot_paths(c: &mut Criterion) {
             settings: &settings,
             leg: 0,
         };
-        b.iter(|| grow_tree(&leg, root, Algorithm::EnergyRrtStar, false))
+        b.iter(|| {
+            grow_tree(
+                &leg,
+                root,
+                Algorithm::EnergyRrtStar,
+                false,
+                &Termination::never(),
+            )
+        })
     });
     group.bench_function("whole built-in plan (Algorithms 1+2+3, K = 5000)", |b| {
         let problem = p.problem();
-        b.iter(|| problem.run_all())
+        b.iter(|| problem.run_all(&Termination::never()))
     });
     group.finish();
 }

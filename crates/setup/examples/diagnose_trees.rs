@@ -3,7 +3,8 @@
 //!
 //! `cargo run --release -p solar-uav-setup --example diagnose_trees [SEED] [K] [SCENARIO]`
 
-use solar_uav_plan::trees::{grow_chained_trees, Algorithm, GoalRegion, Vertex};
+use solar_uav_plan::termination::Termination;
+use solar_uav_plan::trees::{grow_chained_trees, Algorithm, ChainProblem, GoalRegion, Vertex};
 use solar_uav_scenario::Scenario;
 use solar_uav_setup::prepare;
 use solar_uav_setup::world::build_world;
@@ -48,7 +49,13 @@ fn main() {
     }
     for alg in [Algorithm::Rrt, Algorithm::EnergyRrtStar] {
         let t0 = std::time::Instant::now();
-        let c = grow_chained_trees(&p.model, &p.env, &goals, &p.settings, root, alg);
+        let chain = ChainProblem {
+            model: &p.model,
+            env: &p.env,
+            goals: &goals,
+            settings: &p.settings,
+        };
+        let c = grow_chained_trees(&chain, root, alg, &Termination::never());
         println!(
             "{alg:?}: {:.2} s, failed leg {:?}",
             t0.elapsed().as_secs_f64(),

@@ -26,7 +26,7 @@
 //! let mut scenario = solar_uav_testkit::fixtures::small_plateau();
 //! scenario.planner.k = 300;
 //! let prepared = Prepared::new(scenario, "small.toml").unwrap();
-//! let runs = prepared.planning.problem().run_all_until(&Termination::never());
+//! let runs = prepared.planning.problem().run_all(&Termination::never());
 //! let Outcome::Feasible(tour) = &runs.shortened.outcome else {
 //!     panic!("the small scenario has a tour at K = 300")
 //! };

@@ -7,6 +7,7 @@
 
 use proptest::prelude::*;
 use solar_uav_plan::planner::Outcome;
+use solar_uav_plan::termination::Termination;
 use solar_uav_plan::validate::validate_tour;
 use solar_uav_scenario::*;
 use solar_uav_setup::prepare;
@@ -84,7 +85,7 @@ proptest! {
         let Ok(world) = build_world(&s, "<test>") else { return Ok(()) };
         let p = prepare(&s, &world, "<test>").unwrap();
         let problem = p.problem();
-        let runs = problem.run_all();
+        let runs = problem.run_all(&Termination::never());
         let setup = p.validation_setup(&s, &world);
         for run in [&runs.rrt, &runs.rrt_star, &runs.shortened] {
             if let Outcome::Feasible(t) = &run.outcome {
@@ -163,7 +164,7 @@ fn a_rejected_tour_has_no_metrics_in_the_summary() {
     let s = small_scenario(3, 50.0, [(3000.0, 4000.0), (8000.0, 8000.0)], 12, 2);
     let world = build_world(&s, "<test>").unwrap();
     let p = prepare(&s, &world, "<test>").unwrap();
-    let runs = p.problem().run_all();
+    let runs = p.problem().run_all(&Termination::never());
     assert!(
         matches!(runs.rrt.outcome, Outcome::Feasible(_)),
         "the test needs a tour"

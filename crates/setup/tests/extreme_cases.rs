@@ -3,6 +3,7 @@
 //! independent check. Small terrain and K keep each case to seconds.
 
 use solar_uav_plan::planner::Outcome;
+use solar_uav_plan::termination::Termination;
 use solar_uav_plan::validate::validate_tour;
 use solar_uav_scenario::*;
 use solar_uav_setup::prepare;
@@ -72,7 +73,7 @@ fn plan_or_fail(s: &Scenario) -> Answer {
         Ok(p) => p,
         Err(e) => return Answer::Refused(e.to_string()),
     };
-    let runs = p.problem().run_all();
+    let runs = p.problem().run_all(&Termination::never());
     let setup = p.validation_setup(s, &world);
     let mut found = [false; 3];
     for (i, run) in [&runs.rrt, &runs.rrt_star, &runs.shortened]

@@ -5,6 +5,7 @@
 //! samples are the same whatever the other legs drew.
 
 use rand::RngCore;
+use solar_uav_plan::termination::Termination;
 use solar_uav_plan::trees::{draw_sample, grow_tree, sample_stream, Algorithm, LegProblem, Vertex};
 use solar_uav_scenario::Scenario;
 use solar_uav_setup::prepare;
@@ -59,7 +60,13 @@ fn algorithm_1_with_k_250_grows_the_first_vertices_of_k_500() {
             settings: &settings,
             leg: 0,
         };
-        grow_tree(&leg, Vertex::root(&p.initial), algorithm, false)
+        grow_tree(
+            &leg,
+            Vertex::root(&p.initial),
+            algorithm,
+            false,
+            &Termination::never(),
+        )
     };
     let (a, b) = (grow(250, Algorithm::Rrt), grow(500, Algorithm::Rrt));
     assert!(
@@ -87,7 +94,13 @@ fn algorithm_1_with_k_250_grows_the_first_vertices_of_k_500() {
         settings: &other,
         leg: 0,
     };
-    let e = grow_tree(&leg, Vertex::root(&p.initial), Algorithm::Rrt, false);
+    let e = grow_tree(
+        &leg,
+        Vertex::root(&p.initial),
+        Algorithm::Rrt,
+        false,
+        &Termination::never(),
+    );
     assert!(text(&e.tree.vertices) != text(&a.tree.vertices));
     assert_eq!((a.samples, b.samples), (250, 500));
     // Algorithm 2 draws the same samples too (it may rewire earlier vertices, so its
