@@ -2,29 +2,15 @@
 //! and error messages.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_solar-uav"))
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().expect("the binary runs")
-}
+mod common;
+use common::{
+    bin, plan, read_summary, run, stderr, stdout, sun_args, text, two_site_toml, with_esri_terrain,
+};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("solar-uav-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
+    common::scratch("cli", name)
 }
 
 #[test]
@@ -43,16 +29,9 @@ fn scenario_prints_the_built_in_scenario_which_parses_back() {
 
 #[test]
 fn sun_json_has_exactly_the_documented_keys_and_pvlib_values() {
-    let o = run(&[
-        "sun",
-        "--lat",
-        "-33.87",
-        "--lon",
-        "151.21",
-        "--time",
-        "2021-01-01T13:00:00+11:00",
-        "--json",
-    ]);
+    let mut args = sun_args("-33.87", "151.21", "2021-01-01T13:00:00+11:00");
+    args.push("--json");
+    let o = run(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
@@ -76,31 +55,16 @@ fn sun_json_has_exactly_the_documented_keys_and_pvlib_values() {
 
 #[test]
 fn sun_text_output_and_polar_night() {
-    let o = run(&[
-        "sun",
-        "--lat",
-        "80",
-        "--lon",
-        "0",
-        "--time",
-        "2021-01-01T12:00:00+00:00",
-    ]);
+    let o = run(&sun_args("80", "0", "2021-01-01T12:00:00+00:00"));
     assert!(o.status.success(), "{}", stderr(&o));
     let t = stdout(&o);
     assert!(
         t.contains("azimuth_deg") && t.contains("stays down all day"),
         "{t}"
     );
-    let j = run(&[
-        "sun",
-        "--lat",
-        "80",
-        "--lon",
-        "0",
-        "--time",
-        "2021-01-01T12:00:00+00:00",
-        "--json",
-    ]);
+    let mut args = sun_args("80", "0", "2021-01-01T12:00:00+00:00");
+    args.push("--json");
+    let j = run(&args);
     let v: serde_json::Value = serde_json::from_slice(&j.stdout).unwrap();
     assert!(v["sunrise"].is_null() && v["sunset"].is_null());
 }
@@ -108,46 +72,10 @@ fn sun_text_output_and_polar_night() {
 #[test]
 fn sun_refuses_bad_flags_with_exit_code_2() {
     for (args, needle) in [
-        (
-            vec![
-                "sun",
-                "--lat",
-                "95",
-                "--lon",
-                "0",
-                "--time",
-                "2021-01-01T12:00:00Z",
-            ],
-            "--lat 95",
-        ),
-        (
-            vec![
-                "sun",
-                "--lat",
-                "0",
-                "--lon",
-                "200",
-                "--time",
-                "2021-01-01T12:00:00Z",
-            ],
-            "--lon 200",
-        ),
-        (
-            vec!["sun", "--lat", "0", "--lon", "0", "--time", "yesterday"],
-            "--time \"yesterday\"",
-        ),
-        (
-            vec![
-                "sun",
-                "--lat",
-                "NaN",
-                "--lon",
-                "0",
-                "--time",
-                "2021-01-01T12:00:00Z",
-            ],
-            "--lat NaN",
-        ),
+        (sun_args("95", "0", "2021-01-01T12:00:00Z"), "--lat 95"),
+        (sun_args("0", "200", "2021-01-01T12:00:00Z"), "--lon 200"),
+        (sun_args("0", "0", "yesterday"), "--time \"yesterday\""),
+        (sun_args("NaN", "0", "2021-01-01T12:00:00Z"), "--lat NaN"),
     ] {
         let o = run(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
@@ -204,7 +132,7 @@ fn terrain_writes_an_esri_grid_in_the_local_frame() {
 }
 
 fn write_scenario(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
-    let text = stdout(&run(&["scenario"]));
+    let text = common::built_in_toml();
     let f = dir.join("s.toml");
     std::fs::write(&f, edit(text)).unwrap();
     f
@@ -266,18 +194,21 @@ fn a_missing_scenario_file_is_bad_input() {
 }
 
 /// A small, quick variant of the built-in scenario for end-to-end tests:
-/// two sites, no clouds, K = 400.
+/// two sites, no clouds, K = 400 ([`two_site_toml`]).
 fn quick_scenario(dir: &Path) -> PathBuf {
-    write_scenario(dir, |t| {
-        let cut = t.find("[[sites]]").unwrap();
-        let mut s = t[..cut].to_string();
-        s = s
-            .replace("enabled = true", "enabled = false")
-            .replace("k = 5000", "k = 400")
-            .replace("ceiling_m = 7950.0", "ceiling_m = 9500.0");
-        s.push_str("[[sites]]\nname = \"A\"\nx_m = 16000.0\ny_m = 20000.0\nz_m = 7400.0\n\n[[sites]]\nname = \"B\"\nx_m = 24000.0\ny_m = 21000.0\nz_m = 7400.0\n");
-        s
-    })
+    let f = dir.join("s.toml");
+    std::fs::write(&f, two_site_toml()).unwrap();
+    f
+}
+
+/// Plans the quick scenario in a fresh scratch folder `name` into its `out`
+/// with `more` arguments: the scenario file, the output folder and the run.
+fn plan_quick(name: &str, more: &[&str]) -> (PathBuf, PathBuf, Output) {
+    let d = scratch(name);
+    let f = quick_scenario(&d);
+    let out = d.join("out");
+    let o = plan(&f, &out, more);
+    (f, out, o)
 }
 
 #[test]
@@ -286,19 +217,11 @@ fn plan_writes_validated_tours_byte_identical_for_the_same_seed() {
     let f = quick_scenario(&d);
     let (a, b) = (d.join("a"), d.join("b"));
     for out in [&a, &b] {
-        let o = run(&[
-            "plan",
-            f.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--seed",
-            "7",
-        ]);
-        assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+        let o = plan(&f, &out, &["--seed", "7"]);
+        assert!(o.status.success(), "{}", text(&o));
         assert!(stdout(&o).contains("Completion time [h]"));
     }
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&a);
     for key in [
         "scenario",
         "place",
@@ -333,7 +256,7 @@ fn plan_writes_validated_tours_byte_identical_for_the_same_seed() {
         let traj = std::fs::read_to_string(a.join(alg).join("trajectory.csv")).unwrap();
         assert!(traj.starts_with("t_s,x_m,y_m,z_m,theta_rad,psi_rad,mu_rad_s,phi_rad,energy_wh,p_solar_w,p_motor_w,lit,clearance_m,lat_deg,lon_deg,alt_amsl_m\n"));
         let v = run(&["validate", a.join(alg).to_str().unwrap()]);
-        assert!(v.status.success(), "{alg}: {}{}", stdout(&v), stderr(&v));
+        assert!(v.status.success(), "{alg}: {}", text(&v));
         // Energy bookkeeping: residual = E_0 + harvested − consumed − wasted.
         let r = s["residual_energy_wh"].as_f64().unwrap();
         let sum = 10.0 + s["energy_harvested_wh"].as_f64().unwrap()
@@ -349,17 +272,7 @@ fn plan_writes_validated_tours_byte_identical_for_the_same_seed() {
 
 #[test]
 fn validate_rejects_a_tour_with_one_control_altered() {
-    let d = scratch("tamper");
-    let f = quick_scenario(&d);
-    let out = d.join("out");
-    let o = run(&[
-        "plan",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--seed",
-        "7",
-    ]);
+    let (_, out, o) = plan_quick("tamper", &["--seed", "7"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let controls = out.join("rrt_star").join("controls.csv");
     let text = std::fs::read_to_string(&controls).unwrap();
@@ -381,11 +294,10 @@ fn too_little_initial_energy_reports_infeasibility_cleanly() {
             .replace("k = 5000", "k = 200")
     });
     let out = d.join("out");
-    let o = run(&["plan", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
+    let o = plan(&f, &out, &[]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(stderr(&o).contains("leg 1"), "{}", stderr(&o));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     for alg in ["rrt", "rrt_star", "shortened"] {
         assert_eq!(summary["algorithms"][alg]["feasible"], false);
     }
@@ -394,26 +306,14 @@ fn too_little_initial_energy_reports_infeasibility_cleanly() {
 
 #[test]
 fn min_initial_energy_finds_a_least_e0_within_the_deadline_and_plans_with_it() {
-    let d = scratch("minenergy");
-    let f = quick_scenario(&d);
-    let out = d.join("out");
-    let o = run(&[
-        "plan",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--min-initial-energy",
-        "--deadline-h",
-        "2",
-    ]);
-    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let (_, out, o) = plan_quick("minenergy", &["--min-initial-energy", "--deadline-h", "2"]);
+    assert!(o.status.success(), "{}", text(&o));
     assert!(
         stderr(&o).contains("least initial energy"),
         "{}",
         stderr(&o)
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     let m = &summary["min_initial_energy"];
     let (e, below) = (
         m["energy_wh"].as_f64().unwrap(),
@@ -431,20 +331,9 @@ fn min_initial_energy_finds_a_least_e0_within_the_deadline_and_plans_with_it() {
 
 #[test]
 fn reserve_is_kept_along_the_whole_tour() {
-    let d = scratch("reserve");
-    let f = quick_scenario(&d);
-    let out = d.join("out");
-    let o = run(&[
-        "plan",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--reserve-wh",
-        "5",
-    ]);
-    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let (f, out, o) = plan_quick("reserve", &["--reserve-wh", "5"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let summary = read_summary(&out);
     assert_eq!(summary["energy_reserve_wh"], 5.0);
     let traj = std::fs::read_to_string(out.join("shortened").join("trajectory.csv")).unwrap();
     let least = traj
@@ -455,14 +344,7 @@ fn reserve_is_kept_along_the_whole_tour() {
     assert!(least >= 5.0, "energy fell to {least} Wh");
     let v = run(&["validate", out.join("shortened").to_str().unwrap()]);
     assert!(v.status.success(), "{}", stdout(&v));
-    let bad = run(&[
-        "plan",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--reserve-wh",
-        "15",
-    ]);
+    let bad = plan(&f, &out, &["--reserve-wh", "15"]);
     assert_eq!(
         bad.status.code(),
         Some(2),
@@ -484,31 +366,17 @@ fn a_terrain_file_scenario_plans_and_validates_from_another_folder() {
         .status
         .success());
     let f = quick_scenario(&d);
-    let text = std::fs::read_to_string(&f).unwrap();
-    let cut = text.find("[terrain]").unwrap();
-    let end = text[cut..].find("[planner]").unwrap() + cut;
-    let edited = format!(
-        "{}[terrain]\nsource = \"esri-ascii\"\npath = \"t.asc\"\n\n{}",
-        &text[..cut],
-        &text[end..]
-    );
-    std::fs::write(&f, edited).unwrap();
+    let quick = std::fs::read_to_string(&f).unwrap();
+    std::fs::write(&f, with_esri_terrain(&quick, "t.asc")).unwrap();
     let out = d.join("out");
-    let o = run(&[
-        "plan",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--seed",
-        "7",
-    ]);
-    assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
+    let o = plan(&f, &out, &["--seed", "7"]);
+    assert!(o.status.success(), "{}", text(&o));
     let v = bin()
         .current_dir(std::env::temp_dir())
         .args(["validate", out.join("shortened").to_str().unwrap()])
         .output()
         .unwrap();
-    assert!(v.status.success(), "{}{}", stdout(&v), stderr(&v));
+    assert!(v.status.success(), "{}", text(&v));
     let missing = d.join("missing.toml");
     std::fs::write(
         &missing,
@@ -517,12 +385,7 @@ fn a_terrain_file_scenario_plans_and_validates_from_another_folder() {
             .replace("t.asc", "nope.asc"),
     )
     .unwrap();
-    let m = run(&[
-        "plan",
-        missing.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let m = plan(&missing, &out, &[]);
     assert_eq!(m.status.code(), Some(2));
     assert!(
         stderr(&m).contains("terrain.path") && stderr(&m).contains("nope.asc"),
@@ -553,15 +416,13 @@ fn sphere_neighbourhoods_and_a_start_at_dusk_plan_or_fail_cleanly() {
     .unwrap();
     for (f, name) in [(&sphere, "sphere"), (&dusk, "dusk")] {
         let out = d.join(name);
-        let o = run(&["plan", f.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        let o = plan(&f, &out, &[]);
         assert!(
             matches!(o.status.code(), Some(0) | Some(1)),
             "{name}: {}",
             stderr(&o)
         );
-        let summary: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
-                .unwrap();
+        let summary = read_summary(&out);
         for alg in ["rrt", "rrt_star", "shortened"] {
             if summary["algorithms"][alg]["feasible"] == true {
                 let v = run(&["validate", out.join(alg).to_str().unwrap()]);

@@ -11,30 +11,15 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use solar_uav_testkit::fixtures::{geographic_esri_grid, EsriOrigin};
 use solar_uav_world::dem::{self, Crs, GeoRaster};
 use solar_uav_world::geodesy::LocalFrame;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_solar-uav"))
-}
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
+use common::{bin, read_summary, text, workspace};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("solar-uav-real-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
+    common::scratch("real", name)
 }
 
 /// The venv's Python, or `None` (skip) outside CI; panics under CI=true.
@@ -86,8 +71,7 @@ fn real_terrain_example_plans_validates_and_exports() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", text(&o));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     let frame = LocalFrame::new(36.5896, -84.2458).unwrap();
     let mut feasible = 0;
     for alg in ALGORITHMS {
@@ -272,24 +256,7 @@ fn rasterio_geotiffs_agree_with_srtm_and_esri() {
     let hgt = d.join("N47E011.hgt");
     dem::srtm_hgt::write_srtm_hgt(&hgt, 1201, |lat, lon| Some(h(lat, lon))).unwrap();
     let asc = d.join("geo.asc");
-    let (n, step) = (401usize, 0.001);
-    let mut t = format!(
-        "ncols {n}\nnrows {n}\nxllcorner {}\nyllcorner {}\ncellsize {step}\nNODATA_value -9999\n",
-        11.3 - step / 2.0,
-        47.3 - step / 2.0
-    );
-    for row in (0..n).rev() {
-        let line: Vec<String> = (0..n)
-            .map(|col| {
-                format!(
-                    "{:.2}",
-                    h(47.3 + row as f64 * step, 11.3 + col as f64 * step)
-                )
-            })
-            .collect();
-        t.push_str(&line.join(" "));
-        t.push('\n');
-    }
+    let t = geographic_esri_grid(401, 401, 47.3, 11.3, 0.001, EsriOrigin::Corner, 2, h);
     std::fs::write(&asc, t).unwrap();
     let mut rasters: Vec<(&str, GeoRaster)> = vec![
         ("srtm", dem::srtm_hgt::read_srtm_hgt(&hgt).unwrap()),
@@ -365,27 +332,25 @@ fn rasterio_geotiffs_agree_with_srtm_and_esri() {
 #[test]
 fn export_refuses_bad_input_with_exit_code_2() {
     let d = scratch("export-bad");
-    let o = bin().arg("export").arg(d.join("rrt")).output().unwrap();
+    let export = |args: &[&str]| -> Output {
+        bin()
+            .arg("export")
+            .arg(d.join("rrt"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let o = export(&[]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("summary.json"), "{}", text(&o));
-    let o = bin()
-        .arg("export")
-        .arg(d.join("rrt"))
-        .args(["--format", "gpx"])
-        .output()
-        .unwrap();
+    let o = export(&["--format", "gpx"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
         text(&o).contains("allowed: plan, waypoints, kml, geojson or all"),
         "{}",
         text(&o)
     );
-    let o = bin()
-        .arg("export")
-        .arg(d.join("rrt"))
-        .args(["--out", "x.kml"])
-        .output()
-        .unwrap();
+    let o = export(&["--out", "x.kml"]);
     assert_eq!(o.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&d);
 }

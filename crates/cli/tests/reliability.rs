@@ -4,31 +4,13 @@
 //! lists the same classes with the answers.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_solar-uav"))
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().expect("the binary runs")
-}
+mod common;
+use common::{built_in_toml, plan, read_summary, run, stderr, sun_args, with_esri_terrain};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("solar-uav-rel-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn built_in_toml() -> String {
-    let o = run(&["scenario"]);
-    assert!(o.status.success());
-    String::from_utf8(o.stdout).unwrap()
+    common::scratch("rel", name)
 }
 
 /// `text` with `old` replaced once; panics if `old` is absent (so a changed
@@ -307,14 +289,7 @@ fn every_class_of_bad_scenario_is_refused_with_exit_2_and_one_line() {
         let f = d.join("s.toml");
         std::fs::write(&f, edit(&base)).unwrap();
         let out = d.join(format!("out{i}"));
-        let o = run(&[
-            "plan",
-            f.to_str().unwrap(),
-            "--k",
-            "1",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let o = plan(&f, &out, &["--k", "1"]);
         assert_refused(&o, case, &needles);
         assert!(
             stderr(&o).contains("s.toml"),
@@ -341,12 +316,7 @@ fn unreadable_scenario_files_are_refused() {
         ("a folder", d.clone(), "cannot read the scenario"),
         ("not UTF-8", binary, "cannot read the scenario"),
     ] {
-        let o = run(&[
-            "plan",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let o = plan(&path, &out, &[]);
         assert_refused(&o, case, &[path.to_str().unwrap(), needle]);
         assert_one_line(&o, case);
         assert!(!out.exists(), "{case}");
@@ -459,49 +429,25 @@ fn bad_command_line_flags_are_refused_with_exit_2() {
         ("unknown command", vec!["fly"], vec!["fly"], false),
         (
             "sun --lat beyond 90",
-            vec![
-                "sun",
-                "--lat",
-                "95",
-                "--lon",
-                "0",
-                "--time",
-                "2021-01-01T12:00:00Z",
-            ],
+            sun_args("95", "0", "2021-01-01T12:00:00Z"),
             vec!["--lat 95", "from -90 to 90"],
             true,
         ),
         (
             "sun --lon beyond 180",
-            vec![
-                "sun",
-                "--lat",
-                "0",
-                "--lon",
-                "-181",
-                "--time",
-                "2021-01-01T12:00:00Z",
-            ],
+            sun_args("0", "-181", "2021-01-01T12:00:00Z"),
             vec!["--lon -181", "from -180 to 180"],
             true,
         ),
         (
             "sun --time garbage",
-            vec!["sun", "--lat", "0", "--lon", "0", "--time", "noon"],
+            sun_args("0", "0", "noon"),
             vec!["--time \"noon\"", "RFC 3339"],
             true,
         ),
         (
             "sun --time beyond the sun model",
-            vec![
-                "sun",
-                "--lat",
-                "0",
-                "--lon",
-                "0",
-                "--time",
-                "3500-01-01T12:00:00Z",
-            ],
+            sun_args("0", "0", "3500-01-01T12:00:00Z"),
             vec!["--time", "3000"],
             true,
         ),
@@ -524,19 +470,8 @@ fn bad_command_line_flags_are_refused_with_exit_2() {
 
 /// The built-in scenario with its terrain read from `grid` (an ESRI file in `dir`).
 fn scenario_with_grid(dir: &Path, grid: &str) -> PathBuf {
-    let t = built_in_toml();
-    let cut = t.find("[terrain]").unwrap();
-    let end = t.find("[planner]").unwrap();
     let f = dir.join("s.toml");
-    std::fs::write(
-        &f,
-        format!(
-            "{}[terrain]\nsource = \"esri-ascii\"\npath = \"t.asc\"\n\n{}",
-            &t[..cut],
-            &t[end..]
-        ),
-    )
-    .unwrap();
+    std::fs::write(&f, with_esri_terrain(&built_in_toml(), "t.asc")).unwrap();
     std::fs::write(dir.join("t.asc"), grid).unwrap();
     f
 }
@@ -615,14 +550,7 @@ fn every_class_of_bad_esri_grid_is_refused_naming_the_position() {
     for (i, (case, grid, needles)) in cases.into_iter().enumerate() {
         let f = scenario_with_grid(&d, &grid);
         let out = d.join(format!("out{i}"));
-        let o = run(&[
-            "plan",
-            f.to_str().unwrap(),
-            "--k",
-            "1",
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let o = plan(&f, &out, &["--k", "1"]);
         let mut all = vec!["s.toml", "terrain.path = \"", "t.asc"];
         all.extend(needles);
         assert_refused(&o, case, &all);
@@ -643,26 +571,18 @@ type ValidateCase = (
 /// A planned output folder whose files the cases then spoil: a small, quick
 /// scenario (no tour needed: `validate` reads the files before re-simulating).
 fn planned_output(d: &Path) -> PathBuf {
-    let t = built_in_toml();
-    let cut = t.find("[[sites]]").unwrap();
     let f = d.join("quick.toml");
     std::fs::write(
         &f,
         format!(
-            "{}[[sites]]\nname = \"A\"\nx_m = 16000.0\ny_m = 20000.0\nz_m = 7400.0\n",
-            &t[..cut]
+            "{}{}",
+            common::built_in_toml_without_sites(),
+            common::SITE_A
         ),
     )
     .unwrap();
     let out = d.join("planned");
-    let o = run(&[
-        "plan",
-        f.to_str().unwrap(),
-        "--k",
-        "1",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = plan(&f, &out, &["--k", "1"]);
     assert!(
         matches!(o.status.code(), Some(0) | Some(1)),
         "{}",
@@ -830,20 +750,16 @@ fn every_class_of_bad_validate_input_is_refused_naming_file_and_position() {
     }
 }
 
-/// Two sites on the built-in terrain, no clouds, K = 400 (as `cli.rs`'s quick scenario).
+/// Two sites on the built-in terrain, no clouds, K = 400 (`cli.rs`'s quick
+/// scenario), with the ceiling raised to 9.5 km.
 fn quick_scenario(dir: &Path) -> PathBuf {
-    let t = built_in_toml();
-    let cut = t.find("[[sites]]").unwrap();
-    let s = t[..cut]
-        .replace("enabled = true", "enabled = false")
-        .replace("k = 5000", "k = 400")
-        .replace("ceiling_m = 8000.0", "ceiling_m = 9500.0");
+    let s = edit(
+        &common::two_site_toml(),
+        "ceiling_m = 8000.0",
+        "ceiling_m = 9500.0",
+    );
     let f = dir.join("quick.toml");
-    std::fs::write(
-        &f,
-        format!("{s}[[sites]]\nname = \"A\"\nx_m = 16000.0\ny_m = 20000.0\nz_m = 7400.0\n\n[[sites]]\nname = \"B\"\nx_m = 24000.0\ny_m = 21000.0\nz_m = 7400.0\n"),
-    )
-    .unwrap();
+    std::fs::write(&f, s).unwrap();
     f
 }
 
@@ -853,20 +769,11 @@ fn a_time_limit_reports_validated_tours_or_no_tour_within_the_limit() {
     let f = quick_scenario(&d);
     // A limit that is not reached changes nothing: the same files as without one.
     let (free, limited) = (d.join("free"), d.join("limited"));
-    let a = run(&["plan", f.to_str().unwrap(), "--out", free.to_str().unwrap()]);
-    let b = run(&[
-        "plan",
-        f.to_str().unwrap(),
-        "--out",
-        limited.to_str().unwrap(),
-        "--time-limit",
-        "3600",
-    ]);
+    let a = plan(&f, &free, &[]);
+    let b = plan(&f, &limited, &["--time-limit", "3600"]);
     assert_eq!(a.status.code(), Some(0), "{}", stderr(&a));
     assert_eq!(b.status.code(), Some(0), "{}", stderr(&b));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(limited.join("summary.json")).unwrap())
-            .unwrap();
+    let summary = read_summary(&limited);
     assert_eq!(summary["time_limit"]["seconds"], 3600.0);
     assert_eq!(summary["time_limit"]["reached"], false);
     for alg in ["rrt", "rrt_star", "shortened"] {
@@ -890,8 +797,7 @@ fn a_time_limit_reports_validated_tours_or_no_tour_within_the_limit() {
         "{}",
         stderr(&o)
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     assert_eq!(summary["time_limit"]["reached"], true);
     assert!(!out.join("rrt").join("controls.csv").exists());
 }

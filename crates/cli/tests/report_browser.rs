@@ -10,6 +10,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+mod common;
+
 /// Flags of every Chromium run: the four, a software WebGL that
 /// newer Chromium versions no longer fall back to by themselves, a fixed
 /// device scale (screenshot pixels = CSS pixels), and no first-run chores.
@@ -97,25 +99,17 @@ fn the_built_in_report_loads_draws_its_3d_view_and_shows_summary_numbers() {
         eprintln!("skipped: no chromium on PATH (set CHROMIUM=/path/to/chromium)");
         return;
     };
-    let d = std::env::temp_dir().join(format!("solar-uav-browser-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
+    let d = common::scratch("browser", "report");
     let out = d.join("out");
     // One run of the built-in scenario, as `cargo run --release -- plan` makes it.
-    let o = Command::new(env!("CARGO_BIN_EXE_solar-uav"))
+    let o = common::bin()
         .args(["plan", "--out"])
         .arg(&out)
         .output()
         .unwrap();
-    assert!(
-        o.status.code() == Some(0),
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert!(o.status.code() == Some(0), "{}", common::text(&o));
     let page = out.join("report.html");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = common::read_summary(&out);
 
     // 1. The DOM after the scripts ran: no error recorded, the 3D view drawn.
     let dom = chromium(

@@ -7,11 +7,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-mod sweep_common;
-use sweep_common::{assert_same_sweep_outputs, bin, read, small_scenario, text, without_time};
+mod common;
+use common::{
+    assert_same_sweep_outputs, bin, read, small_scenario, text, without_time, K_GRID, START_GRID,
+};
 
 fn scratch(name: &str) -> PathBuf {
-    sweep_common::scratch("sweep-cli", name)
+    common::scratch("sweep-cli", name)
 }
 
 #[test]
@@ -21,16 +23,9 @@ fn sweeps_give_the_same_results_on_one_thread_and_on_two() {
     for threads in ["1", "2"] {
         let out = d.join(format!("t{threads}"));
         let o = bin()
-            .args([
-                "sweep",
-                "k",
-                f.to_str().unwrap(),
-                "--k",
-                "40,80,160",
-                "--seeds",
-                "1-2",
-                "--out",
-            ])
+            .args(["sweep", "k", f.to_str().unwrap()])
+            .args(K_GRID)
+            .arg("--out")
             .arg(&out)
             .arg("--quiet")
             .env("RAYON_NUM_THREADS", threads)
@@ -39,20 +34,9 @@ fn sweeps_give_the_same_results_on_one_thread_and_on_two() {
         assert!(o.status.success(), "{}", text(&o));
         assert_eq!(text(&o), "", "--quiet prints nothing");
         let o = bin()
-            .args([
-                "sweep",
-                "start-time",
-                f.to_str().unwrap(),
-                "--from",
-                "06:00",
-                "--to",
-                "20:00",
-                "--step-min",
-                "420",
-                "--seeds",
-                "1-2",
-                "--out",
-            ])
+            .args(["sweep", "start-time", f.to_str().unwrap()])
+            .args(START_GRID)
+            .arg("--out")
             .arg(&out)
             .env("RAYON_NUM_THREADS", threads)
             .output()

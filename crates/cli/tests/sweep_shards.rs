@@ -7,11 +7,13 @@
 
 use std::path::{Path, PathBuf};
 
-mod sweep_common;
-use sweep_common::{assert_same_sweep_outputs, bin, read, small_scenario, text, without_time};
+mod common;
+use common::{
+    assert_same_sweep_outputs, bin, read, small_scenario, text, without_time, K_GRID, START_GRID,
+};
 
 fn scratch(name: &str) -> PathBuf {
-    sweep_common::scratch("shards", name)
+    common::scratch("shards", name)
 }
 
 /// Runs the binary; asserts success and returns standard error.
@@ -33,18 +35,6 @@ fn refused(args: &[&str]) -> String {
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
-
-const K_GRID: [&str; 4] = ["--k", "40,80,160", "--seeds", "1-2"];
-const START_GRID: [&str; 8] = [
-    "--from",
-    "06:00",
-    "--to",
-    "20:00",
-    "--step-min",
-    "420",
-    "--seeds",
-    "1-2",
-];
 
 #[test]
 fn three_shards_merged_give_the_unsharded_csvs_and_merge_refuses_the_rest() {

@@ -10,6 +10,7 @@ use solar_uav_experiments::ExperimentError;
 use solar_uav_plan::Method;
 use solar_uav_scenario::Scenario;
 use solar_uav_setup::world::build_world;
+use solar_uav_testkit::files::{read_text as read, without_last_column as without_time};
 
 /// A 12 km × 12 km plateau with one peak and two sites, clouds off, 4 h horizon.
 fn small() -> Scenario {
@@ -19,22 +20,26 @@ fn small() -> Scenario {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("solar-uav-sweeps-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    solar_uav_testkit::files::scratch_dir("sweeps", name)
 }
 
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+/// The rows of `csv` split into fields, after asserting that its first line is `header`.
+fn rows_under<'a>(csv: &'a str, header: &str) -> Vec<Vec<&'a str>> {
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some(header));
+    lines.map(|l| l.split(',').collect()).collect()
 }
 
-/// The CSV without its last column (the measured computation time).
-fn without_time(csv: &str) -> String {
-    csv.lines()
-        .map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a))
-        .collect::<Vec<_>>()
-        .join("\n")
+/// Options of a run into `dir` that is never stopped and reports no progress.
+fn never_stopped(dir: &Path, resume: bool) -> RunOptions<'_> {
+    static NEVER: AtomicBool = AtomicBool::new(false);
+    fn ignore(_done: usize, _total: usize) {}
+    RunOptions {
+        out_dir: dir,
+        resume,
+        stop: &NEVER,
+        on_case_done: &ignore,
+    }
 }
 
 fn grid() -> KGrid {
@@ -78,9 +83,7 @@ fn k_sweep_writes_every_case_in_grid_order_and_the_mean_of_the_feasible_ones() {
         "{end:?}"
     );
     let csv = read(&d.join("sweep_k.csv"));
-    let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some(K_HEADER));
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let rows = rows_under(&csv, K_HEADER);
     // Grid order: K slowest, then seed, then algorithm.
     let keys: Vec<(&str, &str, &str)> = rows.iter().map(|r| (r[0], r[1], r[2])).collect();
     let mut expected = Vec::new();
@@ -108,9 +111,7 @@ fn k_sweep_writes_every_case_in_grid_order_and_the_mean_of_the_feasible_ones() {
     );
     // The summary's mean is the mean of the feasible rows, recomputed here from the CSV.
     let summary = read(&d.join("sweep_k_summary.csv"));
-    let mut slines = summary.lines();
-    assert_eq!(slines.next(), Some(K_SUMMARY_HEADER));
-    let srows: Vec<Vec<&str>> = slines.map(|l| l.split(',').collect()).collect();
+    let srows = rows_under(&summary, K_SUMMARY_HEADER);
     assert_eq!(srows.len(), 4);
     for s in &srows {
         let mine: Vec<f64> = rows
@@ -205,13 +206,7 @@ fn a_journal_of_another_grid_is_not_resumed() {
     run_k(&d, false, Some(1)).unwrap();
     let s = small();
     let world = build_world(&s, "<test>").unwrap();
-    let stop = AtomicBool::new(false);
-    let opts = RunOptions {
-        out_dir: &d,
-        resume: true,
-        stop: &stop,
-        on_case_done: &|_, _| {},
-    };
+    let opts = never_stopped(&d, true);
     let other = KGrid {
         k_values: vec![40, 120],
         seeds: vec![1, 3],
@@ -227,13 +222,7 @@ fn start_time_sweep_marks_the_night_infeasible_and_shortening_never_lengthens() 
     let d = scratch("start");
     let s = small();
     let world = build_world(&s, "<test>").unwrap();
-    let stop = AtomicBool::new(false);
-    let opts = RunOptions {
-        out_dir: &d,
-        resume: false,
-        stop: &stop,
-        on_case_done: &|_, _| {},
-    };
+    let opts = never_stopped(&d, false);
     // 06:00, 13:00 and 20:00 (step 7 h), K = 120.
     let g = StartGrid::every(6 * 60, 20 * 60, 7 * 60, vec![1], Some(120));
     assert_eq!(g.starts_min, vec![360, 780, 1200]);
@@ -243,9 +232,7 @@ fn start_time_sweep_marks_the_night_infeasible_and_shortening_never_lengthens() 
         "{end:?}"
     );
     let csv = read(&d.join("sweep_start_time.csv"));
-    let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some(START_HEADER));
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let rows = rows_under(&csv, START_HEADER);
     assert_eq!(rows.len(), 6);
     let get = |start: &str, alg: &str| {
         rows.iter()

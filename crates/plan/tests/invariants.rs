@@ -10,11 +10,11 @@
 //! The clearance of replayed samples and "every returned tour validates" are
 //! checked on real scenarios in `crates/mission/tests/every_tour_validates.rs`.
 
+mod common;
+
 use proptest::prelude::*;
-use solar_uav_model::harvest::peak_solar_power_w;
 use solar_uav_model::kinematics::State;
-use solar_uav_model::power::{motor_power_w, Airframe, NegativeThrustPolicy};
-use solar_uav_model::sun::SunTrack;
+use solar_uav_model::power::motor_power_w;
 use solar_uav_plan::flight::{fly_edge_observed, EdgeStart, Environment, FlightModel};
 
 /// Clear everywhere; lit east of x = 0 (so that random flights cross the edge
@@ -31,32 +31,7 @@ impl Environment for HalfLit {
 }
 
 fn model(start_hour: u32) -> FlightModel {
-    let start =
-        chrono::DateTime::parse_from_rfc3339(&format!("2021-01-01T{start_hour:02}:00:00+11:00"))
-            .unwrap();
-    FlightModel {
-        airframe: Airframe {
-            motor_efficiency: 0.65,
-            wing_area_m2: 0.787,
-            weight_n: 25.0,
-            speed_m_s: 15.0,
-            parasitic_drag_coefficient: 0.011,
-            aspect_ratio: 3.2,
-            oswald_efficiency: 0.8,
-            air_density_kg_m3: 1.29,
-        },
-        negative_thrust: NegativeThrustPolicy::FloorAtZero,
-        static_power_w: 3.9,
-        peak_solar_power_w: peak_solar_power_w(0.17, 0.525, 1367.0),
-        clouds: None,
-        e_max_wh: 20.0,
-        theta_max_rad: 10f64.to_radians(),
-        controls: FlightModel::control_set(1f64.to_radians() / 60.0, 5f64.to_radians(), 2, 2),
-        sun: SunTrack::compute(-33.87, 151.21, &start, 8.0 * 3600.0, 60.0).unwrap(),
-        max_substep_s: 1.0,
-        ceiling_m: f64::INFINITY,
-        mu_max_rad_s: 1f64.to_radians() / 60.0,
-    }
+    common::flight_model(&format!("2021-01-01T{start_hour:02}:00:00+11:00"), 8.0)
 }
 
 fn start(theta: f64, psi: f64, energy_wh: f64, t_s: f64) -> EdgeStart {

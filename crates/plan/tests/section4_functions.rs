@@ -2,15 +2,15 @@
 //! Near, Reachable, Update) and Algorithms 1–3 end to end, on a small
 //! analytic world: flat ground, a wall of terrain where stated, a fixed sun.
 
-use solar_uav_model::harvest::peak_solar_power_w;
+mod common;
+
 use solar_uav_model::kinematics::{propagate_exact, Control, State};
-use solar_uav_model::power::{motor_power_w, Airframe, NegativeThrustPolicy};
-use solar_uav_model::sun::SunTrack;
-use solar_uav_plan::flight::{fly_edge, EdgeStart, EdgeViolation, Environment, FlightModel};
+use solar_uav_model::power::{motor_power_w, NegativeThrustPolicy};
+use solar_uav_plan::flight::{fly_edge, Edge, EdgeStart, EdgeViolation, Environment, FlightModel};
 use solar_uav_plan::planner::{MissionProblem, NeighbourhoodGoal, Outcome};
 use solar_uav_plan::tour::replay_tour;
 use solar_uav_plan::trees::{
-    near_radius_m, reachable, suitable_inputs, GoalRegion, SampleBox, TreeSettings,
+    near_radius_m, reachable, suitable_inputs, GoalRegion, LegProblem, SampleBox, TreeSettings,
 };
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 
@@ -31,35 +31,8 @@ impl Environment for TestWorld {
     }
 }
 
-fn airframe() -> Airframe {
-    Airframe {
-        motor_efficiency: 0.65,
-        wing_area_m2: 0.787,
-        weight_n: 25.0,
-        speed_m_s: 15.0,
-        parasitic_drag_coefficient: 0.011,
-        aspect_ratio: 3.2,
-        oswald_efficiency: 0.8,
-        air_density_kg_m3: 1.29,
-    }
-}
-
 fn model() -> FlightModel {
-    let start = chrono::DateTime::parse_from_rfc3339("2021-01-01T13:00:00+11:00").unwrap();
-    FlightModel {
-        airframe: airframe(),
-        negative_thrust: NegativeThrustPolicy::FloorAtZero,
-        static_power_w: 3.9,
-        peak_solar_power_w: peak_solar_power_w(0.17, 0.525, 1367.0),
-        clouds: None,
-        e_max_wh: 20.0,
-        theta_max_rad: 10f64.to_radians(),
-        controls: FlightModel::control_set(1f64.to_radians() / 60.0, 5f64.to_radians(), 2, 2),
-        sun: SunTrack::compute(-33.87, 151.21, &start, 6.0 * 3600.0, 60.0).unwrap(),
-        max_substep_s: 1.0,
-        ceiling_m: f64::INFINITY,
-        mu_max_rad_s: 1f64.to_radians() / 60.0,
-    }
+    common::flight_model("2021-01-01T13:00:00+11:00", 6.0)
 }
 
 fn settings(k: u64) -> TreeSettings {
@@ -108,18 +81,37 @@ const LEVEL: Control = Control {
     phi_rad: 0.0,
 };
 
+/// `state` at t = 0 with `energy_wh` in the battery.
+fn at_start(state: State, energy_wh: f64) -> EdgeStart {
+    EdgeStart {
+        state,
+        energy_wh,
+        t_s: 0.0,
+    }
+}
+
+/// `control` flown for 120 s through the test world from `start`, above an
+/// energy floor of `floor_wh`.
+fn fly_120_s(start: &EdgeStart, control: &Control, floor_wh: f64) -> Edge {
+    fly_edge(&model(), &TestWorld, start, control, 120.0, floor_wh, None)
+}
+
+/// Level flight due east for 120 s from (`x`, 0, 1000 m) with `energy_wh`,
+/// above an energy floor of `floor_wh`.
+fn fly_level_east(x: f64, energy_wh: f64, floor_wh: f64) -> Edge {
+    fly_120_s(
+        &at_start(level(x, 0.0, 1000.0, 0.0), energy_wh),
+        &LEVEL,
+        floor_wh,
+    )
+}
+
 #[test]
 fn steer_level_flight_in_the_sun_golden() {
     // Level, due east, sun at 13:00 (elevation 79.12°): cos λ = sin 79.12° ≈ 0.982, so
     // P_s ≈ 122.005 · 0.982 = 119.8 W against 48.59 W consumed: over 120 s the battery gains
     // about (119.8 − 48.59) · 120 / 3600 = 2.37 Wh (the sun moves a little: 2 % tolerance).
-    let m = model();
-    let start = EdgeStart {
-        state: level(0.0, 0.0, 1000.0, 0.0),
-        energy_wh: 10.0,
-        t_s: 0.0,
-    };
-    let e = fly_edge(&m, &TestWorld, &start, &LEVEL, 120.0, 0.0, None);
+    let e = fly_level_east(0.0, 10.0, 0.0);
     assert!(e.violation.is_none());
     assert!((e.end.x_m - 1800.0).abs() < 1e-9);
     assert!(
@@ -135,13 +127,7 @@ fn steer_level_flight_in_the_sun_golden() {
 #[test]
 fn gain_in_shadow_is_pure_consumption() {
     // West of x = 0 the test world is in shadow: Gain = −48.5945 W · 120 s = −1.61982 Wh.
-    let m = model();
-    let start = EdgeStart {
-        state: level(-5000.0, 0.0, 1000.0, 0.0),
-        energy_wh: 10.0,
-        t_s: 0.0,
-    };
-    let e = fly_edge(&m, &TestWorld, &start, &LEVEL, 120.0, 0.0, None);
+    let e = fly_level_east(-5000.0, 10.0, 0.0);
     assert!((e.energy_wh - (10.0 - 1.619_82)).abs() < 1e-5);
     assert_eq!(e.totals.shadow_s, 120.0);
     assert_eq!(e.totals.harvested_wh, 0.0);
@@ -151,14 +137,8 @@ fn gain_in_shadow_is_pure_consumption() {
 fn collision_free_checks_the_whole_arc_not_only_its_ends() {
     // From x = 4000 east at 1000 m: both ends (x = 4000 and 5800) are clear, the wall at
     // x ∈ [5000, 5200] is crossed in between.
-    let m = model();
-    let start = EdgeStart {
-        state: level(4000.0, 0.0, 1000.0, 0.0),
-        energy_wh: 10.0,
-        t_s: 0.0,
-    };
-    let e = fly_edge(&m, &TestWorld, &start, &LEVEL, 120.0, 0.0, None);
-    let arc_end = propagate_exact(&start.state, &LEVEL, 15.0, 120.0);
+    let e = fly_level_east(4000.0, 10.0, 0.0);
+    let arc_end = propagate_exact(&level(4000.0, 0.0, 1000.0, 0.0), &LEVEL, 15.0, 120.0);
     assert!(TestWorld.is_clear(arc_end.x_m, 0.0, 1000.0) && (arc_end.x_m - 5800.0).abs() < 1e-9);
     match e.violation {
         Some(EdgeViolation::Collision { t_s }) => assert!((t_s - 67.0).abs() <= 1.0, "{t_s}"),
@@ -168,13 +148,7 @@ fn collision_free_checks_the_whole_arc_not_only_its_ends() {
 
 #[test]
 fn energy_floor_is_enforced_inside_the_edge() {
-    let m = model();
-    let start = EdgeStart {
-        state: level(-5000.0, 0.0, 1000.0, 0.0),
-        energy_wh: 0.5,
-        t_s: 0.0,
-    };
-    let e = fly_edge(&m, &TestWorld, &start, &LEVEL, 120.0, 0.2, None);
+    let e = fly_level_east(-5000.0, 0.5, 0.2);
     assert!(
         matches!(e.violation, Some(EdgeViolation::Energy { .. })),
         "{:?}",
@@ -191,19 +165,7 @@ fn pitch_bound_refuses_controls_that_leave_it() {
         mu_rad_s: 1f64.to_radians() / 60.0,
         phi_rad: 0.0,
     };
-    let e = fly_edge(
-        &m,
-        &TestWorld,
-        &EdgeStart {
-            state: s,
-            energy_wh: 10.0,
-            t_s: 0.0,
-        },
-        &up,
-        120.0,
-        0.0,
-        None,
-    );
+    let e = fly_120_s(&at_start(s, 10.0), &up, 0.0);
     assert_eq!(e.violation, Some(EdgeViolation::PitchBound));
     assert!(
         suitable_inputs(&m, &settings(10), &s, [5000.0, 0.0, 5000.0])
@@ -273,28 +235,29 @@ fn cylinder(x: f64, y: f64, z: f64) -> NeighbourhoodGoal {
     })
 }
 
+/// Goals around sites at (9, 3) km and (3, −4) km, then the depot at the origin.
+fn three_goals() -> [NeighbourhoodGoal; 3] {
+    [
+        cylinder(9000.0, 3000.0, 600.0),
+        cylinder(3000.0, -4000.0, 500.0),
+        cylinder(0.0, 0.0, 800.0),
+    ]
+}
+
 fn problem<'a>(m: &'a FlightModel, goals: &'a [NeighbourhoodGoal], k: u64) -> MissionProblem<'a> {
     MissionProblem {
         model: m,
         env: &TestWorld,
         goals: goals.iter().map(|g| g as &dyn GoalRegion).collect(),
         settings: settings(k),
-        initial: EdgeStart {
-            state: level(0.0, 0.0, 800.0, 0.0),
-            energy_wh: 10.0,
-            t_s: 0.0,
-        },
+        initial: at_start(level(0.0, 0.0, 800.0, 0.0), 10.0),
     }
 }
 
 #[test]
 fn three_algorithms_find_tours_that_replay_exactly() {
     let m = model();
-    let goals = [
-        cylinder(9000.0, 3000.0, 600.0),
-        cylinder(3000.0, -4000.0, 500.0),
-        cylinder(0.0, 0.0, 800.0),
-    ];
+    let goals = three_goals();
     let p = problem(&m, &goals, 1500);
     let runs = p.run_all();
     let mut completions = Vec::new();
@@ -354,11 +317,7 @@ fn too_little_initial_energy_is_reported_infeasible_with_the_failing_leg() {
     // A goal far west, in the shadow: 0.5 Wh cannot get there.
     let goals = [cylinder(-1900.0, 0.0, 800.0), cylinder(0.0, 0.0, 800.0)];
     let mut p = problem(&m, &goals, 300);
-    p.initial = EdgeStart {
-        state: level(-500.0, 0.0, 800.0, std::f64::consts::PI),
-        energy_wh: 0.5,
-        t_s: 0.0,
-    };
+    p.initial = at_start(level(-500.0, 0.0, 800.0, std::f64::consts::PI), 0.5);
     let (run, _) = p.run_trees(solar_uav_plan::trees::Algorithm::Rrt);
     match run.outcome {
         Outcome::Infeasible {
@@ -376,24 +335,11 @@ fn too_little_initial_energy_is_reported_infeasible_with_the_failing_leg() {
 #[test]
 fn motor_power_is_what_steer_consumes_on_a_climb() {
     // θ constant at 2° (μ = 0): consumption = (P_m(2°) + P_0) · 120 s = (64.8097 + 3.9) · 120 / 3600 Wh.
-    let m = model();
     let mut s = level(0.0, 0.0, 1000.0, 0.0);
     s.theta_rad = 2f64.to_radians();
-    let e = fly_edge(
-        &m,
-        &TestWorld,
-        &EdgeStart {
-            state: s,
-            energy_wh: 10.0,
-            t_s: 0.0,
-        },
-        &LEVEL,
-        120.0,
-        0.0,
-        None,
-    );
+    let e = fly_120_s(&at_start(s, 10.0), &LEVEL, 0.0);
     let want = (motor_power_w(
-        &airframe(),
+        &common::table2_airframe(),
         2f64.to_radians(),
         NegativeThrustPolicy::FloorAtZero,
     ) + 3.9)
@@ -407,11 +353,7 @@ fn motor_power_is_what_steer_consumes_on_a_climb() {
 #[ignore = "diagnostic print"]
 fn print_runs() {
     let m = model();
-    let goals = [
-        cylinder(9000.0, 3000.0, 600.0),
-        cylinder(3000.0, -4000.0, 500.0),
-        cylinder(0.0, 0.0, 800.0),
-    ];
+    let goals = three_goals();
     for seed in 1..=5 {
         let mut p = problem(&m, &goals, 1500);
         p.settings.seed = seed;
@@ -468,6 +410,21 @@ fn goal_9_km_east() -> NeighbourhoodGoal {
     })
 }
 
+/// The first leg toward `goal` through the test world.
+fn first_leg<'a>(
+    m: &'a FlightModel,
+    goal: &'a NeighbourhoodGoal,
+    settings: &'a TreeSettings,
+) -> LegProblem<'a> {
+    LegProblem {
+        model: m,
+        env: &TestWorld,
+        goal,
+        settings,
+        leg: 0,
+    }
+}
+
 /// A vertex diving at −8° 400 m above the flat ground cannot level off: at
 /// U_max = 1°/min the least height lost until level is V (1 − cos θ) / U_max
 /// = 15 · (1 − cos 8°) / (π / 10 800) ≈ 502 m, more than the 400 − 107.5 m
@@ -476,25 +433,15 @@ fn goal_9_km_east() -> NeighbourhoodGoal {
 /// every edge crashes (found on the 30-site benchmark scenario).
 #[test]
 fn can_recover_refuses_a_dive_too_low_to_level_off() {
-    use solar_uav_plan::trees::{can_recover, LegProblem, Vertex};
+    use solar_uav_plan::trees::{can_recover, Vertex};
     let m = model();
     let s = settings(10);
     let goal = goal_9_km_east();
-    let p = LegProblem {
-        model: &m,
-        env: &TestWorld,
-        goal: &goal,
-        settings: &s,
-        leg: 0,
-    };
+    let p = first_leg(&m, &goal, &s);
     let vertex = |z: f64, theta_deg: f64| {
         let mut st = level(-1000.0, 3000.0, z, std::f64::consts::PI);
         st.theta_rad = theta_deg.to_radians();
-        Vertex::root(&EdgeStart {
-            state: st,
-            energy_wh: 15.0,
-            t_s: 0.0,
-        })
+        Vertex::root(&at_start(st, 15.0))
     };
     assert!(!can_recover(&p, &vertex(400.0, -8.0)));
     assert!(can_recover(&p, &vertex(1400.0, -8.0)));
@@ -543,20 +490,12 @@ fn leg_sample_box_spans_root_and_goal_plus_margin() {
 #[test]
 fn skipped_candidates_are_edges_fly_edge_refuses() {
     use rand::{Rng, SeedableRng};
-    use solar_uav_plan::trees::{
-        controls_by_distance_with_ends, edge_end_certainly_invalid, LegProblem,
-    };
+    use solar_uav_plan::trees::{controls_by_distance_with_ends, edge_end_certainly_invalid};
     let mut m = model();
     m.ceiling_m = 1200.0;
     let s = settings(10);
     let goal = goal_9_km_east();
-    let p = LegProblem {
-        model: &m,
-        env: &TestWorld,
-        goal: &goal,
-        settings: &s,
-        leg: 0,
-    };
+    let p = first_leg(&m, &goal, &s);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
     let (mut skipped, mut flown) = (0, 0);
     for _ in 0..4000 {
@@ -567,11 +506,7 @@ fn skipped_candidates_are_edges_fly_edge_refuses() {
             theta_rad: (rng.random_range(-10i32..=10) as f64).to_radians(),
             psi_rad: rng.random_range(-3.2..3.2),
         };
-        let from = EdgeStart {
-            state: st,
-            energy_wh: 15.0,
-            t_s: 0.0,
-        };
+        let from = at_start(st, 15.0);
         for (_, c, end) in controls_by_distance_with_ends(&m, &s, &st, [9000.0, 0.0, 500.0]) {
             if edge_end_certainly_invalid(&p, &end) {
                 skipped += 1;

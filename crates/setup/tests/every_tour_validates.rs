@@ -21,43 +21,10 @@ fn small_scenario(
     start_hour: u32,
     seed: u64,
 ) -> Scenario {
-    let mut s = Scenario::paper();
-    s.clouds.enabled = false;
-    s.mission.ceiling_m = 9000.0;
-    s.mission.depot = Point::xyz(6000.0, 6000.0, 7000.0);
+    let mut s = solar_uav_testkit::fixtures::plateau(roughness_m, terrain_seed, &sites);
     s.time.start_local = format!("2021-01-01T{start_hour:02}:00:00");
     s.planner.k = 250;
     s.planner.seed = seed;
-    s.planner.horizon_h = 4.0;
-    s.terrain.synthetic = Some(SyntheticTerrain {
-        x_min_m: 0.0,
-        y_min_m: 0.0,
-        width_m: 12_000.0,
-        depth_m: 12_000.0,
-        cell_size_m: 100.0,
-        base_height_m: 6000.0,
-        noise_amplitude_m: roughness_m,
-        noise_wavelength_m: 2000.0,
-        seed: terrain_seed,
-        peaks: vec![Peak {
-            x_m: 3000.0,
-            y_m: 9000.0,
-            height_m: 1200.0,
-            radius_m: 900.0,
-        }],
-        ridges: vec![],
-    });
-    s.sites = sites
-        .iter()
-        .enumerate()
-        .map(|(i, &(x, y))| Site {
-            name: format!("s{i}"),
-            x_m: x,
-            y_m: y,
-            z_m: Some(6700.0),
-            geo: None,
-        })
-        .collect();
     s
 }
 

@@ -11,41 +11,8 @@ use solar_uav_setup::world::build_world;
 /// A 12 km × 12 km plateau at 6000 m with one peak, the depot in the middle
 /// at 7000 m, clouds off, K = 200, a 4 h horizon; `sites` at 6700 m.
 fn base(sites: &[(f64, f64)]) -> Scenario {
-    let mut s = Scenario::paper();
-    s.clouds.enabled = false;
-    s.mission.ceiling_m = 9000.0;
-    s.mission.depot = Point::xyz(6000.0, 6000.0, 7000.0);
+    let mut s = solar_uav_testkit::fixtures::plateau(80.0, 5, sites);
     s.planner.k = 200;
-    s.planner.horizon_h = 4.0;
-    s.terrain.synthetic = Some(SyntheticTerrain {
-        x_min_m: 0.0,
-        y_min_m: 0.0,
-        width_m: 12_000.0,
-        depth_m: 12_000.0,
-        cell_size_m: 100.0,
-        base_height_m: 6000.0,
-        noise_amplitude_m: 80.0,
-        noise_wavelength_m: 2000.0,
-        seed: 5,
-        peaks: vec![Peak {
-            x_m: 3000.0,
-            y_m: 9000.0,
-            height_m: 1200.0,
-            radius_m: 900.0,
-        }],
-        ridges: vec![],
-    });
-    s.sites = sites
-        .iter()
-        .enumerate()
-        .map(|(i, &(x, y))| Site {
-            name: format!("s{i}"),
-            x_m: x,
-            y_m: y,
-            z_m: Some(6700.0),
-            geo: None,
-        })
-        .collect();
     s
 }
 
@@ -96,6 +63,12 @@ fn plan_or_fail(s: &Scenario) -> Answer {
     Answer::Planned(found)
 }
 
+/// Asserts that `s` is not refused: it plans, every returned tour valid.
+fn assert_plans(s: &Scenario) {
+    let a = plan_or_fail(s);
+    assert!(matches!(a, Answer::Planned(_)), "{a:?}");
+}
+
 fn at(s: &mut Scenario, lat: f64, lon: f64, offset_h: f64, local: &str) {
     s.place.latitude_deg = lat;
     s.place.longitude_deg = lon;
@@ -105,44 +78,52 @@ fn at(s: &mut Scenario, lat: f64, lon: f64, offset_h: f64, local: &str) {
 
 const TWO: [(f64, f64); 2] = [(3500.0, 4500.0), (8500.0, 7500.0)];
 
+/// The base scenario with the [`TWO`] sites, starting at `local` time, at
+/// `place` (latitude, longitude, UTC offset) or, without one, at the built-in
+/// place (Sydney).
+fn two_sites_at(place: Option<(f64, f64, f64)>, local: &str) -> Scenario {
+    let mut s = base(&TWO);
+    match place {
+        Some((lat, lon, offset_h)) => at(&mut s, lat, lon, offset_h, local),
+        None => s.time.start_local = local.to_string(),
+    }
+    s
+}
+
 #[test]
 fn polar_day_plans_or_fails_cleanly() {
     // Longyearbyen (78.2° N) at the June solstice: the sun never sets.
-    let mut s = base(&TWO);
-    at(&mut s, 78.22, 15.65, 2.0, "2021-06-21T12:00:00");
-    let a = plan_or_fail(&s);
-    assert!(matches!(a, Answer::Planned(_)), "{a:?}");
+    assert_plans(&two_sites_at(
+        Some((78.22, 15.65, 2.0)),
+        "2021-06-21T12:00:00",
+    ));
 }
 
 #[test]
 fn polar_night_plans_or_fails_cleanly() {
     // The same place at the December solstice: no sun at all; the battery alone.
-    let mut s = base(&TWO);
-    at(&mut s, 78.22, 15.65, 1.0, "2021-12-21T12:00:00");
-    let a = plan_or_fail(&s);
-    assert!(matches!(a, Answer::Planned(_)), "{a:?}");
+    assert_plans(&two_sites_at(
+        Some((78.22, 15.65, 1.0)),
+        "2021-12-21T12:00:00",
+    ));
 }
 
 #[test]
 fn a_start_near_sunset_plans_or_fails_cleanly() {
     // Sydney, 1 January 2021: sunset at 20:09:25 local.
-    let mut s = base(&TWO);
-    s.time.start_local = "2021-01-01T20:00:00".into();
-    let a = plan_or_fail(&s);
-    assert!(matches!(a, Answer::Planned(_)), "{a:?}");
+    assert_plans(&two_sites_at(None, "2021-01-01T20:00:00"));
 }
 
 #[test]
 fn a_mission_crossing_local_midnight_plans_or_fails_cleanly() {
     // Midnight sun: 23:30 local at 78.2° N in June; the horizon crosses the date line of the
     // local day, and the sun stays up across it.
-    let mut s = base(&TWO);
-    at(&mut s, 78.22, 15.65, 2.0, "2021-06-21T23:30:00");
-    assert!(matches!(plan_or_fail(&s), Answer::Planned(_)));
+    assert_plans(&two_sites_at(
+        Some((78.22, 15.65, 2.0)),
+        "2021-06-21T23:30:00",
+    ));
     // And at night in Sydney: 23:30 on New Year's Eve, into 2021.
-    let mut s = base(&TWO);
-    s.time.start_local = "2020-12-31T23:30:00".into();
-    assert!(matches!(plan_or_fail(&s), Answer::Planned(_)));
+    assert_plans(&two_sites_at(None, "2020-12-31T23:30:00"));
 }
 
 #[test]
@@ -158,8 +139,7 @@ fn a_site_on_a_peak_above_the_clouds_plans_or_fails_cleanly() {
     let world = build_world(&s, "peak.toml").unwrap();
     let summit = world.sites[0].position_m[2];
     assert!(summit > s.clouds.z_up_m, "the summit is at {summit} m");
-    let a = plan_or_fail(&s);
-    assert!(matches!(a, Answer::Planned(_)), "{a:?}");
+    assert_plans(&s);
 }
 
 #[test]
@@ -234,6 +214,5 @@ fn a_hundred_sites_with_a_small_k_plan_or_fail_cleanly() {
     for site in &mut s.sites {
         site.z_m = None; // on the terrain
     }
-    let a = plan_or_fail(&s);
-    assert!(matches!(a, Answer::Planned(_)), "{a:?}");
+    assert_plans(&s);
 }

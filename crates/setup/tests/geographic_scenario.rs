@@ -9,6 +9,7 @@ use solar_uav_scenario::{
     Altitude, GeoPosition, Point, Site, Terrain, TerrainSource, VoidHandling,
 };
 use solar_uav_setup::world::build_world_resolving;
+use solar_uav_testkit::fixtures::{geographic_esri_grid, EsriOrigin};
 use solar_uav_world::dem::srtm_hgt::write_srtm_hgt;
 use solar_uav_world::geodesy::LocalFrame;
 
@@ -17,10 +18,7 @@ fn example() -> PathBuf {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("solar-uav-geo-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    solar_uav_testkit::files::scratch_dir("geo", name)
 }
 
 #[test]
@@ -154,22 +152,7 @@ fn srtm_tiles_side_by_side_and_a_geographic_esri_grid_give_the_same_terrain() {
     assert_eq!(world.sites[1].position_m[2], 2500.0);
     // The same surface as an ESRI ASCII grid in EPSG:4326 (0.005°) gives the same terrain.
     let asc = d.join("g.asc");
-    let (nc, nr, c) = (161usize, 101usize, 0.005);
-    let mut text = format!(
-        "ncols {nc}\nnrows {nr}\nxllcenter 11.6\nyllcenter 47.25\ncellsize {c}\nNODATA_value -9999\n"
-    );
-    for row in (0..nr).rev() {
-        let vals: Vec<String> = (0..nc)
-            .map(|col| {
-                format!(
-                    "{:.3}",
-                    surface(47.25 + row as f64 * c, 11.6 + col as f64 * c)
-                )
-            })
-            .collect();
-        text.push_str(&vals.join(" "));
-        text.push('\n');
-    }
+    let text = geographic_esri_grid(161, 101, 47.25, 11.6, 0.005, EsriOrigin::Center, 3, surface);
     std::fs::write(&asc, text).unwrap();
     let mut e = s.clone();
     e.terrain.source = TerrainSource::EsriAscii;

@@ -5,10 +5,12 @@
 //! samples are the same whatever the other legs drew.
 
 use rand::RngCore;
-use solar_uav_plan::trees::{draw_sample, grow_tree, sample_stream, Algorithm, LegProblem, Vertex};
+use solar_uav_plan::trees::{
+    draw_sample, grow_tree, sample_stream, Algorithm, LegProblem, LegResult, TreeSettings, Vertex,
+};
 use solar_uav_scenario::Scenario;
-use solar_uav_setup::prepare;
 use solar_uav_setup::world::build_world;
+use solar_uav_setup::{prepare, Planning};
 
 /// A 12 km × 12 km plateau with one peak and two sites, clouds off.
 fn small() -> Scenario {
@@ -44,6 +46,18 @@ fn the_sample_stream_of_a_leg_is_a_prefix_for_any_k_and_any_goal_bias() {
     assert_ne!(l0.next_u64(), l1.next_u64());
 }
 
+/// The first leg's tree grown by `algorithm` with `settings` from the initial state.
+fn grow_first_leg(p: &Planning, settings: &TreeSettings, algorithm: Algorithm) -> LegResult {
+    let leg = LegProblem {
+        model: &p.model,
+        env: &p.env,
+        goal: &p.goals[0],
+        settings,
+        leg: 0,
+    };
+    grow_tree(&leg, Vertex::root(&p.initial), algorithm, false)
+}
+
 #[test]
 fn algorithm_1_with_k_250_grows_the_first_vertices_of_k_500() {
     let s = small();
@@ -52,14 +66,7 @@ fn algorithm_1_with_k_250_grows_the_first_vertices_of_k_500() {
     let grow = |k: u64, algorithm: Algorithm| {
         let mut settings = p.settings.clone();
         settings.k = k;
-        let leg = LegProblem {
-            model: &p.model,
-            env: &p.env,
-            goal: &p.goals[0],
-            settings: &settings,
-            leg: 0,
-        };
-        grow_tree(&leg, Vertex::root(&p.initial), algorithm, false)
+        grow_first_leg(&p, &settings, algorithm)
     };
     let (a, b) = (grow(250, Algorithm::Rrt), grow(500, Algorithm::Rrt));
     assert!(
@@ -80,14 +87,7 @@ fn algorithm_1_with_k_250_grows_the_first_vertices_of_k_500() {
     let mut other = p.settings.clone();
     other.k = 250;
     other.seed += 1;
-    let leg = LegProblem {
-        model: &p.model,
-        env: &p.env,
-        goal: &p.goals[0],
-        settings: &other,
-        leg: 0,
-    };
-    let e = grow_tree(&leg, Vertex::root(&p.initial), Algorithm::Rrt, false);
+    let e = grow_first_leg(&p, &other, Algorithm::Rrt);
     assert!(text(&e.tree.vertices) != text(&a.tree.vertices));
     assert_eq!((a.samples, b.samples), (250, 500));
     // Algorithm 2 draws the same samples too (it may rewire earlier vertices, so its

@@ -45,13 +45,15 @@ fn without_key(text: &str, section: &str, key: &str) -> String {
     out.join("\n")
 }
 
-fn error_of(text: &str) -> String {
+/// The refusal of `text`, which must be one line naming the file; `case`
+/// names the case in a failure.
+fn error_of(case: &str, text: &str) -> String {
     let e = Scenario::from_toml_str_validated(text, "bad.toml")
         .and_then(|s| build_world(&s, "bad.toml").map(|_| s))
-        .expect_err("the scenario must be refused");
+        .expect_err(&format!("{case}: the scenario must be refused"));
     let msg = e.to_string();
-    assert!(!msg.contains('\n'), "one line: {msg}");
-    assert!(msg.starts_with("bad.toml"), "names the file: {msg}");
+    assert!(!msg.contains('\n'), "{case}: one line: {msg}");
+    assert!(msg.starts_with("bad.toml"), "{case}: names the file: {msg}");
     msg
 }
 
@@ -85,158 +87,128 @@ fn built_in_scenario_builds_its_world() {
     }
 }
 
-#[test]
-fn missing_field_is_named() {
-    let m = error_of(&without_key(&paper_toml(), "aircraft", "weight_n"));
-    assert!(m.contains("weight_n") && m.contains("missing"), "{m}");
-}
+/// A malformed file: what it is, its text, and what its refusal must name.
+type Case = (&'static str, String, Vec<&'static str>);
 
-#[test]
-fn unknown_field_is_refused() {
-    let t = paper_toml().replace("weight_n = 25.0", "weight_n = 25.0\nwieght_n = 2.0");
-    let m = error_of(&t);
-    assert!(m.contains("wieght_n"), "{m}");
-}
-
-#[test]
-fn wrong_type_is_named_with_position() {
-    let m = error_of(&with_value(
-        &paper_toml(),
-        "aircraft",
-        "weight_n",
-        "\"heavy\"",
-    ));
-    assert!(
-        m.contains("aircraft.weight_n") && m.contains("bad.toml:"),
-        "{m}"
-    );
-}
-
-#[test]
-fn nan_and_infinity_are_refused() {
-    let m = error_of(&with_value(&paper_toml(), "aircraft", "speed_m_s", "nan"));
-    assert!(
-        m.contains("aircraft.speed_m_s = NaN") && m.contains("an airspeed from 1 to 100 m/s"),
-        "{m}"
-    );
-    let m = error_of(&with_value(&paper_toml(), "clouds", "z_up_m", "inf"));
-    assert!(m.contains("clouds.z_up_m = inf"), "{m}");
-}
-
-#[test]
-fn negative_mass_is_refused() {
-    let m = error_of(&with_value(&paper_toml(), "aircraft", "weight_n", "-25.0"));
-    assert!(
-        m.contains("aircraft.weight_n = -25") && m.contains("positive"),
-        "{m}"
-    );
-}
-
-#[test]
-fn latitude_95_is_refused() {
-    let m = error_of(&with_value(&paper_toml(), "place", "latitude_deg", "95.0"));
-    assert!(
-        m.contains("place.latitude_deg = 95") && m.contains("-90 to 90"),
-        "{m}"
-    );
-}
-
-#[test]
-fn efficiency_above_one_is_refused() {
-    let m = error_of(&with_value(
-        &paper_toml(),
-        "aircraft",
-        "panel_efficiency",
-        "1.2",
-    ));
-    assert!(m.contains("aircraft.panel_efficiency = 1.2"), "{m}");
-}
-
-#[test]
-fn initial_energy_above_capacity_is_refused() {
-    let m = error_of(&with_value(&paper_toml(), "energy", "e0_wh", "25.0"));
-    assert!(
-        m.contains("energy.e0_wh = 25") && m.contains("e_max_wh"),
-        "{m}"
-    );
-}
-
-#[test]
-fn zero_samples_and_bad_delta_are_refused() {
-    assert!(error_of(&with_value(&paper_toml(), "planner", "k", "0")).contains("planner.k = 0"));
-    assert!(
-        error_of(&with_value(&paper_toml(), "planner", "delta_s", "0.0"))
-            .contains("planner.delta_s = 0")
-    );
-    assert!(
-        error_of(&with_value(&paper_toml(), "aircraft", "n_mu", "0")).contains("aircraft.n_mu = 0")
-    );
-}
-
-#[test]
-fn invalid_start_time_and_offset_are_refused() {
-    let m = error_of(&with_value(
-        &paper_toml(),
-        "time",
-        "start_local",
-        "\"2021-13-01T13:00:00\"",
-    ));
-    assert!(m.contains("time.start_local"), "{m}");
-    let m = error_of(&with_value(&paper_toml(), "place", "utc_offset_h", "11.1"));
-    assert!(m.contains("place.utc_offset_h = 11.1"), "{m}");
-}
-
-#[test]
-fn duplicate_site_names_are_refused() {
-    let t = paper_toml().replace("name = \"north-east flank\"", "name = \"north-west flank\"");
-    let m = error_of(&t);
-    assert!(
-        m.contains("sites[3].name") && m.contains("north-west flank"),
-        "{m}"
-    );
-}
-
-#[test]
-fn site_outside_the_terrain_is_refused() {
-    let m = error_of(&with_value(&paper_toml(), "sites", "x_m", "90000.0"));
-    assert!(
-        m.contains("sites[0]") && m.contains("inside the terrain"),
-        "{m}"
-    );
-}
-
-#[test]
-fn site_inside_a_mountain_is_refused() {
-    let t = paper_toml().replace(
-        "[[sites]]\nname = \"north-west flank\"",
-        "[[sites]]\nname = \"north-west flank\"\nz_m = 5000.0",
-    );
-    let m = error_of(&t);
-    assert!(
-        m.contains("sites[0].z_m") && m.contains("inside a mountain"),
-        "{m}"
-    );
-}
-
-#[test]
-fn depot_too_close_to_the_terrain_is_refused() {
-    let m = error_of(&with_value(&paper_toml(), "mission.depot", "z_m", "6000.0"));
-    assert!(
-        m.contains("mission.depot.z_m = 6000") && m.contains("d_s"),
-        "{m}"
-    );
-}
-
-#[test]
-fn empty_site_list_is_refused() {
+/// The built-in scenario spoiled in one way each.
+fn malformed_files() -> Vec<Case> {
     let t = paper_toml();
+    let set = |section: &str, key: &str, value: &str| with_value(&t, section, key, value);
     let cut = t.find("[[sites]]").unwrap();
-    let m = error_of(&format!("sites = []\n{}", &t[..cut]));
-    assert!(m.contains("sites"), "{m}");
+    vec![
+        (
+            "missing field",
+            without_key(&t, "aircraft", "weight_n"),
+            vec!["weight_n", "missing"],
+        ),
+        (
+            "unknown field",
+            t.replace("weight_n = 25.0", "weight_n = 25.0\nwieght_n = 2.0"),
+            vec!["wieght_n"],
+        ),
+        (
+            "wrong type, with its position",
+            set("aircraft", "weight_n", "\"heavy\""),
+            vec!["aircraft.weight_n", "bad.toml:"],
+        ),
+        (
+            "NaN",
+            set("aircraft", "speed_m_s", "nan"),
+            vec!["aircraft.speed_m_s = NaN", "an airspeed from 1 to 100 m/s"],
+        ),
+        (
+            "infinity",
+            set("clouds", "z_up_m", "inf"),
+            vec!["clouds.z_up_m = inf"],
+        ),
+        (
+            "negative mass",
+            set("aircraft", "weight_n", "-25.0"),
+            vec!["aircraft.weight_n = -25", "positive"],
+        ),
+        (
+            "latitude 95",
+            set("place", "latitude_deg", "95.0"),
+            vec!["place.latitude_deg = 95", "-90 to 90"],
+        ),
+        (
+            "efficiency above one",
+            set("aircraft", "panel_efficiency", "1.2"),
+            vec!["aircraft.panel_efficiency = 1.2"],
+        ),
+        (
+            "initial energy above capacity",
+            set("energy", "e0_wh", "25.0"),
+            vec!["energy.e0_wh = 25", "e_max_wh"],
+        ),
+        (
+            "zero samples",
+            set("planner", "k", "0"),
+            vec!["planner.k = 0"],
+        ),
+        (
+            "zero delta",
+            set("planner", "delta_s", "0.0"),
+            vec!["planner.delta_s = 0"],
+        ),
+        (
+            "zero n_mu",
+            set("aircraft", "n_mu", "0"),
+            vec!["aircraft.n_mu = 0"],
+        ),
+        (
+            "invalid start time",
+            set("time", "start_local", "\"2021-13-01T13:00:00\""),
+            vec!["time.start_local"],
+        ),
+        (
+            "invalid offset",
+            set("place", "utc_offset_h", "11.1"),
+            vec!["place.utc_offset_h = 11.1"],
+        ),
+        (
+            "duplicate site names",
+            t.replace("name = \"north-east flank\"", "name = \"north-west flank\""),
+            vec!["sites[3].name", "north-west flank"],
+        ),
+        (
+            "site outside the terrain",
+            set("sites", "x_m", "90000.0"),
+            vec!["sites[0]", "inside the terrain"],
+        ),
+        (
+            "site inside a mountain",
+            t.replace(
+                "[[sites]]\nname = \"north-west flank\"",
+                "[[sites]]\nname = \"north-west flank\"\nz_m = 5000.0",
+            ),
+            vec!["sites[0].z_m", "inside a mountain"],
+        ),
+        (
+            "depot too close to the terrain",
+            set("mission.depot", "z_m", "6000.0"),
+            vec!["mission.depot.z_m = 6000", "d_s"],
+        ),
+        (
+            "empty site list",
+            format!("sites = []\n{}", &t[..cut]),
+            vec!["sites"],
+        ),
+    ]
+}
+
+#[test]
+fn every_kind_of_malformed_file_is_refused_in_one_line_naming_the_field() {
+    for (case, text, needles) in malformed_files() {
+        let m = error_of(case, &text);
+        for n in needles {
+            assert!(m.contains(n), "{case}: {n:?} not in: {m}");
+        }
+    }
 }
 
 #[test]
 fn syntax_error_has_a_line_number() {
-    let m = error_of("[place]\nlatitude_deg = = 3\n");
+    let m = error_of("syntax error", "[place]\nlatitude_deg = = 3\n");
     assert!(m.starts_with("bad.toml:2:"), "{m}");
 }

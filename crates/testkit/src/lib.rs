@@ -1,7 +1,9 @@
 #![warn(missing_docs)]
 //! Test and fuzz support for solar-uav (not published): small scenarios
-//! that plan in seconds ([`fixtures`]) and the entry points of the fuzz
-//! targets, also run as regression tests ([`robustness`]).
+//! that plan in seconds and DEM files of a given surface ([`fixtures`]),
+//! scratch folders and output files as text ([`files`]), and the entry
+//! points of the fuzz targets, also run as regression tests ([`robustness`]).
 
+pub mod files;
 pub mod fixtures;
 pub mod robustness;

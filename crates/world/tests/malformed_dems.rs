@@ -45,6 +45,15 @@ fn largest_allocation<T>(f: impl FnOnce() -> T) -> (T, usize) {
 /// No reader may allocate more than this on a malformed file [bytes].
 const SANE_BYTES: usize = 16 << 20;
 
+/// The error `read` fails with, having allocated less than [`SANE_BYTES`] at once.
+fn refused_within_sane_memory<T: std::fmt::Debug>(
+    read: impl FnOnce() -> Result<T, DemError>,
+) -> DemError {
+    let (r, largest) = largest_allocation(read);
+    assert!(largest < SANE_BYTES, "largest allocation {largest} bytes");
+    r.unwrap_err()
+}
+
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("solar-uav-bad-dem-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -77,33 +86,39 @@ fn tiff_bytes(entries: &[(u16, u16, u32, u32)], extra: usize) -> Vec<u8> {
 
 const SHORT: u16 = 3;
 const LONG: u16 = 4;
+/// Compression: none.
+const UNCOMPRESSED: u32 = 1;
+/// Compression: Deflate.
+const DEFLATE: u32 = 8;
+
+/// A TIFF of one band of Int16 claiming `width` × `length` samples in one
+/// strip, compressed by `compression`, the strip at offset 256 holding
+/// `strip_bytes` bytes (all of them in the file).
+fn one_strip_i16_tiff(width: u32, length: u32, compression: u32, strip_bytes: u32) -> Vec<u8> {
+    tiff_bytes(
+        &[
+            (256, LONG, 1, width),        // ImageWidth
+            (257, LONG, 1, length),       // ImageLength
+            (258, SHORT, 1, 16),          // BitsPerSample
+            (259, SHORT, 1, compression), // Compression
+            (262, SHORT, 1, 1),           // Photometric: min-is-black
+            (273, LONG, 1, 256),          // StripOffsets
+            (277, SHORT, 1, 1),           // SamplesPerPixel
+            (278, LONG, 1, length),       // RowsPerStrip
+            (279, LONG, 1, strip_bytes),  // StripByteCounts
+            (339, SHORT, 1, 2),           // SampleFormat: signed int
+        ],
+        strip_bytes as usize,
+    )
+}
 
 #[test]
 fn geotiff_claiming_a_billion_by_a_billion_fails_fast() {
     let d = scratch("huge");
     let p = d.join("huge.tif");
     let billion = 1_000_000_000u32;
-    std::fs::write(
-        &p,
-        tiff_bytes(
-            &[
-                (256, LONG, 1, billion), // ImageWidth
-                (257, LONG, 1, billion), // ImageLength
-                (258, SHORT, 1, 16),     // BitsPerSample
-                (259, SHORT, 1, 1),      // Compression: none
-                (262, SHORT, 1, 1),      // Photometric: min-is-black
-                (273, LONG, 1, 256),     // StripOffsets
-                (277, SHORT, 1, 1),      // SamplesPerPixel
-                (278, LONG, 1, billion), // RowsPerStrip
-                (279, LONG, 1, 16),      // StripByteCounts
-                (339, SHORT, 1, 2),      // SampleFormat: signed int
-            ],
-            16,
-        ),
-    )
-    .unwrap();
-    let (r, largest) = largest_allocation(|| read_geotiff(&p));
-    let e = r.unwrap_err();
+    std::fs::write(&p, one_strip_i16_tiff(billion, billion, UNCOMPRESSED, 16)).unwrap();
+    let e = refused_within_sane_memory(|| read_geotiff(&p));
     assert!(
         matches!(
             e,
@@ -116,7 +131,6 @@ fn geotiff_claiming_a_billion_by_a_billion_fails_fast() {
         "{e}"
     );
     assert_names_file(&e, &p);
-    assert!(largest < SANE_BYTES, "largest allocation {largest} bytes");
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -126,30 +140,10 @@ fn geotiff_claiming_a_billion_by_a_billion_fails_fast() {
 fn compressed_geotiff_too_small_for_its_claim_fails_fast() {
     let d = scratch("deflate-claim");
     let p = d.join("claim.tif");
-    std::fs::write(
-        &p,
-        tiff_bytes(
-            &[
-                (256, LONG, 1, 8000),
-                (257, LONG, 1, 8000),
-                (258, SHORT, 1, 16),
-                (259, SHORT, 1, 8), // Deflate
-                (262, SHORT, 1, 1),
-                (273, LONG, 1, 256),
-                (277, SHORT, 1, 1),
-                (278, LONG, 1, 8000),
-                (279, LONG, 1, 16),
-                (339, SHORT, 1, 2),
-            ],
-            16,
-        ),
-    )
-    .unwrap();
-    let (r, largest) = largest_allocation(|| read_geotiff(&p));
-    let e = r.unwrap_err();
+    std::fs::write(&p, one_strip_i16_tiff(8000, 8000, DEFLATE, 16)).unwrap();
+    let e = refused_within_sane_memory(|| read_geotiff(&p));
     assert!(matches!(e, DemError::Truncated { actual: 16, .. }), "{e}");
     assert!(e.to_string().contains("4096:1"), "{e}");
-    assert!(largest < SANE_BYTES, "largest allocation {largest} bytes");
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -162,11 +156,9 @@ fn esri_grid_claiming_a_billion_by_a_billion_fails_fast() {
         "ncols 1000000000\nnrows 1000000000\nxllcorner 11\nyllcorner 47\ncellsize 0.001\n1 2 3\n",
     )
     .unwrap();
-    let (r, largest) = largest_allocation(|| read_esri_dem(&p, Crs::Wgs84Geographic));
-    let e = r.unwrap_err();
+    let e = refused_within_sane_memory(|| read_esri_dem(&p, Crs::Wgs84Geographic));
     assert!(matches!(e, DemError::TooLarge { .. }), "{e}");
     assert_names_file(&e, &p);
-    assert!(largest < SANE_BYTES, "largest allocation {largest} bytes");
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -192,35 +184,15 @@ fn truncated_files_are_refused() {
     assert!(read_geotiff(&p).is_ok());
     let bytes = std::fs::read(&p).unwrap();
     std::fs::write(&p, &bytes[..bytes.len() / 2]).unwrap();
-    let (r, largest) = largest_allocation(|| read_geotiff(&p));
-    let e = r.unwrap_err();
+    let e = refused_within_sane_memory(|| read_geotiff(&p));
     assert!(
         matches!(e, DemError::Truncated { .. } | DemError::Format { .. }),
         "{e}"
     );
     assert_names_file(&e, &p);
-    assert!(largest < SANE_BYTES, "largest allocation {largest} bytes");
     // An uncompressed TIFF whose strip byte count is smaller than its samples need.
     let p2 = d.join("short.tif");
-    std::fs::write(
-        &p2,
-        tiff_bytes(
-            &[
-                (256, LONG, 1, 100),
-                (257, LONG, 1, 100),
-                (258, SHORT, 1, 16),
-                (259, SHORT, 1, 1),
-                (262, SHORT, 1, 1),
-                (273, LONG, 1, 256),
-                (277, SHORT, 1, 1),
-                (278, LONG, 1, 100),
-                (279, LONG, 1, 400),
-                (339, SHORT, 1, 2),
-            ],
-            400,
-        ),
-    )
-    .unwrap();
+    std::fs::write(&p2, one_strip_i16_tiff(100, 100, UNCOMPRESSED, 400)).unwrap();
     let e = read_geotiff(&p2).unwrap_err();
     assert!(
         matches!(
