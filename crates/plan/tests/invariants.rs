@@ -8,7 +8,7 @@
 //!   in that time with no harvest at all.
 //!
 //! The clearance of replayed samples and "every returned tour validates" are
-//! checked on real scenarios in `crates/mission/tests/every_tour_validates.rs`.
+//! checked on real scenarios in `crates/setup/tests/every_tour_validates.rs`.
 
 mod common;
 
