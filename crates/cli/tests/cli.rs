@@ -217,7 +217,7 @@ fn plan_writes_validated_tours_byte_identical_for_the_same_seed() {
     let f = quick_scenario(&d);
     let (a, b) = (d.join("a"), d.join("b"));
     for out in [&a, &b] {
-        let o = plan(&f, &out, &["--seed", "7"]);
+        let o = plan(&f, out, &["--seed", "7"]);
         assert!(o.status.success(), "{}", text(&o));
         assert!(stdout(&o).contains("Completion time [h]"));
     }
@@ -416,7 +416,7 @@ fn sphere_neighbourhoods_and_a_start_at_dusk_plan_or_fail_cleanly() {
     .unwrap();
     for (f, name) in [(&sphere, "sphere"), (&dusk, "dusk")] {
         let out = d.join(name);
-        let o = plan(&f, &out, &[]);
+        let o = plan(f, &out, &[]);
         assert!(
             matches!(o.status.code(), Some(0) | Some(1)),
             "{name}: {}",
