@@ -1,6 +1,8 @@
 #![warn(missing_docs)]
 //! Layer 3 of solar-uav: planning.
 
+pub mod bound;
+pub mod fastest;
 pub mod flight;
 pub mod grid_index;
 pub mod order;

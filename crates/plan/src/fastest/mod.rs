@@ -1,0 +1,64 @@
+//! `fastest`: the least completion time the physics allows, by a geometric
+//! route, an altitude profile planned ahead, a steering law within the
+//! control bounds, and repairs where the replay finds a violation
+//! (`DESIGN.md` in this folder).
+//!
+//! Deterministic: the same problem and settings give the same tour.
+
+pub mod connected;
+pub mod dubins;
+pub mod energy;
+pub mod fly;
+pub mod geom;
+pub mod goals;
+pub mod path;
+pub mod profile;
+pub mod raster;
+pub mod reference;
+pub mod repair;
+pub mod route;
+pub mod settings;
+pub mod steer;
+
+pub use settings::FastestSettings;
+
+use std::time::Instant;
+
+use crate::planner::{AlgorithmRun, MissionProblem, Outcome};
+use crate::termination::Termination;
+
+/// Plans the tour with the least completion time found under every
+/// constraint of problem (10), with the default [`FastestSettings`].
+pub fn plan_fastest(problem: &MissionProblem<'_>, term: &Termination) -> AlgorithmRun {
+    plan_fastest_with(problem, term, &FastestSettings::default())
+}
+
+/// [`plan_fastest`] with given settings. The outcome is
+/// [`Outcome::Feasible`] only if [`MissionProblem::feasible_or_not`] says
+/// so of the tour's segments.
+pub fn plan_fastest_with(
+    problem: &MissionProblem<'_>,
+    term: &Termination,
+    settings: &FastestSettings,
+) -> AlgorithmRun {
+    let t0 = Instant::now();
+    let settings = settings.clamped();
+    let found = repair::best_tour(problem, &settings, term);
+    let mut outcome = match &found {
+        Some(t) => problem.feasible_or_not(&t.segments, problem.goals.len()),
+        None => repair::infeasible(problem),
+    };
+    let mut segments = found.as_ref().map_or(0, |t| t.segments.len());
+    if !matches!(outcome, Outcome::Feasible(_)) && settings.fallback_to_trees && !term.reached() {
+        let runs = problem.run_all_until(term);
+        if let Outcome::Feasible(t) = &runs.shortened.outcome {
+            segments = t.segments.len();
+            outcome = runs.shortened.outcome;
+        }
+    }
+    AlgorithmRun {
+        outcome,
+        planning_time_s: t0.elapsed().as_secs_f64(),
+        vertices: segments,
+    }
+}

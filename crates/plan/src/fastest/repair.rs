@@ -1,0 +1,410 @@
+//! Attempts and repairs: plan the route and the profile, fly them, and where
+//! the flight fails, repair and fly again — a collision blocks the place and
+//! re-routes, a missed goal is touched deeper, a ceiling overshoot lowers the
+//! cruise, an energy shortfall inserts a loiter where circling charges, a
+//! profile that cannot descend in time gets a circle of extra travel. A
+//! flight that completes is then shortened by trimming each loiter to the
+//! fewest circles that still complete. Several variants of the settings are
+//! tried and the tour that completes first is kept.
+
+use solar_uav_model::kinematics::heading_rate_rad_s;
+
+use crate::flight::EdgeViolation;
+use crate::planner::{MissionProblem, Outcome};
+use crate::termination::Termination;
+use crate::tour::Segment;
+
+use super::energy::{circling_net_power_w, loiter_bank_rad, loiter_for, LoiterRules};
+use super::fly::{fly, Failure, FlyOptions};
+use super::goals::Disk;
+use super::profile::VerticalLimits;
+use super::reference::{Loiter, Reference};
+use super::route::{goal_disks, plan_route, route_grid, Route, RouteRequest};
+use super::settings::FastestSettings;
+use super::steer::{Gains, Limits};
+
+/// A completed flight.
+#[derive(Debug, Clone)]
+pub struct Tour {
+    /// Its segments.
+    pub segments: Vec<Segment>,
+    /// Completion time [s].
+    pub completion_s: f64,
+    /// Loiters flown.
+    pub loiters: Vec<Loiter>,
+    /// The route's polyline length [m].
+    pub route_length_m: f64,
+}
+
+/// The constants of a problem the attempts share.
+struct Setup {
+    disks: Vec<Disk>,
+    speed: f64,
+    phi_max: f64,
+    mu_max: f64,
+    r_min: f64,
+}
+
+fn setup(problem: &MissionProblem<'_>) -> Option<Setup> {
+    let disks = goal_disks(problem).ok()?;
+    let m = problem.model;
+    let speed = m.airframe.speed_m_s;
+    let phi_max = m
+        .controls
+        .iter()
+        .map(|c| c.phi_rad.abs())
+        .fold(0.0, f64::max);
+    let mu_max = m.mu_max_rad_s.abs();
+    let omega = heading_rate_rad_s(phi_max, speed);
+    if !(speed > 0.0 && phi_max > 0.0 && mu_max > 0.0 && omega > 0.0 && speed.is_finite()) {
+        return None;
+    }
+    Some(Setup {
+        disks,
+        speed,
+        phi_max,
+        mu_max,
+        r_min: speed / omega,
+    })
+}
+
+/// Variants of the settings tried in turn: as given, with gentler turns and
+/// deeper touches, with a faster altitude profile, with tighter turns and
+/// shallower touches.
+fn variants(s: &FastestSettings) -> Vec<FastestSettings> {
+    let mut out = vec![s.clone()];
+    out.push(FastestSettings {
+        turn_radius_factor: (s.turn_radius_factor * 1.15).max(1.3),
+        goal_margin_m: s.goal_margin_m + 60.0,
+        obstacle_margin_m: s.obstacle_margin_m + 100.0,
+        ..s.clone()
+    });
+    out.push(FastestSettings {
+        vertical_accel_fraction: 0.95f64.max(s.vertical_accel_fraction),
+        ..s.clone()
+    });
+    out.push(FastestSettings {
+        turn_radius_factor: (s.turn_radius_factor * 0.94).max(1.05),
+        goal_margin_m: (s.goal_margin_m * 0.6).max(25.0),
+        ..s.clone()
+    });
+    out
+}
+
+/// The fastest tour over the variants, or `None`.
+pub fn best_tour(
+    problem: &MissionProblem<'_>,
+    settings: &FastestSettings,
+    term: &Termination,
+) -> Option<Tour> {
+    let su = setup(problem)?;
+    let mut best: Option<Tour> = None;
+    for v in variants(settings) {
+        if term.reached() {
+            break;
+        }
+        if let Some(t) = attempt(problem, &su, &v, term) {
+            if best
+                .as_ref()
+                .is_none_or(|b| t.completion_s < b.completion_s)
+            {
+                best = Some(t);
+            }
+        }
+    }
+    best
+}
+
+/// The outcome when no tour was found: the first goal of the order that no
+/// attempt entered.
+pub fn infeasible(problem: &MissionProblem<'_>) -> Outcome {
+    Outcome::Infeasible {
+        failed_leg: 0,
+        best_energy_wh: problem.initial.energy_wh,
+        closest_approach_m: f64::NAN,
+    }
+}
+
+fn fly_options(problem: &MissionProblem<'_>, su: &Setup, s: &FastestSettings) -> FlyOptions {
+    let m = problem.model;
+    FlyOptions {
+        step_s: s.step_s,
+        gains: Gains {
+            lateral_length_m: s.lateral_length_m,
+            heading_gain_per_s: s.heading_gain_per_s,
+            vertical_omega_rad_s: s.vertical_omega_rad_s,
+            vertical_damping: s.vertical_damping,
+        },
+        limits: Limits {
+            speed_m_s: su.speed,
+            phi_max_rad: su.phi_max,
+            mu_max_rad_s: su.mu_max,
+            theta_limit_rad: 0.97 * m.theta_max_rad,
+            ceiling_m: m.ceiling_m - 0.3,
+        },
+        miss_after_m: s.miss_after_m,
+        horizon_s: problem.settings.horizon_s,
+    }
+}
+
+fn vertical_limits(
+    problem: &MissionProblem<'_>,
+    su: &Setup,
+    s: &FastestSettings,
+) -> VerticalLimits {
+    VerticalLimits {
+        accel_m_s2: s.vertical_accel_fraction * su.speed * su.mu_max,
+        rate_m_s: su.speed * (s.theta_fraction * problem.model.theta_max_rad).sin(),
+        speed_m_s: su.speed,
+    }
+}
+
+/// The cruise altitude: under the ceiling, or without one the highest of the
+/// start, the cloud top and the goals' centres.
+fn cruise_altitude(problem: &MissionProblem<'_>, s: &FastestSettings) -> f64 {
+    let m = problem.model;
+    if m.ceiling_m.is_finite() {
+        return m.ceiling_m - s.cruise_below_ceiling_m;
+    }
+    let mut z = problem.initial.state.z_m;
+    if let Some(c) = &m.clouds {
+        z = z.max(c.z_up_m + 20.0);
+    }
+    z
+}
+
+struct State {
+    margins: Vec<(f64, f64)>,
+    forced: Vec<([f64; 2], f64)>,
+    loiters: Vec<Loiter>,
+    z_cruise: f64,
+    route: Option<Route>,
+}
+
+/// One attempt with settings `s`: repairs until a flight completes.
+fn attempt(
+    problem: &MissionProblem<'_>,
+    su: &Setup,
+    s: &FastestSettings,
+    term: &Termination,
+) -> Option<Tour> {
+    let n = problem.goals.len();
+    if n == 0 {
+        return None;
+    }
+    let opts = fly_options(problem, su, s);
+    let vlim = vertical_limits(problem, su, s);
+    let cell = if s.route_cell_m > 0.0 {
+        s.route_cell_m
+    } else {
+        let g = route_grid(problem, &su.disks, 1.0);
+        ((g.ni.max(g.nj) as f64) / 500.0).clamp(40.0, 250.0)
+    };
+    let loiter_rules = LoiterRules {
+        bank_rad: loiter_bank_rad(su.phi_max, su.speed, s.loiter_radius_factor),
+        min_net_w: s.loiter_min_net_w,
+        max_circles: s.loiter_max_circles,
+        clearance_below_m: 20.0,
+    };
+    let mut st = State {
+        margins: vec![(s.goal_margin_m, s.goal_altitude_margin_m); n],
+        forced: Vec::new(),
+        loiters: Vec::new(),
+        z_cruise: cruise_altitude(problem, s),
+        route: None,
+    };
+    let z0 = problem.initial.state.z_m;
+    let zdot0 = su.speed * problem.initial.state.theta_rad.sin();
+    let stop = || term.reached();
+    for _ in 0..s.max_repairs {
+        if term.reached() {
+            return None;
+        }
+        if st.route.is_none() {
+            let req = RouteRequest {
+                cell_m: cell,
+                obstacle_margin_m: s.obstacle_margin_m,
+                goal_margins_m: st.margins.clone(),
+                touch_spacing_m: s.touch_spacing_m,
+                z_cruise_m: st.z_cruise,
+                obstacle_altitude_margin_m: s.obstacle_altitude_margin_m,
+                forced_blocks: st.forced.clone(),
+                turn_radius_m: s.turn_radius_factor * su.r_min,
+                max_rounds: s.max_route_rounds,
+            };
+            st.route = Some(plan_route(problem, &su.disks, &req, &stop).ok()?);
+        }
+        let route = st.route.as_ref()?;
+        let reference = match Reference::new(
+            route.path.clone(),
+            route.touches.clone(),
+            st.loiters.clone(),
+            z0,
+            zdot0,
+            st.z_cruise,
+            &vlim,
+        ) {
+            Ok(r) => r,
+            Err(e) => {
+                // Too little travel to change altitude: a circle of extra travel at the gap's start.
+                let s_gap = Reference::s_at_u(&st.loiters, su.speed, e.gap_start_u_m) + 20.0;
+                let (p, psi, _) = route.path.at(s_gap);
+                let z_probe = route
+                    .touches
+                    .iter()
+                    .map(|t| t.z_max_m)
+                    .fold(st.z_cruise, f64::min);
+                let probe = solar_uav_model::kinematics::State {
+                    x_m: p[0],
+                    y_m: p[1],
+                    z_m: z_probe,
+                    theta_rad: 0.0,
+                    psi_rad: psi,
+                };
+                let left_clear = circling_net_power_w(
+                    problem.model,
+                    problem.env,
+                    &probe,
+                    loiter_rules.bank_rad,
+                    0.0,
+                    20.0,
+                )
+                .1;
+                let phi = if left_clear {
+                    loiter_rules.bank_rad
+                } else {
+                    -loiter_rules.bank_rad
+                };
+                if st.loiters.len() > 64 {
+                    return None;
+                }
+                st.loiters.push(Loiter {
+                    s_m: s_gap,
+                    circles: 1,
+                    phi_rad: phi,
+                    hold: false,
+                    z_max_m: st.z_cruise,
+                });
+                continue;
+            }
+        };
+        let flight = fly(problem, &reference, &opts, term);
+        if let Some(t) = flight.completion_s {
+            let route_length_m = route.connected.length_m;
+            let segments = flight.segments;
+            let mut tour = Tour {
+                segments,
+                completion_s: t,
+                loiters: st.loiters.clone(),
+                route_length_m,
+            };
+            trim_loiters(
+                problem,
+                &mut tour,
+                route,
+                z0,
+                zdot0,
+                st.z_cruise,
+                &vlim,
+                &opts,
+                term,
+            );
+            return Some(tour);
+        }
+        match flight.failure {
+            Some(Failure::Violation {
+                violation, state, ..
+            }) => match violation {
+                EdgeViolation::Energy { .. } => {
+                    let l = loiter_for(
+                        problem.model,
+                        problem.env,
+                        &flight,
+                        &st.loiters,
+                        st.z_cruise,
+                        &loiter_rules,
+                    )?;
+                    st.loiters.push(l);
+                }
+                EdgeViolation::Collision { .. } => {
+                    if st.forced.len() > 40 {
+                        return None;
+                    }
+                    st.forced
+                        .push(([state.x_m, state.y_m], s.obstacle_margin_m + 2.0 * cell));
+                    st.route = None;
+                    st.loiters.retain(|l| l.hold);
+                }
+                EdgeViolation::Ceiling { .. } => {
+                    st.z_cruise -= 3.0;
+                    st.route = None;
+                }
+                EdgeViolation::PitchBound => return None,
+            },
+            Some(Failure::Missed { goal, .. }) => {
+                let m = &mut st.margins[goal];
+                m.0 += 50.0;
+                m.1 += 5.0;
+                st.route = None;
+            }
+            Some(Failure::Horizon) | Some(Failure::Stopped) | None => return None,
+        }
+    }
+    None
+}
+
+/// Trims every loiter that holds altitude to the fewest circles (possibly
+/// none) with which the flight still completes, last loiter first, by
+/// bisection on its number of circles.
+#[allow(clippy::too_many_arguments)]
+fn trim_loiters(
+    problem: &MissionProblem<'_>,
+    tour: &mut Tour,
+    route: &Route,
+    z0: f64,
+    zdot0: f64,
+    z_cruise: f64,
+    vlim: &VerticalLimits,
+    opts: &FlyOptions,
+    term: &Termination,
+) {
+    let try_fly = |loiters: &[Loiter]| -> Option<(Vec<Segment>, f64)> {
+        let kept: Vec<Loiter> = loiters.iter().copied().filter(|l| l.circles > 0).collect();
+        let r = Reference::new(
+            route.path.clone(),
+            route.touches.clone(),
+            kept,
+            z0,
+            zdot0,
+            z_cruise,
+            vlim,
+        )
+        .ok()?;
+        let f = fly(problem, &r, opts, term);
+        f.completion_s.map(|t| (f.segments, t))
+    };
+    for k in (0..tour.loiters.len()).rev() {
+        if !tour.loiters[k].hold || term.reached() {
+            continue;
+        }
+        let (mut lo, mut hi) = (0u32, tour.loiters[k].circles);
+        // Invariant: `hi` circles complete.
+        while lo < hi && !term.reached() {
+            let mid = lo + (hi - lo) / 2;
+            let mut trial = tour.loiters.clone();
+            trial[k].circles = mid;
+            match try_fly(&trial) {
+                Some((segs, t)) => {
+                    hi = mid;
+                    if t < tour.completion_s {
+                        tour.segments = segs;
+                        tour.completion_s = t;
+                    }
+                }
+                None => lo = mid + 1,
+            }
+        }
+        tour.loiters[k].circles = hi;
+    }
+    tour.loiters.retain(|l| l.circles > 0);
+}
