@@ -141,9 +141,10 @@ pub fn touch_point_at(
     }
 }
 
-/// Candidate touch points of a goal: rings inside its disk (the outermost
-/// `horizontal_margin_m` inside the edge) about `spacing_m` [m] apart, and
-/// the centre.
+/// Candidate touch points of a goal: one per direction from its centre,
+/// about `spacing_m` [m] apart along the circle `horizontal_margin_m`
+/// inside its disk — the outermost touch point on that radius, searched
+/// inward in steps of `spacing_m` — and the centre.
 pub fn touch_candidates(
     goal: &dyn GoalRegion,
     disk: &Disk,
@@ -153,34 +154,31 @@ pub fn touch_candidates(
 ) -> Vec<TouchPoint> {
     let r_out = disk.radius_m - rules.horizontal_margin_m;
     let mut out = Vec::new();
-    if !(r_out > 0.0) {
-        if let Some(t) = touch_point_at(
-            goal,
-            disk,
-            env,
-            disk.centre,
-            &TouchRules {
-                horizontal_margin_m: 0.0,
-                ..*rules
-            },
-        ) {
-            out.push(t);
-        }
-        return out;
-    }
-    let spacing = spacing_m.max(1.0);
-    for ring in [1.0, 0.75, 0.5, 0.25] {
-        let r = r_out * ring;
-        let n = ((std::f64::consts::TAU * r / spacing).ceil() as usize).clamp(8, 20_000);
+    let centre_rules = TouchRules {
+        horizontal_margin_m: rules.horizontal_margin_m.min(disk.radius_m),
+        ..*rules
+    };
+    if r_out > 0.0 {
+        let spacing = spacing_m.max(1.0);
+        let n = ((std::f64::consts::TAU * r_out / spacing).ceil() as usize).clamp(8, 20_000);
+        let steps = ((r_out / spacing).floor() as usize).min(10_000);
         for k in 0..n {
             let a = std::f64::consts::TAU * k as f64 / n as f64;
-            let p = [disk.centre[0] + r * a.cos(), disk.centre[1] + r * a.sin()];
-            if let Some(t) = touch_point_at(goal, disk, env, p, rules) {
-                out.push(t);
+            let (sn, cs) = a.sin_cos();
+            for step in 0..=steps {
+                let r = r_out - step as f64 * spacing;
+                if r <= 0.0 {
+                    break;
+                }
+                let p = [disk.centre[0] + r * cs, disk.centre[1] + r * sn];
+                if let Some(t) = touch_point_at(goal, disk, env, p, rules) {
+                    out.push(t);
+                    break;
+                }
             }
         }
     }
-    if let Some(t) = touch_point_at(goal, disk, env, disk.centre, rules) {
+    if let Some(t) = touch_point_at(goal, disk, env, disk.centre, &centre_rules) {
         out.push(t);
     }
     out

@@ -84,6 +84,11 @@ pub trait CellOracle {
     fn blocked(&mut self, i: usize, j: usize) -> bool;
     /// True when everything outside the grid is an obstacle.
     fn outside_blocked(&self) -> bool;
+    /// True when cell (i, j) is an obstacle without any inflation (what a
+    /// flown curve must never enter); the same as `blocked` by default.
+    fn core_blocked(&mut self, i: usize, j: usize) -> bool {
+        self.blocked(i, j)
+    }
 }
 
 /// Shrink of the open squares in the free-segment test [cells]: a segment
@@ -192,6 +197,65 @@ pub struct Component {
     pub bbox: (i64, i64, i64, i64),
     /// Membership over the bounding box, row-major.
     bits: Vec<bool>,
+    /// Convex hull of its cells, counter-clockwise [m].
+    pub hull: Vec<P2>,
+}
+
+/// Convex hull of `points`, counter-clockwise, without collinear points
+/// (Andrew's monotone chain).
+pub fn convex_hull(mut points: Vec<P2>) -> Vec<P2> {
+    points.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    points.dedup();
+    if points.len() < 3 {
+        return points;
+    }
+    let turn = |o: P2, a: P2, b: P2| super::geom::cross(super::geom::sub(a, o), super::geom::sub(b, o));
+    let mut lower: Vec<P2> = Vec::new();
+    for &p in &points {
+        while lower.len() >= 2 && turn(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
+            lower.pop();
+        }
+        lower.push(p);
+    }
+    let mut upper: Vec<P2> = Vec::new();
+    for &p in points.iter().rev() {
+        while upper.len() >= 2 && turn(upper[upper.len() - 2], upper[upper.len() - 1], p) <= 0.0 {
+            upper.pop();
+        }
+        upper.push(p);
+    }
+    lower.pop();
+    upper.pop();
+    lower.extend(upper);
+    lower
+}
+
+/// True when the segment `a`–`b` and the convex polygon `hull`
+/// (counter-clockwise) are strictly separated by the segment's line or by a
+/// line through an edge of the polygon (so they do not meet).
+pub fn separated_from_hull(a: P2, b: P2, hull: &[P2]) -> bool {
+    use super::geom::{cross, sub};
+    if hull.len() < 3 {
+        return false;
+    }
+    let ab = sub(b, a);
+    let (mut left, mut right) = (false, false);
+    for &v in hull {
+        let c = cross(ab, sub(v, a));
+        left |= c >= 0.0;
+        right |= c <= 0.0;
+    }
+    if !(left && right) {
+        return true;
+    }
+    for k in 0..hull.len() {
+        let (p, q) = (hull[k], hull[(k + 1) % hull.len()]);
+        let e = sub(q, p);
+        if cross(e, sub(a, p)) < 0.0 && cross(e, sub(b, p)) < 0.0 {
+            return true;
+        }
+    }
+    false
 }
 
 impl Component {
@@ -241,6 +305,15 @@ impl<'a> Obstacles<'a> {
         self.oracle.blocked(i as usize, j as usize)
     }
 
+    /// True when the point `p` lies in a cell that is an obstacle without
+    /// inflation (outside the grid: the oracle's rule).
+    pub fn core_blocked_at(&mut self, p: P2) -> bool {
+        match self.oracle.grid().cell_of(p) {
+            Some((i, j)) => self.oracle.core_blocked(i, j),
+            None => self.oracle.outside_blocked(),
+        }
+    }
+
     /// The component holding blocked cell (i, j) (flood-filled now if new);
     /// `None` for a free cell or one outside the grid.
     pub fn component_of(&mut self, i: i64, j: i64) -> Option<usize> {
@@ -281,12 +354,26 @@ impl<'a> Obstacles<'a> {
         }
         let w = (i1 - i0 + 1) as usize;
         let mut bits = vec![false; w * (j1 - j0 + 1) as usize];
+        let mut corners = Vec::new();
         for &(a, b) in &cells {
             bits[(b - j0) as usize * w + (a - i0) as usize] = true;
+        }
+        for &(a, b) in &cells {
+            // Corners of cells on the component's boundary are enough for the hull.
+            let inner = [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().all(|&(di, dj)| {
+                let (x, y) = (a + di, b + dj);
+                x >= i0 && x <= i1 && y >= j0 && y <= j1 && bits[(y - j0) as usize * w + (x - i0) as usize]
+            });
+            if !inner {
+                for (di, dj) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                    corners.push(g.corner(a + di, b + dj));
+                }
+            }
         }
         self.comps.push(Component {
             bbox: (i0, i1, j0, j1),
             bits,
+            hull: convex_hull(corners),
         });
         Some(id)
     }
@@ -520,6 +607,9 @@ impl CellOracle for ClearanceOracle<'_> {
     }
     fn outside_blocked(&self) -> bool {
         true
+    }
+    fn core_blocked(&mut self, i: usize, j: usize) -> bool {
+        self.raw_blocked(i as i64, j as i64)
     }
 }
 

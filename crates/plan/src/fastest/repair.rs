@@ -232,7 +232,18 @@ fn attempt(
                 turn_radius_m: s.turn_radius_factor * su.r_min,
                 max_rounds: s.max_route_rounds,
             };
+            let t0 = std::time::Instant::now();
             st.route = Some(plan_route(problem, &su.disks, &req, &stop).ok()?);
+            if std::env::var_os("FASTEST_TRACE").is_some() {
+                let r = st.route.as_ref().unwrap();
+                eprintln!("route {:.3} s rounds {} polyline {:.0} m path {:.0} m", t0.elapsed().as_secs_f64(), r.connected.rounds, r.connected.length_m, r.path.length_m());
+                for (k, p) in r.connected.points.iter().enumerate() {
+                    eprintln!("  {k} ({:.0}, {:.0})", p[0], p[1]);
+                }
+                for (k, w) in r.path.waypoint_s_m.iter().enumerate() {
+                    eprintln!("  wp {k} s {:.0}", w);
+                }
+            }
         }
         let route = st.route.as_ref()?;
         let reference = match Reference::new(
@@ -288,7 +299,11 @@ fn attempt(
                 continue;
             }
         };
+        let t0 = std::time::Instant::now();
         let flight = fly(problem, &reference, &opts, term);
+        if std::env::var_os("FASTEST_TRACE").is_some() {
+            eprintln!("fly {:.3} s -> {:?} {:?}", t0.elapsed().as_secs_f64(), flight.completion_s, flight.failure);
+        }
         if let Some(t) = flight.completion_s {
             let route_length_m = route.connected.length_m;
             let segments = flight.segments;

@@ -239,10 +239,33 @@ pub fn plan_route(
         touch_points.push(p);
         touch_z.push((t.z_entry_m, t.z_floor_m));
     }
+    // The leg of each polyline point (a point belongs to the leg that ends at or after it).
+    let mut leg_of_point = vec![0usize; connected.points.len()];
+    let mut leg = 0usize;
+    for (k, slot) in leg_of_point.iter_mut().enumerate() {
+        while leg + 1 < n && connected.touch[leg] < k {
+            leg += 1;
+        }
+        *slot = leg;
+    }
+    // Waypoint k's point index: the first point mapped to it.
+    let points = connected.points.clone();
+    let mut first_point_of_wp: Vec<usize> = Vec::new();
+    for (k, p) in points.iter().enumerate() {
+        if first_point_of_wp.last().is_none_or(|&q| dist(points[q], *p) >= 1e-6) {
+            first_point_of_wp.push(k);
+        }
+    }
+    let mut curve_blocked = |k: usize, samples: &[P2]| -> bool {
+        let point = first_point_of_wp.get(k + 1).copied().unwrap_or(points.len() - 1);
+        let obs = &mut obstacles[leg_obs[leg_of_point[point].min(n - 1)]];
+        samples.iter().any(|&q| obs.core_blocked_at(q))
+    };
     let (path, waypoint_of_point) = reference_path(
         &connected.points,
         problem.initial.state.psi_rad,
         req.turn_radius_m,
+        &mut curve_blocked,
     )
     .ok_or(RouteError::NoPath)?;
     let touches = (0..n)
@@ -281,13 +304,26 @@ fn bisector(a: P2, b: P2) -> f64 {
     heading(s)
 }
 
-/// The reference path through the polyline `points` (the first is the start,
-/// flown from heading `psi0`), and for each point the index of its waypoint
-/// (repeated points share one).
+/// Offsets [rad] from the bisector tried for a waypoint's heading.
+const HEADING_OFFSETS_DEG: [f64; 15] = [
+    0.0, 10.0, -10.0, 20.0, -20.0, 35.0, -35.0, 50.0, -50.0, 70.0, -70.0, 90.0, -90.0, 120.0, -120.0,
+];
+
+/// The reference path through the polyline `points` (the first is the
+/// start, flown from heading `psi0`), and for each point the index of its
+/// waypoint (repeated points share one).
+///
+/// The heading at each waypoint is chosen by dynamic programming over a few
+/// offsets from the bisector of its corner, minimising the total length of
+/// the Dubins paths of radius `radius_m` [m] between consecutive waypoints;
+/// a connection whose curve `blocked(k, points)` rejects (k the index of
+/// its first waypoint) is left out and the choice made again, until the
+/// chosen curves are all clear or no choice is (then the shortest is kept).
 pub fn reference_path(
     points: &[P2],
     psi0: f64,
     radius_m: f64,
+    blocked: &mut dyn FnMut(usize, &[P2]) -> bool,
 ) -> Option<(ReferencePath, Vec<usize>)> {
     let mut wp: Vec<P2> = Vec::with_capacity(points.len());
     let mut index = Vec::with_capacity(points.len());
@@ -300,17 +336,94 @@ pub fn reference_path(
         }
     }
     let m = wp.len();
-    let mut waypoints = Vec::with_capacity(m);
-    for k in 0..m {
-        let psi = if k == 0 {
-            psi0
-        } else if k + 1 == m {
-            heading(sub(wp[k], wp[k - 1]))
-        } else {
-            bisector(sub(wp[k], wp[k - 1]), sub(wp[k + 1], wp[k]))
-        };
-        waypoints.push(Waypoint { p: wp[k], psi });
+    if m == 0 {
+        return None;
     }
+    // Candidate headings per waypoint.
+    let cands: Vec<Vec<f64>> = (0..m)
+        .map(|k| {
+            if k == 0 {
+                return vec![psi0];
+            }
+            let base = if k + 1 == m {
+                heading(sub(wp[k], wp[k - 1]))
+            } else {
+                bisector(sub(wp[k], wp[k - 1]), sub(wp[k + 1], wp[k]))
+            };
+            HEADING_OFFSETS_DEG.iter().map(|d| base + d.to_radians()).collect()
+        })
+        .collect();
+    let mut banned: std::collections::HashSet<(usize, usize, usize)> = std::collections::HashSet::new();
+    let dubins_len = |k: usize, a: usize, b: usize| {
+        super::dubins::shortest(wp[k], cands[k][a], wp[k + 1], cands[k + 1][b], radius_m)
+            .map_or(f64::INFINITY, |d| d.length_m)
+    };
+    let mut fallback: Option<Vec<usize>> = None;
+    for _round in 0..200 {
+        // cost[k][h], parent[k][h]
+        let mut cost: Vec<Vec<f64>> = cands.iter().map(|c| vec![f64::INFINITY; c.len()]).collect();
+        let mut parent: Vec<Vec<usize>> = cands.iter().map(|c| vec![usize::MAX; c.len()]).collect();
+        cost[0][0] = 0.0;
+        for k in 0..m - 1 {
+            for a in 0..cands[k].len() {
+                if !cost[k][a].is_finite() {
+                    continue;
+                }
+                for b in 0..cands[k + 1].len() {
+                    if banned.contains(&(k, a, b)) {
+                        continue;
+                    }
+                    let c = cost[k][a] + dubins_len(k, a, b);
+                    if c < cost[k + 1][b] {
+                        cost[k + 1][b] = c;
+                        parent[k + 1][b] = a;
+                    }
+                }
+            }
+        }
+        let (best_h, best) = cost[m - 1]
+            .iter()
+            .enumerate()
+            .min_by(|x, y| x.1.total_cmp(y.1))?;
+        if !best.is_finite() {
+            break;
+        }
+        let mut choice = vec![0usize; m];
+        choice[m - 1] = best_h;
+        for k in (1..m).rev() {
+            choice[k - 1] = parent[k][choice[k]];
+        }
+        if fallback.is_none() {
+            fallback = Some(choice.clone());
+        }
+        // Check the chosen connections.
+        let mut clear = true;
+        for k in 0..m - 1 {
+            let w = [
+                Waypoint { p: wp[k], psi: cands[k][choice[k]] },
+                Waypoint { p: wp[k + 1], psi: cands[k + 1][choice[k + 1]] },
+            ];
+            let Some(piece) = ReferencePath::through(&w, radius_m) else {
+                continue;
+            };
+            let samples = super::path::sample_points(&piece, 15.0);
+            if blocked(k, &samples) {
+                banned.insert((k, choice[k], choice[k + 1]));
+                clear = false;
+            }
+        }
+        if clear {
+            fallback = Some(choice);
+            break;
+        }
+    }
+    let choice = fallback?;
+    let waypoints: Vec<Waypoint> = (0..m)
+        .map(|k| Waypoint {
+            p: wp[k],
+            psi: cands[k][choice[k]],
+        })
+        .collect();
     let path = ReferencePath::through(&waypoints, radius_m)?;
     Some((path, index))
 }
