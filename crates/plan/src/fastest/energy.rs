@@ -12,7 +12,7 @@ use solar_uav_model::power::motor_power_w;
 use crate::flight::{EdgeViolation, Environment, FlightModel};
 
 use super::fly::{Failure, Flight};
-use super::reference::Loiter;
+use super::reference::{Loiter, Reference};
 use super::steer::bank_for_turn_rate;
 
 /// How loiters are chosen.
@@ -69,60 +69,82 @@ pub fn circling_net_power_w(
     (harvest - p_m - model.static_power_w, clear)
 }
 
-/// A loiter that should let a flight which ran out of energy go on: at the
-/// trace point before the failure where circling harvests the most (the
-/// latest of equals), on the clear side, long enough to fill the battery
-/// (the caller trims it). `None` if the flight did not fail for energy or
-/// nowhere before the failure charges.
+/// A loiter that should let a flight which ran out of energy go on: whole
+/// circles at the point of the path before the failure where circling at
+/// the cruise altitude harvests the most (the latest of equals) among those
+/// where the battery had at least 1 Wh of room, on a side where the circle
+/// is clear down to `clearance_below_m` under the cruise; as many circles as
+/// fill the battery from the energy flown there (the caller trims them).
+/// The loiter leaves the altitude to the profile, which spends the extra
+/// travel at the cruise altitude between the dips. `None` if the flight did
+/// not fail for energy or no such point charges.
 pub fn loiter_for(
     model: &FlightModel,
     env: &dyn Environment,
+    reference: &Reference,
     flight: &Flight,
-    existing: &[Loiter],
     z_cruise_m: f64,
     rules: &LoiterRules,
 ) -> Option<Loiter> {
     let Some(Failure::Violation {
-        violation: EdgeViolation::Energy { t_s: t_fail, .. },
+        violation: EdgeViolation::Energy { .. },
+        s_m: s_fail,
         ..
     }) = flight.failure
     else {
         return None;
     };
     let v = model.airframe.speed_m_s;
+    let s_lo = 0.0;
+    // Time and energy the flight had at a progress.
+    let at_progress = |s: f64| {
+        let k = flight.trace.partition_point(|tp| tp.s_m < s);
+        flight
+            .trace
+            .get(k.min(flight.trace.len().saturating_sub(1)))
+            .map_or((0.0, model.e_max_wh), |tp| (tp.t_s, tp.energy_wh))
+    };
     let mut best: Option<(f64, Loiter, f64)> = None; // (net, loiter, energy there)
-    let stride = (flight.trace.len() / 400).max(1);
-    for (k, tp) in flight.trace.iter().enumerate() {
-        if tp.t_s >= t_fail || tp.loitering || k % stride != 0 {
+    let n = (((s_fail - s_lo) / 200.0).ceil() as usize).clamp(1, 2000);
+    for k in 0..=n {
+        let s = s_lo + (s_fail - s_lo) * k as f64 / n as f64;
+        if reference.loiters.iter().any(|l| (l.s_m - s).abs() < 50.0) {
             continue;
         }
-        // Not where a loiter already is.
-        if existing.iter().any(|l| (l.s_m - tp.s_m).abs() < 50.0) {
+        let (p, psi, _) = reference.path.at(s);
+        let (t, e) = at_progress(s);
+        if model.e_max_wh - e < 1.0 {
             continue;
         }
+        let state = State {
+            x_m: p[0],
+            y_m: p[1],
+            z_m: z_cruise_m,
+            theta_rad: 0.0,
+            psi_rad: psi,
+        };
         for side in [1.0, -1.0] {
             let phi = side * rules.bank_rad;
-            let (net, clear) =
-                circling_net_power_w(model, env, &tp.state, phi, tp.t_s, rules.clearance_below_m);
+            let (net, clear) = circling_net_power_w(model, env, &state, phi, t, rules.clearance_below_m);
             if !clear || net < rules.min_net_w {
                 continue;
             }
             if best.as_ref().is_none_or(|(b, _, _)| net >= *b) {
                 let l = Loiter {
-                    s_m: tp.s_m + 1.0,
+                    s_m: s,
                     circles: 1,
                     phi_rad: phi,
-                    hold: true,
-                    z_max_m: tp.state.z_m.min(z_cruise_m),
+                    hold: false,
+                    z_max_m: z_cruise_m,
                 };
-                best = Some((net, l, tp.energy_wh));
+                best = Some((net, l, e));
             }
         }
     }
     let (net, mut l, e_there) = best?;
     let circle_wh = net * l.circle_s(v) / 3600.0;
     let room = (model.e_max_wh - e_there).max(circle_wh);
-    l.circles = ((room / circle_wh).ceil() as u32).clamp(1, rules.max_circles);
+    l.circles = ((room / circle_wh).ceil() as u32 + 1).clamp(1, rules.max_circles);
     Some(l)
 }
 

@@ -216,6 +216,7 @@ fn attempt(
     let z0 = problem.initial.state.z_m;
     let zdot0 = su.speed * problem.initial.state.theta_rad.sin();
     let stop = || term.reached();
+    let mut last_failure: Option<(u8, [f64; 2])> = None;
     for _ in 0..s.max_repairs {
         if term.reached() {
             return None;
@@ -326,6 +327,30 @@ fn attempt(
             );
             return Some(tour);
         }
+        // The same failure at the same place twice: the repair did not help.
+        let signature = match flight.failure {
+            Some(Failure::Violation {
+                violation, state, ..
+            }) => {
+                let kind = match violation {
+                    EdgeViolation::Energy { .. } => 0u8,
+                    EdgeViolation::Collision { .. } => 1,
+                    EdgeViolation::Ceiling { .. } => 2,
+                    EdgeViolation::PitchBound => 3,
+                };
+                Some((kind, [state.x_m, state.y_m]))
+            }
+            Some(Failure::Missed { goal, state }) => {
+                Some((10u8.saturating_add(goal.min(200) as u8), [state.x_m, state.y_m]))
+            }
+            _ => None,
+        };
+        if let (Some((k0, p0)), Some((k1, p1))) = (last_failure, signature) {
+            if k0 == k1 && k1 != 0 && super::geom::dist(p0, p1) < 30.0 {
+                return None;
+            }
+        }
+        last_failure = signature;
         match flight.failure {
             Some(Failure::Violation {
                 violation, state, ..
@@ -334,11 +359,14 @@ fn attempt(
                     let l = loiter_for(
                         problem.model,
                         problem.env,
+                        &reference,
                         &flight,
-                        &st.loiters,
                         st.z_cruise,
                         &loiter_rules,
                     )?;
+                    if st.loiters.len() > 64 {
+                        return None;
+                    }
                     st.loiters.push(l);
                 }
                 EdgeViolation::Collision { .. } => {
@@ -348,7 +376,8 @@ fn attempt(
                     st.forced
                         .push(([state.x_m, state.y_m], s.obstacle_margin_m + 2.0 * cell));
                     st.route = None;
-                    st.loiters.retain(|l| l.hold);
+                    // Loiters are placed on the path by arc length: a new route moves them.
+                    st.loiters.clear();
                 }
                 EdgeViolation::Ceiling { .. } => {
                     st.z_cruise -= 3.0;
@@ -368,9 +397,9 @@ fn attempt(
     None
 }
 
-/// Trims every loiter that holds altitude to the fewest circles (possibly
-/// none) with which the flight still completes, last loiter first, by
-/// bisection on its number of circles.
+/// Trims every loiter to the fewest circles (possibly none) with which the
+/// flight still completes, last loiter first, by bisection on its number of
+/// circles.
 #[allow(clippy::too_many_arguments)]
 fn trim_loiters(
     problem: &MissionProblem<'_>,
@@ -399,8 +428,8 @@ fn trim_loiters(
         f.completion_s.map(|t| (f.segments, t))
     };
     for k in (0..tour.loiters.len()).rev() {
-        if !tour.loiters[k].hold || term.reached() {
-            continue;
+        if term.reached() {
+            break;
         }
         let (mut lo, mut hi) = (0u32, tour.loiters[k].circles);
         // Invariant: `hi` circles complete.
