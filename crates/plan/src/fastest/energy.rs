@@ -125,7 +125,8 @@ pub fn loiter_for(
         };
         for side in [1.0, -1.0] {
             let phi = side * rules.bank_rad;
-            let (net, clear) = circling_net_power_w(model, env, &state, phi, t, rules.clearance_below_m);
+            let (net, clear) =
+                circling_net_power_w(model, env, &state, phi, t, rules.clearance_below_m);
             if !clear || net < rules.min_net_w {
                 continue;
             }

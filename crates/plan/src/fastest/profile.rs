@@ -60,6 +60,11 @@ pub struct Anchor {
     pub z_max_m: f64,
     /// The plan may lower the altitude there down to this, no lower [m].
     pub z_min_m: f64,
+    /// A point constraint may be met on the way instead of at rest: the
+    /// profile's low point may lie up to this long [s] after it (still
+    /// descending through it) or before it (already climbing), lowered by
+    /// `a δ²/2` so that the altitude at the point stays at most `z_max_m`.
+    pub slack_s: f64,
 }
 
 /// One piece of the profile: `z(t) = z0 + w0 t + acc t²/2`, t = (u − u0)/V.
@@ -220,6 +225,7 @@ pub fn plan_profile(
         u_end_m: u_rest,
         z_max_m: z_rest,
         z_min_m: z_rest,
+        slack_s: 0.0,
     });
     for an in anchors {
         let mut an = *an;
@@ -228,6 +234,7 @@ pub fn plan_profile(
         an.z_max_m = an.z_max_m.min(z_cruise_m.max(z_rest));
         a.push(an);
     }
+    shift_low_points(&mut a, lim);
     let mut z: Vec<f64> = a.iter().map(|x| x.z_max_m).collect();
     let gap = |k: usize| (a[k + 1].u_start_m - a[k].u_end_m).max(0.0) / v;
     let error = |k: usize| ProfileError {
@@ -281,6 +288,87 @@ pub fn plan_profile(
     Ok(prof)
 }
 
+/// Where a descent into a point anchor (or a climb out of one) does not fit
+/// in the travel before (after) it as a rest-to-rest move, moves the anchor's
+/// low point later (earlier) by the least δ ≤ its slack that makes it fit,
+/// lowering it by `a δ²/2`: the profile then passes the point still
+/// descending (already climbing) at most at its altitude bound. δ is kept
+/// within half the move, where the move's acceleration is `+a` near its low
+/// end, so the bound holds at the point.
+fn shift_low_points(a: &mut [Anchor], lim: &VerticalLimits) {
+    let v = lim.speed_m_s;
+    let acc = lim.accel_m_s2;
+    for k in 1..a.len() {
+        let an = a[k];
+        if an.slack_s <= 0.0 || an.u_end_m > an.u_start_m {
+            continue;
+        }
+        let prev = a[k - 1];
+        let gap_before = (an.u_start_m - prev.u_end_m).max(0.0) / v;
+        let drop = prev.z_max_m - an.z_max_m;
+        if drop > 0.0 && lim.move_time_s(drop) > gap_before {
+            let room_after = a
+                .get(k + 1)
+                .map_or(f64::INFINITY, |n| (n.u_start_m - an.u_end_m).max(0.0) / v);
+            let fits = |d: f64| {
+                let h = drop + acc * d * d / 2.0;
+                lim.move_time_s(h) <= gap_before + d && d <= lim.move_time_s(h) / 2.0
+            };
+            // T(h) − δ falls until δ* = √(2·drop/a) (where δ* = T/2), then rises.
+            let limit = an.slack_s.min(room_after).min((2.0 * drop / acc).sqrt());
+            if fits(limit) {
+                let (mut lo, mut hi) = (0.0, limit);
+                for _ in 0..50 {
+                    let m = 0.5 * (lo + hi);
+                    if fits(m) {
+                        hi = m;
+                    } else {
+                        lo = m;
+                    }
+                }
+                let z = an.z_max_m - acc * hi * hi / 2.0;
+                if z >= an.z_min_m {
+                    a[k].u_start_m += v * hi;
+                    a[k].u_end_m += v * hi;
+                    a[k].z_max_m = z;
+                }
+            }
+        }
+        // The climb out of it toward the next anchor.
+        let an = a[k];
+        let Some(next) = a.get(k + 1).copied() else {
+            continue;
+        };
+        let gap_after = (next.u_start_m - an.u_end_m).max(0.0) / v;
+        let rise = next.z_min_m - an.z_max_m;
+        if rise > 0.0 && lim.move_time_s(rise) > gap_after {
+            let room_before = (an.u_start_m - prev.u_end_m).max(0.0) / v;
+            let fits = |d: f64| {
+                let h = rise + acc * d * d / 2.0;
+                lim.move_time_s(h) <= gap_after + d && d <= lim.move_time_s(h) / 2.0
+            };
+            let limit = an.slack_s.min(room_before).min((2.0 * rise / acc).sqrt());
+            if fits(limit) {
+                let (mut lo, mut hi) = (0.0, limit);
+                for _ in 0..50 {
+                    let m = 0.5 * (lo + hi);
+                    if fits(m) {
+                        hi = m;
+                    } else {
+                        lo = m;
+                    }
+                }
+                let z = an.z_max_m - acc * hi * hi / 2.0;
+                if z >= an.z_min_m {
+                    a[k].u_start_m -= v * hi;
+                    a[k].u_end_m -= v * hi;
+                    a[k].z_max_m = z;
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -311,12 +399,14 @@ mod tests {
                 u_end_m: 20_000.0,
                 z_max_m: 7800.0,
                 z_min_m: 7400.0,
+                slack_s: 0.0,
             },
             Anchor {
                 u_start_m: 40_000.0,
                 u_end_m: 40_000.0,
                 z_max_m: 7990.0,
                 z_min_m: 7850.0,
+                slack_s: 0.0,
             },
         ];
         let p = plan_profile(7850.0, 0.0, &anchors, 7995.0, &l).unwrap();
@@ -338,6 +428,28 @@ mod tests {
     }
 
     #[test]
+    fn a_point_too_close_for_a_rest_to_rest_descent_is_passed_descending() {
+        // 60 m down in 3 km: a rest-to-rest move needs 2√(60/a) = 286 s = 4.3 km.
+        let l = lim();
+        let anchors = [Anchor {
+            u_start_m: 3000.0,
+            u_end_m: 3000.0,
+            z_max_m: 7790.0,
+            z_min_m: 7300.0,
+            slack_s: 400.0,
+        }];
+        assert!(l.move_time_s(60.0) * 15.0 > 3000.0);
+        let p = plan_profile(7850.0, 0.0, &anchors, 7995.0, &l).unwrap();
+        assert!(p.at(3000.0).0 <= 7790.0 + 1e-6, "{:?}", p.at(3000.0));
+        assert!(p.at(3000.0).1 < 0.0, "still descending there");
+        let without = Anchor {
+            slack_s: 0.0,
+            ..anchors[0]
+        };
+        assert!(plan_profile(7850.0, 0.0, &[without], 7995.0, &l).is_err());
+    }
+
+    #[test]
     fn anchors_too_deep_for_the_gap_are_reported() {
         let l = lim();
         let anchors = [Anchor {
@@ -345,6 +457,7 @@ mod tests {
             u_end_m: 500.0,
             z_max_m: 7000.0,
             z_min_m: 6990.0,
+            slack_s: 0.0,
         }];
         assert!(plan_profile(7850.0, 0.0, &anchors, 7995.0, &l).is_err());
     }

@@ -209,7 +209,8 @@ pub fn convex_hull(mut points: Vec<P2>) -> Vec<P2> {
     if points.len() < 3 {
         return points;
     }
-    let turn = |o: P2, a: P2, b: P2| super::geom::cross(super::geom::sub(a, o), super::geom::sub(b, o));
+    let turn =
+        |o: P2, a: P2, b: P2| super::geom::cross(super::geom::sub(a, o), super::geom::sub(b, o));
     let mut lower: Vec<P2> = Vec::new();
     for &p in &points {
         while lower.len() >= 2 && turn(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0.0 {
@@ -362,7 +363,11 @@ impl<'a> Obstacles<'a> {
             // Corners of cells on the component's boundary are enough for the hull.
             let inner = [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().all(|&(di, dj)| {
                 let (x, y) = (a + di, b + dj);
-                x >= i0 && x <= i1 && y >= j0 && y <= j1 && bits[(y - j0) as usize * w + (x - i0) as usize]
+                x >= i0
+                    && x <= i1
+                    && y >= j0
+                    && y <= j1
+                    && bits[(y - j0) as usize * w + (x - i0) as usize]
             });
             if !inner {
                 for (di, dj) in [(0, 0), (1, 0), (0, 1), (1, 1)] {

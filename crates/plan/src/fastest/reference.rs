@@ -8,6 +8,10 @@ use solar_uav_model::STANDARD_GRAVITY_M_S2;
 use super::path::ReferencePath;
 use super::profile::{plan_profile, Anchor, Profile, ProfileError, VerticalLimits};
 
+/// How long [s] the profile's low point may lie before or after a touching
+/// point ([`Anchor::slack_s`]).
+pub const TOUCH_SLACK_S: f64 = 400.0;
+
 /// A loiter: whole circles flown from the point of the path at `s_m`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Loiter {
@@ -94,6 +98,7 @@ impl Reference {
                     u_end_m: u,
                     z_max_m: t.z_max_m,
                     z_min_m: t.z_min_m,
+                    slack_s: TOUCH_SLACK_S,
                 },
                 Some(g),
             ));
@@ -106,6 +111,7 @@ impl Reference {
                     u_end_m: u0 + speed * l.duration_s(speed),
                     z_max_m: l.z_max_m,
                     z_min_m: f64::NEG_INFINITY,
+                    slack_s: 0.0,
                 },
                 None,
             ));
@@ -119,6 +125,7 @@ impl Reference {
                     last.u_end_m = last.u_end_m.max(a.u_end_m);
                     last.z_max_m = last.z_max_m.min(a.z_max_m);
                     last.z_min_m = last.z_min_m.max(a.z_min_m);
+                    last.slack_s = 0.0;
                     continue;
                 }
             }

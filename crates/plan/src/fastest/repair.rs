@@ -237,7 +237,13 @@ fn attempt(
             st.route = Some(plan_route(problem, &su.disks, &req, &stop).ok()?);
             if std::env::var_os("FASTEST_TRACE").is_some() {
                 let r = st.route.as_ref().unwrap();
-                eprintln!("route {:.3} s rounds {} polyline {:.0} m path {:.0} m", t0.elapsed().as_secs_f64(), r.connected.rounds, r.connected.length_m, r.path.length_m());
+                eprintln!(
+                    "route {:.3} s rounds {} polyline {:.0} m path {:.0} m",
+                    t0.elapsed().as_secs_f64(),
+                    r.connected.rounds,
+                    r.connected.length_m,
+                    r.path.length_m()
+                );
                 for (k, p) in r.connected.points.iter().enumerate() {
                     eprintln!("  {k} ({:.0}, {:.0})", p[0], p[1]);
                 }
@@ -303,7 +309,12 @@ fn attempt(
         let t0 = std::time::Instant::now();
         let flight = fly(problem, &reference, &opts, term);
         if std::env::var_os("FASTEST_TRACE").is_some() {
-            eprintln!("fly {:.3} s -> {:?} {:?}", t0.elapsed().as_secs_f64(), flight.completion_s, flight.failure);
+            eprintln!(
+                "fly {:.3} s -> {:?} {:?}",
+                t0.elapsed().as_secs_f64(),
+                flight.completion_s,
+                flight.failure
+            );
         }
         if let Some(t) = flight.completion_s {
             let route_length_m = route.connected.length_m;
@@ -340,9 +351,10 @@ fn attempt(
                 };
                 Some((kind, [state.x_m, state.y_m]))
             }
-            Some(Failure::Missed { goal, state }) => {
-                Some((10u8.saturating_add(goal.min(200) as u8), [state.x_m, state.y_m]))
-            }
+            Some(Failure::Missed { goal, state }) => Some((
+                10u8.saturating_add(goal.min(200) as u8),
+                [state.x_m, state.y_m],
+            )),
             _ => None,
         };
         if let (Some((k0, p0)), Some((k1, p1))) = (last_failure, signature) {

@@ -252,12 +252,18 @@ pub fn plan_route(
     let points = connected.points.clone();
     let mut first_point_of_wp: Vec<usize> = Vec::new();
     for (k, p) in points.iter().enumerate() {
-        if first_point_of_wp.last().is_none_or(|&q| dist(points[q], *p) >= 1e-6) {
+        if first_point_of_wp
+            .last()
+            .is_none_or(|&q| dist(points[q], *p) >= 1e-6)
+        {
             first_point_of_wp.push(k);
         }
     }
     let mut curve_blocked = |k: usize, samples: &[P2]| -> bool {
-        let point = first_point_of_wp.get(k + 1).copied().unwrap_or(points.len() - 1);
+        let point = first_point_of_wp
+            .get(k + 1)
+            .copied()
+            .unwrap_or(points.len() - 1);
         let obs = &mut obstacles[leg_obs[leg_of_point[point].min(n - 1)]];
         samples.iter().any(|&q| obs.core_blocked_at(q))
     };
@@ -306,7 +312,8 @@ fn bisector(a: P2, b: P2) -> f64 {
 
 /// Offsets [rad] from the bisector tried for a waypoint's heading.
 const HEADING_OFFSETS_DEG: [f64; 15] = [
-    0.0, 10.0, -10.0, 20.0, -20.0, 35.0, -35.0, 50.0, -50.0, 70.0, -70.0, 90.0, -90.0, 120.0, -120.0,
+    0.0, 10.0, -10.0, 20.0, -20.0, 35.0, -35.0, 50.0, -50.0, 70.0, -70.0, 90.0, -90.0, 120.0,
+    -120.0,
 ];
 
 /// The reference path through the polyline `points` (the first is the
@@ -350,10 +357,14 @@ pub fn reference_path(
             } else {
                 bisector(sub(wp[k], wp[k - 1]), sub(wp[k + 1], wp[k]))
             };
-            HEADING_OFFSETS_DEG.iter().map(|d| base + d.to_radians()).collect()
+            HEADING_OFFSETS_DEG
+                .iter()
+                .map(|d| base + d.to_radians())
+                .collect()
         })
         .collect();
-    let mut banned: std::collections::HashSet<(usize, usize, usize)> = std::collections::HashSet::new();
+    let mut banned: std::collections::HashSet<(usize, usize, usize)> =
+        std::collections::HashSet::new();
     let dubins_len = |k: usize, a: usize, b: usize| {
         super::dubins::shortest(wp[k], cands[k][a], wp[k + 1], cands[k + 1][b], radius_m)
             .map_or(f64::INFINITY, |d| d.length_m)
@@ -400,8 +411,14 @@ pub fn reference_path(
         let mut clear = true;
         for k in 0..m - 1 {
             let w = [
-                Waypoint { p: wp[k], psi: cands[k][choice[k]] },
-                Waypoint { p: wp[k + 1], psi: cands[k + 1][choice[k + 1]] },
+                Waypoint {
+                    p: wp[k],
+                    psi: cands[k][choice[k]],
+                },
+                Waypoint {
+                    p: wp[k + 1],
+                    psi: cands[k + 1][choice[k + 1]],
+                },
             ];
             let Some(piece) = ReferencePath::through(&w, radius_m) else {
                 continue;
