@@ -18,7 +18,10 @@
 //!   is at least the least of its corners, so a raster cell whose terrain
 //!   nodes all exceed `ceiling − d_s` is *certainly blocked*; only those are
 //!   obstacles here (as open squares), and not those that meet a band of
-//!   width ε around a disk's boundary or hold the start.
+//!   width ε around a disk's boundary or hold the start. Leaving any
+//!   obstacle out, and taking the plane outside the terrain as free (no tour
+//!   may leave the terrain, but the bound does not use that), only shortens
+//!   the shortest path, so the bound stays a bound.
 //! * **Discrete touching points.** Each circle ∂D_i carries samples no
 //!   farther than ε from any of its points. With every disk enlarged by ε
 //!   for touches that happen inside it, γ maps to a path through samples in
