@@ -234,7 +234,7 @@ fn certainly_blocked(input: &BoundInput<'_>, eps: f64) -> CertainlyBlocked {
                         low = low.min(t.node_height_m(col, r));
                     }
                 }
-                if !(low > threshold) {
+                if low.is_nan() || low <= threshold {
                     continue;
                 }
                 let (x0, y0) = (grid.x0_m + i as f64 * c, grid.y0_m + j as f64 * c);
@@ -265,7 +265,7 @@ pub fn connected_lower_bound(input: &BoundInput<'_>) -> ConnectedBound {
         avoids_all_blocked: false,
         obstacle_components: 0,
     };
-    if input.goals.is_empty() || !(v > 0.0) || !v.is_finite() {
+    if input.goals.is_empty() || v.is_nan() || v <= 0.0 || !v.is_finite() {
         return fallback(0.0);
     }
     let eps_target = if input.epsilon_m > 0.0 && input.epsilon_m.is_finite() {

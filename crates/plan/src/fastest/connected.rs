@@ -267,14 +267,11 @@ pub fn shortest_connected_path(
             let obs = &mut obstacles[layers[i].obstacles];
             let mut added = false;
             for w in piece.windows(2) {
-                match obs.new_components_on(w[0], w[1], &active[i].comps) {
-                    Ok(new) => {
-                        for c in new {
-                            active[i].comps.push(c);
-                            added = true;
-                        }
+                if let Some(new) = obs.new_components_on(w[0], w[1], &active[i].comps) {
+                    for c in new {
+                        active[i].comps.push(c);
+                        added = true;
                     }
-                    Err(()) => {}
                 }
             }
             if added {

@@ -159,7 +159,11 @@ pub fn touch_candidates(
         ..*rules
     };
     if r_out > 0.0 {
-        let spacing = spacing_m.max(1.0);
+        // At most 2000 directions and 200 steps inward.
+        let spacing = spacing_m
+            .max(1.0)
+            .max(std::f64::consts::TAU * r_out / 2000.0)
+            .max(r_out / 200.0);
         let n = ((std::f64::consts::TAU * r_out / spacing).ceil() as usize).clamp(8, 20_000);
         let steps = ((r_out / spacing).floor() as usize).min(10_000);
         for k in 0..n {

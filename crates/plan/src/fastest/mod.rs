@@ -43,10 +43,14 @@ pub fn plan_fastest_with(
 ) -> AlgorithmRun {
     let t0 = Instant::now();
     let settings = settings.clamped();
-    let found = repair::best_tour(problem, &settings, term);
+    let mut progress = repair::Progress {
+        entered: 0,
+        energy_wh: f64::NAN,
+    };
+    let found = repair::best_tour(problem, &settings, term, &mut progress);
     let mut outcome = match &found {
         Some(t) => problem.feasible_or_not(&t.segments, problem.goals.len()),
-        None => repair::infeasible(problem),
+        None => repair::infeasible(problem, &progress),
     };
     let mut segments = found.as_ref().map_or(0, |t| t.segments.len());
     if !matches!(outcome, Outcome::Feasible(_)) && settings.fallback_to_trees && !term.reached() {

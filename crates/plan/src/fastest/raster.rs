@@ -26,9 +26,23 @@ pub struct Grid {
 }
 
 impl Grid {
-    /// A grid of cells of about `cell_m` [m] covering `[x0, x1] × [y0, y1]`.
+    /// Most cells of a grid made by [`Grid::covering`].
+    pub const MAX_CELLS: f64 = 16_000_000.0;
+
+    /// A grid of cells of about `cell_m` [m] (larger if it would need more
+    /// than [`Grid::MAX_CELLS`]) covering `[x0, x1] × [y0, y1]`.
     pub fn covering(x0: f64, x1: f64, y0: f64, y1: f64, cell_m: f64) -> Grid {
-        let c = cell_m.max(1e-3);
+        let area = ((x1 - x0).abs() * (y1 - y0).abs()).max(0.0);
+        let c = if cell_m.is_finite() {
+            cell_m.max(1e-3)
+        } else {
+            100.0
+        };
+        let c = if area.is_finite() {
+            c.max((area / Self::MAX_CELLS).sqrt() * 1.01)
+        } else {
+            c
+        };
         let ni = (((x1 - x0) / c).ceil() as usize).clamp(1, 1 << 20);
         let nj = (((y1 - y0) / c).ceil() as usize).clamp(1, 1 << 20);
         Grid {
@@ -154,7 +168,7 @@ pub fn visit_cells(
             let a0 = mmin.max(col as f64);
             let a1 = mmax.min(col as f64 + 1.0);
             if a1 - a0 > EDGE_EPS
-                && line - 1 >= n_lo_c
+                && line > n_lo_c
                 && line <= n_hi_c
                 && pair(ij(col, line - 1), ij(col, line))
             {
@@ -384,9 +398,9 @@ impl<'a> Obstacles<'a> {
     }
 
     /// The blocked cells the segment crosses that belong to none of `known`:
-    /// the components holding them (flood-filled now if new). Leaving the
-    /// grid where the outside is blocked is reported as `Err(())`.
-    pub fn new_components_on(&mut self, a: P2, b: P2, known: &[usize]) -> Result<Vec<usize>, ()> {
+    /// the components holding them (flood-filled now if new). `None` when the
+    /// segment leaves the grid where the outside is blocked.
+    pub fn new_components_on(&mut self, a: P2, b: P2, known: &[usize]) -> Option<Vec<usize>> {
         let g = self.grid();
         let mut crossed = Vec::new();
         let mut pairs = Vec::new();
@@ -415,7 +429,7 @@ impl<'a> Obstacles<'a> {
             },
         );
         if left {
-            return Err(());
+            return None;
         }
         let mut out: Vec<usize> = Vec::new();
         let mut hits = Vec::new();
@@ -439,7 +453,7 @@ impl<'a> Obstacles<'a> {
                 }
             }
         }
-        Ok(out)
+        Some(out)
     }
 }
 

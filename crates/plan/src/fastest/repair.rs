@@ -91,11 +91,34 @@ fn variants(s: &FastestSettings) -> Vec<FastestSettings> {
     out
 }
 
-/// The fastest tour over the variants, or `None`.
+/// How far the attempts got, for the outcome when none completes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Progress {
+    /// Most goals entered by one flight.
+    pub entered: usize,
+    /// Energy at the end of that flight [Wh].
+    pub energy_wh: f64,
+}
+
+impl Progress {
+    fn note(&mut self, flight: &super::fly::Flight) {
+        let e = flight.trace.last().map_or(f64::NAN, |t| t.energy_wh);
+        if flight.entered > self.entered
+            || (flight.entered == self.entered && self.energy_wh.is_nan())
+        {
+            self.entered = flight.entered;
+            self.energy_wh = e;
+        }
+    }
+}
+
+/// The fastest tour over the variants, or `None`; `progress` records how
+/// far the flights got.
 pub fn best_tour(
     problem: &MissionProblem<'_>,
     settings: &FastestSettings,
     term: &Termination,
+    progress: &mut Progress,
 ) -> Option<Tour> {
     let su = setup(problem)?;
     let mut best: Option<Tour> = None;
@@ -103,7 +126,7 @@ pub fn best_tour(
         if term.reached() {
             break;
         }
-        if let Some(t) = attempt(problem, &su, &v, term) {
+        if let Some(t) = attempt(problem, &su, &v, term, progress) {
             if best
                 .as_ref()
                 .is_none_or(|b| t.completion_s < b.completion_s)
@@ -115,12 +138,16 @@ pub fn best_tour(
     best
 }
 
-/// The outcome when no tour was found: the first goal of the order that no
-/// attempt entered.
-pub fn infeasible(problem: &MissionProblem<'_>) -> Outcome {
+/// The outcome when no tour was found: the leg to the first goal no flight
+/// entered, and the energy at the end of the flight that got furthest.
+pub fn infeasible(problem: &MissionProblem<'_>, progress: &Progress) -> Outcome {
     Outcome::Infeasible {
-        failed_leg: 0,
-        best_energy_wh: problem.initial.energy_wh,
+        failed_leg: progress.entered.min(problem.goals.len().saturating_sub(1)),
+        best_energy_wh: if progress.energy_wh.is_nan() {
+            problem.initial.energy_wh
+        } else {
+            progress.energy_wh
+        },
         closest_approach_m: f64::NAN,
     }
 }
@@ -187,6 +214,7 @@ fn attempt(
     su: &Setup,
     s: &FastestSettings,
     term: &Termination,
+    progress: &mut Progress,
 ) -> Option<Tour> {
     let n = problem.goals.len();
     if n == 0 {
@@ -233,24 +261,7 @@ fn attempt(
                 turn_radius_m: s.turn_radius_factor * su.r_min,
                 max_rounds: s.max_route_rounds,
             };
-            let t0 = std::time::Instant::now();
             st.route = Some(plan_route(problem, &su.disks, &req, &stop).ok()?);
-            if std::env::var_os("FASTEST_TRACE").is_some() {
-                let r = st.route.as_ref().unwrap();
-                eprintln!(
-                    "route {:.3} s rounds {} polyline {:.0} m path {:.0} m",
-                    t0.elapsed().as_secs_f64(),
-                    r.connected.rounds,
-                    r.connected.length_m,
-                    r.path.length_m()
-                );
-                for (k, p) in r.connected.points.iter().enumerate() {
-                    eprintln!("  {k} ({:.0}, {:.0})", p[0], p[1]);
-                }
-                for (k, w) in r.path.waypoint_s_m.iter().enumerate() {
-                    eprintln!("  wp {k} s {:.0}", w);
-                }
-            }
         }
         let route = st.route.as_ref()?;
         let reference = match Reference::new(
@@ -306,16 +317,8 @@ fn attempt(
                 continue;
             }
         };
-        let t0 = std::time::Instant::now();
         let flight = fly(problem, &reference, &opts, term);
-        if std::env::var_os("FASTEST_TRACE").is_some() {
-            eprintln!(
-                "fly {:.3} s -> {:?} {:?}",
-                t0.elapsed().as_secs_f64(),
-                flight.completion_s,
-                flight.failure
-            );
-        }
+        progress.note(&flight);
         if let Some(t) = flight.completion_s {
             let route_length_m = route.connected.length_m;
             let segments = flight.segments;
