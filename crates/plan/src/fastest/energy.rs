@@ -135,8 +135,6 @@ pub fn loiter_for(
                     s_m: s,
                     circles: 1,
                     phi_rad: phi,
-                    hold: false,
-                    z_max_m: z_cruise_m,
                 };
                 best = Some((net, l, e));
             }

@@ -1,7 +1,7 @@
 //! The altitude profile planned ahead along the route: the highest profile
 //! (the sun is best high, under the ceiling) that meets an upper bound on the
-//! altitude at each neighbourhood's touching point, holds the altitude of
-//! each loiter, and respects the pitch limits.
+//! altitude at each neighbourhood's touching point and respects the pitch
+//! limits.
 //!
 //! Along the reference travel `u = V t` [m] the vertical motion of eq. (1)
 //! is `ż = V sin θ`, `z̈ = V cos θ · μ`: a double integrator whose

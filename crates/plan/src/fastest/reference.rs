@@ -12,7 +12,9 @@ use super::profile::{plan_profile, Anchor, Profile, ProfileError, VerticalLimits
 /// point ([`Anchor::slack_s`]).
 pub const TOUCH_SLACK_S: f64 = 400.0;
 
-/// A loiter: whole circles flown from the point of the path at `s_m`.
+/// A loiter: whole circles flown from the point of the path at `s_m`. It
+/// only adds travel: the altitude profile decides what altitude the circles
+/// are flown at (the cruise, between dips, where the sun is best).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Loiter {
     /// Where on the path [m of arc length].
@@ -21,11 +23,6 @@ pub struct Loiter {
     pub circles: u32,
     /// Bank [rad], signed: positive circles to the left.
     pub phi_rad: f64,
-    /// True to hold the altitude (charging); false lets the profile change
-    /// altitude during the circles (a descent that needs more travel).
-    pub hold: bool,
-    /// Highest altitude to hold [m] (ignored without `hold`).
-    pub z_max_m: f64,
 }
 
 impl Loiter {
@@ -88,38 +85,24 @@ impl Reference {
                 .map(|l| speed * l.duration_s(speed))
                 .sum::<f64>()
         };
-        // Anchors: (u_start, u_end, z_max, z_min, goal index or none).
-        let mut anchors: Vec<(Anchor, Option<usize>)> = Vec::new();
-        for (g, t) in touches.iter().enumerate() {
-            let u = u_of(t.s_m);
-            anchors.push((
+        // One anchor per touching point, at its travel.
+        let mut anchors: Vec<Anchor> = touches
+            .iter()
+            .map(|t| {
+                let u = u_of(t.s_m);
                 Anchor {
                     u_start_m: u,
                     u_end_m: u,
                     z_max_m: t.z_max_m,
                     z_min_m: t.z_min_m,
                     slack_s: TOUCH_SLACK_S,
-                },
-                Some(g),
-            ));
-        }
-        for l in loiters.iter().filter(|l| l.hold) {
-            let u0 = u_of(l.s_m);
-            anchors.push((
-                Anchor {
-                    u_start_m: u0,
-                    u_end_m: u0 + speed * l.duration_s(speed),
-                    z_max_m: l.z_max_m,
-                    z_min_m: f64::NEG_INFINITY,
-                    slack_s: 0.0,
-                },
-                None,
-            ));
-        }
-        anchors.sort_by(|a, b| a.0.u_start_m.total_cmp(&b.0.u_start_m));
-        // Merge anchors that overlap.
+                }
+            })
+            .collect();
+        anchors.sort_by(|a, b| a.u_start_m.total_cmp(&b.u_start_m));
+        // Goals touched at the same point share one anchor.
         let mut merged: Vec<Anchor> = Vec::new();
-        for (a, _) in anchors {
+        for a in anchors {
             if let Some(last) = merged.last_mut() {
                 if a.u_start_m <= last.u_end_m + 1e-6 {
                     last.u_end_m = last.u_end_m.max(a.u_end_m);

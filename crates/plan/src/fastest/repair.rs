@@ -311,8 +311,6 @@ fn attempt(
                     s_m: s_gap,
                     circles: 1,
                     phi_rad: phi,
-                    hold: false,
-                    z_max_m: st.z_cruise,
                 });
                 continue;
             }
