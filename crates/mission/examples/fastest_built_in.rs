@@ -6,7 +6,8 @@
 //! `cargo run --release -p solar-uav-mission --example fastest_built_in -- [OPTIONS]`
 //!
 //! Options: `--scenario FILE`, `--e0 WH` (E_0), `--start HH:MM` (local start
-//! time), `--reserve WH` (energy reserve), `--trees` (also run Algorithms 1–3
+//! time), `--reserve WH` (energy reserve), `--sphere R` (spherical
+//! neighbourhoods of radius R [m]), `--trees` (also run Algorithms 1–3
 //! and print Algorithm 3's completion time), `--no-fallback` (no trees when
 //! `fastest` finds nothing), `--csv FILE` (the tour's trajectory samples).
 
@@ -45,6 +46,10 @@ fn main() {
     }
     if let Some(r) = value("--reserve") {
         s.energy.reserve_wh = r.parse().expect("--reserve WH");
+    }
+    if let Some(r) = value("--sphere") {
+        s.neighbourhood.shape = solar_uav_mission::scenario::ShapeKind::Sphere;
+        s.neighbourhood.radius_m = r.parse().expect("--sphere R");
     }
     if let Some(t) = value("--start") {
         let date = s
