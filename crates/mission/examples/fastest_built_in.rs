@@ -9,7 +9,9 @@
 //! time), `--reserve WH` (energy reserve), `--sphere R` (spherical
 //! neighbourhoods of radius R [m]), `--trees` (also run Algorithms 1–3
 //! and print Algorithm 3's completion time), `--no-fallback` (no trees when
-//! `fastest` finds nothing), `--csv FILE` (the tour's trajectory samples).
+//! `fastest` finds nothing), `--csv FILE` (the tour's trajectory samples),
+//! `--sun-budget` (the net power of circling over the depot 5 m under the
+//! ceiling every 15 minutes for 3 hours from the start).
 
 use std::time::Instant;
 
@@ -183,6 +185,31 @@ fn main() {
             println!(
                 "fastest: no tour (leg {failed_leg}), planning {:.3} s",
                 run.planning_time_s
+            );
+        }
+    }
+    if args.iter().any(|a| a == "--sun-budget") {
+        let bank = solar_uav_plan::fastest::energy::loiter_bank_rad(
+            s.aircraft.bank_max_deg.to_radians(),
+            s.aircraft.speed_m_s,
+            1.2,
+        );
+        let mut state = planning.initial.state;
+        state.z_m = s.mission.ceiling_m - 5.0;
+        for k in 0..=12 {
+            let t = k as f64 * 900.0;
+            let (net, _) = solar_uav_plan::fastest::energy::circling_net_power_w(
+                &planning.model,
+                &planning.env,
+                &state,
+                bank,
+                t,
+                20.0,
+            );
+            println!(
+                "circling over the depot at {:.0} m, start + {:>3} min: net {net:+.1} W",
+                state.z_m,
+                k * 15
             );
         }
     }
