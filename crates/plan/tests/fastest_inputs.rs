@@ -103,6 +103,7 @@ fn settings_out_of_range_are_brought_into_it() {
         route_cell_m: 1e-9,
         obstacle_margin_m: -1.0,
         obstacle_altitude_margin_m: f64::NAN,
+        low_legs: true,
         touch_spacing_m: 0.0,
         lateral_length_m: 0.0,
         heading_gain_per_s: f64::NAN,

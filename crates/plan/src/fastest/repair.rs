@@ -68,15 +68,16 @@ fn setup(problem: &MissionProblem<'_>) -> Option<Setup> {
     })
 }
 
-/// Variants of the settings tried in turn: as given, with gentler turns and
-/// deeper touches, with a faster altitude profile, with tighter turns and
-/// shallower touches.
+/// Variants of the settings tried in turn: as given, with gentler turns,
+/// deeper touches and each leg's obstacles taken at its low end, with a
+/// faster altitude profile, with tighter turns and shallower touches.
 fn variants(s: &FastestSettings) -> Vec<FastestSettings> {
     let mut out = vec![s.clone()];
     out.push(FastestSettings {
         turn_radius_factor: (s.turn_radius_factor * 1.15).max(1.3),
         goal_margin_m: s.goal_margin_m + 60.0,
         obstacle_margin_m: s.obstacle_margin_m + 100.0,
+        low_legs: true,
         ..s.clone()
     });
     out.push(FastestSettings {
@@ -257,6 +258,7 @@ fn attempt(
                 touch_spacing_m: s.touch_spacing_m,
                 z_cruise_m: st.z_cruise,
                 obstacle_altitude_margin_m: s.obstacle_altitude_margin_m,
+                low_legs: s.low_legs,
                 forced_blocks: st.forced.clone(),
                 turn_radius_m: s.turn_radius_factor * su.r_min,
                 max_rounds: s.max_route_rounds,
@@ -315,6 +317,31 @@ fn attempt(
                 continue;
             }
         };
+        // The path at the profile's altitude: block where it is not clear (near a dip) and re-route.
+        let hits = uncleared(
+            problem,
+            &reference,
+            s.obstacle_altitude_margin_m,
+            s.obstacle_margin_m,
+        );
+        if !hits.is_empty() {
+            if st.forced.len() > 200 {
+                return None;
+            }
+            let r = s.obstacle_margin_m + 2.0 * cell;
+            for p in hits {
+                if !st
+                    .forced
+                    .iter()
+                    .any(|(q, _)| super::geom::dist(*q, p) < 0.5 * r)
+                {
+                    st.forced.push((p, r));
+                }
+            }
+            st.route = None;
+            st.loiters.clear();
+            continue;
+        }
         let flight = fly(problem, &reference, &opts, term);
         progress.note(&flight);
         if let Some(t) = flight.completion_s {
@@ -408,6 +435,32 @@ fn attempt(
         }
     }
     None
+}
+
+/// Points of the reference path (every 25 m, at least `spacing_m` apart)
+/// where the world is not clear `margin_m` under the profile's altitude.
+fn uncleared(
+    problem: &MissionProblem<'_>,
+    reference: &Reference,
+    margin_m: f64,
+    spacing_m: f64,
+) -> Vec<[f64; 2]> {
+    let total = reference.path.length_m();
+    let n = ((total / 25.0).ceil() as usize).clamp(1, 4_000_000);
+    let mut out: Vec<[f64; 2]> = Vec::new();
+    for k in 0..=n {
+        let s = total * k as f64 / n as f64;
+        let (p, _, _) = reference.path.at(s);
+        let (z, _, _) = reference.profile.at(reference.u_at_s(s));
+        if !problem.env.is_clear(p[0], p[1], z - margin_m)
+            && out
+                .last()
+                .is_none_or(|q| super::geom::dist(*q, p) >= spacing_m)
+        {
+            out.push(p);
+        }
+    }
+    out
 }
 
 /// Trims every loiter to the fewest circles (possibly none) with which the

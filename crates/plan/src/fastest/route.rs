@@ -26,8 +26,11 @@ pub struct RouteRequest {
     pub touch_spacing_m: f64,
     /// Cruise altitude [m].
     pub z_cruise_m: f64,
-    /// Altitude below the legs' lower end the obstacles are taken at [m].
+    /// Altitude below the legs' altitude the obstacles are taken at [m].
     pub obstacle_altitude_margin_m: f64,
+    /// Take each leg's obstacles at the lower of its ends' entry altitudes
+    /// instead of the cruise altitude.
+    pub low_legs: bool,
     /// Disks the repair blocked: (centre, radius) [m].
     pub forced_blocks: Vec<(P2, f64)>,
     /// Turn radius of the reference path [m].
@@ -132,7 +135,10 @@ pub fn plan_route(
             return Err(RouteError::NoTouch(i));
         }
     }
-    // Leg altitudes: the lower of its two ends' highest entry altitudes.
+    // Leg altitudes: the cruise (where the profile flies between the dips),
+    // or with `low_legs` the lower of each leg's two ends' highest entry
+    // altitudes. Where the profile is lower than the cruise near a dip, the
+    // caller checks the path at the profile's altitude and blocks what it hits.
     let top = |c: &[TouchPoint]| {
         c.iter()
             .map(|t| t.z_entry_m)
@@ -142,7 +148,12 @@ pub fn plan_route(
     let mut prev = problem.initial.state.z_m.min(req.z_cruise_m);
     for c in &candidates {
         let here = top(c);
-        leg_z.push(prev.min(here) - req.obstacle_altitude_margin_m);
+        let z = if req.low_legs {
+            prev.min(here)
+        } else {
+            req.z_cruise_m
+        };
+        leg_z.push(z - req.obstacle_altitude_margin_m);
         prev = here;
     }
     // One obstacle set per distinct leg altitude.

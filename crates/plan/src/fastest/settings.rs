@@ -28,9 +28,13 @@ pub struct FastestSettings {
     pub route_cell_m: f64,
     /// Obstacles are inflated by this [m]; ≥ 0, default 150.
     pub obstacle_margin_m: f64,
-    /// Obstacles of a leg are taken this far below the lower of its two ends'
-    /// entry altitudes [m]; ≥ 0, default 10.
+    /// Obstacles of a leg are taken this far below its altitude, and the
+    /// path is checked this far below the profile [m]; ≥ 0, default 10.
     pub obstacle_altitude_margin_m: f64,
+    /// Take each leg's obstacles at the lower of its two ends' entry
+    /// altitudes instead of the cruise altitude (the path is checked at the
+    /// profile's altitude either way); default false.
+    pub low_legs: bool,
     /// Spacing of the candidate touching points [m]; > 0, default 60.
     pub touch_spacing_m: f64,
     /// Lateral law's length L [m]; > 0, default 200.
@@ -71,6 +75,7 @@ impl Default for FastestSettings {
             route_cell_m: 0.0,
             obstacle_margin_m: 150.0,
             obstacle_altitude_margin_m: 10.0,
+            low_legs: false,
             touch_spacing_m: 60.0,
             lateral_length_m: 200.0,
             heading_gain_per_s: 0.25,
@@ -124,6 +129,7 @@ impl FastestSettings {
                 1e4,
                 d.obstacle_altitude_margin_m,
             ),
+            low_legs: self.low_legs,
             touch_spacing_m: c(self.touch_spacing_m, 1.0, 1e4, d.touch_spacing_m),
             lateral_length_m: c(self.lateral_length_m, 1.0, 1e5, d.lateral_length_m),
             heading_gain_per_s: c(self.heading_gain_per_s, 1e-4, 10.0, d.heading_gain_per_s),
