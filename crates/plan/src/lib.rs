@@ -27,6 +27,8 @@
 //! assert_eq!(Method::Shortened.label(), "Algorithm 3 (shortened)");
 //! ```
 
+pub mod bound;
+pub mod fastest;
 pub mod flight;
 pub mod grid_index;
 mod method;
