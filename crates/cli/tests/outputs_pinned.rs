@@ -1,7 +1,7 @@
 //! Pins what `solar-uav` writes, so that a change meant to leave the results
 //! alone (a restructure, a speed-up, a tidy-up) is seen to leave them alone:
 //!
-//! * `solar-uav plan --seed 1 --no-report` on the built-in scenario;
+//! * `solar-uav plan --seed 1 --no-report --methods rrt,rrt_star,shortened` on the built-in scenario;
 //! * `solar-uav sweep k --k 500,1000 --seeds 1`;
 //! * `solar-uav sweep start-time --from 13:00 --to 14:00 --step-min 60 --seeds 1`.
 //!
@@ -14,9 +14,10 @@
 //! written in the order the cases finish). The figures and the report
 //! (`*.png`, `*.svg`, `report.html`) are not pinned.
 //!
-//! The digests were recorded from the binary built from the commit before the
-//! restructure of the crates into model → world → plan → … → cli, and this
-//! test passed on the restructured code with the same digests.
+//! `plan` runs the paper's three methods (`--methods rrt,rrt_star,shortened`),
+//! so that a method added later leaves these digests alone. A journal's
+//! header holds the campaign's fingerprint, a hash of the grid and of the
+//! scenario's TOML without comments.
 //!
 //! **When an output changes on purpose**, the failing test prints the whole
 //! new table (`const …: &[(&str, u64)] = &[…];`): check that only the files
@@ -35,7 +36,7 @@ use common::{read, text};
 fn scratch(name: &str) -> PathBuf {
     common::scratch("pinned", name)
 }
-
+/// `solar-uav plan --seed 1 --no-report --methods rrt,rrt_star,shortened` (built-in scenario).
 /// `solar-uav plan --seed 1 --no-report` (built-in scenario).
 const PLAN_SEED_1: &[(&str, u64)] = &[
     ("rrt/controls.csv", 0x660fae77d717d803),
@@ -62,14 +63,14 @@ const PLAN_SEED_1: &[(&str, u64)] = &[
 /// `solar-uav sweep k --k 500,1000 --seeds 1` (built-in scenario).
 const SWEEP_K_500_1000_SEED_1: &[(&str, u64)] = &[
     ("sweep_k.csv", 0x6d18ac200833a0d0),
-    ("sweep_k.journal", 0x848ec7ade1a789bd),
+    ("sweep_k.journal", 0xf1f9b5937c1ee1ac),
     ("sweep_k_summary.csv", 0xed099e364778566d),
 ];
 
 /// `solar-uav sweep start-time --from 13:00 --to 14:00 --step-min 60 --seeds 1` (built-in scenario).
 const SWEEP_START_13_14_SEED_1: &[(&str, u64)] = &[
     ("sweep_start_time.csv", 0x5d3581e86d83e8fc),
-    ("sweep_start_time.journal", 0x317cb82bda531ca4),
+    ("sweep_start_time.journal", 0x25483bdbcc2a3bf5),
     ("sweep_start_time_summary.csv", 0xcd3b0a1964d70221),
 ];
 
@@ -273,7 +274,14 @@ fn assert_pinned(name: &str, args: &[&str], table: &str, pinned: &[(&str, u64)])
 fn plan_seed_1_writes_the_pinned_tours_exports_and_summary() {
     assert_pinned(
         "plan",
-        &["plan", "--seed", "1", "--no-report"],
+        &[
+            "plan",
+            "--seed",
+            "1",
+            "--no-report",
+            "--methods",
+            "rrt,rrt_star,shortened",
+        ],
         "PLAN_SEED_1",
         PLAN_SEED_1,
     );

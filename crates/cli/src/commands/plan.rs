@@ -89,7 +89,7 @@ pub const CLEARANCE_REPORT_CAP_M: f64 = 500.0;
 pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     let started = Instant::now();
     let methods = check_flags(&args)?;
-    prepare_output_folder(&args.out)?;
+    check_output_folder(&args.out)?;
     let (mut s, file) = load_scenario(args.scenario.as_ref())?;
     apply_overrides(&mut s, &args, &file)?;
     let mut prepared = prepare_within_budget(s, &args, &file)?;
@@ -179,24 +179,39 @@ fn check_flags(args: &PlanArgs) -> Result<MethodSet, Failure> {
     Ok(methods)
 }
 
-/// Creates the output folder (and its parents) and checks that files can be
-/// written into it, before any planning: exit 2 at once if not.
-fn prepare_output_folder(out: &Path) -> Result<(), Failure> {
+/// Checks, before any planning, that the output folder can be written: it is
+/// a folder, or can be made in the nearest existing folder above it, and that
+/// folder takes a file. Nothing is left behind (a bad input leaves no empty
+/// output folder); the folder itself is made when the first output is written.
+fn check_output_folder(out: &Path) -> Result<(), Failure> {
     let shown = out.display();
     if out.exists() && !out.is_dir() {
         return Err(Failure::input(format!(
             "--out {shown}: allowed: a folder (this is a file)"
         )));
     }
-    std::fs::create_dir_all(out).map_err(|e| {
-        Failure::input(format!(
-            "--out {shown}: allowed: a folder that can be created ({e})"
-        ))
-    })?;
-    let probe = out.join(format!(".solar-uav-write-test-{}", std::process::id()));
+    let existing = out
+        .ancestors()
+        .find(|a| a.as_os_str().is_empty() || a.exists())
+        .map(|a| {
+            if a.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                a
+            }
+        })
+        .unwrap_or(Path::new("."));
+    if !existing.is_dir() {
+        return Err(Failure::input(format!(
+            "--out {shown}: allowed: a folder ({} is a file)",
+            existing.display()
+        )));
+    }
+    let probe = existing.join(format!(".solar-uav-write-test-{}", std::process::id()));
     std::fs::write(&probe, b"").map_err(|e| {
         Failure::input(format!(
-            "--out {shown}: allowed: a folder this program can write in ({e})"
+            "--out {shown}: allowed: a folder this program can write in ({}: {e})",
+            existing.display()
         ))
     })?;
     let _ = std::fs::remove_file(&probe);
