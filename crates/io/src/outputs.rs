@@ -15,7 +15,7 @@ use solar_uav_plan::tour::{Sample, Segment};
 use solar_uav_plan::Method;
 
 use solar_uav_scenario::{Scenario, ShapeKind};
-use solar_uav_setup::Planning;
+use solar_uav_setup::{Planning, Prepared};
 
 /// Header of `controls.csv`.
 pub const CONTROLS_HEADER: &str = "start_s,duration_s,mu_rad_s,phi_rad";
@@ -204,18 +204,6 @@ pub fn read_trajectory_csv(text: &str, file: &str) -> Result<Vec<Sample>, String
         .collect())
 }
 
-/// A proven lower bound on the completion time for this visiting order [h]:
-/// the least distance from the depot to N_1, plus the least distances
-/// between consecutive neighbourhoods, over V.
-pub fn lower_bound_h(p: &Planning) -> f64 {
-    let s0 = p.initial.state;
-    let mut d = p.goals[0].0.distance_to_point_m(s0.x_m, s0.y_m, s0.z_m);
-    for w in p.goals.windows(2) {
-        d += w[0].0.least_distance_to_m(&w[1].0);
-    }
-    d / p.model.airframe.speed_m_s / 3600.0
-}
-
 /// The `algorithms.<name>` object of `summary.json`.
 pub fn algorithm_json(run: &AlgorithmRun, lower_bound_h: f64, validated: Option<bool>) -> Value {
     match &run.outcome {
@@ -232,6 +220,7 @@ pub fn algorithm_json(run: &AlgorithmRun, lower_bound_h: f64, validated: Option<
             json!({
                 "feasible": true,
                 "completion_time_h": t.completion_s() / 3600.0,
+                "completion_over_bound": t.completion_s() / 3600.0 / lower_bound_h,
                 "residual_energy_wh": t.residual_energy_wh(),
                 "energy_consumed_wh": tot.consumed_wh,
                 "energy_harvested_wh": tot.harvested_wh,
@@ -275,6 +264,7 @@ fn no_tour_json(
         "best_energy_wh": best_energy_wh,
         "closest_approach_m": closest_approach_m,
         "completion_time_h": null,
+        "completion_over_bound": null,
         "residual_energy_wh": null,
         "energy_consumed_wh": null,
         "energy_harvested_wh": null,
@@ -311,12 +301,9 @@ pub fn resolved_scenario(s: &Scenario, p: &Planning) -> Scenario {
 }
 
 /// The whole `summary.json`.
-pub fn summary_json(
-    s: &Scenario,
-    p: &Planning,
-    runs: &[(Method, &AlgorithmRun, Option<bool>)],
-) -> Value {
-    let lb = lower_bound_h(p);
+pub fn summary_json(prepared: &Prepared, runs: &[(Method, &AlgorithmRun, Option<bool>)]) -> Value {
+    let (s, p) = (&prepared.scenario, &prepared.planning);
+    let lb = prepared.lower_bound_s() / 3600.0;
     let mut algorithms = serde_json::Map::new();
     for (method, run, validated) in runs {
         algorithms.insert(

@@ -14,11 +14,21 @@ pub enum Method {
     RrtStar,
     /// Algorithm 3: Algorithm 2's tour shortened backwards.
     Shortened,
+    /// The time-optimal method beyond the paper: a route through the
+    /// neighbourhoods flown by a steering law within the bounds and repaired
+    /// where its replay fails (docs/PLANNER.md); the method to pick for the
+    /// earliest finish.
+    Fastest,
 }
 
 impl Method {
     /// Every method, in the order tables, files and figures list them.
-    pub const ALL: [Method; 3] = [Method::Rrt, Method::RrtStar, Method::Shortened];
+    pub const ALL: [Method; 4] = [
+        Method::Rrt,
+        Method::RrtStar,
+        Method::Shortened,
+        Method::Fastest,
+    ];
 
     /// The name in files, flags and JSON keys: `rrt`, `rrt_star`, `shortened`.
     pub fn name(self) -> &'static str {
@@ -26,6 +36,7 @@ impl Method {
             Method::Rrt => "rrt",
             Method::RrtStar => "rrt_star",
             Method::Shortened => "shortened",
+            Method::Fastest => "fastest",
         }
     }
 
@@ -40,7 +51,7 @@ impl Method {
         match self {
             Method::Rrt => Some(Algorithm::Rrt),
             Method::RrtStar => Some(Algorithm::EnergyRrtStar),
-            Method::Shortened => None,
+            Method::Shortened | Method::Fastest => None,
         }
     }
 
@@ -50,27 +61,30 @@ impl Method {
             Method::Rrt => "Algorithm 1 (RRT)",
             Method::RrtStar => "Algorithm 2 (energy RRT*)",
             Method::Shortened => "Algorithm 3 (shortened)",
+            Method::Fastest => "fastest (time-optimal)",
         }
     }
 
-    /// The column heading in the printed Table 3, e.g. `rrt_star (2)`.
+    /// The column heading in the printed Table 3: the name, with the
+    /// algorithm's number in the paper, e.g. `rrt_star (2)`.
     pub fn column_heading(self) -> String {
-        let number = match self {
-            Method::Rrt => 1,
-            Method::RrtStar => 2,
-            Method::Shortened => 3,
-        };
-        format!("{} ({number})", self.name())
+        match self {
+            Method::Rrt => "rrt (1)".to_string(),
+            Method::RrtStar => "rrt_star (2)".to_string(),
+            Method::Shortened => "shortened (3)".to_string(),
+            Method::Fastest => self.name().to_string(),
+        }
     }
 
-    /// Colour in every figure and page [sRGB]: blue, yellow, black — distinct
-    /// on the terrain's greens and browns, and nested legibly where tours
-    /// coincide (see [`Method::line_width_px`]).
+    /// Colour in every figure and page [sRGB]: blue, yellow, black, magenta —
+    /// distinct on the terrain's greens and browns, and nested legibly where
+    /// tours coincide (see [`Method::line_width_px`]).
     pub fn rgb(self) -> [u8; 3] {
         match self {
             Method::Rrt => [20, 90, 255],
             Method::RrtStar => [245, 180, 0],
             Method::Shortened => [0, 0, 0],
+            Method::Fastest => [220, 0, 170],
         }
     }
 
@@ -82,6 +96,7 @@ impl Method {
             Method::Rrt => 2,
             Method::RrtStar => 4,
             Method::Shortened => 7,
+            Method::Fastest => 3,
         }
     }
 }

@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 
+use crate::fastest::{plan_fastest_with, FastestSettings};
 use crate::flight::{EdgeStart, Environment, FlightModel, Totals};
 use crate::method::{Method, MethodSet};
 use crate::shorten::shorten_tour;
@@ -287,13 +288,22 @@ impl MissionProblem<'_> {
         term: &Termination,
     ) -> Vec<(Method, AlgorithmRun)> {
         let want = |m| methods.contains(m);
-        let (rrt, star) = std::thread::scope(|scope| {
+        let tree_methods = [Method::Rrt, Method::RrtStar, Method::Shortened];
+        // fastest falls back on the trees itself only where they do not run here.
+        let fastest_settings = FastestSettings {
+            fallback_to_trees: !tree_methods.iter().any(|&m| want(m)),
+            ..FastestSettings::default()
+        };
+        let (rrt, star, fastest) = std::thread::scope(|scope| {
             let one =
                 want(Method::Rrt).then(|| scope.spawn(|| self.run_trees(Algorithm::Rrt, term)));
+            let four = want(Method::Fastest)
+                .then(|| scope.spawn(|| plan_fastest_with(self, term, &fastest_settings)));
             let two = want(Method::RrtStar).then(|| self.run_trees(Algorithm::EnergyRrtStar, term));
             (
                 one.map(|h| h.join().expect("Algorithm 1 does not panic").0),
                 two,
+                four.map(|h| h.join().expect("fastest does not panic")),
             )
         });
         let shortened = match (&star, want(Method::Shortened)) {
@@ -310,17 +320,48 @@ impl MissionProblem<'_> {
         if let Some(r) = shortened {
             runs.push((Method::Shortened, r));
         }
+        if let Some(f) = fastest {
+            let trees: Vec<&AlgorithmRun> = runs.iter().map(|(_, r)| r).collect();
+            let f = no_slower_than(f, &trees);
+            runs.push((Method::Fastest, f));
+        }
         runs
     }
 }
 
+/// `fastest`'s run, or where it found no tour or a later-finishing one, the
+/// earliest-finishing feasible tour of `others` (the trees of the same run),
+/// with the planning times added: the method is never slower than the
+/// methods it ran beside.
+pub fn no_slower_than(fastest: AlgorithmRun, others: &[&AlgorithmRun]) -> AlgorithmRun {
+    let completion = |r: &AlgorithmRun| match &r.outcome {
+        Outcome::Feasible(t) => t.completion_s(),
+        Outcome::Infeasible { .. } => f64::INFINITY,
+    };
+    let best = others
+        .iter()
+        .copied()
+        .filter(|r| completion(r) < completion(&fastest))
+        .min_by(|a, b| completion(a).total_cmp(&completion(b)));
+    match best {
+        Some(b) => AlgorithmRun {
+            outcome: b.outcome.clone(),
+            planning_time_s: fastest.planning_time_s + b.planning_time_s,
+            vertices: b.vertices,
+        },
+        None => fastest,
+    }
+}
+
 impl MethodRuns {
-    /// The run of method `m`.
-    pub fn get(&self, m: Method) -> &AlgorithmRun {
+    /// The run of method `m`: one of the paper's three (`None` for
+    /// [`Method::Fastest`], which runs through [`MissionProblem::run_methods`]).
+    pub fn get(&self, m: Method) -> Option<&AlgorithmRun> {
         match m {
-            Method::Rrt => &self.rrt,
-            Method::RrtStar => &self.rrt_star,
-            Method::Shortened => &self.shortened,
+            Method::Rrt => Some(&self.rrt),
+            Method::RrtStar => Some(&self.rrt_star),
+            Method::Shortened => Some(&self.shortened),
+            Method::Fastest => None,
         }
     }
 }

@@ -97,7 +97,15 @@ fn main() {
         max_rounds: 64,
     });
     let bound_time = t_bound.elapsed().as_secs_f64();
-    let today_h = solar_uav_io::outputs::lower_bound_h(&planning);
+    let today_h = solar_uav_plan::bound::straight_gap_lower_bound_s(
+        [
+            planning.initial.state.x_m,
+            planning.initial.state.y_m,
+            planning.initial.state.z_m,
+        ],
+        &goals,
+        s.aircraft.speed_m_s,
+    ) / 3600.0;
     println!(
         "scenario {file}: E0 {} Wh, start {}, reserve {} Wh",
         s.energy.e0_wh, s.time.start_local, s.energy.reserve_wh

@@ -9,6 +9,7 @@ use solar_uav_model::harvest::{peak_solar_power_w, CloudLayer};
 use solar_uav_model::kinematics::State;
 use solar_uav_model::power::{Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::SunTrack;
+use solar_uav_plan::bound::{connected_lower_bound, BoundInput};
 use solar_uav_plan::flight::SubstepPowers;
 use solar_uav_plan::flight::{EdgeStart, Environment, FlightModel};
 use solar_uav_plan::order::visiting_order_tsp;
@@ -31,6 +32,11 @@ pub const SUBSTEP_S: f64 = 1.0;
 /// minute, so within a 180 s slice (its maps for the sun at the slice's
 /// middle) the sun is off by at most ~0.4°.
 pub const SHADOW_SLICE_S: f64 = 180.0;
+/// The lower bound's sampling of each disk's boundary [m] (its error is
+/// subtracted, so a coarser value only weakens the bound).
+pub const BOUND_EPSILON_M: f64 = 10.0;
+/// The lower bound's most rounds of obstacle generation (fewer only weaken it).
+pub const BOUND_MAX_ROUNDS: usize = 64;
 /// Step of the sun table [s].
 pub const SUN_TABLE_STEP_S: f64 = 60.0;
 
@@ -533,6 +539,27 @@ impl Prepared {
     /// The independent validator's setup.
     pub fn validation_setup(&self) -> ValidationSetup<'_> {
         self.planning.validation_setup(&self.scenario, &self.world)
+    }
+
+    /// The proven lower bound on the completion time for this visiting order
+    /// [s]: the shortest connected path from the start through the
+    /// neighbourhoods in order, around every column the ceiling leaves no
+    /// room to pass, with the least vertical travel, over V
+    /// (`solar_uav_plan::bound`; docs/PLANNER.md says why it is a bound).
+    pub fn lower_bound_s(&self) -> f64 {
+        let setup = self.validation_setup();
+        let s = setup.initial;
+        connected_lower_bound(&BoundInput {
+            start_m: [s.x_m, s.y_m, s.z_m],
+            goals: &setup.goals,
+            terrain: &self.world.terrain,
+            safety_distance_m: self.scenario.mission.safety_distance_m,
+            ceiling_m: self.scenario.mission.ceiling_m,
+            speed_m_s: self.scenario.aircraft.speed_m_s,
+            epsilon_m: BOUND_EPSILON_M,
+            max_rounds: BOUND_MAX_ROUNDS,
+        })
+        .time_s
     }
 
     /// Samples the tour `segments` every second and runs the independent check on it.

@@ -419,7 +419,7 @@ fn write_summary(
         .zip(runs)
         .map(|(r, (_, run))| (r.method, run, r.verdict))
         .collect();
-    let mut summary = summary_json(&prepared.scenario, &prepared.planning, &runs_named);
+    let mut summary = summary_json(prepared, &runs_named);
     if let Some(m) = extras.min_initial_energy {
         summary["min_initial_energy"] = m;
     }

@@ -48,21 +48,20 @@ pub fn plan_fastest_with(
         energy_wh: f64::NAN,
     };
     let found = repair::best_tour(problem, &settings, term, &mut progress);
-    let mut outcome = match &found {
+    let outcome = match &found {
         Some(t) => problem.feasible_or_not(&t.segments, problem.goals.len()),
         None => repair::infeasible(problem, &progress),
     };
-    let mut segments = found.as_ref().map_or(0, |t| t.segments.len());
-    if !matches!(outcome, Outcome::Feasible(_)) && settings.fallback_to_trees && !term.reached() {
-        let runs = problem.run_all(term);
-        if let Outcome::Feasible(t) = &runs.shortened.outcome {
-            segments = t.segments.len();
-            outcome = runs.shortened.outcome;
-        }
-    }
-    AlgorithmRun {
+    let segments = found.as_ref().map_or(0, |t| t.segments.len());
+    let own = AlgorithmRun {
         outcome,
         planning_time_s: t0.elapsed().as_secs_f64(),
         vertices: segments,
+    };
+    if matches!(own.outcome, Outcome::Feasible(_)) || !settings.fallback_to_trees || term.reached()
+    {
+        return own;
     }
+    let runs = problem.run_all(term);
+    crate::planner::no_slower_than(own, &[&runs.rrt, &runs.rrt_star, &runs.shortened])
 }
