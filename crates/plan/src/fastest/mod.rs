@@ -1,7 +1,7 @@
 //! `fastest`: the least completion time the physics allows, by a geometric
 //! route, an altitude profile planned ahead, a steering law within the
 //! control bounds, and repairs where the replay finds a violation
-//! (`DESIGN.md` in this folder).
+//! (`docs/PLANNER.md`, "`fastest`").
 //!
 //! Deterministic: the same problem and settings give the same tour.
 
