@@ -21,20 +21,18 @@ fn cells(line: &str) -> Vec<String> {
 }
 
 /// The README's Table 3: the command quoted above it (the nearest line before the table
-/// starting with `solar-uav plan `, without a trailing `# comment`) and its rows, each a label
-/// and the rrt, rrt_star and shortened cells.
-fn readme_table(readme: &str) -> (Vec<String>, Vec<(String, Vec<String>)>) {
+/// starting with `solar-uav plan `, without a trailing `# comment`), its method columns
+/// (`rrt (1)`, …, `fastest`) and its rows, each a label and one cell per column.
+type ReadmeTable = (Vec<String>, Vec<String>, Vec<(String, Vec<String>)>);
+
+fn readme_table(readme: &str) -> ReadmeTable {
     let lines: Vec<&str> = readme.lines().collect();
     let start = lines
         .iter()
         .position(|l| l.trim_start().starts_with("| Table 3"))
         .expect("examples/jacksboro/README.md has a table whose first header cell is \"Table 3\"");
     let header = cells(lines[start]);
-    assert_eq!(
-        header[1..],
-        ["rrt (1)", "rrt_star (2)", "shortened (3)"],
-        "the README's Table 3 has the columns plan prints"
-    );
+    let columns = header[1..].to_vec();
     let command = lines[..start]
         .iter()
         .rev()
@@ -53,17 +51,21 @@ fn readme_table(readme: &str) -> (Vec<String>, Vec<(String, Vec<String>)>) {
             break;
         }
         let c = cells(l);
-        assert_eq!(c.len(), 4, "a label and three cells: {l}");
+        assert_eq!(
+            c.len(),
+            columns.len() + 1,
+            "a label and one cell per column: {l}"
+        );
         rows.push((c[0].clone(), c[1..].to_vec()));
     }
-    (args, rows)
+    (args, columns, rows)
 }
 
 #[test]
 fn jacksboro_readme_quotes_what_plan_prints() {
     let root = workspace();
     let readme = std::fs::read_to_string(root.join("examples/jacksboro/README.md")).unwrap();
-    let (mut args, rows) = readme_table(&readme);
+    let (mut args, columns, rows) = readme_table(&readme);
     assert!(
         rows.len() >= 5,
         "the README quotes Table 3's five rows at least, found {}",
@@ -106,6 +108,21 @@ fn jacksboro_readme_quotes_what_plan_prints() {
     );
     let _ = std::fs::remove_dir_all(&out);
 
+    let heading = stdout
+        .lines()
+        .find(|l| l.starts_with("Table 3"))
+        .unwrap_or_else(|| panic!("plan prints no Table 3 heading:\n{stdout}"));
+    let mut rest = &heading["Table 3".len()..];
+    for c in &columns {
+        let at = rest.find(c.as_str()).unwrap_or_else(|| {
+            panic!("the README's column {c:?} is not, in this order, in plan's heading {heading:?}")
+        });
+        rest = &rest[at + c.len()..];
+    }
+    assert!(
+        rest.trim().is_empty(),
+        "plan prints columns the README's Table 3 lacks: {heading:?}"
+    );
     let mut drift = Vec::new();
     for (label, quoted) in &rows {
         let printed_line = stdout
@@ -113,7 +130,11 @@ fn jacksboro_readme_quotes_what_plan_prints() {
             .find(|l| l.starts_with(label.as_str()))
             .unwrap_or_else(|| panic!("plan prints no row {label:?}:\n{stdout}"));
         let printed: Vec<&str> = printed_line[label.len()..].split_whitespace().collect();
-        assert_eq!(printed.len(), 3, "three cells in {printed_line:?}");
+        assert_eq!(
+            printed.len(),
+            columns.len(),
+            "one cell per column in {printed_line:?}"
+        );
         if printed != *quoted {
             drift.push(format!(
                 "{label}: README {quoted:?}, plan prints {printed:?}"
@@ -134,8 +155,9 @@ fn readme_table_parser_reads_the_command_and_the_rows() {
     let text = "intro\n\n```sh\nsolar-uav plan a.toml --k 10 --out o   # a comment\n```\n\n\
                 | Table 3 | rrt (1) | rrt_star (2) | shortened (3) |\n|---|---|---|---|\n\
                 | Completion time [h] | 1.00 | 2.00 | — |\n\nafter\n";
-    let (args, rows) = readme_table(text);
+    let (args, columns, rows) = readme_table(text);
     assert_eq!(args, ["plan", "a.toml", "--k", "10", "--out", "o"]);
+    assert_eq!(columns, ["rrt (1)", "rrt_star (2)", "shortened (3)"]);
     assert_eq!(
         rows,
         [(
