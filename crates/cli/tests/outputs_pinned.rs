@@ -57,7 +57,7 @@ const PLAN_SEED_1: &[(&str, u64)] = &[
     ("shortened/tour.plan", 0x77522360b9ff5108),
     ("shortened/tour.waypoints", 0xb8739a2c7dcecf80),
     ("shortened/trajectory.csv", 0xe73d0c3f7b70b45f),
-    ("summary.json", 0xa87394cea6cc035f),
+    ("summary.json", 0x73ccd78a824c594b),
 ];
 
 /// `solar-uav sweep k --k 500,1000 --seeds 1` (built-in scenario).

@@ -22,7 +22,7 @@
 //!
 //! // Every method has one name in files, flags and JSON keys, and a label for people.
 //! let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
-//! assert_eq!(names, ["rrt", "rrt_star", "shortened"]);
+//! assert_eq!(names, ["rrt", "rrt_star", "shortened", "fastest"]);
 //! assert_eq!(Method::from_name("rrt_star"), Some(Method::RrtStar));
 //! assert_eq!(Method::Shortened.label(), "Algorithm 3 (shortened)");
 //! ```
