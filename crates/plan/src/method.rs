@@ -141,6 +141,12 @@ impl MethodSet {
 
     /// The set a comma-separated list of names gives (`rrt,rrt_star`), or why not.
     pub fn parse(list: &str) -> Result<MethodSet, String> {
+        if list.trim().is_empty() {
+            return Err(format!(
+                "at least one method, comma-separated: {}",
+                Method::ALL.map(Method::name).join(", ")
+            ));
+        }
         let mut methods = Vec::new();
         for name in list.split(',').map(str::trim) {
             let m = Method::from_name(name).ok_or_else(|| {
