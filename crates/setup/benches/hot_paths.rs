@@ -8,6 +8,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::{Rng, SeedableRng};
 use solar_uav_model::kinematics::{propagate_exact, Control, State, UniformArcStepper};
+use solar_uav_plan::fastest::{plan_fastest_with, FastestSettings};
 use solar_uav_plan::flight::{fly_edge, EdgeStart, Environment};
 use solar_uav_plan::grid_index::GridIndex;
 use solar_uav_plan::trees::{grow_tree, Algorithm, LegProblem, Vertex};
@@ -279,6 +280,14 @@ fn hot_paths(c: &mut Criterion) {
     group.bench_function("whole built-in plan (Algorithms 1+2+3, K = 5000)", |b| {
         let problem = p.problem();
         b.iter(|| problem.run_all(&Termination::never()))
+    });
+    group.bench_function("fastest on the built-in scenario", |b| {
+        let problem = p.problem();
+        let own = FastestSettings {
+            fallback_to_trees: false,
+            ..FastestSettings::default()
+        };
+        b.iter(|| plan_fastest_with(&problem, &Termination::never(), &own))
     });
     group.finish();
 }
