@@ -178,6 +178,25 @@ pub struct Totals {
 }
 
 impl Totals {
+    /// Adds one sub-step of `dt` [s]: consumption `consumed_w` and harvest
+    /// `harvested_w` [W], the harvest the full battery threw away `wasted_wh`
+    /// [Wh], and whether the UAV was in the terrain's shadow with the sun up.
+    pub fn add_substep(
+        &mut self,
+        consumed_w: f64,
+        harvested_w: f64,
+        wasted_wh: f64,
+        in_shadow: bool,
+        dt: f64,
+    ) {
+        self.consumed_wh += consumed_w * dt / 3600.0;
+        self.harvested_wh += harvested_w * dt / 3600.0;
+        self.wasted_wh += wasted_wh;
+        if in_shadow {
+            self.shadow_s += dt;
+        }
+    }
+
     /// Sum of two totals.
     pub fn plus(&self, o: &Totals) -> Totals {
         Totals {
@@ -356,12 +375,13 @@ pub fn fly_edge_observed(
         let net = battery_net_power_w(p_s, p_m, model.static_power_w);
         let step = battery_step(energy, net, dt, model.e_max_wh);
         energy = step.energy_wh;
-        totals.consumed_wh += (p_m + model.static_power_w) * dt / 3600.0;
-        totals.harvested_wh += p_s * dt / 3600.0;
-        totals.wasted_wh += step.wasted_wh;
-        if !lit && elevation > 0.0 {
-            totals.shadow_s += dt;
-        }
+        totals.add_substep(
+            p_m + model.static_power_w,
+            p_s,
+            step.wasted_wh,
+            !lit && elevation > 0.0,
+            dt,
+        );
         let t_b = start.t_s + (k as f64 + 1.0) * dt;
         let b = State {
             x_m: end[0],
@@ -371,16 +391,13 @@ pub fn fly_edge_observed(
             psi_rad: start.state.psi_rad + omega * (k as f64 + 1.0) * dt,
         };
         min_energy = min_energy.min(energy);
-        if energy <= energy_floor_wh {
-            violation = Some(EdgeViolation::Energy {
-                t_s: t_b,
-                energy_wh: energy,
-            });
-        } else if !env.is_clear(b.x_m, b.y_m, b.z_m) {
-            violation = Some(EdgeViolation::Collision { t_s: t_b });
-        } else if !model.can_stay_below_ceiling_at(b.z_m, b.theta_rad, sub.end_cos_theta) {
-            violation = Some(EdgeViolation::Ceiling { t_s: t_b });
-        }
+        violation = boundary_violation(
+            model,
+            env,
+            &b,
+            sub.end_cos_theta,
+            (t_b, energy, energy_floor_wh),
+        );
         let powers = SubstepPowers {
             solar_w: p_s,
             motor_w: p_m,
@@ -412,6 +429,31 @@ pub fn fly_edge_observed(
         goal_entry_s: None,
         goal_entry_energy_wh: f64::NAN,
         violation,
+    }
+}
+
+/// The first constraint a sub-step boundary `b` at `(t_b [s], energy [Wh],
+/// floor [Wh])` violates, in the order the integrator checks them: energy
+/// above the floor, clearance, and the ceiling with the braking rise
+/// (`end_cos_theta` = cos θ there).
+fn boundary_violation(
+    model: &FlightModel,
+    env: &dyn Environment,
+    b: &State,
+    end_cos_theta: f64,
+    (t_b, energy_wh, energy_floor_wh): (f64, f64, f64),
+) -> Option<EdgeViolation> {
+    if energy_wh <= energy_floor_wh {
+        Some(EdgeViolation::Energy {
+            t_s: t_b,
+            energy_wh,
+        })
+    } else if !env.is_clear(b.x_m, b.y_m, b.z_m) {
+        Some(EdgeViolation::Collision { t_s: t_b })
+    } else if !model.can_stay_below_ceiling_at(b.z_m, b.theta_rad, end_cos_theta) {
+        Some(EdgeViolation::Ceiling { t_s: t_b })
+    } else {
+        None
     }
 }
 

@@ -9,7 +9,7 @@ use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 use crate::fastest::{plan_fastest_with, FastestSettings};
 use crate::flight::{EdgeStart, Environment, FlightModel, Totals};
 use crate::method::{Method, MethodSet};
-use crate::shorten::shorten_tour;
+use crate::shorten::{shorten_tour, ShortenSettings};
 use crate::termination::Termination;
 use crate::tour::{replay_tour, tour_segments_from_trees, Replay, Segment};
 use crate::trees::{
@@ -134,8 +134,10 @@ pub struct MissionProblem<'a> {
     pub env: &'a dyn Environment,
     /// Goals N_1 … N_{n+1}.
     pub goals: Vec<&'a dyn GoalRegion>,
-    /// Tunables.
+    /// The trees' tunables.
     pub settings: TreeSettings,
+    /// Algorithm 3's tunables.
+    pub shortening: ShortenSettings,
     /// Initial state, energy E_0 and time 0.
     pub initial: EdgeStart,
 }
@@ -255,17 +257,12 @@ impl MissionProblem<'_> {
     fn shorten(&self, rrt_star: &AlgorithmRun, star_trees: &ChainedTrees) -> AlgorithmRun {
         let t0 = Instant::now();
         let outcome = match &rrt_star.outcome {
-            Outcome::Feasible(_) => match shorten_tour(
-                self.model,
-                self.env,
-                &self.goals,
-                &self.settings,
-                star_trees,
-                &self.initial,
-            ) {
-                Some(s) => self.feasible_or_not(&s.segments, self.goals.len()),
-                None => rrt_star.outcome.clone(),
-            },
+            Outcome::Feasible(_) => {
+                match shorten_tour(&self.chain(), &self.shortening, star_trees, &self.initial) {
+                    Some(s) => self.feasible_or_not(&s.segments, self.goals.len()),
+                    None => rrt_star.outcome.clone(),
+                }
+            }
             other => other.clone(),
         };
         AlgorithmRun {
@@ -386,6 +383,7 @@ impl MissionProblem<'_> {
             env: self.env,
             goals: self.goals.clone(),
             settings: self.settings.clone(),
+            shortening: self.shortening,
             initial: self.initial,
         };
         p.initial.energy_wh = energy_wh;

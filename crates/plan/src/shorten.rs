@@ -25,7 +25,8 @@
 use crate::flight::{EdgeStart, Environment, FlightModel};
 use crate::tour::{replay_tour, Segment};
 use crate::trees::{
-    position, reachable, ChainedTrees, GoalRegion, Tree, TreeSettings, Vertex, NO_PARENT,
+    position, reachable, ChainProblem, ChainedTrees, GoalRegion, Tree, TreeSettings, Vertex,
+    NO_PARENT,
 };
 use solar_uav_model::kinematics::Control;
 
@@ -44,16 +45,31 @@ pub struct Shortened {
     pub replays: usize,
 }
 
-/// Algorithm 3 on the tour of `trees` (all legs must have a goal vertex).
-/// `goals[i]` is the goal of leg i; `initial` the tour's start.
+/// Algorithm 3's tunables: its Reachable tolerances, looser than the trees'
+/// because every candidate is proven by replaying the whole re-timed suffix,
+/// not assumed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShortenSettings {
+    /// Reachable: position tolerance [m]; > 0 (the scenario's default 800).
+    pub position_tolerance_m: f64,
+    /// Reachable: heading tolerance [rad]; > 0 (the scenario's default 20°).
+    pub heading_tolerance_rad: f64,
+}
+
+/// Algorithm 3 on the tour of `trees` (all legs must have a goal vertex),
+/// the legs of `chain` (its `goals[i]` the goal of leg i) from `initial`.
 pub fn shorten_tour(
-    model: &FlightModel,
-    env: &dyn Environment,
-    goals: &[&dyn GoalRegion],
-    settings: &TreeSettings,
+    chain: &ChainProblem,
+    shortening: &ShortenSettings,
     trees: &ChainedTrees,
     initial: &EdgeStart,
 ) -> Option<Shortened> {
+    let ChainProblem {
+        model,
+        env,
+        goals,
+        settings,
+    } = *chain;
     let delta = settings.delta_s;
     let floor = settings.energy_floor_wh;
     let n_legs = trees.legs.len();
@@ -69,7 +85,7 @@ pub fn shorten_tour(
         env,
         goals,
         trees,
-        reach: shortening_reach(settings),
+        reach: shortening_reach(settings, shortening),
         delta_s: delta,
         floor_wh: floor,
         suffix: Vec::new(),
@@ -112,12 +128,11 @@ pub fn shorten_tour(
     })
 }
 
-/// The trees' settings with Algorithm 3's connection tolerances, looser than
-/// the trees' since each candidate is proven by replay.
-fn shortening_reach(settings: &TreeSettings) -> TreeSettings {
+/// The trees' settings with Algorithm 3's connection tolerances.
+fn shortening_reach(settings: &TreeSettings, shortening: &ShortenSettings) -> TreeSettings {
     let mut reach = settings.clone();
-    reach.connect_position_tolerance_m = settings.shorten_position_tolerance_m;
-    reach.connect_heading_tolerance_rad = settings.shorten_heading_tolerance_rad;
+    reach.connect_position_tolerance_m = shortening.position_tolerance_m;
+    reach.connect_heading_tolerance_rad = shortening.heading_tolerance_rad;
     reach
 }
 

@@ -104,12 +104,6 @@ pub struct TreeSettings {
     pub rewire_subtree_limit: usize,
     /// Least energy gain for a choose-parent or rewire to count [Wh]; default 1e-6.
     pub min_improvement_wh: f64,
-    /// Algorithm 3's Reachable: position tolerance [m]; default 800. Looser than
-    /// the trees' because every candidate is proven by replaying the whole
-    /// re-timed suffix, not assumed.
-    pub shorten_position_tolerance_m: f64,
-    /// Algorithm 3's Reachable: heading tolerance [rad]; default 20°.
-    pub shorten_heading_tolerance_rad: f64,
 }
 
 /// A vertex `{x, u, e, t}` of a tree.

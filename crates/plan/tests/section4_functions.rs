@@ -8,6 +8,7 @@ use solar_uav_model::kinematics::{propagate_exact, Control, State};
 use solar_uav_model::power::{motor_power_w, NegativeThrustPolicy};
 use solar_uav_plan::flight::{fly_edge, Edge, EdgeStart, EdgeViolation, Environment, FlightModel};
 use solar_uav_plan::planner::{MissionProblem, NeighbourhoodGoal, Outcome};
+use solar_uav_plan::shorten::ShortenSettings;
 use solar_uav_plan::termination::Termination;
 use solar_uav_plan::tour::replay_tour;
 use solar_uav_plan::trees::{
@@ -62,8 +63,6 @@ fn settings(k: u64) -> TreeSettings {
         near_radius_max_m: 800.0,
         rewire_subtree_limit: 256,
         min_improvement_wh: 1e-6,
-        shorten_position_tolerance_m: 400.0,
-        shorten_heading_tolerance_rad: 10f64.to_radians(),
     }
 }
 
@@ -251,6 +250,10 @@ fn problem<'a>(m: &'a FlightModel, goals: &'a [NeighbourhoodGoal], k: u64) -> Mi
         env: &TestWorld,
         goals: goals.iter().map(|g| g as &dyn GoalRegion).collect(),
         settings: settings(k),
+        shortening: ShortenSettings {
+            position_tolerance_m: 400.0,
+            heading_tolerance_rad: 10f64.to_radians(),
+        },
         initial: at_start(level(0.0, 0.0, 800.0, 0.0), 10.0),
     }
 }

@@ -11,45 +11,42 @@ use serde::{Deserialize, Serialize};
 use crate::limits::GEO_AGREEMENT_TOLERANCE_M;
 use crate::scenario::{Altitude, GeoPosition, Point, Site};
 
-/// The TOML/JSON form of a [`Point`]: local coordinates or a geographic position.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PointRepr {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    x_m: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    y_m: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    z_m: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    lat_deg: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    lon_deg: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    alt_amsl_m: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    alt_agl_m: Option<f64>,
+/// A representation struct: the fields before the position (`$field: $ty`),
+/// then the optional local coordinates and geographic position every
+/// position shares, each left out of the output when absent.
+macro_rules! position_repr {
+    ($(#[$doc:meta])* $name:ident { $($field:ident: $ty:ty,)* }) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            $($field: $ty,)*
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            x_m: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            y_m: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            z_m: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            lat_deg: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            lon_deg: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            alt_amsl_m: Option<f64>,
+            #[serde(default, skip_serializing_if = "Option::is_none")]
+            alt_agl_m: Option<f64>,
+        }
+    };
 }
 
-/// The TOML/JSON form of a [`Site`].
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SiteRepr {
-    name: String,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    x_m: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    y_m: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    z_m: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    lat_deg: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    lon_deg: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    alt_amsl_m: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    alt_agl_m: Option<f64>,
+position_repr! {
+    /// The TOML/JSON form of a [`Point`]: local coordinates or a geographic position.
+    PointRepr {}
+}
+
+position_repr! {
+    /// The TOML/JSON form of a [`Site`].
+    SiteRepr { name: String, }
 }
 
 /// The geographic part of a representation, checked for consistency.

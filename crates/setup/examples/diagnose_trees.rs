@@ -64,10 +64,8 @@ fn main() {
         if c.failed_leg.is_none() {
             let t1 = std::time::Instant::now();
             let sh = solar_uav_plan::shorten::shorten_tour(
-                &p.model,
-                &p.env,
-                &goals,
-                &p.settings,
+                &chain,
+                &solar_uav_setup::planning::shorten_settings(),
                 &c,
                 &p.initial,
             );

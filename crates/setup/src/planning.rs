@@ -14,6 +14,7 @@ use solar_uav_plan::flight::SubstepPowers;
 use solar_uav_plan::flight::{EdgeStart, Environment, FlightModel};
 use solar_uav_plan::order::visiting_order_tsp;
 use solar_uav_plan::planner::NeighbourhoodGoal;
+use solar_uav_plan::shorten::ShortenSettings;
 use solar_uav_plan::tour::{sample_tour, Sample, Segment};
 use solar_uav_plan::trees::{SampleBox, TreeSettings};
 use solar_uav_plan::validate::{validate_tour, ValidationReport, ValidationSetup};
@@ -405,8 +406,14 @@ fn tree_settings(s: &Scenario, sample_box: SampleBox, horizon_s: f64) -> TreeSet
         near_radius_max_m: s.planner.near_radius_max_m,
         rewire_subtree_limit: s.planner.rewire_subtree_limit as usize,
         min_improvement_wh: defaults::MIN_IMPROVEMENT_WH,
-        shorten_position_tolerance_m: defaults::SHORTEN_POSITION_TOLERANCE_M,
-        shorten_heading_tolerance_rad: defaults::SHORTEN_HEADING_TOLERANCE_DEG.to_radians(),
+    }
+}
+
+/// Algorithm 3's tunables, fixed in [`defaults`].
+pub fn shorten_settings() -> ShortenSettings {
+    ShortenSettings {
+        position_tolerance_m: defaults::SHORTEN_POSITION_TOLERANCE_M,
+        heading_tolerance_rad: defaults::SHORTEN_HEADING_TOLERANCE_DEG.to_radians(),
     }
 }
 
@@ -454,6 +461,7 @@ impl Planning {
                 .map(|g| g as &dyn solar_uav_plan::trees::GoalRegion)
                 .collect(),
             settings: self.settings.clone(),
+            shortening: shorten_settings(),
             initial: self.initial,
         }
     }

@@ -15,6 +15,7 @@ use solar_uav_model::power::{Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::{sun_position, SunTrack};
 use solar_uav_plan::flight::{EdgeStart, Environment, FlightModel};
 use solar_uav_plan::planner::{MissionProblem, NeighbourhoodGoal};
+use solar_uav_plan::shorten::ShortenSettings;
 use solar_uav_plan::trees::{GoalRegion, SampleBox, TreeSettings};
 use solar_uav_plan::validate::{brute_force_overestimate_m, ValidationSetup};
 use solar_uav_world::clearance::ClearanceMap;
@@ -259,8 +260,6 @@ pub fn scenario(o: &Options) -> Scenario {
         near_radius_max_m: 800.0,
         rewire_subtree_limit: 256,
         min_improvement_wh: 1e-6,
-        shorten_position_tolerance_m: 800.0,
-        shorten_heading_tolerance_rad: 20f64.to_radians(),
     };
     let first = neighbourhoods[0].site_m;
     let initial = EdgeStart {
@@ -303,6 +302,10 @@ impl Scenario {
             env: &self.world,
             goals: self.goals.iter().map(|g| g as &dyn GoalRegion).collect(),
             settings: self.settings.clone(),
+            shortening: ShortenSettings {
+                position_tolerance_m: 800.0,
+                heading_tolerance_rad: 20f64.to_radians(),
+            },
             initial: self.initial,
         }
     }
