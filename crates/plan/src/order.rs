@@ -42,6 +42,70 @@ pub fn visiting_order_tsp(depot: &[f64; 3], sites: &[[f64; 3]]) -> Vec<usize> {
     }
 }
 
+/// Largest number of sites whose orders [`best_orders`] ranks exhaustively.
+pub const ALL_ORDERS_LIMIT: usize = 7;
+
+/// The `count` shortest closed Euclidean tours from `depot` through all
+/// `sites` (as orders, shortest first; ties in lexicographic order): every
+/// order ranked up to [`ALL_ORDERS_LIMIT`] sites; beyond, the TSP order and
+/// the orders one 2-opt reversal or one relocation of a site away from it.
+pub fn best_orders(depot: &[f64; 3], sites: &[[f64; 3]], count: usize) -> Vec<Vec<usize>> {
+    let n = sites.len();
+    let mut candidates: Vec<Vec<usize>> = if n <= ALL_ORDERS_LIMIT {
+        permutations(n)
+    } else {
+        neighbours_of(&visiting_order_tsp(depot, sites))
+    };
+    let mut ranked: Vec<(f64, Vec<usize>)> = candidates
+        .drain(..)
+        .map(|o| (tour_length_m(depot, sites, &o), o))
+        .collect();
+    ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
+    ranked.dedup_by(|a, b| a.1 == b.1);
+    ranked.into_iter().take(count).map(|(_, o)| o).collect()
+}
+
+/// Every order of `n` items, in lexicographic order.
+fn permutations(n: usize) -> Vec<Vec<usize>> {
+    let mut out = Vec::new();
+    let mut current: Vec<usize> = (0..n).collect();
+    loop {
+        out.push(current.clone());
+        // The next permutation in lexicographic order, or the end.
+        let Some(i) = (1..n).rev().find(|&i| current[i - 1] < current[i]) else {
+            return out;
+        };
+        let j = (i..n)
+            .rev()
+            .find(|&j| current[j] > current[i - 1])
+            .expect("a larger item after i - 1");
+        current.swap(i - 1, j);
+        current[i..].reverse();
+    }
+}
+
+/// `order` and the orders one 2-opt reversal or one relocation away from it.
+fn neighbours_of(order: &[usize]) -> Vec<Vec<usize>> {
+    let n = order.len();
+    let mut out = vec![order.to_vec()];
+    for i in 0..n {
+        for j in i + 1..n {
+            let mut o = order.to_vec();
+            o[i..=j].reverse();
+            out.push(o);
+        }
+        for j in 0..n {
+            if j != i {
+                let mut o = order.to_vec();
+                let site = o.remove(i);
+                o.insert(j, site);
+                out.push(o);
+            }
+        }
+    }
+    out
+}
+
 fn distance_matrix(depot: &[f64; 3], sites: &[[f64; 3]]) -> Vec<Vec<f64>> {
     let pts: Vec<[f64; 3]> = std::iter::once(*depot)
         .chain(sites.iter().copied())
@@ -301,5 +365,61 @@ mod tests {
         assert_eq!(sorted, (0..60).collect::<Vec<_>>());
         let nn = tour_length_m(&depot, &sites, &nearest_neighbour(&depot, &sites));
         assert!(tour_length_m(&depot, &sites, &order) <= nn);
+    }
+
+    #[test]
+    fn best_orders_rank_every_order_of_few_sites_by_length() {
+        // Four sites on a square around the depot: the two orders around the square
+        // (either way) are the shortest closed tours.
+        let depot = [0.0, 0.0, 0.0];
+        let sites = [
+            [1000.0, 1000.0, 0.0],
+            [-1000.0, 1000.0, 0.0],
+            [-1000.0, -1000.0, 0.0],
+            [1000.0, -1000.0, 0.0],
+        ];
+        let best = best_orders(&depot, &sites, 30);
+        assert_eq!(best.len(), 24, "every order of four sites");
+        let lengths: Vec<f64> = best
+            .iter()
+            .map(|o| tour_length_m(&depot, &sites, o))
+            .collect();
+        assert!(lengths.windows(2).all(|w| w[0] <= w[1]), "{lengths:?}");
+        // Around the square: 2 · 1414.2 + 3 · 2000 = 8828.4 m, eight orders (4 starts × 2 ways).
+        let around = 2.0 * 2f64.sqrt() * 1000.0 + 6000.0;
+        assert!((lengths[0] - around).abs() < 1e-6, "{}", lengths[0]);
+        assert_eq!(
+            lengths
+                .iter()
+                .filter(|&&l| (l - around).abs() < 1e-6)
+                .count(),
+            8
+        );
+        assert_eq!(best_orders(&depot, &sites, 5).len(), 5);
+        // The exact TSP order is one of the shortest.
+        let tsp = visiting_order_tsp(&depot, &sites);
+        assert!((tour_length_m(&depot, &sites, &tsp) - around).abs() < 1e-6);
+    }
+
+    #[test]
+    fn best_orders_of_many_sites_start_from_the_tsp_order() {
+        let depot = [0.0, 0.0, 0.0];
+        let sites: Vec<[f64; 3]> = (0..10)
+            .map(|k| {
+                let a = k as f64 * 0.6283;
+                [5000.0 * a.cos(), 5000.0 * a.sin(), 0.0]
+            })
+            .collect();
+        let best = best_orders(&depot, &sites, 5);
+        assert_eq!(best.len(), 5);
+        let tsp = visiting_order_tsp(&depot, &sites);
+        assert!(
+            tour_length_m(&depot, &sites, &best[0]) <= tour_length_m(&depot, &sites, &tsp) + 1e-9
+        );
+        for o in &best {
+            let mut sorted = o.clone();
+            sorted.sort_unstable();
+            assert_eq!(sorted, (0..10).collect::<Vec<_>>(), "a permutation");
+        }
     }
 }

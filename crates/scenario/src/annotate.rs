@@ -47,7 +47,7 @@ fn comment_for(section: &str, key: &str) -> Option<&'static str> {
             "ψ_0: \"toward-first-site\" or deg from east, counter-clockwise"
         }
         ("mission", "initial_theta_deg") => "θ_0, deg",
-        ("mission", "visiting_order") => "\"tsp\" (Euclidean TSP) or \"given\" (file order)",
+        ("mission", "visiting_order") => "\"tsp\" (Euclidean TSP), \"given\" (file order) or \"fastest\" (of the 5 shortest orders, the one fastest finishes first)",
         ("mission.depot", "x_m") => "m east",
         ("mission.depot", "y_m") => "m north",
         ("mission.depot", "z_m") => "m above sea level",

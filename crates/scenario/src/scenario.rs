@@ -267,6 +267,9 @@ pub enum VisitingOrder {
     Tsp,
     /// Visit the sites in the order of the file.
     Given,
+    /// Among the shortest Euclidean orders (every order ranked up to 7
+    /// sites), the one whose `fastest` tour finishes first.
+    Fastest,
 }
 
 /// Depot, initial state, safety and order.

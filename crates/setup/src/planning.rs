@@ -10,11 +10,14 @@ use solar_uav_model::kinematics::State;
 use solar_uav_model::power::{Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::SunTrack;
 use solar_uav_plan::bound::{connected_lower_bound, BoundInput};
+use solar_uav_plan::fastest::{plan_fastest_with, FastestSettings};
 use solar_uav_plan::flight::SubstepPowers;
 use solar_uav_plan::flight::{EdgeStart, Environment, FlightModel};
-use solar_uav_plan::order::visiting_order_tsp;
+use solar_uav_plan::order::{best_orders, visiting_order_tsp};
 use solar_uav_plan::planner::NeighbourhoodGoal;
+use solar_uav_plan::planner::Outcome;
 use solar_uav_plan::shorten::ShortenSettings;
+use solar_uav_plan::termination::Termination;
 use solar_uav_plan::tour::{sample_tour, Sample, Segment};
 use solar_uav_plan::trees::{SampleBox, TreeSettings};
 use solar_uav_plan::validate::{validate_tour, ValidationReport, ValidationSetup};
@@ -176,15 +179,59 @@ pub fn mu_max_rad_s(s: &Scenario) -> f64 {
 }
 
 /// The visiting order (indices into the file's sites).
+/// For `"fastest"`, the TSP order: [`prepare`] then tries the
+/// [`FASTEST_ORDER_CANDIDATES`] shortest orders with `fastest`.
 pub fn visiting_order(s: &Scenario, world: &World) -> Vec<usize> {
     match s.mission.visiting_order {
         VisitingOrder::Given => (0..world.sites.len()).collect(),
-        VisitingOrder::Tsp => {
+        VisitingOrder::Tsp | VisitingOrder::Fastest => {
             let d = s.mission.depot;
             let pts: Vec<[f64; 3]> = world.sites.iter().map(|w| w.position_m).collect();
             visiting_order_tsp(&[d.x_m, d.y_m, d.z_m], &pts)
         }
     }
+}
+
+/// How many of the shortest Euclidean orders `visiting_order = "fastest"` plans.
+pub const FASTEST_ORDER_CANDIDATES: usize = 5;
+
+/// `visiting_order = "fastest"`: of the [`FASTEST_ORDER_CANDIDATES`] shortest
+/// Euclidean orders (`order::best_orders`), the one whose `fastest` tour
+/// (its own construction, deterministic) finishes first; ties and orders
+/// without a tour keep the shorter order. Sets the planning's sites, goals
+/// and initial heading to it.
+fn choose_fastest_order(planning: &mut Planning, s: &Scenario, world: &World) {
+    let d = s.mission.depot;
+    let pts: Vec<[f64; 3]> = world.sites.iter().map(|w| w.position_m).collect();
+    let own = FastestSettings {
+        fallback_to_trees: false,
+        ..FastestSettings::default()
+    };
+    let mut best: Option<(f64, Vec<ResolvedSite>)> = None;
+    for order in best_orders(&[d.x_m, d.y_m, d.z_m], &pts, FASTEST_ORDER_CANDIDATES) {
+        let sites: Vec<ResolvedSite> = order.iter().map(|&i| world.sites[i].clone()).collect();
+        set_order(planning, s, sites.clone());
+        let run = plan_fastest_with(&planning.problem(), &Termination::never(), &own);
+        let completion_s = match &run.outcome {
+            Outcome::Feasible(t) => t.completion_s(),
+            Outcome::Infeasible { .. } => f64::INFINITY,
+        };
+        if best.as_ref().is_none_or(|(b, _)| completion_s < *b) {
+            best = Some((completion_s, sites));
+        }
+    }
+    if let Some((_, sites)) = best {
+        set_order(planning, s, sites);
+    }
+}
+
+/// The planning's sites, goals and initial heading for the sites in `ordered_sites`' order.
+fn set_order(planning: &mut Planning, s: &Scenario, ordered_sites: Vec<ResolvedSite>) {
+    let (goals, goal_names) = goals_in_order(s, &ordered_sites);
+    planning.initial = initial_edge_start(s, &ordered_sites[0].position_m);
+    planning.goals = goals;
+    planning.goal_names = goal_names;
+    planning.ordered_sites = ordered_sites;
 }
 
 /// The initial heading ψ₀ [rad].
@@ -210,7 +257,7 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
     let env = planning_world(s, world, &sun, horizon_s, file)?;
     let settings = tree_settings(s, sample_box(s, world, &ordered_sites), horizon_s);
     let initial = initial_edge_start(s, &ordered_sites[0].position_m);
-    let planning = Planning {
+    let mut planning = Planning {
         start,
         ordered_sites,
         goals,
@@ -221,6 +268,9 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
         initial,
         sun_direct: sun_by_spa(s, start),
     };
+    if s.mission.visiting_order == VisitingOrder::Fastest {
+        choose_fastest_order(&mut planning, s, world);
+    }
     let goals = Goals {
         clearance: &planning.env.clearance,
         ceiling_m: planning.model.ceiling_m,
