@@ -119,26 +119,23 @@ fn check_aircraft(a: &Aircraft, v: &Checker) -> Result<(), ScenarioError> {
 
 /// `[energy]`: battery capacity, initial energy, reserve and irradiance.
 fn check_energy(e: &Energy, v: &Checker) -> Result<(), ScenarioError> {
-    let file = v.file;
     v.positive("energy.e_max_wh", e.e_max_wh, "watt-hours")?;
     v.positive("energy.e0_wh", e.e0_wh, "watt-hours")?;
-    if e.e0_wh > e.e_max_wh {
-        return Err(ScenarioError::value(
-            file,
-            "energy.e0_wh",
-            e.e0_wh,
-            format!("at most energy.e_max_wh = {}", e.e_max_wh),
-        ));
-    }
+    v.require(
+        !(e.e0_wh > e.e_max_wh),
+        "energy.e0_wh",
+        e.e0_wh,
+        "at most energy.e_max_wh",
+        e.e_max_wh,
+    )?;
     v.non_negative("energy.reserve_wh", e.reserve_wh, "watt-hours")?;
-    if e.reserve_wh >= e.e0_wh {
-        return Err(ScenarioError::value(
-            file,
-            "energy.reserve_wh",
-            e.reserve_wh,
-            format!("below energy.e0_wh = {}", e.e0_wh),
-        ));
-    }
+    v.require(
+        !(e.reserve_wh >= e.e0_wh),
+        "energy.reserve_wh",
+        e.reserve_wh,
+        "below energy.e0_wh",
+        e.e0_wh,
+    )?;
     v.non_negative(
         "energy.irradiance_w_m2",
         e.irradiance_w_m2,
@@ -149,17 +146,15 @@ fn check_energy(e: &Energy, v: &Checker) -> Result<(), ScenarioError> {
 
 /// `[clouds]`: the layer of (4).
 fn check_clouds(c: &Clouds, v: &Checker) -> Result<(), ScenarioError> {
-    let file = v.file;
     v.altitude("clouds.z_low_m", c.z_low_m)?;
     v.altitude("clouds.z_up_m", c.z_up_m)?;
-    if c.z_up_m < c.z_low_m {
-        return Err(ScenarioError::value(
-            file,
-            "clouds.z_up_m",
-            c.z_up_m,
-            format!("at least clouds.z_low_m = {}", c.z_low_m),
-        ));
-    }
+    v.require(
+        !(c.z_up_m < c.z_low_m),
+        "clouds.z_up_m",
+        c.z_up_m,
+        "at least clouds.z_low_m",
+        c.z_low_m,
+    )?;
     v.non_negative(
         "clouds.beta_c_per_m",
         c.beta_c_per_m,
@@ -210,14 +205,13 @@ fn check_mission(m: &Mission, a: &Aircraft, v: &Checker) -> Result<(), ScenarioE
         v.altitude("mission.depot.z_m", m.depot.z_m)?;
     }
     v.altitude("mission.ceiling_m", m.ceiling_m)?;
-    if m.depot.z_m > m.ceiling_m {
-        return Err(ScenarioError::value(
-            file,
-            "mission.depot.z_m",
-            m.depot.z_m,
-            format!("at most mission.ceiling_m = {}", m.ceiling_m),
-        ));
-    }
+    v.require(
+        !(m.depot.z_m > m.ceiling_m),
+        "mission.depot.z_m",
+        m.depot.z_m,
+        "at most mission.ceiling_m",
+        m.ceiling_m,
+    )?;
     Ok(())
 }
 
@@ -324,14 +318,13 @@ fn check_planner(p: &Planner, m: &Mission, v: &Checker) -> Result<(), ScenarioEr
     }
     if let Some(z) = p.sample_z_min_m {
         v.altitude("planner.sample_z_min_m", z)?;
-        if z >= m.ceiling_m {
-            return Err(ScenarioError::value(
-                file,
-                "planner.sample_z_min_m",
-                Shown(z),
-                format!("below mission.ceiling_m = {}", Shown(m.ceiling_m)),
-            ));
-        }
+        v.require(
+            !(z >= m.ceiling_m),
+            "planner.sample_z_min_m",
+            Shown(z),
+            "below mission.ceiling_m",
+            Shown(m.ceiling_m),
+        )?;
     }
     if let Some(m) = p.leg_sample_margin_m {
         v.positive("planner.leg_sample_margin_m", m, "metres")?;
@@ -599,6 +592,28 @@ struct Checker<'a> {
 }
 
 impl Checker<'_> {
+    /// Refuses `field = value` unless `ok`, saying what it must be:
+    /// `relation` to the other field, e.g. `at most energy.e_max_wh`, whose
+    /// value is `other`.
+    fn require(
+        &self,
+        ok: bool,
+        field: &str,
+        value: impl std::fmt::Display,
+        relation: &str,
+        other: impl std::fmt::Display,
+    ) -> Result<(), ScenarioError> {
+        if ok {
+            Ok(())
+        } else {
+            Err(ScenarioError::value(
+                self.file,
+                field,
+                value,
+                format!("{relation} = {other}"),
+            ))
+        }
+    }
     fn finite(&self, field: &str, x: f64) -> Result<(), ScenarioError> {
         if x.is_finite() {
             Ok(())
