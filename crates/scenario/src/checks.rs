@@ -121,16 +121,16 @@ fn check_aircraft(a: &Aircraft, v: &Checker) -> Result<(), ScenarioError> {
 fn check_energy(e: &Energy, v: &Checker) -> Result<(), ScenarioError> {
     v.positive("energy.e_max_wh", e.e_max_wh, "watt-hours")?;
     v.positive("energy.e0_wh", e.e0_wh, "watt-hours")?;
-    v.require(
-        !(e.e0_wh > e.e_max_wh),
+    v.refuse_if(
+        e.e0_wh > e.e_max_wh,
         "energy.e0_wh",
         e.e0_wh,
         "at most energy.e_max_wh",
         e.e_max_wh,
     )?;
     v.non_negative("energy.reserve_wh", e.reserve_wh, "watt-hours")?;
-    v.require(
-        !(e.reserve_wh >= e.e0_wh),
+    v.refuse_if(
+        e.reserve_wh >= e.e0_wh,
         "energy.reserve_wh",
         e.reserve_wh,
         "below energy.e0_wh",
@@ -148,8 +148,8 @@ fn check_energy(e: &Energy, v: &Checker) -> Result<(), ScenarioError> {
 fn check_clouds(c: &Clouds, v: &Checker) -> Result<(), ScenarioError> {
     v.altitude("clouds.z_low_m", c.z_low_m)?;
     v.altitude("clouds.z_up_m", c.z_up_m)?;
-    v.require(
-        !(c.z_up_m < c.z_low_m),
+    v.refuse_if(
+        c.z_up_m < c.z_low_m,
         "clouds.z_up_m",
         c.z_up_m,
         "at least clouds.z_low_m",
@@ -205,8 +205,8 @@ fn check_mission(m: &Mission, a: &Aircraft, v: &Checker) -> Result<(), ScenarioE
         v.altitude("mission.depot.z_m", m.depot.z_m)?;
     }
     v.altitude("mission.ceiling_m", m.ceiling_m)?;
-    v.require(
-        !(m.depot.z_m > m.ceiling_m),
+    v.refuse_if(
+        m.depot.z_m > m.ceiling_m,
         "mission.depot.z_m",
         m.depot.z_m,
         "at most mission.ceiling_m",
@@ -318,8 +318,8 @@ fn check_planner(p: &Planner, m: &Mission, v: &Checker) -> Result<(), ScenarioEr
     }
     if let Some(z) = p.sample_z_min_m {
         v.altitude("planner.sample_z_min_m", z)?;
-        v.require(
-            !(z >= m.ceiling_m),
+        v.refuse_if(
+            z >= m.ceiling_m,
             "planner.sample_z_min_m",
             Shown(z),
             "below mission.ceiling_m",
@@ -592,26 +592,27 @@ struct Checker<'a> {
 }
 
 impl Checker<'_> {
-    /// Refuses `field = value` unless `ok`, saying what it must be:
-    /// `relation` to the other field, e.g. `at most energy.e_max_wh`, whose
-    /// value is `other`.
-    fn require(
+    /// Refuses `field = value` if `bad`, saying what it must be: `relation`
+    /// to the other field, e.g. `at most energy.e_max_wh`, whose value is
+    /// `other`. (`bad` is the violation itself, so that a NaN not yet
+    /// resolved — a geographic depot's altitude — is not refused.)
+    fn refuse_if(
         &self,
-        ok: bool,
+        bad: bool,
         field: &str,
         value: impl std::fmt::Display,
         relation: &str,
         other: impl std::fmt::Display,
     ) -> Result<(), ScenarioError> {
-        if ok {
-            Ok(())
-        } else {
+        if bad {
             Err(ScenarioError::value(
                 self.file,
                 field,
                 value,
                 format!("{relation} = {other}"),
             ))
+        } else {
+            Ok(())
         }
     }
     fn finite(&self, field: &str, x: f64) -> Result<(), ScenarioError> {
