@@ -32,6 +32,106 @@ enum Turn {
     R,
 }
 
+/// The start and end configurations in the normalised frame, with the
+/// terms the words' closed forms share.
+struct Frame {
+    /// `d = D/R`.
+    d: f64,
+    /// `d²`.
+    d2: f64,
+    /// `α`.
+    alpha: f64,
+    /// `β`.
+    beta: f64,
+    /// `sin α`.
+    sa: f64,
+    /// `cos α`.
+    ca: f64,
+    /// `sin β`.
+    sb: f64,
+    /// `cos β`.
+    cb: f64,
+    /// `cos(α − β)`.
+    c_ab: f64,
+}
+
+/// The normalised lengths `(t, p, q)` of a word's three pieces, `None`
+/// where the word does not exist.
+type Word = fn(&Frame) -> Option<[f64; 3]>;
+
+/// The six words, in the order they are compared (of equal lengths the
+/// first is kept).
+const WORDS: [([Turn; 3], Word); 6] = [
+    ([Turn::L, Turn::S, Turn::L], lsl),
+    ([Turn::R, Turn::S, Turn::R], rsr),
+    ([Turn::L, Turn::S, Turn::R], lsr),
+    ([Turn::R, Turn::S, Turn::L], rsl),
+    ([Turn::R, Turn::L, Turn::R], rlr),
+    ([Turn::L, Turn::R, Turn::L], lrl),
+];
+
+fn lsl(f: &Frame) -> Option<[f64; 3]> {
+    let p2 = 2.0 + f.d2 - 2.0 * f.c_ab + 2.0 * f.d * (f.sa - f.sb);
+    if p2 < 0.0 {
+        return None;
+    }
+    let tmp = (f.cb - f.ca).atan2(f.d + f.sa - f.sb);
+    Some([wrap_2pi(tmp - f.alpha), p2.sqrt(), wrap_2pi(f.beta - tmp)])
+}
+
+fn rsr(f: &Frame) -> Option<[f64; 3]> {
+    let p2 = 2.0 + f.d2 - 2.0 * f.c_ab + 2.0 * f.d * (f.sb - f.sa);
+    if p2 < 0.0 {
+        return None;
+    }
+    let tmp = (f.ca - f.cb).atan2(f.d - f.sa + f.sb);
+    Some([wrap_2pi(f.alpha - tmp), p2.sqrt(), wrap_2pi(tmp - f.beta)])
+}
+
+fn lsr(f: &Frame) -> Option<[f64; 3]> {
+    let p2 = -2.0 + f.d2 + 2.0 * f.c_ab + 2.0 * f.d * (f.sa + f.sb);
+    if p2 < 0.0 {
+        return None;
+    }
+    let p = p2.sqrt();
+    let tmp = (-f.ca - f.cb).atan2(f.d + f.sa + f.sb) - (-2.0f64).atan2(p);
+    Some([wrap_2pi(tmp - f.alpha), p, wrap_2pi(tmp - f.beta)])
+}
+
+fn rsl(f: &Frame) -> Option<[f64; 3]> {
+    let p2 = -2.0 + f.d2 + 2.0 * f.c_ab - 2.0 * f.d * (f.sa + f.sb);
+    if p2 < 0.0 {
+        return None;
+    }
+    let p = p2.sqrt();
+    let tmp = (f.ca + f.cb).atan2(f.d - f.sa - f.sb) - 2.0f64.atan2(p);
+    Some([wrap_2pi(f.alpha - tmp), p, wrap_2pi(f.beta - tmp)])
+}
+
+fn rlr(f: &Frame) -> Option<[f64; 3]> {
+    let tmp = (6.0 - f.d2 + 2.0 * f.c_ab + 2.0 * f.d * (f.sa - f.sb)) / 8.0;
+    if tmp.abs() > 1.0 {
+        return None;
+    }
+    let phi = (f.ca - f.cb).atan2(f.d - f.sa + f.sb);
+    let p = wrap_2pi(std::f64::consts::TAU - tmp.acos());
+    let t = wrap_2pi(f.alpha - phi + wrap_2pi(p / 2.0));
+    let q = wrap_2pi(f.alpha - f.beta - t + wrap_2pi(p));
+    Some([t, p, q])
+}
+
+fn lrl(f: &Frame) -> Option<[f64; 3]> {
+    let tmp = (6.0 - f.d2 + 2.0 * f.c_ab + 2.0 * f.d * (f.sb - f.sa)) / 8.0;
+    if tmp.abs() > 1.0 {
+        return None;
+    }
+    let phi = (f.ca - f.cb).atan2(f.d + f.sa - f.sb);
+    let p = wrap_2pi(std::f64::consts::TAU - tmp.acos());
+    let t = wrap_2pi(-f.alpha - phi + p / 2.0);
+    let q = wrap_2pi(wrap_2pi(f.beta) - f.alpha - t + wrap_2pi(p));
+    Some([t, p, q])
+}
+
 /// The shortest Dubins path from `(p0, ψ0)` to `(p1, ψ1)` with turn radius
 /// `radius_m` [m] (> 0). `None` for non-finite inputs or a non-positive radius.
 pub fn shortest(p0: P2, psi0: f64, p1: P2, psi1: f64, radius_m: f64) -> Option<DubinsPath> {
@@ -49,12 +149,24 @@ pub fn shortest(p0: P2, psi0: f64, p1: P2, psi1: f64, radius_m: f64) -> Option<D
     let beta = wrap_2pi(psi1 - theta);
     let (sa, ca) = alpha.sin_cos();
     let (sb, cb) = beta.sin_cos();
-    let c_ab = (alpha - beta).cos();
-    let d2 = d * d;
+    let frame = Frame {
+        d,
+        d2: d * d,
+        alpha,
+        beta,
+        sa,
+        ca,
+        sb,
+        cb,
+        c_ab: (alpha - beta).cos(),
+    };
     let mut best: Option<([f64; 3], [Turn; 3])> = None;
-    let mut consider = |t: f64, p: f64, q: f64, word: [Turn; 3]| {
+    for (word, lengths) in WORDS.iter().map(|&(word, f)| (word, f(&frame))) {
+        let Some([t, p, q]) = lengths else {
+            continue;
+        };
         if !(t.is_finite() && p.is_finite() && q.is_finite()) {
-            return;
+            continue;
         }
         let total = t + p + q;
         if best
@@ -63,84 +175,14 @@ pub fn shortest(p0: P2, psi0: f64, p1: P2, psi1: f64, radius_m: f64) -> Option<D
         {
             best = Some(([t, p, q], word));
         }
-    };
-    // LSL
-    {
-        let p2 = 2.0 + d2 - 2.0 * c_ab + 2.0 * d * (sa - sb);
-        if p2 >= 0.0 {
-            let tmp = (cb - ca).atan2(d + sa - sb);
-            consider(
-                wrap_2pi(tmp - alpha),
-                p2.sqrt(),
-                wrap_2pi(beta - tmp),
-                [Turn::L, Turn::S, Turn::L],
-            );
-        }
-    }
-    // RSR
-    {
-        let p2 = 2.0 + d2 - 2.0 * c_ab + 2.0 * d * (sb - sa);
-        if p2 >= 0.0 {
-            let tmp = (ca - cb).atan2(d - sa + sb);
-            consider(
-                wrap_2pi(alpha - tmp),
-                p2.sqrt(),
-                wrap_2pi(tmp - beta),
-                [Turn::R, Turn::S, Turn::R],
-            );
-        }
-    }
-    // LSR
-    {
-        let p2 = -2.0 + d2 + 2.0 * c_ab + 2.0 * d * (sa + sb);
-        if p2 >= 0.0 {
-            let p = p2.sqrt();
-            let tmp = (-ca - cb).atan2(d + sa + sb) - (-2.0f64).atan2(p);
-            consider(
-                wrap_2pi(tmp - alpha),
-                p,
-                wrap_2pi(tmp - beta),
-                [Turn::L, Turn::S, Turn::R],
-            );
-        }
-    }
-    // RSL
-    {
-        let p2 = -2.0 + d2 + 2.0 * c_ab - 2.0 * d * (sa + sb);
-        if p2 >= 0.0 {
-            let p = p2.sqrt();
-            let tmp = (ca + cb).atan2(d - sa - sb) - 2.0f64.atan2(p);
-            consider(
-                wrap_2pi(alpha - tmp),
-                p,
-                wrap_2pi(beta - tmp),
-                [Turn::R, Turn::S, Turn::L],
-            );
-        }
-    }
-    // RLR
-    {
-        let tmp = (6.0 - d2 + 2.0 * c_ab + 2.0 * d * (sa - sb)) / 8.0;
-        if tmp.abs() <= 1.0 {
-            let phi = (ca - cb).atan2(d - sa + sb);
-            let p = wrap_2pi(std::f64::consts::TAU - tmp.acos());
-            let t = wrap_2pi(alpha - phi + wrap_2pi(p / 2.0));
-            let q = wrap_2pi(alpha - beta - t + wrap_2pi(p));
-            consider(t, p, q, [Turn::R, Turn::L, Turn::R]);
-        }
-    }
-    // LRL
-    {
-        let tmp = (6.0 - d2 + 2.0 * c_ab + 2.0 * d * (sb - sa)) / 8.0;
-        if tmp.abs() <= 1.0 {
-            let phi = (ca - cb).atan2(d + sa - sb);
-            let p = wrap_2pi(std::f64::consts::TAU - tmp.acos());
-            let t = wrap_2pi(-alpha - phi + p / 2.0);
-            let q = wrap_2pi(wrap_2pi(beta) - alpha - t + wrap_2pi(p));
-            consider(t, p, q, [Turn::L, Turn::R, Turn::L]);
-        }
     }
     let (lengths, word) = best?;
+    Some(path_of(lengths, word, radius_m))
+}
+
+/// The path of a word with normalised piece lengths `lengths`, scaled by
+/// `radius_m` [m]; pieces of no length are left out.
+fn path_of(lengths: [f64; 3], word: [Turn; 3], radius_m: f64) -> DubinsPath {
     let mut pieces = Vec::with_capacity(3);
     for (len, turn) in lengths.iter().zip(word) {
         let length_m = len * radius_m;
@@ -158,7 +200,7 @@ pub fn shortest(p0: P2, psi0: f64, p1: P2, psi1: f64, radius_m: f64) -> Option<D
         });
     }
     let length_m = pieces.iter().map(|p| p.length_m).sum();
-    Some(DubinsPath { pieces, length_m })
+    DubinsPath { pieces, length_m }
 }
 
 /// Position and heading after flying `piece` for `s_m` [m] from `(p, ψ)`:
