@@ -114,13 +114,17 @@ impl Profile {
         )
     }
 
-    fn push_level(&mut self, u_m: f64, z_m: f64) {
+    fn push_piece(&mut self, u0_m: f64, z0_m: f64, w0_m_s: f64, acc_m_s2: f64) {
         self.pieces.push(VPiece {
-            u0_m: u_m,
-            z0_m: z_m,
-            w0_m_s: 0.0,
-            acc_m_s2: 0.0,
+            u0_m,
+            z0_m,
+            w0_m_s,
+            acc_m_s2,
         });
+    }
+
+    fn push_level(&mut self, u_m: f64, z_m: f64) {
+        self.push_piece(u_m, z_m, 0.0, 0.0);
     }
 
     /// A rest-to-rest move from `z_a` to `z_b` [m] starting at `u_m`; returns its end [m of travel].
@@ -131,53 +135,26 @@ impl Profile {
         if h.abs() < 1e-9 {
             return u_m;
         }
+        // Accelerate for t1 to the top vertical speed, hold it for t2 (a
+        // short move never reaches w and holds nothing), decelerate for t1.
+        let (t1, top, hold) = if h.abs() <= w * w / a {
+            let t1 = (h.abs() / a).sqrt();
+            (t1, sign * a * t1, None)
+        } else {
+            (w / a, sign * w, Some((h.abs() - w * w / a) / w))
+        };
         let mut u = u_m;
         let mut z = z_a;
-        if h.abs() <= w * w / a {
-            let t1 = (h.abs() / a).sqrt();
-            self.pieces.push(VPiece {
-                u0_m: u,
-                z0_m: z,
-                w0_m_s: 0.0,
-                acc_m_s2: sign * a,
-            });
-            z += sign * a * t1 * t1 / 2.0;
-            u += v * t1;
-            self.pieces.push(VPiece {
-                u0_m: u,
-                z0_m: z,
-                w0_m_s: sign * a * t1,
-                acc_m_s2: -sign * a,
-            });
-            u += v * t1;
-        } else {
-            let t1 = w / a;
-            let t2 = (h.abs() - w * w / a) / w;
-            self.pieces.push(VPiece {
-                u0_m: u,
-                z0_m: z,
-                w0_m_s: 0.0,
-                acc_m_s2: sign * a,
-            });
-            z += sign * a * t1 * t1 / 2.0;
-            u += v * t1;
-            self.pieces.push(VPiece {
-                u0_m: u,
-                z0_m: z,
-                w0_m_s: sign * w,
-                acc_m_s2: 0.0,
-            });
-            z += sign * w * t2;
+        self.push_piece(u, z, 0.0, sign * a);
+        z += sign * a * t1 * t1 / 2.0;
+        u += v * t1;
+        if let Some(t2) = hold {
+            self.push_piece(u, z, top, 0.0);
+            z += top * t2;
             u += v * t2;
-            self.pieces.push(VPiece {
-                u0_m: u,
-                z0_m: z,
-                w0_m_s: sign * w,
-                acc_m_s2: -sign * a,
-            });
-            u += v * t1;
         }
-        u
+        self.push_piece(u, z, top, -sign * a);
+        u + v * t1
     }
 }
 
@@ -207,16 +184,12 @@ pub fn plan_profile(
     // Bring the vertical speed to zero.
     let t0 = zdot0_m_s.abs() / lim.accel_m_s2;
     let z_rest = z0_m + zdot0_m_s * t0 / 2.0;
-    prof.pieces.push(VPiece {
-        u0_m: 0.0,
-        z0_m,
-        w0_m_s: zdot0_m_s,
-        acc_m_s2: if zdot0_m_s == 0.0 {
-            0.0
-        } else {
-            -zdot0_m_s.signum() * lim.accel_m_s2
-        },
-    });
+    let brake = if zdot0_m_s == 0.0 {
+        0.0
+    } else {
+        -zdot0_m_s.signum() * lim.accel_m_s2
+    };
+    prof.push_piece(0.0, z0_m, zdot0_m_s, brake);
     let u_rest = v * t0;
     // Anchor 0 is the rest state (fixed altitude).
     let mut a: Vec<Anchor> = Vec::with_capacity(anchors.len() + 1);
@@ -267,16 +240,7 @@ pub fn plan_profile(
         let peak = if fits(hi) {
             hi
         } else {
-            let (mut l, mut h) = (lo, hi);
-            for _ in 0..60 {
-                let m = 0.5 * (l + h);
-                if fits(m) {
-                    l = m;
-                } else {
-                    h = m;
-                }
-            }
-            l
+            bisect(lo, hi, 60, fits)
         };
         let u_up_end = prof.push_move(a[k].u_end_m, za, peak, lim);
         let u_down_start = a[k + 1].u_start_m - v * lim.move_time_s(peak - zb);
@@ -297,7 +261,6 @@ pub fn plan_profile(
 /// end, so the bound holds at the point.
 fn shift_low_points(a: &mut [Anchor], lim: &VerticalLimits) {
     let v = lim.speed_m_s;
-    let acc = lim.accel_m_s2;
     for k in 1..a.len() {
         let an = a[k];
         if an.slack_s <= 0.0 || an.u_end_m > an.u_start_m {
@@ -310,28 +273,8 @@ fn shift_low_points(a: &mut [Anchor], lim: &VerticalLimits) {
             let room_after = a
                 .get(k + 1)
                 .map_or(f64::INFINITY, |n| (n.u_start_m - an.u_end_m).max(0.0) / v);
-            let fits = |d: f64| {
-                let h = drop + acc * d * d / 2.0;
-                lim.move_time_s(h) <= gap_before + d && d <= lim.move_time_s(h) / 2.0
-            };
-            // T(h) − δ falls until δ* = √(2·drop/a) (where δ* = T/2), then rises.
-            let limit = an.slack_s.min(room_after).min((2.0 * drop / acc).sqrt());
-            if fits(limit) {
-                let (mut lo, mut hi) = (0.0, limit);
-                for _ in 0..50 {
-                    let m = 0.5 * (lo + hi);
-                    if fits(m) {
-                        hi = m;
-                    } else {
-                        lo = m;
-                    }
-                }
-                let z = an.z_max_m - acc * hi * hi / 2.0;
-                if z >= an.z_min_m {
-                    a[k].u_start_m += v * hi;
-                    a[k].u_end_m += v * hi;
-                    a[k].z_max_m = z;
-                }
+            if let Some(d) = least_shift_s(drop, gap_before, room_after, an.slack_s, lim) {
+                lower_by_shift(&mut a[k], v * d, d, lim);
             }
         }
         // The climb out of it toward the next anchor.
@@ -343,29 +286,61 @@ fn shift_low_points(a: &mut [Anchor], lim: &VerticalLimits) {
         let rise = next.z_min_m - an.z_max_m;
         if rise > 0.0 && lim.move_time_s(rise) > gap_after {
             let room_before = (an.u_start_m - prev.u_end_m).max(0.0) / v;
-            let fits = |d: f64| {
-                let h = rise + acc * d * d / 2.0;
-                lim.move_time_s(h) <= gap_after + d && d <= lim.move_time_s(h) / 2.0
-            };
-            let limit = an.slack_s.min(room_before).min((2.0 * rise / acc).sqrt());
-            if fits(limit) {
-                let (mut lo, mut hi) = (0.0, limit);
-                for _ in 0..50 {
-                    let m = 0.5 * (lo + hi);
-                    if fits(m) {
-                        hi = m;
-                    } else {
-                        lo = m;
-                    }
-                }
-                let z = an.z_max_m - acc * hi * hi / 2.0;
-                if z >= an.z_min_m {
-                    a[k].u_start_m -= v * hi;
-                    a[k].u_end_m -= v * hi;
-                    a[k].z_max_m = z;
-                }
+            if let Some(d) = least_shift_s(rise, gap_after, room_before, an.slack_s, lim) {
+                lower_by_shift(&mut a[k], -(v * d), d, lim);
             }
         }
+    }
+}
+
+/// For a rest-to-rest move of `height_m` [m] between a point anchor and its
+/// neighbour that does not fit in the `gap_s` [s] between them: the least δ
+/// [s], at most `room_s` (how far the anchor may move away from that
+/// neighbour), `slack_s` and `√(2h/a)` (where `T(h) − δ` stops falling),
+/// with which the move of `h + a δ²/2` fits in the gap widened by δ and δ
+/// stays within half the move, by bisection; `None` when even the most
+/// allowed does not fit.
+fn least_shift_s(
+    height_m: f64,
+    gap_s: f64,
+    room_s: f64,
+    slack_s: f64,
+    lim: &VerticalLimits,
+) -> Option<f64> {
+    let acc = lim.accel_m_s2;
+    let fits = |d: f64| {
+        let h = height_m + acc * d * d / 2.0;
+        lim.move_time_s(h) <= gap_s + d && d <= lim.move_time_s(h) / 2.0
+    };
+    let limit = slack_s.min(room_s).min((2.0 * height_m / acc).sqrt());
+    if !fits(limit) {
+        return None;
+    }
+    Some(bisect(limit, 0.0, 50, fits))
+}
+
+/// `rounds` halvings of the interval between `good`, where `fits` holds,
+/// and `bad`; the last point where it held.
+fn bisect(mut good: f64, mut bad: f64, rounds: usize, fits: impl Fn(f64) -> bool) -> f64 {
+    for _ in 0..rounds {
+        let m = 0.5 * (good + bad);
+        if fits(m) {
+            good = m;
+        } else {
+            bad = m;
+        }
+    }
+    good
+}
+
+/// Moves point anchor `an` by `du_m` [m of travel] and lowers it by `a δ²/2`
+/// (δ = `delta_s` [s]), unless that takes it below its lowest altitude.
+fn lower_by_shift(an: &mut Anchor, du_m: f64, delta_s: f64, lim: &VerticalLimits) {
+    let z = an.z_max_m - lim.accel_m_s2 * delta_s * delta_s / 2.0;
+    if z >= an.z_min_m {
+        an.u_start_m += du_m;
+        an.u_end_m += du_m;
+        an.z_max_m = z;
     }
 }
 
@@ -378,6 +353,17 @@ mod tests {
             accel_m_s2: 0.7 * 15.0 * 1f64.to_radians() / 60.0,
             rate_m_s: 15.0 * 8f64.to_radians().sin(),
             speed_m_s: 15.0,
+        }
+    }
+
+    /// A point anchor at travel `u_m`.
+    fn point(u_m: f64, z_max_m: f64, z_min_m: f64, slack_s: f64) -> Anchor {
+        Anchor {
+            u_start_m: u_m,
+            u_end_m: u_m,
+            z_max_m,
+            z_min_m,
+            slack_s,
         }
     }
 
@@ -394,20 +380,8 @@ mod tests {
     fn a_dip_meets_its_anchor_and_respects_the_limits() {
         let l = lim();
         let anchors = [
-            Anchor {
-                u_start_m: 20_000.0,
-                u_end_m: 20_000.0,
-                z_max_m: 7800.0,
-                z_min_m: 7400.0,
-                slack_s: 0.0,
-            },
-            Anchor {
-                u_start_m: 40_000.0,
-                u_end_m: 40_000.0,
-                z_max_m: 7990.0,
-                z_min_m: 7850.0,
-                slack_s: 0.0,
-            },
+            point(20_000.0, 7800.0, 7400.0, 0.0),
+            point(40_000.0, 7990.0, 7850.0, 0.0),
         ];
         let p = plan_profile(7850.0, 0.0, &anchors, 7995.0, &l).unwrap();
         assert!((p.at(20_000.0).0 - 7800.0).abs() < 1e-6);
@@ -431,13 +405,7 @@ mod tests {
     fn a_point_too_close_for_a_rest_to_rest_descent_is_passed_descending() {
         // 60 m down in 3 km: a rest-to-rest move needs 2√(60/a) = 286 s = 4.3 km.
         let l = lim();
-        let anchors = [Anchor {
-            u_start_m: 3000.0,
-            u_end_m: 3000.0,
-            z_max_m: 7790.0,
-            z_min_m: 7300.0,
-            slack_s: 400.0,
-        }];
+        let anchors = [point(3000.0, 7790.0, 7300.0, 400.0)];
         assert!(l.move_time_s(60.0) * 15.0 > 3000.0);
         let p = plan_profile(7850.0, 0.0, &anchors, 7995.0, &l).unwrap();
         assert!(p.at(3000.0).0 <= 7790.0 + 1e-6, "{:?}", p.at(3000.0));
@@ -452,13 +420,7 @@ mod tests {
     #[test]
     fn anchors_too_deep_for_the_gap_are_reported() {
         let l = lim();
-        let anchors = [Anchor {
-            u_start_m: 500.0,
-            u_end_m: 500.0,
-            z_max_m: 7000.0,
-            z_min_m: 6990.0,
-            slack_s: 0.0,
-        }];
+        let anchors = [point(500.0, 7000.0, 6990.0, 0.0)];
         assert!(plan_profile(7850.0, 0.0, &anchors, 7995.0, &l).is_err());
     }
 }
