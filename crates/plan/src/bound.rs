@@ -54,7 +54,7 @@ use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 
 use crate::fastest::connected::{shortest_connected_path, Layer};
 use crate::fastest::geom::{dist, P2};
-use crate::fastest::raster::{CellOracle, Grid, Obstacles};
+use crate::fastest::raster::{DenseCells, Grid, Obstacles};
 
 /// What the bound needs.
 #[derive(Debug, Clone, Copy)]
@@ -176,24 +176,6 @@ pub fn least_vertical_travel_m(z0_m: f64, goals: &[Neighbourhood], ceiling_m: f6
     total
 }
 
-/// Certainly blocked cells: all terrain nodes of the cell above `ceiling − d_s`.
-struct CertainlyBlocked {
-    grid: Grid,
-    cells: Vec<bool>,
-}
-
-impl CellOracle for CertainlyBlocked {
-    fn grid(&self) -> &Grid {
-        &self.grid
-    }
-    fn blocked(&mut self, i: usize, j: usize) -> bool {
-        self.cells[j * self.grid.ni + i]
-    }
-    fn outside_blocked(&self) -> bool {
-        false
-    }
-}
-
 /// Does the closed rectangle meet the annulus `r − ε ≤ |p − c| ≤ r + ε`?
 fn meets_annulus(x0: f64, x1: f64, y0: f64, y1: f64, c: P2, r: f64, eps: f64) -> bool {
     let dx = (x0 - c[0]).max(0.0).max(c[0] - x1);
@@ -205,7 +187,10 @@ fn meets_annulus(x0: f64, x1: f64, y0: f64, y1: f64, c: P2, r: f64, eps: f64) ->
     near <= r + eps && far >= r - eps
 }
 
-fn certainly_blocked(input: &BoundInput<'_>, eps: f64) -> CertainlyBlocked {
+/// Certainly blocked cells: all terrain nodes of the cell above `ceiling − d_s`,
+/// except the cells that meet the band of width `eps` around a disk's
+/// boundary and the cell holding the start.
+fn certainly_blocked(input: &BoundInput<'_>, eps: f64) -> DenseCells {
     let t = input.terrain;
     let (nc, nr) = (t.ncols(), t.nrows());
     let k = (nc.max(nr) as f64 / 1000.0).ceil().max(1.0) as usize;
@@ -248,7 +233,7 @@ fn certainly_blocked(input: &BoundInput<'_>, eps: f64) -> CertainlyBlocked {
             }
         }
     }
-    CertainlyBlocked { grid, cells }
+    DenseCells { grid, cells }
 }
 
 /// The bound and its parts (see the module documentation).

@@ -297,23 +297,7 @@ pub fn shortest_connected_path(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fastest::raster::{CellOracle, Grid};
-
-    struct Dense {
-        grid: Grid,
-        cells: Vec<bool>,
-    }
-    impl CellOracle for Dense {
-        fn grid(&self) -> &Grid {
-            &self.grid
-        }
-        fn blocked(&mut self, i: usize, j: usize) -> bool {
-            self.cells[j * self.grid.ni + i]
-        }
-        fn outside_blocked(&self) -> bool {
-            false
-        }
-    }
+    use crate::fastest::raster::{DenseCells, Grid};
 
     fn circle(c: P2, r: f64, n: usize) -> Vec<P2> {
         (0..n)
@@ -332,7 +316,7 @@ mod tests {
         for j in 0..8 {
             cells[j * 10 + 4] = true;
         }
-        let mut obs = vec![Obstacles::new(Box::new(Dense { grid, cells }))];
+        let mut obs = vec![Obstacles::new(Box::new(DenseCells { grid, cells }))];
         let layers = [Layer {
             samples: vec![[9.0, 6.0]],
             inside: Box::new(|_| false),
@@ -359,34 +343,26 @@ mod tests {
         // per-leg choice would give the same here; with B at (20, 0) it passes straight through.
         let grid = Grid::covering(-5.0, 30.0, -5.0, 5.0, 1.0);
         let cells = vec![false; grid.ni * grid.nj];
-        let mut obs = vec![Obstacles::new(Box::new(Dense { grid, cells }))];
-        let a = circle([10.0, 0.0], 2.0, 3600);
-        let layers = [
-            Layer {
-                samples: a.clone(),
-                inside: Box::new(|p: P2| dist(p, [10.0, 0.0]) <= 2.0),
-                obstacles: 0,
-            },
-            Layer {
-                samples: vec![[20.0, 0.0]],
-                inside: Box::new(|_| false),
-                obstacles: 0,
-            },
-        ];
+        let mut obs = vec![Obstacles::new(Box::new(DenseCells { grid, cells }))];
+        // Goal A, then the point goal `b`.
+        let a_then = |b: P2| {
+            [
+                Layer {
+                    samples: circle([10.0, 0.0], 2.0, 3600),
+                    inside: Box::new(|p: P2| dist(p, [10.0, 0.0]) <= 2.0),
+                    obstacles: 0,
+                },
+                Layer {
+                    samples: vec![b],
+                    inside: Box::new(|_| false),
+                    obstacles: 0,
+                },
+            ]
+        };
+        let layers = a_then([20.0, 0.0]);
         let p = shortest_connected_path([0.0, 0.0], &layers, &mut obs, 10, &|| false).unwrap();
         assert!((p.length_m - 20.0).abs() < 1e-9, "{}", p.length_m);
-        let layers = [
-            Layer {
-                samples: a,
-                inside: Box::new(|p: P2| dist(p, [10.0, 0.0]) <= 2.0),
-                obstacles: 0,
-            },
-            Layer {
-                samples: vec![[0.0, 0.5]],
-                inside: Box::new(|_| false),
-                obstacles: 0,
-            },
-        ];
+        let layers = a_then([0.0, 0.5]);
         let p = shortest_connected_path([0.0, 0.0], &layers, &mut obs, 10, &|| false).unwrap();
         // Touching at (8, 0) gives 8 + √64.25; the optimum lies a little above it.
         let at_axis = 8.0 + (64.0f64 + 0.25).sqrt();

@@ -105,6 +105,27 @@ pub trait CellOracle {
     }
 }
 
+/// Obstacles listed cell by cell: `cells[j · ni + i]` is true where cell
+/// (i, j) is blocked; everything outside the grid is free.
+pub struct DenseCells {
+    /// The raster.
+    pub grid: Grid,
+    /// Blocked cells, row-major.
+    pub cells: Vec<bool>,
+}
+
+impl CellOracle for DenseCells {
+    fn grid(&self) -> &Grid {
+        &self.grid
+    }
+    fn blocked(&mut self, i: usize, j: usize) -> bool {
+        self.cells[j * self.grid.ni + i]
+    }
+    fn outside_blocked(&self) -> bool {
+        false
+    }
+}
+
 /// Shrink of the open squares in the free-segment test [cells]: a segment
 /// along an edge or through a corner is free.
 const EDGE_EPS: f64 = 1e-9;
@@ -636,29 +657,13 @@ impl CellOracle for ClearanceOracle<'_> {
 mod tests {
     use super::*;
 
-    struct Dense {
-        grid: Grid,
-        cells: Vec<bool>,
-    }
-    impl CellOracle for Dense {
-        fn grid(&self) -> &Grid {
-            &self.grid
-        }
-        fn blocked(&mut self, i: usize, j: usize) -> bool {
-            self.cells[j * self.grid.ni + i]
-        }
-        fn outside_blocked(&self) -> bool {
-            false
-        }
-    }
-
     #[test]
     fn segments_along_edges_and_through_corners_are_free() {
         let grid = Grid::covering(0.0, 10.0, 0.0, 10.0, 1.0);
         let mut cells = vec![false; 100];
         cells[5 * 10 + 5] = true; // cell (5, 5)
         cells[6 * 10 + 6] = true; // cell (6, 6): touches (5, 5) at the corner (6, 6)
-        let mut obs = Obstacles::new(Box::new(Dense { grid, cells }));
+        let mut obs = Obstacles::new(Box::new(DenseCells { grid, cells }));
         let c0 = obs.component_of(5, 5).unwrap();
         let c1 = obs.component_of(6, 6).unwrap();
         assert_ne!(c0, c1, "diagonal cells are separate components");
