@@ -5,7 +5,7 @@
 //! flight exactly: the same function flies the same controls from the same
 //! states. Goals are tracked in order as the replay tracks them.
 
-use solar_uav_model::kinematics::State;
+use solar_uav_model::kinematics::{Control, State};
 
 use crate::flight::{fly_edge_observed, Boundary, EdgeStart, EdgeViolation};
 use crate::planner::MissionProblem;
@@ -94,152 +94,221 @@ pub fn fly(
     opt: &FlyOptions,
     term: &Termination,
 ) -> Flight {
-    let model = problem.model;
-    let env = problem.env;
-    let goals = &problem.goals;
-    let floor = problem.settings.energy_floor_wh;
-    let v = model.airframe.speed_m_s;
-    let mut at: EdgeStart = problem.initial;
-    let mut next_goal = 0usize;
-    let mut segments = Vec::new();
-    let mut trace = Vec::new();
-    let mut s = 0.0f64;
-    let mut loiter_idx = 0usize;
-    // (remaining time [s], bank, u at its start, time at its start)
-    let mut loitering: Option<(f64, f64, f64, f64)> = None;
-    let path_len = reference.path.length_m();
-    let max_steps = ((opt.horizon_s - at.t_s).max(0.0) / opt.step_s).ceil() as usize + 10;
+    let mut f = Flying::new(problem, reference, opt);
+    let max_steps = ((opt.horizon_s - f.at.t_s).max(0.0) / opt.step_s).ceil() as usize + 10;
     for step in 0..max_steps {
         if step % 256 == 0 && term.reached() {
-            return finish(segments, None, Some(Failure::Stopped), trace, next_goal);
+            return f.stop(Failure::Stopped);
         }
-        if at.t_s >= opt.horizon_s {
-            return finish(segments, None, Some(Failure::Horizon), trace, next_goal);
+        if f.at.t_s >= opt.horizon_s {
+            return f.stop(Failure::Horizon);
         }
-        let st = at.state;
-        // Progress: the nearest path point ahead of the last one.
-        if loitering.is_none() {
-            let pr = reference.path.project(
-                [st.x_m, st.y_m],
-                s - 30.0,
-                s + 2.0 * v * opt.step_s + 150.0,
-            );
-            s = pr.s_m.max(s);
-            if let Some(l) = reference.loiters.get(loiter_idx) {
-                if s >= l.s_m {
-                    loitering = Some((l.duration_s(v), l.phi_rad, reference.u_at_s(l.s_m), at.t_s));
-                    loiter_idx += 1;
-                }
-            }
+        let st = f.at.state;
+        if f.loitering.is_none() {
+            f.track(&st);
         }
-        // Missed goals.
-        if let Some(t) = reference.touches.get(next_goal) {
-            if loitering.is_none() && s > t.s_m + opt.miss_after_m {
-                return finish(
-                    segments,
-                    None,
-                    Some(Failure::Missed {
-                        goal: next_goal,
-                        state: st,
-                    }),
-                    trace,
-                    next_goal,
-                );
-            }
+        if let Some(missed) = f.missed(&st) {
+            return f.stop(missed);
         }
-        let (phi, dt, u) = match loitering {
-            Some((left, phi, u0, t0)) => {
-                let dt = opt.step_s.min(left);
-                (phi, dt, u0 + v * (at.t_s - t0))
-            }
-            None => {
-                let ahead = (s + 0.5 * v * opt.step_s).min(path_len.max(s));
-                let (_, _, kappa) = reference.path.at(ahead);
-                let pr = reference.path.project([st.x_m, st.y_m], s - 1.0, s + 1.0);
-                let phi = bank(
-                    st.psi_rad,
-                    st.theta_rad,
-                    pr.psi_rad,
-                    kappa,
-                    pr.lateral_m,
-                    &opt.gains,
-                    &opt.limits,
-                );
-                (phi, opt.step_s, reference.u_at_s(s))
-            }
-        };
+        let (phi, dt, u) = f.bank_and_step(&st);
         // The altitude reference half a step ahead.
-        let r = reference.profile.at(u + 0.5 * v * dt);
-        let mu = pitch_rate(&st, r, dt, &opt.gains, &opt.limits);
-        let c = control(phi, mu);
+        let r = reference.profile.at(u + 0.5 * f.v * dt);
+        let c = control(phi, pitch_rate(&st, r, dt, &opt.gains, &opt.limits));
+        match f.step(problem, c, dt, u) {
+            Ok(false) => {}
+            Ok(true) => {
+                let t = f.at.t_s;
+                return f.finish(Some(t), None);
+            }
+            Err(failure) => return f.stop(failure),
+        }
+    }
+    f.stop(Failure::Horizon)
+}
+
+/// A loiter being flown.
+#[derive(Debug, Clone, Copy)]
+struct Circling {
+    /// Time left [s].
+    left_s: f64,
+    /// Bank [rad].
+    phi_rad: f64,
+    /// Reference travel at its start [m].
+    u0_m: f64,
+    /// Time at its start [s].
+    t0_s: f64,
+}
+
+/// A flight under way.
+struct Flying<'r> {
+    reference: &'r Reference,
+    opt: &'r FlyOptions,
+    /// V [m/s].
+    v: f64,
+    /// Length of the reference path [m].
+    path_len: f64,
+    /// The end of the last step.
+    at: EdgeStart,
+    /// Goals entered so far: the index of the next one.
+    next_goal: usize,
+    /// Progress along the path [m].
+    s: f64,
+    /// Loiters begun so far.
+    loiter_idx: usize,
+    loitering: Option<Circling>,
+    segments: Vec<Segment>,
+    trace: Vec<TracePoint>,
+}
+
+impl<'r> Flying<'r> {
+    fn new(problem: &MissionProblem<'_>, reference: &'r Reference, opt: &'r FlyOptions) -> Self {
+        Flying {
+            reference,
+            opt,
+            v: problem.model.airframe.speed_m_s,
+            path_len: reference.path.length_m(),
+            at: problem.initial,
+            next_goal: 0,
+            s: 0.0,
+            loiter_idx: 0,
+            loitering: None,
+            segments: Vec::new(),
+            trace: Vec::new(),
+        }
+    }
+
+    /// Progress: the nearest path point ahead of the last one; the next
+    /// loiter begins once it is reached.
+    fn track(&mut self, st: &State) {
+        let s = self.s;
+        let pr = self.reference.path.project(
+            [st.x_m, st.y_m],
+            s - 30.0,
+            s + 2.0 * self.v * self.opt.step_s + 150.0,
+        );
+        self.s = pr.s_m.max(s);
+        if let Some(l) = self.reference.loiters.get(self.loiter_idx) {
+            if self.s >= l.s_m {
+                self.loitering = Some(Circling {
+                    left_s: l.duration_s(self.v),
+                    phi_rad: l.phi_rad,
+                    u0_m: self.reference.u_at_s(l.s_m),
+                    t0_s: self.at.t_s,
+                });
+                self.loiter_idx += 1;
+            }
+        }
+    }
+
+    /// The next goal, if the progress has passed its touching point by
+    /// more than `miss_after_m` outside a loiter.
+    fn missed(&self, st: &State) -> Option<Failure> {
+        let t = self.reference.touches.get(self.next_goal)?;
+        (self.loitering.is_none() && self.s > t.s_m + self.opt.miss_after_m).then_some(
+            Failure::Missed {
+                goal: self.next_goal,
+                state: *st,
+            },
+        )
+    }
+
+    /// The next step's bank [rad], duration [s] and reference travel at its
+    /// start [m]: the loiter's bank until it ends, else the lateral law.
+    fn bank_and_step(&self, st: &State) -> (f64, f64, f64) {
+        let (v, opt) = (self.v, self.opt);
+        if let Some(c) = self.loitering {
+            let dt = opt.step_s.min(c.left_s);
+            return (c.phi_rad, dt, c.u0_m + v * (self.at.t_s - c.t0_s));
+        }
+        let (path, s) = (&self.reference.path, self.s);
+        let ahead = (s + 0.5 * v * opt.step_s).min(self.path_len.max(s));
+        let (_, _, kappa) = path.at(ahead);
+        let pr = path.project([st.x_m, st.y_m], s - 1.0, s + 1.0);
+        let phi = bank(
+            st.psi_rad,
+            st.theta_rad,
+            pr.psi_rad,
+            kappa,
+            pr.lateral_m,
+            &opt.gains,
+            &opt.limits,
+        );
+        (phi, opt.step_s, self.reference.u_at_s(s))
+    }
+
+    /// Flies control `c` for `dt` [s] from reference travel `u` [m]:
+    /// `Ok(true)` once the last goal is entered.
+    fn step(
+        &mut self,
+        problem: &MissionProblem<'_>,
+        c: Control,
+        dt: f64,
+        u: f64,
+    ) -> Result<bool, Failure> {
+        let goals = &problem.goals;
+        let next_goal = &mut self.next_goal;
         let mut done = false;
         let mut observe = |b: &Boundary| {
-            while next_goal < goals.len()
-                && goals[next_goal].contains(b.state.x_m, b.state.y_m, b.state.z_m)
+            while *next_goal < goals.len()
+                && goals[*next_goal].contains(b.state.x_m, b.state.y_m, b.state.z_m)
             {
-                next_goal += 1;
+                *next_goal += 1;
             }
-            done = next_goal == goals.len() && !goals.is_empty();
+            done = *next_goal == goals.len() && !goals.is_empty();
             done
         };
-        let e = fly_edge_observed(model, env, &at, &c, dt, floor, &mut observe);
-        segments.push(Segment {
+        let floor = problem.settings.energy_floor_wh;
+        let e = fly_edge_observed(
+            problem.model,
+            problem.env,
+            &self.at,
+            &c,
+            dt,
+            floor,
+            &mut observe,
+        );
+        self.segments.push(Segment {
             control: c,
             duration_s: dt,
         });
-        at = EdgeStart {
+        self.at = EdgeStart {
             state: e.end,
             energy_wh: e.energy_wh,
             t_s: e.t_end_s,
         };
-        if let Some((left, phi, u0, t0)) = loitering {
-            let left = left - dt;
-            loitering = if left > 1e-9 {
-                Some((left, phi, u0, t0))
-            } else {
-                None
-            };
+        if let Some(l) = self.loitering {
+            let left_s = l.left_s - dt;
+            self.loitering = (left_s > 1e-9).then_some(Circling { left_s, ..l });
         }
-        trace.push(TracePoint {
-            t_s: at.t_s,
-            state: at.state,
-            energy_wh: at.energy_wh,
-            s_m: s,
-            u_m: u + v * dt,
-            loitering: loitering.is_some(),
+        self.trace.push(TracePoint {
+            t_s: self.at.t_s,
+            state: self.at.state,
+            energy_wh: self.at.energy_wh,
+            s_m: self.s,
+            u_m: u + self.v * dt,
+            loitering: self.loitering.is_some(),
         });
-        if let Some(violation) = e.violation {
-            return finish(
-                segments,
-                None,
-                Some(Failure::Violation {
-                    violation,
-                    state: at.state,
-                    s_m: s,
-                }),
-                trace,
-                next_goal,
-            );
-        }
-        if done {
-            return finish(segments, Some(at.t_s), None, trace, next_goal);
+        match e.violation {
+            Some(violation) => Err(Failure::Violation {
+                violation,
+                state: self.at.state,
+                s_m: self.s,
+            }),
+            None => Ok(done),
         }
     }
-    finish(segments, None, Some(Failure::Horizon), trace, next_goal)
-}
 
-fn finish(
-    segments: Vec<Segment>,
-    completion_s: Option<f64>,
-    failure: Option<Failure>,
-    trace: Vec<TracePoint>,
-    entered: usize,
-) -> Flight {
-    Flight {
-        segments,
-        completion_s,
-        failure,
-        trace,
-        entered,
+    fn stop(self, failure: Failure) -> Flight {
+        self.finish(None, Some(failure))
+    }
+
+    fn finish(self, completion_s: Option<f64>, failure: Option<Failure>) -> Flight {
+        Flight {
+            segments: self.segments,
+            completion_s,
+            failure,
+            trace: self.trace,
+            entered: self.next_goal,
+        }
     }
 }
