@@ -15,9 +15,9 @@ use crate::termination::Termination;
 use crate::tour::Segment;
 
 use super::energy::{circling_net_power_w, loiter_bank_rad, loiter_for, LoiterRules};
-use super::fly::{fly, Failure, FlyOptions};
+use super::fly::{fly, Failure, Flight, FlyOptions};
 use super::goals::Disk;
-use super::profile::VerticalLimits;
+use super::profile::{ProfileError, VerticalLimits};
 use super::reference::{Loiter, Reference};
 use super::route::{goal_disks, plan_route, route_grid, Route, RouteRequest};
 use super::settings::FastestSettings;
@@ -102,7 +102,7 @@ pub struct Progress {
 }
 
 impl Progress {
-    fn note(&mut self, flight: &super::fly::Flight) {
+    fn note(&mut self, flight: &Flight) {
         let e = flight.trace.last().map_or(f64::NAN, |t| t.energy_wh);
         if flight.entered > self.entered
             || (flight.entered == self.entered && self.energy_wh.is_nan())
@@ -201,12 +201,34 @@ fn cruise_altitude(problem: &MissionProblem<'_>, s: &FastestSettings) -> f64 {
     z
 }
 
-struct State {
+/// What the repairs of one attempt have changed so far.
+struct Repairs {
+    /// Per goal: how deep inside its disk, and below its band's top, to touch [m].
     margins: Vec<(f64, f64)>,
+    /// Disks blocked: (centre, radius) [m].
     forced: Vec<([f64; 2], f64)>,
     loiters: Vec<Loiter>,
+    /// Cruise altitude [m].
     z_cruise: f64,
+    /// The route, `None` once a repair asks for a new one.
     route: Option<Route>,
+}
+
+/// The constants of one attempt with settings `s`.
+struct Attempt<'p, 'a> {
+    problem: &'p MissionProblem<'a>,
+    s: &'p FastestSettings,
+    term: &'p Termination,
+    opts: FlyOptions,
+    vlim: VerticalLimits,
+    /// Raster cell of the route [m].
+    cell: f64,
+    loiter_rules: LoiterRules,
+    /// Initial altitude [m] and vertical speed [m/s].
+    z0: f64,
+    zdot0: f64,
+    /// Turn radius of the route [m].
+    turn_radius_m: f64,
 }
 
 /// One attempt with settings `s`: repairs until a flight completes.
@@ -221,29 +243,14 @@ fn attempt(
     if n == 0 {
         return None;
     }
-    let opts = fly_options(problem, su, s);
-    let vlim = vertical_limits(problem, su, s);
-    let cell = if s.route_cell_m > 0.0 {
-        s.route_cell_m
-    } else {
-        let g = route_grid(problem, &su.disks, 1.0);
-        ((g.ni.max(g.nj) as f64) / 500.0).clamp(40.0, 250.0)
-    };
-    let loiter_rules = LoiterRules {
-        bank_rad: loiter_bank_rad(su.phi_max, su.speed, s.loiter_radius_factor),
-        min_net_w: s.loiter_min_net_w,
-        max_circles: s.loiter_max_circles,
-        clearance_below_m: 20.0,
-    };
-    let mut st = State {
+    let at = Attempt::new(problem, su, s, term);
+    let mut st = Repairs {
         margins: vec![(s.goal_margin_m, s.goal_altitude_margin_m); n],
         forced: Vec::new(),
         loiters: Vec::new(),
         z_cruise: cruise_altitude(problem, s),
         route: None,
     };
-    let z0 = problem.initial.state.z_m;
-    let zdot0 = su.speed * problem.initial.state.theta_rad.sin();
     let stop = || term.reached();
     let mut last_failure: Option<(u8, [f64; 2])> = None;
     for _ in 0..s.max_repairs {
@@ -251,158 +258,219 @@ fn attempt(
             return None;
         }
         if st.route.is_none() {
-            let req = RouteRequest {
-                cell_m: cell,
-                obstacle_margin_m: s.obstacle_margin_m,
-                goal_margins_m: st.margins.clone(),
-                touch_spacing_m: s.touch_spacing_m,
-                z_cruise_m: st.z_cruise,
-                obstacle_altitude_margin_m: s.obstacle_altitude_margin_m,
-                low_legs: s.low_legs,
-                forced_blocks: st.forced.clone(),
-                turn_radius_m: s.turn_radius_factor * su.r_min,
-                max_rounds: s.max_route_rounds,
-            };
+            let req = at.route_request(&st);
             st.route = Some(plan_route(problem, &su.disks, &req, &stop).ok()?);
         }
         let route = st.route.as_ref()?;
-        let reference = match Reference::new(
-            route.path.clone(),
-            route.touches.clone(),
-            st.loiters.clone(),
-            z0,
-            zdot0,
-            st.z_cruise,
-            &vlim,
-        ) {
+        let reference = match at.reference(route, st.loiters.clone(), st.z_cruise) {
             Ok(r) => r,
             Err(e) => {
-                // Too little travel to change altitude: a circle of extra travel at the gap's start.
-                let s_gap = Reference::s_at_u(&st.loiters, su.speed, e.gap_start_u_m) + 20.0;
-                let (p, psi, _) = route.path.at(s_gap);
-                let z_probe = route
-                    .touches
-                    .iter()
-                    .map(|t| t.z_max_m)
-                    .fold(st.z_cruise, f64::min);
-                let probe = solar_uav_model::kinematics::State {
-                    x_m: p[0],
-                    y_m: p[1],
-                    z_m: z_probe,
-                    theta_rad: 0.0,
-                    psi_rad: psi,
-                };
-                let left_clear = circling_net_power_w(
-                    problem.model,
-                    problem.env,
-                    &probe,
-                    loiter_rules.bank_rad,
-                    0.0,
-                    20.0,
-                )
-                .1;
-                let phi = if left_clear {
-                    loiter_rules.bank_rad
-                } else {
-                    -loiter_rules.bank_rad
-                };
-                if st.loiters.len() > 64 {
-                    return None;
-                }
-                st.loiters.push(Loiter {
-                    s_m: s_gap,
-                    circles: 1,
-                    phi_rad: phi,
-                });
+                at.extra_circle(route, &mut st.loiters, st.z_cruise, e)?;
                 continue;
             }
         };
-        // The path at the profile's altitude: block where it is not clear (near a dip) and re-route.
-        let hits = uncleared(
-            problem,
-            &reference,
-            s.obstacle_altitude_margin_m,
-            s.obstacle_margin_m,
-        );
-        if !hits.is_empty() {
-            if st.forced.len() > 200 {
-                return None;
-            }
-            let r = s.obstacle_margin_m + 2.0 * cell;
-            for p in hits {
-                if !st
-                    .forced
-                    .iter()
-                    .any(|(q, _)| super::geom::dist(*q, p) < 0.5 * r)
-                {
-                    st.forced.push((p, r));
-                }
-            }
-            st.route = None;
-            st.loiters.clear();
+        if at.block_uncleared(&mut st, &reference)? {
             continue;
         }
-        let flight = fly(problem, &reference, &opts, term);
+        let flight = fly(problem, &reference, &at.opts, term);
         progress.note(&flight);
         if let Some(t) = flight.completion_s {
-            let route_length_m = route.connected.length_m;
-            let segments = flight.segments;
+            let route = st.route.as_ref()?;
             let mut tour = Tour {
-                segments,
+                segments: flight.segments,
                 completion_s: t,
                 loiters: st.loiters.clone(),
-                route_length_m,
+                route_length_m: route.connected.length_m,
             };
-            trim_loiters(
-                problem,
-                &mut tour,
-                route,
-                z0,
-                zdot0,
-                st.z_cruise,
-                &vlim,
-                &opts,
-                term,
-            );
+            at.trim_loiters(&mut tour, route, st.z_cruise);
             return Some(tour);
         }
         // The same failure at the same place twice: the repair did not help.
-        let signature = match flight.failure {
-            Some(Failure::Violation {
-                violation, state, ..
-            }) => {
-                let kind = match violation {
-                    EdgeViolation::Energy { .. } => 0u8,
-                    EdgeViolation::Collision { .. } => 1,
-                    EdgeViolation::Ceiling { .. } => 2,
-                    EdgeViolation::PitchBound => 3,
-                };
-                Some((kind, [state.x_m, state.y_m]))
-            }
-            Some(Failure::Missed { goal, state }) => Some((
-                10u8.saturating_add(goal.min(200) as u8),
-                [state.x_m, state.y_m],
-            )),
-            _ => None,
-        };
+        let signature = signature(&flight.failure);
         if let (Some((k0, p0)), Some((k1, p1))) = (last_failure, signature) {
             if k0 == k1 && k1 != 0 && super::geom::dist(p0, p1) < 30.0 {
                 return None;
             }
         }
         last_failure = signature;
+        at.repair(&mut st, &reference, &flight)?;
+    }
+    None
+}
+
+/// What failed and where, to tell a repeated failure.
+fn signature(failure: &Option<Failure>) -> Option<(u8, [f64; 2])> {
+    match failure {
+        Some(Failure::Violation {
+            violation, state, ..
+        }) => {
+            let kind = match violation {
+                EdgeViolation::Energy { .. } => 0u8,
+                EdgeViolation::Collision { .. } => 1,
+                EdgeViolation::Ceiling { .. } => 2,
+                EdgeViolation::PitchBound => 3,
+            };
+            Some((kind, [state.x_m, state.y_m]))
+        }
+        Some(Failure::Missed { goal, state }) => Some((
+            10u8.saturating_add((*goal).min(200) as u8),
+            [state.x_m, state.y_m],
+        )),
+        _ => None,
+    }
+}
+
+impl<'p, 'a> Attempt<'p, 'a> {
+    fn new(
+        problem: &'p MissionProblem<'a>,
+        su: &Setup,
+        s: &'p FastestSettings,
+        term: &'p Termination,
+    ) -> Self {
+        let cell = if s.route_cell_m > 0.0 {
+            s.route_cell_m
+        } else {
+            let g = route_grid(problem, &su.disks, 1.0);
+            ((g.ni.max(g.nj) as f64) / 500.0).clamp(40.0, 250.0)
+        };
+        Attempt {
+            problem,
+            s,
+            term,
+            opts: fly_options(problem, su, s),
+            vlim: vertical_limits(problem, su, s),
+            cell,
+            loiter_rules: LoiterRules {
+                bank_rad: loiter_bank_rad(su.phi_max, su.speed, s.loiter_radius_factor),
+                min_net_w: s.loiter_min_net_w,
+                max_circles: s.loiter_max_circles,
+                clearance_below_m: 20.0,
+            },
+            z0: problem.initial.state.z_m,
+            zdot0: su.speed * problem.initial.state.theta_rad.sin(),
+            turn_radius_m: s.turn_radius_factor * su.r_min,
+        }
+    }
+
+    fn route_request(&self, st: &Repairs) -> RouteRequest {
+        let s = self.s;
+        RouteRequest {
+            cell_m: self.cell,
+            obstacle_margin_m: s.obstacle_margin_m,
+            goal_margins_m: st.margins.clone(),
+            touch_spacing_m: s.touch_spacing_m,
+            z_cruise_m: st.z_cruise,
+            obstacle_altitude_margin_m: s.obstacle_altitude_margin_m,
+            low_legs: s.low_legs,
+            forced_blocks: st.forced.clone(),
+            turn_radius_m: self.turn_radius_m,
+            max_rounds: s.max_route_rounds,
+        }
+    }
+
+    /// The reference along `route` with `loiters` and the cruise `z_cruise` [m].
+    fn reference(
+        &self,
+        route: &Route,
+        loiters: Vec<Loiter>,
+        z_cruise: f64,
+    ) -> Result<Reference, ProfileError> {
+        Reference::new(
+            route.path.clone(),
+            route.touches.clone(),
+            loiters,
+            self.z0,
+            self.zdot0,
+            z_cruise,
+            &self.vlim,
+        )
+    }
+
+    /// Too little travel to change altitude: a circle of extra travel at the
+    /// gap's start, to the side where circling is clear of the terrain
+    /// (`None` past 64 loiters).
+    fn extra_circle(
+        &self,
+        route: &Route,
+        loiters: &mut Vec<Loiter>,
+        z_cruise: f64,
+        e: ProfileError,
+    ) -> Option<()> {
+        let (problem, bank) = (self.problem, self.loiter_rules.bank_rad);
+        let s_gap = Reference::s_at_u(loiters, self.vlim.speed_m_s, e.gap_start_u_m) + 20.0;
+        let (p, psi, _) = route.path.at(s_gap);
+        let z_probe = route
+            .touches
+            .iter()
+            .map(|t| t.z_max_m)
+            .fold(z_cruise, f64::min);
+        let probe = solar_uav_model::kinematics::State {
+            x_m: p[0],
+            y_m: p[1],
+            z_m: z_probe,
+            theta_rad: 0.0,
+            psi_rad: psi,
+        };
+        let left_clear =
+            circling_net_power_w(problem.model, problem.env, &probe, bank, 0.0, 20.0).1;
+        let phi = if left_clear { bank } else { -bank };
+        if loiters.len() > 64 {
+            return None;
+        }
+        loiters.push(Loiter {
+            s_m: s_gap,
+            circles: 1,
+            phi_rad: phi,
+        });
+        Some(())
+    }
+
+    /// The path at the profile's altitude: blocks where it is not clear
+    /// (near a dip) and drops the route. `Some(true)` when it blocked
+    /// something, `None` past 200 blocks.
+    fn block_uncleared(&self, st: &mut Repairs, reference: &Reference) -> Option<bool> {
+        let s = self.s;
+        let hits = uncleared(
+            self.problem,
+            reference,
+            s.obstacle_altitude_margin_m,
+            s.obstacle_margin_m,
+        );
+        if hits.is_empty() {
+            return Some(false);
+        }
+        if st.forced.len() > 200 {
+            return None;
+        }
+        let r = s.obstacle_margin_m + 2.0 * self.cell;
+        for p in hits {
+            if !st
+                .forced
+                .iter()
+                .any(|(q, _)| super::geom::dist(*q, p) < 0.5 * r)
+            {
+                st.forced.push((p, r));
+            }
+        }
+        st.route = None;
+        st.loiters.clear();
+        Some(true)
+    }
+
+    /// The repair of the flight's failure; `None` where there is none.
+    fn repair(&self, st: &mut Repairs, reference: &Reference, flight: &Flight) -> Option<()> {
         match flight.failure {
             Some(Failure::Violation {
                 violation, state, ..
             }) => match violation {
                 EdgeViolation::Energy { .. } => {
                     let l = loiter_for(
-                        problem.model,
-                        problem.env,
-                        &reference,
-                        &flight,
+                        self.problem.model,
+                        self.problem.env,
+                        reference,
+                        flight,
                         st.z_cruise,
-                        &loiter_rules,
+                        &self.loiter_rules,
                     )?;
                     if st.loiters.len() > 64 {
                         return None;
@@ -413,8 +481,10 @@ fn attempt(
                     if st.forced.len() > 40 {
                         return None;
                     }
-                    st.forced
-                        .push(([state.x_m, state.y_m], s.obstacle_margin_m + 2.0 * cell));
+                    st.forced.push((
+                        [state.x_m, state.y_m],
+                        self.s.obstacle_margin_m + 2.0 * self.cell,
+                    ));
                     st.route = None;
                     // Loiters are placed on the path by arc length: a new route moves them.
                     st.loiters.clear();
@@ -433,8 +503,45 @@ fn attempt(
             }
             Some(Failure::Horizon) | Some(Failure::Stopped) | None => return None,
         }
+        Some(())
     }
-    None
+
+    /// Trims every loiter to the fewest circles (possibly none) with which
+    /// the flight still completes, last loiter first, by bisection on its
+    /// number of circles.
+    fn trim_loiters(&self, tour: &mut Tour, route: &Route, z_cruise: f64) {
+        let term = self.term;
+        let try_fly = |loiters: &[Loiter]| -> Option<(Vec<Segment>, f64)> {
+            let kept: Vec<Loiter> = loiters.iter().copied().filter(|l| l.circles > 0).collect();
+            let r = self.reference(route, kept, z_cruise).ok()?;
+            let f = fly(self.problem, &r, &self.opts, term);
+            f.completion_s.map(|t| (f.segments, t))
+        };
+        for k in (0..tour.loiters.len()).rev() {
+            if term.reached() {
+                break;
+            }
+            let (mut lo, mut hi) = (0u32, tour.loiters[k].circles);
+            // Invariant: `hi` circles complete.
+            while lo < hi && !term.reached() {
+                let mid = lo + (hi - lo) / 2;
+                let mut trial = tour.loiters.clone();
+                trial[k].circles = mid;
+                match try_fly(&trial) {
+                    Some((segs, t)) => {
+                        hi = mid;
+                        if t < tour.completion_s {
+                            tour.segments = segs;
+                            tour.completion_s = t;
+                        }
+                    }
+                    None => lo = mid + 1,
+                }
+            }
+            tour.loiters[k].circles = hi;
+        }
+        tour.loiters.retain(|l| l.circles > 0);
+    }
 }
 
 /// Points of the reference path (every 25 m, at least `spacing_m` apart)
@@ -461,60 +568,4 @@ fn uncleared(
         }
     }
     out
-}
-
-/// Trims every loiter to the fewest circles (possibly none) with which the
-/// flight still completes, last loiter first, by bisection on its number of
-/// circles.
-#[allow(clippy::too_many_arguments)]
-fn trim_loiters(
-    problem: &MissionProblem<'_>,
-    tour: &mut Tour,
-    route: &Route,
-    z0: f64,
-    zdot0: f64,
-    z_cruise: f64,
-    vlim: &VerticalLimits,
-    opts: &FlyOptions,
-    term: &Termination,
-) {
-    let try_fly = |loiters: &[Loiter]| -> Option<(Vec<Segment>, f64)> {
-        let kept: Vec<Loiter> = loiters.iter().copied().filter(|l| l.circles > 0).collect();
-        let r = Reference::new(
-            route.path.clone(),
-            route.touches.clone(),
-            kept,
-            z0,
-            zdot0,
-            z_cruise,
-            vlim,
-        )
-        .ok()?;
-        let f = fly(problem, &r, opts, term);
-        f.completion_s.map(|t| (f.segments, t))
-    };
-    for k in (0..tour.loiters.len()).rev() {
-        if term.reached() {
-            break;
-        }
-        let (mut lo, mut hi) = (0u32, tour.loiters[k].circles);
-        // Invariant: `hi` circles complete.
-        while lo < hi && !term.reached() {
-            let mid = lo + (hi - lo) / 2;
-            let mut trial = tour.loiters.clone();
-            trial[k].circles = mid;
-            match try_fly(&trial) {
-                Some((segs, t)) => {
-                    hi = mid;
-                    if t < tour.completion_s {
-                        tour.segments = segs;
-                        tour.completion_s = t;
-                    }
-                }
-                None => lo = mid + 1,
-            }
-        }
-        tour.loiters[k].circles = hi;
-    }
-    tour.loiters.retain(|l| l.circles > 0);
 }
