@@ -177,7 +177,7 @@ pub fn least_vertical_travel_m(z0_m: f64, goals: &[Neighbourhood], ceiling_m: f6
 }
 
 /// Does the closed rectangle meet the annulus `r − ε ≤ |p − c| ≤ r + ε`?
-fn meets_annulus(x0: f64, x1: f64, y0: f64, y1: f64, c: P2, r: f64, eps: f64) -> bool {
+fn meets_annulus((x0, x1, y0, y1): (f64, f64, f64, f64), c: P2, r: f64, eps: f64) -> bool {
     let dx = (x0 - c[0]).max(0.0).max(c[0] - x1);
     let dy = (y0 - c[1]).max(0.0).max(c[1] - y1);
     let near = dx.hypot(dy);
@@ -228,7 +228,7 @@ fn certainly_blocked(input: &BoundInput<'_>, eps: f64) -> DenseCells {
                     start[0] >= x0 && start[0] <= x1 && start[1] >= y0 && start[1] <= y1;
                 let in_band = disks
                     .iter()
-                    .any(|&(centre, r)| meets_annulus(x0, x1, y0, y1, centre, r, eps));
+                    .any(|&(centre, r)| meets_annulus((x0, x1, y0, y1), centre, r, eps));
                 cells[j * ni + i] = !holds_start && !in_band;
             }
         }

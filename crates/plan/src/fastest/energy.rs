@@ -10,6 +10,7 @@ use solar_uav_model::kinematics::State;
 use solar_uav_model::power::motor_power_w;
 
 use crate::flight::{EdgeViolation, Environment, FlightModel};
+use crate::planner::MissionProblem;
 
 use super::fly::{Failure, Flight};
 use super::reference::{Loiter, Reference};
@@ -79,8 +80,7 @@ pub fn circling_net_power_w(
 /// travel at the cruise altitude between the dips. `None` if the flight did
 /// not fail for energy or no such point charges.
 pub fn loiter_for(
-    model: &FlightModel,
-    env: &dyn Environment,
+    problem: &MissionProblem<'_>,
     reference: &Reference,
     flight: &Flight,
     z_cruise_m: f64,
@@ -94,6 +94,7 @@ pub fn loiter_for(
     else {
         return None;
     };
+    let (model, env) = (problem.model, problem.env);
     let v = model.airframe.speed_m_s;
     let s_lo = 0.0;
     // Time and energy the flight had at a progress.

@@ -224,15 +224,7 @@ impl<'r> Flying<'r> {
         let ahead = (s + 0.5 * v * opt.step_s).min(self.path_len.max(s));
         let (_, _, kappa) = path.at(ahead);
         let pr = path.project([st.x_m, st.y_m], s - 1.0, s + 1.0);
-        let phi = bank(
-            st.psi_rad,
-            st.theta_rad,
-            pr.psi_rad,
-            kappa,
-            pr.lateral_m,
-            &opt.gains,
-            &opt.limits,
-        );
+        let phi = bank(st, &pr, kappa, &opt.gains, &opt.limits);
         (phi, opt.step_s, self.reference.u_at_s(s))
     }
 

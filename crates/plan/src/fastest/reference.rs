@@ -64,19 +64,31 @@ pub struct Reference {
     pub speed_m_s: f64,
 }
 
+/// Where the altitude profile starts and what bounds it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Vertical {
+    /// Initial altitude [m].
+    pub z0_m: f64,
+    /// Initial vertical speed [m/s].
+    pub zdot0_m_s: f64,
+    /// Cruise altitude [m], the highest the profile plans.
+    pub z_cruise_m: f64,
+    /// The vertical limits the plan uses.
+    pub limits: VerticalLimits,
+}
+
 impl Reference {
-    /// Builds the profile for `path`, `touches` and `loiters` from the initial
-    /// altitude `z0_m` [m] and vertical speed `zdot0_m_s` [m/s].
+    /// Builds the profile for `path`, `touches` and `loiters` from the
+    /// initial altitude and vertical speed of `vertical`, within its limits.
     pub fn new(
         path: ReferencePath,
         touches: Vec<Touch>,
         mut loiters: Vec<Loiter>,
-        z0_m: f64,
-        zdot0_m_s: f64,
-        z_cruise_m: f64,
-        lim: &VerticalLimits,
+        vertical: &Vertical,
     ) -> Result<Reference, ProfileError> {
         loiters.sort_by(|a, b| a.s_m.total_cmp(&b.s_m));
+        let lim = &vertical.limits;
+        let z_cruise_m = vertical.z_cruise_m;
         let speed = lim.speed_m_s;
         let u_of = |s: f64| -> f64 {
             s + loiters
@@ -114,7 +126,7 @@ impl Reference {
             }
             merged.push(a);
         }
-        let profile = plan_profile(z0_m, zdot0_m_s, &merged, z_cruise_m, lim)?;
+        let profile = plan_profile(vertical.z0_m, vertical.zdot0_m_s, &merged, z_cruise_m, lim)?;
         Ok(Reference {
             path,
             touches,

@@ -18,7 +18,7 @@ use super::energy::{circling_net_power_w, loiter_bank_rad, loiter_for, LoiterRul
 use super::fly::{fly, Failure, Flight, FlyOptions};
 use super::goals::Disk;
 use super::profile::{ProfileError, VerticalLimits};
-use super::reference::{Loiter, Reference};
+use super::reference::{Loiter, Reference, Vertical};
 use super::route::{goal_disks, plan_route, route_grid, Route, RouteRequest};
 use super::settings::FastestSettings;
 use super::steer::{Gains, Limits};
@@ -375,14 +375,17 @@ impl<'p, 'a> Attempt<'p, 'a> {
         loiters: Vec<Loiter>,
         z_cruise: f64,
     ) -> Result<Reference, ProfileError> {
+        let vertical = Vertical {
+            z0_m: self.z0,
+            zdot0_m_s: self.zdot0,
+            z_cruise_m: z_cruise,
+            limits: self.vlim,
+        };
         Reference::new(
             route.path.clone(),
             route.touches.clone(),
             loiters,
-            self.z0,
-            self.zdot0,
-            z_cruise,
-            &self.vlim,
+            &vertical,
         )
     }
 
@@ -465,8 +468,7 @@ impl<'p, 'a> Attempt<'p, 'a> {
             }) => match violation {
                 EdgeViolation::Energy { .. } => {
                     let l = loiter_for(
-                        self.problem.model,
-                        self.problem.env,
+                        self.problem,
                         reference,
                         flight,
                         st.z_cruise,

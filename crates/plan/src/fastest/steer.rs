@@ -19,6 +19,7 @@ use solar_uav_model::kinematics::{Control, State};
 use solar_uav_model::STANDARD_GRAVITY_M_S2;
 
 use super::geom::wrap_pi;
+use super::path::Projection;
 
 /// Gains of the steering law.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,21 +55,14 @@ pub fn bank_for_turn_rate(omega_rad_s: f64, v_m_s: f64) -> f64 {
     (v_m_s * omega_rad_s / STANDARD_GRAVITY_M_S2).atan()
 }
 
-/// Lateral law: φ [rad] from the heading ψ [rad], θ [rad], the path heading
-/// [rad] and curvature κ [1/m] at the projection, and the lateral offset e [m].
-pub fn bank(
-    psi_rad: f64,
-    theta_rad: f64,
-    path_psi_rad: f64,
-    curvature_per_m: f64,
-    lateral_m: f64,
-    g: &Gains,
-    lim: &Limits,
-) -> f64 {
+/// Lateral law: φ [rad] from the state's heading ψ and θ, and the path's
+/// heading and the lateral offset e at the state's projection on it, with
+/// the path's curvature κ [1/m].
+pub fn bank(state: &State, at: &Projection, curvature_per_m: f64, g: &Gains, lim: &Limits) -> f64 {
     let v = lim.speed_m_s;
-    let desired = path_psi_rad - (lateral_m / g.lateral_length_m).atan();
-    let omega =
-        curvature_per_m * v * theta_rad.cos() + g.heading_gain_per_s * wrap_pi(desired - psi_rad);
+    let desired = at.psi_rad - (at.lateral_m / g.lateral_length_m).atan();
+    let omega = curvature_per_m * v * state.theta_rad.cos()
+        + g.heading_gain_per_s * wrap_pi(desired - state.psi_rad);
     let phi = bank_for_turn_rate(omega, v);
     if phi.is_finite() {
         phi.clamp(-lim.phi_max_rad, lim.phi_max_rad)
