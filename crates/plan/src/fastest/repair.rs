@@ -224,8 +224,9 @@ struct Attempt<'p, 'a> {
     /// Raster cell of the route [m].
     cell: f64,
     loiter_rules: LoiterRules,
-    /// Initial altitude [m] and vertical speed [m/s].
+    /// Initial altitude [m].
     z0: f64,
+    /// Initial vertical speed [m/s].
     zdot0: f64,
     /// Turn radius of the route [m].
     turn_radius_m: f64,

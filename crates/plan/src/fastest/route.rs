@@ -98,7 +98,10 @@ pub fn route_grid(problem: &MissionProblem<'_>, disks: &[Disk], cell_m: f64) -> 
     Grid::covering(x0, x1, y0, y1, cell_m)
 }
 
-/// Plans the route.
+/// Plans the route: each goal's touch candidates that are free in the
+/// rasters of the legs to and from it, the shortest connected path through
+/// them around each leg's obstacles, and the reference path through its
+/// points with the touches on it.
 pub fn plan_route(
     problem: &MissionProblem<'_>,
     disks: &[Disk],
