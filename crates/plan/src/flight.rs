@@ -304,7 +304,7 @@ pub struct Boundary {
 /// `observe` is called at the start and at every boundary; when it returns
 /// `true` the edge stops there (its end is that boundary). Integration stops
 /// at the first violation.
-pub fn fly_edge_observed(
+pub fn fly_edge(
     model: &FlightModel,
     env: &dyn Environment,
     start: &EdgeStart,
@@ -457,9 +457,9 @@ fn boundary_violation(
     }
 }
 
-/// [`fly_edge_observed`] for a tree edge: the full duration, reporting the
+/// [`fly_edge`] for a tree edge: the full duration, reporting the
 /// first boundary (or the start) inside `goal`, a predicate on positions [m].
-pub fn fly_edge(
+pub fn fly_tree_edge(
     model: &FlightModel,
     env: &dyn Environment,
     start: &EdgeStart,
@@ -475,7 +475,7 @@ pub fn fly_edge(
         }
         false
     };
-    let mut e = fly_edge_observed(
+    let mut e = fly_edge(
         model,
         env,
         start,

@@ -4,7 +4,7 @@
 //!
 //! A [`planner::MissionProblem`] bundles the dynamics ([`flight::FlightModel`]:
 //! the kinematics of (1), the power of (4)–(8) and the battery of (9), flown
-//! in sub-steps by [`flight::fly_edge`]), the world as the planner sees it
+//! in sub-steps by [`flight::fly_tree_edge`]), the world as the planner sees it
 //! (the [`flight::Environment`] seam: clearance and shadow), the goals in
 //! visiting order (each a [`trees::GoalRegion`], the neighbourhoods of (2)),
 //! the tunables ([`trees::TreeSettings`]) and the initial state. On it run the

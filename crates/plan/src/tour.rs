@@ -9,7 +9,7 @@
 use solar_uav_model::kinematics::{Control, State};
 
 use crate::flight::{
-    fly_edge_observed, Boundary, EdgeStart, EdgeViolation, Environment, FlightModel, SubstepPowers,
+    fly_edge, Boundary, EdgeStart, EdgeViolation, Environment, FlightModel, SubstepPowers,
     Totals,
 };
 use crate::trees::{ChainedTrees, GoalRegion};
@@ -59,7 +59,7 @@ pub struct Replay {
 /// `first_goal` (goals before it count as already entered). Stops at the
 /// first boundary inside the last goal once all others are entered (the
 /// completion), or at the first violation, or when the segments run out.
-/// Each segment is flown by [`fly_edge_observed`], the very function that
+/// Each segment is flown by [`fly_edge`], the very function that
 /// made the tree edges, so a replayed tree path reproduces the tree bit for bit.
 pub fn replay_tour(
     model: &FlightModel,
@@ -116,7 +116,7 @@ pub fn replay_tour_observed(
             done = next_goal == goals.len() && !goals.is_empty();
             done
         };
-        let e = fly_edge_observed(
+        let e = fly_edge(
             model,
             env,
             &at,

@@ -15,7 +15,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use solar_uav_model::kinematics::{heading_rate_rad_s, propagate_exact, Control, State};
 
-use crate::flight::{fly_edge, Edge, EdgeStart, Environment, FlightModel};
+use crate::flight::{fly_tree_edge, Edge, EdgeStart, Environment, FlightModel};
 use crate::grid_index::GridIndex;
 use crate::termination::Termination;
 
@@ -345,7 +345,7 @@ pub fn controls_by_distance_with_ends(
 /// True when an edge ending (in closed form, eq. (1)) at `end` is certainly
 /// invalid, so that flying it can be skipped: its end is not clear of the
 /// terrain, or lies above the ceiling or cannot avoid it, by more than 1 µm
-/// (the sub-stepped flight ends within 1e-9 m of the closed form). `fly_edge`
+/// (the sub-stepped flight ends within 1e-9 m of the closed form). `fly_tree_edge`
 /// checks the same two conditions at every sub-step boundary, the end
 /// included, so it would reject the edge too; skipping only saves the flight.
 pub fn edge_end_certainly_invalid(p: &LegProblem, end: &State) -> bool {
@@ -530,7 +530,7 @@ impl Vertex {
 
 fn fly(p: &LegProblem, from: &Vertex, c: &Control) -> Edge {
     let goal = |x: f64, y: f64, z: f64| p.goal.contains(x, y, z);
-    fly_edge(
+    fly_tree_edge(
         p.model,
         p.env,
         &from.edge_start(),

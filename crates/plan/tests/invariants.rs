@@ -1,4 +1,4 @@
-//! Property tests of the canonical dynamics (`flight::fly_edge_observed`), the
+//! Property tests of the canonical dynamics (`flight::fly_edge`), the
 //! whole state — position, attitude, energy, time, totals — not only the
 //! kinematics (whose composition `model::kinematics` tests on its own):
 //!
@@ -15,7 +15,7 @@ mod common;
 use proptest::prelude::*;
 use solar_uav_model::kinematics::State;
 use solar_uav_model::power::motor_power_w;
-use solar_uav_plan::flight::{fly_edge_observed, EdgeStart, Environment, FlightModel};
+use solar_uav_plan::flight::{fly_edge, EdgeStart, Environment, FlightModel};
 
 /// Clear everywhere; lit east of x = 0 (so that random flights cross the edge
 /// of a shadow), the sun's own elevation deciding the rest.
@@ -71,10 +71,10 @@ proptest! {
         let s = start(theta, psi, e0, t0.floor());
         let floor = f64::NEG_INFINITY;
         let mut none = |_: &_| false;
-        let a = fly_edge_observed(&m, &HalfLit, &s, &c, t1 as f64, floor, &mut none);
+        let a = fly_edge(&m, &HalfLit, &s, &c, t1 as f64, floor, &mut none);
         let mid = EdgeStart { state: a.end, energy_wh: a.energy_wh, t_s: a.t_end_s };
-        let b = fly_edge_observed(&m, &HalfLit, &mid, &c, t2 as f64, floor, &mut none);
-        let whole = fly_edge_observed(&m, &HalfLit, &s, &c, (t1 + t2) as f64, floor, &mut none);
+        let b = fly_edge(&m, &HalfLit, &mid, &c, t2 as f64, floor, &mut none);
+        let whole = fly_edge(&m, &HalfLit, &s, &c, (t1 + t2) as f64, floor, &mut none);
         // A violation would make the comparison meaningless: the pitch bound is the only one here.
         prop_assume!(a.violation.is_none() && b.violation.is_none() && whole.violation.is_none());
         prop_assert!((b.t_end_s - whole.t_end_s).abs() < 1e-9);
@@ -119,7 +119,7 @@ proptest! {
                 }
                 false
             };
-            let e = fly_edge_observed(&m, &HalfLit, &s, &c, duration, f64::NEG_INFINITY, &mut observe);
+            let e = fly_edge(&m, &HalfLit, &s, &c, duration, f64::NEG_INFINITY, &mut observe);
             prop_assert!(worst.is_none(), "{}", worst.unwrap());
             if e.violation.is_some() {
                 break; // the pitch bound: the sequence ends here

@@ -6,7 +6,7 @@ mod common;
 
 use solar_uav_model::kinematics::{propagate_exact, Control, State};
 use solar_uav_model::power::{motor_power_w, NegativeThrustPolicy};
-use solar_uav_plan::flight::{fly_edge, Edge, EdgeStart, EdgeViolation, Environment, FlightModel};
+use solar_uav_plan::flight::{fly_tree_edge, Edge, EdgeStart, EdgeViolation, Environment, FlightModel};
 use solar_uav_plan::planner::{MissionProblem, NeighbourhoodGoal, Outcome};
 use solar_uav_plan::shorten::ShortenSettings;
 use solar_uav_plan::termination::Termination;
@@ -93,7 +93,7 @@ fn at_start(state: State, energy_wh: f64) -> EdgeStart {
 /// `control` flown for 120 s through the test world from `start`, above an
 /// energy floor of `floor_wh`.
 fn fly_120_s(start: &EdgeStart, control: &Control, floor_wh: f64) -> Edge {
-    fly_edge(&model(), &TestWorld, start, control, 120.0, floor_wh, None)
+    fly_tree_edge(&model(), &TestWorld, start, control, 120.0, floor_wh, None)
 }
 
 /// Level flight due east for 120 s from (`x`, 0, 1000 m) with `energy_wh`,
@@ -490,7 +490,7 @@ fn leg_sample_box_spans_root_and_goal_plus_margin() {
 }
 
 /// SuitableInput's shortcut is sound: whenever `edge_end_certainly_invalid`
-/// says an edge need not be flown, flying it (fly_edge at 1 s sub-steps) is
+/// says an edge need not be flown, flying it (fly_tree_edge at 1 s sub-steps) is
 /// refused too. 4000 seeded random vertices in the test world (flat ground,
 /// the wall, a 1200 m ceiling), every control of U; the shortcut must also
 /// fire sometimes, or the test would prove nothing.
@@ -517,7 +517,7 @@ fn skipped_candidates_are_edges_fly_edge_refuses() {
         for (_, c, end) in controls_by_distance_with_ends(&m, &s, &st, [9000.0, 0.0, 500.0]) {
             if edge_end_certainly_invalid(&p, &end) {
                 skipped += 1;
-                let e = fly_edge(
+                let e = fly_tree_edge(
                     &m,
                     &TestWorld,
                     &from,

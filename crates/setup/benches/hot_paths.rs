@@ -9,7 +9,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use rand::{Rng, SeedableRng};
 use solar_uav_model::kinematics::{propagate_exact, Control, State, UniformArcStepper};
 use solar_uav_plan::fastest::{plan_fastest_with, FastestSettings};
-use solar_uav_plan::flight::{fly_edge, EdgeStart, Environment};
+use solar_uav_plan::flight::{fly_tree_edge, EdgeStart, Environment};
 use solar_uav_plan::grid_index::GridIndex;
 use solar_uav_plan::trees::{grow_tree, Algorithm, LegProblem, Vertex};
 use solar_uav_scenario::Scenario;
@@ -44,10 +44,10 @@ fn hot_paths(c: &mut Criterion) {
                 energy_wh: 10.0,
                 t_s: 600.0,
             };
-            b.iter(|| fly_edge(&p.model, &p.env, black_box(&from), &turn, 120.0, 0.2, None))
+            b.iter(|| fly_tree_edge(&p.model, &p.env, black_box(&from), &turn, 120.0, 0.2, None))
         },
     );
-    // CollisionFree alone, as fly_edge does it: the arc stepped at 1 s by the phasor stepper,
+    // CollisionFree alone, as fly_tree_edge does it: the arc stepped at 1 s by the phasor stepper,
     // the inflated clearance map asked at each of the 120 sub-step boundaries.
     c.bench_function(
         "collision check: one 120 s edge (120 clearance queries on its arc)",

@@ -121,7 +121,7 @@ fn main() {
             {
                 let _ = k;
                 for c in &p.model.controls {
-                    let e = solar_uav_plan::flight::fly_edge(
+                    let e = solar_uav_plan::flight::fly_tree_edge(
                         &p.model,
                         &p.env,
                         &solar_uav_plan::flight::EdgeStart {

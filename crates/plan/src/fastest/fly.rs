@@ -1,5 +1,5 @@
 //! Flying a reference: the steering law closed around the canonical
-//! dynamics ([`crate::flight::fly_edge_observed`]), one control step at a
+//! dynamics ([`crate::flight::fly_edge`]), one control step at a
 //! time. Each step's control is held for the step, so the tour is the list
 //! of steps, and replaying it ([`crate::tour::replay_tour`]) reproduces this
 //! flight exactly: the same function flies the same controls from the same
@@ -7,7 +7,7 @@
 
 use solar_uav_model::kinematics::{Control, State};
 
-use crate::flight::{fly_edge_observed, Boundary, EdgeStart, EdgeViolation};
+use crate::flight::{fly_edge, Boundary, EdgeStart, EdgeViolation};
 use crate::planner::MissionProblem;
 use crate::termination::Termination;
 use crate::tour::Segment;
@@ -250,7 +250,7 @@ impl<'r> Flying<'r> {
             done
         };
         let floor = problem.settings.energy_floor_wh;
-        let e = fly_edge_observed(
+        let e = fly_edge(
             problem.model,
             problem.env,
             &self.at,
