@@ -43,9 +43,11 @@ pub trait Environment: Sync {
     fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> bool;
 }
 
-/// Everything the dynamics need besides the world.
-#[derive(Debug, Clone)]
-pub struct FlightModel {
+/// The UAV's physics, the same for the planner and the independent check:
+/// the airframe and power of (5)–(8), the panels and clouds of (4), the
+/// battery of (9) and the bounds on θ and its rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UavPhysics {
     /// Airframe of eq. (8).
     pub airframe: Airframe,
     /// What eq. (8) does where negative.
@@ -60,6 +62,15 @@ pub struct FlightModel {
     pub e_max_wh: f64,
     /// Bound on |θ| [rad].
     pub theta_max_rad: f64,
+    /// U_max [rad/s].
+    pub mu_max_rad_s: f64,
+}
+
+/// Everything the dynamics need besides the world.
+#[derive(Debug, Clone)]
+pub struct FlightModel {
+    /// The UAV's physics.
+    pub physics: UavPhysics,
     /// The control set U.
     pub controls: Vec<Control>,
     /// Sun over the mission.
@@ -70,8 +81,6 @@ pub struct FlightModel {
     /// flight space less the overshoot possible between boundaries);
     /// `f64::INFINITY` for none.
     pub ceiling_m: f64,
-    /// U_max [rad/s], for the ceiling's braking check.
-    pub mu_max_rad_s: f64,
 }
 
 impl FlightModel {
@@ -90,7 +99,7 @@ impl FlightModel {
             return true;
         }
         let rise = if theta_rad > 0.0 {
-            self.airframe.speed_m_s * (1.0 - cos_theta) / self.mu_max_rad_s
+            self.physics.airframe.speed_m_s * (1.0 - cos_theta) / self.physics.mu_max_rad_s
         } else {
             0.0
         };
@@ -137,10 +146,10 @@ impl FlightModel {
         t_s: f64,
     ) -> (f64, f64, bool, f64) {
         let p_m = motor_power_from_sin_cos_w(
-            &self.airframe,
+            &self.physics.airframe,
             sin_cos_theta.0,
             sin_cos_theta.1,
-            self.negative_thrust,
+            self.physics.negative_thrust,
         );
         let (sun, elevation) = self.sun.unit_vector_enu_and_elevation_deg_at(t_s);
         if elevation <= 0.0 {
@@ -154,9 +163,9 @@ impl FlightModel {
             &panel_normal_enu_from_sin_cos(sin_cos_theta, sin_cos_psi, sin_cos_phi),
             &sun,
         );
-        let cloud = cloud_attenuation_factor(z, self.clouds.as_ref());
+        let cloud = cloud_attenuation_factor(z, self.physics.clouds.as_ref());
         (
-            solar_power_w(self.peak_solar_power_w, true, cos, cloud, elevation),
+            solar_power_w(self.physics.peak_solar_power_w, true, cos, cloud, elevation),
             p_m,
             true,
             elevation,
@@ -313,7 +322,7 @@ pub fn fly_edge(
     energy_floor_wh: f64,
     observe: &mut dyn FnMut(&Boundary) -> bool,
 ) -> Edge {
-    let speed = model.airframe.speed_m_s;
+    let speed = model.physics.airframe.speed_m_s;
     let m = substep_count(duration_s, model.max_substep_s);
     let dt = duration_s / m as f64;
     let mut energy = start.energy_wh;
@@ -343,7 +352,7 @@ pub fn fly_edge(
         return end;
     }
     let end_theta = start.state.theta_rad + control.mu_rad_s * duration_s;
-    if end_theta.abs() > model.theta_max_rad + 1e-12 {
+    if end_theta.abs() > model.physics.theta_max_rad + 1e-12 {
         end.violation = Some(EdgeViolation::PitchBound);
         return end;
     }
@@ -372,11 +381,11 @@ pub fn fly_edge(
             sin_cos_phi,
             t_mid,
         );
-        let net = battery_net_power_w(p_s, p_m, model.static_power_w);
-        let step = battery_step(energy, net, dt, model.e_max_wh);
+        let net = battery_net_power_w(p_s, p_m, model.physics.static_power_w);
+        let step = battery_step(energy, net, dt, model.physics.e_max_wh);
         energy = step.energy_wh;
         totals.add_substep(
-            p_m + model.static_power_w,
+            p_m + model.physics.static_power_w,
             p_s,
             step.wasted_wh,
             !lit && elevation > 0.0,

@@ -238,7 +238,7 @@ impl<'a> BackwardPass<'a> {
     /// are tried: time, then leg, then vertex.
     fn candidates(&self, i: usize, tv: &Vertex) -> Vec<Candidate> {
         let tree = &self.trees.legs[i].tree;
-        let radius_m = self.model.airframe.speed_m_s * self.delta_s;
+        let radius_m = self.model.physics.airframe.speed_m_s * self.delta_s;
         let parent_t = tree.vertices[tv.parent as usize].t_s;
         // Vertices earlier than τ's parent, within one edge's reach of τ.
         let mut cands: Vec<Candidate> = tree

@@ -9,8 +9,7 @@
 use solar_uav_model::kinematics::{Control, State};
 
 use crate::flight::{
-    fly_edge, Boundary, EdgeStart, EdgeViolation, Environment, FlightModel, SubstepPowers,
-    Totals,
+    fly_edge, Boundary, EdgeStart, EdgeViolation, Environment, FlightModel, SubstepPowers, Totals,
 };
 use crate::trees::{ChainedTrees, GoalRegion};
 

@@ -319,13 +319,14 @@ pub fn controls_by_distance_with_ends(
     from: &State,
     target: [f64; 3],
 ) -> Vec<(f64, Control, State)> {
-    let v = model.airframe.speed_m_s;
+    let v = model.physics.airframe.speed_m_s;
     let mut scored: Vec<(f64, usize, State)> = model
         .controls
         .iter()
         .enumerate()
         .filter(|(_, c)| {
-            (from.theta_rad + c.mu_rad_s * settings.delta_s).abs() <= model.theta_max_rad + 1e-12
+            (from.theta_rad + c.mu_rad_s * settings.delta_s).abs()
+                <= model.physics.theta_max_rad + 1e-12
         })
         .map(|(i, c)| {
             let e = propagate_exact(from, c, v, settings.delta_s);
@@ -420,7 +421,7 @@ pub fn suitable_input(p: &LegProblem, from: &Vertex, target: [f64; 3]) -> Option
 /// choice maximises this, so that a dive (cheap for the battery, costly in
 /// altitude, which is harvest inside the clouds) is not mistaken for efficiency.
 pub fn energy_with_altitude_wh(model: &FlightModel, edge: &Edge, z_start_m: f64) -> f64 {
-    let a = &model.airframe;
+    let a = &model.physics.airframe;
     edge.energy_wh + a.weight_n * (edge.end.z_m - z_start_m) / (a.motor_efficiency * 3600.0)
 }
 
@@ -435,12 +436,12 @@ pub fn reachable(
     target: &State,
 ) -> Option<(Control, State)> {
     let d = settings.delta_s;
-    let v = model.airframe.speed_m_s;
+    let v = model.physics.airframe.speed_m_s;
     let mut best: Option<(f64, Control)> = None;
     for c in &model.controls {
         let theta = from.theta_rad + c.mu_rad_s * d;
         if (theta - target.theta_rad).abs() > settings.connect_theta_tolerance_rad
-            || theta.abs() > model.theta_max_rad + 1e-12
+            || theta.abs() > model.physics.theta_max_rad + 1e-12
         {
             continue;
         }

@@ -9,12 +9,13 @@
 
 use solar_uav_model::battery::{battery_net_power_w, battery_step};
 use solar_uav_model::harvest::{
-    cloud_attenuation_factor, cosine_of_incidence, panel_normal_enu, solar_power_w, CloudLayer,
+    cloud_attenuation_factor, cosine_of_incidence, panel_normal_enu, solar_power_w,
 };
 use solar_uav_model::kinematics::{propagate_rk4, State};
-use solar_uav_model::power::{motor_power_w, Airframe, NegativeThrustPolicy};
+use solar_uav_model::power::motor_power_w;
 use solar_uav_world::{HeightField, Neighbourhood};
 
+use crate::flight::UavPhysics;
 use crate::tour::{Sample, Segment};
 
 /// Everything the check needs, from the scenario (not from the planner).
@@ -23,26 +24,12 @@ pub struct ValidationSetup<'a> {
     pub terrain: &'a HeightField,
     /// d_s [m].
     pub safety_distance_m: f64,
-    /// Airframe of eq. (8).
-    pub airframe: Airframe,
-    /// Negative-thrust policy.
-    pub negative_thrust: NegativeThrustPolicy,
-    /// P_0 [W].
-    pub static_power_w: f64,
-    /// η_s A_s G [W].
-    pub peak_solar_power_w: f64,
-    /// Clouds.
-    pub clouds: Option<CloudLayer>,
-    /// E_max [Wh].
-    pub e_max_wh: f64,
+    /// The UAV's physics (the planner's, which it shares).
+    pub physics: UavPhysics,
     /// E_0 [Wh].
     pub e0_wh: f64,
     /// (10e): energy must stay above this [Wh] (0, or the reserve).
     pub reserve_wh: f64,
-    /// |θ| bound [rad].
-    pub theta_max_rad: f64,
-    /// U_max [rad/s].
-    pub mu_max_rad_s: f64,
     /// Φ_max [rad].
     pub phi_max_rad: f64,
     /// (10a): the initial state.
@@ -188,9 +175,15 @@ fn solar_and_lit(setup: &ValidationSetup, s: &State, phi: f64, t: f64) -> (f64, 
     }
     let sun = [el.cos() * az.sin(), el.cos() * az.cos(), el.sin()];
     let cos = cosine_of_incidence(&panel_normal_enu(s.theta_rad, s.psi_rad, phi), &sun);
-    let cloud = cloud_attenuation_factor(s.z_m, setup.clouds.as_ref());
+    let cloud = cloud_attenuation_factor(s.z_m, setup.physics.clouds.as_ref());
     (
-        solar_power_w(setup.peak_solar_power_w, true, cos, cloud, el.to_degrees()),
+        solar_power_w(
+            setup.physics.peak_solar_power_w,
+            true,
+            cos,
+            cloud,
+            el.to_degrees(),
+        ),
         true,
     )
 }
@@ -338,7 +331,7 @@ impl<'a> Check<'a> {
     /// Segment `i`'s control outside the bounds, or its duration not positive.
     fn control_violation(&self, i: usize, seg: &Segment) -> Option<Violation> {
         let (setup, c) = (self.setup, seg.control);
-        let within_bounds = c.mu_rad_s.abs() <= setup.mu_max_rad_s * (1.0 + 1e-9)
+        let within_bounds = c.mu_rad_s.abs() <= setup.physics.mu_max_rad_s * (1.0 + 1e-9)
             && c.phi_rad.abs() <= setup.phi_max_rad * (1.0 + 1e-9)
             && seg.duration_s > 0.0;
         if !within_bounds {
@@ -371,15 +364,19 @@ impl<'a> Check<'a> {
     /// step's mid-point, state by RK4.
     fn step(&mut self, seg: &Segment, h: f64) {
         let (setup, c) = (self.setup, seg.control);
-        let v = setup.airframe.speed_m_s;
+        let v = setup.physics.airframe.speed_m_s;
         let mid = propagate_rk4(&self.state, &c, v, 0.5 * h, 2);
-        let p_m = motor_power_w(&setup.airframe, mid.theta_rad, setup.negative_thrust);
+        let p_m = motor_power_w(
+            &setup.physics.airframe,
+            mid.theta_rad,
+            setup.physics.negative_thrust,
+        );
         let (p_s, _) = solar_and_lit(setup, &mid, c.phi_rad, self.t + 0.5 * h);
         let step = battery_step(
             self.energy,
-            battery_net_power_w(p_s, p_m, setup.static_power_w),
+            battery_net_power_w(p_s, p_m, setup.physics.static_power_w),
             h,
-            setup.e_max_wh,
+            setup.physics.e_max_wh,
         );
         self.energy = step.energy_wh;
         self.state = propagate_rk4(&self.state, &c, v, h, 4);
@@ -397,21 +394,24 @@ impl<'a> Check<'a> {
                 format!("energy {energy:.4} Wh is not above {} Wh", setup.reserve_wh),
             );
         }
-        if energy > setup.e_max_wh + 1e-9 {
+        if energy > setup.physics.e_max_wh + 1e-9 {
             return violation_at(
                 t,
                 "(E ≤ E_max)",
-                format!("energy {energy:.4} Wh above E_max = {} Wh", setup.e_max_wh),
+                format!(
+                    "energy {energy:.4} Wh above E_max = {} Wh",
+                    setup.physics.e_max_wh
+                ),
             );
         }
-        if state.theta_rad.abs() > setup.theta_max_rad + 1e-9 {
+        if state.theta_rad.abs() > setup.physics.theta_max_rad + 1e-9 {
             return violation_at(
                 t,
                 "(|θ| ≤ θ_max)",
                 format!(
                     "θ = {:.3}° beyond ±{:.3}°",
                     state.theta_rad.to_degrees(),
-                    setup.theta_max_rad.to_degrees()
+                    setup.physics.theta_max_rad.to_degrees()
                 ),
             );
         }

@@ -47,7 +47,7 @@ fn check(sc: &fastest_common::Scenario, t: &FeasibleTour, what: &str) {
         p.goals.len(),
         "{what}: goals entered"
     );
-    let (u, f) = (sc.model.mu_max_rad_s, 5f64.to_radians());
+    let (u, f) = (sc.model.physics.mu_max_rad_s, 5f64.to_radians());
     for s in &t.segments {
         assert!(
             s.control.mu_rad_s.abs() <= u * (1.0 + 1e-12),

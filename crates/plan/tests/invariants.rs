@@ -103,19 +103,19 @@ proptest! {
     ) {
         let m = model(start_hour);
         let p_max = (0..=2000)
-            .map(|i| -m.theta_max_rad + 2.0 * m.theta_max_rad * i as f64 / 2000.0)
-            .map(|th| motor_power_w(&m.airframe, th, m.negative_thrust))
+            .map(|i| -m.physics.theta_max_rad + 2.0 * m.physics.theta_max_rad * i as f64 / 2000.0)
+            .map(|th| motor_power_w(&m.physics.airframe, th, m.physics.negative_thrust))
             .fold(f64::NEG_INFINITY, f64::max);
-        prop_assert!((p_max - motor_power_w(&m.airframe, m.theta_max_rad, m.negative_thrust)).abs() < 1e-9);
-        let drain_w = p_max + m.static_power_w;
+        prop_assert!((p_max - motor_power_w(&m.physics.airframe, m.physics.theta_max_rad, m.physics.negative_thrust)).abs() < 1e-9);
+        let drain_w = p_max + m.physics.static_power_w;
         let mut s = start(0.0, 0.3, e0, 0.0);
         for (ci, duration) in controls {
             let c = m.controls[ci];
             let mut worst: Option<String> = None;
             let mut observe = |b: &solar_uav_plan::flight::Boundary| {
                 let lower = e0 - drain_w * b.t_s / 3600.0;
-                if b.energy_wh > m.e_max_wh + 1e-12 || b.energy_wh < lower - 1e-9 {
-                    worst.get_or_insert(format!("E = {} at t = {} (bounds {lower}, {})", b.energy_wh, b.t_s, m.e_max_wh));
+                if b.energy_wh > m.physics.e_max_wh + 1e-12 || b.energy_wh < lower - 1e-9 {
+                    worst.get_or_insert(format!("E = {} at t = {} (bounds {lower}, {})", b.energy_wh, b.t_s, m.physics.e_max_wh));
                 }
                 false
             };

@@ -6,7 +6,9 @@ mod common;
 
 use solar_uav_model::kinematics::{propagate_exact, Control, State};
 use solar_uav_model::power::{motor_power_w, NegativeThrustPolicy};
-use solar_uav_plan::flight::{fly_tree_edge, Edge, EdgeStart, EdgeViolation, Environment, FlightModel};
+use solar_uav_plan::flight::{
+    fly_tree_edge, Edge, EdgeStart, EdgeViolation, Environment, FlightModel,
+};
 use solar_uav_plan::planner::{MissionProblem, NeighbourhoodGoal, Outcome};
 use solar_uav_plan::shorten::ShortenSettings;
 use solar_uav_plan::termination::Termination;

@@ -94,7 +94,7 @@ pub fn write_plan_report(
         .iter()
         .filter_map(|t| {
             t.rows
-                .map(|r| trace_of(t.method, r, world, planning.model.static_power_w))
+                .map(|r| trace_of(t.method, r, world, planning.model.physics.static_power_w))
         })
         .collect();
     let terrain = &world.terrain;

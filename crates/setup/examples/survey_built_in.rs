@@ -58,7 +58,7 @@ fn main() {
             "{:<18} ground {:>5.0} m, c(z+300) = {:.3}; shadow in N_i (clear part):",
             site.name,
             sz,
-            cloud_attenuation_factor(sz + 300.0, p.model.clouds.as_ref())
+            cloud_attenuation_factor(sz + 300.0, p.model.physics.clouds.as_ref())
         );
         for h in hours {
             let t = h * 3600.0;

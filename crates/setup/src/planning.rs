@@ -12,7 +12,7 @@ use solar_uav_model::sun::SunTrack;
 use solar_uav_plan::bound::{connected_lower_bound, BoundInput};
 use solar_uav_plan::fastest::{plan_fastest_with, FastestSettings};
 use solar_uav_plan::flight::SubstepPowers;
-use solar_uav_plan::flight::{EdgeStart, Environment, FlightModel};
+use solar_uav_plan::flight::{EdgeStart, Environment, FlightModel, UavPhysics};
 use solar_uav_plan::order::{best_orders, visiting_order_tsp};
 use solar_uav_plan::planner::NeighbourhoodGoal;
 use solar_uav_plan::planner::Outcome;
@@ -335,17 +335,20 @@ fn goals_in_order(
 fn flight_model(s: &Scenario, sun: &SunTrack) -> FlightModel {
     let air = airframe(s);
     FlightModel {
-        airframe: air,
-        negative_thrust: negative_thrust(s),
-        static_power_w: s.aircraft.static_power_w,
-        peak_solar_power_w: peak_solar_power_w(
-            s.aircraft.panel_efficiency,
-            s.aircraft.panel_area_m2,
-            s.energy.irradiance_w_m2,
-        ),
-        clouds: clouds(s),
-        e_max_wh: s.energy.e_max_wh,
-        theta_max_rad: s.aircraft.theta_max_deg.to_radians(),
+        physics: UavPhysics {
+            airframe: air,
+            negative_thrust: negative_thrust(s),
+            static_power_w: s.aircraft.static_power_w,
+            peak_solar_power_w: peak_solar_power_w(
+                s.aircraft.panel_efficiency,
+                s.aircraft.panel_area_m2,
+                s.energy.irradiance_w_m2,
+            ),
+            clouds: clouds(s),
+            e_max_wh: s.energy.e_max_wh,
+            theta_max_rad: s.aircraft.theta_max_deg.to_radians(),
+            mu_max_rad_s: mu_max_rad_s(s),
+        },
         controls: FlightModel::control_set(
             mu_max_rad_s(s),
             s.aircraft.bank_max_deg.to_radians(),
@@ -358,7 +361,6 @@ fn flight_model(s: &Scenario, sun: &SunTrack) -> FlightModel {
         // V·Δt/2 · sin θ_max (|ż| ≤ V sin θ_max): the ceiling is lowered by that.
         ceiling_m: s.mission.ceiling_m
             - 0.5 * air.speed_m_s * SUBSTEP_S * s.aircraft.theta_max_deg.to_radians().sin(),
-        mu_max_rad_s: mu_max_rad_s(s),
     }
 }
 
@@ -519,18 +521,13 @@ impl Planning {
     /// The independent validator's setup for this scenario.
     pub fn validation_setup<'a>(&'a self, s: &Scenario, world: &'a World) -> ValidationSetup<'a> {
         ValidationSetup {
+            // The aircraft the planner models: the check is independent in its integrator,
+            // sun, shadow and clearance, not in the physics of the UAV.
+            physics: self.model.physics,
             terrain: &world.terrain,
             safety_distance_m: s.mission.safety_distance_m,
-            airframe: self.model.airframe,
-            negative_thrust: self.model.negative_thrust,
-            static_power_w: self.model.static_power_w,
-            peak_solar_power_w: self.model.peak_solar_power_w,
-            clouds: self.model.clouds,
-            e_max_wh: s.energy.e_max_wh,
             e0_wh: s.energy.e0_wh,
             reserve_wh: s.energy.reserve_wh,
-            theta_max_rad: self.model.theta_max_rad,
-            mu_max_rad_s: mu_max_rad_s(s),
             phi_max_rad: s.aircraft.bank_max_deg.to_radians(),
             initial: self.initial.state,
             ceiling_m: s.mission.ceiling_m,

@@ -83,7 +83,7 @@ proptest! {
                 prop_assert!(validate_tour(&setup, &bad, &[]).violation.is_some());
                 // A dive from the start breaks the pitch bound (or the clearance).
                 let mut dive = t.segments.clone();
-                dive[0].control.mu_rad_s = -setup.mu_max_rad_s;
+                dive[0].control.mu_rad_s = -setup.physics.mu_max_rad_s;
                 dive[0].duration_s = 1200.0;
                 prop_assert!(validate_tour(&setup, &dive, &[]).violation.is_some());
             }

@@ -39,7 +39,7 @@ pub fn circling_net_power_w(
     t_s: f64,
     clearance_below_m: f64,
 ) -> (f64, bool) {
-    let v = model.airframe.speed_m_s;
+    let v = model.physics.airframe.speed_m_s;
     let omega = solar_uav_model::kinematics::heading_rate_rad_s(phi_rad, v);
     let radius = v / omega.abs();
     let side = phi_rad.signum();
@@ -66,8 +66,8 @@ pub fn circling_net_power_w(
         harvest += p_s / n as f64;
         clear &= env.is_clear(p[0], p[1], state.z_m - clearance_below_m);
     }
-    let p_m = motor_power_w(&model.airframe, 0.0, model.negative_thrust);
-    (harvest - p_m - model.static_power_w, clear)
+    let p_m = motor_power_w(&model.physics.airframe, 0.0, model.physics.negative_thrust);
+    (harvest - p_m - model.physics.static_power_w, clear)
 }
 
 /// A loiter that should let a flight which ran out of energy go on: whole
@@ -95,7 +95,7 @@ pub fn loiter_for(
         return None;
     };
     let (model, env) = (problem.model, problem.env);
-    let v = model.airframe.speed_m_s;
+    let v = model.physics.airframe.speed_m_s;
     let s_lo = 0.0;
     // Time and energy the flight had at a progress.
     let at_progress = |s: f64| {
@@ -103,7 +103,7 @@ pub fn loiter_for(
         flight
             .trace
             .get(k.min(flight.trace.len().saturating_sub(1)))
-            .map_or((0.0, model.e_max_wh), |tp| (tp.t_s, tp.energy_wh))
+            .map_or((0.0, model.physics.e_max_wh), |tp| (tp.t_s, tp.energy_wh))
     };
     let mut best: Option<(f64, Loiter, f64)> = None; // (net, loiter, energy there)
     let n = (((s_fail - s_lo) / 200.0).ceil() as usize).clamp(1, 2000);
@@ -114,7 +114,7 @@ pub fn loiter_for(
         }
         let (p, psi, _) = reference.path.at(s);
         let (t, e) = at_progress(s);
-        if model.e_max_wh - e < 1.0 {
+        if model.physics.e_max_wh - e < 1.0 {
             continue;
         }
         let state = State {
@@ -143,7 +143,7 @@ pub fn loiter_for(
     }
     let (net, mut l, e_there) = best?;
     let circle_wh = net * l.circle_s(v) / 3600.0;
-    let room = (model.e_max_wh - e_there).max(circle_wh);
+    let room = (model.physics.e_max_wh - e_there).max(circle_wh);
     l.circles = ((room / circle_wh).ceil() as u32 + 1).clamp(1, rules.max_circles);
     Some(l)
 }

@@ -165,7 +165,7 @@ impl<'r> Flying<'r> {
         Flying {
             reference,
             opt,
-            v: problem.model.airframe.speed_m_s,
+            v: problem.model.physics.airframe.speed_m_s,
             path_len: reference.path.length_m(),
             at: problem.initial,
             next_goal: 0,

@@ -48,13 +48,13 @@ struct Setup {
 fn setup(problem: &MissionProblem<'_>) -> Option<Setup> {
     let disks = goal_disks(problem).ok()?;
     let m = problem.model;
-    let speed = m.airframe.speed_m_s;
+    let speed = m.physics.airframe.speed_m_s;
     let phi_max = m
         .controls
         .iter()
         .map(|c| c.phi_rad.abs())
         .fold(0.0, f64::max);
-    let mu_max = m.mu_max_rad_s.abs();
+    let mu_max = m.physics.mu_max_rad_s.abs();
     let omega = heading_rate_rad_s(phi_max, speed);
     if !(speed > 0.0 && phi_max > 0.0 && mu_max > 0.0 && omega > 0.0 && speed.is_finite()) {
         return None;
@@ -167,7 +167,7 @@ fn fly_options(problem: &MissionProblem<'_>, su: &Setup, s: &FastestSettings) ->
             speed_m_s: su.speed,
             phi_max_rad: su.phi_max,
             mu_max_rad_s: su.mu_max,
-            theta_limit_rad: 0.97 * m.theta_max_rad,
+            theta_limit_rad: 0.97 * m.physics.theta_max_rad,
             ceiling_m: m.ceiling_m - 0.3,
         },
         miss_after_m: s.miss_after_m,
@@ -182,7 +182,7 @@ fn vertical_limits(
 ) -> VerticalLimits {
     VerticalLimits {
         accel_m_s2: s.vertical_accel_fraction * su.speed * su.mu_max,
-        rate_m_s: su.speed * (s.theta_fraction * problem.model.theta_max_rad).sin(),
+        rate_m_s: su.speed * (s.theta_fraction * problem.model.physics.theta_max_rad).sin(),
         speed_m_s: su.speed,
     }
 }
@@ -195,7 +195,7 @@ fn cruise_altitude(problem: &MissionProblem<'_>, s: &FastestSettings) -> f64 {
         return m.ceiling_m - s.cruise_below_ceiling_m;
     }
     let mut z = problem.initial.state.z_m;
-    if let Some(c) = &m.clouds {
+    if let Some(c) = &m.physics.clouds {
         z = z.max(c.z_up_m + 20.0);
     }
     z

@@ -7,7 +7,7 @@
 use solar_uav_model::harvest::peak_solar_power_w;
 use solar_uav_model::power::{Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::SunTrack;
-use solar_uav_plan::flight::FlightModel;
+use solar_uav_plan::flight::{FlightModel, UavPhysics};
 
 /// The airframe of the paper's Table 2.
 pub fn table2_airframe() -> Airframe {
@@ -29,17 +29,19 @@ pub fn table2_airframe() -> Airframe {
 pub fn flight_model(start: &str, sun_hours: f64) -> FlightModel {
     let start = chrono::DateTime::parse_from_rfc3339(start).unwrap();
     FlightModel {
-        airframe: table2_airframe(),
-        negative_thrust: NegativeThrustPolicy::FloorAtZero,
-        static_power_w: 3.9,
-        peak_solar_power_w: peak_solar_power_w(0.17, 0.525, 1367.0),
-        clouds: None,
-        e_max_wh: 20.0,
-        theta_max_rad: 10f64.to_radians(),
+        physics: UavPhysics {
+            airframe: table2_airframe(),
+            negative_thrust: NegativeThrustPolicy::FloorAtZero,
+            static_power_w: 3.9,
+            peak_solar_power_w: peak_solar_power_w(0.17, 0.525, 1367.0),
+            clouds: None,
+            e_max_wh: 20.0,
+            theta_max_rad: 10f64.to_radians(),
+            mu_max_rad_s: 1f64.to_radians() / 60.0,
+        },
         controls: FlightModel::control_set(1f64.to_radians() / 60.0, 5f64.to_radians(), 2, 2),
         sun: SunTrack::compute(-33.87, 151.21, &start, sun_hours * 3600.0, 60.0).unwrap(),
         max_substep_s: 1.0,
         ceiling_m: f64::INFINITY,
-        mu_max_rad_s: 1f64.to_radians() / 60.0,
     }
 }

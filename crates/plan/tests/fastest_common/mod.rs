@@ -13,7 +13,7 @@ use solar_uav_model::harvest::{peak_solar_power_w, CloudLayer};
 use solar_uav_model::kinematics::State;
 use solar_uav_model::power::{Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::{sun_position, SunTrack};
-use solar_uav_plan::flight::{EdgeStart, Environment, FlightModel};
+use solar_uav_plan::flight::{EdgeStart, Environment, FlightModel, UavPhysics};
 use solar_uav_plan::planner::{MissionProblem, NeighbourhoodGoal};
 use solar_uav_plan::shorten::ShortenSettings;
 use solar_uav_plan::trees::{GoalRegion, SampleBox, TreeSettings};
@@ -179,22 +179,24 @@ pub fn scenario(o: &Options) -> Scenario {
     let theta_max = 10f64.to_radians();
     let mu_max = 1f64.to_radians() / 60.0;
     let model = FlightModel {
-        airframe: airframe(),
-        negative_thrust: NegativeThrustPolicy::FloorAtZero,
-        static_power_w: 3.9,
-        peak_solar_power_w: peak_solar_power_w(0.17, 0.525, 1367.0),
-        clouds: Some(CloudLayer {
-            z_low_m: 3500.0,
-            z_up_m: 8000.0,
-            beta_c_per_m: 0.01,
-        }),
-        e_max_wh: 20.0,
-        theta_max_rad: theta_max,
+        physics: UavPhysics {
+            airframe: airframe(),
+            negative_thrust: NegativeThrustPolicy::FloorAtZero,
+            static_power_w: 3.9,
+            peak_solar_power_w: peak_solar_power_w(0.17, 0.525, 1367.0),
+            clouds: Some(CloudLayer {
+                z_low_m: 3500.0,
+                z_up_m: 8000.0,
+                beta_c_per_m: 0.01,
+            }),
+            e_max_wh: 20.0,
+            theta_max_rad: theta_max,
+            mu_max_rad_s: mu_max,
+        },
         controls: FlightModel::control_set(mu_max, 5f64.to_radians(), 2, 2),
         sun,
         max_substep_s: 1.0,
         ceiling_m: CEILING_M - 0.5 * SPEED_M_S * theta_max.sin(),
-        mu_max_rad_s: mu_max,
     };
     let shape = NeighbourhoodShape::Cylinder {
         radius_m: 1500.0,
@@ -313,18 +315,20 @@ impl Scenario {
     /// The independent validator's setup.
     pub fn validation(&self) -> ValidationSetup<'_> {
         ValidationSetup {
+            physics: UavPhysics {
+                airframe: self.model.physics.airframe,
+                negative_thrust: self.model.physics.negative_thrust,
+                static_power_w: self.model.physics.static_power_w,
+                peak_solar_power_w: self.model.physics.peak_solar_power_w,
+                clouds: self.model.physics.clouds,
+                e_max_wh: self.model.physics.e_max_wh,
+                theta_max_rad: self.model.physics.theta_max_rad,
+                mu_max_rad_s: self.model.physics.mu_max_rad_s,
+            },
             terrain: &self.terrain,
             safety_distance_m: SAFETY_M,
-            airframe: self.model.airframe,
-            negative_thrust: self.model.negative_thrust,
-            static_power_w: self.model.static_power_w,
-            peak_solar_power_w: self.model.peak_solar_power_w,
-            clouds: self.model.clouds,
-            e_max_wh: self.model.e_max_wh,
             e0_wh: self.initial.energy_wh,
             reserve_wh: self.reserve_wh,
-            theta_max_rad: self.model.theta_max_rad,
-            mu_max_rad_s: self.model.mu_max_rad_s,
             phi_max_rad: 5f64.to_radians(),
             initial: self.initial.state,
             ceiling_m: CEILING_M,
