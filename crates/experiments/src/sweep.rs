@@ -30,7 +30,7 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 use solar_uav_plan::planner::Outcome;
 use solar_uav_plan::termination::Termination;
-use solar_uav_plan::Method;
+use solar_uav_plan::{Method, MethodSet};
 use solar_uav_scenario::Scenario;
 use solar_uav_setup::{prepare, Planning, World};
 
@@ -90,16 +90,20 @@ pub struct StartGrid {
     pub seeds: Vec<u64>,
     /// K for every case (`None`: the scenario's).
     pub k: Option<u64>,
+    /// The methods every case runs, each a row ([`start_methods`] by default).
+    pub methods: MethodSet,
 }
 
 impl StartGrid {
-    /// Starts from `from_min` to `to_min` (inclusive) every `step_min` minutes.
+    /// Starts from `from_min` to `to_min` (inclusive) every `step_min` minutes,
+    /// each case running `methods`.
     pub fn every(
         from_min: u32,
         to_min: u32,
         step_min: u32,
         seeds: Vec<u64>,
         k: Option<u64>,
+        methods: MethodSet,
     ) -> Self {
         let starts_min = (from_min..=to_min)
             .step_by(step_min.max(1) as usize)
@@ -108,8 +112,22 @@ impl StartGrid {
             starts_min,
             seeds,
             k,
+            methods,
         }
     }
+
+    /// Whether the grid runs other methods than [`START_METHODS`] (only then
+    /// do its fingerprint and a shard's first line name them, so that the
+    /// default's journals and shards are those written before `--methods`).
+    pub fn methods_differ_from_default(&self) -> bool {
+        self.methods != start_methods()
+    }
+}
+
+/// [`START_METHODS`] as a [`MethodSet`]: the methods of `sweep start-time`
+/// without `--methods`.
+pub fn start_methods() -> MethodSet {
+    MethodSet::new(&START_METHODS).expect("Algorithms 2 and 3 make a set")
 }
 
 /// The points of a sweep's figure, one per grid point and method (mean,
@@ -216,7 +234,7 @@ fn read_journal(
             path: path.display().to_string(),
             line: 1,
             message: format!(
-                "{header:?} is not the journal of this sweep (the scenario, grid, seeds or K differ; expected {:?}); rerun without --resume to start afresh",
+                "{header:?} is not the journal of this sweep (the scenario, grid, seeds, K or methods differ; expected {:?}); rerun without --resume to start afresh",
                 journal_header(spec)
             ),
         });
@@ -408,7 +426,8 @@ struct KSpec<'a> {
 
 /// The methods of `sweep k` (Figure 12), in the order of its rows.
 pub const K_METHODS: [Method; 2] = [Method::Rrt, Method::RrtStar];
-/// The methods of `sweep start-time` (Figure 13), in the order of its rows.
+/// The default methods of `sweep start-time` (Figure 13), in the order of
+/// its rows: Algorithms 2 and 3 (`--methods` runs others, see [`StartGrid::methods`]).
 pub const START_METHODS: [Method; 2] = [Method::RrtStar, Method::Shortened];
 
 impl KSpec<'_> {
@@ -518,19 +537,25 @@ impl Spec for StartSpec<'_> {
         START_HEADER
     }
     fn fingerprint_text(&self) -> String {
-        format!(
+        let mut text = format!(
             "start-time\n{}\n{:?}\n{:?}\n{:?}",
             self.scenario.to_plain_toml_string(),
             self.grid.starts_min,
             self.grid.seeds,
             self.grid.k
-        )
+        );
+        // Only other methods than the default's: the default's fingerprint is
+        // the one of the journals written before `--methods`.
+        if self.grid.methods_differ_from_default() {
+            text.push_str(&format!("\nmethods {}", self.grid.methods.names()));
+        }
+        text
     }
     fn cases(&self) -> usize {
         self.grid.starts_min.len() * self.grid.seeds.len()
     }
     fn rows_per_case(&self) -> usize {
-        2
+        self.grid.methods.methods().len()
     }
     fn cost(&self, i: usize) -> f64 {
         // Around noon the trees fly longest; near dawn and dusk they die early.
@@ -546,10 +571,10 @@ impl Spec for StartSpec<'_> {
         }
         let planning = prepare(&s, self.world, self.file)?;
         let problem = planning.problem();
-        let (star, shortened) = problem.run_rrt_star_then_shortened(&Termination::never());
+        let runs = problem.run_methods(&self.grid.methods, &Termination::never());
         let start = hhmm(minutes);
         let mut rows = Vec::new();
-        for (method, run) in START_METHODS.into_iter().zip([&star, &shortened]) {
+        for (method, run) in &runs {
             let name = method.name();
             let f = figures(&planning, &s, self.world, &run.outcome);
             rows.push(format!(
@@ -636,9 +661,10 @@ pub(crate) fn check_start_grid(
     Ok(())
 }
 
-/// `sweep start-time`: Algorithms 2 and 3 for every start and seed of `grid`.
-/// Writes `sweep_start_time.csv`, `sweep_start_time_summary.csv` and
-/// Figure 13 (`fig13_start_time.{png,svg}`).
+/// `sweep start-time`: the grid's methods (by default Algorithms 2 and 3)
+/// for every start and seed of `grid`, a row each. Writes
+/// `sweep_start_time.csv`, `sweep_start_time_summary.csv` and Figure 13
+/// (`fig13_start_time.{png,svg}`).
 pub fn run_start_time_sweep(
     scenario: &Scenario,
     world: &World,
@@ -740,7 +766,7 @@ pub struct StartRecord {
     pub start_local: String,
     /// Seed.
     pub seed: u64,
-    /// `rrt_star` or `shortened`.
+    /// The method's name (`rrt_star`, `shortened`, `fastest`, …).
     pub algorithm: String,
     /// Status.
     pub status: String,
@@ -856,7 +882,7 @@ pub fn k_summary(records: &[KRecord], grid: &KGrid) -> KSummary {
 pub struct StartPoint {
     /// Start [minutes after local midnight].
     pub start_min: u32,
-    /// One of [`START_METHODS`].
+    /// One of the grid's methods ([`StartGrid::methods`]).
     pub method: Method,
     /// Cases.
     pub cases: usize,
@@ -876,13 +902,13 @@ pub struct StartSummary {
     pub points: Vec<StartPoint>,
 }
 
-/// Mean and spread over the seeds for each start time and algorithm.
+/// Mean and spread over the seeds for each start time and method of the grid.
 pub fn start_summary(records: &[StartRecord], grid: &StartGrid) -> StartSummary {
     let mut rows = Vec::new();
     let mut points = Vec::new();
     for &m in &grid.starts_min {
         let start = hhmm(m);
-        for method in START_METHODS {
+        for &method in grid.methods.methods() {
             let name = method.name();
             let these: Vec<&StartRecord> = records
                 .iter()
@@ -966,7 +992,7 @@ mod tests {
         assert_eq!(parse_hhmm("24:00"), None);
         assert_eq!(parse_hhmm("6:00"), None);
         // 06:00 to 20:00 every 30 min: (20 − 6) · 2 + 1 = 29 starts.
-        let g = StartGrid::every(360, 1200, 30, vec![1], None);
+        let g = StartGrid::every(360, 1200, 30, vec![1], None, start_methods());
         assert_eq!(g.starts_min.len(), 29);
         assert_eq!(g.starts_min.last(), Some(&1200));
     }

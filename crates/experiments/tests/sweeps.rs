@@ -224,7 +224,7 @@ fn start_time_sweep_marks_the_night_infeasible_and_shortening_never_lengthens() 
     let world = build_world(&s, "<test>").unwrap();
     let opts = never_stopped(&d, false);
     // 06:00, 13:00 and 20:00 (step 7 h), K = 120.
-    let g = StartGrid::every(6 * 60, 20 * 60, 7 * 60, vec![1], Some(120));
+    let g = StartGrid::every(6 * 60, 20 * 60, 7 * 60, vec![1], Some(120), start_methods());
     assert_eq!(g.starts_min, vec![360, 780, 1200]);
     let end = run_start_time_sweep(&s, &world, "<test>", &g, &opts).unwrap();
     assert!(
@@ -256,5 +256,61 @@ fn start_time_sweep_marks_the_night_infeasible_and_shortening_never_lengthens() 
     assert!(
         matches!(figure_of(&end), Some(SweepFigure::StartTime(p)) if p.len() == 6),
         "{end:?}"
+    );
+}
+
+#[test]
+fn start_time_sweep_runs_the_methods_of_its_grid_and_journals_them() {
+    let d = scratch("methods");
+    let s = small();
+    let world = build_world(&s, "<test>").unwrap();
+    // 13:00 only, seeds 1 and 2, K = 120, with fastest beside Algorithms 2 and 3.
+    let three = solar_uav_plan::MethodSet::parse("rrt_star,shortened,fastest").unwrap();
+    let g = StartGrid::every(13 * 60, 13 * 60, 60, vec![1, 2], Some(120), three);
+    assert!(g.methods_differ_from_default());
+    let end = run_start_time_sweep(&s, &world, "<test>", &g, &never_stopped(&d, false)).unwrap();
+    let csv = read(&d.join("sweep_start_time.csv"));
+    let rows = rows_under(&csv, START_HEADER);
+    let keys: Vec<(&str, &str)> = rows.iter().map(|r| (r[1], r[2])).collect();
+    assert_eq!(
+        keys,
+        [
+            ("1", "rrt_star"),
+            ("1", "shortened"),
+            ("1", "fastest"),
+            ("2", "rrt_star"),
+            ("2", "shortened"),
+            ("2", "fastest"),
+        ]
+    );
+    // The summary and Figure 13's points: one per method, in canonical order.
+    let summary = read(&d.join("sweep_start_time_summary.csv"));
+    let names: Vec<&str> = rows_under(&summary, START_SUMMARY_HEADER)
+        .iter()
+        .map(|r| r[1])
+        .collect();
+    assert_eq!(names, ["rrt_star", "shortened", "fastest"]);
+    let Some(SweepFigure::StartTime(points)) = figure_of(&end) else {
+        panic!("{end:?}")
+    };
+    let methods: Vec<Method> = points.iter().map(|p| p.method).collect();
+    assert_eq!(
+        methods,
+        [Method::RrtStar, Method::Shortened, Method::Fastest]
+    );
+    // The journal of three methods is not resumed as the default's, nor the other way.
+    let journal = read(&d.join("sweep_start_time.journal"));
+    assert_eq!(journal.lines().count(), 1 + 2);
+    assert!(journal
+        .lines()
+        .skip(1)
+        .all(|l| l.split('\t').count() == 1 + 3));
+    let default = StartGrid::every(13 * 60, 13 * 60, 60, vec![1, 2], Some(120), start_methods());
+    let e = run_start_time_sweep(&s, &world, "<test>", &default, &never_stopped(&d, true))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("sweep_start_time.journal:1:") && e.contains("methods"),
+        "{e}"
     );
 }

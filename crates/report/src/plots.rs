@@ -940,8 +940,36 @@ impl Figure for Figure12<'_> {
     }
 }
 
-/// Figure 13 from the start-time sweep.
+/// Figure 13 from the start-time sweep: the methods of its points.
 pub struct Figure13<'a>(pub &'a [StartPoint]);
+
+/// The methods of Figure 13's points, in canonical order ([`START_METHODS`]
+/// for no point at all).
+fn start_time_methods(pts: &[StartPoint]) -> Vec<Method> {
+    let present: Vec<Method> = Method::ALL
+        .into_iter()
+        .filter(|m| pts.iter().any(|p| p.method == *m))
+        .collect();
+    if present.is_empty() {
+        START_METHODS.to_vec()
+    } else {
+        present
+    }
+}
+
+/// Rows of Figure 13's legend, three entries a row: a line and a "no tour"
+/// cross per method, the shading and, over several seeds, the `n/m` labels.
+fn start_time_legend_rows(pts: &[StartPoint]) -> usize {
+    let seeds = pts.iter().map(|p| p.cases).max().unwrap_or(0);
+    let entries = 2 * start_time_methods(pts).len() + 1 + usize::from(seeds > 1);
+    entries.div_ceil(3)
+}
+
+/// Height of Figure 13's legend [px]: 50 for its two rows of Algorithms 2
+/// and 3, 20 more for each further row.
+fn start_time_legend_h(pts: &[StartPoint]) -> u32 {
+    50 + 20 * start_time_legend_rows(pts).saturating_sub(2) as u32
+}
 
 /// `HH:MM` of a time of day in hours.
 fn clock(h: f64) -> String {
@@ -950,7 +978,8 @@ fn clock(h: f64) -> String {
 
 impl Figure for Figure13<'_> {
     fn size(&self) -> (u32, u32) {
-        (1200, 580)
+        // The panels keep their height when the legend grows.
+        (1200, 530 + start_time_legend_h(self.0))
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let pts = self.0;
@@ -975,11 +1004,11 @@ impl Figure for Figure13<'_> {
         title
             .titled(&format!("Impact of the start time{spread}"), font(18.0))
             .map_err(err)?;
-        let (legend_area, rest) = rest.split_vertically(50);
-        let names = START_METHODS;
+        let (legend_area, rest) = rest.split_vertically(start_time_legend_h(pts));
+        let names = start_time_methods(pts);
         let shade = RGBColor(230, 120, 120);
         let mut entries = Vec::new();
-        for n in names {
+        for &n in &names {
             entries.push((n.label().to_string(), Symbol::Line(method_colour(n), 2)));
         }
         entries.push((
@@ -992,7 +1021,7 @@ impl Figure for Figure13<'_> {
                 Symbol::Dot(RGBColor(120, 120, 120)),
             ));
         }
-        for n in names {
+        for &n in &names {
             entries.push((
                 format!("no tour, {}", n.label()),
                 Symbol::Cross(method_colour(n)),
@@ -1059,7 +1088,7 @@ impl StartTimePanels<'_> {
             shade,
         } = *self;
         let h = |p: &StartPoint| f64::from(p.start_min) / 60.0;
-        let names = START_METHODS;
+        let names = start_time_methods(pts);
         let (lo, hi) = spread_range(pts.iter().map(|p| (stat(p).2, stat(p).3)));
         let lo = lo.min(0.0);
         let mut chart = ChartBuilder::on(area)
@@ -1070,7 +1099,7 @@ impl StartTimePanels<'_> {
             .y_label_area_size(60)
             .build_cartesian_2d(t0..t1, lo..hi)
             .map_err(err)?;
-        // Starts where neither algorithm has a tour: shaded.
+        // Starts where no method has a tour: shaded.
         let none: Vec<u32> = starts
             .iter()
             .copied()
@@ -1103,7 +1132,8 @@ impl StartTimePanels<'_> {
         for (j, name) in names.iter().enumerate() {
             let c = method_colour(*name);
             let mine: Vec<&StartPoint> = pts.iter().filter(|p| p.method == *name).collect();
-            let dx = (j as f64 - 0.5) * 0.05;
+            // Offset the methods slightly (centred) so their bars do not hide each other.
+            let dx = (j as f64 - (names.len() - 1) as f64 / 2.0) * 0.05;
             // Lines broken where a start has no tour.
             let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
             for p in &mine {
@@ -1133,9 +1163,10 @@ impl StartTimePanels<'_> {
                         }),
                 )
                 .map_err(err)?;
-            // Algorithm 3 has a tour exactly when Algorithm 2 has (it shortens Algorithm 2's
-            // or keeps it): one label per start, by Algorithm 3's points.
-            if caption.starts_with("(a)") && *name == Method::Shortened {
+            // One label per start, by the last method's points (of Algorithms 2 and 3,
+            // Algorithm 3's, which has a tour exactly when Algorithm 2 has: it shortens
+            // Algorithm 2's tour or keeps it).
+            if caption.starts_with("(a)") && j + 1 == names.len() {
                 for p in &mine {
                     if p.feasible > 0 && p.feasible < p.cases && stat(p).0.is_finite() {
                         chart

@@ -10,10 +10,11 @@ use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use solar_uav_experiments::sweep::shard::{run_k_shard, run_start_time_shard, Shard};
 use solar_uav_experiments::sweep::{
-    hhmm, list_text, parse_hhmm, parse_u64_list, run_k_sweep, run_start_time_sweep, KGrid,
-    RunOptions, StartGrid, SweepEnd, DEFAULT_K_SEEDS, DEFAULT_K_VALUES, DEFAULT_START_FROM_MIN,
-    DEFAULT_START_SEEDS, DEFAULT_START_STEP_MIN, DEFAULT_START_TO_MIN,
+    hhmm, list_text, parse_hhmm, parse_u64_list, run_k_sweep, run_start_time_sweep, start_methods,
+    KGrid, RunOptions, StartGrid, SweepEnd, DEFAULT_K_SEEDS, DEFAULT_K_VALUES,
+    DEFAULT_START_FROM_MIN, DEFAULT_START_SEEDS, DEFAULT_START_STEP_MIN, DEFAULT_START_TO_MIN,
 };
+use solar_uav_plan::MethodSet;
 use solar_uav_report::plots::sweep_figure;
 
 use crate::input::load_scenario;
@@ -30,7 +31,8 @@ pub struct SweepArgs {
 enum SweepKind {
     /// Residual energy and computation time of Algorithms 1 and 2 against K (Figure 12).
     K(KArgs),
-    /// Residual energy and completion time of Algorithms 2 and 3 against the start time (Figure 13).
+    /// Residual energy and completion time of Algorithms 2 and 3 (or --methods) against the start
+    /// time (Figure 13).
     #[command(name = "start-time")]
     StartTime(StartArgs),
 }
@@ -93,6 +95,10 @@ struct StartArgs {
     /// Samples per tree K for every case (default: the scenario's planner.k).
     #[arg(long)]
     k: Option<u64>,
+    /// The methods each case runs, a row each, comma-separated: rrt (Algorithm 1), rrt_star
+    /// (Algorithm 2), shortened (Algorithm 3, which needs rrt_star), fastest (time-optimal).
+    #[arg(long, value_name = "LIST", default_value_t = start_methods().names())]
+    methods: String,
 }
 
 /// Set by the first Ctrl-C: no new case starts.
@@ -263,7 +269,16 @@ fn start_time_sweep(a: &StartArgs, shard: Option<Shard>) -> Result<Box<RunSweep>
     if let Some(k) = a.k {
         parse_k_values(&k.to_string())?;
     }
-    let grid = StartGrid::every(from, to, a.step_min, parse_list("--seeds", &a.seeds)?, a.k);
+    let methods = MethodSet::parse(&a.methods)
+        .map_err(|why| Failure::input(format!("--methods {:?}: allowed: {why}", a.methods)))?;
+    let grid = StartGrid::every(
+        from,
+        to,
+        a.step_min,
+        parse_list("--seeds", &a.seeds)?,
+        a.k,
+        methods,
+    );
     let (s, file) = load_scenario(a.common.scenario.as_ref())?;
     let world = solar_uav_setup::world::build_world(&s, &file)?;
     Ok(Box::new(move |o: &RunOptions| {

@@ -4,7 +4,8 @@
 //!
 //! Nothing is merged unless everything fits: the files are shards of one
 //! sweep (the kind, read from the CSV header, agrees with the first line),
-//! of one campaign (the same fingerprint of scenario and grid, the same N),
+//! of one campaign (the same fingerprint of scenario and grid, methods
+//! included, the same N),
 //! each shard given once, every shard with cases given, and every row in
 //! its place (the key cells `k,seed,algorithm` or `start_local,seed,algorithm`
 //! of the case the partition puts there, a known status, numbers where the
@@ -306,7 +307,7 @@ fn one_campaign(files: &[ShardFile]) -> Result<BTreeMap<usize, &ShardFile>, Expe
         }
         if f.meta.fingerprint != first.meta.fingerprint {
             return Err(fail(format!(
-                "{shown}: campaign fingerprint {:016x}, but {first_shown} has {:016x}: shards of two campaigns (another scenario, grid or seeds); merge the shards of one campaign",
+                "{shown}: campaign fingerprint {:016x}, but {first_shown} has {:016x}: shards of two campaigns (another scenario, grid, seeds or methods); merge the shards of one campaign",
                 f.meta.fingerprint, first.meta.fingerprint
             )));
         }

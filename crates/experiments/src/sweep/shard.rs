@@ -18,10 +18,12 @@
 
 use std::path::Path;
 
+use solar_uav_plan::MethodSet;
+
 use super::{
-    fnv1a64, hhmm, parse_hhmm, parse_u64_list, prepare, run_spec, stopped, ExperimentError, KGrid,
-    KSpec, RunOptions, Scenario, Spec, StartGrid, StartSpec, SweepEnd, World, K_HEADER,
-    START_HEADER,
+    fnv1a64, hhmm, parse_hhmm, parse_u64_list, prepare, run_spec, start_methods, stopped,
+    ExperimentError, KGrid, KSpec, RunOptions, Scenario, Spec, StartGrid, StartSpec, SweepEnd,
+    World, K_HEADER, START_HEADER,
 };
 
 /// Shard `index` of `count` (1-based: 1/4, 2/4, 3/4, 4/4).
@@ -149,7 +151,7 @@ impl ShardGrid {
     pub fn rows_per_case(&self) -> usize {
         match self {
             ShardGrid::K(_) => 1,
-            ShardGrid::Start(_) => 2,
+            ShardGrid::Start(g) => g.methods.methods().len(),
         }
     }
 
@@ -168,7 +170,7 @@ impl ShardGrid {
             ShardGrid::Start(g) => {
                 let n = g.seeds.len();
                 let (m, seed) = (g.starts_min[case / n], g.seeds[case % n]);
-                let a = super::START_METHODS[row].name();
+                let a = g.methods.methods()[row].name();
                 format!("{},{seed},{a}", hhmm(m))
             }
         }
@@ -188,16 +190,23 @@ impl ShardGrid {
         let list = |v: &[u64]| v.iter().map(u64::to_string).collect::<Vec<_>>().join(",");
         match self {
             ShardGrid::K(g) => format!("k={} seeds={}", list(&g.k_values), list(&g.seeds)),
-            ShardGrid::Start(g) => format!(
-                "starts={} seeds={} k={}",
-                g.starts_min
-                    .iter()
-                    .map(|&m| hhmm(m))
-                    .collect::<Vec<_>>()
-                    .join(","),
-                list(&g.seeds),
-                g.k.map_or("scenario".to_string(), |k| k.to_string())
-            ),
+            ShardGrid::Start(g) => {
+                let mut text = format!(
+                    "starts={} seeds={} k={}",
+                    g.starts_min
+                        .iter()
+                        .map(|&m| hhmm(m))
+                        .collect::<Vec<_>>()
+                        .join(","),
+                    list(&g.seeds),
+                    g.k.map_or("scenario".to_string(), |k| k.to_string())
+                );
+                // Only other methods than the default's, as in the fingerprint.
+                if g.methods_differ_from_default() {
+                    text.push_str(&format!(" methods={}", g.methods.names()));
+                }
+                text
+            }
         }
     }
 }
@@ -221,7 +230,8 @@ pub const SHARD_LINE_PREFIX: &str = "# solar-uav-shard v1 ";
 impl ShardMeta {
     /// The line, without a newline:
     /// `# solar-uav-shard v1 sweep=sweep_k shard=2/3 cases=12 fingerprint=0123456789abcdef k=40,80,160 seeds=1,2`
-    /// (`starts=06:00,13:00 seeds=1,2 k=scenario` for `sweep start-time`).
+    /// (`starts=06:00,13:00 seeds=1,2 k=scenario` for `sweep start-time`, then
+    /// `methods=rrt_star,shortened,fastest` where they are not the default's).
     pub fn line(&self) -> String {
         format!(
             "{SHARD_LINE_PREFIX}sweep={} shard={} cases={} fingerprint={:016x} {}",
@@ -303,11 +313,17 @@ impl ShardMeta {
                             .map_err(|_| bad("k", t, "a whole number or \"scenario\""))?,
                     ),
                 };
+                // No methods= in the line: the default's (a shard of before `--methods`).
+                let methods = match fields.get("methods") {
+                    None => start_methods(),
+                    Some(t) => MethodSet::parse(t).map_err(|why| bad("methods", t, &why))?,
+                };
                 (
                     ShardGrid::Start(StartGrid {
                         starts_min,
                         seeds: list("seeds")?,
                         k,
+                        methods,
                     }),
                     &[
                         "sweep",
@@ -317,6 +333,7 @@ impl ShardMeta {
                         "starts",
                         "seeds",
                         "k",
+                        "methods",
                     ],
                 )
             }
@@ -577,9 +594,43 @@ mod tests {
                 starts_min: vec![360, 780, 1200],
                 seeds: vec![1, 2],
                 k: None,
+                methods: start_methods(),
             }),
         };
+        // The default methods are not named (the line of before `--methods`).
+        assert_eq!(
+            st.line(),
+            "# solar-uav-shard v1 sweep=sweep_start_time shard=1/1 cases=6 fingerprint=0000000000000007 starts=06:00,13:00,20:00 seeds=1,2 k=scenario"
+        );
         assert_eq!(ShardMeta::parse(&st.line()), Ok(st.clone()));
+        // Named, the default reads back the same.
+        assert_eq!(
+            ShardMeta::parse(&format!("{} methods=shortened,rrt_star", st.line())),
+            Ok(st.clone())
+        );
+        // Other methods are named and read back; a case has a row for each.
+        let three = MethodSet::parse("rrt_star,shortened,fastest").unwrap();
+        let mut st3 = st.clone();
+        if let ShardGrid::Start(g) = &mut st3.grid {
+            g.methods = three;
+        }
+        assert_eq!(
+            st3.line(),
+            format!("{} methods=rrt_star,shortened,fastest", st.line())
+        );
+        assert_eq!(ShardMeta::parse(&st3.line()), Ok(st3.clone()));
+        assert_eq!(st3.grid.rows_per_case(), 3);
+        assert_eq!(st3.grid.key(3, 2), "13:00,2,fastest");
+        for (methods, needle) in [
+            (
+                "shortened",
+                "methods=\"shortened\" in the first line: allowed: shortened shortens",
+            ),
+            ("rrt_star,astar", "\"astar\" is not a method"),
+        ] {
+            let e = ShardMeta::parse(&format!("{} methods={methods}", st.line())).unwrap_err();
+            assert!(e.contains(needle), "{methods}: {e}");
+        }
         // Keys of a K sweep: case 5 of K = 40, 80 × seeds 1, 2 is K = 80 (5 / 4 = 1),
         // seed 1 ((5 mod 4) / 2 = 0), Algorithm 2 (5 odd).
         assert_eq!(k.grid.key(5, 0), "80,1,rrt_star");
