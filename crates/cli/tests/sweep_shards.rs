@@ -3,7 +3,9 @@
 //! thread count, merged into the CSVs of the unsharded run (all but the
 //! measured `computation_time_s` columns byte-identical); a shard resumed
 //! from its own journal; merge refusing a missing shard, a duplicate, shards
-//! of two campaigns or of two sweeps, and an edited row; bad `--shard` values.
+//! of two campaigns or of two sweeps, and an edited row; bad `--shard` values;
+//! a start-time sweep with `--methods` (fastest beside Algorithms 2 and 3)
+//! sharded and merged, and bad method lists.
 
 use std::path::{Path, PathBuf};
 
@@ -208,4 +210,127 @@ fn bad_shard_values_exit_with_code_2() {
     // No input at all is clap's refusal (exit code 2 too).
     let o = bin().arg("merge").output().unwrap();
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+}
+
+/// The three methods of the `--methods` tests: Algorithms 2 and 3 and fastest.
+const THREE: &str = "rrt_star,shortened,fastest";
+
+#[test]
+fn a_start_time_sweep_with_fastest_has_its_rows_and_merges_from_shards() {
+    let d = scratch("methods");
+    let f = small_scenario(&d);
+    let (full, shards) = (d.join("full"), d.join("shards"));
+    let mut args = vec!["sweep", "start-time", s(&f), "--methods", THREE];
+    args.extend(START_GRID);
+    let mut unsharded = args.clone();
+    unsharded.extend(["--out", s(&full), "--quiet", "--threads", "2"]);
+    ok(&unsharded);
+    // 3 starts × 2 seeds, a row per method in canonical order.
+    let csv = read(&full.join("sweep_start_time.csv"));
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 3 * 2 * 3, "{csv}");
+    let mut compared = 0;
+    for case in rows.chunks(3) {
+        let names: Vec<&str> = case.iter().map(|r| r[2]).collect();
+        assert_eq!(names, ["rrt_star", "shortened", "fastest"], "{csv}");
+        assert!(case.iter().all(|r| r[..2] == case[0][..2]), "{csv}");
+        // fastest finishes no later than Algorithm 3 where both have a validated tour.
+        let (short, fast) = (&case[1], &case[2]);
+        if short[3] == "feasible" && fast[3] == "feasible" {
+            let (ts, tf): (f64, f64) = (short[4].parse().unwrap(), fast[4].parse().unwrap());
+            assert!(tf <= ts, "fastest {tf} h after shortened {ts} h:\n{csv}");
+            compared += 1;
+        }
+    }
+    assert!(compared > 0, "no start where both have a tour:\n{csv}");
+    let summary = read(&full.join("sweep_start_time_summary.csv"));
+    assert_eq!(summary.lines().count(), 1 + 3 * 3, "{summary}");
+    assert!(summary.contains("\n13:00,fastest,2,"), "{summary}");
+    for name in ["fig13_start_time.png", "fig13_start_time.svg"] {
+        assert!(full.join(name).exists(), "{name}");
+    }
+    // A shard of the default campaign (Algorithms 2 and 3), for the checks below.
+    let default_out = d.join("default");
+    let mut default_args = vec!["sweep", "start-time", s(&f)];
+    default_args.extend(START_GRID);
+    default_args.extend(["--out", s(&default_out), "--shard", "2/3", "--quiet"]);
+    ok(&default_args);
+
+    // Three shards, merged: the unsharded files (but the measured times).
+    for shard in ["1/3", "2/3", "3/3"] {
+        let mut sharded = args.clone();
+        sharded.extend(["--out", s(&shards), "--shard", shard, "--threads", "1"]);
+        ok(&sharded);
+    }
+    let shard_file =
+        |dir: &Path, i: usize| dir.join(format!("sweep_start_time.shard-{i}-of-3.csv"));
+    let first = read(&shard_file(&shards, 1));
+    let line = first.lines().next().unwrap();
+    assert!(
+        line.ends_with(&format!(" k=scenario methods={THREE}")),
+        "{line}"
+    );
+    // 2 cases of 3 rows per shard.
+    assert_eq!(first.lines().count(), 2 + 2 * 3);
+    // The default campaign's shard line is as before `--methods`: no methods=.
+    let default_line = read(&shard_file(&default_out, 2));
+    assert!(
+        default_line
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with(" k=scenario"),
+        "{default_line}"
+    );
+    let merged = d.join("merged");
+    let msg = ok(&["merge", s(&shards), "--out", s(&merged)]);
+    assert!(
+        msg.contains("3 shards of 3 (6 cases of sweep_start_time)"),
+        "{msg}"
+    );
+    assert_eq!(
+        without_time(&read(&merged.join("sweep_start_time.csv"))),
+        without_time(&csv)
+    );
+    assert_eq!(read(&merged.join("sweep_start_time_summary.csv")), summary);
+    assert!(merged.join("fig13_start_time.svg").exists());
+    // A shard of the default campaign does not join the three methods' shards.
+    let refused_out = d.join("refused");
+    let msg = refused(&[
+        "merge",
+        s(&shard_file(&shards, 1)),
+        s(&shard_file(&default_out, 2)),
+        s(&shard_file(&shards, 3)),
+        "--out",
+        s(&refused_out),
+    ]);
+    assert!(msg.contains("shards of two campaigns"), "{msg}");
+    assert!(!refused_out.exists());
+}
+
+#[test]
+fn bad_method_lists_exit_with_code_2() {
+    for (list, needle) in [
+        ("shortened", "needs rrt_star"),
+        ("rrt_star,astar", "\"astar\" is not a method"),
+        ("", "at least one method"),
+    ] {
+        let flag = format!("--methods={list}");
+        let msg = refused(&["sweep", "start-time", &flag, "--out", "/nonexistent"]);
+        assert!(
+            msg.contains(&format!("--methods {list:?}: allowed: ")) && msg.contains(needle),
+            "{list}: {msg}"
+        );
+    }
+    // `sweep k` is Algorithms 1 and 2 whatever: no --methods there.
+    let o = bin()
+        .args(["sweep", "k", "--methods", THREE, "--out", "/nonexistent"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("--methods"), "{}", text(&o));
 }

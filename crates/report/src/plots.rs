@@ -957,18 +957,47 @@ fn start_time_methods(pts: &[StartPoint]) -> Vec<Method> {
     }
 }
 
-/// Rows of Figure 13's legend, three entries a row: a line and a "no tour"
-/// cross per method, the shading and, over several seeds, the `n/m` labels.
-fn start_time_legend_rows(pts: &[StartPoint]) -> usize {
+/// Colour of the starts without any tour in Figure 13.
+const NO_TOUR_SHADE: RGBColor = RGBColor(230, 120, 120);
+
+/// Figure 13's legend and its entries per row: a line and a "no tour" cross
+/// per method, the shading and, over several seeds, the `n/m` labels. Up to
+/// two methods (Algorithms 2 and 3), three a row in that order; with more, a
+/// column per method (its line above its cross), the rest in a third row.
+fn start_time_legend(pts: &[StartPoint]) -> (Vec<(String, Symbol)>, usize) {
+    let names = start_time_methods(pts);
     let seeds = pts.iter().map(|p| p.cases).max().unwrap_or(0);
-    let entries = 2 * start_time_methods(pts).len() + 1 + usize::from(seeds > 1);
-    entries.div_ceil(3)
+    let lines = names
+        .iter()
+        .map(|&n| (n.label().to_string(), Symbol::Line(method_colour(n), 2)));
+    let crosses = names.iter().map(|&n| {
+        (
+            format!("no tour, {}", n.label()),
+            Symbol::Cross(method_colour(n)),
+        )
+    });
+    let mut others = vec![(
+        "start without any tour".to_string(),
+        Symbol::Band(lighter(NO_TOUR_SHADE, 0.6)),
+    )];
+    if seeds > 1 {
+        others.push((
+            "n/m: tours found in n of m seeds".to_string(),
+            Symbol::Dot(RGBColor(120, 120, 120)),
+        ));
+    }
+    if names.len() <= 2 {
+        (lines.chain(others).chain(crosses).collect(), 3)
+    } else {
+        (lines.chain(crosses).chain(others).collect(), names.len())
+    }
 }
 
-/// Height of Figure 13's legend [px]: 50 for its two rows of Algorithms 2
-/// and 3, 20 more for each further row.
+/// Height of Figure 13's legend [px]: 50 for two rows (Algorithms 2 and 3),
+/// 20 more for each further row.
 fn start_time_legend_h(pts: &[StartPoint]) -> u32 {
-    50 + 20 * start_time_legend_rows(pts).saturating_sub(2) as u32
+    let (entries, columns) = start_time_legend(pts);
+    50 + 20 * entries.len().div_ceil(columns).saturating_sub(2) as u32
 }
 
 /// `HH:MM` of a time of day in hours.
@@ -1005,29 +1034,9 @@ impl Figure for Figure13<'_> {
             .titled(&format!("Impact of the start time{spread}"), font(18.0))
             .map_err(err)?;
         let (legend_area, rest) = rest.split_vertically(start_time_legend_h(pts));
-        let names = start_time_methods(pts);
-        let shade = RGBColor(230, 120, 120);
-        let mut entries = Vec::new();
-        for &n in &names {
-            entries.push((n.label().to_string(), Symbol::Line(method_colour(n), 2)));
-        }
-        entries.push((
-            "start without any tour".to_string(),
-            Symbol::Band(lighter(shade, 0.6)),
-        ));
-        if seeds > 1 {
-            entries.push((
-                "n/m: tours found in n of m seeds".to_string(),
-                Symbol::Dot(RGBColor(120, 120, 120)),
-            ));
-        }
-        for &n in &names {
-            entries.push((
-                format!("no tour, {}", n.label()),
-                Symbol::Cross(method_colour(n)),
-            ));
-        }
-        draw_legend(&legend_area, &entries, 3)?;
+        let shade = NO_TOUR_SHADE;
+        let (entries, columns) = start_time_legend(pts);
+        draw_legend(&legend_area, &entries, columns)?;
         let (left, right) = rest.split_horizontally(600);
         type Stat = fn(&StartPoint) -> (f64, f64, f64, f64);
         let panels: [(&DrawingArea<DB, Shift>, &str, &str, Stat); 2] = [
@@ -1234,6 +1243,38 @@ mod tests {
         let s = embed_font("<svg width=\"10\">\n<text font-family=\"sans-serif\">a</text>\n</svg>");
         assert!(s.starts_with("<svg width=\"10\">\n<defs><style>@font-face{font-family:'solar-uav DejaVu Sans';src:url(data:font/ttf;base64,AAEAAA"));
         assert!(s.contains("<text font-family=\"'solar-uav DejaVu Sans', sans-serif\">a</text>"));
+    }
+
+    #[test]
+    fn figure13_shows_the_methods_of_its_points_with_the_default_layout_kept() {
+        let point = |method| StartPoint {
+            start_min: 780,
+            method,
+            cases: 2,
+            feasible: 1,
+            residual: (1.0, f64::NAN, 1.0, 1.0),
+            completion: (1.0, f64::NAN, 1.0, 1.0),
+        };
+        let default: Vec<StartPoint> = START_METHODS.into_iter().map(point).collect();
+        assert_eq!(start_time_methods(&default), START_METHODS);
+        // Algorithms 2 and 3: six entries, three a row, 580 px high as before `--methods`.
+        let (entries, columns) = start_time_legend(&default);
+        assert_eq!((entries.len(), columns), (6, 3));
+        assert_eq!(Figure13(&default).size(), (1200, 580));
+        // Points in any order: the methods in canonical order, a column each.
+        let three: Vec<StartPoint> = [Method::Fastest, Method::Shortened, Method::RrtStar]
+            .into_iter()
+            .map(point)
+            .collect();
+        assert_eq!(
+            start_time_methods(&three),
+            [Method::RrtStar, Method::Shortened, Method::Fastest]
+        );
+        let (entries, columns) = start_time_legend(&three);
+        assert_eq!((entries.len(), columns), (8, 3));
+        assert_eq!(entries[3].0, "no tour, Algorithm 2 (energy RRT*)");
+        assert_eq!(Figure13(&three).size(), (1200, 600));
+        assert!(render_svg(&Figure13(&three)).unwrap().starts_with("<svg"));
     }
 
     #[test]
