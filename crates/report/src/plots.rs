@@ -940,8 +940,65 @@ impl Figure for Figure12<'_> {
     }
 }
 
-/// Figure 13 from the start-time sweep.
+/// Figure 13 from the start-time sweep: the methods of its points.
 pub struct Figure13<'a>(pub &'a [StartPoint]);
+
+/// The methods of Figure 13's points, in canonical order ([`START_METHODS`]
+/// for no point at all).
+fn start_time_methods(pts: &[StartPoint]) -> Vec<Method> {
+    let present: Vec<Method> = Method::ALL
+        .into_iter()
+        .filter(|m| pts.iter().any(|p| p.method == *m))
+        .collect();
+    if present.is_empty() {
+        START_METHODS.to_vec()
+    } else {
+        present
+    }
+}
+
+/// Colour of the starts without any tour in Figure 13.
+const NO_TOUR_SHADE: RGBColor = RGBColor(230, 120, 120);
+
+/// Figure 13's legend and its entries per row: a line and a "no tour" cross
+/// per method, the shading and, over several seeds, the `n/m` labels. Up to
+/// two methods (Algorithms 2 and 3), three a row in that order; with more, a
+/// column per method (its line above its cross), the rest in a third row.
+fn start_time_legend(pts: &[StartPoint]) -> (Vec<(String, Symbol)>, usize) {
+    let names = start_time_methods(pts);
+    let seeds = pts.iter().map(|p| p.cases).max().unwrap_or(0);
+    let lines = names
+        .iter()
+        .map(|&n| (n.label().to_string(), Symbol::Line(method_colour(n), 2)));
+    let crosses = names.iter().map(|&n| {
+        (
+            format!("no tour, {}", n.label()),
+            Symbol::Cross(method_colour(n)),
+        )
+    });
+    let mut others = vec![(
+        "start without any tour".to_string(),
+        Symbol::Band(lighter(NO_TOUR_SHADE, 0.6)),
+    )];
+    if seeds > 1 {
+        others.push((
+            "n/m: tours found in n of m seeds".to_string(),
+            Symbol::Dot(RGBColor(120, 120, 120)),
+        ));
+    }
+    if names.len() <= 2 {
+        (lines.chain(others).chain(crosses).collect(), 3)
+    } else {
+        (lines.chain(crosses).chain(others).collect(), names.len())
+    }
+}
+
+/// Height of Figure 13's legend [px]: 50 for two rows (Algorithms 2 and 3),
+/// 20 more for each further row.
+fn start_time_legend_h(pts: &[StartPoint]) -> u32 {
+    let (entries, columns) = start_time_legend(pts);
+    50 + 20 * entries.len().div_ceil(columns).saturating_sub(2) as u32
+}
 
 /// `HH:MM` of a time of day in hours.
 fn clock(h: f64) -> String {
@@ -950,7 +1007,8 @@ fn clock(h: f64) -> String {
 
 impl Figure for Figure13<'_> {
     fn size(&self) -> (u32, u32) {
-        (1200, 580)
+        // The panels keep their height when the legend grows.
+        (1200, 530 + start_time_legend_h(self.0))
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let pts = self.0;
@@ -975,30 +1033,10 @@ impl Figure for Figure13<'_> {
         title
             .titled(&format!("Impact of the start time{spread}"), font(18.0))
             .map_err(err)?;
-        let (legend_area, rest) = rest.split_vertically(50);
-        let names = START_METHODS;
-        let shade = RGBColor(230, 120, 120);
-        let mut entries = Vec::new();
-        for n in names {
-            entries.push((n.label().to_string(), Symbol::Line(method_colour(n), 2)));
-        }
-        entries.push((
-            "start without any tour".to_string(),
-            Symbol::Band(lighter(shade, 0.6)),
-        ));
-        if seeds > 1 {
-            entries.push((
-                "n/m: tours found in n of m seeds".to_string(),
-                Symbol::Dot(RGBColor(120, 120, 120)),
-            ));
-        }
-        for n in names {
-            entries.push((
-                format!("no tour, {}", n.label()),
-                Symbol::Cross(method_colour(n)),
-            ));
-        }
-        draw_legend(&legend_area, &entries, 3)?;
+        let (legend_area, rest) = rest.split_vertically(start_time_legend_h(pts));
+        let shade = NO_TOUR_SHADE;
+        let (entries, columns) = start_time_legend(pts);
+        draw_legend(&legend_area, &entries, columns)?;
         let (left, right) = rest.split_horizontally(600);
         type Stat = fn(&StartPoint) -> (f64, f64, f64, f64);
         let panels: [(&DrawingArea<DB, Shift>, &str, &str, Stat); 2] = [
@@ -1059,7 +1097,7 @@ impl StartTimePanels<'_> {
             shade,
         } = *self;
         let h = |p: &StartPoint| f64::from(p.start_min) / 60.0;
-        let names = START_METHODS;
+        let names = start_time_methods(pts);
         let (lo, hi) = spread_range(pts.iter().map(|p| (stat(p).2, stat(p).3)));
         let lo = lo.min(0.0);
         let mut chart = ChartBuilder::on(area)
@@ -1070,7 +1108,7 @@ impl StartTimePanels<'_> {
             .y_label_area_size(60)
             .build_cartesian_2d(t0..t1, lo..hi)
             .map_err(err)?;
-        // Starts where neither algorithm has a tour: shaded.
+        // Starts where no method has a tour: shaded.
         let none: Vec<u32> = starts
             .iter()
             .copied()
@@ -1103,7 +1141,8 @@ impl StartTimePanels<'_> {
         for (j, name) in names.iter().enumerate() {
             let c = method_colour(*name);
             let mine: Vec<&StartPoint> = pts.iter().filter(|p| p.method == *name).collect();
-            let dx = (j as f64 - 0.5) * 0.05;
+            // Offset the methods slightly (centred) so their bars do not hide each other.
+            let dx = (j as f64 - (names.len() - 1) as f64 / 2.0) * 0.05;
             // Lines broken where a start has no tour.
             let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
             for p in &mine {
@@ -1133,9 +1172,10 @@ impl StartTimePanels<'_> {
                         }),
                 )
                 .map_err(err)?;
-            // Algorithm 3 has a tour exactly when Algorithm 2 has (it shortens Algorithm 2's
-            // or keeps it): one label per start, by Algorithm 3's points.
-            if caption.starts_with("(a)") && *name == Method::Shortened {
+            // One label per start, by the last method's points (of Algorithms 2 and 3,
+            // Algorithm 3's, which has a tour exactly when Algorithm 2 has: it shortens
+            // Algorithm 2's tour or keeps it).
+            if caption.starts_with("(a)") && j + 1 == names.len() {
                 for p in &mine {
                     if p.feasible > 0 && p.feasible < p.cases && stat(p).0.is_finite() {
                         chart
@@ -1203,6 +1243,38 @@ mod tests {
         let s = embed_font("<svg width=\"10\">\n<text font-family=\"sans-serif\">a</text>\n</svg>");
         assert!(s.starts_with("<svg width=\"10\">\n<defs><style>@font-face{font-family:'solar-uav DejaVu Sans';src:url(data:font/ttf;base64,AAEAAA"));
         assert!(s.contains("<text font-family=\"'solar-uav DejaVu Sans', sans-serif\">a</text>"));
+    }
+
+    #[test]
+    fn figure13_shows_the_methods_of_its_points_with_the_default_layout_kept() {
+        let point = |method| StartPoint {
+            start_min: 780,
+            method,
+            cases: 2,
+            feasible: 1,
+            residual: (1.0, f64::NAN, 1.0, 1.0),
+            completion: (1.0, f64::NAN, 1.0, 1.0),
+        };
+        let default: Vec<StartPoint> = START_METHODS.into_iter().map(point).collect();
+        assert_eq!(start_time_methods(&default), START_METHODS);
+        // Algorithms 2 and 3: six entries, three a row, 580 px high as before `--methods`.
+        let (entries, columns) = start_time_legend(&default);
+        assert_eq!((entries.len(), columns), (6, 3));
+        assert_eq!(Figure13(&default).size(), (1200, 580));
+        // Points in any order: the methods in canonical order, a column each.
+        let three: Vec<StartPoint> = [Method::Fastest, Method::Shortened, Method::RrtStar]
+            .into_iter()
+            .map(point)
+            .collect();
+        assert_eq!(
+            start_time_methods(&three),
+            [Method::RrtStar, Method::Shortened, Method::Fastest]
+        );
+        let (entries, columns) = start_time_legend(&three);
+        assert_eq!((entries.len(), columns), (8, 3));
+        assert_eq!(entries[3].0, "no tour, Algorithm 2 (energy RRT*)");
+        assert_eq!(Figure13(&three).size(), (1200, 600));
+        assert!(render_svg(&Figure13(&three)).unwrap().starts_with("<svg"));
     }
 
     #[test]
