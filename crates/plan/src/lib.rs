@@ -34,6 +34,7 @@ pub mod grid_index;
 mod method;
 pub mod order;
 pub mod planner;
+mod run;
 pub mod shorten;
 pub mod termination;
 pub mod tour;

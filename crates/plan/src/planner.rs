@@ -6,9 +6,8 @@ use std::time::Instant;
 
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 
-use crate::fastest::{plan_fastest_with, FastestSettings};
 use crate::flight::{EdgeStart, Environment, FlightModel, Totals};
-use crate::method::{Method, MethodSet};
+use crate::method::Method;
 use crate::shorten::{shorten_tour, ShortenSettings};
 use crate::termination::Termination;
 use crate::tour::{replay_tour, tour_segments_from_trees, Replay, Segment};
@@ -230,15 +229,18 @@ impl MissionProblem<'_> {
     /// two threads at once (each is sequential, so the results do not depend
     /// on it; they share the lazily built shadow maps); Algorithm 3 follows.
     pub fn run_all(&self, term: &Termination) -> MethodRuns {
-        let mut runs = self
-            .run_methods(&MethodSet::paper(), term)
-            .into_iter()
-            .map(|(_, run)| run);
-        let mut next = || runs.next().expect("the paper's three methods each ran");
+        let ((rrt, _), (rrt_star, shortened)) = std::thread::scope(|scope| {
+            let one = scope.spawn(|| self.run_trees(Algorithm::Rrt, term));
+            let two_then_three = self.run_rrt_star_then_shortened(term);
+            (
+                one.join().expect("Algorithm 1 does not panic"),
+                two_then_three,
+            )
+        });
         MethodRuns {
-            rrt: next(),
-            rrt_star: next(),
-            shortened: next(),
+            rrt,
+            rrt_star,
+            shortened,
         }
     }
 
@@ -254,7 +256,11 @@ impl MissionProblem<'_> {
     }
 
     /// Algorithm 3 on the tour of Algorithm 2's run `rrt_star` and its trees.
-    fn shorten(&self, rrt_star: &AlgorithmRun, star_trees: &ChainedTrees) -> AlgorithmRun {
+    pub(crate) fn shorten(
+        &self,
+        rrt_star: &AlgorithmRun,
+        star_trees: &ChainedTrees,
+    ) -> AlgorithmRun {
         let t0 = Instant::now();
         let outcome = match &rrt_star.outcome {
             Outcome::Feasible(_) => {
@@ -270,59 +276,6 @@ impl MissionProblem<'_> {
             planning_time_s: rrt_star.planning_time_s + t0.elapsed().as_secs_f64(),
             vertices: rrt_star.vertices,
         }
-    }
-}
-
-impl MissionProblem<'_> {
-    /// The runs of the methods of `methods`, in their order. Algorithms 1 and
-    /// 2 run on two threads at once when both are asked for (each is
-    /// sequential, so the results do not depend on it); Algorithm 3 follows
-    /// Algorithm 2, whose trees it shortens. The trees stop sampling once
-    /// `term` is reached.
-    pub fn run_methods(
-        &self,
-        methods: &MethodSet,
-        term: &Termination,
-    ) -> Vec<(Method, AlgorithmRun)> {
-        let want = |m| methods.contains(m);
-        let tree_methods = [Method::Rrt, Method::RrtStar, Method::Shortened];
-        // fastest falls back on the trees itself only where they do not run here.
-        let fastest_settings = FastestSettings {
-            fallback_to_trees: !tree_methods.iter().any(|&m| want(m)),
-            ..FastestSettings::default()
-        };
-        let (rrt, star, fastest) = std::thread::scope(|scope| {
-            let one =
-                want(Method::Rrt).then(|| scope.spawn(|| self.run_trees(Algorithm::Rrt, term)));
-            let four = want(Method::Fastest)
-                .then(|| scope.spawn(|| plan_fastest_with(self, term, &fastest_settings)));
-            let two = want(Method::RrtStar).then(|| self.run_trees(Algorithm::EnergyRrtStar, term));
-            (
-                one.map(|h| h.join().expect("Algorithm 1 does not panic").0),
-                two,
-                four.map(|h| h.join().expect("fastest does not panic")),
-            )
-        });
-        let shortened = match (&star, want(Method::Shortened)) {
-            (Some((run, trees)), true) => Some(self.shorten(run, trees)),
-            _ => None,
-        };
-        let mut runs = Vec::new();
-        if let Some(r) = rrt {
-            runs.push((Method::Rrt, r));
-        }
-        if let Some((r, _)) = star {
-            runs.push((Method::RrtStar, r));
-        }
-        if let Some(r) = shortened {
-            runs.push((Method::Shortened, r));
-        }
-        if let Some(f) = fastest {
-            let trees: Vec<&AlgorithmRun> = runs.iter().map(|(_, r)| r).collect();
-            let f = no_slower_than(f, &trees);
-            runs.push((Method::Fastest, f));
-        }
-        runs
     }
 }
 
