@@ -313,6 +313,12 @@ pub struct Boundary {
 /// `observe` is called at the start and at every boundary; when it returns
 /// `true` the edge stops there (its end is that boundary). Integration stops
 /// at the first violation.
+///
+/// One function for one loop: the sub-step integration is the planner's hot
+/// path (about 10⁷ sub-steps a plan), and its state (energy, totals, the arc
+/// stepper, the previous boundary) lives in this loop rather than in a struct
+/// passed around; its checks are [`Totals::add_substep`] and the boundary
+/// checks in named functions.
 pub fn fly_edge(
     model: &FlightModel,
     env: &dyn Environment,
