@@ -101,8 +101,7 @@ fn check_aircraft(a: &Aircraft, v: &Checker) -> Result<(), ScenarioError> {
     v.open_range(
         "aircraft.bank_max_deg",
         a.bank_max_deg,
-        0.0,
-        90.0,
+        (0.0, 90.0),
         "a bank angle in degrees, above 0 and below 90",
     )?;
     v.count("aircraft.n_mu", a.n_mu as u64, 1, 50)?;
@@ -110,8 +109,7 @@ fn check_aircraft(a: &Aircraft, v: &Checker) -> Result<(), ScenarioError> {
     v.open_range(
         "aircraft.theta_max_deg",
         a.theta_max_deg,
-        0.0,
-        90.0,
+        (0.0, 90.0),
         "a flight path angle bound in degrees, above 0 and below 90",
     )?;
     Ok(())
@@ -364,8 +362,7 @@ fn check_planner(p: &Planner, m: &Mission, v: &Checker) -> Result<(), ScenarioEr
     v.open_range(
         "planner.connect_heading_tolerance_deg",
         p.connect_heading_tolerance_deg,
-        0.0,
-        180.0,
+        (0.0, 180.0),
         "a heading tolerance in degrees, above 0 and below 180",
     )?;
     v.positive("planner.near_gamma_m", p.near_gamma_m, "metres")?;
@@ -663,6 +660,15 @@ impl Checker<'_> {
             ))
         }
     }
+    /// `field = x` if `inside`, else refused with `what` is allowed.
+    fn accept(&self, field: &str, x: f64, inside: bool, what: &str) -> Result<(), ScenarioError> {
+        if inside {
+            Ok(())
+        } else {
+            Err(ScenarioError::value(self.file, field, Shown(x), what))
+        }
+    }
+    /// A finite `x` in the closed interval [lo, hi].
     fn range(
         &self,
         field: &str,
@@ -671,25 +677,17 @@ impl Checker<'_> {
         hi: f64,
         what: &str,
     ) -> Result<(), ScenarioError> {
-        if x.is_finite() && x >= lo && x <= hi {
-            Ok(())
-        } else {
-            Err(ScenarioError::value(self.file, field, Shown(x), what))
-        }
+        self.accept(field, x, x.is_finite() && x >= lo && x <= hi, what)
     }
+    /// A finite `x` in the open interval (lo, hi).
     fn open_range(
         &self,
         field: &str,
         x: f64,
-        lo: f64,
-        hi: f64,
+        (lo, hi): (f64, f64),
         what: &str,
     ) -> Result<(), ScenarioError> {
-        if x.is_finite() && x > lo && x < hi {
-            Ok(())
-        } else {
-            Err(ScenarioError::value(self.file, field, Shown(x), what))
-        }
+        self.accept(field, x, x.is_finite() && x > lo && x < hi, what)
     }
     /// A horizontal coordinate of the local frame: finite, within ±[`crate::limits::MAX_COORDINATE_M`].
     fn coordinate(&self, field: &str, x: f64) -> Result<(), ScenarioError> {
