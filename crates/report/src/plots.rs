@@ -1172,12 +1172,23 @@ impl StartTimePanels<'_> {
                         }),
                 )
                 .map_err(err)?;
-            // One label per start, by the last method's points (of Algorithms 2 and 3,
-            // Algorithm 3's, which has a tour exactly when Algorithm 2 has: it shortens
-            // Algorithm 2's tour or keeps it).
-            if caption.starts_with("(a)") && j + 1 == names.len() {
+            // A label where the method found tours for some seeds only, unless a later
+            // method has the same count there (Algorithm 3 has a tour exactly when
+            // Algorithm 2 has, so of the two only Algorithm 3's points are labelled).
+            let same_later = |p: &StartPoint| {
+                pts.iter().any(|q| {
+                    names[j + 1..].contains(&q.method)
+                        && q.start_min == p.start_min
+                        && q.feasible == p.feasible
+                })
+            };
+            if caption.starts_with("(a)") {
                 for p in &mine {
-                    if p.feasible > 0 && p.feasible < p.cases && stat(p).0.is_finite() {
+                    if p.feasible > 0
+                        && p.feasible < p.cases
+                        && stat(p).0.is_finite()
+                        && !same_later(p)
+                    {
                         chart
                             .draw_series(std::iter::once(Text::new(
                                 format!("{}/{}", p.feasible, p.cases),
