@@ -10,7 +10,7 @@ use crate::flight::{EdgeStart, Environment, FlightModel, Totals};
 use crate::method::Method;
 use crate::shorten::{shorten_tour, ShortenSettings};
 use crate::termination::Termination;
-use crate::tour::{replay_tour, tour_segments_from_trees, Replay, Segment};
+use crate::tour::{replay_tour, tour_segments_from_trees, Replay, ReplayWorld, Segment};
 use crate::trees::{
     grow_chained_trees, Algorithm, ChainProblem, ChainedTrees, GoalRegion, TreeSettings, Vertex,
 };
@@ -204,13 +204,16 @@ impl MissionProblem<'_> {
     /// Replays `segments`; a tour is reported feasible only if its replay is.
     pub fn feasible_or_not(&self, segments: &[Segment], legs: usize) -> Outcome {
         let r = replay_tour(
-            self.model,
-            self.env,
-            &self.goals,
+            &ReplayWorld {
+                model: self.model,
+                env: self.env,
+                goals: &self.goals,
+                energy_floor_wh: self.settings.energy_floor_wh,
+            },
             0,
             &self.initial,
             segments,
-            self.settings.energy_floor_wh,
+            &mut |_, _| {},
         );
         match (r.violation, r.completion_s) {
             (None, Some(_)) => Outcome::Feasible(FeasibleTour {

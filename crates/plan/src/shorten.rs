@@ -23,7 +23,7 @@
 //! out is again a control sequence, replayed exactly.
 
 use crate::flight::{EdgeStart, Environment, FlightModel};
-use crate::tour::{replay_tour, Segment};
+use crate::tour::{replay_tour, ReplayWorld, Segment};
 use crate::trees::{
     position, reachable, ChainProblem, ChainedTrees, GoalRegion, Tree, TreeSettings, Vertex,
     NO_PARENT,
@@ -76,9 +76,15 @@ pub fn shorten_tour(
     if trees.failed_leg.is_some() || n_legs != goals.len() {
         return None;
     }
+    let world = ReplayWorld {
+        model,
+        env,
+        goals,
+        energy_floor_wh: floor,
+    };
     // The original tour, as segments, and its completion.
     let original = crate::tour::tour_segments_from_trees(trees, delta);
-    let base = replay_tour(model, env, goals, 0, initial, &original, floor);
+    let base = replay_tour(&world, 0, initial, &original, &mut |_, _| {});
     let completion_before = base.completion_s?;
     let mut pass = BackwardPass {
         model,
@@ -107,7 +113,7 @@ pub fn shorten_tour(
         carried = pass.shorten_sub_tour(i, goal_vertex);
     }
     // The shortened tour from the very start, replayed: the proof.
-    let r = replay_tour(model, env, goals, 0, initial, &pass.suffix, floor);
+    let r = replay_tour(&world, 0, initial, &pass.suffix, &mut |_, _| {});
     let completion_after = r.completion_s?;
     if r.violation.is_some() || completion_after > completion_before + 1e-9 {
         // Cannot happen if every accepted step was valid; refuse to report otherwise.
@@ -301,13 +307,16 @@ impl<'a> BackwardPass<'a> {
             };
             self.replays += 1;
             let r = replay_tour(
-                self.model,
-                self.env,
-                self.goals,
+                &ReplayWorld {
+                    model: self.model,
+                    env: self.env,
+                    goals: self.goals,
+                    energy_floor_wh: self.floor_wh,
+                },
                 first_goal,
                 &start,
                 &segs,
-                self.floor_wh,
+                &mut |_, _| {},
             );
             if r.violation.is_none() {
                 if let Some(done) = r.completion_s {

@@ -54,46 +54,41 @@ pub struct Replay {
     pub flown: Vec<Segment>,
 }
 
+/// What a replay flies in: the dynamics, the world, the goals it tracks in
+/// order, and the energy floor (10e) [Wh].
+#[derive(Clone, Copy)]
+pub struct ReplayWorld<'a> {
+    /// Dynamics.
+    pub model: &'a FlightModel,
+    /// World.
+    pub env: &'a dyn Environment,
+    /// Goals N_1 … N_{n+1}, tracked in order.
+    pub goals: &'a [&'a dyn GoalRegion],
+    /// Energy must stay above this [Wh].
+    pub energy_floor_wh: f64,
+}
+
 /// Replays `segments` from `start`, tracking the goals in order starting at
 /// `first_goal` (goals before it count as already entered). Stops at the
 /// first boundary inside the last goal once all others are entered (the
 /// completion), or at the first violation, or when the segments run out.
-/// Each segment is flown by [`fly_edge`], the very function that
-/// made the tree edges, so a replayed tree path reproduces the tree bit for bit.
+/// Each segment is flown by [`fly_edge`], the very function that made the
+/// tree edges, so a replayed tree path reproduces the tree bit for bit.
+/// Every boundary, with the control in force, goes to `sink` (the trajectory
+/// samples; `&mut |_, _| {}` to keep none).
 pub fn replay_tour(
-    model: &FlightModel,
-    env: &dyn Environment,
-    goals: &[&dyn GoalRegion],
+    w: &ReplayWorld,
     first_goal: usize,
     start: &EdgeStart,
     segments: &[Segment],
-    energy_floor_wh: f64,
+    sink: &mut dyn FnMut(&Boundary, &Control),
 ) -> Replay {
-    replay_tour_observed(
+    let ReplayWorld {
         model,
         env,
         goals,
-        first_goal,
-        start,
-        segments,
         energy_floor_wh,
-        &mut |_, _| {},
-    )
-}
-
-/// [`replay_tour`] that also hands every boundary, with the control in force,
-/// to `sink` (for the trajectory samples).
-#[allow(clippy::too_many_arguments)]
-pub fn replay_tour_observed(
-    model: &FlightModel,
-    env: &dyn Environment,
-    goals: &[&dyn GoalRegion],
-    first_goal: usize,
-    start: &EdgeStart,
-    segments: &[Segment],
-    energy_floor_wh: f64,
-    sink: &mut dyn FnMut(&Boundary, &Control),
-) -> Replay {
+    } = *w;
     let mut at = *start;
     let mut totals = Totals::default();
     let mut next_goal = first_goal;
@@ -209,16 +204,15 @@ pub fn sample_tour(
     segments: &[Segment],
 ) -> Vec<(Sample, SubstepPowers)> {
     let mut boundaries: Vec<(Boundary, Control)> = Vec::new();
-    replay_tour_observed(
+    let world = ReplayWorld {
         model,
         env,
-        &[],
-        0,
-        start,
-        segments,
-        f64::NEG_INFINITY,
-        &mut |b, c| boundaries.push((*b, *c)),
-    );
+        goals: &[],
+        energy_floor_wh: f64::NEG_INFINITY,
+    };
+    replay_tour(&world, 0, start, segments, &mut |b, c| {
+        boundaries.push((*b, *c))
+    });
     let mut out = Vec::with_capacity(boundaries.len());
     for (k, (b, c)) in boundaries.iter().enumerate() {
         // Powers and control of the sub-step starting here are those reported at the next boundary.

@@ -9,7 +9,7 @@ use fastest_common::{scenario, Options};
 use solar_uav_plan::fastest::{plan_fastest_with, FastestSettings};
 use solar_uav_plan::planner::Outcome;
 use solar_uav_plan::termination::Termination;
-use solar_uav_plan::tour::{replay_tour, sample_tour};
+use solar_uav_plan::tour::{replay_tour, sample_tour, ReplayWorld};
 use solar_uav_plan::validate::validate_tour;
 
 fn own() -> FastestSettings {
@@ -35,13 +35,16 @@ fn energy_bound_case(low: Options) {
     let p = poor.problem();
     // The unconstrained tour runs out of energy here: energy binds.
     let r = replay_tour(
-        &poor.model,
-        &poor.world,
-        &p.goals,
+        &ReplayWorld {
+            model: &poor.model,
+            env: &poor.world,
+            goals: &p.goals,
+            energy_floor_wh: p.settings.energy_floor_wh,
+        },
         0,
         &poor.initial,
         &unconstrained.segments,
-        p.settings.energy_floor_wh,
+        &mut |_, _| {},
     );
     assert!(
         matches!(

@@ -10,7 +10,7 @@ use solar_uav_plan::bound::{connected_lower_bound, BoundInput};
 use solar_uav_plan::fastest::{plan_fastest_with, FastestSettings};
 use solar_uav_plan::planner::{FeasibleTour, Outcome};
 use solar_uav_plan::termination::Termination;
-use solar_uav_plan::tour::{replay_tour, sample_tour};
+use solar_uav_plan::tour::{replay_tour, sample_tour, ReplayWorld};
 use solar_uav_plan::validate::validate_tour;
 
 fn own() -> FastestSettings {
@@ -24,13 +24,16 @@ fn own() -> FastestSettings {
 fn check(sc: &fastest_common::Scenario, t: &FeasibleTour, what: &str) {
     let p = sc.problem();
     let r = replay_tour(
-        &sc.model,
-        &sc.world,
-        &p.goals,
+        &ReplayWorld {
+            model: &sc.model,
+            env: &sc.world,
+            goals: &p.goals,
+            energy_floor_wh: p.settings.energy_floor_wh,
+        },
         0,
         &sc.initial,
         &t.segments,
-        p.settings.energy_floor_wh,
+        &mut |_, _| {},
     );
     assert!(
         r.violation.is_none(),

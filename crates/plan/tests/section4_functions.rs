@@ -12,7 +12,7 @@ use solar_uav_plan::flight::{
 use solar_uav_plan::planner::{MissionProblem, NeighbourhoodGoal, Outcome};
 use solar_uav_plan::shorten::ShortenSettings;
 use solar_uav_plan::termination::Termination;
-use solar_uav_plan::tour::replay_tour;
+use solar_uav_plan::tour::{replay_tour, ReplayWorld};
 use solar_uav_plan::trees::{
     near_radius_m, reachable, suitable_inputs, GoalRegion, LegProblem, SampleBox, TreeSettings,
 };
@@ -273,13 +273,16 @@ fn three_algorithms_find_tours_that_replay_exactly() {
         };
         // Update / replay: the control sequence flown again gives the same figures.
         let again = replay_tour(
-            &m,
-            &TestWorld,
-            &p.goals,
+            &ReplayWorld {
+                model: &m,
+                env: &TestWorld,
+                goals: &p.goals,
+                energy_floor_wh: p.settings.energy_floor_wh,
+            },
             0,
             &p.initial,
             &t.segments,
-            p.settings.energy_floor_wh,
+            &mut |_, _| {},
         );
         assert_eq!(again.completion_s, t.replay.completion_s);
         assert_eq!(again.end, t.replay.end);
