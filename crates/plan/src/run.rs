@@ -11,8 +11,11 @@ impl MissionProblem<'_> {
     /// The runs of the methods of `methods`, in their order. Algorithms 1 and
     /// 2 run on two threads at once when both are asked for (each is
     /// sequential, so the results do not depend on it); Algorithm 3 follows
-    /// Algorithm 2, whose trees it shortens. The trees stop sampling once
-    /// `term` is reached.
+    /// Algorithm 2, whose trees it shortens; `fastest` runs on a thread of its
+    /// own and is then never slower than the trees run beside it
+    /// ([`no_slower_than`]; without any tree method it falls back on the trees
+    /// itself where it finds no tour). The trees stop sampling once `term` is
+    /// reached.
     pub fn run_methods(
         &self,
         methods: &MethodSet,
