@@ -50,9 +50,9 @@ pub struct Shortened {
 /// not assumed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShortenSettings {
-    /// Reachable: position tolerance [m]; > 0 (the scenario's default 800).
+    /// Reachable: position tolerance [m]; > 0 (`solar_uav_scenario::defaults`).
     pub position_tolerance_m: f64,
-    /// Reachable: heading tolerance [rad]; > 0 (the scenario's default 20°).
+    /// Reachable: heading tolerance [rad]; > 0 (`solar_uav_scenario::defaults`).
     pub heading_tolerance_rad: f64,
 }
 

@@ -60,16 +60,18 @@ pub trait GoalRegion: Sync {
     }
 }
 
-/// Tunables of the trees. Each field states its range and default.
+/// Tunables of the trees. Each field states its range; their defaults are
+/// declared once, in `solar_uav_scenario::defaults` (the scenario file's),
+/// from which `solar_uav_setup::prepare` fills them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TreeSettings {
-    /// δ, edge duration [s]; (0, 3600], default 120.
+    /// δ, edge duration [s]; (0, 3600].
     pub delta_s: f64,
-    /// K, samples per tree; ≥ 1, default 5000.
+    /// K, samples per tree; ≥ 1.
     pub k: u64,
     /// Seed of the sample streams.
     pub seed: u64,
-    /// Probability of sampling the goal; [0, 1), default 0.15.
+    /// Probability of sampling the goal; [0, 1).
     pub goal_bias: f64,
     /// Energy every sub-step boundary must stay above [Wh] (reserve + margin).
     pub energy_floor_wh: f64,
@@ -78,31 +80,31 @@ pub struct TreeSettings {
     /// When set, each leg draws its uniform samples only from the part of
     /// `sample_box` within this margin [m] of the horizontal box spanning the
     /// leg's root and its goal's bounding box ([`leg_sample_box`]); `None`
-    /// (the default, as the paper) samples all of `sample_box`. > 0. For
+    /// (as the paper) samples all of `sample_box`. > 0. For
     /// tours whose legs are short against the terrain (many sites over a
     /// large area), where most uniform samples would pull the tree away.
     pub leg_sample_margin_m: Option<f64>,
-    /// No vertex later than this [s after the start]; default 10 h.
+    /// No vertex later than this [s after the start].
     pub horizon_s: f64,
     /// SuitableInput: controls whose end point is within this of the best one's
-    /// distance to the sample are compared by energy [m]; ≥ 0, default 100.
+    /// distance to the sample are compared by energy [m]; ≥ 0.
     pub suitable_tolerance_m: f64,
-    /// SuitableInput: at most this many such controls are flown; ≥ 1, default 3.
+    /// SuitableInput: at most this many such controls are flown; ≥ 1.
     pub suitable_candidates: usize,
     /// Reachable: a state reached from another vertex counts as reaching a
-    /// target state within this position tolerance [m]; default 100.
+    /// target state within this position tolerance [m].
     pub connect_position_tolerance_m: f64,
-    /// Reachable: heading tolerance [rad]; default 3°.
+    /// Reachable: heading tolerance [rad].
     pub connect_heading_tolerance_rad: f64,
-    /// Reachable: flight-path-angle tolerance [rad]; default 0.01°.
+    /// Reachable: flight-path-angle tolerance [rad].
     pub connect_theta_tolerance_rad: f64,
-    /// Near radius `r = min(r_max, γ (ln n / n)^{1/3})`: γ [m], default 3000.
+    /// Near radius `r = min(r_max, γ (ln n / n)^{1/3})`: γ [m]; > 0.
     pub near_gamma_m: f64,
-    /// Near radius cap r_max [m], default 800.
+    /// Near radius cap r_max [m]; > 0.
     pub near_radius_max_m: f64,
-    /// Largest subtree a rewire may re-propagate; default 256.
+    /// Largest subtree a rewire may re-propagate; ≥ 1.
     pub rewire_subtree_limit: usize,
-    /// Least energy gain for a choose-parent or rewire to count [Wh]; default 1e-6.
+    /// Least energy gain for a choose-parent or rewire to count [Wh]; ≥ 0.
     pub min_improvement_wh: f64,
 }
 
