@@ -96,16 +96,15 @@ pub fn check_goals_enterable(g: &Goals, s: &Scenario, file: &str) -> Result<(), 
             }
             None => "mission.depot".to_string(),
         };
+        // Rounded to the centimetre for the person reading it.
         let value = format!(
-            "({}, {}, {})",
-            Shown(n.site_m[0]),
-            Shown(n.site_m[1]),
-            Shown(n.site_m[2])
+            "({:.2}, {:.2}, {:.2})",
+            n.site_m[0], n.site_m[1], n.site_m[2]
         );
         let why = match shortfall {
             None => "no point of it lies over the terrain".to_string(),
             Some(m) => format!(
-                "everywhere in it the altitude the planner needs to keep d_s (its clearance map proves {inflated} m) is at least {m:.1} m above the neighbourhood's top or the ceiling (mission.ceiling_m = {})",
+                "everywhere in it the altitude the planner needs to keep d_s (its clearance map proves {inflated:.1} m) is at least {m:.1} m above the neighbourhood's top or the ceiling (mission.ceiling_m = {})",
                 Shown(s.mission.ceiling_m)
             ),
         };

@@ -155,10 +155,65 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     } else {
         Err(Failure {
             code: 1,
-            message: "no feasible tour (see summary.json)".to_string(),
+            message: format!(
+                "no feasible tour: {} (see summary.json)",
+                no_tour_reason(&prepared, &methods)
+            ),
         })
     }
 }
+
+/// Why no method found a tour, as far as the scenario and the flags tell: the
+/// sun down at the start, too few samples per tree, or too little initial
+/// energy; one clause for the person reading it.
+fn no_tour_reason(prepared: &Prepared, methods: &MethodSet) -> String {
+    let s = &prepared.scenario;
+    let start = prepared.planning.start;
+    let clock = |t: chrono::DateTime<chrono::FixedOffset>| t.format("%H:%M").to_string();
+    if let Ok(events) = solar_uav_model::sun::sun_events(
+        s.place.latitude_deg,
+        s.place.longitude_deg,
+        start.date_naive(),
+        start.offset(),
+    ) {
+        let down = events.always_down
+            || events.sunset.is_some_and(|set| start >= set)
+            || events.sunrise.is_some_and(|rise| start < rise);
+        if down {
+            let when = match (events.sunrise, events.sunset) {
+                (Some(rise), Some(set)) => {
+                    format!(" (sunrise {}, sunset {} local)", clock(rise), clock(set))
+                }
+                _ => " (the sun stays down all day)".to_string(),
+            };
+            return format!(
+                "the sun is down at the {} start{when}, so the panels give nothing and the tour must be flown on E_0 = {} Wh; start in daylight (time.start_local)",
+                clock(start),
+                s.energy.e0_wh
+            );
+        }
+    }
+    let trees_ran = [Method::Rrt, Method::RrtStar]
+        .iter()
+        .any(|&m| methods.contains(m));
+    if trees_ran && s.planner.k < SMALL_K {
+        return format!(
+            "K = {} samples per tree may be too few for the trees to reach every site; raise --k (the built-in scenario plans with 5000)",
+            s.planner.k
+        );
+    }
+    if s.energy.e0_wh < s.energy.e_max_wh {
+        return format!(
+            "E_0 = {} Wh may be too little; --min-initial-energy finds the least E_0, up to E_max = {} Wh, for which a tour exists",
+            s.energy.e0_wh, s.energy.e_max_wh
+        );
+    }
+    "every method's tree or route missed a neighbourhood; summary.json names the leg each reached"
+        .to_string()
+}
+
+/// Below this K the no-tour message suggests raising it.
+const SMALL_K: u64 = 1000;
 
 /// The flags checked on their own, before anything is read; the methods to run.
 fn check_flags(args: &PlanArgs) -> Result<MethodSet, Failure> {
