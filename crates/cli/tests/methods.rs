@@ -126,3 +126,31 @@ fn method_lists_that_cannot_run_are_refused_in_one_line_with_exit_2() {
         );
     }
 }
+
+#[test]
+fn a_hostile_site_name_cannot_run_script_in_the_report() {
+    let dir = scratch("methods", "hostile");
+    let scenario = small_scenario(&dir);
+    let payload = "<img src=x onerror=alert(1)></script><script>document.title=4242</script>";
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    let renamed = text.replacen("name = \"A\"", &format!("name = {:?}", payload), 1);
+    assert_ne!(renamed, text, "the small scenario has a site named A");
+    std::fs::write(&scenario, renamed).unwrap();
+    let out = dir.join("out");
+    let o = plan(&scenario, &out, &["--methods", "fastest"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let page = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        !page.contains(payload),
+        "the site name went into the page raw"
+    );
+    assert!(
+        !page.contains("<script>document.title"),
+        "an injected script element"
+    );
+    // The name is still shown, escaped.
+    assert!(
+        page.contains("document.title=4242"),
+        "the name is kept, as text"
+    );
+}

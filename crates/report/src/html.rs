@@ -55,6 +55,21 @@ pub fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// `text` as a JavaScript string literal that is safe inside a `<script>`
+/// element: JSON-escaped (quotes, backslashes, control characters), with
+/// `<`, `>`, `&` and the line separators U+2028 and U+2029 as `\uXXXX`
+/// escapes, so that no input text can end the script (`</script>`) or open
+/// markup, whatever a scenario names its sites.
+pub fn script_string(text: &str) -> String {
+    serde_json::to_string(text)
+        .expect("a string serialises to JSON")
+        .replace('<', "\\u003c")
+        .replace('>', "\\u003e")
+        .replace('&', "\\u0026")
+        .replace('\u{2028}', "\\u2028")
+        .replace('\u{2029}', "\\u2029")
+}
+
 fn json_numbers(v: impl Iterator<Item = f64>, decimals: usize) -> String {
     let mut s = String::from("[");
     for (i, x) in v.enumerate() {
@@ -125,7 +140,7 @@ fn view3d_json(d: &MissionData) -> String {
         .sites
         .iter()
         .enumerate()
-        .map(|(i, (n, _))| format!("'{} {}'", i + 1, n.replace(['\\', '\''], "")))
+        .map(|(i, (n, _))| script_string(&format!("{} {n}", i + 1)))
         .collect();
     let _ = write!(
         traces,
@@ -256,6 +271,19 @@ mod tests {
         ] {
             assert_eq!(base64(i.as_bytes()), o);
         }
+    }
+
+    #[test]
+    fn hostile_site_names_stay_strings_inside_the_script() {
+        let hostile =
+            "<img src=x onerror=alert(1)></script><script>document.title=4242</script>\u{2028}'\"&";
+        let js = script_string(hostile);
+        for bad in ["<", ">", "&", "\u{2028}"] {
+            assert!(!js.contains(bad), "{bad:?} in {js}");
+        }
+        // The literal reads back as the same text.
+        let back: String = serde_json::from_str(&js).unwrap();
+        assert_eq!(back, hostile);
     }
 
     #[test]
