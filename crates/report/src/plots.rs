@@ -874,17 +874,9 @@ impl Figure for Figure12<'_> {
                 .y_label_area_size(65)
                 .build_cartesian_2d(0.0..k_max * 1.06, lo..hi)
                 .map_err(err)?;
-            chart
-                .configure_mesh()
-                .x_desc("K, samples per tree")
-                .y_desc(ydesc)
-                .x_label_formatter(&|v| format!("{v:.0}"))
-                .label_style(font(13.0))
-                .axis_desc_style(font(14.0))
-                .light_line_style(GRID_LIGHT.mix(0.0))
-                .bold_line_style(GRID_BOLD)
-                .draw()
-                .map_err(err)?;
+            draw_sweep_mesh(&mut chart, "K, samples per tree", ydesc, &|v| {
+                format!("{v:.0}")
+            })?;
             for (j, name) in names.iter().enumerate() {
                 let c = method_colour(*name);
                 let mine: Vec<&KPoint> = pts.iter().filter(|p| p.method == *name).collect();
@@ -938,6 +930,31 @@ impl Figure for Figure12<'_> {
         }
         Ok(())
     }
+}
+
+/// The grid and axes of a sweep figure's panel: `x_desc` with its labels
+/// `x_label`, `y_desc`, light grid lines hidden.
+fn draw_sweep_mesh<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    x_desc: &str,
+    y_desc: &str,
+    x_label: &dyn Fn(&f64) -> String,
+) -> Result<(), String> {
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(x_label)
+        .label_style(font(13.0))
+        .axis_desc_style(font(14.0))
+        .light_line_style(GRID_LIGHT.mix(0.0))
+        .bold_line_style(GRID_BOLD)
+        .draw()
+        .map_err(err)
 }
 
 /// Figure 13 from the start-time sweep: the methods of its points.
@@ -1127,17 +1144,7 @@ impl StartTimePanels<'_> {
                 )
             }))
             .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("start time [local]")
-            .y_desc(ydesc)
-            .x_label_formatter(&|v| clock(*v))
-            .label_style(font(13.0))
-            .axis_desc_style(font(14.0))
-            .light_line_style(GRID_LIGHT.mix(0.0))
-            .bold_line_style(GRID_BOLD)
-            .draw()
-            .map_err(err)?;
+        draw_sweep_mesh(&mut chart, "start time [local]", ydesc, &|v| clock(*v))?;
         for (j, name) in names.iter().enumerate() {
             let c = method_colour(*name);
             let mine: Vec<&StartPoint> = pts.iter().filter(|p| p.method == *name).collect();

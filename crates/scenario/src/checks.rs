@@ -689,35 +689,18 @@ impl Checker<'_> {
     ) -> Result<(), ScenarioError> {
         self.accept(field, x, x.is_finite() && x > lo && x < hi, what)
     }
+    /// A finite `x` within ±`lim`, refused as "`noun` in metres from −lim to lim".
+    fn within(&self, field: &str, x: f64, lim: f64, noun: &str) -> Result<(), ScenarioError> {
+        let what = format!("{noun} in metres from {} to {}", Shown(-lim), Shown(lim));
+        self.range(field, x, -lim, lim, &what)
+    }
     /// A horizontal coordinate of the local frame: finite, within ±[`crate::limits::MAX_COORDINATE_M`].
     fn coordinate(&self, field: &str, x: f64) -> Result<(), ScenarioError> {
-        let lim = crate::limits::MAX_COORDINATE_M;
-        self.range(
-            field,
-            x,
-            -lim,
-            lim,
-            &format!(
-                "a coordinate in metres from {} to {}",
-                Shown(-lim),
-                Shown(lim)
-            ),
-        )
+        self.within(field, x, crate::limits::MAX_COORDINATE_M, "a coordinate")
     }
     /// An altitude or height: finite, within ±[`crate::limits::MAX_ALTITUDE_M`].
     fn altitude(&self, field: &str, x: f64) -> Result<(), ScenarioError> {
-        let lim = crate::limits::MAX_ALTITUDE_M;
-        self.range(
-            field,
-            x,
-            -lim,
-            lim,
-            &format!(
-                "an altitude in metres from {} to {}",
-                Shown(-lim),
-                Shown(lim)
-            ),
-        )
+        self.within(field, x, crate::limits::MAX_ALTITUDE_M, "an altitude")
     }
     /// A size: at least [`crate::limits::MIN_LENGTH_M`], at most [`crate::limits::MAX_COORDINATE_M`].
     fn length(&self, field: &str, x: f64) -> Result<(), ScenarioError> {
