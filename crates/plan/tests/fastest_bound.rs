@@ -321,16 +321,7 @@ proptest! {
         let sc = fastest_common::scenario(&fastest_common::Options {
             seed, sites, peaks, k: 300, e0_wh: 20.0, ..fastest_common::Options::default()
         });
-        let b = connected_lower_bound(&BoundInput {
-            start_m: sc.start_m(),
-            goals: &sc.neighbourhoods,
-            terrain: &sc.terrain,
-            safety_distance_m: fastest_common::SAFETY_M,
-            ceiling_m: fastest_common::CEILING_M,
-            speed_m_s: fastest_common::SPEED_M_S,
-            epsilon_m: 10.0,
-            max_rounds: 64,
-        });
+        let b = sc.connected_bound();
         prop_assert!(b.time_s >= b.straight_gap_s);
         let p = sc.problem();
         let settings = FastestSettings { fallback_to_trees: false, ..FastestSettings::default() };

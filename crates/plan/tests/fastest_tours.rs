@@ -6,7 +6,6 @@
 mod fastest_common;
 
 use fastest_common::{scenario, Options};
-use solar_uav_plan::bound::{connected_lower_bound, BoundInput};
 use solar_uav_plan::fastest::{plan_fastest_with, FastestSettings};
 use solar_uav_plan::planner::{FeasibleTour, Outcome};
 use solar_uav_plan::termination::Termination;
@@ -96,16 +95,7 @@ fn tours_replay_feasibly_and_pass_the_validator_on_seeded_scenarios() {
             panic!("seed {seed}: no tour: {:?}", run.outcome);
         };
         check(&sc, t, &format!("seed {seed}"));
-        let b = connected_lower_bound(&BoundInput {
-            start_m: sc.start_m(),
-            goals: &sc.neighbourhoods,
-            terrain: &sc.terrain,
-            safety_distance_m: fastest_common::SAFETY_M,
-            ceiling_m: fastest_common::CEILING_M,
-            speed_m_s: fastest_common::SPEED_M_S,
-            epsilon_m: 10.0,
-            max_rounds: 64,
-        });
+        let b = sc.connected_bound();
         assert!(
             b.time_s <= t.completion_s(),
             "seed {seed}: bound {} above the tour {}",

@@ -13,6 +13,7 @@ use solar_uav_model::harvest::{peak_solar_power_w, CloudLayer};
 use solar_uav_model::kinematics::State;
 use solar_uav_model::power::{Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::{sun_position, SunTrack};
+use solar_uav_plan::bound::{connected_lower_bound, BoundInput, ConnectedBound};
 use solar_uav_plan::flight::{EdgeStart, Environment, FlightModel, UavPhysics};
 use solar_uav_plan::planner::{MissionProblem, NeighbourhoodGoal};
 use solar_uav_plan::shorten::ShortenSettings;
@@ -345,5 +346,19 @@ impl Scenario {
     pub fn start_m(&self) -> [f64; 3] {
         let s = self.initial.state;
         [s.x_m, s.y_m, s.z_m]
+    }
+
+    /// The connected lower bound of this scenario (ε = 10 m, 64 rounds).
+    pub fn connected_bound(&self) -> ConnectedBound {
+        connected_lower_bound(&BoundInput {
+            start_m: self.start_m(),
+            goals: &self.neighbourhoods,
+            terrain: &self.terrain,
+            safety_distance_m: SAFETY_M,
+            ceiling_m: CEILING_M,
+            speed_m_s: SPEED_M_S,
+            epsilon_m: 10.0,
+            max_rounds: 64,
+        })
     }
 }
