@@ -37,7 +37,6 @@ fn scratch(name: &str) -> PathBuf {
     common::scratch("pinned", name)
 }
 /// `solar-uav plan --seed 1 --no-report --methods rrt,rrt_star,shortened` (built-in scenario).
-/// `solar-uav plan --seed 1 --no-report` (built-in scenario).
 const PLAN_SEED_1: &[(&str, u64)] = &[
     ("rrt/controls.csv", 0x660fae77d717d803),
     ("rrt/tour.geojson", 0x59e06d28a5021a3f),
@@ -57,7 +56,7 @@ const PLAN_SEED_1: &[(&str, u64)] = &[
     ("shortened/tour.plan", 0x77522360b9ff5108),
     ("shortened/tour.waypoints", 0xb8739a2c7dcecf80),
     ("shortened/trajectory.csv", 0xe73d0c3f7b70b45f),
-    ("summary.json", 0x73ccd78a824c594b),
+    ("summary.json", 0x329e38b6afec3809),
 ];
 
 /// `solar-uav sweep k --k 500,1000 --seeds 1` (built-in scenario).
@@ -137,10 +136,13 @@ fn csv_without_wall_time(csv: &str) -> String {
     map_lines(csv, |l| Some(without_fields(l, &drop)))
 }
 
-/// `summary.json` without its `planning_time_s` lines (one per method).
+/// `summary.json` without its `planning_time_s` lines (one per method) and
+/// its `program.command_line` (which holds the scratch folder's path).
 fn summary_without_wall_time(json: &str) -> String {
     let kept = map_lines(json, |l| {
-        (!l.trim_start().starts_with("\"planning_time_s\":")).then(|| l.to_string())
+        let key = l.trim_start();
+        (!key.starts_with("\"planning_time_s\":") && !key.starts_with("\"command_line\":"))
+            .then(|| l.to_string())
     });
     assert!(
         kept.len() < json.len(),

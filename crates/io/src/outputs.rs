@@ -226,6 +226,8 @@ pub fn algorithm_json(run: &AlgorithmRun, lower_bound_h: f64, validated: Option<
                 "energy_harvested_wh": tot.harvested_wh,
                 "energy_wasted_wh": tot.wasted_wh,
                 "in_shadow_ratio": if flight_s > 0.0 { tot.shadow_s / flight_s } else { 0.0 },
+                "least_energy_wh": t.replay.min_energy_wh,
+                "least_energy_time_s": t.replay.min_energy_time_s,
                 "site_entry_times_s": t.replay.goal_entries_s,
                 "planning_time_s": run.planning_time_s,
                 "vertices": run.vertices,
@@ -270,6 +272,8 @@ fn no_tour_json(
         "energy_harvested_wh": null,
         "energy_wasted_wh": null,
         "in_shadow_ratio": null,
+        "least_energy_wh": null,
+        "least_energy_time_s": null,
         "site_entry_times_s": [],
         "planning_time_s": run.planning_time_s,
         "vertices": run.vertices,
@@ -340,4 +344,69 @@ pub fn summary_json(prepared: &Prepared, runs: &[(Method, &AlgorithmRun, Option<
         })).collect::<Vec<_>>(),
         "algorithms": Value::Object(algorithms),
     })
+}
+
+/// The `program` object of `summary.json`: which build of `solar-uav` wrote
+/// it (`version`) and how it was called (`command_line`, the arguments as one
+/// line that a POSIX shell splits back into exactly those arguments).
+pub fn program_json(version: &str, arguments: &[String]) -> Value {
+    json!({
+        "version": version,
+        "command_line": shell_command_line(arguments),
+    })
+}
+
+/// `arguments` joined by spaces, each quoted for a POSIX shell where it needs
+/// it: words of letters, digits and `-_./:=,@%+` stay bare; any other word is
+/// put in single quotes, a single quote inside it written as `'\''`.
+pub fn shell_command_line(arguments: &[String]) -> String {
+    arguments
+        .iter()
+        .map(|a| shell_word(a))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn shell_word(a: &str) -> String {
+    let bare = !a.is_empty()
+        && a.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_./:=,@%+".contains(c));
+    if bare {
+        a.to_string()
+    } else {
+        format!("'{}'", a.replace('\'', r"'\''"))
+    }
+}
+
+#[cfg(test)]
+mod program_tests {
+    use super::*;
+
+    #[test]
+    fn shell_command_line_quotes_only_what_a_shell_would_split_or_expand() {
+        let args: Vec<String> = [
+            "solar-uav",
+            "plan",
+            "my scenario.toml",
+            "--out",
+            "it's",
+            "",
+            "$HOME",
+            "a=b,c",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        assert_eq!(
+            shell_command_line(&args),
+            r#"solar-uav plan 'my scenario.toml' --out 'it'\''s' '' '$HOME' a=b,c"#
+        );
+    }
+
+    #[test]
+    fn program_json_holds_the_version_and_the_command_line() {
+        let v = program_json("1.2.3", &["solar-uav".into(), "plan".into()]);
+        assert_eq!(v["version"], "1.2.3");
+        assert_eq!(v["command_line"], "solar-uav plan");
+    }
 }

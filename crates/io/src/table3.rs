@@ -5,13 +5,21 @@ use solar_uav_plan::Method;
 
 /// Table 3's rows: label, key of `summary.json`, scale, decimals (as
 /// `solar-uav plan` prints them); the paper's rows and, after the completion
-/// time, its ratio to the proven lower bound (the optimality gap).
-pub const TABLE3_ROWS: [(&str, &str, f64, usize); 7] = [
+/// time, its ratio to the proven lower bound (the optimality gap); after the
+/// energies, the battery margin: the least energy along the tour and when.
+pub const TABLE3_ROWS: [(&str, &str, f64, usize); 9] = [
     ("Completion time [h]", "completion_time_h", 1.0, 2),
     ("Completion / bound [×]", "completion_over_bound", 1.0, 2),
     ("Residual energy [Wh]", "residual_energy_wh", 1.0, 1),
     ("Energy consumption [Wh]", "energy_consumed_wh", 1.0, 1),
     ("Energy harvesting [Wh]", "energy_harvested_wh", 1.0, 1),
+    ("Least energy [Wh]", "least_energy_wh", 1.0, 1),
+    (
+        "Least energy at [min]",
+        "least_energy_time_s",
+        1.0 / 60.0,
+        0,
+    ),
     ("In-shadow ratio [%]", "in_shadow_ratio", 100.0, 1),
     ("Planning time [s]", "planning_time_s", 1.0, 2),
 ];

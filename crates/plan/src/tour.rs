@@ -48,6 +48,8 @@ pub struct Replay {
     pub completion_s: Option<f64>,
     /// Least energy at any sub-step boundary [Wh].
     pub min_energy_wh: f64,
+    /// Time of the first boundary with the least energy [s after the start].
+    pub min_energy_time_s: f64,
     /// First violation, if any, with the index of its segment.
     pub violation: Option<(usize, EdgeViolation)>,
     /// The segments actually flown (the last one cut at the completion time).
@@ -94,12 +96,17 @@ pub fn replay_tour(
     let mut next_goal = first_goal;
     let mut entries = Vec::new();
     let mut min_energy = start.energy_wh;
+    let mut min_energy_time_s = start.t_s;
     let mut flown = Vec::new();
     for (i, seg) in segments.iter().enumerate() {
         let mut done = false;
         let mut observe = |b: &Boundary| {
             if b.powers.is_some() || i == 0 {
                 sink(b, &seg.control);
+            }
+            if b.energy_wh < min_energy {
+                min_energy = b.energy_wh;
+                min_energy_time_s = b.t_s;
             }
             while next_goal < goals.len()
                 && goals[next_goal].contains(b.state.x_m, b.state.y_m, b.state.z_m)
@@ -120,7 +127,7 @@ pub fn replay_tour(
             &mut observe,
         );
         totals = totals.plus(&e.totals);
-        min_energy = min_energy.min(e.min_energy_wh);
+        debug_assert!(min_energy <= e.min_energy_wh);
         at = EdgeStart {
             state: e.end,
             energy_wh: e.energy_wh,
@@ -144,6 +151,7 @@ pub fn replay_tour(
                 goal_entries_s: entries,
                 completion_s: None,
                 min_energy_wh: min_energy,
+                min_energy_time_s,
                 violation: Some((i, v)),
                 flown,
             };
@@ -155,6 +163,7 @@ pub fn replay_tour(
                 goal_entries_s: entries,
                 completion_s: Some(at.t_s),
                 min_energy_wh: min_energy,
+                min_energy_time_s,
                 violation: None,
                 flown,
             };
@@ -166,6 +175,7 @@ pub fn replay_tour(
         goal_entries_s: entries,
         completion_s: None,
         min_energy_wh: min_energy,
+        min_energy_time_s,
         violation: None,
         flown,
     }

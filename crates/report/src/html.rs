@@ -241,6 +241,13 @@ pub fn report_html(p: &ReportPage) -> String {
         "<h2>Scenario</h2>\n<pre id=\"scenario\">{}</pre>\n",
         escape(&p.scenario_toml)
     );
+    let program = &s["program"];
+    let _ = write!(
+        h,
+        "<h2>Program</h2>\n<p>Written by solar-uav <span id=\"program-version\">{}</span> called as</p>\n<pre id=\"program-command-line\">{}</pre>\n",
+        escape(program["version"].as_str().unwrap_or("(unknown)")),
+        escape(program["command_line"].as_str().unwrap_or("(unknown)"))
+    );
     let _ = writeln!(
         h,
         "<p>3D view: plotly.js {PLOTLY_VERSION} (gl3d bundle, MIT licence), inlined.</p>"

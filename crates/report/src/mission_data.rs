@@ -25,6 +25,8 @@ pub struct Trace {
     pub consumed_w: Vec<f64>,
     /// Harvesting power [W] (0 in the shadow).
     pub solar_w: Vec<f64>,
+    /// Entry time into each neighbourhood in visiting order, the depot's last [h].
+    pub visits_h: Vec<f64>,
 }
 
 /// What the mission figures show.
@@ -43,6 +45,10 @@ pub struct MissionData<'a> {
     pub sites: Vec<(String, [f64; 3])>,
     /// Horizontal radius of the neighbourhoods [m].
     pub neighbourhood_radius_m: f64,
+    /// Battery capacity E_max [Wh].
+    pub e_max_wh: f64,
+    /// The energy the tour must stay above: 0, or the reserve R [Wh].
+    pub energy_floor_wh: f64,
     /// The tours (feasible ones only).
     pub traces: Vec<Trace>,
 }

@@ -42,6 +42,7 @@ pub fn trace_of(
         energy_wh: Vec::new(),
         consumed_w: Vec::new(),
         solar_w: Vec::new(),
+        visits_h: Vec::new(),
     };
     for (s, p) in rows {
         let st = &s.state;
@@ -93,8 +94,19 @@ pub fn write_plan_report(
     let traces: Vec<Trace> = tours
         .iter()
         .filter_map(|t| {
-            t.rows
-                .map(|r| trace_of(t.method, r, world, planning.model.physics.static_power_w))
+            t.rows.map(|r| {
+                let mut trace = trace_of(t.method, r, world, planning.model.physics.static_power_w);
+                trace.visits_h = summary["algorithms"][t.method.name()]["site_entry_times_s"]
+                    .as_array()
+                    .map(|a| {
+                        a.iter()
+                            .filter_map(|v| v.as_f64())
+                            .map(|s| s / 3600.0)
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                trace
+            })
         })
         .collect();
     let terrain = &world.terrain;
@@ -123,6 +135,8 @@ pub fn write_plan_report(
             .map(|s| (s.name.clone(), s.position_m))
             .collect(),
         neighbourhood_radius_m: scenario.neighbourhood.radius_m,
+        e_max_wh: planning.model.physics.e_max_wh,
+        energy_floor_wh: planning.settings.energy_floor_wh,
         traces,
     };
     let mut files = Vec::new();

@@ -703,9 +703,11 @@ impl Figure for PowerEnergy<'_> {
                 "power [W]",
                 |t: &Trace| &t.solar_w,
             ),
-            ("(c) residual energy", "energy [Wh]", |t: &Trace| {
-                &t.energy_wh
-            }),
+            (
+                "(c) residual energy (dashed: E_max and the floor; dots: site visits)",
+                "energy [Wh]",
+                |t: &Trace| &t.energy_wh,
+            ),
         ];
         for (k, (panel, (caption, ydesc, pick))) in panels.iter().zip(specs).enumerate() {
             let mut lo = f64::INFINITY;
@@ -720,6 +722,9 @@ impl Figure for PowerEnergy<'_> {
             }
             if !lo.is_finite() {
                 (lo, hi) = (0.0, 1.0);
+            }
+            if k == 2 {
+                hi = hi.max(d.e_max_wh);
             }
             lo = lo.min(0.0);
             let hi = hi + 0.08 * (hi - lo).max(1.0);
@@ -754,9 +759,47 @@ impl Figure for PowerEnergy<'_> {
                     .draw_series(LineSeries::new(pts, c.stroke_width(w)))
                     .map_err(err)?;
             }
+            if k == 2 {
+                draw_energy_limits_and_visits(&mut chart, d, t_max)?;
+            }
         }
         Ok(())
     }
+}
+
+/// On the residual-energy panel: dashed lines at E_max and at the floor the
+/// tour must stay above (0 or the reserve), and a dot on each tour's energy
+/// curve at each site visit (the entry into its neighbourhood).
+fn draw_energy_limits_and_visits<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    d: &MissionData,
+    t_max: f64,
+) -> Result<(), String> {
+    let limit = RGBColor(90, 90, 90);
+    for level in [d.e_max_wh, d.energy_floor_wh] {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(0.0, level), (t_max, level)],
+                6,
+                4,
+                limit.stroke_width(1),
+            ))
+            .map_err(err)?;
+    }
+    for tr in drawing_order(&d.traces) {
+        let c = method_colour(tr.method);
+        let dots = tr.visits_h.iter().filter_map(|&t| {
+            let i = tr.t_h.partition_point(|&s| s < t);
+            tr.energy_wh.get(i).map(|&e| (t, e))
+        });
+        chart
+            .draw_series(dots.map(|p| Circle::new(p, 4, c.filled())))
+            .map_err(err)?;
+    }
+    Ok(())
 }
 
 /// Drops the points of a polyline that lie within `tol` (in y) of the chord

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 use solar_uav_io::export::{tour_export_from_dir, write_exports, ExportFormat};
-use solar_uav_io::outputs::{summary_json, write_controls_csv, write_trajectory_csv};
+use solar_uav_io::outputs::{program_json, summary_json, write_controls_csv, write_trajectory_csv};
 use solar_uav_io::table3::{table3_cell, table3_lower_bound_h, TABLE3_ROWS};
 use solar_uav_io::write_atomically;
 use solar_uav_model::kinematics::State;
@@ -475,6 +475,12 @@ fn write_summary(
         .map(|(r, (_, run))| (r.method, run, r.verdict))
         .collect();
     let mut summary = summary_json(prepared, &runs_named);
+    summary["program"] = program_json(
+        env!("CARGO_PKG_VERSION"),
+        &std::env::args_os()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect::<Vec<_>>(),
+    );
     if let Some(m) = extras.min_initial_energy {
         summary["min_initial_energy"] = m;
     }
