@@ -36,6 +36,7 @@ pub mod limits;
 mod paper;
 mod repr;
 mod scenario;
+mod start;
 
 pub use error::{ScenarioError, Shown};
 pub use scenario::{
@@ -43,3 +44,4 @@ pub use scenario::{
     NegativeThrust, NeighbourhoodSpec, Peak, Place, Planner, Point, Ridge, Scenario, ShapeKind,
     Site, StartTime, SyntheticTerrain, Terrain, TerrainSource, VisitingOrder, VoidHandling,
 };
+pub use start::{apply_date_and_zone, apply_start, parse_date, Start, Zone};

@@ -18,7 +18,7 @@ use solar_uav_plan::tour::Sample;
 use solar_uav_plan::validate::clearance_for_report_m;
 use solar_uav_plan::{Method, MethodSet};
 use solar_uav_report::mission_report::{plan_report_files, TourInput};
-use solar_uav_scenario::Scenario;
+use solar_uav_scenario::{apply_start, Scenario, Start, Zone};
 use solar_uav_setup::budget;
 use solar_uav_setup::terrain::absolutize_terrain_paths;
 use solar_uav_setup::world::build_world_resolving;
@@ -43,6 +43,16 @@ pub struct PlanArgs {
     /// Samples per tree K (overrides planner.k).
     #[arg(long)]
     pub k: Option<u64>,
+    /// Launch time, overriding the scenario's time.start_local: `now`, an RFC 3339 instant
+    /// (2021-01-01T13:00:00+11:00) or a local YYYY-MM-DDTHH:MM (in --tz, else at the scenario's
+    /// place.utc_offset_h).
+    #[arg(long, value_name = "TIME")]
+    pub start: Option<String>,
+    /// Time zone of the launch, overriding place.utc_offset_h: an IANA name (Australia/Sydney),
+    /// whose daylight-saving offset on the start's date is used, or an offset (+11:00, -03:30).
+    /// Alone, it reads the scenario's local start time in that zone.
+    #[arg(long, value_name = "ZONE")]
+    pub tz: Option<String>,
     /// Energy reserve [Wh]: require E(t) ≥ R instead of E(t) > 0 (overrides energy.reserve_wh).
     #[arg(long = "reserve-wh")]
     pub reserve_wh: Option<f64>,
@@ -231,6 +241,7 @@ fn check_flags(args: &PlanArgs) -> Result<MethodSet, Failure> {
             "--memory-budget-mb 0: allowed: a budget of at least 1 MiB",
         ));
     }
+    start_flags(args)?;
     Ok(methods)
 }
 
@@ -285,9 +296,11 @@ fn apply_overrides(s: &mut Scenario, args: &PlanArgs, file: &str) -> Result<(), 
     if let Some(r) = args.reserve_wh {
         s.energy.reserve_wh = r;
     }
+    let (start, zone) = start_flags(args)?;
+    apply_start(s, start, zone, chrono::Utc::now()).map_err(Failure::input)?;
     s.validate(file).map_err(|e| {
         Failure::input(format!(
-            "{e} (after the command-line overrides --seed/--k/--reserve-wh)"
+            "{e} (after the command-line overrides --seed/--k/--reserve-wh/--start/--tz)"
         ))
     })?;
     if let Some(h) = args.deadline_h {
@@ -298,6 +311,16 @@ fn apply_overrides(s: &mut Scenario, args: &PlanArgs, file: &str) -> Result<(), 
         }
     }
     Ok(())
+}
+
+/// `--start` and `--tz`, parsed.
+fn start_flags(args: &PlanArgs) -> Result<(Option<Start>, Option<Zone>), Failure> {
+    let start = args.start.as_deref().map(Start::parse).transpose();
+    let zone = args.tz.as_deref().map(Zone::parse).transpose();
+    Ok((
+        start.map_err(Failure::input)?,
+        zone.map_err(Failure::input)?,
+    ))
 }
 
 /// The world and the planning problem, refused before allocating when the

@@ -16,6 +16,7 @@ use solar_uav_experiments::sweep::{
 };
 use solar_uav_plan::MethodSet;
 use solar_uav_report::plots::sweep_figure;
+use solar_uav_scenario::{apply_date_and_zone, parse_date, Zone};
 
 use crate::input::load_scenario;
 use crate::Failure;
@@ -89,6 +90,13 @@ struct StartArgs {
     /// Step between start times [min].
     #[arg(long = "step-min", default_value_t = DEFAULT_START_STEP_MIN)]
     step_min: u32,
+    /// The day of the starts, YYYY-MM-DD (default: the date of the scenario's time.start_local).
+    #[arg(long, value_name = "DATE")]
+    date: Option<String>,
+    /// Time zone of --from/--to: an IANA name (Australia/Sydney; its offset on that day) or an
+    /// offset (+11:00), overriding place.utc_offset_h.
+    #[arg(long, value_name = "ZONE")]
+    tz: Option<String>,
     /// Seeds: a list or range, e.g. 1 or 1-3.
     #[arg(long, default_value_t = list_text(&DEFAULT_START_SEEDS))]
     seeds: String,
@@ -279,7 +287,11 @@ fn start_time_sweep(a: &StartArgs, shard: Option<Shard>) -> Result<Box<RunSweep>
         a.k,
         methods,
     );
-    let (s, file) = load_scenario(a.common.scenario.as_ref())?;
+    let date = a.date.as_deref().map(parse_date).transpose();
+    let zone = a.tz.as_deref().map(Zone::parse).transpose();
+    let (date, zone) = (date.map_err(Failure::input)?, zone.map_err(Failure::input)?);
+    let (mut s, file) = load_scenario(a.common.scenario.as_ref())?;
+    apply_date_and_zone(&mut s, date, zone, &grid.starts_min).map_err(Failure::input)?;
     let world = solar_uav_setup::world::build_world(&s, &file)?;
     Ok(Box::new(move |o: &RunOptions| {
         match shard {
