@@ -4,6 +4,7 @@
 //! codes: 0 success, 1 a check that failed (an infeasible or invalid tour),
 //! 2 bad input (a message naming file, field and value).
 
+mod campaign;
 mod commands;
 mod failure;
 mod input;
@@ -39,6 +40,9 @@ enum Command {
     Sweep(commands::sweep::SweepArgs),
     /// Write a planned tour for a ground station: QGroundControl .plan, QGC WPL 110, KML, GeoJSON.
     Export(commands::export::ExportArgs),
+    /// Plan the scenario at every start time of a day with the fastest method; print the best start.
+    #[command(name = "launch-window")]
+    LaunchWindow(commands::launch_window::LaunchWindowArgs),
     /// Join the CSVs of a sharded sweep (`sweep … --shard I/N`) into the unsharded sweep's CSV, summary and plots.
     Merge(commands::merge::MergeArgs),
 }
@@ -54,6 +58,7 @@ fn main() -> ExitCode {
         Command::Sweep(a) => commands::sweep::sweep(a),
         Command::Export(a) => commands::export::export(a),
         Command::Merge(a) => commands::merge::merge(a),
+        Command::LaunchWindow(a) => commands::launch_window::launch_window(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -16,8 +16,10 @@
 //!
 //! Beyond one machine: [`shard`] runs one share of a campaign's cases
 //! (`--shard I/N`) into its own CSV and journal, and [`merge`] joins the
-//! shards' CSVs into the files a single run writes.
+//! shards' CSVs into the files a single run writes. [`launch_window`] plans
+//! one day's start times with the recommended method and picks the best.
 
+pub mod launch_window;
 pub mod merge;
 pub mod shard;
 

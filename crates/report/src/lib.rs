@@ -21,6 +21,7 @@ pub mod encode;
 mod error;
 mod font;
 mod html;
+pub mod launch_window_figure;
 mod mission_data;
 pub mod mission_report;
 pub mod plots;

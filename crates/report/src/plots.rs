@@ -36,7 +36,7 @@ pub trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
 }
 
-fn err<E: std::fmt::Display>(e: E) -> String {
+pub(crate) fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
@@ -235,7 +235,7 @@ fn circle_km(c: [f64; 3], r_m: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn font(size: f64) -> TextStyle<'static> {
+pub(crate) fn font(size: f64) -> TextStyle<'static> {
     (FAMILY, size).into_font().into()
 }
 
@@ -562,8 +562,8 @@ fn lighter(c: RGBColor, f: f64) -> RGBColor {
     RGBColor(m(c.0), m(c.1), m(c.2))
 }
 
-const GRID_LIGHT: RGBColor = RGBColor(246, 246, 246);
-const GRID_BOLD: RGBColor = RGBColor(215, 215, 215);
+pub(crate) const GRID_LIGHT: RGBColor = RGBColor(246, 246, 246);
+pub(crate) const GRID_BOLD: RGBColor = RGBColor(215, 215, 215);
 
 /// Figure 10, side view: altitude against time, the terrain under the UAV and the cloud layer.
 pub struct AltitudeProfile<'a>(pub &'a MissionData<'a>);

@@ -462,7 +462,10 @@ mod tests {
             "{e}"
         );
         let e = apply_date_and_zone(&mut s, Some(date), Some(zone), &[120]).unwrap_err();
-        assert!(e.starts_with("--from/--to: the start 02:00 does not exist"), "{e}");
+        assert!(
+            e.starts_with("--from/--to: the start 02:00 does not exist"),
+            "{e}"
+        );
         assert!(parse_date("2021-02-30")
             .unwrap_err()
             .starts_with("--date = \"2021-02-30\""));

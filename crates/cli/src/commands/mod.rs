@@ -1,6 +1,7 @@
 //! One module per subcommand: its arguments and the wiring of library calls.
 
 pub mod export;
+pub mod launch_window;
 pub mod merge;
 pub mod plan;
 mod plan_report;

@@ -249,7 +249,7 @@ fn check_flags(args: &PlanArgs) -> Result<MethodSet, Failure> {
 /// a folder, or can be made in the nearest existing folder above it, and that
 /// folder takes a file. Nothing is left behind (a bad input leaves no empty
 /// output folder); the folder itself is made when the first output is written.
-fn check_output_folder(out: &Path) -> Result<(), Failure> {
+pub(crate) fn check_output_folder(out: &Path) -> Result<(), Failure> {
     let shown = out.display();
     if out.exists() && !out.is_dir() {
         return Err(Failure::input(format!(

@@ -1,13 +1,9 @@
 //! `solar-uav sweep k` and `solar-uav sweep start-time`: argument parsing,
 //! the progress bar, Ctrl-C, and the wiring of `solar_uav_report::sweep`.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{Mutex, OnceLock};
 
 use clap::{Args, Subcommand};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use solar_uav_experiments::sweep::shard::{run_k_shard, run_start_time_shard, Shard};
 use solar_uav_experiments::sweep::{
     hhmm, list_text, parse_hhmm, parse_u64_list, run_k_sweep, run_start_time_sweep, start_methods,
@@ -18,6 +14,7 @@ use solar_uav_plan::MethodSet;
 use solar_uav_report::plots::sweep_figure;
 use solar_uav_scenario::{apply_date_and_zone, parse_date, Zone};
 
+use crate::campaign::{install_ctrl_c, resume_command, run_with_progress, set_threads};
 use crate::input::load_scenario;
 use crate::Failure;
 
@@ -109,77 +106,6 @@ struct StartArgs {
     methods: String,
 }
 
-/// Set by the first Ctrl-C: no new case starts.
-static STOP: AtomicBool = AtomicBool::new(false);
-static PRESSES: AtomicUsize = AtomicUsize::new(0);
-/// How to resume, printed by the second Ctrl-C.
-static RESUME_HINT: OnceLock<String> = OnceLock::new();
-static BAR: Mutex<Option<ProgressBar>> = Mutex::new(None);
-
-/// The command line as typed, with `--resume`.
-fn resume_command() -> String {
-    let mut args: Vec<String> = std::env::args()
-        .map(|a| {
-            if a.chars()
-                .all(|c| c.is_ascii_alphanumeric() || "-_./:=,".contains(c))
-            {
-                a
-            } else {
-                format!("'{}'", a.replace('\'', "'\\''"))
-            }
-        })
-        .collect();
-    if let Some(first) = args.first_mut() {
-        *first = "solar-uav".to_string();
-    }
-    if !args.iter().any(|a| a == "--resume") {
-        args.push("--resume".to_string());
-    }
-    args.join(" ")
-}
-
-fn install_ctrl_c(journal: PathBuf) {
-    let _ = RESUME_HINT.set(format!(
-        "completed cases are saved in {}; resume with: {}",
-        journal.display(),
-        resume_command()
-    ));
-    let _ = ctrlc::set_handler(|| {
-        let n = PRESSES.fetch_add(1, Ordering::SeqCst);
-        STOP.store(true, Ordering::SeqCst);
-        if let Ok(mut b) = BAR.lock() {
-            if let Some(b) = b.take() {
-                b.abandon();
-            }
-        }
-        if n == 0 {
-            eprintln!(
-                "\ninterrupted: finishing the cases in progress, then stopping (Ctrl-C again to stop at once; {})",
-                RESUME_HINT.get().map(String::as_str).unwrap_or("")
-            );
-        } else {
-            eprintln!(
-                "\nstopped at once: {}",
-                RESUME_HINT.get().map(String::as_str).unwrap_or("")
-            );
-            std::process::exit(130);
-        }
-    });
-}
-
-fn bar(total: usize, quiet: bool) -> ProgressBar {
-    if quiet || !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let b = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
-    b.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} cases, ETA {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
-    b
-}
-
 fn parse_list(flag: &str, text: &str) -> Result<Vec<u64>, Failure> {
     parse_u64_list(text).ok_or_else(|| {
         Failure::input(format!(
@@ -207,17 +133,10 @@ pub fn sweep(args: SweepArgs) -> Result<(), Failure> {
         SweepKind::K(a) => k_sweep(a, shard)?,
         SweepKind::StartTime(a) => start_time_sweep(a, shard)?,
     };
-    if let Some(n) = common.threads {
-        if n == 0 {
-            return Err(Failure::input("--threads 0: allowed: 1 or more threads"));
-        }
-        let _ = rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global();
-    }
+    set_threads(common.threads)?;
     let stem = shard.map_or(stem.to_string(), |sh| sh.file_stem(stem));
     install_ctrl_c(common.out.join(format!("{stem}.journal")));
-    let end = run_with_progress(&*run, common);
+    let end = run_with_progress(&common.out, common.resume, common.quiet, |o| run(o));
     report_end(end?, common, shard)
 }
 
@@ -300,35 +219,6 @@ fn start_time_sweep(a: &StartArgs, shard: Option<Shard>) -> Result<Box<RunSweep>
         }
         .map_err(Failure::input)
     }))
-}
-
-/// Runs the sweep with the progress bar on standard error.
-fn run_with_progress(run: &RunSweep, common: &Common) -> Result<SweepEnd, Failure> {
-    let quiet = common.quiet;
-    let on_case_done = |done: usize, total: usize| {
-        if let Ok(mut b) = BAR.lock() {
-            let b = b.get_or_insert_with(|| {
-                let b = bar(total, quiet);
-                b.set_position(done as u64);
-                b.reset_eta();
-                b
-            });
-            b.set_position(done as u64);
-        }
-    };
-    let opts = RunOptions {
-        out_dir: &common.out,
-        resume: common.resume,
-        stop: &STOP,
-        on_case_done: &on_case_done,
-    };
-    let end = run(&opts);
-    if let Ok(mut b) = BAR.lock() {
-        if let Some(b) = b.take() {
-            b.finish_and_clear();
-        }
-    }
-    end
 }
 
 /// Draws the figure of a complete sweep and says what was written, or how to
