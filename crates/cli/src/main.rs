@@ -8,6 +8,7 @@ mod campaign;
 mod commands;
 mod failure;
 mod input;
+mod plan_progress;
 mod stdout;
 
 use std::process::ExitCode;

@@ -34,6 +34,7 @@ pub mod grid_index;
 mod method;
 pub mod order;
 pub mod planner;
+pub mod progress;
 mod run;
 pub mod shorten;
 pub mod termination;

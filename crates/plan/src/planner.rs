@@ -333,7 +333,7 @@ pub struct MinimumInitialEnergy {
 impl MissionProblem<'_> {
     /// Whether Algorithms 2 and 3 find a tour from `energy_wh` [Wh] finishing
     /// by `deadline_s` [s] (the better of the two counts).
-    fn has_tour_with(&self, energy_wh: f64, deadline_s: f64) -> bool {
+    fn has_tour_with(&self, energy_wh: f64, deadline_s: f64, term: &Termination) -> bool {
         let mut p = MissionProblem {
             model: self.model,
             env: self.env,
@@ -344,7 +344,7 @@ impl MissionProblem<'_> {
         };
         p.initial.energy_wh = energy_wh;
         let in_time = |run: &AlgorithmRun| matches!(&run.outcome, Outcome::Feasible(t) if t.completion_s() <= deadline_s);
-        let (star, trees) = p.run_trees(Algorithm::EnergyRrtStar, &Termination::never());
+        let (star, trees) = p.run_trees(Algorithm::EnergyRrtStar, term);
         in_time(&star) || in_time(&p.shorten(&star, &trees))
     }
 
@@ -353,23 +353,25 @@ impl MissionProblem<'_> {
     /// every probe, a tour counting only if it completes by `deadline_s` [s].
     /// `None` if even `high_wh` gives no tour. With random trees feasibility
     /// need not be monotone in E_0: the answer is the bisection's, and is
-    /// itself verified feasible.
+    /// itself verified feasible. Each probe's trees stop as `term` says
+    /// ([`Termination::never`] for all K samples and a deterministic answer).
     pub fn minimum_initial_energy(
         &self,
         low_wh: f64,
         high_wh: f64,
         tolerance_wh: f64,
         deadline_s: f64,
+        term: &Termination,
     ) -> Option<MinimumInitialEnergy> {
         let mut probes = 1;
-        if !self.has_tour_with(high_wh, deadline_s) {
+        if !self.has_tour_with(high_wh, deadline_s, term) {
             return None;
         }
         let (mut lo, mut hi) = (low_wh, high_wh);
         while hi - lo > tolerance_wh {
             let mid = 0.5 * (lo + hi);
             probes += 1;
-            if self.has_tour_with(mid, deadline_s) {
+            if self.has_tour_with(mid, deadline_s, term) {
                 hi = mid;
             } else {
                 lo = mid;

@@ -13,11 +13,16 @@
 
 use std::time::{Duration, Instant};
 
-/// A termination condition checked once per tree iteration.
+use crate::progress::TreeProgress;
+use crate::trees::Algorithm;
+
+/// A termination condition checked once per tree iteration; it also tells
+/// a progress display, if it has one, how far the trees have got.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Termination {
     deadline: Option<Instant>,
     soft: Option<Instant>,
+    progress: Option<&'static TreeProgress>,
 }
 
 impl Termination {
@@ -26,6 +31,7 @@ impl Termination {
         Termination {
             deadline: None,
             soft: None,
+            progress: None,
         }
     }
 
@@ -34,6 +40,32 @@ impl Termination {
         Termination {
             deadline: Some(deadline),
             soft: Some(deadline),
+            progress: None,
+        }
+    }
+
+    /// The same condition, with the trees' progress written to `progress`
+    /// (which changes nothing they compute).
+    pub fn reporting_to(self, progress: &'static TreeProgress) -> Self {
+        Termination {
+            progress: Some(progress),
+            ..self
+        }
+    }
+
+    /// A chain of `algorithm` starts leg `leg` of `legs` with K = `k`.
+    #[inline]
+    pub fn note_leg(&self, algorithm: Algorithm, leg: usize, legs: usize, k: u64) {
+        if let Some(p) = self.progress {
+            p.start_leg(algorithm, leg, legs, k);
+        }
+    }
+
+    /// The current leg of `algorithm` has drawn `samples` samples.
+    #[inline]
+    pub fn note_samples(&self, algorithm: Algorithm, samples: u64) {
+        if let Some(p) = self.progress {
+            p.samples_drawn(algorithm, samples);
         }
     }
 
@@ -83,6 +115,7 @@ impl Termination {
                 Termination {
                     deadline: Some(d),
                     soft: Some(now + left / parts.max(1) as u32),
+                    progress: self.progress,
                 }
             }
         }

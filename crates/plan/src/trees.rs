@@ -718,6 +718,7 @@ pub fn grow_tree(
             break;
         }
         drawn += 1;
+        term.note_samples(algorithm, drawn);
         let q = draw_sample(&mut rng, &sample_box, p.goal, s.goal_bias);
         let Some(nearest) = tree.nearest(q, s.horizon_s, s.delta_s) else {
             continue;
@@ -927,6 +928,7 @@ pub fn grow_chained_trees(
             leg: i,
         };
         let leg_term = term.share(goals.len() - i);
+        leg_term.note_leg(algorithm, i, goals.len(), settings.k);
         let result = grow_tree(&problem, root, algorithm, i + 1 == goals.len(), &leg_term);
         let next = result.goal_vertex;
         legs.push(result);

@@ -27,6 +27,7 @@ use solar_uav_setup::{prepare, Prepared};
 use super::plan_report;
 use crate::input::load_scenario;
 use crate::outln;
+use crate::plan_progress::with_plan_progress;
 use crate::Failure;
 
 /// Arguments of `solar-uav plan`.
@@ -66,6 +67,9 @@ pub struct PlanArgs {
     /// shortened (Algorithm 3, which needs rrt_star).
     #[arg(long, value_name = "LIST", default_value_t = MethodSet::all().names())]
     pub methods: String,
+    /// No progress line on standard error (it is shown only when standard error is a terminal).
+    #[arg(long)]
+    pub quiet: bool,
     /// Skip the plots (DIR/*.png, *.svg) and DIR/report.html.
     #[arg(long = "no-report")]
     pub no_report: bool,
@@ -114,10 +118,9 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
         }
         None => Termination::never(),
     };
-    let runs = prepared
-        .planning
-        .problem()
-        .run_methods(&methods, &termination);
+    let runs = with_plan_progress(args.quiet, &methods, termination, |term| {
+        prepared.planning.problem().run_methods(&methods, term)
+    });
     let limit_reached = termination.reached();
     if limit_reached {
         eprintln!(
@@ -357,12 +360,17 @@ fn find_min_initial_energy(
         .deadline_h
         .map_or(planning.settings.horizon_s, |h| h * 3600.0);
     let e_max_wh = prepared.scenario.energy.e_max_wh;
-    let found = planning.problem().minimum_initial_energy(
-        planning.settings.energy_floor_wh,
-        e_max_wh,
-        MIN_ENERGY_TOLERANCE_WH,
-        deadline_s,
-    );
+    // The probes grow Algorithm 2's trees (Algorithm 3 shortens them).
+    let probed = MethodSet::new(&[Method::RrtStar]).expect("one method is a set");
+    let found = with_plan_progress(args.quiet, &probed, Termination::never(), |term| {
+        planning.problem().minimum_initial_energy(
+            planning.settings.energy_floor_wh,
+            e_max_wh,
+            MIN_ENERGY_TOLERANCE_WH,
+            deadline_s,
+            term,
+        )
+    });
     let Some(m) = found else {
         let within = args
             .deadline_h
