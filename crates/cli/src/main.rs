@@ -25,7 +25,7 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Print a scenario as TOML: the built-in paper scenario, or SCENARIO after validation.
+    /// Print a scenario as TOML: the built-in paper scenario, or SCENARIO after validation (--schema: the file's JSON Schema).
     Scenario(commands::scenario::ScenarioArgs),
     /// Sun azimuth and elevation (NREL SPA) and that day's sunrise and sunset.
     Sun(commands::sun::SunArgs),

@@ -8,48 +8,18 @@
 //! `SOLAR_UAV_PYTHON`). Without it the client checks are skipped with a
 //! message, except under CI (`CI=true`), where a missing venv fails.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
+use std::process::Output;
 
 use solar_uav_testkit::fixtures::{geographic_esri_grid, EsriOrigin};
 use solar_uav_world::dem::{self, Crs, GeoRaster};
 use solar_uav_world::geodesy::LocalFrame;
 
 mod common;
-use common::{bin, read_summary, text, workspace};
+use common::{bin, python, read_summary, text, venv_python, workspace};
 
 fn scratch(name: &str) -> PathBuf {
     common::scratch("real", name)
-}
-
-/// The venv's Python, or `None` (skip) outside CI; panics under CI=true.
-fn venv_python() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("SOLAR_UAV_PYTHON") {
-        return Some(PathBuf::from(p));
-    }
-    let p = workspace().join(".ci/venv/bin/python");
-    if p.exists() {
-        return Some(p);
-    }
-    if std::env::var("CI").as_deref() == Ok("true") {
-        panic!(
-            "CI=true but there is no Python venv at {} (bash .ci/run creates it): the real-client checks cannot be skipped under CI",
-            p.display()
-        );
-    }
-    eprintln!(
-        "SKIPPED: no Python venv at {} (run bash .ci/run, or set SOLAR_UAV_PYTHON)",
-        p.display()
-    );
-    None
-}
-
-fn python(py: &Path, script: &str, args: &[&Path]) -> Output {
-    Command::new(py)
-        .arg(workspace().join("crates/cli/tests/clients").join(script))
-        .args(args)
-        .output()
-        .expect("python runs")
 }
 
 const ALGORITHMS: [&str; 3] = ["rrt", "rrt_star", "shortened"];

@@ -1,7 +1,9 @@
 //! Every default, declared once: the values a scenario file may leave out,
 //! the paper's planner settings, and the planner's fixed tunables that the
-//! file does not expose. The field documentation of [`crate::Planner`] and
-//! [`crate::Aircraft`] refers here instead of repeating the numbers.
+//! file does not expose. The optional fields of [`crate::Planner`] and
+//! [`crate::Aircraft`] take their defaults from here (serde's `default`), and
+//! the scenario file's JSON Schema ([`crate::Scenario::file_schema`]) states
+//! them from the same functions.
 
 /// Default bound on the flight path angle |θ| [deg] (`aircraft.theta_max_deg`).
 pub const THETA_MAX_DEG: f64 = 10.0;

@@ -36,6 +36,7 @@ pub mod limits;
 mod paper;
 mod repr;
 mod scenario;
+mod schema;
 
 pub use error::{ScenarioError, Shown};
 pub use scenario::{

@@ -6,9 +6,13 @@
 //! coordinates"); `solar-uav-setup` turns geographic positions into that
 //! frame's coordinates once the terrain is loaded.
 
-use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 
-use crate::limits::GEO_AGREEMENT_TOLERANCE_M;
+use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Value};
+
+use crate::limits::{GEO_AGREEMENT_TOLERANCE_M, MAX_ALTITUDE_M, MAX_COORDINATE_M};
 use crate::scenario::{Altitude, GeoPosition, Point, Site};
 
 /// A representation struct: the fields before the position (`$field: $ty`),
@@ -201,6 +205,168 @@ impl From<Site> for SiteRepr {
             alt_amsl_m: amsl,
             alt_agl_m: agl,
         }
+    }
+}
+
+/// The JSON Schema of a position: the fields of [`position_repr`] (with
+/// `extra`, a site's name, first), and the two forms [`TryFrom`] accepts, as
+/// `oneOf`: `local`, the coordinates `local_required` without any geographic
+/// field, and `geographic`, `lat_deg` and `lon_deg` with at most one of
+/// `alt_amsl_m`, `alt_agl_m` (and, for a [`Point`], an altitude:
+/// `alt_amsl_m`, `alt_agl_m` or `z_m`). The ranges are [`Scenario::validate`]'s;
+/// `x_m`, `y_m` (and `z_m`) given beside a geographic position are not bounded
+/// here: they must agree with it, which only the terrain's frame can tell.
+///
+/// [`Scenario::validate`]: crate::Scenario::validate
+fn position_schema(
+    description: &str,
+    extra: Option<(&str, Value)>,
+    z_doc: &str,
+    local_required: &[&str],
+    geographic_needs_altitude: bool,
+    amsl_bounded: bool,
+) -> Schema {
+    let coordinate = json!({"minimum": -MAX_COORDINATE_M, "maximum": MAX_COORDINATE_M});
+    let altitude = json!({"minimum": -MAX_ALTITUDE_M, "maximum": MAX_ALTITUDE_M});
+    let mut amsl = json!({
+        "description": "Altitude above mean sea level [m], with lat_deg and lon_deg.",
+        "type": "number"
+    });
+    if amsl_bounded {
+        amsl["minimum"] = json!(-MAX_ALTITUDE_M);
+        amsl["maximum"] = json!(MAX_ALTITUDE_M);
+    }
+    let mut properties = serde_json::Map::new();
+    let mut required = Vec::new();
+    if let Some((name, schema)) = extra {
+        properties.insert(name.to_string(), schema);
+        required.push(name);
+    }
+    for (name, schema) in [
+        (
+            "x_m",
+            json!({"description": "East of the local frame's origin [m].", "type": "number"}),
+        ),
+        (
+            "y_m",
+            json!({"description": "North of the local frame's origin [m].", "type": "number"}),
+        ),
+        ("z_m", json!({"description": z_doc, "type": "number"})),
+        (
+            "lat_deg",
+            json!({
+                "description": "Latitude (WGS 84) [deg], north positive, −89.9 to 89.9.",
+                "type": "number", "minimum": -89.9, "maximum": 89.9
+            }),
+        ),
+        (
+            "lon_deg",
+            json!({
+                "description": "Longitude (WGS 84) [deg], east positive, −180 to 180.",
+                "type": "number", "minimum": -180.0, "maximum": 180.0
+            }),
+        ),
+        ("alt_amsl_m", amsl),
+        (
+            "alt_agl_m",
+            json!({
+                "description": "Height above the terrain there [m], ≥ 0, with lat_deg and lon_deg.",
+                "type": "number", "minimum": 0.0
+            }),
+        ),
+    ] {
+        properties.insert(name.to_string(), schema);
+    }
+    let mut local_bounds = serde_json::Map::new();
+    for name in local_required {
+        let bound = if *name == "z_m" {
+            &altitude
+        } else {
+            &coordinate
+        };
+        local_bounds.insert(name.to_string(), bound.clone());
+    }
+    if !local_required.contains(&"z_m") {
+        local_bounds.insert("z_m".to_string(), altitude.clone());
+    }
+    let mut geographic = json!({
+        "title": "geographic",
+        "required": ["lat_deg", "lon_deg"],
+        "not": {"required": ["alt_amsl_m", "alt_agl_m"]}
+    });
+    if geographic_needs_altitude {
+        geographic["anyOf"] = json!([
+            {"required": ["alt_amsl_m"]},
+            {"required": ["alt_agl_m"]},
+            {"required": ["z_m"]}
+        ]);
+    }
+    let mut schema = json_schema!({
+        "description": description,
+        "type": "object",
+        "properties": properties,
+        "additionalProperties": false,
+        "oneOf": [
+            {
+                "title": "local",
+                "required": local_required,
+                "properties": local_bounds,
+                "not": {"anyOf": [
+                    {"required": ["lat_deg"]},
+                    {"required": ["lon_deg"]},
+                    {"required": ["alt_amsl_m"]},
+                    {"required": ["alt_agl_m"]}
+                ]}
+            },
+            geographic
+        ]
+    });
+    if !required.is_empty() {
+        schema.insert("required".into(), json!(required));
+    }
+    schema
+}
+
+impl JsonSchema for Point {
+    fn schema_name() -> Cow<'static, str> {
+        "Point".into()
+    }
+
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        position_schema(
+            "A point: x_m, y_m, z_m in the local east-north-up frame [m], or lat_deg, lon_deg \
+             (WGS 84) with an altitude, alt_amsl_m or alt_agl_m.",
+            None,
+            "Altitude above sea level [m].",
+            &["x_m", "y_m", "z_m"],
+            true,
+            false,
+        )
+    }
+}
+
+impl JsonSchema for Site {
+    fn schema_name() -> Cow<'static, str> {
+        "Site".into()
+    }
+
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        position_schema(
+            "A site to survey: x_m, y_m in the local east-north-up frame [m], or lat_deg, \
+             lon_deg (WGS 84), optionally with alt_amsl_m or alt_agl_m.",
+            Some((
+                "name",
+                json!({
+                    "description": "Unique, non-empty name.",
+                    "type": "string",
+                    "pattern": "\\S"
+                }),
+            )),
+            "Optional altitude [m above sea level]; the terrain height there if omitted.",
+            &["x_m", "y_m"],
+            false,
+            true,
+        )
     }
 }
 

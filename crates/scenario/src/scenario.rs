@@ -1,12 +1,16 @@
 //! The scenario file: everything a run depends on, as TOML.
 //!
-//! Every field is required except those documented as optional
-//! (`aircraft.theta_max_deg`, `energy.reserve_wh`, a site's `z_m`); unknown
-//! fields are refused, so a typo never silently falls back to a default.
+//! Every field is required except those documented as optional (such as
+//! `aircraft.theta_max_deg`, `energy.reserve_wh`, a site's `z_m` and most of
+//! `[planner]`); unknown fields are refused, so a typo never silently falls
+//! back to a default.
 //! [`Scenario::paper`] is the built-in scenario: the paper's Table 2 and
 //! section 5 values over a synthetic mountain range (`docs/MODEL.md`).
 
 use chrono::{DateTime, FixedOffset, NaiveDateTime};
+use std::borrow::Cow;
+
+use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::defaults;
@@ -14,8 +18,8 @@ use crate::error::ScenarioError;
 use solar_uav_world::geodesy::LocalFrame;
 pub use solar_uav_world::synthetic::{Peak, Ridge};
 
-/// A complete scenario.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// A complete scenario: everything a run depends on, section by section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// Where on Earth the mission flies (sun position).
@@ -41,7 +45,7 @@ pub struct Scenario {
 }
 
 /// Geographic place and time zone.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Place {
     /// Latitude of the local frame's origin [deg], −90..90, north positive.
@@ -53,7 +57,7 @@ pub struct Place {
 }
 
 /// Start of the mission.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StartTime {
     /// Local civil start time, `YYYY-MM-DDTHH:MM:SS` (no offset: the offset is
@@ -62,7 +66,7 @@ pub struct StartTime {
 }
 
 /// What eq. (8) does where it would be negative.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum NegativeThrust {
     /// Thrust floored at zero, `P_m ≥ 0` (default; see `docs/MODEL.md`).
@@ -72,7 +76,7 @@ pub enum NegativeThrust {
 }
 
 /// The aircraft of Table 2.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Aircraft {
     /// η_m, motor efficiency [1], in (0, 1].
@@ -101,11 +105,11 @@ pub struct Aircraft {
     pub pitch_rate_max_deg_per_min: f64,
     /// Φ_max, bound on |φ| [deg], below 90.
     pub bank_max_deg: f64,
-    /// n_μ ≥ 1: the control set has 2n_μ+1 pitch rates.
+    /// n_μ, 1 to 50: the control set has 2n_μ+1 pitch rates.
     pub n_mu: u32,
-    /// n_φ ≥ 1: the control set has 2n_φ+1 bank angles.
+    /// n_φ, 1 to 50: the control set has 2n_φ+1 bank angles.
     pub n_phi: u32,
-    /// Optional bound on |θ| [deg]; 10° if omitted (the paper has none; see `docs/MODEL.md`).
+    /// Optional bound on |θ| [deg], above 0 and below 90 (the paper has none; see `docs/MODEL.md`).
     #[serde(default = "crate::defaults::theta_max_deg")]
     pub theta_max_deg: f64,
     /// What the motor does where eq. (8) is negative.
@@ -113,15 +117,15 @@ pub struct Aircraft {
 }
 
 /// Battery and irradiance.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Energy {
     /// E_max, battery capacity [Wh].
     pub e_max_wh: f64,
     /// E_0, initial energy [Wh], in (0, E_max].
     pub e0_wh: f64,
-    /// Optional energy reserve [Wh]: (10e) becomes `E(t) ≥ reserve` (0 if omitted,
-    /// meaning the paper's `E(t) > 0`).
+    /// Optional energy reserve [Wh], ≥ 0 and below `e0_wh`: (10e) becomes
+    /// `E(t) ≥ reserve`; 0 is the paper's `E(t) > 0`.
     #[serde(default)]
     pub reserve_wh: f64,
     /// G, solar irradiance above the clouds [W/m²].
@@ -129,7 +133,7 @@ pub struct Energy {
 }
 
 /// The cloud layer of eq. (4).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Clouds {
     /// `false` turns clouds off (cloud factor 1 everywhere).
@@ -259,8 +263,34 @@ impl<'de> Deserialize<'de> for InitialHeading {
     }
 }
 
+/// `"toward-first-site"` or a number, as [`InitialHeading`]'s `Deserialize` takes
+/// them; the range is [`Scenario::validate`]'s.
+impl JsonSchema for InitialHeading {
+    fn schema_name() -> Cow<'static, str> {
+        "InitialHeading".into()
+    }
+
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "anyOf": [
+                {
+                    "description": "Horizontal direction from the depot toward the first site in visiting order.",
+                    "type": "string",
+                    "const": "toward-first-site"
+                },
+                {
+                    "description": "A fixed heading ψ₀ [deg], from east toward north (counter-clockwise).",
+                    "type": "number",
+                    "minimum": -360.0,
+                    "maximum": 360.0
+                }
+            ]
+        })
+    }
+}
+
 /// How the visiting order is chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum VisitingOrder {
     /// Solve a TSP over Euclidean distances, as the paper does.
@@ -273,7 +303,7 @@ pub enum VisitingOrder {
 }
 
 /// Depot, initial state, safety and order.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Mission {
     /// d_s, least Euclidean distance to the terrain (3) [m].
@@ -281,18 +311,20 @@ pub struct Mission {
     /// Top of the flight space X [m above sea level]: the paper's X is bounded; a real
     /// mission has an airspace ceiling. The built-in takes the cloud top (docs/MODEL.md).
     pub ceiling_m: f64,
-    /// Initial heading ψ₀.
+    /// Initial heading ψ₀: "toward-first-site", or a heading [deg] from east,
+    /// counter-clockwise, −360 to 360.
     pub initial_psi_deg: InitialHeading,
-    /// Initial flight path angle θ₀ [deg].
+    /// Initial flight path angle θ₀ [deg], within ±`aircraft.theta_max_deg`.
     pub initial_theta_deg: f64,
     /// How the visiting order is chosen.
     pub visiting_order: VisitingOrder,
-    /// Depot p₀, where the tour starts and ends.
+    /// Depot p₀, where the tour starts and ends: `x_m`, `y_m`, `z_m` in the local
+    /// frame, or `lat_deg`, `lon_deg` with `alt_amsl_m` or `alt_agl_m`.
     pub depot: Point,
 }
 
 /// Neighbourhood shape name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum ShapeKind {
     /// Vertical cylinder, site at the centre of its bottom base.
@@ -302,7 +334,7 @@ pub enum ShapeKind {
 }
 
 /// The neighbourhood of every site.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NeighbourhoodSpec {
     /// Shape.
@@ -314,7 +346,7 @@ pub struct NeighbourhoodSpec {
 }
 
 /// Where the terrain comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum TerrainSource {
     /// The deterministic synthetic range of `[terrain.synthetic]`.
@@ -329,7 +361,7 @@ pub enum TerrainSource {
 }
 
 /// What to do with DEM voids.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum VoidHandling {
     /// Fill each void with the mean of its non-void neighbours, in passes (docs/MODEL.md).
@@ -339,41 +371,53 @@ pub enum VoidHandling {
 }
 
 /// Terrain source and its parameters.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Terrain {
     /// Which source.
     pub source: TerrainSource,
     /// File for file sources, relative to the scenario file.
+    // On the `Option` fields, `schemars(with)` gives the schema of the value
+    // alone: TOML has no null, an absent field is `None`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "String")]
     pub path: Option<String>,
     /// Parameters of the synthetic range (required when `source = "synthetic"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "SyntheticTerrain")]
     pub synthetic: Option<SyntheticTerrain>,
     /// Several DEM tiles side by side (`srtm-hgt`), relative to the scenario file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "Vec<String>")]
     pub paths: Option<Vec<String>>,
     /// CRS of an `esri-ascii` grid ("EPSG:4326" or "EPSG:326zz"/"EPSG:327zz");
     /// absent: the grid is in the local frame [m].
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "String")]
     pub crs: Option<String>,
     /// DEM voids: "fill" (default) or "refuse".
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "VoidHandling")]
     pub voids: Option<VoidHandling>,
     /// Spacing of the local grid a DEM is resampled onto [m]; default: the DEM's own.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "f64")]
     pub cell_size_m: Option<f64>,
     /// West edge of the local grid [m]; default: as far as the DEM reaches.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "f64")]
     pub x_min_m: Option<f64>,
     /// East edge of the local grid [m]; default: as far as the DEM reaches.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "f64")]
     pub x_max_m: Option<f64>,
     /// South edge of the local grid [m]; default: as far as the DEM reaches.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "f64")]
     pub y_min_m: Option<f64>,
     /// North edge of the local grid [m]; default: as far as the DEM reaches.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "f64")]
     pub y_max_m: Option<f64>,
 }
 
@@ -401,7 +445,7 @@ impl Terrain {
 }
 
 /// Parameters of the deterministic synthetic mountain range.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SyntheticTerrain {
     /// West edge [m].
@@ -422,64 +466,69 @@ pub struct SyntheticTerrain {
     pub noise_wavelength_m: f64,
     /// Seed of the roughness.
     pub seed: u64,
-    /// Peaks.
+    /// Gaussian peaks on the plain (none if omitted).
     #[serde(default)]
     pub peaks: Vec<Peak>,
-    /// Ridges.
+    /// Ridges with a Gaussian cross-section (none if omitted).
     #[serde(default)]
     pub ridges: Vec<Ridge>,
 }
 
 /// Planner parameters (section 4 and Table 2).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Planner {
-    /// δ, duration of one tree edge [s].
+    /// δ, duration of one tree edge [s], above 0 and at most 3600.
     pub delta_s: f64,
     /// K, random samples per tree.
     pub k: u64,
     /// Seed of every random stream.
     pub seed: u64,
-    /// Probability that a sample is drawn inside the leg's goal neighbourhood, in [0, 1).
+    /// Probability that a sample is drawn inside the leg's goal neighbourhood, from 0
+    /// (inclusive) to 1 (exclusive).
     pub goal_bias: f64,
     /// Lowest altitude samples are drawn at [m]; default: the lowest neighbourhood top or the depot.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "f64")]
     pub sample_z_min_m: Option<f64>,
     /// Highest altitude samples are drawn at [m]; default: 500 m above the cloud top (or above
     /// the highest neighbourhood top without clouds).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "f64")]
     pub sample_z_max_m: Option<f64>,
     /// Optional [m], > 0: each leg draws its uniform samples only within this
     /// margin of the box spanning the leg's start and its goal neighbourhood
     /// (clipped to the terrain); absent: the whole terrain, as the paper. For
     /// many short legs over a large area (docs/PLANNER.md).
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "f64")]
     pub leg_sample_margin_m: Option<f64>,
-    /// No tree vertex later than this after the start [h]; (0, 48], default [`crate::defaults::HORIZON_H`].
+    /// Optional planning horizon [h], above 0 and at most 48: no tree vertex later than
+    /// this after the start.
     #[serde(default = "crate::defaults::horizon_h")]
     pub horizon_h: f64,
-    /// Energy margin the planner keeps above the reserve [Wh], so that the independent
-    /// check (other shadow and integration) still finds E above it; ≥ 0, default
-    /// [`crate::defaults::ENERGY_MARGIN_WH`].
+    /// Optional energy margin the planner keeps above the reserve [Wh], ≥ 0, so that
+    /// the independent check (other shadow and integration) still finds E above it.
     #[serde(default = "crate::defaults::energy_margin_wh")]
     pub energy_margin_wh: f64,
-    /// SuitableInput compares by energy the controls ending within this of the best [m];
-    /// ≥ 0, default [`crate::defaults::SUITABLE_TOLERANCE_M`].
+    /// Optional SuitableInput tolerance [m], ≥ 0: the controls ending within this of
+    /// the best are compared by energy.
     #[serde(default = "crate::defaults::suitable_tolerance_m")]
     pub suitable_tolerance_m: f64,
-    /// Reachable: position tolerance [m]; > 0, default [`crate::defaults::CONNECT_POSITION_TOLERANCE_M`].
+    /// Optional Reachable position tolerance [m], above 0.
     #[serde(default = "crate::defaults::connect_position_tolerance_m")]
     pub connect_position_tolerance_m: f64,
-    /// Reachable: heading tolerance [deg]; > 0, default [`crate::defaults::CONNECT_HEADING_TOLERANCE_DEG`].
+    /// Optional Reachable heading tolerance [deg], above 0 and below 180.
     #[serde(default = "crate::defaults::connect_heading_tolerance_deg")]
     pub connect_heading_tolerance_deg: f64,
-    /// Near radius γ of r = min(r_max, γ (ln n / n)^(1/3)) [m]; > 0, default [`crate::defaults::NEAR_GAMMA_M`].
+    /// Optional near-radius factor γ [m], above 0: the near radius is
+    /// r = min(r_max, γ (ln n / n)^(1/3)).
     #[serde(default = "crate::defaults::near_gamma_m")]
     pub near_gamma_m: f64,
-    /// Near radius cap r_max [m]; > 0, default [`crate::defaults::NEAR_RADIUS_MAX_M`].
+    /// Optional near-radius cap r_max [m], above 0.
     #[serde(default = "crate::defaults::near_radius_max_m")]
     pub near_radius_max_m: f64,
-    /// Largest subtree one rewire may re-propagate; ≥ 1, default [`crate::defaults::REWIRE_SUBTREE_LIMIT`].
+    /// Optional largest subtree one rewire may re-propagate [vertices], 1 to 1 000 000.
     #[serde(default = "crate::defaults::rewire_subtree_limit")]
     pub rewire_subtree_limit: u64,
 }

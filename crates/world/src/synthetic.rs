@@ -28,6 +28,7 @@ use crate::height_field::HeightField;
     derive(serde::Serialize, serde::Deserialize),
     serde(deny_unknown_fields)
 )]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Peak {
     /// x of the summit [m].
     pub x_m: f64,
@@ -48,6 +49,7 @@ pub struct Peak {
     derive(serde::Serialize, serde::Deserialize),
     serde(deny_unknown_fields)
 )]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Ridge {
     /// x of the first end [m].
     pub x0_m: f64,

@@ -1,8 +1,10 @@
-//! `solar-uav scenario`: the built-in scenario, or a file after validation, as commented TOML.
+//! `solar-uav scenario`: the built-in scenario, or a file after validation, as
+//! commented TOML; or, with `--schema`, the scenario file's JSON Schema.
 
 use std::path::PathBuf;
 
 use clap::Args;
+use solar_uav_scenario::Scenario;
 use solar_uav_setup::terrain::absolutize_terrain_paths;
 use solar_uav_setup::world::build_world;
 use solar_uav_setup::Prepared;
@@ -12,9 +14,15 @@ use crate::Failure;
 
 /// Arguments of `solar-uav scenario`.
 #[derive(Args, Debug)]
+#[command(
+    after_help = "Example, for an editor that checks TOML against a JSON Schema (taplo, Even Better TOML):\n  solar-uav scenario --schema > scenario.schema.json    # then `#:schema ./scenario.schema.json` atop my.toml"
+)]
 pub struct ScenarioArgs {
     /// A scenario file to validate and print (default: the built-in paper scenario).
     pub scenario: Option<PathBuf>,
+    /// Print the JSON Schema (draft 2020-12) of the scenario file instead, for editors.
+    #[arg(long, conflicts_with = "scenario")]
+    pub schema: bool,
 }
 
 /// `solar-uav scenario`: prints the scenario as annotated TOML, as the file
@@ -23,6 +31,12 @@ pub struct ScenarioArgs {
 /// any folder. A file is first checked as `plan` would: its world built with
 /// every position resolved, and every neighbourhood enterable.
 pub fn scenario(args: ScenarioArgs) -> Result<(), Failure> {
+    if args.schema {
+        let schema = serde_json::to_string_pretty(&Scenario::file_schema())
+            .expect("a JSON value always serialises");
+        crate::stdout::write_stdout(&format!("{schema}\n"));
+        return Ok(());
+    }
     let (mut s, file) = load_scenario(args.scenario.as_ref())?;
     if args.scenario.is_some() {
         absolutize_terrain_paths(&mut s, args.scenario.as_deref());
