@@ -48,7 +48,7 @@ pub struct Scenario {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Place {
-    /// Latitude of the local frame's origin [deg], −90..90, north positive.
+    /// Latitude of the local frame's origin [deg], −89.9..89.9, north positive.
     pub latitude_deg: f64,
     /// Longitude of the local frame's origin [deg], −180..180, east positive.
     pub longitude_deg: f64,

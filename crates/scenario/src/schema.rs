@@ -46,7 +46,8 @@ const A: f64 = MAX_ALTITUDE_M;
 /// `terrain.source = "synthetic"` (the table is not read otherwise), so the
 /// schema states them under that condition.
 pub(crate) const BOUNDS: &[(&str, End, End)] = &[
-    ("place.latitude_deg", Incl(-90.0), Incl(90.0)),
+    // ±89.9, not ±90: the local frame's axes degenerate at the poles.
+    ("place.latitude_deg", Incl(-89.9), Incl(89.9)),
     ("place.longitude_deg", Incl(-180.0), Incl(180.0)),
     ("place.utc_offset_h", Incl(-12.0), Incl(14.0)),
     ("aircraft.motor_efficiency", Excl(0.0), Incl(1.0)),
@@ -300,6 +301,162 @@ fn tidy_descriptions(v: &mut Value) {
 mod tests {
     use super::*;
 
+    /// Sets the field `path` (`a.b[].c`, `[]` the first element) of a TOML document.
+    fn set(doc: &mut toml::Value, path: &str, value: toml::Value) {
+        let segments: Vec<&str> = path.split('.').collect();
+        let mut v = doc;
+        for (i, segment) in segments.iter().enumerate() {
+            let (name, items) = match segment.strip_suffix("[]") {
+                Some(n) => (n, true),
+                None => (*segment, false),
+            };
+            let table = v.as_table_mut().unwrap_or_else(|| panic!("{path}"));
+            if i + 1 == segments.len() {
+                table.insert(name.to_string(), value);
+                return;
+            }
+            v = table.get_mut(name).unwrap_or_else(|| panic!("{path}"));
+            if items {
+                v = &mut v.as_array_mut().unwrap()[0];
+            }
+        }
+    }
+
+    /// Whether [`Scenario::validate`] refuses `doc` for the field `path`
+    /// (rather than accepting it, or refusing another field first).
+    fn refused_for(doc: &toml::Value, path: &str) -> bool {
+        let text = toml::to_string(doc).unwrap();
+        match Scenario::from_toml_str_validated(&text, "probe.toml") {
+            Ok(_) => false,
+            Err(e) => e.field == path.replace("[]", "[0]"),
+        }
+    }
+
+    /// Other fields a probe of `path` needs changed first, so that a check
+    /// relating two fields does not refuse the probed one.
+    fn context(path: &str) -> Vec<(&'static str, toml::Value)> {
+        match path {
+            "clouds.z_up_m" => vec![("clouds.z_low_m", toml::Value::Float(-A))],
+            "mission.depot.z_m" => vec![("mission.ceiling_m", toml::Value::Float(A))],
+            // Only a resampled DEM takes a grid spacing.
+            "terrain.cell_size_m" => vec![
+                ("terrain.source", toml::Value::String("geotiff".into())),
+                ("terrain.path", toml::Value::String("dem.tif".into())),
+            ],
+            _ => vec![],
+        }
+    }
+
+    /// Ends that are the single-field limit but that no file reaches, because
+    /// another check relating fields is stricter there.
+    fn unreachable(path: &str, upper: bool) -> bool {
+        match (path, upper) {
+            // Below mission.ceiling_m, itself at most MAX_ALTITUDE_M.
+            ("planner.sample_z_min_m", true) => true,
+            // The grid's node count bounds the spacing from below.
+            ("terrain.synthetic.cell_size_m", false) => true,
+            _ => false,
+        }
+    }
+
+    /// Probes both ends of a range just inside and just outside: `validate`
+    /// must refuse `path` outside and (unless [`unreachable`]) accept it inside.
+    fn probe(paper: &toml::Value, path: &str, (lo, hi): (End, End), integer: bool) {
+        let value = |x: f64| {
+            if integer {
+                toml::Value::Integer(x as i64)
+            } else {
+                toml::Value::Float(x)
+            }
+        };
+        let step = |x: f64| {
+            if integer {
+                1.0
+            } else {
+                x.abs().max(1.0) * 1e-6
+            }
+        };
+        let mut base = paper.clone();
+        for (field, v) in context(path) {
+            set(&mut base, field, v);
+        }
+        // (upper, inside, outside) for each end.
+        let mut probes = Vec::new();
+        match lo {
+            Open => {}
+            Incl(x) => probes.push((false, x, x - step(x))),
+            Excl(x) => probes.push((false, x + step(x), x)),
+        }
+        match hi {
+            Open => {}
+            Incl(x) => probes.push((true, x, x + step(x))),
+            Excl(x) => probes.push((true, x - step(x), x)),
+        }
+        for (upper, inside, outside) in probes {
+            if integer && outside < 0.0 {
+                continue; // an unsigned field: the reader refuses it
+            }
+            let mut doc = base.clone();
+            set(&mut doc, path, value(outside));
+            assert!(refused_for(&doc, path), "{path} = {outside} is accepted");
+            if !unreachable(path, upper) {
+                set(&mut doc, path, value(inside));
+                assert!(!refused_for(&doc, path), "{path} = {inside} is refused");
+            }
+        }
+    }
+
+    /// The range a subschema states.
+    fn range_of(s: &Value) -> (End, End) {
+        let end = |incl: &str, excl: &str| match (s[incl].as_f64(), s[excl].as_f64()) {
+            (Some(x), None) => Incl(x),
+            (None, Some(x)) => Excl(x),
+            (None, None) => Open,
+            _ => panic!("{s}"),
+        };
+        (
+            end("minimum", "exclusiveMinimum"),
+            end("maximum", "exclusiveMaximum"),
+        )
+    }
+
+    fn paper_toml() -> toml::Value {
+        toml::from_str(&Scenario::paper().to_plain_toml_string()).unwrap()
+    }
+
+    #[test]
+    fn every_bound_is_where_validate_refuses() {
+        let mut schema = Scenario::file_schema();
+        let paper = paper_toml();
+        for (path, lo, hi) in BOUNDS {
+            let integer = resolve(&mut schema, path).unwrap()["type"] == "integer";
+            probe(&paper, path, (*lo, *hi), integer);
+        }
+    }
+
+    #[test]
+    fn the_hand_written_ranges_are_where_validate_refuses() {
+        let schema = Scenario::file_schema();
+        let paper = paper_toml();
+        for (path, pointer) in [
+            ("mission.initial_psi_deg", "/$defs/InitialHeading/anyOf/1"),
+            ("mission.depot.x_m", "/$defs/Point/oneOf/0/properties/x_m"),
+            ("mission.depot.y_m", "/$defs/Point/oneOf/0/properties/y_m"),
+            ("mission.depot.z_m", "/$defs/Point/oneOf/0/properties/z_m"),
+            ("sites[].x_m", "/$defs/Site/oneOf/0/properties/x_m"),
+            ("sites[].y_m", "/$defs/Site/oneOf/0/properties/y_m"),
+            ("sites[].z_m", "/$defs/Site/oneOf/0/properties/z_m"),
+        ] {
+            let range = range_of(
+                schema
+                    .pointer(pointer)
+                    .unwrap_or_else(|| panic!("{pointer}")),
+            );
+            assert!(range.0 != Open && range.1 != Open, "{path}");
+            probe(&paper, path, range, false);
+        }
+    }
+
     #[test]
     fn every_bound_names_a_number_field_of_the_schema() {
         let mut schema = Scenario::file_schema();
@@ -350,6 +507,18 @@ mod tests {
         let reserve = resolve(&mut s, "energy.reserve_wh").unwrap();
         assert_eq!(reserve["default"], json!(0.0));
         // No field admits null: TOML has none.
-        assert!(!s.to_string().contains("null"), "{s}");
+        let text = s.to_string();
+        assert!(!text.contains("null"), "{text}");
+        // Only keywords draft 7 has too, for editors whose validators predate 2020-12.
+        for newer in [
+            "unevaluated",
+            "prefixItems",
+            "dependentRequired",
+            "dependentSchemas",
+            "$dynamicRef",
+            "$anchor",
+        ] {
+            assert!(!text.contains(newer), "{newer}");
+        }
     }
 }
