@@ -337,7 +337,7 @@ pub enum ShapeKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NeighbourhoodSpec {
-    /// Shape.
+    /// Shape of every neighbourhood: "cylinder" or "sphere".
     pub shape: ShapeKind,
     /// Radius [m].
     pub radius_m: f64,
@@ -374,7 +374,7 @@ pub enum VoidHandling {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Terrain {
-    /// Which source.
+    /// Which source: "synthetic", "esri-ascii", "geotiff" or "srtm-hgt".
     pub source: TerrainSource,
     /// File for file sources, relative to the scenario file.
     // On the `Option` fields, `schemars(with)` gives the schema of the value
@@ -496,7 +496,7 @@ pub struct Planner {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(with = "f64")]
     pub sample_z_max_m: Option<f64>,
-    /// Optional [m], > 0: each leg draws its uniform samples only within this
+    /// Optional sampling margin [m], > 0: each leg draws its uniform samples only within this
     /// margin of the box spanning the leg's start and its goal neighbourhood
     /// (clipped to the terrain); absent: the whole terrain, as the paper. For
     /// many short legs over a large area (docs/PLANNER.md).
