@@ -8,48 +8,18 @@
 //! `SOLAR_UAV_PYTHON`). Without it the client checks are skipped with a
 //! message, except under CI (`CI=true`), where a missing venv fails.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
+use std::process::Output;
 
 use solar_uav_testkit::fixtures::{geographic_esri_grid, EsriOrigin};
 use solar_uav_world::dem::{self, Crs, GeoRaster};
 use solar_uav_world::geodesy::LocalFrame;
 
 mod common;
-use common::{bin, read_summary, text, workspace};
+use common::{bin, python, read_summary, text, venv_python, workspace};
 
 fn scratch(name: &str) -> PathBuf {
     common::scratch("real", name)
-}
-
-/// The venv's Python, or `None` (skip) outside CI; panics under CI=true.
-fn venv_python() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("SOLAR_UAV_PYTHON") {
-        return Some(PathBuf::from(p));
-    }
-    let p = workspace().join(".ci/venv/bin/python");
-    if p.exists() {
-        return Some(p);
-    }
-    if std::env::var("CI").as_deref() == Ok("true") {
-        panic!(
-            "CI=true but there is no Python venv at {} (bash .ci/run creates it): the real-client checks cannot be skipped under CI",
-            p.display()
-        );
-    }
-    eprintln!(
-        "SKIPPED: no Python venv at {} (run bash .ci/run, or set SOLAR_UAV_PYTHON)",
-        p.display()
-    );
-    None
-}
-
-fn python(py: &Path, script: &str, args: &[&Path]) -> Output {
-    Command::new(py)
-        .arg(workspace().join("crates/cli/tests/clients").join(script))
-        .args(args)
-        .output()
-        .expect("python runs")
 }
 
 const ALGORITHMS: [&str; 3] = ["rrt", "rrt_star", "shortened"];
@@ -117,8 +87,10 @@ fn real_terrain_example_plans_validates_and_exports() {
             .map(|l| {
                 let f: Vec<f64> = l.split('\t').map(|x| x.parse().unwrap()).collect();
                 let (x, y) = frame.to_local_xy(f[8], f[9]);
-                [x, y, f[10]]
+                (f[3], [x, y, f[10]])
             })
+            .filter(|(command, _)| *command == 16.0) // the waypoints, not the takeoff, speed and end
+            .map(|(_, p)| p)
             .collect();
         let seg = |p: [f64; 3], a: [f64; 3], b: [f64; 3]| {
             let ab: Vec<f64> = (0..3).map(|k| b[k] - a[k]).collect();
@@ -177,6 +149,12 @@ fn real_terrain_example_plans_validates_and_exports() {
             .as_array()
             .unwrap();
         assert_eq!(visits.len(), entries.len());
+        // Real terrain: no synthetic-terrain notice in any export.
+        for (_, file) in EXPORTS {
+            let t = std::fs::read_to_string(dir.join(file)).unwrap();
+            assert!(!t.contains("NOT A REAL PLACE"), "{alg} {file}");
+        }
+        assert_eq!(gj["features"][0]["properties"]["synthetic_terrain"], false);
         for (v, t) in visits.iter().zip(entries) {
             assert!(
                 (v["t_s"].as_f64().unwrap() - t.as_f64().unwrap()).abs() < 0.5,
@@ -221,7 +199,10 @@ fn real_terrain_example_plans_validates_and_exports() {
         }),
     ];
     for (file, breakage) in breakages {
-        let broken = scratch(&format!("broken-{file}"));
+        let copy = scratch(&format!("broken-{file}"));
+        let broken = copy.join(alg);
+        std::fs::create_dir_all(&broken).unwrap();
+        std::fs::copy(out.join("summary.json"), copy.join("summary.json")).unwrap();
         for (_, f) in EXPORTS {
             std::fs::copy(src.join(f), broken.join(f)).unwrap();
         }
@@ -233,7 +214,7 @@ fn real_terrain_example_plans_validates_and_exports() {
             "{file}: the broken copy passed: {}",
             text(&c)
         );
-        let _ = std::fs::remove_dir_all(&broken);
+        let _ = std::fs::remove_dir_all(&copy);
     }
     let _ = std::fs::remove_dir_all(&out);
 }

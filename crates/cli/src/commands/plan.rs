@@ -499,11 +499,21 @@ fn write_summary(
 }
 
 /// The ground-station exports of every accepted tour (they read summary.json back).
+/// A tour over the synthetic range gets one line on standard error with the
+/// notice its exports carry (all but tour.waypoints, which has no room for it).
 fn write_ground_station_exports(reported: &[ReportedTour], out: &Path) -> Result<(), Failure> {
+    let mut notice = None;
     for r in reported.iter().filter(|r| r.verdict == Some(true)) {
         let dir = out.join(r.method.name());
         let tour = tour_export_from_dir(&dir).map_err(Failure::io)?;
         write_exports(&dir, &tour, &ExportFormat::ALL)?;
+        notice = notice.or(tour.meta.synthetic_notice);
+    }
+    if let Some(n) = notice {
+        eprintln!(
+            "exports: {n} (said in {}/*/tour.plan, tour.kml and tour.geojson; tour.waypoints has no room for it)",
+            out.display()
+        );
     }
     Ok(())
 }

@@ -173,3 +173,36 @@ pub fn read_summary(out: &Path) -> serde_json::Value {
 pub fn sun_args<'a>(lat: &'a str, lon: &'a str, time: &'a str) -> Vec<&'a str> {
     vec!["sun", "--lat", lat, "--lon", lon, "--time", time]
 }
+
+/// The Python of the venv `.ci/run` makes for the real-client checks
+/// (`.ci/venv`, or `SOLAR_UAV_PYTHON`), or `None` (skip, with a message)
+/// outside CI; panics under CI=true, where the checks cannot be skipped.
+pub fn venv_python() -> Option<PathBuf> {
+    if let Ok(p) = std::env::var("SOLAR_UAV_PYTHON") {
+        return Some(PathBuf::from(p));
+    }
+    let p = workspace().join(".ci/venv/bin/python");
+    if p.exists() {
+        return Some(p);
+    }
+    if std::env::var("CI").as_deref() == Ok("true") {
+        panic!(
+            "CI=true but there is no Python venv at {} (bash .ci/run creates it): the real-client checks cannot be skipped under CI",
+            p.display()
+        );
+    }
+    eprintln!(
+        "SKIPPED: no Python venv at {} (run bash .ci/run, or set SOLAR_UAV_PYTHON)",
+        p.display()
+    );
+    None
+}
+
+/// Runs `crates/cli/tests/clients/SCRIPT` with `py` and `args`.
+pub fn python<S: AsRef<std::ffi::OsStr>>(py: &Path, script: &str, args: &[S]) -> Output {
+    Command::new(py)
+        .arg(workspace().join("crates/cli/tests/clients").join(script))
+        .args(args)
+        .output()
+        .expect("python runs")
+}
