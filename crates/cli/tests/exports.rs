@@ -252,6 +252,10 @@ fn end_rtl_and_a_cap_on_the_mission_items_and_its_refusals() {
             vec!["--max-waypoints \"0\": allowed: a whole number".to_string()],
         ),
         (
+            vec!["--max-waypoints", "-3"],
+            vec!["--max-waypoints \"-3\": allowed: a whole number".to_string()],
+        ),
+        (
             vec!["--max-waypoints", "many"],
             vec!["--max-waypoints \"many\": allowed".to_string()],
         ),

@@ -50,7 +50,7 @@ pub struct ExportArgs {
     /// kept, and standard error says which tolerance that took. Refused (exit 2) below the
     /// tour's mandatory items (takeoff, speed, start, one per site visit, return, end).
     /// Default: no cap.
-    #[arg(long = "max-waypoints", value_name = "N")]
+    #[arg(long = "max-waypoints", value_name = "N", allow_hyphen_values = true)]
     pub max_waypoints: Option<String>,
 }
 
