@@ -87,8 +87,10 @@ fn real_terrain_example_plans_validates_and_exports() {
             .map(|l| {
                 let f: Vec<f64> = l.split('\t').map(|x| x.parse().unwrap()).collect();
                 let (x, y) = frame.to_local_xy(f[8], f[9]);
-                [x, y, f[10]]
+                (f[3], [x, y, f[10]])
             })
+            .filter(|(command, _)| *command == 16.0) // the waypoints, not the takeoff, speed and end
+            .map(|(_, p)| p)
             .collect();
         let seg = |p: [f64; 3], a: [f64; 3], b: [f64; 3]| {
             let ab: Vec<f64> = (0..3).map(|k| b[k] - a[k]).collect();
@@ -147,6 +149,12 @@ fn real_terrain_example_plans_validates_and_exports() {
             .as_array()
             .unwrap();
         assert_eq!(visits.len(), entries.len());
+        // Real terrain: no synthetic-terrain notice in any export.
+        for (_, file) in EXPORTS {
+            let t = std::fs::read_to_string(dir.join(file)).unwrap();
+            assert!(!t.contains("NOT A REAL PLACE"), "{alg} {file}");
+        }
+        assert_eq!(gj["features"][0]["properties"]["synthetic_terrain"], false);
         for (v, t) in visits.iter().zip(entries) {
             assert!(
                 (v["t_s"].as_f64().unwrap() - t.as_f64().unwrap()).abs() < 0.5,
@@ -191,7 +199,10 @@ fn real_terrain_example_plans_validates_and_exports() {
         }),
     ];
     for (file, breakage) in breakages {
-        let broken = scratch(&format!("broken-{file}"));
+        let copy = scratch(&format!("broken-{file}"));
+        let broken = copy.join(alg);
+        std::fs::create_dir_all(&broken).unwrap();
+        std::fs::copy(out.join("summary.json"), copy.join("summary.json")).unwrap();
         for (_, f) in EXPORTS {
             std::fs::copy(src.join(f), broken.join(f)).unwrap();
         }
@@ -203,7 +214,7 @@ fn real_terrain_example_plans_validates_and_exports() {
             "{file}: the broken copy passed: {}",
             text(&c)
         );
-        let _ = std::fs::remove_dir_all(&broken);
+        let _ = std::fs::remove_dir_all(&copy);
     }
     let _ = std::fs::remove_dir_all(&out);
 }
