@@ -454,7 +454,19 @@ fn bad_command_line_flags_are_refused_with_exit_2() {
         (
             "validate a missing folder",
             vec!["validate", "/nonexistent/rrt"],
-            vec!["/nonexistent/summary.json", "cannot read"],
+            vec!["/nonexistent/rrt: no such folder", "DIR/METHOD"],
+            true,
+        ),
+        (
+            "validate a folder not named after a method",
+            vec!["validate", "p"],
+            vec!["p: not a method's folder", "DIR/METHOD", "fastest"],
+            true,
+        ),
+        (
+            "export a plan's folder instead of a tour's",
+            vec!["export", "/tmp"],
+            vec!["/tmp: not a method's folder", "e.g. out/fastest"],
             true,
         ),
     ];

@@ -1,8 +1,57 @@
-//! Reading back `summary.json` for `solar-uav validate`: the JSON itself, its
+//! Reading back a plan for `solar-uav validate` and `export`: the tour
+//! folder `DIR/METHOD` and `summary.json` beside it, the JSON itself, its
 //! `scenario` key as a [`Scenario`], and that scenario's values. Every error is
 //! one line naming the file, the key and what was expected.
 
+use std::path::{Path, PathBuf};
+
+use solar_uav_plan::{Method, MethodSet};
 use solar_uav_scenario::Scenario;
+
+/// A tour folder `DIR/METHOD` that `solar-uav plan --out DIR` wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TourFolder {
+    /// `DIR/summary.json`.
+    pub summary_path: PathBuf,
+    /// The method the folder is named after.
+    pub method: Method,
+}
+
+/// Checks that `tour_dir` names a tour folder of a plan: its last component
+/// a method's name, the folder there, and `summary.json` beside it; each
+/// error one line with the path and the form expected.
+pub fn tour_folder(tour_dir: &Path) -> Result<TourFolder, String> {
+    let shown = tour_dir.display();
+    let form = format!(
+        "allowed: a tour folder DIR/METHOD that `solar-uav plan --out DIR` wrote, METHOD one of {} (e.g. out/fastest)",
+        MethodSet::all().names().replace(',', ", ")
+    );
+    let name = tour_dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let Some(method) = Method::from_name(&name) else {
+        return Err(format!("{shown}: not a method's folder; {form}"));
+    };
+    if !tour_dir.is_dir() {
+        return Err(format!("{shown}: no such folder; {form}"));
+    }
+    let parent = match tour_dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let summary_path = parent.join("summary.json");
+    if !summary_path.is_file() {
+        return Err(format!(
+            "{}: no such file beside {shown}; {form}",
+            summary_path.display()
+        ));
+    }
+    Ok(TourFolder {
+        summary_path,
+        method,
+    })
+}
 
 /// Largest input file `validate` reads [bytes]: `summary.json`, `controls.csv`
 /// or `trajectory.csv` (a 48 h tour sampled every second gives about 30 MB of
@@ -60,4 +109,35 @@ pub fn read_input_file(path: &std::path::Path) -> Result<String, String> {
             e.utf8_error().valid_up_to()
         )
     })
+}
+
+#[cfg(test)]
+mod tour_folder_tests {
+    use super::*;
+
+    #[test]
+    fn a_tour_folder_is_named_after_a_method_exists_and_has_a_summary_beside_it() {
+        let root =
+            std::env::temp_dir().join(format!("solar-uav-tour-folder-{}", std::process::id()));
+        let tour = root.join("fastest");
+        std::fs::create_dir_all(&tour).unwrap();
+        let e = tour_folder(Path::new("p")).unwrap_err();
+        assert!(
+            e.starts_with("p: not a method's folder; allowed: a tour folder DIR/METHOD"),
+            "{e}"
+        );
+        assert!(e.contains("rrt, rrt_star, shortened, fastest"), "{e}");
+        let e = tour_folder(&root.join("rrt")).unwrap_err();
+        assert!(e.contains("rrt: no such folder"), "{e}");
+        let e = tour_folder(&tour).unwrap_err();
+        assert!(e.contains("summary.json: no such file beside"), "{e}");
+        std::fs::write(root.join("summary.json"), "{}").unwrap();
+        let f = tour_folder(&tour).unwrap();
+        assert_eq!(f.method, Method::Fastest);
+        assert_eq!(f.summary_path, root.join("summary.json"));
+        // A bare method name is a folder in the current directory, its summary beside it.
+        let e = tour_folder(Path::new("rrt_star")).unwrap_err();
+        assert!(e.starts_with("rrt_star: no such folder"), "{e}");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
 }

@@ -471,7 +471,7 @@ fn write_tours(
                     .cloned()
                     .unwrap_or_default();
                 eprintln!(
-                    "{name}: no tour: leg {} (to {to}) never entered its neighbourhood; best residual energy reached there {best_energy_wh:.2} Wh",
+                    "{name}: no tour: leg {} (to {to:?}) never entered its neighbourhood; best residual energy reached there {best_energy_wh:.2} Wh",
                     failed_leg + 1
                 );
                 remove_tour_files(&dir);

@@ -17,11 +17,9 @@ pub struct ValidateArgs {
 /// `solar-uav validate DIR/ALG`: re-simulates the tour independently and checks (10a)–(10e).
 pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
     let dir = &args.tour;
-    let parent = dir
-        .parent()
-        .map(|p| p.to_path_buf())
-        .unwrap_or_else(|| PathBuf::from("."));
-    let summary_path = parent.join("summary.json");
+    let summary_path = solar_uav_io::summary_reader::tour_folder(dir)
+        .map_err(Failure::input)?
+        .summary_path;
     let read = |p: &std::path::Path| {
         solar_uav_io::summary_reader::read_input_file(p).map_err(Failure::input)
     };

@@ -528,15 +528,9 @@ pub fn tour_export_from_dir_with(
     tour_dir: &Path,
     options: &ExportOptions,
 ) -> Result<TourExport, String> {
-    let algorithm = tour_dir
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let parent = tour_dir
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("."));
-    let summary_path = parent.join("summary.json");
+    let folder = crate::summary_reader::tour_folder(tour_dir)?;
+    let algorithm = folder.method.name().to_string();
+    let summary_path = folder.summary_path;
     let read = |p: &Path| {
         std::fs::read_to_string(p).map_err(|e| format!("{}: cannot read: {e}", p.display()))
     };
@@ -551,7 +545,7 @@ pub fn tour_export_from_dir_with(
     let alg = &summary["algorithms"][&algorithm];
     if alg.is_null() {
         return Err(format!(
-            "{summary_name}: no algorithm {algorithm:?}; allowed: a tour folder rrt, rrt_star or shortened"
+            "{summary_name}: no entry for {algorithm:?} (that plan did not run it; see its \"algorithms\")"
         ));
     }
     if alg["feasible"].as_bool() != Some(true) {
