@@ -10,16 +10,31 @@ mod failure;
 mod input;
 mod plan_progress;
 mod stdout;
+mod value_parsers;
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 pub use failure::Failure;
 
 /// Plan the flight of a solar-powered UAV over a tour of mountain sites.
 #[derive(Parser, Debug)]
-#[command(name = "solar-uav", version, about, long_about = None)]
+#[command(
+    name = "solar-uav",
+    version,
+    about,
+    long_about = None,
+    after_help = "Start here:
+  solar-uav plan                         plan the built-in scenario with every method, write out/
+  solar-uav scenario > my.toml           the built-in scenario as a commented file to edit
+  solar-uav plan my.toml --out my-plan   plan your own scenario
+  solar-uav launch-window my.toml        when to launch today
+
+Exit status (every command): 0 success; 1 a check that failed (no tour found, a tour that fails
+the independent check); 2 bad input or an output that cannot be written, with one line naming
+the file or flag, the value and what is allowed; 130 a sweep or launch window stopped by Ctrl-C."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -33,11 +48,11 @@ enum Command {
     Sun(commands::sun::SunArgs),
     /// Write the scenario's terrain as an ESRI ASCII grid in the local frame.
     Terrain(commands::terrain::TerrainArgs),
-    /// Plan the tour with Algorithms 1, 2 and 3; print Table 3 and write DIR/.
+    /// Plan the tour with every method (the paper's three and the time-optimal one), check each, write DIR/.
     Plan(commands::plan::PlanArgs),
-    /// Re-simulate a planned tour independently and check constraints (10a)-(10e).
+    /// Check a planned tour independently: clearance, energy, pitch, ceiling and every site visited.
     Validate(commands::validate::ValidateArgs),
-    /// Sweeps of section 5: `sweep k` (Figure 12) and `sweep start-time` (Figure 13).
+    /// Repeat the plan over K (samples per tree) or over the start time, as the paper's Figures 12 and 13.
     Sweep(commands::sweep::SweepArgs),
     /// Write a planned tour for a ground station: QGroundControl .plan, QGC WPL 110, KML, GeoJSON.
     Export(commands::export::ExportArgs),
@@ -48,8 +63,79 @@ enum Command {
     Merge(commands::merge::MergeArgs),
 }
 
+/// The command line's definition: every option that takes a value accepts
+/// one that starts with `-` (`--k -5`, `--lat -33.9`), so that a negative
+/// number reaches the option's own check and its message, not clap's tip
+/// to write `-- -5`.
+fn command_line() -> clap::Command {
+    fn negative_values(cmd: clap::Command) -> clap::Command {
+        cmd.mut_args(|a| {
+            if a.get_action().takes_values() && !a.is_positional() {
+                a.allow_negative_numbers(true)
+            } else {
+                a
+            }
+        })
+        .mut_subcommands(negative_values)
+    }
+    negative_values(Cli::command())
+}
+
+/// A command-line error as one line (`error: …`, then where help is), or
+/// `None` for help and version output, which clap prints as it is.
+fn one_line_usage_error(e: &clap::Error) -> Option<String> {
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        return None;
+    }
+    let text = e.render().to_string();
+    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+    let first = lines
+        .next()
+        .unwrap_or("error: invalid command line")
+        .trim_start_matches("error: ")
+        .to_string();
+    // clap's "to pass '--x' as a value, use '-- --x'" misleads for a mistyped flag.
+    let tips: Vec<&str> = lines
+        .filter(|l| l.starts_with("tip:") && !l.starts_with("tip: to pass"))
+        .collect();
+    let command = std::env::args()
+        .nth(1)
+        .filter(|c| !c.starts_with('-') && e.kind() != ErrorKind::InvalidSubcommand);
+    let help = match command {
+        Some(c) => format!("solar-uav {c} --help"),
+        None => "solar-uav --help".to_string(),
+    };
+    let tips = tips.iter().map(|t| format!("; {t}")).collect::<String>();
+    Some(format!("{first}{tips} (see `{help}`)"))
+}
+
+fn parse_command_line() -> Result<Cli, ExitCode> {
+    let parsed = command_line()
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m));
+    parsed.map_err(|e| match one_line_usage_error(&e) {
+        None => {
+            let _ = e.print();
+            ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2))
+        }
+        Some(line) => {
+            eprintln!("error: {line}");
+            ExitCode::from(2)
+        }
+    })
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match parse_command_line() {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
     let result = match cli.command {
         Command::Scenario(a) => commands::scenario::scenario(a),
         Command::Sun(a) => commands::sun::sun(a),

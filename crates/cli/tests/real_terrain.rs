@@ -323,7 +323,11 @@ fn export_refuses_bad_input_with_exit_code_2() {
     };
     let o = export(&[]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
-    assert!(text(&o).contains("summary.json"), "{}", text(&o));
+    assert!(
+        text(&o).contains("rrt: no such folder") && text(&o).contains("DIR/METHOD"),
+        "{}",
+        text(&o)
+    );
     let o = export(&["--format", "gpx"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(

@@ -58,7 +58,7 @@ pub struct LaunchWindowArgs {
     #[arg(long)]
     pub resume: bool,
     /// Worker threads (default: RAYON_NUM_THREADS, else every core).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::value_parsers::count)]
     pub threads: Option<usize>,
 }
 

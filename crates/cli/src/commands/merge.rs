@@ -11,6 +11,12 @@ use crate::Failure;
 
 /// Arguments of `solar-uav merge`.
 #[derive(Args, Debug)]
+#[command(after_help = "Examples:
+  solar-uav merge shards/ --out sweep          every shard CSV in shards/
+  solar-uav merge a/sweep_k.shard-1-of-2.csv b/sweep_k.shard-2-of-2.csv --out sweep
+
+Exit status: 0 written; 2 on bad input (a missing or repeated shard, shards of different
+campaigns, a malformed CSV) or an output that cannot be written.")]
 pub struct MergeArgs {
     /// Shard CSVs (<sweep>.shard-I-of-N.csv, written by `sweep … --shard I/N`) or folders
     /// holding them; all of one sweep and campaign, every shard once.

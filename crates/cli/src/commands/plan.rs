@@ -32,17 +32,18 @@ use crate::Failure;
 
 /// Arguments of `solar-uav plan`.
 #[derive(Args, Debug)]
+#[command(after_help = PLAN_HELP)]
 pub struct PlanArgs {
     /// Scenario file (default: the built-in paper scenario).
     pub scenario: Option<PathBuf>,
     /// Output folder.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
-    /// Seed of the sample streams (overrides planner.seed).
-    #[arg(long)]
+    /// Seed of the sample streams (overrides planner.seed; the built-in scenario's is 1).
+    #[arg(long, value_parser = crate::value_parsers::seed)]
     pub seed: Option<u64>,
-    /// Samples per tree K (overrides planner.k).
-    #[arg(long)]
+    /// Samples per tree K (overrides planner.k; the built-in scenario's is 5000).
+    #[arg(long, value_parser = crate::value_parsers::samples_per_tree)]
     pub k: Option<u64>,
     /// Launch time, overriding the scenario's time.start_local: `now`, an RFC 3339 instant
     /// (2021-01-01T13:00:00+11:00) or a local YYYY-MM-DDTHH:MM (in --tz, else at the scenario's
@@ -85,6 +86,25 @@ pub struct PlanArgs {
     #[arg(long = "memory-budget-mb", value_name = "MB", default_value_t = budget::DEFAULT_MEMORY_BUDGET_MB)]
     pub memory_budget_mb: u64,
 }
+
+/// What `plan --help` says after the flags.
+const PLAN_HELP: &str = "Methods: rrt is the paper's Algorithm 1 (random trees), rrt_star its Algorithm 2 (trees that
+prefer energy-saving branches), shortened its Algorithm 3 (Algorithm 2's tour with shortcuts),
+fastest the time-optimal method (a route through the sites' neighbourhoods, flown as turns and
+straights). Every tour is re-simulated by an independent check before it is reported.
+
+The table on standard output is the paper's Table 3, one column per method: completion time,
+its ratio to a proven lower bound (1.00 would be optimal), residual energy at the end, energy
+consumed and harvested, the least energy along the tour and when, the time in the terrain's
+shadow, and the planning time.
+
+Examples:
+  solar-uav plan                                           the built-in scenario, every method, into out/
+  solar-uav plan my.toml --out my-plan --methods fastest   only the time-optimal method
+  solar-uav plan my.toml --start 2021-07-01T09:30 --tz Australia/Sydney --reserve-wh 2
+
+Exit status: 0 with at least one checked tour; 1 without (the line says why: the sun down, too
+few samples, too little E_0); 2 on bad input or an output folder that cannot be written.";
 
 /// Part of `--time-limit` (counted from the command's start) after which the trees stop:
 /// the rest is for Algorithm 3, validating the tours found and writing them.

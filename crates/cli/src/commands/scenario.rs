@@ -14,9 +14,15 @@ use crate::Failure;
 
 /// Arguments of `solar-uav scenario`.
 #[derive(Args, Debug)]
-#[command(
-    after_help = "Example, for an editor that checks TOML against a JSON Schema (taplo, Even Better TOML):\n  solar-uav scenario --schema > scenario.schema.json    # then `#:schema ./scenario.schema.json` atop my.toml"
-)]
+#[command(after_help = "Examples:
+  solar-uav scenario > my.toml                          the built-in scenario, every field commented
+  solar-uav scenario my.toml                            check my.toml and print it with its defaults
+  solar-uav scenario --schema > scenario.schema.json    for an editor that checks TOML (taplo, Even
+                                                        Better TOML): `#:schema ./scenario.schema.json`
+                                                        atop my.toml
+
+Exit status: 0 printed; 2 on bad input (the line names the file, the field, the value and what
+is allowed).")]
 pub struct ScenarioArgs {
     /// A scenario file to validate and print (default: the built-in paper scenario).
     pub scenario: Option<PathBuf>,

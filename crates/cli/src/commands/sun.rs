@@ -8,6 +8,16 @@ use crate::Failure;
 
 /// Arguments of `solar-uav sun`.
 #[derive(Args, Debug)]
+#[command(
+    after_help = "Azimuth is clockwise from true north; elevation is geometric (no refraction), and the apparent
+elevation adds the atmosphere's refraction.
+
+Examples:
+  solar-uav sun --lat -33.87 --lon 151.21 --time 2021-01-01T13:00:00+11:00
+  solar-uav sun --lat 47.37 --lon 8.54 --time 2021-06-21T12:00:00Z --json
+
+Exit status: 0; 2 on bad input."
+)]
 pub struct SunArgs {
     /// Latitude [deg], −90..90, north positive.
     #[arg(long, allow_hyphen_values = true)]

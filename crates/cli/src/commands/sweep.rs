@@ -20,6 +20,13 @@ use crate::Failure;
 
 /// Arguments of `solar-uav sweep`.
 #[derive(Args, Debug)]
+#[command(after_help = "Examples:
+  solar-uav sweep k --k 500,1000,2000 --seeds 1-3 --out sweep-k
+  solar-uav sweep start-time my.toml --from 08:00 --to 18:00 --step-min 60 --methods fastest
+  solar-uav sweep k --shard 2/4 --out shards      one of four shares, for a batch scheduler
+
+Exit status: 0 complete; 2 on bad input; 130 stopped by Ctrl-C (the completed cases are kept:
+rerun with --resume).")]
 pub struct SweepArgs {
     #[command(subcommand)]
     sweep: SweepKind,
@@ -50,7 +57,7 @@ struct Common {
     #[arg(long)]
     resume: bool,
     /// Worker threads (default: RAYON_NUM_THREADS, else every core).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::value_parsers::count)]
     threads: Option<usize>,
     /// Run only shard I of N of the campaign (1-based: 1/4 … 4/4), e.g.
     /// --shard $SLURM_ARRAY_TASK_ID/4 in a Slurm array job with --array=1-4, or
@@ -63,6 +70,17 @@ struct Common {
 }
 
 #[derive(Args, Debug)]
+#[command(
+    after_help = "Each case plans the scenario with Algorithms 1 and 2 at one K and one seed; the summary gives
+the mean and spread over the seeds, the figure the residual energy and the planning time.
+
+Examples:
+  solar-uav sweep k                                    the default K and seeds (see --k, --seeds), built-in scenario
+  solar-uav sweep k my.toml --k 500,1000,2000 --seeds 1-3 --out sweep-k --threads 2
+
+Exit status: 0 complete; 2 on bad input; 130 stopped by Ctrl-C (the completed cases are kept:
+rerun with --resume)."
+)]
 struct KArgs {
     #[command(flatten)]
     common: Common,
@@ -75,6 +93,17 @@ struct KArgs {
 }
 
 #[derive(Args, Debug)]
+#[command(
+    after_help = "Each case plans the scenario at one start time and one seed with the methods of --methods.
+
+Examples:
+  solar-uav sweep start-time                           06:00 to 20:00 every 30 min, seeds 1-3
+  solar-uav sweep start-time my.toml --from 08:00 --to 18:00 --step-min 60 --methods fastest
+  solar-uav sweep start-time my.toml --date 2021-07-01 --tz Australia/Sydney --out winter
+
+Exit status: 0 complete; 2 on bad input; 130 stopped by Ctrl-C (the completed cases are kept:
+rerun with --resume)."
+)]
 struct StartArgs {
     #[command(flatten)]
     common: Common,
@@ -98,7 +127,7 @@ struct StartArgs {
     #[arg(long, default_value_t = list_text(&DEFAULT_START_SEEDS))]
     seeds: String,
     /// Samples per tree K for every case (default: the scenario's planner.k).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::value_parsers::samples_per_tree)]
     k: Option<u64>,
     /// The methods each case runs, a row each, comma-separated: rrt (Algorithm 1), rrt_star
     /// (Algorithm 2), shortened (Algorithm 3, which needs rrt_star), fastest (time-optimal).

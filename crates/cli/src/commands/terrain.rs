@@ -10,6 +10,16 @@ use crate::Failure;
 
 /// Arguments of `solar-uav terrain`.
 #[derive(Args, Debug)]
+#[command(
+    after_help = "The grid is the terrain the planner uses, in the scenario's local frame (metres east and north of
+place.latitude_deg/longitude_deg), readable by GIS tools (QGIS, GDAL).
+
+Examples:
+  solar-uav terrain --out range.asc
+  solar-uav terrain my.toml --out my-terrain.asc
+
+Exit status: 0 written; 2 on bad input or an output that cannot be written."
+)]
 pub struct TerrainArgs {
     /// Scenario file (default: the built-in paper scenario).
     pub scenario: Option<PathBuf>,

@@ -9,6 +9,20 @@ use crate::Failure;
 
 /// Arguments of `solar-uav validate`.
 #[derive(Args, Debug)]
+#[command(
+    after_help = "The check flies the tour's controls again with its own integrator (RK4, the sun at every step,
+ray-marched shadow, exact distance to the terrain) and tests the paper's constraints (10a)-(10e):
+every site's neighbourhood entered in order and the depot's last, never closer to the terrain than
+the safety distance, the battery never empty (or below the reserve), the pitch within its limit
+and the altitude under the ceiling; and that trajectory.csv is the replay of controls.csv.
+
+Examples:
+  solar-uav validate out/fastest
+  solar-uav validate my-plan/shortened
+
+Exit status: 0 valid; 1 invalid (the line names the first violation and its time); 2 bad input
+(not a tour folder DIR/METHOD, or a file that cannot be read)."
+)]
 pub struct ValidateArgs {
     /// A tour folder written by `solar-uav plan`, e.g. out/rrt_star (its parent holds summary.json).
     pub tour: PathBuf,
