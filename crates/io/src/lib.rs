@@ -7,6 +7,8 @@
 //!   as planned and each method's figures), written and read back;
 //! * [`summary_reader`]: reading a run's `summary.json` and input files back
 //!   within stated size limits;
+//! * [`tlog`]: the vehicle's last position, attitude, battery and clock
+//!   in a MAVLink telemetry log (`.tlog`), for a re-plan from the air;
 //! * [`export`]: a tour for a ground station (QGroundControl `.plan`, `QGC
 //!   WPL 110`, KML, GeoJSON);
 //! * [`write_atomically`]: every file written to a temporary name and
@@ -32,5 +34,6 @@ pub mod export;
 pub mod outputs;
 pub mod summary_reader;
 pub mod table3;
+pub mod tlog;
 
 pub use atomic::{write_atomically, WriteError};

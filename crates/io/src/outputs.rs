@@ -330,7 +330,7 @@ pub fn summary_json(prepared: &Prepared, runs: &[(Method, &AlgorithmRun, Option<
             "theta_rad": i.state.theta_rad,
             "psi_rad": i.state.psi_rad,
             "energy_wh": i.energy_wh,
-            "start_time": p.start.to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
+            "start_time": p.start.to_rfc3339_opts(chrono::SecondsFormat::AutoSi, true),
         },
         "neighbourhood": {
             "shape": match s.neighbourhood.shape { ShapeKind::Cylinder => "cylinder", ShapeKind::Sphere => "sphere" },

@@ -1,8 +1,11 @@
-//! Reading back `summary.json` for `solar-uav validate`: the JSON itself, its
-//! `scenario` key as a [`Scenario`], and that scenario's values. Every error is
+//! Reading back `summary.json` for `solar-uav validate` and `replan`: the JSON
+//! itself, its `scenario` key as a [`Scenario`], that scenario's values, and
+//! the start of a re-planned tour. Every error is
 //! one line naming the file, the key and what was expected.
 
+use solar_uav_model::kinematics::State;
 use solar_uav_scenario::Scenario;
+use solar_uav_setup::AirStart;
 
 /// Largest input file `validate` reads [bytes]: `summary.json`, `controls.csv`
 /// or `trajectory.csv` (a 48 h tour sampled every second gives about 30 MB of
@@ -32,6 +35,41 @@ pub fn read_summary_scenario(text: &str, file: &str) -> Result<Scenario, String>
         .validate(&format!("{file} (scenario)"))
         .map_err(|e| e.to_string())?;
     Ok(scenario)
+}
+
+/// The start of the tour a `summary.json` describes: `None` for a tour from
+/// the depot; for a re-planned tour (the summary has a `replan` object) its
+/// `initial_state` (`x_m`, `y_m`, `z_m`, `theta_rad`, `psi_rad`, `energy_wh`),
+/// written with every digit, so the tour is re-simulated from exactly where it
+/// was planned from. `file` names the summary in errors.
+pub fn read_summary_air_start(text: &str, file: &str) -> Result<Option<AirStart>, String> {
+    let summary: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| format!("{file}: not JSON: {e}"))?;
+    if summary.get("replan").is_none() {
+        return Ok(None);
+    }
+    let number = |key: &str| -> Result<f64, String> {
+        summary
+            .get("initial_state")
+            .and_then(|i| i.get(key))
+            .and_then(serde_json::Value::as_f64)
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| {
+                format!(
+                    "{file}: key \"initial_state.{key}\" is missing or not a finite number; expected the start of the re-planned tour (the summary has \"replan\")"
+                )
+            })
+    };
+    Ok(Some(AirStart {
+        state: State {
+            x_m: number("x_m")?,
+            y_m: number("y_m")?,
+            z_m: number("z_m")?,
+            theta_rad: number("theta_rad")?,
+            psi_rad: number("psi_rad")?,
+        },
+        energy_wh: number("energy_wh")?,
+    }))
 }
 
 /// Reads a file `validate` needs as text, refusing one larger than

@@ -181,6 +181,97 @@ pub fn replay_tour(
     }
 }
 
+/// The state of the tour `segments` at `t_s` [s], flown from `start` by the
+/// same dynamics as [`replay_tour`] and [`sample_tour`]: at a sub-step
+/// boundary (a `trajectory.csv` row) it is that boundary's state and energy,
+/// bit for bit; between two boundaries, the boundary before `t_s` flown on for
+/// the rest of the time under the control in force (one sub-step of its own,
+/// so the position and attitude are exact and the energy is the model's for
+/// that stretch). `Err` with the segment's index and what it violates if the
+/// replay stops at a violation before `t_s` (clearance in the planner's map,
+/// the ceiling or the pitch bound; energy is not bounded here). A `t_s` after
+/// the last segment gives the tour's end.
+pub fn state_at(
+    model: &FlightModel,
+    env: &dyn Environment,
+    start: &EdgeStart,
+    segments: &[Segment],
+    t_s: f64,
+) -> Result<EdgeStart, (usize, EdgeViolation)> {
+    /// Boundaries closer than this to `t_s` [s] are taken as at it.
+    const SAME_INSTANT_S: f64 = 1e-9;
+    let mut at = *start;
+    for (i, seg) in segments.iter().enumerate() {
+        let seg_end = at.t_s + seg.duration_s;
+        if seg_end < t_s - SAME_INSTANT_S {
+            let e = fly_edge(
+                model,
+                env,
+                &at,
+                &seg.control,
+                seg.duration_s,
+                f64::NEG_INFINITY,
+                &mut |_| false,
+            );
+            if let Some(v) = e.violation {
+                return Err((i, v));
+            }
+            at = EdgeStart {
+                state: e.end,
+                energy_wh: e.energy_wh,
+                t_s: e.t_end_s,
+            };
+            continue;
+        }
+        // The segment holding t_s: its last boundary at or before t_s.
+        let mut before = at;
+        let e = fly_edge(
+            model,
+            env,
+            &at,
+            &seg.control,
+            seg.duration_s,
+            f64::NEG_INFINITY,
+            &mut |b| {
+                if b.t_s <= t_s + SAME_INSTANT_S {
+                    before = EdgeStart {
+                        state: b.state,
+                        energy_wh: b.energy_wh,
+                        t_s: b.t_s,
+                    };
+                }
+                b.t_s >= t_s - SAME_INSTANT_S
+            },
+        );
+        if let Some(v) = e.violation {
+            if e.t_end_s < t_s - SAME_INSTANT_S {
+                return Err((i, v));
+            }
+        }
+        if (before.t_s - t_s).abs() <= SAME_INSTANT_S {
+            return Ok(before);
+        }
+        let rest = fly_edge(
+            model,
+            env,
+            &before,
+            &seg.control,
+            t_s - before.t_s,
+            f64::NEG_INFINITY,
+            &mut |_| false,
+        );
+        if let Some(v) = rest.violation {
+            return Err((i, v));
+        }
+        return Ok(EdgeStart {
+            state: rest.end,
+            energy_wh: rest.energy_wh,
+            t_s,
+        });
+    }
+    Ok(at)
+}
+
 /// Start time [s] of the next segment after `flown`.
 fn flown_start(flown: &[Segment], start: &EdgeStart) -> f64 {
     start.t_s + flown.iter().map(|s| s.duration_s).sum::<f64>()

@@ -56,8 +56,9 @@ pub struct Place {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StartTime {
-    /// Local civil start time, `YYYY-MM-DDTHH:MM:SS` (no offset: the offset is
-    /// `place.utc_offset_h`).
+    /// Local civil start time, `YYYY-MM-DDTHH:MM:SS` with an optional decimal
+    /// fraction of a second (`…:SS.ssssss`, as a re-plan from the air writes it; no
+    /// offset: the offset is `place.utc_offset_h`).
     pub start_local: String,
 }
 
@@ -568,13 +569,14 @@ impl Scenario {
                 "a UTC offset in hours from -12 to 14, in quarter hours",
             )
         })?;
-        let naive = NaiveDateTime::parse_from_str(&self.time.start_local, "%Y-%m-%dT%H:%M:%S")
+        // `%.f`: an optional fraction of a second (nothing when there is none).
+        let naive = NaiveDateTime::parse_from_str(&self.time.start_local, "%Y-%m-%dT%H:%M:%S%.f")
             .map_err(|_| {
                 ScenarioError::value(
                     "",
                     "time.start_local",
                     format!("{:?}", self.time.start_local),
-                    "a local date and time YYYY-MM-DDTHH:MM:SS (the offset is place.utc_offset_h)",
+                    "a local date and time YYYY-MM-DDTHH:MM:SS, optionally with a fraction of a second (the offset is place.utc_offset_h)",
                 )
             })?;
         naive.and_local_timezone(offset).single().ok_or_else(|| {

@@ -41,5 +41,5 @@ pub mod terrain;
 pub mod world;
 
 pub use enterable::{check_goals_enterable, enterable_shortfall_m, Goals};
-pub use planning::{prepare, CheckedTour, Planning, Prepared};
+pub use planning::{prepare, prepare_from, AirStart, CheckedTour, Planning, Prepared};
 pub use world::World;

@@ -245,18 +245,62 @@ pub fn initial_psi_rad(s: &Scenario, first_site: &[f64; 3]) -> f64 {
     }
 }
 
+/// Where a tour starts when it does not start at the depot: a re-plan from the
+/// air. The tour starts in `state` with `energy_wh` at the scenario's start time
+/// (t = 0), flies the scenario's sites in the order of the file and ends in
+/// the depot's neighbourhood.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirStart {
+    /// Position [m] in the local frame and attitude (θ, ψ) [rad].
+    pub state: State,
+    /// Energy in the battery [Wh].
+    pub energy_wh: f64,
+}
+
+impl AirStart {
+    /// The planner's initial state: this one at t = 0.
+    pub fn edge_start(&self) -> EdgeStart {
+        EdgeStart {
+            state: self.state,
+            energy_wh: self.energy_wh,
+            t_s: 0.0,
+        }
+    }
+}
+
 /// Builds everything needed to plan `s` over `world`. `file` names the scenario in errors.
 pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, ScenarioError> {
+    prepare_from(s, world, file, None)
+}
+
+/// [`prepare`], the tour starting at `start` instead of the depot when it is
+/// given. Then the sites are flown in the order of the file whatever
+/// `mission.visiting_order` says (the orders it chooses are closed tours from
+/// the depot; a re-plan decides its order itself), and the initial state is
+/// `start` at t = 0: the planner, the lower bound, the validator and
+/// summary.json all start there.
+pub fn prepare_from(
+    s: &Scenario,
+    world: &World,
+    file: &str,
+    air_start: Option<&AirStart>,
+) -> Result<Planning, ScenarioError> {
     let start = s.start_time()?.fixed_offset();
     let horizon_s = s.planner.horizon_h * 3600.0;
     let sun = sun_track(s, &start, horizon_s, file)?;
-    let order = visiting_order(s, world);
+    let order = match air_start {
+        Some(_) => (0..world.sites.len()).collect(),
+        None => visiting_order(s, world),
+    };
     let ordered_sites: Vec<ResolvedSite> = order.iter().map(|&i| world.sites[i].clone()).collect();
     let (goals, goal_names) = goals_in_order(s, &ordered_sites);
     let model = flight_model(s, &sun);
     let env = planning_world(s, world, &sun, horizon_s, file)?;
     let settings = tree_settings(s, sample_box(s, world, &ordered_sites), horizon_s);
-    let initial = initial_edge_start(s, &ordered_sites[0].position_m);
+    let initial = match air_start {
+        Some(a) => a.edge_start(),
+        None => initial_edge_start(s, &ordered_sites[0].position_m),
+    };
     let mut planning = Planning {
         start,
         ordered_sites,
@@ -268,7 +312,7 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
         initial,
         sun_direct: sun_by_spa(s, start),
     };
-    if s.mission.visiting_order == VisitingOrder::Fastest {
+    if air_start.is_none() && s.mission.visiting_order == VisitingOrder::Fastest {
         choose_fastest_order(&mut planning, s, world);
     }
     let goals = Goals {
@@ -526,7 +570,8 @@ impl Planning {
             physics: self.model.physics,
             terrain: &world.terrain,
             safety_distance_m: s.mission.safety_distance_m,
-            e0_wh: s.energy.e0_wh,
+            // The tour's own E_0: the scenario's, or the energy of a start in the air.
+            e0_wh: self.initial.energy_wh,
             reserve_wh: s.energy.reserve_wh,
             phi_max_rad: s.aircraft.bank_max_deg.to_radians(),
             initial: self.initial.state,
@@ -581,9 +626,19 @@ pub struct Prepared {
 impl Prepared {
     /// Builds the world of `scenario` (resolving its geographic positions) and
     /// its planning problem. `file` names the scenario in errors.
-    pub fn new(mut scenario: Scenario, file: &str) -> Result<Prepared, ScenarioError> {
+    pub fn new(scenario: Scenario, file: &str) -> Result<Prepared, ScenarioError> {
+        Prepared::new_from(scenario, file, None)
+    }
+
+    /// [`Prepared::new`] for a tour that starts at `air_start` when it is
+    /// given ([`prepare_from`]).
+    pub fn new_from(
+        mut scenario: Scenario,
+        file: &str,
+        air_start: Option<&AirStart>,
+    ) -> Result<Prepared, ScenarioError> {
         let world = crate::world::build_world_resolving(&mut scenario, file)?;
-        let planning = prepare(&scenario, &world, file)?;
+        let planning = prepare_from(&scenario, &world, file, air_start)?;
         Ok(Prepared {
             scenario,
             world,

@@ -169,6 +169,54 @@ impl LocalFrame {
         (e, n)
     }
 
+    /// The images in this frame's `(x, y)` plane of the unit vectors toward
+    /// geodetic north and east at the ellipsoid point `(lat_deg, lon_deg)`:
+    /// the frame maps that point by the dot products of its ECEF offset with
+    /// the origin's east and north axes, so a horizontal direction there maps
+    /// linearly, by these two columns.
+    fn north_east_images(&self, lat_deg: f64, lon_deg: f64) -> ([f64; 2], [f64; 2]) {
+        let (sp, cp) = lat_deg.to_radians().sin_cos();
+        let (sl, cl) = lon_deg.to_radians().sin_cos();
+        let east = [-sl, cl, 0.0];
+        let north = [-sp * cl, -sp * sl, cp];
+        (
+            [dot(north, self.east), dot(north, self.north)],
+            [dot(east, self.east), dot(east, self.north)],
+        )
+    }
+
+    /// The planner's heading ψ [rad] (from the x axis toward the y axis,
+    /// counter-clockwise from above) of the horizontal direction whose true
+    /// heading at `(lat_deg, lon_deg)` is `heading_deg` (clockwise from
+    /// geodetic north, as compasses and autopilots give it). At the origin
+    /// ψ = 90° − heading; elsewhere local north is turned against the frame's
+    /// y axis by about Δλ·sin φ (0.1° at 15 km east of an origin at 45°),
+    /// which this takes into account exactly.
+    pub fn psi_of_heading_rad(&self, lat_deg: f64, lon_deg: f64, heading_deg: f64) -> f64 {
+        let (n, e) = self.north_east_images(lat_deg, lon_deg);
+        let (s, c) = heading_deg.to_radians().sin_cos();
+        let v = [c * n[0] + s * e[0], c * n[1] + s * e[1]];
+        v[1].atan2(v[0])
+    }
+
+    /// The true heading [deg, in [0, 360)] at `(lat_deg, lon_deg)` of the
+    /// planner's heading `psi_rad`: the inverse of [`Self::psi_of_heading_rad`].
+    pub fn heading_of_psi_deg(&self, lat_deg: f64, lon_deg: f64, psi_rad: f64) -> f64 {
+        let (n, e) = self.north_east_images(lat_deg, lon_deg);
+        let (dy, dx) = psi_rad.sin_cos();
+        // (cos h, sin h) ∝ A⁻¹ (dx, dy) with A = [n e] (columns).
+        let det = n[0] * e[1] - e[0] * n[1];
+        let c = (e[1] * dx - e[0] * dy) / det;
+        let s = (-n[1] * dx + n[0] * dy) / det;
+        let h = s.atan2(c).to_degrees();
+        let h = if h < 0.0 { h + 360.0 } else { h };
+        if h >= 360.0 {
+            0.0
+        } else {
+            h
+        }
+    }
+
     /// Latitude and longitude [deg] of the planner's `(x, y)` [m]: the
     /// ellipsoid point whose east and north coordinates they are (the inverse
     /// of [`Self::to_local_xy`], exact to floating point). `None` when the
@@ -343,6 +391,33 @@ mod tests {
             assert!((la - lat).abs() < 1e-10, "{la} {lat}");
             assert!((lo - lon).abs() < 1e-10);
             assert!((hh - h).abs() < 1e-6, "{hh} {h}");
+        }
+    }
+
+    #[test]
+    fn headings_and_psi_agree_at_the_origin_and_round_trip_away_from_it() {
+        let f = LocalFrame::new(45.0, 7.0).unwrap();
+        // At the origin: ψ = 90° − heading.
+        for h in [0.0, 30.0, 90.0, 181.0, 359.0] {
+            let psi = f.psi_of_heading_rad(45.0, 7.0, h).to_degrees();
+            let want = 90.0 - h;
+            let d = (psi - want).rem_euclid(360.0);
+            assert!(d < 1e-9 || d > 360.0 - 1e-9, "{h}: {psi} vs {want}");
+        }
+        // 15 km east: north is turned by about Δλ·sin φ (clockwise seen on the plane).
+        let (lat, lon) = f.to_geographic(15_000.0, 0.0).unwrap();
+        let psi_north = f.psi_of_heading_rad(lat, lon, 0.0).to_degrees();
+        let convergence = (lon - 7.0) * 45f64.to_radians().sin();
+        assert!(
+            (90.0 + convergence - psi_north).abs() < 0.002,
+            "{psi_north} {convergence}"
+        );
+        // Round trip far out.
+        let (lat, lon) = f.to_geographic(-40_000.0, 60_000.0).unwrap();
+        for h in [0.0, 12.5, 179.99, 270.0, 359.5] {
+            let psi = f.psi_of_heading_rad(lat, lon, h);
+            let back = f.heading_of_psi_deg(lat, lon, psi);
+            assert!((back - h).abs() < 1e-9, "{h} -> {psi} -> {back}");
         }
     }
 

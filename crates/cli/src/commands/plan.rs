@@ -22,7 +22,7 @@ use solar_uav_scenario::Scenario;
 use solar_uav_setup::budget;
 use solar_uav_setup::terrain::absolutize_terrain_paths;
 use solar_uav_setup::world::build_world_resolving;
-use solar_uav_setup::{prepare, Prepared};
+use solar_uav_setup::{prepare_from, AirStart, Prepared};
 
 use super::plan_report;
 use crate::input::load_scenario;
@@ -37,6 +37,22 @@ pub struct PlanArgs {
     /// Output folder.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
+    /// The flags `plan` shares with `replan`.
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// Find the least initial energy E_0 (to 0.1 Wh) for which a tour exists, then plan with it.
+    #[arg(long = "min-initial-energy", conflicts_with = "time_limit")]
+    pub min_initial_energy: bool,
+    /// With --min-initial-energy: the tour must be complete within this many hours.
+    #[arg(long = "deadline-h", requires = "min_initial_energy")]
+    pub deadline_h: Option<f64>,
+}
+
+/// The flags of `plan` that `replan` takes too, with the same meanings: the
+/// methods, the sample streams, the energy reserve, the report, the time limit
+/// and the memory budget.
+#[derive(Args, Debug)]
+pub struct RunArgs {
     /// Seed of the sample streams (overrides planner.seed).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -46,12 +62,6 @@ pub struct PlanArgs {
     /// Energy reserve [Wh]: require E(t) ≥ R instead of E(t) > 0 (overrides energy.reserve_wh).
     #[arg(long = "reserve-wh")]
     pub reserve_wh: Option<f64>,
-    /// Find the least initial energy E_0 (to 0.1 Wh) for which a tour exists, then plan with it.
-    #[arg(long = "min-initial-energy")]
-    pub min_initial_energy: bool,
-    /// With --min-initial-energy: the tour must be complete within this many hours.
-    #[arg(long = "deadline-h", requires = "min_initial_energy")]
-    pub deadline_h: Option<f64>,
     /// The methods to run, comma-separated: rrt (Algorithm 1), rrt_star (Algorithm 2),
     /// shortened (Algorithm 3, which needs rrt_star).
     #[arg(long, value_name = "LIST", default_value_t = MethodSet::all().names())]
@@ -61,11 +71,7 @@ pub struct PlanArgs {
     pub no_report: bool,
     /// Wall-clock limit [s] for the whole command: the trees stop sampling when it is reached
     /// and the best validated tours found so far are reported (exit 1 if none).
-    #[arg(
-        long = "time-limit",
-        value_name = "SECONDS",
-        conflicts_with = "min_initial_energy"
-    )]
+    #[arg(long = "time-limit", value_name = "SECONDS")]
     pub time_limit: Option<f64>,
     /// Refuse (exit 2), before allocating, a run estimated to need more memory than this [MiB].
     #[arg(long = "memory-budget-mb", value_name = "MB", default_value_t = budget::DEFAULT_MEMORY_BUDGET_MB)]
@@ -88,47 +94,99 @@ pub const CLEARANCE_REPORT_CAP_M: f64 = 500.0;
 /// `solar-uav plan`: the methods, each tour validated, with Table 3 and the output files.
 pub fn plan(args: PlanArgs) -> Result<(), Failure> {
     let started = Instant::now();
-    let methods = check_flags(&args)?;
+    let methods = check_flags(&args.run)?;
     check_output_folder(&args.out)?;
     let (mut s, file) = load_scenario(args.scenario.as_ref())?;
-    apply_overrides(&mut s, &args, &file)?;
-    let mut prepared = prepare_within_budget(s, &args, &file)?;
+    apply_overrides(&mut s, &args.run, &file)?;
+    if let Some(h) = args.deadline_h {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Failure::input(format!(
+                "--deadline-h {h}: allowed: a positive number of hours"
+            )));
+        }
+    }
+    let mut prepared = prepare_within_budget(
+        s,
+        args.scenario.as_deref(),
+        args.run.memory_budget_mb,
+        &file,
+        None,
+    )?;
     let min_energy_json = if args.min_initial_energy {
-        Some(find_min_initial_energy(&mut prepared, &args)?)
+        Some(find_min_initial_energy(&mut prepared, args.deadline_h)?)
     } else {
         None
     };
+    let run = Run {
+        args: &args.run,
+        methods,
+        out: &args.out,
+        file: &file,
+        started,
+    };
+    run_and_report(
+        &prepared,
+        &run,
+        SummaryExtras {
+            min_initial_energy: min_energy_json,
+            replan: None,
+        },
+    )
+}
+
+/// One run of the methods on a prepared problem, as `plan` and `replan` make it.
+pub struct Run<'a> {
+    /// The shared flags.
+    pub args: &'a RunArgs,
+    /// The methods to run (`--methods`, checked).
+    pub methods: MethodSet,
+    /// The output folder.
+    pub out: &'a Path,
+    /// The scenario's name in messages.
+    pub file: &'a str,
+    /// When the command started (for `--time-limit`).
+    pub started: Instant,
+}
+
+/// Everything after the problem is prepared, the same for `plan` and
+/// `replan`: the methods (the trees stopped at 75 % of `--time-limit`), each
+/// tour checked by the independent validator, the tours, `summary.json`
+/// (with `extras`), the ground-station exports, Table 3 and the report. Ok
+/// with a validated tour; exit 1 with the reason without one.
+pub fn run_and_report(
+    prepared: &Prepared,
+    run: &Run,
+    extras: SummaryExtras,
+) -> Result<(), Failure> {
+    let (args, methods, out) = (run.args, &run.methods, run.out);
     let termination = match args.time_limit {
         Some(t) => {
-            Termination::at(started + Duration::from_secs_f64(t * TREES_SHARE_OF_TIME_LIMIT))
+            Termination::at(run.started + Duration::from_secs_f64(t * TREES_SHARE_OF_TIME_LIMIT))
         }
         None => Termination::never(),
     };
     let runs = prepared
         .planning
         .problem()
-        .run_methods(&methods, &termination);
+        .run_methods(methods, &termination);
     let limit_reached = termination.reached();
     if limit_reached {
         eprintln!(
             "time limit: the trees were stopped before their K samples after {:.1} s ({}% of --time-limit {} s, the rest is for validation)",
-            started.elapsed().as_secs_f64(),
+            run.started.elapsed().as_secs_f64(),
             TREES_SHARE_OF_TIME_LIMIT * 100.0,
             args.time_limit.unwrap_or_default()
         );
     }
-    let reported = write_tours(&prepared, &runs, &args.out, &file)?;
-    let extras = SummaryExtras {
-        min_initial_energy: min_energy_json,
-        time_limit: args.time_limit.map(|seconds| (seconds, limit_reached)),
-    };
-    let summary = write_summary(&prepared, &runs, &reported, extras, &args.out)?;
-    write_ground_station_exports(&reported, &args.out)?;
-    print_table3(&summary, &methods);
+    let reported = write_tours(prepared, &runs, out, run.file)?;
+    let time_limit = args.time_limit.map(|seconds| (seconds, limit_reached));
+    let summary = write_summary(prepared, &runs, &reported, extras, time_limit, out)?;
+    write_ground_station_exports(&reported, out)?;
+    print_table3(&summary, methods);
     if args.no_report {
         // No plots or page of an earlier run stay beside this run's summary.
         for f in plan_report_files() {
-            let _ = std::fs::remove_file(args.out.join(f));
+            let _ = std::fs::remove_file(out.join(f));
         }
     } else {
         let tours: Vec<TourInput> = reported
@@ -139,9 +197,9 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
                 verdict: r.verdict,
             })
             .collect();
-        plan_report::write_plan_report(&args.out, &prepared, &summary, &tours)?;
+        plan_report::write_plan_report(out, prepared, &summary, &tours)?;
     }
-    eprintln!("wrote {}", args.out.display());
+    eprintln!("wrote {}", out.display());
     if reported.iter().any(|r| r.verdict == Some(true)) {
         Ok(())
     } else if limit_reached {
@@ -157,18 +215,32 @@ pub fn plan(args: PlanArgs) -> Result<(), Failure> {
             code: 1,
             message: format!(
                 "no feasible tour: {} (see summary.json)",
-                no_tour_reason(&prepared, &methods)
+                no_tour_reason(prepared, methods)
             ),
         })
     }
 }
 
-/// Why no method found a tour, as far as the scenario and the flags tell: the
-/// sun down at the start, too few samples per tree, or too little initial
-/// energy; one clause for the person reading it.
+/// Why no method found a tour, as far as the scenario and the flags tell: a
+/// start in the air too close to the terrain for the planner, the sun down at
+/// the start, too few samples per tree, or too little initial energy; one
+/// clause for the person reading it.
 fn no_tour_reason(prepared: &Prepared, methods: &MethodSet) -> String {
     let s = &prepared.scenario;
     let start = prepared.planning.start;
+    let initial = prepared.planning.initial;
+    let p = initial.state;
+    if !solar_uav_plan::flight::Environment::is_clear(&prepared.planning.env, p.x_m, p.y_m, p.z_m) {
+        return format!(
+            "the start ({:.1}, {:.1}, {:.1}) m is closer to the terrain than the {:.1} m the planner's clearance map proves (d_s = {} m plus what the UAV flies in half a sub-step and the check's search error), so no edge can leave it; start higher",
+            p.x_m,
+            p.y_m,
+            p.z_m,
+            prepared.planning.env.clearance.safety_distance_m(),
+            s.mission.safety_distance_m
+        );
+    }
+    let e0_wh = initial.energy_wh;
     let clock = |t: chrono::DateTime<chrono::FixedOffset>| t.format("%H:%M").to_string();
     if let Ok(events) = solar_uav_model::sun::sun_events(
         s.place.latitude_deg,
@@ -189,7 +261,7 @@ fn no_tour_reason(prepared: &Prepared, methods: &MethodSet) -> String {
             return format!(
                 "the sun is down at the {} start{when}, so the panels give nothing and the tour must be flown on E_0 = {} Wh; start in daylight (time.start_local)",
                 clock(start),
-                s.energy.e0_wh
+                e0_wh
             );
         }
     }
@@ -202,10 +274,10 @@ fn no_tour_reason(prepared: &Prepared, methods: &MethodSet) -> String {
             s.planner.k
         );
     }
-    if s.energy.e0_wh < s.energy.e_max_wh {
+    if e0_wh < s.energy.e_max_wh {
         return format!(
             "E_0 = {} Wh may be too little; --min-initial-energy finds the least E_0, up to E_max = {} Wh, for which a tour exists",
-            s.energy.e0_wh, s.energy.e_max_wh
+            e0_wh, s.energy.e_max_wh
         );
     }
     "every method's tree or route missed a neighbourhood; summary.json names the leg each reached"
@@ -216,7 +288,7 @@ fn no_tour_reason(prepared: &Prepared, methods: &MethodSet) -> String {
 const SMALL_K: u64 = 1000;
 
 /// The flags checked on their own, before anything is read; the methods to run.
-fn check_flags(args: &PlanArgs) -> Result<MethodSet, Failure> {
+pub(crate) fn check_flags(args: &RunArgs) -> Result<MethodSet, Failure> {
     let methods = MethodSet::parse(&args.methods)
         .map_err(|why| Failure::input(format!("--methods {:?}: allowed: {why}", args.methods)))?;
     if let Some(t) = args.time_limit {
@@ -238,7 +310,7 @@ fn check_flags(args: &PlanArgs) -> Result<MethodSet, Failure> {
 /// a folder, or can be made in the nearest existing folder above it, and that
 /// folder takes a file. Nothing is left behind (a bad input leaves no empty
 /// output folder); the folder itself is made when the first output is written.
-fn check_output_folder(out: &Path) -> Result<(), Failure> {
+pub(crate) fn check_output_folder(out: &Path) -> Result<(), Failure> {
     let shown = out.display();
     if out.exists() && !out.is_dir() {
         return Err(Failure::input(format!(
@@ -273,9 +345,8 @@ fn check_output_folder(out: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
-/// `--seed`, `--k` and `--reserve-wh` into the scenario, checked again, and
-/// `--deadline-h`.
-fn apply_overrides(s: &mut Scenario, args: &PlanArgs, file: &str) -> Result<(), Failure> {
+/// `--seed`, `--k` and `--reserve-wh` into the scenario, checked again.
+pub(crate) fn apply_overrides(s: &mut Scenario, args: &RunArgs, file: &str) -> Result<(), Failure> {
     if let Some(seed) = args.seed {
         s.planner.seed = seed;
     }
@@ -290,31 +361,27 @@ fn apply_overrides(s: &mut Scenario, args: &PlanArgs, file: &str) -> Result<(), 
             "{e} (after the command-line overrides --seed/--k/--reserve-wh)"
         ))
     })?;
-    if let Some(h) = args.deadline_h {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(Failure::input(format!(
-                "--deadline-h {h}: allowed: a positive number of hours"
-            )));
-        }
-    }
     Ok(())
 }
 
-/// The world and the planning problem, refused before allocating when the
-/// memory estimate exceeds `--memory-budget-mb`. Terrain files are recorded
-/// by their absolute paths, so that summary.json's scenario (which
-/// `validate` rebuilds the world from) does not depend on where the scenario
-/// file was.
-fn prepare_within_budget(
+/// The world and the planning problem (from `air_start` when it is given),
+/// refused before allocating when the memory estimate exceeds
+/// `memory_budget_mb`. Terrain files are recorded by their absolute paths,
+/// taken relative to `scenario_path`'s folder, so that summary.json's scenario
+/// (which `validate` rebuilds the world from) does not depend on where the
+/// scenario file was.
+pub(crate) fn prepare_within_budget(
     mut s: Scenario,
-    args: &PlanArgs,
+    scenario_path: Option<&Path>,
+    memory_budget_mb: u64,
     file: &str,
+    air_start: Option<&AirStart>,
 ) -> Result<Prepared, Failure> {
-    absolutize_terrain_paths(&mut s, args.scenario.as_deref());
-    budget::check_before_loading(&s, args.memory_budget_mb, file)?;
+    absolutize_terrain_paths(&mut s, scenario_path);
+    budget::check_before_loading(&s, memory_budget_mb, file)?;
     let world = build_world_resolving(&mut s, file)?;
-    budget::check_loaded(&s, &world.terrain, args.memory_budget_mb, file)?;
-    let planning = prepare(&s, &world, file)?;
+    budget::check_loaded(&s, &world.terrain, memory_budget_mb, file)?;
+    let planning = prepare_from(&s, &world, file, air_start)?;
     Ok(Prepared {
         scenario: s,
         world,
@@ -327,12 +394,10 @@ fn prepare_within_budget(
 /// summary.json.
 fn find_min_initial_energy(
     prepared: &mut Prepared,
-    args: &PlanArgs,
+    deadline_h: Option<f64>,
 ) -> Result<serde_json::Value, Failure> {
     let planning = &prepared.planning;
-    let deadline_s = args
-        .deadline_h
-        .map_or(planning.settings.horizon_s, |h| h * 3600.0);
+    let deadline_s = deadline_h.map_or(planning.settings.horizon_s, |h| h * 3600.0);
     let e_max_wh = prepared.scenario.energy.e_max_wh;
     let found = planning.problem().minimum_initial_energy(
         planning.settings.energy_floor_wh,
@@ -341,8 +406,7 @@ fn find_min_initial_energy(
         deadline_s,
     );
     let Some(m) = found else {
-        let within = args
-            .deadline_h
+        let within = deadline_h
             .map(|h| format!(" within {h} h"))
             .unwrap_or_default();
         return Err(Failure {
@@ -360,7 +424,7 @@ fn find_min_initial_energy(
         "energy_wh": m.energy_wh,
         "infeasible_below_wh": m.infeasible_below_wh,
         "tolerance_wh": MIN_ENERGY_TOLERANCE_WH,
-        "deadline_h": args.deadline_h,
+        "deadline_h": deadline_h,
         "probes": m.probes,
     }))
 }
@@ -451,22 +515,24 @@ fn write_tours(
     Ok(reported)
 }
 
-/// What summary.json says beyond the scenario and the methods.
-struct SummaryExtras {
-    /// `--min-initial-energy`'s result.
-    min_initial_energy: Option<serde_json::Value>,
-    /// `--time-limit` [s] and whether it was reached.
-    time_limit: Option<(f64, bool)>,
+/// What summary.json says beyond the scenario, the methods and the time limit.
+pub struct SummaryExtras {
+    /// `plan --min-initial-energy`'s result.
+    pub min_initial_energy: Option<serde_json::Value>,
+    /// `replan`: where the re-planned mission came from.
+    pub replan: Option<serde_json::Value>,
 }
 
 /// Writes `DIR/summary.json`: the scenario as planned, each method's figures
-/// (a rejected tour with the check's finding instead), and the
-/// `--min-initial-energy` and `--time-limit` results.
+/// (a rejected tour with the check's finding instead), the
+/// `--min-initial-energy` result, `--time-limit` [s] and whether it was
+/// reached, and a re-plan's origin.
 fn write_summary(
     prepared: &Prepared,
     runs: &[(Method, AlgorithmRun)],
     reported: &[ReportedTour],
     extras: SummaryExtras,
+    time_limit: Option<(f64, bool)>,
     out: &Path,
 ) -> Result<serde_json::Value, Failure> {
     let runs_named: Vec<_> = reported
@@ -484,7 +550,10 @@ fn write_summary(
     if let Some(m) = extras.min_initial_energy {
         summary["min_initial_energy"] = m;
     }
-    if let Some((seconds, reached)) = extras.time_limit {
+    if let Some(r) = extras.replan {
+        summary["replan"] = r;
+    }
+    if let Some((seconds, reached)) = time_limit {
         summary["time_limit"] = serde_json::json!({
             "seconds": seconds,
             "reached": reached,

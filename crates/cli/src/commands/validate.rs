@@ -29,6 +29,9 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
     let name = summary_path.display().to_string();
     let scenario = solar_uav_io::summary_reader::read_summary_scenario(&summary_text, &name)
         .map_err(Failure::input)?;
+    // A re-planned tour starts where summary.json's initial_state says, not at the depot.
+    let air_start = solar_uav_io::summary_reader::read_summary_air_start(&summary_text, &name)
+        .map_err(Failure::input)?;
     let controls_path = dir.join("controls.csv");
     let segments = solar_uav_io::outputs::read_controls_csv(
         &read(&controls_path)?,
@@ -42,7 +45,7 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
         None => Vec::new(),
     };
     // The world (clearance map) only once every input file has been read and checked.
-    let prepared = solar_uav_setup::Prepared::new(scenario, &name)?;
+    let prepared = solar_uav_setup::Prepared::new_from(scenario, &name, air_start.as_ref())?;
     let report =
         solar_uav_plan::validate::validate_tour(&prepared.validation_setup(), &segments, &samples);
     if let Some(v) = &report.violation {
