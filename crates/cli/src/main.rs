@@ -33,6 +33,8 @@ enum Command {
     Terrain(commands::terrain::TerrainArgs),
     /// Plan the tour with Algorithms 1, 2 and 3; print Table 3 and write DIR/.
     Plan(commands::plan::PlanArgs),
+    /// Plan the rest of a mission from a state in the air: a planned tour at a time, a JSON state or a MAVLink log.
+    Replan(commands::replan::ReplanArgs),
     /// Re-simulate a planned tour independently and check constraints (10a)-(10e).
     Validate(commands::validate::ValidateArgs),
     /// Sweeps of section 5: `sweep k` (Figure 12) and `sweep start-time` (Figure 13).
@@ -50,6 +52,7 @@ fn main() -> ExitCode {
         Command::Sun(a) => commands::sun::sun(a),
         Command::Terrain(a) => commands::terrain::terrain(a),
         Command::Plan(a) => commands::plan::plan(a),
+        Command::Replan(a) => commands::replan::replan(a),
         Command::Validate(a) => commands::validate::validate(a),
         Command::Sweep(a) => commands::sweep::sweep(a),
         Command::Export(a) => commands::export::export(a),

@@ -4,6 +4,8 @@ pub mod export;
 pub mod merge;
 pub mod plan;
 mod plan_report;
+pub mod replan;
+mod replan_state;
 pub mod scenario;
 pub mod sun;
 pub mod sweep;
