@@ -41,6 +41,9 @@ pub struct MissionData<'a> {
     pub clouds_m: Option<(f64, f64)>,
     /// Depot [m].
     pub depot_m: [f64; 3],
+    /// Where a tour re-planned from the air starts [m]; `None` when the tours
+    /// start at the depot.
+    pub start_in_air_m: Option<[f64; 3]>,
     /// Sites in visiting order: name and position [m].
     pub sites: Vec<(String, [f64; 3])>,
     /// Horizontal radius of the neighbourhoods [m].

@@ -129,6 +129,11 @@ pub fn write_plan_report(
             scenario.mission.depot.y_m,
             scenario.mission.depot.z_m,
         ],
+        start_in_air_m: {
+            let (i, d) = (planning.initial.state, scenario.mission.depot);
+            let at_depot = i.x_m == d.x_m && i.y_m == d.y_m && i.z_m == d.z_m;
+            (!at_depot).then_some([i.x_m, i.y_m, i.z_m])
+        },
         sites: planning
             .ordered_sites
             .iter()

@@ -339,8 +339,18 @@ impl MissionMap<'_> {
     }
     fn legend(&self) -> Vec<(String, Symbol)> {
         let d = self.0;
-        let mut v = vec![
-            ("depot (start and end)".to_string(), Symbol::Triangle(BLACK)),
+        let depot = match d.start_in_air_m {
+            None => "depot (start and end)",
+            Some(_) => "depot (end)",
+        };
+        let mut v = vec![(depot.to_string(), Symbol::Triangle(BLACK))];
+        if d.start_in_air_m.is_some() {
+            v.push((
+                "start in the air (re-plan)".to_string(),
+                Symbol::Cross(BLACK),
+            ));
+        }
+        v.extend(vec![
             ("site, in visiting order".to_string(), Symbol::Dot(BLACK)),
             (
                 format!(
@@ -353,7 +363,7 @@ impl MissionMap<'_> {
                 format!("terrain in shadow at {}", d.start_label),
                 Symbol::Band(RGBColor(40, 40, 110)),
             ),
-        ];
+        ]);
         if let Some((_, top)) = d.clouds_m {
             v.push((
                 format!("cloud-top contour ({top:.0} m)"),
@@ -475,6 +485,15 @@ impl Figure for MissionMap<'_> {
                 BLACK.filled(),
             )))
             .map_err(err)?;
+        if let Some(s) = d.start_in_air_m {
+            chart
+                .draw_series(std::iter::once(Cross::new(
+                    (s[0] / 1000.0, s[1] / 1000.0),
+                    7,
+                    BLACK.stroke_width(3),
+                )))
+                .map_err(err)?;
+        }
         self.draw_height_bar(&bar)
     }
 }
