@@ -601,6 +601,10 @@ fn bad_input_is_refused_with_one_line() {
             vec![plan.to_str().unwrap(), "--at-s", "10"],
             vec!["tour folder DIR/ALG"],
         ),
+        (
+            vec![tour_s, "--at-s", "10", "--visited", "A"],
+            vec!["--visited", "--state-from-tlog"],
+        ),
     ] {
         let o = replan(&args, &out);
         assert_refused(&o, &want, &out);

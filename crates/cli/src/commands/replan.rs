@@ -38,14 +38,28 @@ const AFTER_HELP: &str = "\
 The state is the position, attitude, energy and time of day; the sites already visited are not \
 planned again. The rest of the mission is flown from that state (t = 0 at its time) through the \
 remaining sites and back to the depot (or --home), planned, checked by the independent validator \
-and written like `plan` writes a mission: OUT/summary.json (with a \"replan\" object saying where \
-the state came from), OUT/<method>/{controls,trajectory}.csv, the ground-station exports and \
-OUT/report.html. `solar-uav validate OUT/<method>` checks a re-planned tour from its own start.
+and written like `plan` writes a mission: OUT/summary.json (its initial_state the state, and a \
+\"replan\" object: where the state came from, the state as a --state file would give it, the \
+sites visited and the sites planned), OUT/<method>/{controls,trajectory}.csv, the ground-station \
+exports and OUT/report.html. `solar-uav validate OUT/<method>` checks a re-planned tour from its \
+own start.
 
 Order of the remaining sites: the order of --remaining when given; otherwise the order of the \
 original tour (DIR/ALG) or, from --state or a log, the order `plan` visits the scenario's sites \
 in (visiting_order \"given\": the file's; \"tsp\" and \"fastest\": the shortest closed tour from \
-the depot), without the sites visited.
+the depot), without the sites visited. A state with every site visited is refused: the return to \
+the depot alone is not re-planned.
+
+The state's conventions: positions are WGS 84 with altitudes above mean sea level, or x_m, y_m, z_m \
+in the scenario's local frame (every scenario has one, at place.latitude_deg/longitude_deg, the \
+built-in synthetic range too); heading_deg is the true heading, clockwise from north, turned into \
+the planner's ψ (counter-clockwise from east) at the state's own position; pitch_deg is the flight \
+path angle θ, nose up positive (the point-mass model has no angle of attack). From a log: \
+GLOBAL_POSITION_INT lat/lon (1e-7 deg), alt (mm), hdg (cdeg; ATTITUDE.yaw when it is unknown); \
+ATTITUDE pitch; BATTERY_STATUS energy_consumed (hJ, the energy drawn since the battery was full at \
+E_max, to 0.014 Wh) or battery_remaining (% of E_max, to 0.5 %); SYSTEM_TIME time_unix_usec, \
+advanced to the position's time_boot_ms; only the messages of the vehicle (the system id of the \
+last GLOBAL_POSITION_INT). docs/MODEL.md has the details.
 
 Examples:
   solar-uav plan my.toml --out out
@@ -94,7 +108,7 @@ pub struct ReplanArgs {
     pub remaining: Option<String>,
     /// With --state-from-tlog: the sites already visited, comma-separated (default: those
     /// whose neighbourhood a logged GLOBAL_POSITION_INT lies in).
-    #[arg(long, value_name = "NAMES", requires = "state_from_tlog")]
+    #[arg(long, value_name = "NAMES")]
     pub visited: Option<String>,
     /// End the tour here instead of the depot: latitude and longitude [deg] and the altitude
     /// above sea level [m], e.g. -33.70,151.40,7600.
@@ -130,6 +144,11 @@ pub fn replan(args: ReplanArgs) -> Result<(), Failure> {
     let started = Instant::now();
     let methods = check_flags(&args.run)?;
     check_output_folder(&args.out)?;
+    if args.visited.is_some() && args.state_from_tlog.is_none() {
+        return Err(Failure::input(
+            "--visited: allowed: with --state-from-tlog only (from --at-s the sites visited are those entered by T; a --state file lists them in its field visited)",
+        ));
+    }
     let home = args.home.as_deref().map(parse_home).transpose()?;
     let origin = if let Some(t) = args.at_s {
         from_tour(&args, t)?
