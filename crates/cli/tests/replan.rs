@@ -229,6 +229,68 @@ fn start_time_plus(summary: &Value, t: f64) -> chrono::DateTime<chrono::FixedOff
 }
 
 #[test]
+fn every_method_reported_from_the_middle_is_validated() {
+    let dir = scratch("methods");
+    let (_, plan) = planned(&dir);
+    let t = middle_row(&plan)[T].to_string();
+    let out = dir.join("all");
+    let tour = plan.join("fastest");
+    let o = run(&[
+        "replan",
+        tour.to_str().unwrap(),
+        "--at-s",
+        &t,
+        "--out",
+        out.to_str().unwrap(),
+        "--no-report",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let s = read_summary(&out);
+    assert_eq!(sites(&s), ["B"]);
+    let algorithms = s["algorithms"].as_object().unwrap();
+    assert_eq!(algorithms.len(), 4, "{s}");
+    for (name, a) in algorithms {
+        if a["feasible"] == Value::Bool(true) {
+            assert_eq!(a["validated"], Value::Bool(true), "{name}: {a}");
+            assert_validates(&out.join(name));
+        } else {
+            assert!(!out.join(name).join("controls.csv").exists(), "{name}");
+        }
+    }
+    assert_eq!(s["algorithms"]["fastest"]["validated"], Value::Bool(true));
+}
+
+#[test]
+fn too_little_energy_gives_no_tour_with_the_reason() {
+    let dir = scratch("no-tour");
+    let (scenario, plan) = planned(&dir);
+    let mut state = state_of_row(&plan, &middle_row(&plan));
+    state["energy_wh"] = serde_json::json!(0.001);
+    let path = dir.join("empty.json");
+    write_json(&path, &state);
+    let out = dir.join("out");
+    let o = replan(
+        &[
+            scenario.to_str().unwrap(),
+            "--state",
+            path.to_str().unwrap(),
+        ],
+        &out,
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let err = stderr(&o);
+    assert!(err.contains("no feasible tour"), "{err}");
+    assert!(
+        err.contains("0.001 Wh in the battery at the start"),
+        "{err}"
+    );
+    assert_eq!(
+        read_summary(&out)["algorithms"]["fastest"]["feasible"],
+        Value::Bool(false)
+    );
+}
+
+#[test]
 fn replan_at_zero_plans_the_whole_tour_again() {
     let dir = scratch("zero");
     let (_, plan) = planned(&dir);

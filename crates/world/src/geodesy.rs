@@ -401,8 +401,8 @@ mod tests {
         for h in [0.0, 30.0, 90.0, 181.0, 359.0] {
             let psi = f.psi_of_heading_rad(45.0, 7.0, h).to_degrees();
             let want = 90.0 - h;
-            let d = (psi - want).rem_euclid(360.0);
-            assert!(d < 1e-9 || d > 360.0 - 1e-9, "{h}: {psi} vs {want}");
+            let d = (psi - want + 180.0).rem_euclid(360.0) - 180.0;
+            assert!(d.abs() < 1e-9, "{h}: {psi} vs {want}");
         }
         // 15 km east: north is turned by about Δλ·sin φ (clockwise seen on the plane).
         let (lat, lon) = f.to_geographic(15_000.0, 0.0).unwrap();

@@ -274,6 +274,14 @@ fn no_tour_reason(prepared: &Prepared, methods: &MethodSet) -> String {
             s.planner.k
         );
     }
+    let d = s.mission.depot;
+    let in_the_air = p.x_m != d.x_m || p.y_m != d.y_m || p.z_m != d.z_m;
+    if in_the_air && e0_wh < s.energy.e_max_wh {
+        return format!(
+            "the {e0_wh} Wh in the battery at the start may be too little for the rest of the mission (E_max = {} Wh); fewer sites (--remaining) or a nearer end (--home) need less",
+            s.energy.e_max_wh
+        );
+    }
     if e0_wh < s.energy.e_max_wh {
         return format!(
             "E_0 = {} Wh may be too little; --min-initial-energy finds the least E_0, up to E_max = {} Wh, for which a tour exists",

@@ -289,10 +289,8 @@ fn parse_home(text: &str) -> Result<(f64, f64, f64, String), Failure> {
     let [lat, lon, alt] = parts[..] else {
         return Err(bad());
     };
-    if !(lat.is_finite() && lon.is_finite() && alt.is_finite())
-        || !(-90.0..=90.0).contains(&lat)
-        || !(-180.0..=180.0).contains(&lon)
-    {
+    let valid = alt.is_finite() && (-90.0..=90.0).contains(&lat) && (-180.0..=180.0).contains(&lon);
+    if !valid {
         return Err(bad());
     }
     Ok((lat, lon, alt, text.to_string()))
