@@ -441,6 +441,31 @@ fn a_json_state_gives_the_same_replan_as_at_s() {
     assert_same_start(&s, &at_summary, 2e-3, 1e-8, 6e-7);
     assert_eq!(s["replan"]["visited"], serde_json::json!(["A"]));
 
+    // In the local frame instead (x_m, y_m, z_m: 3 decimals).
+    let mut local = state_of_row(&plan, &row);
+    let o_ = local.as_object_mut().unwrap();
+    for k in ["lat_deg", "lon_deg", "alt_amsl_m"] {
+        o_.remove(k);
+    }
+    o_.insert("x_m".into(), row[X].into());
+    o_.insert("y_m".into(), row[Y].into());
+    o_.insert("z_m".into(), row[Z].into());
+    let local_path = dir.join("local.json");
+    write_json(&local_path, &local);
+    let out = dir.join("local");
+    let o = replan(
+        &[
+            scenario.to_str().unwrap(),
+            "--state",
+            local_path.to_str().unwrap(),
+        ],
+        &out,
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let s = read_summary(&out);
+    assert_validated_tour_of(&s, &["B"]);
+    assert_same_start(&s, &at_summary, 6e-4, 1e-8, 6e-7);
+
     // From the state `--at-s` recorded: the same tour, byte for byte.
     let recorded = dir.join("recorded.json");
     write_json(&recorded, &at_summary["replan"]["state"]);

@@ -353,8 +353,8 @@ pub(crate) fn check_output_folder(out: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
-/// `--seed`, `--k` and `--reserve-wh` into the scenario, checked again.
-pub(crate) fn apply_overrides(s: &mut Scenario, args: &RunArgs, file: &str) -> Result<(), Failure> {
+/// `--seed`, `--k` and `--reserve-wh` into the scenario (not checked).
+pub(crate) fn set_overrides(s: &mut Scenario, args: &RunArgs) {
     if let Some(seed) = args.seed {
         s.planner.seed = seed;
     }
@@ -364,6 +364,11 @@ pub(crate) fn apply_overrides(s: &mut Scenario, args: &RunArgs, file: &str) -> R
     if let Some(r) = args.reserve_wh {
         s.energy.reserve_wh = r;
     }
+}
+
+/// `--seed`, `--k` and `--reserve-wh` into the scenario, checked again.
+fn apply_overrides(s: &mut Scenario, args: &RunArgs, file: &str) -> Result<(), Failure> {
+    set_overrides(s, args);
     s.validate(file).map_err(|e| {
         Failure::input(format!(
             "{e} (after the command-line overrides --seed/--k/--reserve-wh)"

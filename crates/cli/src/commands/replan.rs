@@ -26,7 +26,7 @@ use solar_uav_setup::world::{build_world, build_world_resolving};
 use solar_uav_setup::{budget, planning::visiting_order, prepare_from, Prepared};
 
 use super::plan::{
-    apply_overrides, check_flags, check_output_folder, prepare_within_budget, run_and_report, Run,
+    check_flags, check_output_folder, prepare_within_budget, run_and_report, set_overrides, Run,
     RunArgs, SummaryExtras,
 };
 use super::replan_state::{read_state_json, read_state_tlog, AirState, Labels, Position};
@@ -197,7 +197,9 @@ pub fn replan(args: ReplanArgs) -> Result<(), Failure> {
             base.place.utc_offset_h
         ))
     })?;
-    state.check_pitch_and_energy(&base)?;
+    let mut checked = base.clone();
+    set_overrides(&mut checked, &args.run);
+    state.check_pitch_and_energy(&checked)?;
     let mut rest = rest_of_mission(&base, &state, &remaining, &frame, &offset)?;
     if let Some((lat, lon, alt, _)) = home {
         rest.mission.depot = Point {
@@ -220,7 +222,13 @@ pub fn replan(args: ReplanArgs) -> Result<(), Failure> {
             _ => Failure::from(e),
         }
     };
-    apply_overrides(&mut rest, &args.run, &file)?;
+    set_overrides(&mut rest, &args.run);
+    rest.validate(&file).map_err(|e| {
+        Failure::input(format!(
+            "{e} (the scenario of the rest of the mission from {}, after --seed/--k/--reserve-wh)",
+            state.labels.source
+        ))
+    })?;
     absolutize_terrain_paths(&mut rest, scenario_path.as_deref());
     budget::check_before_loading(&rest, args.run.memory_budget_mb, &file)?;
     let world = build_world_resolving(&mut rest, &file).map_err(as_home)?;
