@@ -542,3 +542,59 @@ fn skipped_candidates_are_edges_fly_edge_refuses() {
         "skipped {skipped}, flown {flown}"
     );
 }
+
+#[test]
+fn state_at_is_the_sample_on_a_boundary_and_the_flight_on_between_them() {
+    use solar_uav_plan::tour::{sample_tour, state_at, Segment};
+    let m = model();
+    let start = at_start(level(0.0, 0.0, 1000.0, 0.3), 15.0);
+    // Segments of 120 s (1 s sub-steps) and of 37.3 s (38 sub-steps of 0.98 s).
+    let segments = [
+        Segment {
+            control: Control {
+                mu_rad_s: 0.0005,
+                phi_rad: 0.05,
+            },
+            duration_s: 120.0,
+        },
+        Segment {
+            control: Control {
+                mu_rad_s: -0.001,
+                phi_rad: -0.04,
+            },
+            duration_s: 37.3,
+        },
+        Segment {
+            control: LEVEL,
+            duration_s: 60.0,
+        },
+    ];
+    let rows = sample_tour(&m, &TestWorld, &start, &segments);
+    for (s, _) in rows.iter().step_by(7) {
+        let at = state_at(&m, &TestWorld, &start, &segments, s.t_s).unwrap();
+        assert_eq!(at.state, s.state, "t = {}", s.t_s);
+        assert_eq!(at.energy_wh, s.energy_wh, "t = {}", s.t_s);
+    }
+    // Between two boundaries: the one before, flown on under its control.
+    for (k, (s, _)) in rows.iter().enumerate().take(rows.len() - 1).step_by(11) {
+        let next = rows[k + 1].0;
+        let t = s.t_s + 0.4 * (next.t_s - s.t_s);
+        let at = state_at(&m, &TestWorld, &start, &segments, t).unwrap();
+        let want = propagate_exact(&s.state, &s.control, 15.0, t - s.t_s);
+        assert!((at.state.x_m - want.x_m).abs() < 1e-9, "t = {t}");
+        assert!((at.state.y_m - want.y_m).abs() < 1e-9, "t = {t}");
+        assert!((at.state.z_m - want.z_m).abs() < 1e-9, "t = {t}");
+        assert!((at.state.psi_rad - want.psi_rad).abs() < 1e-12, "t = {t}");
+        assert_eq!(at.t_s, t);
+        let (e0, e1) = (s.energy_wh, next.energy_wh);
+        assert!(at.energy_wh >= e0.min(e1) - 1e-9 && at.energy_wh <= e0.max(e1) + 1e-9);
+    }
+    // Into the wall (clear only above 2000 m at x ∈ [5000, 5200]): a violation before t.
+    let into_wall = [Segment {
+        control: LEVEL,
+        duration_s: 600.0,
+    }];
+    let east = at_start(level(0.0, 0.0, 1000.0, 0.0), 15.0);
+    assert!(state_at(&m, &TestWorld, &east, &into_wall, 500.0).is_err());
+    assert!(state_at(&m, &TestWorld, &east, &into_wall, 100.0).is_ok());
+}
