@@ -369,6 +369,53 @@ fn replan_with_remaining_and_with_home() {
     );
 }
 
+#[test]
+fn a_relative_terrain_path_in_the_summary_resolves_from_its_folder() {
+    let dir = scratch("terrain");
+    let small = small_scenario(&dir);
+    let dem = dir.join("dem.asc");
+    let o = run(&[
+        "terrain",
+        small.to_str().unwrap(),
+        "--out",
+        dem.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let scenario = dir.join("esri.toml");
+    std::fs::write(
+        &scenario,
+        common::with_esri_terrain(&read(&small), "dem.asc"),
+    )
+    .unwrap();
+    let plan = dir.join("plan");
+    let o = common::plan(&scenario, &plan, &QUICK);
+    assert!(o.status.success(), "{}", text(&o));
+    // summary.json with the terrain relative to its own folder, as validate reads it.
+    let mut summary = read_summary(&plan);
+    summary["scenario"]["terrain"]["path"] = Value::String("../dem.asc".into());
+    write_json(&plan.join("summary.json"), &summary);
+    let t = middle_row(&plan)[T].to_string();
+    let out = dir.join("out");
+    let o = common::bin()
+        .current_dir(std::env::temp_dir())
+        .args([
+            "replan",
+            plan.join("fastest").to_str().unwrap(),
+            "--at-s",
+            &t,
+        ])
+        .args(["--out", out.to_str().unwrap()])
+        .args(QUICK)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let s = read_summary(&out);
+    assert_validated_tour_of(&s, &["B"]);
+    let path = s["scenario"]["terrain"]["path"].as_str().unwrap();
+    assert_eq!(Path::new(path), dem.canonicalize().unwrap());
+    assert_validates(&out.join("fastest"));
+}
+
 /// A JSON state of a `trajectory.csv` row of the tour planned in `plan`, A visited.
 fn state_of_row(plan: &Path, row: &[f64]) -> Value {
     let summary = read_summary(plan);
