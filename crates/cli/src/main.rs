@@ -50,6 +50,8 @@ enum Command {
     Terrain(commands::terrain::TerrainArgs),
     /// Plan the tour with every method (the paper's three and the time-optimal one), check each, write DIR/.
     Plan(commands::plan::PlanArgs),
+    /// Plan the rest of a mission from a state in the air: a planned tour at a time, a JSON state or a MAVLink log.
+    Replan(commands::replan::ReplanArgs),
     /// Check a planned tour independently: clearance, energy, pitch, ceiling and every site visited.
     Validate(commands::validate::ValidateArgs),
     /// Repeat the plan over K (samples per tree) or over the start time, as the paper's Figures 12 and 13.
@@ -94,14 +96,20 @@ fn one_line_usage_error(e: &clap::Error) -> Option<String> {
         return None;
     }
     let text = e.render().to_string();
-    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
-    let first = lines
+    // The first paragraph is the message (a list of missing flags continues it on
+    // indented lines); the usage and tips follow after blank lines.
+    let mut paragraphs = text.split("\n\n").map(str::trim).filter(|p| !p.is_empty());
+    let first = paragraphs
         .next()
         .unwrap_or("error: invalid command line")
         .trim_start_matches("error: ")
-        .to_string();
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
     // clap's "to pass '--x' as a value, use '-- --x'" misleads for a mistyped flag.
-    let tips: Vec<&str> = lines
+    let tips: Vec<&str> = paragraphs
+        .flat_map(str::lines)
+        .map(str::trim)
         .filter(|l| l.starts_with("tip:") && !l.starts_with("tip: to pass"))
         .collect();
     let command = std::env::args()
@@ -141,6 +149,7 @@ fn main() -> ExitCode {
         Command::Sun(a) => commands::sun::sun(a),
         Command::Terrain(a) => commands::terrain::terrain(a),
         Command::Plan(a) => commands::plan::plan(a),
+        Command::Replan(a) => commands::replan::replan(a),
         Command::Validate(a) => commands::validate::validate(a),
         Command::Sweep(a) => commands::sweep::sweep(a),
         Command::Export(a) => commands::export::export(a),

@@ -7,11 +7,12 @@ mod common;
 
 use common::{run, stderr, stdout};
 
-const COMMANDS: [&[&str]; 11] = [
+const COMMANDS: [&[&str]; 12] = [
     &["scenario"],
     &["sun"],
     &["terrain"],
     &["plan"],
+    &["replan"],
     &["validate"],
     &["sweep"],
     &["sweep", "k"],
@@ -110,7 +111,7 @@ fn command_line_mistakes_are_one_line_with_exit_2() {
         ),
         (
             vec!["plna"],
-            "unrecognized subcommand 'plna'; tip: a similar subcommand exists: 'plan'",
+            "unrecognized subcommand 'plna'; tip: some similar subcommands exist: 'replan', 'plan'",
         ),
         (
             vec!["plan", "--bogus"],

@@ -5,6 +5,8 @@ pub mod launch_window;
 pub mod merge;
 pub mod plan;
 mod plan_report;
+pub mod replan;
+mod replan_state;
 pub mod scenario;
 pub mod sun;
 pub mod sweep;
