@@ -27,6 +27,7 @@
 //! assert_eq!(Method::Shortened.label(), "Algorithm 3 (shortened)");
 //! ```
 
+mod algorithm;
 pub mod bound;
 pub mod fastest;
 pub mod flight;

@@ -9,7 +9,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::trees::Algorithm;
+use crate::algorithm::Algorithm;
 
 /// The counters of one tree chain.
 #[derive(Debug, Default)]

@@ -13,8 +13,8 @@
 
 use std::time::{Duration, Instant};
 
+use crate::algorithm::Algorithm;
 use crate::progress::TreeProgress;
-use crate::trees::Algorithm;
 
 /// A termination condition checked once per tree iteration; it also tells
 /// a progress display, if it has one, how far the trees have got.

@@ -19,14 +19,7 @@ use crate::flight::{fly_tree_edge, Edge, EdgeStart, Environment, FlightModel};
 use crate::grid_index::GridIndex;
 use crate::termination::Termination;
 
-/// Which tree-building algorithm.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Algorithm {
-    /// Algorithm 1: random trees (RRT).
-    Rrt,
-    /// Algorithm 2: energy-efficient random trees (RRT*-style choose-parent and rewire).
-    EnergyRrtStar,
-}
+pub use crate::algorithm::Algorithm;
 
 /// The box samples are drawn from [m].
 #[derive(Debug, Clone, Copy, PartialEq)]
