@@ -7,20 +7,7 @@
 
 mod common;
 
-use common::{bin, scratch, stderr, workspace};
-
-/// The `solar-uav` command lines of the README's sh block under `heading`,
-/// without their `# comments`.
-fn commands_under(readme: &str, heading: &str) -> Vec<String> {
-    let after = &readme[readme.find(heading).expect("the README has the section")..];
-    let start = after.find("```sh\n").expect("a sh block in the section") + "```sh\n".len();
-    let block = &after[start..start + after[start..].find("```").unwrap()];
-    block
-        .lines()
-        .map(|l| l.split('#').next().unwrap().trim().to_string())
-        .filter(|l| l.starts_with("solar-uav "))
-        .collect()
-}
+use common::{bin, commands_under, scratch, stderr, workspace};
 
 #[test]
 fn the_readmes_real_terrain_workflow_runs_as_written() {

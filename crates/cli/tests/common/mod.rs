@@ -206,3 +206,16 @@ pub fn python<S: AsRef<std::ffi::OsStr>>(py: &Path, script: &str, args: &[S]) ->
         .output()
         .expect("python runs")
 }
+
+/// The `solar-uav` command lines of the README's sh block under `heading`,
+/// without their `# comments`.
+pub fn commands_under(readme: &str, heading: &str) -> Vec<String> {
+    let after = &readme[readme.find(heading).expect("the README has the section")..];
+    let start = after.find("```sh\n").expect("a sh block in the section") + "```sh\n".len();
+    let block = &after[start..start + after[start..].find("```").unwrap()];
+    block
+        .lines()
+        .map(|l| l.split('#').next().unwrap().trim().to_string())
+        .filter(|l| l.starts_with("solar-uav "))
+        .collect()
+}
