@@ -254,20 +254,28 @@ impl MissionProblem<'_> {
     /// Algorithm 3's outcome is Algorithm 2's.
     pub fn run_rrt_star_then_shortened(&self, term: &Termination) -> (AlgorithmRun, AlgorithmRun) {
         let (rrt_star, star_trees) = self.run_trees(Algorithm::EnergyRrtStar, term);
-        let shortened = self.shorten(&rrt_star, &star_trees);
+        let shortened = self.shorten(&rrt_star, &star_trees, &term.after_trees());
         (rrt_star, shortened)
     }
 
-    /// Algorithm 3 on the tour of Algorithm 2's run `rrt_star` and its trees.
+    /// Algorithm 3 on the tour of Algorithm 2's run `rrt_star` and its trees,
+    /// trying replacements until `term` is reached.
     pub(crate) fn shorten(
         &self,
         rrt_star: &AlgorithmRun,
         star_trees: &ChainedTrees,
+        term: &Termination,
     ) -> AlgorithmRun {
         let t0 = Instant::now();
         let outcome = match &rrt_star.outcome {
             Outcome::Feasible(_) => {
-                match shorten_tour(&self.chain(), &self.shortening, star_trees, &self.initial) {
+                match shorten_tour(
+                    &self.chain(),
+                    &self.shortening,
+                    star_trees,
+                    &self.initial,
+                    term,
+                ) {
                     Some(s) => self.feasible_or_not(&s.segments, self.goals.len()),
                     None => rrt_star.outcome.clone(),
                 }
@@ -345,7 +353,7 @@ impl MissionProblem<'_> {
         p.initial.energy_wh = energy_wh;
         let in_time = |run: &AlgorithmRun| matches!(&run.outcome, Outcome::Feasible(t) if t.completion_s() <= deadline_s);
         let (star, trees) = p.run_trees(Algorithm::EnergyRrtStar, term);
-        in_time(&star) || in_time(&p.shorten(&star, &trees))
+        in_time(&star) || in_time(&p.shorten(&star, &trees, &term.after_trees()))
     }
 
     /// The variant of (10) that minimises E(t₀): bisection on E_0 over

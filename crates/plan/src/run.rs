@@ -41,7 +41,7 @@ impl MissionProblem<'_> {
             )
         });
         let shortened = match (&star, want(Method::Shortened)) {
-            (Some((run, trees)), true) => Some(self.shorten(run, trees)),
+            (Some((run, trees)), true) => Some(self.shorten(run, trees, &term.after_trees())),
             _ => None,
         };
         let mut runs = Vec::new();

@@ -23,6 +23,7 @@
 //! out is again a control sequence, replayed exactly.
 
 use crate::flight::{EdgeStart, Environment, FlightModel};
+use crate::termination::Termination;
 use crate::tour::{replay_tour, ReplayWorld, Segment};
 use crate::trees::{
     position, reachable, ChainProblem, ChainedTrees, GoalRegion, Tree, TreeSettings, Vertex,
@@ -58,11 +59,15 @@ pub struct ShortenSettings {
 
 /// Algorithm 3 on the tour of `trees` (all legs must have a goal vertex),
 /// the legs of `chain` (its `goals[i]` the goal of leg i) from `initial`.
+/// Once `term` is reached the backward pass tries no more replacements: the
+/// part of the tour it has not reached yet stays the trees' path (with
+/// [`Termination::never`] every vertex is tried, as the paper has it).
 pub fn shorten_tour(
     chain: &ChainProblem,
     shortening: &ShortenSettings,
     trees: &ChainedTrees,
     initial: &EdgeStart,
+    term: &Termination,
 ) -> Option<Shortened> {
     let ChainProblem {
         model,
@@ -98,6 +103,7 @@ pub fn shorten_tour(
         best_completion_s: completion_before,
         replacements: 0,
         replays: 0,
+        term: *term,
     };
     // A vertex of tree i taken as the predecessor of tree i+1's first edge: the backward
     // pass goes on in tree i from it instead of from tree i's goal vertex.
@@ -172,6 +178,8 @@ struct BackwardPass<'a> {
     best_completion_s: f64,
     replacements: usize,
     replays: usize,
+    /// When to stop trying replacements.
+    term: Termination,
 }
 
 impl<'a> BackwardPass<'a> {
@@ -209,8 +217,13 @@ impl<'a> BackwardPass<'a> {
             if tv.parent == NO_PARENT {
                 return None;
             }
-            let candidates = self.candidates(i, &tv);
-            match self.first_valid_replacement(i, &tv, candidates) {
+            let replacement = if self.term.reached() {
+                None
+            } else {
+                let candidates = self.candidates(i, &tv);
+                self.first_valid_replacement(i, &tv, candidates)
+            };
+            match replacement {
                 Some(r) => {
                     self.push_front(r.control);
                     self.best_completion_s = r.completion_s;
@@ -283,6 +296,9 @@ impl<'a> BackwardPass<'a> {
     ) -> Option<Replacement> {
         let tree = &self.trees.legs[i].tree;
         for (_, c, leg) in candidates {
+            if self.term.reached() {
+                return None;
+            }
             let cv = self.trees.legs[leg].tree.vertices[c as usize];
             let Some((control, _)) = reachable(self.model, &self.reach, &cv.state, &tv.state)
             else {

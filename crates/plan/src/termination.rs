@@ -22,6 +22,8 @@ use crate::progress::TreeProgress;
 pub struct Termination {
     deadline: Option<Instant>,
     soft: Option<Instant>,
+    /// The deadline of the work after the trees (Algorithm 3), if any.
+    after_trees: Option<Instant>,
     progress: Option<&'static TreeProgress>,
 }
 
@@ -31,6 +33,7 @@ impl Termination {
         Termination {
             deadline: None,
             soft: None,
+            after_trees: None,
             progress: None,
         }
     }
@@ -40,6 +43,28 @@ impl Termination {
         Termination {
             deadline: Some(deadline),
             soft: Some(deadline),
+            after_trees: Some(deadline),
+            progress: None,
+        }
+    }
+
+    /// The same condition for the trees, with the work after them
+    /// (Algorithm 3's replacements) stopping at `deadline` instead (no
+    /// earlier than the trees' own deadline).
+    pub fn then_until(self, deadline: Instant) -> Self {
+        Termination {
+            after_trees: Some(self.deadline.map_or(deadline, |d| d.max(deadline))),
+            ..self
+        }
+    }
+
+    /// The condition for the work after the trees: its own deadline (the
+    /// trees' unless [`Termination::then_until`] set another; none without one).
+    pub fn after_trees(&self) -> Self {
+        Termination {
+            deadline: self.after_trees,
+            soft: self.after_trees,
+            after_trees: self.after_trees,
             progress: None,
         }
     }
@@ -115,6 +140,7 @@ impl Termination {
                 Termination {
                     deadline: Some(d),
                     soft: Some(now + left / parts.max(1) as u32),
+                    after_trees: self.after_trees,
                     progress: self.progress,
                 }
             }

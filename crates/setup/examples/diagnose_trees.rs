@@ -68,6 +68,7 @@ fn main() {
                 &solar_uav_setup::planning::shorten_settings(),
                 &c,
                 &p.initial,
+                &Termination::never(),
             );
             println!(
                 "  Algorithm 3: {:?} in {:.2} s",

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use clap::Args;
+use rayon::prelude::*;
 use solar_uav_io::export::{tour_export_from_dir, write_exports, ExportFormat};
 use solar_uav_io::outputs::{program_json, summary_json, write_controls_csv, write_trajectory_csv};
 use solar_uav_io::table3::{table3_cell, table3_lower_bound_h, TABLE3_ROWS};
@@ -112,9 +113,12 @@ Examples:
 Exit status: 0 with at least one checked tour; 1 without (the line says why: the sun down, too
 few samples, too little E_0); 2 on bad input or an output folder that cannot be written.";
 
-/// Part of `--time-limit` (counted from the command's start) after which the trees stop:
-/// the rest is for Algorithm 3, validating the tours found and writing them.
-pub const TREES_SHARE_OF_TIME_LIMIT: f64 = 0.75;
+/// Part of `--time-limit` (counted from the command's start) after which the trees stop.
+pub const TREES_SHARE_OF_TIME_LIMIT: f64 = 0.5;
+
+/// Part of `--time-limit` after which Algorithm 3 tries no more replacements;
+/// the rest is for validating the tours found and writing them.
+pub const SHORTENING_SHARE_OF_TIME_LIMIT: f64 = 0.6;
 
 /// Longest `--time-limit` accepted [s] (one week).
 pub const MAX_TIME_LIMIT_S: f64 = 7.0 * 86_400.0;
@@ -201,7 +205,9 @@ pub fn run_and_report(
     let (args, methods, out) = (run.args, &run.methods, run.out);
     let termination = match args.time_limit {
         Some(t) => {
-            Termination::at(run.started + Duration::from_secs_f64(t * TREES_SHARE_OF_TIME_LIMIT))
+            let at = |share: f64| run.started + Duration::from_secs_f64(t * share);
+            Termination::at(at(TREES_SHARE_OF_TIME_LIMIT))
+                .then_until(at(SHORTENING_SHARE_OF_TIME_LIMIT))
         }
         None => Termination::never(),
     };
@@ -211,10 +217,11 @@ pub fn run_and_report(
     let limit_reached = termination.reached();
     if limit_reached {
         eprintln!(
-            "time limit: the trees were stopped before their K samples after {:.1} s ({}% of --time-limit {} s, the rest is for validation)",
-            run.started.elapsed().as_secs_f64(),
+            "time limit: the trees were stopped before their K samples at {}% of --time-limit {} s, Algorithm 3 at {}%; {:.1} s so far, the rest is for validation and writing",
             TREES_SHARE_OF_TIME_LIMIT * 100.0,
-            args.time_limit.unwrap_or_default()
+            args.time_limit.unwrap_or_default(),
+            SHORTENING_SHARE_OF_TIME_LIMIT * 100.0,
+            run.started.elapsed().as_secs_f64()
         );
     }
     let reported = write_tours(prepared, &runs, out, run.file)?;
@@ -531,7 +538,15 @@ fn write_tours(
             remove_tour_files(&out.join(method.name()));
         }
     }
-    for (method, run) in runs {
+    // The independent checks, one per tour, side by side (each is deterministic).
+    let mut checks: Vec<Option<_>> = runs
+        .par_iter()
+        .map(|(_, run)| match &run.outcome {
+            Outcome::Feasible(feasible) => Some(prepared.sample_and_check(&feasible.segments)),
+            Outcome::Infeasible { .. } => None,
+        })
+        .collect();
+    for ((method, run), checked) in runs.iter().zip(checks.iter_mut()) {
         let method = *method;
         let name = method.name();
         let dir = out.join(name);
@@ -543,7 +558,7 @@ fn write_tours(
         };
         match &run.outcome {
             Outcome::Feasible(feasible) => {
-                let checked = prepared.sample_and_check(&feasible.segments);
+                let checked = checked.take().expect("a feasible tour was checked");
                 if let Some(v) = &checked.report.violation {
                     eprintln!("{name}: the planner's tour fails the independent check ({v}); not reported");
                     tour.verdict = Some(false);
