@@ -1,7 +1,8 @@
 //! The report of the built-in run in a real browser: headless Chromium
 //! (Debian's `chromium`, installed by `.ci/run`) loads `report.html` with no
 //! JavaScript error, the 3D view draws (its part of a screenshot is not
-//! blank), and Table 3 holds the numbers of `summary.json`.
+//! blank), Table 3 holds the numbers of `summary.json`, and the page's
+//! content security policy stops a script it does not list.
 //!
 //! Without Chromium the test is skipped, except under CI (`CI=true`), where a
 //! missing browser fails it.
@@ -224,6 +225,56 @@ fn the_built_in_report_loads_draws_its_3d_view_and_shows_summary_numbers() {
         colours.len() > 50,
         "3D view flat: {} colours",
         colours.len()
+    );
+
+    // 4. The content security policy: a script the page does not list (as text that got
+    //    past the escaping would be) does not run, while the page's own scripts do; the
+    //    same script in the page without its policy runs, so the check can fail.
+    let html = common::read(&page);
+    let injected = html.replace(
+        "</body>",
+        "<script>document.documentElement.setAttribute('data-injected','ran');</script></body>",
+    );
+    let with_policy = d.join("injected.html");
+    std::fs::write(&with_policy, &injected).unwrap();
+    let csp_start = injected
+        .find("<meta http-equiv=\"Content-Security-Policy\"")
+        .expect("report.html has a content security policy");
+    let csp_end = csp_start + injected[csp_start..].find('>').unwrap() + 1;
+    let without_policy = d.join("injected-no-policy.html");
+    std::fs::write(
+        &without_policy,
+        format!("{}{}", &injected[..csp_start], &injected[csp_end..]),
+    )
+    .unwrap();
+    let dom_of = |page: &Path, profile: &str| {
+        chromium(
+            &exe,
+            &d.join(profile),
+            &[
+                "--window-size=1280,1600".into(),
+                "--virtual-time-budget=20000".into(),
+                "--dump-dom".into(),
+            ],
+            page,
+            Duration::from_secs(180),
+        )
+    };
+    let guarded = dom_of(&with_policy, "profile-csp");
+    assert_eq!(
+        html_attribute(&guarded, "data-injected"),
+        None,
+        "an unlisted script ran"
+    );
+    assert_eq!(
+        html_attribute(&guarded, "data-view3d").as_deref(),
+        Some("drawn")
+    );
+    assert_eq!(html_attribute(&guarded, "data-js-errors"), None);
+    let open = dom_of(&without_policy, "profile-no-csp");
+    assert_eq!(
+        html_attribute(&open, "data-injected").as_deref(),
+        Some("ran")
     );
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -11,6 +11,8 @@
 
 use std::fmt::Write as _;
 
+use sha2::Digest as _;
+
 use solar_uav_plan::Method;
 
 use solar_uav_io::table3::{table3_cell, table3_lower_bound_h, table3_methods, TABLE3_ROWS};
@@ -174,10 +176,25 @@ img{max-width:100%;border:1px solid #ddd}pre{background:#f7f7f7;padding:10px;ove
 pub fn report_html(p: &ReportPage) -> String {
     let s = p.summary;
     let mut h = String::with_capacity(PLOTLY_GL3D.len() + 2_000_000);
-    h.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>solar-uav mission report</title>\n");
+    // The page's three scripts, whose hashes the content security policy lists.
+    let view_script = format!(
+        "\n(function(){{\ntry{{\nvar v={};\nvar el=document.getElementById('view3d');\nPlotly.newPlot(el,v.traces,v.layout,{{displaylogo:false,responsive:false}}).then(function(){{\nvar r=el.getBoundingClientRect();\nvar d=document.documentElement;\nd.setAttribute('data-view3d-rect',[r.left+window.scrollX,r.top+window.scrollY,r.width,r.height].map(Math.round).join(','));\nd.setAttribute('data-view3d-canvas',el.querySelector('canvas')?'yes':'no');\nd.setAttribute('data-view3d','drawn');\n}}).catch(function(e){{__reportError(e);}});\n}}catch(e){{__reportError(e);}}\n}})();\n",
+        view3d_json(p.data)
+    );
+    let scripts = [ERROR_CAPTURE_SCRIPT, PLOTLY_GL3D, view_script.as_str()];
+    h.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+    let _ = writeln!(
+        h,
+        "<meta http-equiv=\"Content-Security-Policy\" content=\"{}\">",
+        content_security_policy(&scripts)
+    );
+    h.push_str("<title>solar-uav mission report</title>\n");
     let _ = writeln!(h, "<style>{STYLE}</style>");
     // Error capture first, so that an error anywhere later is recorded.
-    h.push_str("<script>window.__reportErrors=[];function __reportError(m){window.__reportErrors.push(String(m));document.documentElement.setAttribute('data-js-errors',window.__reportErrors.join(' | '));}\nwindow.addEventListener('error',function(e){__reportError(e.message||e);});window.addEventListener('unhandledrejection',function(e){__reportError(e.reason);});</script>\n</head>\n<body>\n");
+    let _ = write!(
+        h,
+        "<script>{ERROR_CAPTURE_SCRIPT}</script>\n</head>\n<body>\n"
+    );
     let start = s["initial_state"]["start_time"].as_str().unwrap_or("");
     let _ = write!(
         h,
@@ -254,10 +271,32 @@ pub fn report_html(p: &ReportPage) -> String {
     );
     h.push_str("<script>");
     h.push_str(PLOTLY_GL3D);
-    h.push_str("</script>\n<script>\n(function(){\ntry{\nvar v=");
-    h.push_str(&view3d_json(p.data));
-    h.push_str(";\nvar el=document.getElementById('view3d');\nPlotly.newPlot(el,v.traces,v.layout,{displaylogo:false,responsive:false}).then(function(){\nvar r=el.getBoundingClientRect();\nvar d=document.documentElement;\nd.setAttribute('data-view3d-rect',[r.left+window.scrollX,r.top+window.scrollY,r.width,r.height].map(Math.round).join(','));\nd.setAttribute('data-view3d-canvas',el.querySelector('canvas')?'yes':'no');\nd.setAttribute('data-view3d','drawn');\n}).catch(function(e){__reportError(e);});\n}catch(e){__reportError(e);}\n})();\n</script>\n</body>\n</html>\n");
+    h.push_str("</script>\n<script>");
+    h.push_str(&view_script);
+    h.push_str("</script>\n</body>\n</html>\n");
     h
+}
+
+/// The first script of the page: it records every JavaScript error in the
+/// `data-js-errors` attribute of the document (read by the browser test).
+const ERROR_CAPTURE_SCRIPT: &str = "window.__reportErrors=[];function __reportError(m){window.__reportErrors.push(String(m));document.documentElement.setAttribute('data-js-errors',window.__reportErrors.join(' | '));}\nwindow.addEventListener('error',function(e){__reportError(e.message||e);});window.addEventListener('unhandledrejection',function(e){__reportError(e.reason);});";
+
+/// The page's content security policy: nothing is loaded from anywhere
+/// (`default-src 'none'`), only the page's own scripts run (each listed by
+/// the SHA-256 of its text, so that a script a scenario's text smuggled in
+/// would not), images only from the page itself (`data:`), no form target
+/// or base URL (a policy in a meta element cannot forbid framing). plotly.js
+/// needs inline styles (it adds style elements as it draws); it draws the 3D
+/// view without `eval` (checked in Chromium by the browser test).
+pub fn content_security_policy(scripts: &[&str]) -> String {
+    let hashes: Vec<String> = scripts
+        .iter()
+        .map(|s| format!("'sha256-{}'", base64(&sha2::Sha256::digest(s.as_bytes()))))
+        .collect();
+    format!(
+        "default-src 'none'; script-src {}; style-src 'unsafe-inline'; img-src data:; font-src data:; connect-src 'none'; base-uri 'none'; form-action 'none'",
+        hashes.join(" ")
+    )
 }
 
 #[cfg(test)]
@@ -297,5 +336,23 @@ mod tests {
     fn the_bundle_cannot_end_its_script_element_early() {
         assert!(!PLOTLY_GL3D.contains("</script"));
         assert!(PLOTLY_GL3D.contains(PLOTLY_VERSION));
+    }
+
+    #[test]
+    fn the_policy_lists_each_script_by_its_sha256_and_allows_no_other_inline_script() {
+        // SHA-256 of the empty string, base64: the FIPS 180-4 / RFC 6234 empty-message digest
+        // e3b0c442…7852b855 in hex.
+        let csp = content_security_policy(&["", "alert(1)"]);
+        assert!(
+            csp.contains("'sha256-47DEQpj8HBSa+/TImW+5JCeuQeRkm5NMpJWZG3hSuFU='"),
+            "{csp}"
+        );
+        let script_src = csp
+            .split(';')
+            .find(|d| d.trim().starts_with("script-src"))
+            .unwrap();
+        assert!(!script_src.contains("unsafe-inline"), "{script_src}");
+        assert_eq!(script_src.matches("'sha256-").count(), 2);
+        assert!(csp.starts_with("default-src 'none'"));
     }
 }
