@@ -52,6 +52,14 @@ pub struct MissionData<'a> {
     pub e_max_wh: f64,
     /// The energy the tour must stay above: 0, or the reserve R [Wh].
     pub energy_floor_wh: f64,
+    /// The local frame of a place on Earth (a real-terrain scenario), for
+    /// latitude and longitude on the map; `None` for the synthetic range.
+    pub frame: Option<solar_uav_world::geodesy::LocalFrame>,
+    /// The ceiling [m] (infinite without one).
+    pub ceiling_m: f64,
+    /// The height band of a neighbourhood around its site [m]: below and above
+    /// the site's altitude (a cylinder: 0 and its height; a sphere: ± its radius).
+    pub neighbourhood_band_m: (f64, f64),
     /// The tours (feasible ones only).
     pub traces: Vec<Trace>,
 }

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use solar_uav_plan::flight::SubstepPowers;
 use solar_uav_plan::tour::Sample;
 use solar_uav_plan::Method;
+use solar_uav_scenario::{ShapeKind, TerrainSource};
 use solar_uav_setup::{Prepared, World};
 
 use crate::error::ReportError;
@@ -142,6 +143,18 @@ pub fn write_plan_report(
         neighbourhood_radius_m: scenario.neighbourhood.radius_m,
         e_max_wh: planning.model.physics.e_max_wh,
         energy_floor_wh: planning.settings.energy_floor_wh,
+        frame: match scenario.terrain.source {
+            TerrainSource::Synthetic => None,
+            _ => scenario.local_frame("").ok(),
+        },
+        ceiling_m: scenario.mission.ceiling_m,
+        neighbourhood_band_m: match scenario.neighbourhood.shape {
+            ShapeKind::Cylinder => (0.0, scenario.neighbourhood.height_m),
+            ShapeKind::Sphere => (
+                -scenario.neighbourhood.radius_m,
+                scenario.neighbourhood.radius_m,
+            ),
+        },
         traces,
     };
     let mut files = Vec::new();

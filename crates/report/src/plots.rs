@@ -404,7 +404,7 @@ impl Figure for MissionMap<'_> {
             )
             .margin_top(10)
             .margin_left(10)
-            .margin_right(10)
+            .margin_right(if d.frame.is_some() { 70 } else { 10 })
             .x_label_area_size(MAP_BOTTOM - 10)
             .y_label_area_size(MAP_LEFT - 10)
             .build_cartesian_2d(x0 / 1000.0..x1 / 1000.0, y0 / 1000.0..y1 / 1000.0)
@@ -427,6 +427,9 @@ impl Figure for MissionMap<'_> {
             .axis_desc_style(font(15.0))
             .draw()
             .map_err(err)?;
+        if let Some(frame) = d.frame {
+            draw_geographic_ticks(&main, &chart, &frame, (x0, x1, y0, y1))?;
+        }
         // Neighbourhoods.
         for (_, p) in &d.sites {
             chart
@@ -453,8 +456,29 @@ impl Figure for MissionMap<'_> {
                 ))
                 .map_err(err)?;
         }
-        // Sites (with a label on a light box) and depot.
+        // Where the tours diverge they stay apart to the eye: an arrow every
+        // twelfth of the map's width along each, and a ring at each visit.
         let km_per_px = (x1 - x0) / 1000.0 / pw as f64;
+        let arrow_every_km = (x1 - x0).max(y1 - y0) / 1000.0 / 12.0;
+        for tr in drawing_order(&d.traces) {
+            let c = method_colour(tr.method);
+            for (tip, dir) in direction_marks(&tr.x_m, &tr.y_m, arrow_every_km * 1000.0) {
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        arrow_head_km(tip, dir, 11.0 * km_per_px),
+                        c.stroke_width(3),
+                    )))
+                    .map_err(err)?;
+            }
+            let visits = tr.visits_h.iter().filter_map(|&t| {
+                let i = tr.t_h.partition_point(|&s| s < t);
+                Some((tr.x_m.get(i)? / 1000.0, tr.y_m.get(i)? / 1000.0))
+            });
+            chart
+                .draw_series(visits.map(|p| Circle::new(p, 7, c.stroke_width(2))))
+                .map_err(err)?;
+        }
+        // Sites (with a label on a light box) and depot.
         for (k, (name, p)) in d.sites.iter().enumerate() {
             let at = (p[0] / 1000.0, p[1] / 1000.0);
             chart
@@ -496,6 +520,168 @@ impl Figure for MissionMap<'_> {
         }
         self.draw_height_bar(&bar)
     }
+}
+
+/// Figure 12's K axis: from the first K to the last, with 6 % of the span
+/// (at least 0.6 % of the last K) on either side, never below 0.
+pub fn k_axis(k_min: f64, k_max: f64) -> std::ops::Range<f64> {
+    let pad = 0.06 * (k_max - k_min).max(k_max * 0.1);
+    (k_min - pad).max(0.0)..k_max + pad
+}
+
+/// Points every `spacing_m` [m] of path length along the polyline `xs`, `ys`
+/// [m], each with the unit direction of travel there: where a tour's
+/// direction-of-travel arrows go, in km.
+pub fn direction_marks(xs: &[f64], ys: &[f64], spacing_m: f64) -> Vec<((f64, f64), (f64, f64))> {
+    let mut marks = Vec::new();
+    if spacing_m.is_nan() || spacing_m <= 0.0 {
+        return marks;
+    }
+    let mut next = spacing_m;
+    let mut walked = 0.0;
+    for i in 1..xs.len().min(ys.len()) {
+        let (dx, dy) = (xs[i] - xs[i - 1], ys[i] - ys[i - 1]);
+        let len = dx.hypot(dy);
+        if len <= 0.0 {
+            continue;
+        }
+        while walked + len >= next {
+            let f = (next - walked) / len;
+            let at = ((xs[i - 1] + f * dx) / 1000.0, (ys[i - 1] + f * dy) / 1000.0);
+            marks.push((at, (dx / len, dy / len)));
+            next += spacing_m;
+        }
+        walked += len;
+    }
+    marks
+}
+
+/// An open arrowhead at `tip` [km] pointing along the unit vector `dir`,
+/// its sides `len_km` long at ±30°: the polyline side–tip–side.
+pub fn arrow_head_km(tip: (f64, f64), dir: (f64, f64), len_km: f64) -> Vec<(f64, f64)> {
+    let side = |angle: f64| {
+        let (s, c) = angle.sin_cos();
+        // The backward direction turned by ±angle.
+        let (bx, by) = (-dir.0, -dir.1);
+        (
+            tip.0 + len_km * (bx * c - by * s),
+            tip.1 + len_km * (bx * s + by * c),
+        )
+    };
+    let half_angle = std::f64::consts::FRAC_PI_6;
+    vec![side(half_angle), tip, side(-half_angle)]
+}
+
+/// Latitude and longitude ticks on the top edge (inside) and the right edge
+/// (outside) of the map, at
+/// round values: each tick where that meridian crosses the top edge (or that
+/// parallel the right edge) in the scenario's local frame, so that the ticks
+/// are exact although the frame's grid is not the graticule.
+fn draw_geographic_ticks<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &ChartContext<
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    frame: &solar_uav_world::geodesy::LocalFrame,
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+) -> Result<(), String> {
+    let geo = |x: f64, y: f64| frame.to_geographic(x, y);
+    let (Some((_, lon_a)), Some((_, lon_b)), Some((lat_a, _)), Some((lat_b, _))) =
+        (geo(x0, y1), geo(x1, y1), geo(x1, y0), geo(x1, y1))
+    else {
+        return Ok(());
+    };
+    let step = |span: f64| {
+        let raw = span.abs() / 5.0;
+        let mag = 10f64.powf(raw.log10().floor());
+        [1.0, 2.0, 5.0, 10.0]
+            .into_iter()
+            .map(|m| m * mag)
+            .find(|s| *s >= raw)
+            .unwrap_or(mag * 10.0)
+    };
+    let decimals = |s: f64| (-s.log10().floor()).max(0.0) as usize;
+    let style = font(13.0);
+    let ink = BLACK.stroke_width(1);
+    // Meridians across the top edge: bisect x for each round longitude.
+    let lon_step = step(lon_b - lon_a);
+    let mut lon = (lon_a.min(lon_b) / lon_step).ceil() * lon_step;
+    while lon <= lon_a.max(lon_b) {
+        if let Some(x) = bisect(x0, x1, |x| geo(x, y1).map(|g| g.1 - lon)) {
+            let (px, py) = chart.backend_coord(&(x / 1000.0, y1 / 1000.0));
+            // Inside the top edge, on a light box (the caption is above it).
+            area.draw(&PathElement::new(vec![(px, py), (px, py + 6)], ink))
+                .map_err(err)?;
+            area.draw(&Rectangle::new(
+                [(px - 30, py + 7), (px + 34, py + 24)],
+                WHITE.mix(0.8).filled(),
+            ))
+            .map_err(err)?;
+            area.draw(&Text::new(
+                format!(
+                    "{:.*}° {}",
+                    decimals(lon_step),
+                    lon.abs(),
+                    if lon < 0.0 { 'W' } else { 'E' }
+                ),
+                (px - 27, py + 9),
+                style.clone(),
+            ))
+            .map_err(err)?;
+        }
+        lon += lon_step;
+    }
+    // Parallels across the right edge.
+    let lat_step = step(lat_b - lat_a);
+    let mut lat = (lat_a.min(lat_b) / lat_step).ceil() * lat_step;
+    while lat <= lat_a.max(lat_b) {
+        if let Some(y) = bisect(y0, y1, |y| geo(x1, y).map(|g| g.0 - lat)) {
+            let (px, py) = chart.backend_coord(&(x1 / 1000.0, y / 1000.0));
+            area.draw(&PathElement::new(vec![(px, py), (px + 6, py)], ink))
+                .map_err(err)?;
+            area.draw(&Text::new(
+                format!(
+                    "{:.*}° {}",
+                    decimals(lat_step),
+                    lat.abs(),
+                    if lat < 0.0 { 'S' } else { 'N' }
+                ),
+                (px + 9, py - 7),
+                style.clone(),
+            ))
+            .map_err(err)?;
+        }
+        lat += lat_step;
+    }
+    Ok(())
+}
+
+/// The root of `f` on [a, b] by bisection (60 halvings), if `f` changes sign
+/// there or is zero at an end; `None` where `f` is undefined or keeps its sign.
+fn bisect(a: f64, b: f64, f: impl Fn(f64) -> Option<f64>) -> Option<f64> {
+    let (mut lo, mut hi) = (a, b);
+    let (mut f_lo, f_hi) = (f(lo)?, f(hi)?);
+    if f_lo == 0.0 {
+        return Some(lo);
+    }
+    if f_hi == 0.0 {
+        return Some(hi);
+    }
+    if f_lo.signum() == f_hi.signum() {
+        return None;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        let f_mid = f(mid)?;
+        if f_mid.signum() == f_lo.signum() {
+            lo = mid;
+            f_lo = f_mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
 }
 
 impl MissionMap<'_> {
@@ -631,6 +817,16 @@ impl Figure for AltitudeProfile<'_> {
                 Symbol::Band(cloud),
             ));
         }
+        if d.ceiling_m.is_finite() && d.ceiling_m > lo && d.ceiling_m < hi {
+            entries.push((
+                format!("ceiling {:.0} m", d.ceiling_m),
+                Symbol::Line(CEILING, 2),
+            ));
+        }
+        entries.push((
+            "site visit: the neighbourhood's height band".to_string(),
+            Symbol::Line(BAND, 4),
+        ));
         draw_legend(&legend_area, &entries, 3)?;
         let mut chart = ChartBuilder::on(&plot)
             .margin(12)
@@ -676,6 +872,39 @@ impl Figure for AltitudeProfile<'_> {
                 ))
                 .map_err(err)?;
         }
+        if d.ceiling_m.is_finite() && d.ceiling_m > lo && d.ceiling_m < hi {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(0.0, d.ceiling_m), (t_max, d.ceiling_m)],
+                    8,
+                    5,
+                    CEILING.stroke_width(2),
+                ))
+                .map_err(err)?;
+        }
+        // At each visit, the band of altitudes of the neighbourhood entered.
+        let site_z: Vec<f64> = d
+            .sites
+            .iter()
+            .map(|s| s.1[2])
+            .chain(std::iter::once(d.depot_m[2]))
+            .collect();
+        for tr in drawing_order(&d.traces) {
+            for (&t, &z) in tr.visits_h.iter().zip(&site_z) {
+                let (a, b) = (
+                    (z + d.neighbourhood_band_m.0).max(lo),
+                    (z + d.neighbourhood_band_m.1).min(hi),
+                );
+                if b > a {
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            vec![(t, a), (t, b)],
+                            BAND.mix(0.7).stroke_width(4),
+                        )))
+                        .map_err(err)?;
+                }
+            }
+        }
         for tr in drawing_order(&d.traces) {
             let c = method_colour(tr.method);
             let pts = simplify(&tr.t_h, &tr.z_m, (hi - lo) * 0.0005);
@@ -685,10 +914,22 @@ impl Figure for AltitudeProfile<'_> {
                     c.stroke_width(tr.method.line_width_px()),
                 ))
                 .map_err(err)?;
+            let visits = tr.visits_h.iter().filter_map(|&t| {
+                let i = tr.t_h.partition_point(|&s| s < t);
+                tr.z_m.get(i).map(|&z| (t, z))
+            });
+            chart
+                .draw_series(visits.map(|p| Circle::new(p, 5, c.filled())))
+                .map_err(err)?;
         }
         Ok(())
     }
 }
+
+/// The ceiling's dashed line in the altitude profile.
+const CEILING: RGBColor = RGBColor(170, 40, 40);
+/// The neighbourhoods' height bands at the visits.
+const BAND: RGBColor = RGBColor(90, 150, 90);
 
 /// Figure 11: consumption power, harvesting power and residual energy on one time axis.
 pub struct PowerEnergy<'a>(pub &'a MissionData<'a>);
@@ -887,6 +1128,8 @@ impl Figure for Figure12<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let pts = self.0;
         let k_max = pts.iter().map(|p| p.k).max().unwrap_or(1) as f64;
+        let k_min = pts.iter().map(|p| p.k).min().unwrap_or(0) as f64;
+        let k_range = k_axis(k_min, k_max);
         let seeds = pts.iter().map(|p| p.cases).max().unwrap_or(0);
         let (title, rest) = root.split_vertically(34);
         title
@@ -934,7 +1177,7 @@ impl Figure for Figure12<'_> {
                 .margin(10)
                 .x_label_area_size(45)
                 .y_label_area_size(65)
-                .build_cartesian_2d(0.0..k_max * 1.06, lo..hi)
+                .build_cartesian_2d(k_range.clone(), lo..hi)
                 .map_err(err)?;
             draw_sweep_mesh(&mut chart, "K, samples per tree", ydesc, &|v| {
                 format!("{v:.0}")
@@ -1362,5 +1605,58 @@ mod tests {
         assert_eq!(terrain_colour(0.0), (70.0, 130.0, 70.0));
         assert_eq!(terrain_colour(1.0), (255.0, 255.0, 255.0));
         assert_eq!(terrain_colour(2.0), (255.0, 255.0, 255.0));
+    }
+
+    #[test]
+    fn the_k_axis_starts_at_the_first_k() {
+        // K = 1000 … 40000: span 39000, pad 0.06 × 39000 = 2340.
+        let r = k_axis(1000.0, 40_000.0);
+        assert_eq!(r, 0.0..42_340.0);
+        // K = 20000 … 40000: pad 1200, the axis from 18800, not from 0.
+        assert_eq!(k_axis(20_000.0, 40_000.0), 18_800.0..41_200.0);
+        // One K: pad 0.06 × 0.1 × 5000 = 30.
+        assert_eq!(k_axis(5000.0, 5000.0), 4970.0..5030.0);
+    }
+
+    #[test]
+    fn direction_marks_fall_every_spacing_along_the_path_with_its_direction() {
+        // East 10 km in 1 km steps, then north 2 km: marks every 3 km of path, at 3, 6 and
+        // 9 km east heading east, and at 12 km, the end of the northward leg, heading north.
+        let mut xs: Vec<f64> = (0..=10).map(|k| f64::from(k) * 1000.0).collect();
+        let mut ys = vec![0.0; 11];
+        xs.extend([10_000.0, 10_000.0]);
+        ys.extend([1000.0, 2000.0]);
+        let marks = direction_marks(&xs, &ys, 3000.0);
+        assert_eq!(marks.len(), 4);
+        for (k, (at, dir)) in marks.iter().take(3).enumerate() {
+            assert!(
+                (at.0 - 3.0 * (k as f64 + 1.0)).abs() < 1e-12 && at.1 == 0.0,
+                "{at:?}"
+            );
+            assert_eq!(*dir, (1.0, 0.0));
+        }
+        assert!((marks[3].0 .0 - 10.0).abs() < 1e-12 && (marks[3].0 .1 - 2.0).abs() < 1e-12);
+        assert_eq!(marks[3].1, (0.0, 1.0));
+        assert!(direction_marks(&xs, &ys, 0.0).is_empty());
+    }
+
+    #[test]
+    fn an_arrow_head_opens_backwards_at_thirty_degrees() {
+        // Pointing east from (0, 0), sides 1 km: back by cos 30° = 0.866, out by ±sin 30° = 0.5.
+        let a = arrow_head_km((0.0, 0.0), (1.0, 0.0), 1.0);
+        assert_eq!(a[1], (0.0, 0.0));
+        for p in [a[0], a[2]] {
+            let back = (p.0 + 0.75f64.sqrt()).abs();
+            assert!(back < 1e-12 && (p.1.abs() - 0.5).abs() < 1e-12, "{p:?}");
+        }
+        assert!((a[0].1 + a[2].1).abs() < 1e-12, "one side each way: {a:?}");
+    }
+
+    #[test]
+    fn bisection_finds_a_sign_change_and_refuses_none() {
+        let r = bisect(0.0, 4.0, |x| Some(x * x - 2.0)).unwrap();
+        assert!((r - 2f64.sqrt()).abs() < 1e-12);
+        assert_eq!(bisect(0.0, 1.0, |x| Some(x + 1.0)), None);
+        assert_eq!(bisect(0.0, 1.0, |_| None), None);
     }
 }
