@@ -97,7 +97,7 @@ say "binary $BIN"
 # ---- the temporary directory and the cleanup ----
 TMP=$(mktemp -d /tmp/slurm-sweep.XXXXXX)
 chmod 755 "$TMP"  # munged wants its socket reachable by all; the key stays in a 0700 folder
-PIDS=()
+PIDS=() NAMES=()
 # shellcheck disable=SC2317  # invoked by the EXIT trap
 cleanup() {
     local rc=$? pid
@@ -117,11 +117,19 @@ mkdir -p "$TMP"/{munge,state,spool,log,run,status,out}
 chmod 700 "$TMP/munge"
 show_logs() {
     local f
-    for f in "$TMP"/log/*; do
+    # The daemons' own output (with -D it holds what their log files hold, and also what they
+    # print before they open them), munged's log and the job's output files.
+    for f in "$TMP"/log/munged.log "$TMP"/log/*.out; do
         [ -s "$f" ] || continue
         echo "---- $f (last 30 lines)" >&2
         tail -n 30 "$f" >&2
     done
+}
+# A daemon's first fatal line, else its last line.
+last_words() {
+    local f=$TMP/log/$1.out
+    [ "$1" = munged ] && f=$TMP/log/munged.log
+    grep -h -m 1 fatal "$f" 2>/dev/null || tail -n 1 "$f" 2>/dev/null || echo "no output"
 }
 daemons_failed() { show_logs; skip "$*"; }
 
@@ -145,7 +153,7 @@ chmod 400 "$TMP/munge/munge.key"
 munged --foreground --force --key-file="$TMP/munge/munge.key" --socket="$MUNGE_SOCKET" \
     --pid-file="$TMP/run/munged.pid" --log-file="$TMP/log/munged.log" \
     --seed-file="$TMP/munge/munged.seed" >>"$TMP/log/munged.log" 2>&1 &
-PIDS+=($!)
+PIDS+=($!) NAMES+=(munged)
 for _ in $(seq 50); do [ -S "$MUNGE_SOCKET" ] && break; sleep 0.1; done
 if ! munge -n -S "$MUNGE_SOCKET" | unmunge -S "$MUNGE_SOCKET" >/dev/null 2>&1; then
     daemons_failed "munged did not start or cannot encode/decode a credential (log above)"
@@ -193,16 +201,17 @@ PartitionName=sweep Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
 EOF
 
 slurmctld -D -i -f "$SLURM_CONF" >>"$TMP/log/slurmctld.out" 2>&1 &
-PIDS+=($!)
+PIDS+=($!) NAMES+=(slurmctld)
 slurmd -D -f "$SLURM_CONF" -N "$HOST" >>"$TMP/log/slurmd.out" 2>&1 &
-PIDS+=($!)
+PIDS+=($!) NAMES+=(slurmd)
 
 state=""
 for _ in $(seq 60); do
     state=$(sinfo -h -N -n "$HOST" -o '%T' 2>/dev/null || true)
     [ "$state" = idle ] && break
-    for pid in "${PIDS[@]}"; do
-        kill -0 "$pid" 2>/dev/null || daemons_failed "a daemon exited while starting (logs above)"
+    for i in "${!PIDS[@]}"; do
+        kill -0 "${PIDS[$i]}" 2>/dev/null || daemons_failed "${NAMES[$i]} exited while starting" \
+            "($(last_words "${NAMES[$i]}"); logs above)"
     done
     sleep 1
 done
