@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # A sharded sweep on a real scheduler: starts a one-node Slurm (Debian's slurm-wlm and munge,
 # run as root, configured in a temporary directory), submits `solar-uav sweep k` as an array
-# job of 4 shards, merges the shards and compares the result with the unsharded sweep (equal
-# but for the measured computation-time columns).
+# job of 4 shards and `solar-uav merge` as a job behind it (--dependency=afterok), and compares
+# the merged result with the unsharded sweep (equal but for the measured computation-time
+# columns). docs/PERFORMANCE.md, "Sweeps on a Slurm cluster", has the same for a real cluster.
 #
 #   scripts/slurm_sweep.sh                      build target/release/solar-uav if needed, then run
 #   SOLAR_UAV_BIN=target/debug/solar-uav scripts/slurm_sweep.sh
@@ -237,16 +238,27 @@ echo "\$status" >"$TMP/status/\$SLURM_ARRAY_TASK_ID"
 exit "\$status"
 EOF
 
-say "sbatch $JOB"
+# wait_job ID WHAT: polls squeue until job ID (all its array tasks) has left the queue.
+# (sbatch --wait polls with a growing interval, which here added half a minute.)
+wait_job() {
+    local waited=0
+    while [ -n "$(squeue -h -j "$1" -o %i 2>/dev/null)" ]; do
+        [ "$waited" -lt 300 ] || { show_logs; fail "$2 $1 not finished after 300 s"; }
+        sleep 1
+        waited=$((waited + 1))
+    done
+}
+
+# As on a cluster: the array job, and the merge behind it with --dependency=afterok.
+say "sbatch $JOB, then the merge with --dependency=afterok"
 JOBID=$(sbatch --parsable "$JOB") || fail "sbatch refused $JOB"
 JOBID=${JOBID%%;*}
-# Poll squeue (sbatch --wait polls with a growing interval, which here added half a minute).
-waited=0
-while [ -n "$(squeue -h -j "$JOBID" -o %i 2>/dev/null)" ]; do
-    [ "$waited" -lt 300 ] || { show_logs; fail "array job $JOBID not finished after 300 s"; }
-    sleep 1
-    waited=$((waited + 1))
-done
+MERGE_ID=$(sbatch --parsable --dependency="afterok:$JOBID" --job-name=sweep-k-merge \
+    --cpus-per-task=1 --output="$TMP/log/sweep-k-merge-%j.out" \
+    --wrap "status=0; '$BIN' merge '$SHARDS' --out '$MERGED' || status=\$?; echo \$status >'$TMP/status/merge'; exit \$status") \
+    || fail "sbatch refused the merge job"
+MERGE_ID=${MERGE_ID%%;*}
+wait_job "$JOBID" "array job"
 say "array job $JOBID finished"
 bad=0
 for i in $(seq "$SHARDS_N"); do
@@ -255,14 +267,17 @@ for i in $(seq "$SHARDS_N"); do
     [ "$st" = 0 ] || bad=1
 done
 if [ "$bad" = 1 ]; then
-    cat "$TMP"/log/sweep-k-*.out 2>/dev/null || true
+    scancel "$MERGE_ID" 2>/dev/null || true
     show_logs
     fail "array job $JOBID: not every shard succeeded (exit status files above)"
 fi
+wait_job "$MERGE_ID" "merge job"
+st=$(cat "$TMP/status/merge" 2>/dev/null || echo "none")
+say "merge job $MERGE_ID finished: exit $st"
+cat "$TMP"/log/sweep-k-merge-*.out 2>/dev/null || true
+[ "$st" = 0 ] || fail "merge job $MERGE_ID: solar-uav merge exited $st"
 
-# ---- merge, the unsharded sweep, the comparison ----
-say "solar-uav merge"
-"$BIN" merge "$SHARDS" --out "$MERGED" || fail "solar-uav merge exited $?"
+# ---- the unsharded sweep, the comparison ----
 say "unsharded sweep"
 "$BIN" sweep k "${SWEEP_FLAGS[@]}" --out "$UNSHARDED" --quiet || fail "unsharded sweep exited $?"
 [ -z "${SLURM_SWEEP_KEEP:-}" ] || echo "slurm_sweep: merged $MERGED, unsharded $UNSHARDED"
