@@ -90,7 +90,8 @@ if [ -n "${SOLAR_UAV_BIN:-}" ]; then
 else
     BIN=$ROOT/target/release/solar-uav
     say "cargo build --release -p solar-uav"
-    (cd "$ROOT" && CARGO_INCREMENTAL=0 cargo build --release --locked -p solar-uav)
+    (cd "$ROOT" && CARGO_INCREMENTAL=0 cargo build --release --locked -p solar-uav) \
+        || fail "cargo build --release -p solar-uav failed"
 fi
 [ -x "$BIN" ] || fail "no solar-uav binary at $BIN"
 say "binary $BIN"
@@ -98,10 +99,15 @@ say "binary $BIN"
 # ---- the temporary directory and the cleanup ----
 TMP=$(mktemp -d /tmp/slurm-sweep.XXXXXX)
 chmod 755 "$TMP"  # munged wants its socket reachable by all; the key stays in a 0700 folder
-PIDS=() NAMES=()
+PIDS=() NAMES=() JOBS=()
 # shellcheck disable=SC2317  # invoked by the EXIT trap
 cleanup() {
     local rc=$? pid
+    # Jobs still running (a timeout, an interruption) are cancelled before slurmd stops.
+    if [ "${#JOBS[@]}" -gt 0 ] && [ -n "$(squeue -h -o %i 2>/dev/null)" ]; then
+        scancel "${JOBS[@]}" 2>/dev/null || true
+        sleep 2
+    fi
     for pid in "${PIDS[@]}"; do kill "$pid" 2>/dev/null || true; done
     for pid in "${PIDS[@]}"; do wait "$pid" 2>/dev/null || true; done
     if [ -n "${SLURM_SWEEP_KEEP:-}" ]; then
@@ -253,11 +259,13 @@ wait_job() {
 say "sbatch $JOB, then the merge with --dependency=afterok"
 JOBID=$(sbatch --parsable "$JOB") || fail "sbatch refused $JOB"
 JOBID=${JOBID%%;*}
+JOBS+=("$JOBID")
 MERGE_ID=$(sbatch --parsable --dependency="afterok:$JOBID" --job-name=sweep-k-merge \
     --cpus-per-task=1 --output="$TMP/log/sweep-k-merge-%j.out" \
     --wrap "status=0; '$BIN' merge '$SHARDS' --out '$MERGED' || status=\$?; echo \$status >'$TMP/status/merge'; exit \$status") \
     || fail "sbatch refused the merge job"
 MERGE_ID=${MERGE_ID%%;*}
+JOBS+=("$MERGE_ID")
 wait_job "$JOBID" "array job"
 say "array job $JOBID finished"
 bad=0
