@@ -113,12 +113,74 @@ Examples:
 Exit status: 0 with at least one checked tour; 1 without (the line says why: the sun down, too
 few samples, too little E_0); 2 on bad input or an output folder that cannot be written.";
 
-/// Part of `--time-limit` (counted from the command's start) after which the trees stop.
-pub const TREES_SHARE_OF_TIME_LIMIT: f64 = 0.5;
+/// Least part of `--time-limit` the trees get, however long the checks of
+/// their tours are predicted to take.
+pub const TREES_SHARE_OF_TIME_LIMIT: f64 = 0.2;
 
-/// Part of `--time-limit` after which Algorithm 3 tries no more replacements;
-/// the rest is for validating the tours found and writing them.
-pub const SHORTENING_SHARE_OF_TIME_LIMIT: f64 = 0.6;
+/// Part of `--time-limit` Algorithm 3 gets after the trees to try replacements.
+pub const SHORTENING_SHARE_OF_TIME_LIMIT: f64 = 0.1;
+
+/// Seconds of level flight from the start that the probe of the checks'
+/// speed samples, checks and writes, to predict what the tours will cost.
+pub const CHECK_PROBE_FLIGHT_S: f64 = 120.0;
+
+/// The length of a tree method's tour the reserve plans for, in proven lower
+/// bounds (the built-in's trees fly 2.6-4.4 of them: docs/RESULTS.md).
+pub const TREE_TOUR_IN_LOWER_BOUNDS: f64 = 4.5;
+
+/// The length of the fastest method's tour the reserve plans for, in lower
+/// bounds (it flies within 1.02 of it on the scenarios of docs/RESULTS.md).
+pub const FASTEST_TOUR_IN_LOWER_BOUNDS: f64 = 1.1;
+
+/// Seconds the reserve adds for the summary, the exports and, without
+/// `--no-report`, the plots and report.html (measured: 0.2 s and 0.4-0.6 s
+/// on the built-in scenario).
+pub const WRITING_RESERVE_S: f64 = 0.3;
+/// Seconds the reserve adds for the report's plots and page.
+pub const REPORT_RESERVE_S: f64 = 0.7;
+
+/// The wall time [s] the work after the methods is predicted to take: the
+/// independent check of every tour, side by side on the worker threads, at
+/// the speed a probe measures on this machine now (sampling, checking and
+/// writing [`CHECK_PROBE_FLIGHT_S`] of level flight), for tours as long as
+/// [`TREE_TOUR_IN_LOWER_BOUNDS`] and [`FASTEST_TOUR_IN_LOWER_BOUNDS`] say;
+/// then the writing.
+fn post_methods_reserve_s(prepared: &Prepared, methods: &MethodSet, no_report: bool) -> f64 {
+    use solar_uav_model::kinematics::Control;
+    use solar_uav_plan::tour::Segment;
+    let t0 = Instant::now();
+    let probe = [Segment {
+        control: Control {
+            mu_rad_s: 0.0,
+            phi_rad: 0.0,
+        },
+        duration_s: CHECK_PROBE_FLIGHT_S,
+    }];
+    let checked = prepared.sample_and_check(&probe);
+    let terrain = &prepared.world.terrain;
+    let clearance = |st: &State| {
+        clearance_for_report_m(terrain, st.x_m, st.y_m, st.z_m, CLEARANCE_REPORT_CAP_M)
+    };
+    if let Ok(frame) = prepared.scenario.local_frame("") {
+        let _ = write_trajectory_csv(&mut std::io::sink(), &checked.rows, &clearance, &frame);
+    }
+    let per_tour_second = t0.elapsed().as_secs_f64() / checked.rows.len().max(1) as f64;
+    let bound_s = prepared.lower_bound_s();
+    let horizon_s = prepared.planning.settings.horizon_s;
+    let tours_s: Vec<f64> = methods
+        .methods()
+        .iter()
+        .map(|m| match m {
+            Method::Fastest => FASTEST_TOUR_IN_LOWER_BOUNDS * bound_s,
+            _ => TREE_TOUR_IN_LOWER_BOUNDS * bound_s,
+        })
+        .map(|t| t.min(horizon_s))
+        .collect();
+    let threads = rayon::current_num_threads().max(1) as f64;
+    let longest = tours_s.iter().copied().fold(0.0, f64::max);
+    let checks_s = per_tour_second * (tours_s.iter().sum::<f64>() / threads).max(longest);
+    checks_s + WRITING_RESERVE_S + if no_report { 0.0 } else { REPORT_RESERVE_S }
+}
 
 /// Longest `--time-limit` accepted [s] (one week).
 pub const MAX_TIME_LIMIT_S: f64 = 7.0 * 86_400.0;
@@ -193,7 +255,8 @@ pub struct Run<'a> {
 }
 
 /// Everything after the problem is prepared, the same for `plan` and
-/// `replan`: the methods (the trees stopped at 75 % of `--time-limit`), each
+/// `replan`: the methods (under `--time-limit`, the trees stopped where the
+/// predicted checks and writing still fit), each
 /// tour checked by the independent validator, the tours, `summary.json`
 /// (with `extras`), the ground-station exports, Table 3 and the report. Ok
 /// with a validated tour; exit 1 with the reason without one.
@@ -203,11 +266,18 @@ pub fn run_and_report(
     extras: SummaryExtras,
 ) -> Result<(), Failure> {
     let (args, methods, out) = (run.args, &run.methods, run.out);
+    // With a limit: the trees stop where what is predicted to follow (Algorithm 3's
+    // share, the checks, the writing) still fits, but not before a fifth of it.
     let termination = match args.time_limit {
         Some(t) => {
-            let at = |share: f64| run.started + Duration::from_secs_f64(t * share);
-            Termination::at(at(TREES_SHARE_OF_TIME_LIMIT))
-                .then_until(at(SHORTENING_SHARE_OF_TIME_LIMIT))
+            let reserve = post_methods_reserve_s(prepared, methods, args.no_report);
+            let spent = run.started.elapsed().as_secs_f64();
+            let shortening_end = (t - reserve)
+                .max(spent + (TREES_SHARE_OF_TIME_LIMIT + SHORTENING_SHARE_OF_TIME_LIMIT) * t);
+            let trees_end = (shortening_end - SHORTENING_SHARE_OF_TIME_LIMIT * t)
+                .max(spent + TREES_SHARE_OF_TIME_LIMIT * t);
+            let at = |s: f64| run.started + Duration::from_secs_f64(s);
+            Termination::at(at(trees_end)).then_until(at(shortening_end))
         }
         None => Termination::never(),
     };
@@ -217,10 +287,8 @@ pub fn run_and_report(
     let limit_reached = termination.reached();
     if limit_reached {
         eprintln!(
-            "time limit: the trees were stopped before their K samples at {}% of --time-limit {} s, Algorithm 3 at {}%; {:.1} s so far, the rest is for validation and writing",
-            TREES_SHARE_OF_TIME_LIMIT * 100.0,
+            "time limit: the trees were stopped before their K samples, leaving the predicted time of the checks and the writing within --time-limit {} s; {:.1} s so far",
             args.time_limit.unwrap_or_default(),
-            SHORTENING_SHARE_OF_TIME_LIMIT * 100.0,
             run.started.elapsed().as_secs_f64()
         );
     }
