@@ -619,12 +619,156 @@ pub fn geographic_row(
     }
 }
 
-/// Resamples `raster` (voids filled) onto a regular grid of the local frame:
-/// node `(i, j)` at `(x_min + i·c, y_min + j·c)` gets the raster's bilinear
-/// height at that node's latitude and longitude. Default bounds are shrunk
-/// inward by a thousandth of a cell so that rounding never puts a node
-/// outside; a node outside the DEM is an error naming it.
-/// Node positions come from [`geographic_row`].
+/// Above this cell size [m] every node's position is converted exactly
+/// instead of by [`geographic_row`]'s interpolation (whose error grows with
+/// the square of the cell size); coarser grids have few nodes, so the exact
+/// conversion costs little there.
+pub const EXACT_POSITIONS_ABOVE_CELL_M: f64 = 240.0;
+
+/// Relative slack [1] by which [`node_bound_rectangle`] widens the raster
+/// rectangle spanned by a node's neighbours, on each side, as a fraction of
+/// its extent along that axis: at least 1 % of a cell (0.3 m at 30 m cells).
+/// It covers the curvature of the local grid lines in the raster's
+/// coordinates (tested: the sides of cells of 30 m to 2.4 km, exactly
+/// converted, stay inside the widened rectangle up to 100 km from the
+/// frame's origin at 33.5° S, 47° N and 69° N, in geographic and UTM
+/// rasters) and the error of [`geographic_row`]'s interpolated positions
+/// (within 5 mm of exact at 30 m cells, tested; positions are exact above
+/// [`EXACT_POSITIONS_ABOVE_CELL_M`]).
+pub const NODE_RECTANGLE_SLACK: f64 = 0.01;
+
+/// The raster's bilinear surface at fractional index coordinates
+/// `(gx, gy)` (column, row; sample `(col, row)` at `(col, row)`), which must
+/// lie in `[0, ncols − 1] × [0, nrows − 1]`. `None` where a corner of the
+/// cell is a void.
+fn sample_index(raster: &GeoRaster, gx: f64, gy: f64) -> Option<f64> {
+    let c = (gx.max(0.0) as usize).min(raster.ncols - 2);
+    let r = (gy.max(0.0) as usize).min(raster.nrows - 2);
+    let (tx, ty) = (
+        (gx - c as f64).clamp(0.0, 1.0),
+        (gy - r as f64).clamp(0.0, 1.0),
+    );
+    let i = r * raster.ncols + c;
+    let v = |k: usize| raster.values[k] as f64;
+    let (a, b, cc, d) = (v(i), v(i + 1), v(i + raster.ncols), v(i + raster.ncols + 1));
+    let h = crate::height_field::bilinear(a, b, cc, d, tx, ty);
+    h.is_finite().then_some(h)
+}
+
+/// The abscissae where the maximum of a bilinear surface over `[lo, hi]`
+/// (index units along one axis) can lie: both ends and every whole index
+/// strictly between them.
+fn candidate_abscissae(lo: f64, hi: f64, out: &mut Vec<f64>) {
+    out.clear();
+    out.push(lo);
+    let mut k = lo.floor() + 1.0;
+    while k < hi {
+        out.push(k);
+        k += 1.0;
+    }
+    if hi > lo {
+        out.push(hi);
+    }
+}
+
+/// Highest value [m] of the raster's bilinear surface over the rectangle
+/// `[gx0, gx1] × [gy0, gy1]` of fractional index coordinates (column, row),
+/// clipped to the raster; `None` when the rectangle misses the raster or
+/// touches a void.
+///
+/// Exact, not sampled: the rectangle is cut by the raster's grid lines into
+/// rectangles, each inside one raster cell, where the surface is bilinear;
+/// a bilinear function is linear along every axis-parallel line, so its
+/// maximum over an axis-parallel rectangle is at one of the rectangle's
+/// corners. Those corners are the points `(x, y)` with `x` one of `gx0`,
+/// `gx1` or a whole column between them, `y` likewise, and the surface is
+/// evaluated at each.
+pub fn max_bilinear_over_index_rect(
+    raster: &GeoRaster,
+    gx0: f64,
+    gx1: f64,
+    gy0: f64,
+    gy1: f64,
+) -> Option<f64> {
+    let (maxc, maxr) = ((raster.ncols - 1) as f64, (raster.nrows - 1) as f64);
+    let (x0, x1) = (gx0.max(0.0), gx1.min(maxc));
+    let (y0, y1) = (gy0.max(0.0), gy1.min(maxr));
+    if !(x0 <= x1 && y0 <= y1) {
+        return None;
+    }
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    candidate_abscissae(x0, x1, &mut xs);
+    candidate_abscissae(y0, y1, &mut ys);
+    let mut top = f64::NEG_INFINITY;
+    for &y in &ys {
+        for &x in &xs {
+            top = top.max(sample_index(raster, x, y)?);
+        }
+    }
+    Some(top)
+}
+
+/// The rectangle `(gx0, gx1, gy0, gy1)` of raster index coordinates that
+/// holds the union of the local grid cells adjacent to a node, from the
+/// index coordinates of the node and of its existing neighbours (the up to
+/// 3 × 3 nodes `(i ± 1, j ± 1)`): their bounding box, widened on each side by
+/// [`NODE_RECTANGLE_SLACK`] of its extent along that axis. `None` if any of
+/// them has no position.
+pub fn node_bound_rectangle(
+    neighbours: impl IntoIterator<Item = Option<(f64, f64)>>,
+) -> Option<(f64, f64, f64, f64)> {
+    let (mut gx0, mut gx1, mut gy0, mut gy1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for p in neighbours {
+        let (gx, gy) = p?;
+        if !(gx.is_finite() && gy.is_finite()) {
+            return None;
+        }
+        gx0 = gx0.min(gx);
+        gx1 = gx1.max(gx);
+        gy0 = gy0.min(gy);
+        gy1 = gy1.max(gy);
+    }
+    if !(gx0 <= gx1 && gy0 <= gy1) {
+        return None;
+    }
+    let (px, py) = (
+        NODE_RECTANGLE_SLACK * (gx1 - gx0) + 1e-9,
+        NODE_RECTANGLE_SLACK * (gy1 - gy0) + 1e-9,
+    );
+    Some((gx0 - px, gx1 + px, gy0 - py, gy1 + py))
+}
+
+/// Resamples `raster` (voids filled) onto a regular grid of the local frame
+/// whose bilinear surface lies on or above the raster's own bilinear surface
+/// everywhere in the grid's extent: node `(i, j)` at `(x_min + i·c, y_min +
+/// j·c)` gets the highest value of the raster's surface over the union of
+/// the (up to four) grid cells adjacent to it
+/// ([`max_bilinear_over_index_rect`] over [`node_bound_rectangle`]).
+///
+/// Why the grid's surface bounds the DEM's from above: at a point p of a
+/// grid cell Q, the grid surface is a convex combination (bilinear weights,
+/// each in [0, 1], summing to 1) of Q's four corner heights; each corner is
+/// adjacent to Q, so its height is at least the DEM surface's maximum over
+/// Q, which is at least the DEM surface at p. So the grid surface at p is at
+/// least the DEM surface at p. A clearance proven against the grid surface
+/// (every surface point at least `d_s` away) therefore holds against the
+/// DEM's surface too: every DEM surface point lies on or below a grid
+/// surface point with the same horizontal position, and a point above the
+/// grid surface is at least as far from the lower point.
+///
+/// The price: on a slope G the grid stands up to about `G·c` above the DEM
+/// (a node takes the highest point within a cell around it), and a summit
+/// between nodes is kept at its height instead of cut.
+///
+/// Default bounds are shrunk inward by a thousandth of a cell so that
+/// rounding never puts a node outside; a node outside the DEM is an error
+/// naming it. Node positions come from [`geographic_row`] for cells up to
+/// [`EXACT_POSITIONS_ABOVE_CELL_M`], exact conversions beyond.
 pub fn resample_to_local(
     raster: &GeoRaster,
     frame: &LocalFrame,
@@ -672,31 +816,83 @@ pub fn resample_to_local(
         });
     }
     let (nc, nr) = (ncols as usize, nrows as usize);
-    let mut heights = Vec::with_capacity(nc * nr);
-    let mut row_geo = Vec::with_capacity(nc);
-    for j in 0..nr {
+    let exact = c > EXACT_POSITIONS_ABOVE_CELL_M;
+    // Geographic position and raster index coordinates of every node of row j.
+    let row_positions = |j: usize| -> Vec<(Option<(f64, f64)>, Option<(f64, f64)>)> {
         let y = y0 + j as f64 * c;
-        geographic_row(frame, x0, c, nc, y, &mut row_geo);
-        for (i, geo) in row_geo.iter().enumerate() {
-            let x = x0 + i as f64 * c;
-            let outside = |lat: f64, lon: f64| DemError::OutsideDem {
-                file: file.clone(),
-                x_m: x,
-                y_m: y,
-                lat_deg: lat,
-                lon_deg: lon,
-            };
-            let (lat, lon) = geo.ok_or_else(|| outside(f64::NAN, f64::NAN))?;
-            let h = raster
-                .sample_geographic(lat, lon)
-                .ok_or_else(|| outside(lat, lon))?;
-            heights.push(h as f32);
+        let mut geo = Vec::with_capacity(nc);
+        if exact {
+            geo.extend((0..nc).map(|i| frame.to_geographic(x0 + i as f64 * c, y)));
+        } else {
+            geographic_row(frame, x0, c, nc, y, &mut geo);
         }
+        geo.into_iter()
+            .map(|g| {
+                let index = g.map(|(lat, lon)| {
+                    let (x, y) = raster.crs.from_geographic(lat, lon);
+                    ((x - raster.x0) / raster.dx, (y - raster.y0) / raster.dy)
+                });
+                (g, index)
+            })
+            .collect()
+    };
+    let mut heights = Vec::with_capacity(nc * nr);
+    let mut prev: Option<Vec<_>> = None;
+    let mut cur = row_positions(0);
+    for j in 0..nr {
+        let next = (j + 1 < nr).then(|| row_positions(j + 1));
+        let y = y0 + j as f64 * c;
+        for i in 0..nc {
+            let x = x0 + i as f64 * c;
+            let outside = |g: Option<(f64, f64)>| {
+                let (lat_deg, lon_deg) = g.unwrap_or((f64::NAN, f64::NAN));
+                DemError::OutsideDem {
+                    file: file.clone(),
+                    x_m: x,
+                    y_m: y,
+                    lat_deg,
+                    lon_deg,
+                }
+            };
+            let (geo, index) = cur[i];
+            // The node itself must be inside the DEM's sample extent.
+            let (gx, gy) = index.ok_or_else(|| outside(geo))?;
+            let (maxc, maxr) = ((raster.ncols - 1) as f64, (raster.nrows - 1) as f64);
+            const EPS: f64 = 1e-9;
+            if !(gx >= -EPS && gy >= -EPS && gx <= maxc + EPS && gy <= maxr + EPS) {
+                return Err(outside(geo));
+            }
+            let (i_lo, i_hi) = (i.saturating_sub(1), (i + 1).min(nc - 1));
+            let rows = [prev.as_ref(), Some(&cur), next.as_ref()];
+            let neighbours = rows
+                .into_iter()
+                .flatten()
+                .flat_map(|row| row[i_lo..=i_hi].iter().map(|&(_, index)| index));
+            let h = node_bound_rectangle(neighbours)
+                .and_then(|(a, b, cc, d)| max_bilinear_over_index_rect(raster, a, b, cc, d))
+                .ok_or_else(|| outside(geo))?;
+            heights.push(round_up_f32(h));
+        }
+        prev = Some(std::mem::replace(&mut cur, next.unwrap_or_default()));
     }
     HeightField::new(x0, y0, c, nc, nr, heights).map_err(|e| DemError::LocalGrid {
         file,
         message: e.to_string(),
     })
+}
+
+/// The smallest `f32` not below `v` (finite `v`).
+fn round_up_f32(v: f64) -> f32 {
+    let f = v as f32;
+    if f as f64 >= v || !f.is_finite() {
+        f
+    } else if f == 0.0 {
+        f32::from_bits(1)
+    } else if f > 0.0 {
+        f32::from_bits(f.to_bits() + 1)
+    } else {
+        f32::from_bits(f.to_bits() - 1)
+    }
 }
 
 #[cfg(test)]
@@ -819,9 +1015,8 @@ mod tests {
     }
 
     #[test]
-    fn resampling_a_plane_in_latitude_is_exact_to_interpolation() {
-        // h = 1000 (lat − 46.9) over a 0.2° × 0.2° raster: linear in latitude,
-        // so bilinear in the raster's own coordinates reproduces it exactly.
+    fn resampling_a_plane_in_latitude_bounds_it_from_above_by_at_most_a_cell_of_slope() {
+        // h = 1000 (lat − 46.9) over a 0.2° × 0.2° raster: linear in latitude.
         let n = 21;
         let mut r = geo(vec![0.0; n * n], n, n);
         for row in 0..n {
@@ -833,13 +1028,17 @@ mod tests {
         let frame = LocalFrame::new(46.9, 10.1).unwrap();
         let f = resample_to_local(&r, &frame, &LocalGridSpec::default()).unwrap();
         // Native spacing: 0.01° of longitude at 46.9° ≈ 762 m (< 0.01° of latitude ≈ 1112 m).
-        assert!((f.cell_size_m() - 762.0).abs() < 2.0, "{}", f.cell_size_m());
+        let c = f.cell_size_m();
+        assert!((c - 762.0).abs() < 2.0, "{c}");
+        // The slope: 1000 m per degree of latitude, 1000 / 111 km.
+        let slope = 1000.0 / 111_000.0;
         for &(x, y) in &[(0.0, 0.0), (5000.0, -3000.0), (-7000.0, 9000.0)] {
             let (lat, _) = frame.to_geographic(x, y).unwrap();
             let h = f.height_at_m(x, y).unwrap();
-            // The local grid is bilinear in x, y, and latitude is nearly linear in y:
-            // within a metre of the exact height.
-            assert!((h - 1000.0 * (lat - 46.9)).abs() < 1.0, "{h} {lat}");
+            let exact = 1000.0 * (lat - 46.9);
+            // On or above the plane, by at most the rise over one cell (plus the slack).
+            assert!(h >= exact - 1e-3, "{h} {exact}");
+            assert!(h - exact <= slope * c * 1.05 + 0.1, "{h} {exact}");
         }
         // Bounds outside the DEM are refused, naming the node.
         let spec = LocalGridSpec {
@@ -848,5 +1047,151 @@ mod tests {
         };
         let e = resample_to_local(&r, &frame, &spec).unwrap_err();
         assert!(matches!(e, DemError::OutsideDem { .. }), "{e}");
+    }
+
+    /// The exact maximum over a rectangle equals a dense sampling's maximum
+    /// (which can only be lower) to rounding, on random rasters and rectangles.
+    #[test]
+    fn max_over_a_rectangle_is_the_dense_maximum() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..200 {
+            let (nc, nr) = (rng.random_range(2..7), rng.random_range(2..7));
+            let values = (0..nc * nr)
+                .map(|_| rng.random_range(-100.0f32..3000.0))
+                .collect();
+            let r = geo(values, nc, nr);
+            let a = rng.random_range(-1.0..nc as f64);
+            let b = a + rng.random_range(0.0..3.0);
+            let c = rng.random_range(-1.0..nr as f64);
+            let d = c + rng.random_range(0.0..3.0);
+            let Some(top) = max_bilinear_over_index_rect(&r, a, b, c, d) else {
+                assert!(b < 0.0 || a > (nc - 1) as f64 || d < 0.0 || c > (nr - 1) as f64);
+                continue;
+            };
+            let mut dense = f64::NEG_INFINITY;
+            let k = 60;
+            for p in 0..=k {
+                for q in 0..=k {
+                    let x = (a + (b - a) * p as f64 / k as f64).clamp(0.0, (nc - 1) as f64);
+                    let y = (c + (d - c) * q as f64 / k as f64).clamp(0.0, (nr - 1) as f64);
+                    dense = dense.max(sample_index(&r, x, y).unwrap());
+                }
+            }
+            assert!(top >= dense - 1e-9, "{top} < {dense}");
+            // Every candidate is a surface point of the rectangle: not above the true maximum,
+            // which a dense sampling approaches within the surface's rise over one step.
+            let rise = 3100.0 * 2.0 * 3.0 / k as f64;
+            assert!(top <= dense + rise, "{top} > {dense} + {rise}");
+        }
+    }
+
+    /// The sides of a local grid cell, mapped into a raster's coordinates,
+    /// stay inside the rectangle [`node_bound_rectangle`] draws around the
+    /// mapped nodes, for cells of 30 m to 2.4 km up to 100 km from the
+    /// frame's origin, in geographic and UTM rasters.
+    #[test]
+    fn node_rectangles_hold_the_exact_cells() {
+        let zone = crate::geodesy::UtmZone::from_epsg(32632).unwrap();
+        for (lat0, lon0) in [(-33.5, 151.5), (47.0, 9.0), (69.0, 18.9)] {
+            let frame = LocalFrame::new(lat0, lon0).unwrap();
+            for crs in [Crs::Wgs84Geographic, Crs::Utm(zone)] {
+                for c in [30.0, 240.0, 2400.0] {
+                    for (x, y) in [(0.0, 0.0), (100_000.0, -100_000.0), (-70_000.0, 90_000.0)] {
+                        let at = |u: f64, v: f64| {
+                            let (lat, lon) = frame.to_geographic(u, v).unwrap();
+                            crs.from_geographic(lat, lon)
+                        };
+                        let nodes = (-1..=1).flat_map(|dj| {
+                            (-1..=1).map(move |di| (x + di as f64 * c, y + dj as f64 * c))
+                        });
+                        let nodes: Vec<_> = nodes.map(|(u, v)| Some(at(u, v))).collect();
+                        let (a, b, cc, d) = node_bound_rectangle(nodes).unwrap();
+                        for k in 0..=64 {
+                            let t = -c + 2.0 * c * k as f64 / 64.0;
+                            for (u, v) in [
+                                (x + t, y - c),
+                                (x + t, y + c),
+                                (x - c, y + t),
+                                (x + c, y + t),
+                            ] {
+                                let (px, py) = at(u, v);
+                                assert!(
+                                    px >= a && px <= b && py >= cc && py <= d,
+                                    "({lat0}, {lon0}) {crs} c = {c} at ({u}, {v})"
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            cases: 48,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(15),
+            failure_persistence: None,
+            ..proptest::prelude::ProptestConfig::default()
+        })]
+        /// On random DEMs (rough, with one spike) and grid spacings from a
+        /// third of the DEM's spacing to three times it, the planning grid's
+        /// surface is on or above the DEM's bilinear surface at every DEM
+        /// sample and at random points inside the grid.
+        #[test]
+        fn the_planning_grid_bounds_the_dem_surface_from_above(
+            seed in 0u64..10_000,
+            ncols in 4usize..24,
+            nrows in 4usize..24,
+            spacing_ratio in 0.33f64..3.0,
+            utm in proptest::bool::ANY,
+            spike_m in 0.0f32..2000.0,
+        ) {
+            use rand::{Rng, SeedableRng};
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let mut values: Vec<f32> = (0..ncols * nrows).map(|_| rng.random_range(500.0f32..900.0)).collect();
+            let spike = rng.random_range(0..values.len());
+            values[spike] += spike_m;
+            let (lat0, lon0) = (47.0, 9.0);
+            let r = if utm {
+                let zone = crate::geodesy::UtmZone::from_epsg(32632).unwrap();
+                let (e, n) = zone.forward(lat0, lon0);
+                GeoRaster { source: "t".into(), crs: Crs::Utm(zone), x0: e - 500.0, y0: n + 500.0,
+                    dx: 90.0, dy: -90.0, ncols, nrows, values }
+            } else {
+                GeoRaster { source: "t".into(), crs: Crs::Wgs84Geographic, x0: lon0 - 0.005, y0: lat0 + 0.005,
+                    dx: 0.001, dy: -0.001, ncols, nrows, values }
+            };
+            let frame = LocalFrame::new(lat0, lon0).unwrap();
+            let spec = LocalGridSpec { cell_size_m: Some((r.native_spacing_m() * spacing_ratio).max(5.0)), ..Default::default() };
+            let f = match resample_to_local(&r, &frame, &spec) {
+                Ok(f) => f,
+                // Too few nodes for a grid this coarse over this DEM.
+                Err(DemError::LocalGrid { .. }) => return Ok(()),
+                Err(e) => panic!("{e}"),
+            };
+            let local = |x: f64, y: f64| {
+                let (lat, lon) = r.crs.to_geographic(x, y);
+                frame.to_local_xy(lat, lon)
+            };
+            for row in 0..nrows {
+                for col in 0..ncols {
+                    let (x, y) = local(r.x0 + col as f64 * r.dx, r.y0 + row as f64 * r.dy);
+                    if let Some(h) = f.height_at_m(x, y) {
+                        let v = r.values[row * ncols + col] as f64;
+                        proptest::prop_assert!(h >= v - 1e-6, "sample ({col}, {row}) = {v} above the grid's {h}");
+                    }
+                }
+            }
+            let (x0, x1, y0, y1) = f.extent_m();
+            for _ in 0..200 {
+                let (x, y) = (rng.random_range(x0..=x1), rng.random_range(y0..=y1));
+                let (lat, lon) = frame.to_geographic(x, y).unwrap();
+                let dem = r.sample_geographic(lat, lon).unwrap();
+                let h = f.height_at_m(x, y).unwrap();
+                proptest::prop_assert!(h >= dem - 1e-6, "at ({x}, {y}) the DEM's {dem} is above the grid's {h}");
+            }
+        }
     }
 }
