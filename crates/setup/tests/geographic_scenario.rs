@@ -135,20 +135,28 @@ fn srtm_tiles_side_by_side_and_a_geographic_esri_grid_give_the_same_terrain() {
     let mut r = s.clone();
     let world = build_world_resolving(&mut r, &file).unwrap();
     let frame = LocalFrame::new(47.5, 12.0).unwrap();
-    // Every node of the local grid, across both tiles, is the surface at its latitude and
-    // longitude to within the SRTM rounding (0.5 m) and interpolation (< 0.1 m here).
+    // Every node of the local grid, across both tiles, bounds the surface from above: it is
+    // the DEM's highest point over the node's adjacent cells, so at least the surface at the
+    // node (less the SRTM rounding to whole metres, 0.5 m) and at most the surface's rise
+    // over the farthest point of those cells: |∇h| ≤ √(0.0359² + 0.0045²) = 0.0362 (300 m ·
+    // 9 rad per degree of longitude, 1° = 75.3 km; 500 m per degree of latitude) over
+    // 255 m · √2 = 361 m (a cell of 250 m and the 2 % slack) is 13.1 m, plus the rounding.
     let t = &world.terrain;
     assert_eq!((t.ncols(), t.nrows()), (161, 161));
-    let mut worst: f64 = 0.0;
+    let (mut below, mut above): (f64, f64) = (0.0, 0.0);
     for row in (0..t.nrows()).step_by(7) {
         for col in (0..t.ncols()).step_by(7) {
             let (x, y) = (t.node_x_m(col), t.node_y_m(row));
             let (lat, lon) = frame.to_geographic(x, y).unwrap();
-            worst = worst.max((t.node_height_m(col, row) - surface(lat, lon)).abs());
+            let d = t.node_height_m(col, row) - surface(lat, lon);
+            below = below.max(-d);
+            above = above.max(d);
         }
     }
-    assert!(worst < 0.6, "{worst}");
-    assert!((r.mission.depot.z_m - (surface(47.5, 12.0) + 600.0)).abs() < 0.6);
+    assert!(below < 0.6 && above < 13.7, "{below} {above}");
+    let ground = t.height_at_m(0.0, 0.0).unwrap();
+    assert!((r.mission.depot.z_m - (ground + 600.0)).abs() < 1e-3);
+    assert!(ground - surface(47.5, 12.0) > -0.6 && ground - surface(47.5, 12.0) < 13.7);
     assert_eq!(world.sites[1].position_m[2], 2500.0);
     // The same surface as an ESRI ASCII grid in EPSG:4326 (0.005°) gives the same terrain.
     let asc = d.join("g.asc");
@@ -168,10 +176,9 @@ fn srtm_tiles_side_by_side_and_a_geographic_esri_grid_give_the_same_terrain() {
         .zip(world.terrain.heights_m())
         .map(|(a, b)| (a - b).abs())
         .fold(0.0f32, f32::max);
-    // The sine has 9 rad per degree of longitude, 1° = 75.3 km here: k = 1.2e-4 /m and
-    // |h''| ≤ 300 k² = 4.3e-6 /m, so bilinear interpolation over the grid's 376 m (east)
-    // cells is off by at most 4.3e-6 · 376² / 8 = 0.08 m; the SRTM tiles add their rounding
-    // to whole metres (0.5 m).
+    // Both grids take the maximum over the same regions of two samplings of one smooth
+    // surface: they differ by the SRTM rounding to whole metres (0.5 m) and the two DEMs'
+    // interpolation errors (measured: 0.53 m in all).
     assert!(diff < 0.7, "{diff}");
     std::fs::remove_dir_all(&d).unwrap();
 }
