@@ -5,10 +5,12 @@
 //! samples (metres above mean sea level) in the file's own coordinate
 //! reference system ([`Crs`]: WGS 84 latitude/longitude or UTM), with voids
 //! marked (never read as heights). [`GeoRaster::fill_voids`] fills them by a
-//! documented rule or refuses them; [`resample_to_local`] builds the
-//! planner's [`HeightField`] on the local tangent-plane frame
-//! ([`crate::geodesy::LocalFrame`]) by bilinear interpolation of the raster
-//! at each local node's geographic position.
+//! documented rule or refuses them. The terrain surface a raster stands for
+//! is its own bilinear interpolation of its samples ([`GeoRaster::sample`]);
+//! [`resample_to_local`] builds the planner's [`HeightField`] on the local
+//! tangent-plane frame ([`crate::geodesy::LocalFrame`]) so that the grid's
+//! bilinear surface lies on or above the raster's everywhere: each node takes
+//! the raster surface's highest point over the grid cells adjacent to it.
 //!
 //! Readers: [`geotiff`] (GeoTIFF, with the `tiff` crate), [`srtm_hgt`] (SRTM
 //! `.hgt` tiles, several side by side with [`mosaic`]), [`esri`] (ESRI ASCII
