@@ -270,6 +270,44 @@ fn plan_writes_validated_tours_byte_identical_for_the_same_seed() {
     );
 }
 
+/// `validate` prints the least clearance it measured (the brute-force distance, as
+/// trajectory.csv's `clearance_m`), not the check's lower bound, which it labels as one.
+#[test]
+fn validate_prints_the_measured_least_clearance_and_labels_the_bound() {
+    let (_, out, o) = plan_quick("least-clearance", &["--seed", "7"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let dir = out.join("rrt_star");
+    let v = run(&["validate", dir.to_str().unwrap()]);
+    assert!(v.status.success(), "{}", stdout(&v));
+    let line = stdout(&v);
+    let number_after = |key: &str| -> f64 {
+        let rest = &line[line.find(key).unwrap_or_else(|| panic!("{key}: {line}")) + key.len()..];
+        rest.split(' ').next().unwrap().parse().unwrap()
+    };
+    let measured = number_after("least clearance ");
+    let bound = number_after("the check proved at least ");
+    assert!(
+        line.contains(&format!("least clearance {measured:.1} m (measured;")),
+        "{line}"
+    );
+    // The least clearance_m of trajectory.csv's rows (capped at 500 m), which sample the
+    // same flight less often: the measured least is at most it, and not far below it.
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "clearance_m").unwrap();
+    let csv_least = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(col).unwrap().parse::<f64>().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        measured <= csv_least + 0.05 && measured >= csv_least - 25.0,
+        "measured {measured} m, trajectory.csv's least {csv_least} m: {line}"
+    );
+    // The bound never exceeds what was measured (to the search's overestimate).
+    assert!(bound <= measured + 5.0, "{line}");
+}
+
 #[test]
 fn validate_rejects_a_tour_with_one_control_altered() {
     let (_, out, o) = plan_quick("tamper", &["--seed", "7"]);

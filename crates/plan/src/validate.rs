@@ -78,8 +78,17 @@ pub struct ValidationReport {
     pub final_energy_wh: f64,
     /// Least energy [Wh].
     pub min_energy_wh: f64,
-    /// Least distance to the terrain [m].
+    /// Least lower bound on the distance to the terrain [m] over the steps:
+    /// what the check compares with d_s. Where a point is far above every
+    /// surface point within d_s, the bound is its height above the highest
+    /// of them, which can be well below the distance; so this is a bound, not
+    /// the measured least clearance ([`Self::measured_min_clearance_m`]).
     pub min_clearance_m: f64,
+    /// Least distance to the terrain [m] over the steps, measured by the
+    /// brute-force nearest-surface search (as `trajectory.csv`'s
+    /// `clearance_m`); NaN unless asked for
+    /// ([`validate_tour_measuring_clearance`]).
+    pub measured_min_clearance_m: f64,
     /// Largest position difference from the given trajectory samples [m].
     pub max_position_difference_m: f64,
     /// Largest energy difference from the given trajectory samples [Wh].
@@ -196,7 +205,31 @@ pub fn validate_tour(
     segments: &[Segment],
     samples: &[Sample],
 ) -> ValidationReport {
+    validate_tour_with(setup, segments, samples, false)
+}
+
+/// [`validate_tour`], also measuring the least distance to the terrain over
+/// the steps ([`ValidationReport::measured_min_clearance_m`]): one
+/// brute-force search per step, pruned by the least distance found so far.
+pub fn validate_tour_measuring_clearance(
+    setup: &ValidationSetup,
+    segments: &[Segment],
+    samples: &[Sample],
+) -> ValidationReport {
+    validate_tour_with(setup, segments, samples, true)
+}
+
+fn validate_tour_with(
+    setup: &ValidationSetup,
+    segments: &[Segment],
+    samples: &[Sample],
+    measure_clearance: bool,
+) -> ValidationReport {
     let mut check = Check::new(setup, samples);
+    if measure_clearance {
+        check.report.measured_min_clearance_m = f64::INFINITY;
+        check.measure_clearance();
+    }
     // (10a) the start: the tour begins at the initial state with E_0 (this is how it is
     // simulated), which must itself be clear of the terrain.
     let mut violation = check.start_violation();
@@ -271,6 +304,7 @@ impl<'a> Check<'a> {
                 final_energy_wh: energy,
                 min_energy_wh: energy,
                 min_clearance_m: f64::INFINITY,
+                measured_min_clearance_m: f64::NAN,
                 max_position_difference_m: 0.0,
                 max_energy_difference_wh: 0.0,
                 steps: 0,
@@ -428,8 +462,20 @@ impl<'a> Check<'a> {
         None
     }
 
+    /// Lowers the measured least clearance to the distance now, when
+    /// measuring (the running value is not NaN).
+    fn measure_clearance(&mut self) {
+        let least = self.report.measured_min_clearance_m;
+        if !least.is_nan() {
+            let s = &self.state;
+            self.report.measured_min_clearance_m =
+                least_clearance_so_far_m(self.setup.terrain, s.x_m, s.y_m, s.z_m, least);
+        }
+    }
+
     /// (10d) now, recording the least distance to the terrain.
     fn clearance_violation(&mut self) -> Option<Violation> {
+        self.measure_clearance();
         let (setup, need_m, state) = (self.setup, self.need_m, &self.state);
         let d = terrain_distance_m(setup.terrain, state.x_m, state.y_m, state.z_m, need_m);
         self.report.min_clearance_m = self.report.min_clearance_m.min(d);
@@ -464,6 +510,29 @@ impl<'a> Check<'a> {
         }
         None
     }
+}
+
+/// The least distance to the terrain [m] of a path so far, given `least_m`,
+/// the least before the point `(x, y, z)` [m] (∞ at the start): the smaller
+/// of `least_m` and the point's distance by [`clearance_for_report_m`]. The
+/// point's height above the ground right below it is an upper bound of its
+/// distance, so the search never reaches beyond the smaller of that and
+/// `least_m`. Below the ground: minus the depth; outside the terrain: NaN.
+pub fn least_clearance_so_far_m(
+    terrain: &HeightField,
+    x: f64,
+    y: f64,
+    z: f64,
+    least_m: f64,
+) -> f64 {
+    let Some(ground) = terrain.height_at_m(x, y) else {
+        return f64::NAN;
+    };
+    let cap = least_m.min(z - ground);
+    if cap <= 0.0 {
+        return cap;
+    }
+    clearance_for_report_m(terrain, x, y, z, cap)
 }
 
 /// Distance to the terrain [m] for reports (`trajectory.csv`'s `clearance_m`),

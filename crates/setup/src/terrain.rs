@@ -172,9 +172,14 @@ pub fn load_dem_raster(s: &Scenario, file: &str) -> Result<dem::GeoRaster, Scena
             ))
         }
     };
+    // The value as the scenario spells it (the default when the field is absent).
+    let voids_shown = match t.voids.unwrap_or(VoidHandling::Fill) {
+        VoidHandling::Fill => "\"fill\"",
+        VoidHandling::Refuse => "\"refuse\"",
+    };
     raster
         .fill_voids(policy)
-        .map_err(|e| dem_error(file, "terrain.voids", &format!("{:?}", t.voids), e))?;
+        .map_err(|e| dem_error(file, "terrain.voids", voids_shown, e))?;
     Ok(raster)
 }
 

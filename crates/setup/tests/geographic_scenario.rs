@@ -219,9 +219,11 @@ fn dem_errors_name_the_file_and_the_field() {
     s.terrain.voids = Some(VoidHandling::Refuse);
     let e = world_error(&s, &file);
     assert!(
-        e.contains("terrain.voids") && e.contains("void sample(s)"),
+        e.contains("terrain.voids = \"refuse\"") && e.contains("void sample(s)"),
         "{e}"
     );
+    // The scenario's words, never Rust debug text.
+    assert!(!e.contains("Some(") && !e.contains("Refuse"), "{e}");
     // Filled, the same tiles load, and no height is anywhere near -32768.
     s.terrain.voids = Some(VoidHandling::Fill);
     let w = build_world_resolving(&mut s.clone(), &file).unwrap();

@@ -58,8 +58,11 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
     };
     // The world (clearance map) only once every input file has been read and checked.
     let prepared = solar_uav_setup::Prepared::new_from(scenario, &name, air_start.as_ref())?;
-    let report =
-        solar_uav_plan::validate::validate_tour(&prepared.validation_setup(), &segments, &samples);
+    let report = solar_uav_plan::validate::validate_tour_measuring_clearance(
+        &prepared.validation_setup(),
+        &segments,
+        &samples,
+    );
     if let Some(v) = &report.violation {
         outln!("INVALID {}: {v}", dir.display());
         return Err(Failure {
@@ -84,11 +87,12 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
         });
     }
     outln!(
-        "valid {}: {} steps of ≤ 1 s; sites entered at {:?} s; least energy {:.3} Wh; least clearance {:.1} m; final energy {:.3} Wh; replay matches trajectory.csv to {:.3} m and {:.4} Wh",
+        "valid {}: {} steps of ≤ 1 s; sites entered at {:?} s; least energy {:.3} Wh; least clearance {:.1} m (measured; the check proved at least {:.1} m); final energy {:.3} Wh; replay matches trajectory.csv to {:.3} m and {:.4} Wh",
         dir.display(),
         report.steps,
         report.goal_entries_s.iter().map(|t| t.round() as i64).collect::<Vec<_>>(),
         report.min_energy_wh,
+        report.measured_min_clearance_m,
         report.min_clearance_m,
         report.final_energy_wh,
         report.max_position_difference_m,
