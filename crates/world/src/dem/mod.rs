@@ -820,7 +820,7 @@ pub fn resample_to_local(
     let (nc, nr) = (ncols as usize, nrows as usize);
     let exact = c > EXACT_POSITIONS_ABOVE_CELL_M;
     // Geographic position and raster index coordinates of every node of row j.
-    let row_positions = |j: usize| -> Vec<(Option<(f64, f64)>, Option<(f64, f64)>)> {
+    let row_positions = |j: usize| -> Vec<NodePosition> {
         let y = y0 + j as f64 * c;
         let mut geo = Vec::with_capacity(nc);
         if exact {
@@ -882,6 +882,10 @@ pub fn resample_to_local(
         message: e.to_string(),
     })
 }
+
+/// A local grid node's geographic position `(lat, lon)` [deg] and its raster
+/// index coordinates `(column, row)`, each `None` where it has none.
+type NodePosition = (Option<(f64, f64)>, Option<(f64, f64)>);
 
 /// The smallest `f32` not below `v` (finite `v`).
 fn round_up_f32(v: f64) -> f32 {
