@@ -813,3 +813,44 @@ fn a_time_limit_reports_validated_tours_or_no_tour_within_the_limit() {
     assert_eq!(summary["time_limit"]["reached"], true);
     assert!(!out.join("rrt").join("controls.csv").exists());
 }
+
+#[test]
+fn under_a_time_limit_every_reported_tour_was_checked_and_an_unchecked_one_says_so() {
+    // A limit tight enough that the built-in's trees are cut short and some checks may
+    // not fit: whichever tours the machine's speed lets through, each one reported has
+    // passed the independent check and has its files; a tour found but left unchecked
+    // carries `not_checked`, has no metrics and no files.
+    let d = scratch("limit-checks");
+    let out = d.join("out");
+    let o = run(&[
+        "plan",
+        "--out",
+        out.to_str().unwrap(),
+        "--time-limit",
+        "3",
+        "--no-report",
+    ]);
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
+    let summary = read_summary(&out);
+    let algorithms = summary["algorithms"].as_object().unwrap();
+    assert!(!algorithms.is_empty());
+    for (name, a) in algorithms {
+        let files = out.join(name).join("trajectory.csv").exists();
+        if a["feasible"] == true {
+            assert_eq!(a["validated"], true, "{name}: {a}");
+            assert!(files, "{name}: a reported tour has its trajectory");
+            assert!(a.get("not_checked").is_none(), "{name}: {a}");
+        } else {
+            assert!(!files, "{name}: no tour reported, yet files: {a}");
+            assert!(a["completion_time_h"].is_null(), "{name}: {a}");
+            if let Some(why) = a.get("not_checked") {
+                assert!(why.as_str().unwrap().contains("--time-limit"), "{why}");
+                assert!(
+                    stderr(&o).contains(&format!("{name}: found a tour of")),
+                    "{}",
+                    stderr(&o)
+                );
+            }
+        }
+    }
+}

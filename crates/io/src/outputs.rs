@@ -207,8 +207,8 @@ pub fn read_trajectory_csv(text: &str, file: &str) -> Result<Vec<Sample>, String
 /// The `algorithms.<name>` object of `summary.json`.
 pub fn algorithm_json(run: &AlgorithmRun, lower_bound_h: f64, validated: Option<bool>) -> Value {
     match &run.outcome {
-        // A tour the independent check rejected is not reported: no metrics.
-        Outcome::Feasible(_) if validated == Some(false) => no_tour_json(
+        // A tour the independent check rejected, or did not check, is not reported: no metrics.
+        Outcome::Feasible(_) if validated != Some(true) => no_tour_json(
             run,
             lower_bound_h,
             validated,

@@ -231,9 +231,14 @@ pub fn report_html(p: &ReportPage) -> String {
     );
     h.push_str("<h2>Validation</h2>\n<p>Each tour is re-simulated independently (RK4, the sun at every step, ray-marched shadow, brute-force clearance) and checked against (10a)–(10e) before it is reported.</p>\n<ul id=\"verdicts\">\n");
     for v in p.verdicts {
+        let not_checked = s["algorithms"][v.method.name()]["not_checked"].is_string();
         let (class, text) = match v.verdict {
             Some(true) => ("ok", "valid: passes the independent check"),
             Some(false) => ("bad", "rejected by the independent check (not reported)"),
+            None if not_checked => (
+                "none",
+                "found, but not checked within --time-limit (not reported)",
+            ),
             None => ("none", "no tour found"),
         };
         let _ = writeln!(

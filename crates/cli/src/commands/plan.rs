@@ -120,13 +120,23 @@ pub const TREES_SHARE_OF_TIME_LIMIT: f64 = 0.2;
 /// Part of `--time-limit` Algorithm 3 gets after the trees to try replacements.
 pub const SHORTENING_SHARE_OF_TIME_LIMIT: f64 = 0.1;
 
-/// Seconds of level flight from the start that the probe of the checks'
-/// speed samples, checks and writes, to predict what the tours will cost.
-pub const CHECK_PROBE_FLIGHT_S: f64 = 120.0;
+/// Seconds of level flight from the start that the two probes of the
+/// checks' speed sample, check and write, to predict what the tours will
+/// cost: the difference of their times over the difference of their lengths
+/// is the cost of a second of tour, without the fixed cost of a first call.
+pub const CHECK_PROBE_FLIGHTS_S: [f64; 2] = [60.0, 360.0];
+
+/// How much more a second of a planned tour costs to check than a second of
+/// the level probe: tours turn, climb and cross shadow edges, where the check
+/// works harder (measured on the built-in scenario: 1.2-1.4e-4 s per second
+/// of the trees' tours against 6.4-6.8e-5 s for the probe, on this 2-core
+/// machine with `plan --time-limit`).
+pub const CHECK_RATE_MARGIN: f64 = 2.0;
 
 /// The length of a tree method's tour the reserve plans for, in proven lower
-/// bounds (the built-in's trees fly 2.6-4.4 of them: docs/RESULTS.md).
-pub const TREE_TOUR_IN_LOWER_BOUNDS: f64 = 4.5;
+/// bounds (the built-in's trees fly 2.6-4.4 of them: docs/RESULTS.md; a longer tour
+/// is left unchecked rather than let the checks overrun the limit).
+pub const TREE_TOUR_IN_LOWER_BOUNDS: f64 = 3.0;
 
 /// The length of the fastest method's tour the reserve plans for, in lower
 /// bounds (it flies within 1.02 of it on the scenarios of docs/RESULTS.md).
@@ -142,29 +152,42 @@ pub const REPORT_RESERVE_S: f64 = 0.7;
 /// The wall time [s] the work after the methods is predicted to take: the
 /// independent check of every tour, side by side on the worker threads, at
 /// the speed a probe measures on this machine now (sampling, checking and
-/// writing [`CHECK_PROBE_FLIGHT_S`] of level flight), for tours as long as
+/// writing level flights of [`CHECK_PROBE_FLIGHTS_S`]), for tours as long as
 /// [`TREE_TOUR_IN_LOWER_BOUNDS`] and [`FASTEST_TOUR_IN_LOWER_BOUNDS`] say;
 /// then the writing.
-fn post_methods_reserve_s(prepared: &Prepared, methods: &MethodSet, no_report: bool) -> f64 {
+fn post_methods_reserve_s(prepared: &Prepared, methods: &MethodSet, no_report: bool) -> CheckCost {
     use solar_uav_model::kinematics::Control;
     use solar_uav_plan::tour::Segment;
-    let t0 = Instant::now();
-    let probe = [Segment {
-        control: Control {
-            mu_rad_s: 0.0,
-            phi_rad: 0.0,
-        },
-        duration_s: CHECK_PROBE_FLIGHT_S,
-    }];
-    let checked = prepared.sample_and_check(&probe);
     let terrain = &prepared.world.terrain;
     let clearance = |st: &State| {
         clearance_for_report_m(terrain, st.x_m, st.y_m, st.z_m, CLEARANCE_REPORT_CAP_M)
     };
-    if let Ok(frame) = prepared.scenario.local_frame("") {
-        let _ = write_trajectory_csv(&mut std::io::sink(), &checked.rows, &clearance, &frame);
-    }
-    let per_tour_second = t0.elapsed().as_secs_f64() / checked.rows.len().max(1) as f64;
+    let frame = prepared.scenario.local_frame("").ok();
+    // (wall seconds, rows) of sampling, checking and writing `duration_s` of level flight.
+    let probe = |duration_s: f64| {
+        let t0 = Instant::now();
+        let flight = [Segment {
+            control: Control {
+                mu_rad_s: 0.0,
+                phi_rad: 0.0,
+            },
+            duration_s,
+        }];
+        let checked = prepared.sample_and_check(&flight);
+        if let Some(frame) = &frame {
+            let _ = write_trajectory_csv(&mut std::io::sink(), &checked.rows, &clearance, frame);
+        }
+        (t0.elapsed().as_secs_f64(), checked.rows.len() as f64)
+    };
+    let [short, long] = CHECK_PROBE_FLIGHTS_S.map(probe);
+    // A flight the check stops early (terrain ahead) gives fewer rows: the marginal
+    // cost per row, or the long probe's average where the two have as many rows.
+    let per_tour_second = CHECK_RATE_MARGIN
+        * if long.1 > short.1 {
+            ((long.0 - short.0) / (long.1 - short.1)).max(0.0)
+        } else {
+            long.0 / long.1.max(1.0)
+        };
     let bound_s = prepared.lower_bound_s();
     let horizon_s = prepared.planning.settings.horizon_s;
     let tours_s: Vec<f64> = methods
@@ -179,7 +202,96 @@ fn post_methods_reserve_s(prepared: &Prepared, methods: &MethodSet, no_report: b
     let threads = rayon::current_num_threads().max(1) as f64;
     let longest = tours_s.iter().copied().fold(0.0, f64::max);
     let checks_s = per_tour_second * (tours_s.iter().sum::<f64>() / threads).max(longest);
-    checks_s + WRITING_RESERVE_S + if no_report { 0.0 } else { REPORT_RESERVE_S }
+    let writing_s = WRITING_RESERVE_S + if no_report { 0.0 } else { REPORT_RESERVE_S };
+    CheckCost {
+        per_tour_second,
+        writing_s,
+        reserve_s: checks_s + writing_s,
+    }
+}
+
+/// What checking and writing the tours is predicted to cost on this machine.
+#[derive(Debug, Clone, Copy)]
+struct CheckCost {
+    /// Wall seconds per second of tour to sample, check and write it.
+    per_tour_second: f64,
+    /// Seconds to write the summary, the exports and the report.
+    writing_s: f64,
+    /// The whole reserve before the tours are known [s].
+    reserve_s: f64,
+}
+
+/// The order in which tours are checked when `--time-limit` cannot hold all
+/// the checks: the fastest method first, then Algorithm 3, 2 and 1.
+const CHECK_PREFERENCE: [Method; 4] = [
+    Method::Fastest,
+    Method::Shortened,
+    Method::RrtStar,
+    Method::Rrt,
+];
+
+/// The methods whose tours are left unchecked (and so not reported) because
+/// their checks, side by side on the worker threads at `cost`'s speed, would
+/// end after the limit of `limit_s` [s] (counted from `started`): tours are
+/// taken in [`CHECK_PREFERENCE`] while they fit, the first one always.
+fn tours_left_unchecked(
+    runs: &[(Method, AlgorithmRun)],
+    cost: &CheckCost,
+    limit_s: f64,
+    started: Instant,
+) -> Vec<Method> {
+    let tours: Vec<(Method, f64)> = runs
+        .iter()
+        .filter_map(|(m, run)| match &run.outcome {
+            Outcome::Feasible(tour) => Some((*m, tour.completion_s())),
+            Outcome::Infeasible { .. } => None,
+        })
+        .collect();
+    let budget = CheckBudget {
+        per_tour_second: cost.per_tour_second,
+        writing_s: cost.writing_s,
+        left_s: limit_s - started.elapsed().as_secs_f64(),
+        threads: rayon::current_num_threads().max(1),
+    };
+    checks_that_do_not_fit(&tours, &budget)
+}
+
+/// The time left for the checks and how fast they go.
+#[derive(Debug, Clone, Copy)]
+struct CheckBudget {
+    /// Wall seconds per second of tour to check.
+    per_tour_second: f64,
+    /// Seconds the writing after the checks takes.
+    writing_s: f64,
+    /// Seconds left until the limit.
+    left_s: f64,
+    /// Checks run side by side.
+    threads: usize,
+}
+
+/// Of the tours `(method, length [s])`, those whose checks do not fit in
+/// `budget`: taken in [`CHECK_PREFERENCE`], each kept while the checks so far
+/// (side by side: the longer of their sum over the threads and the longest)
+/// and the writing end within the time left; the first is always kept.
+fn checks_that_do_not_fit(tours: &[(Method, f64)], budget: &CheckBudget) -> Vec<Method> {
+    let threads = budget.threads.max(1) as f64;
+    let mut taken: Vec<f64> = Vec::new();
+    let mut left = Vec::new();
+    for m in CHECK_PREFERENCE {
+        let Some(&(_, length_s)) = tours.iter().find(|(t, _)| *t == m) else {
+            continue;
+        };
+        let mut with = taken.clone();
+        with.push(budget.per_tour_second * length_s);
+        let longest = with.iter().copied().fold(0.0, f64::max);
+        let wall = (with.iter().sum::<f64>() / threads).max(longest);
+        if taken.is_empty() || wall + budget.writing_s <= budget.left_s {
+            taken = with;
+        } else {
+            left.push(m);
+        }
+    }
+    left
 }
 
 /// Longest `--time-limit` accepted [s] (one week).
@@ -266,11 +378,14 @@ pub fn run_and_report(
     extras: SummaryExtras,
 ) -> Result<(), Failure> {
     let (args, methods, out) = (run.args, &run.methods, run.out);
+    let mut check_cost = None;
     // With a limit: the trees stop where what is predicted to follow (Algorithm 3's
     // share, the checks, the writing) still fits, but not before a fifth of it.
     let termination = match args.time_limit {
         Some(t) => {
-            let reserve = post_methods_reserve_s(prepared, methods, args.no_report);
+            let cost = post_methods_reserve_s(prepared, methods, args.no_report);
+            check_cost = Some(cost);
+            let reserve = cost.reserve_s;
             let spent = run.started.elapsed().as_secs_f64();
             let shortening_end = (t - reserve)
                 .max(spent + (TREES_SHARE_OF_TIME_LIMIT + SHORTENING_SHARE_OF_TIME_LIMIT) * t);
@@ -292,7 +407,13 @@ pub fn run_and_report(
             run.started.elapsed().as_secs_f64()
         );
     }
-    let reported = write_tours(prepared, &runs, out, run.file)?;
+    // Under a limit, the checks that would end after it are not made: those tours are
+    // not reported (a tour is reported only once checked).
+    let unchecked = match (args.time_limit, check_cost) {
+        (Some(t), Some(cost)) => tours_left_unchecked(&runs, &cost, t, run.started),
+        _ => Vec::new(),
+    };
+    let reported = write_tours(prepared, &runs, &unchecked, out, run.file)?;
     let time_limit = args.time_limit.map(|seconds| (seconds, limit_reached));
     let summary = write_summary(prepared, &runs, &reported, extras, time_limit, out)?;
     write_ground_station_exports(&reported, out)?;
@@ -581,6 +702,8 @@ struct ReportedTour {
     verdict: Option<bool>,
     /// The check's finding on a rejected tour.
     rejection: Option<String>,
+    /// Why a tour found was not checked (`--time-limit`), so not reported.
+    not_checked: Option<String>,
     /// The trajectory samples of an accepted tour.
     rows: Option<Vec<(Sample, SubstepPowers)>>,
 }
@@ -591,6 +714,7 @@ struct ReportedTour {
 fn write_tours(
     prepared: &Prepared,
     runs: &[(Method, AlgorithmRun)],
+    unchecked: &[Method],
     out: &Path,
     file: &str,
 ) -> Result<Vec<ReportedTour>, Failure> {
@@ -609,9 +733,11 @@ fn write_tours(
     // The independent checks, one per tour, side by side (each is deterministic).
     let mut checks: Vec<Option<_>> = runs
         .par_iter()
-        .map(|(_, run)| match &run.outcome {
-            Outcome::Feasible(feasible) => Some(prepared.sample_and_check(&feasible.segments)),
-            Outcome::Infeasible { .. } => None,
+        .map(|(m, run)| match &run.outcome {
+            Outcome::Feasible(feasible) if !unchecked.contains(m) => {
+                Some(prepared.sample_and_check(&feasible.segments))
+            }
+            _ => None,
         })
         .collect();
     for ((method, run), checked) in runs.iter().zip(checks.iter_mut()) {
@@ -622,9 +748,19 @@ fn write_tours(
             method,
             verdict: None,
             rejection: None,
+            not_checked: None,
             rows: None,
         };
         match &run.outcome {
+            Outcome::Feasible(feasible) if unchecked.contains(&method) => {
+                let why = format!(
+                    "found a tour of {:.2} h, not checked: its check would end after --time-limit",
+                    feasible.completion_s() / 3600.0
+                );
+                eprintln!("{name}: {why}; not reported");
+                tour.not_checked = Some(why);
+                remove_tour_files(&dir);
+            }
             Outcome::Feasible(feasible) => {
                 let checked = checked.take().expect("a feasible tour was checked");
                 if let Some(v) = &checked.report.violation {
@@ -715,6 +851,10 @@ fn write_summary(
             summary["algorithms"][r.method.name()]["rejection"] =
                 serde_json::Value::String(v.clone());
         }
+        if let Some(v) = &r.not_checked {
+            summary["algorithms"][r.method.name()]["not_checked"] =
+                serde_json::Value::String(v.clone());
+        }
     }
     let text = serde_json::to_string_pretty(&summary).expect("summary serialises");
     write_atomically(&out.join("summary.json"), |w| {
@@ -779,4 +919,50 @@ fn print_table3(summary: &serde_json::Value, methods: &MethodSet) {
         "Lower bound [h]",
         table3_lower_bound_h(summary, methods.methods()[0])
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_checks_kept_are_the_preferred_ones_that_fit_and_the_first_always() {
+        // 1e-4 s per tour second on two threads; 0.5 s of writing; 2 s left.
+        let budget = CheckBudget {
+            per_tour_second: 1e-4,
+            writing_s: 0.5,
+            left_s: 2.0,
+            threads: 2,
+        };
+        // Checks: fastest 0.4 s, shortened 1.0 s, rrt_star 1.2 s, rrt 1.4 s.
+        let tours = [
+            (Method::Rrt, 14_000.0),
+            (Method::RrtStar, 12_000.0),
+            (Method::Shortened, 10_000.0),
+            (Method::Fastest, 4_000.0),
+        ];
+        // fastest: 0.4 + 0.5 ≤ 2; + shortened: max(1.4 / 2, 1.0) + 0.5 = 1.5 ≤ 2;
+        // + rrt_star: max(2.6 / 2, 1.2) + 0.5 = 1.8 ≤ 2; + rrt: max(4.0 / 2, 1.4) + 0.5 = 2.5 > 2.
+        assert_eq!(checks_that_do_not_fit(&tours, &budget), [Method::Rrt]);
+        // No time at all: the preferred tour is still checked, the others not.
+        let none = CheckBudget {
+            left_s: 0.0,
+            ..budget
+        };
+        assert_eq!(
+            checks_that_do_not_fit(&tours, &none),
+            [Method::Shortened, Method::RrtStar, Method::Rrt]
+        );
+        // Without the fastest method, Algorithm 3's tour comes first.
+        assert_eq!(
+            checks_that_do_not_fit(&tours[..3], &none),
+            [Method::RrtStar, Method::Rrt]
+        );
+        // Time enough: every tour checked.
+        let ample = CheckBudget {
+            left_s: 60.0,
+            ..budget
+        };
+        assert!(checks_that_do_not_fit(&tours, &ample).is_empty());
+    }
 }
