@@ -58,6 +58,7 @@
 //! | [`harvest`] | (4) solar harvest: cloud factor, incidence from body attitude |
 //! | [`power`] | (5)–(8) motor power |
 //! | [`battery`] | (9) battery energy with the clamp at `E_max` |
+//! | [`wind`] | eq. (1) over the ground: the air velocity plus the wind; meteorological directions |
 //!
 //! Conventions (ENU frame, angle signs, azimuth origin, rotation order) are
 //! written once, in `docs/MODEL.md`; every function's doc repeats the units of
@@ -68,6 +69,7 @@ pub mod harvest;
 pub mod kinematics;
 pub mod power;
 pub mod sun;
+pub mod wind;
 
 pub use battery::BatteryStep;
 pub use harvest::CloudLayer;

@@ -60,6 +60,7 @@
 //! | [`esri_ascii`] | ESRI ASCII grids in the local frame |
 //! | [`dem`] | georeferenced DEMs and their resampling into the local frame |
 //! | [`geodesy`] | WGS 84, the local ENU frame, UTM |
+//! | [`weather`] | wind fields: constant, layered in altitude |
 
 /// Implements `Debug` for a type whose stored values are too many to print,
 /// as `Type { name: value, … }` over the summary fields given: `this` names
@@ -87,6 +88,7 @@ pub mod neighbourhood;
 pub mod shadow;
 pub mod synthetic;
 mod tile_maxima;
+pub mod weather;
 
 pub use clearance::ClearanceMap;
 pub use dem::{Crs, DemError, GeoRaster};
@@ -96,3 +98,4 @@ pub use height_field::HeightField;
 pub use neighbourhood::{Neighbourhood, NeighbourhoodShape};
 pub use shadow::{LowestLitAltitudeMap, ShadowCache};
 pub use synthetic::{Peak, Ridge, SyntheticRange};
+pub use weather::{ConstantWind, LayeredWind, WindField, WindLayer};

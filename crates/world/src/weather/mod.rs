@@ -1,0 +1,31 @@
+//! Weather fields: the wind the UAV flies in.
+//!
+//! A [`WindField`] answers one question, the wind vector at a point of the
+//! local frame and a time of the mission, and bounds its speed (the planner
+//! inflates its clearance proof and its lower bound by that bound). Vectors
+//! are east-north-up [m/s] and point where the air goes; directions given
+//! by a user are meteorological (blowing **from**, clockwise from true
+//! north), converted by `solar_uav_model::wind`. The models:
+//!
+//! * [`ConstantWind`]: one vector everywhere and always;
+//! * [`LayeredWind`]: a profile in altitude, the east and north components
+//!   interpolated linearly between layers (not the speed and the angle) and
+//!   held beyond the lowest and the highest.
+
+mod layered;
+
+pub use layered::{ConstantWind, LayeredWind, WindLayer};
+
+/// A wind field over the mission: local frame, time from the mission's start.
+pub trait WindField: Send + Sync + std::fmt::Debug {
+    /// The wind `[east, north, up]` [m/s] at `(x_m, y_m, z_m)` [m, local
+    /// east-north-up] and `t_s` [s after the mission's start].
+    fn wind_enu_m_s(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> [f64; 3];
+    /// An upper bound on the wind's speed |w| anywhere, at any time [m/s].
+    fn max_speed_m_s(&self) -> f64;
+    /// True when the field is the same everywhere and always (its effect on a
+    /// flight is then the drift `w t`, exactly).
+    fn is_uniform(&self) -> bool {
+        false
+    }
+}
