@@ -258,6 +258,51 @@ pub fn propagate_rk4(
     s
 }
 
+/// Eq. (1) over the ground in a wind, integrated by classical fourth-order
+/// Runge–Kutta with `steps` equal steps over `duration_s` [s] from `state` at
+/// `t0_s` [s]: `ṗ = V (cos θ cos ψ, cos θ sin ψ, sin θ) + w(p, t)`, with the
+/// wind `wind(x, y, z, t)` [m/s, ENU] (`crate::wind`); θ and ψ move as in
+/// still air. The independent check's integrator.
+pub fn propagate_rk4_in_wind(
+    state: &State,
+    control: &Control,
+    speed_m_s: f64,
+    (t0_s, duration_s, steps): (f64, f64, usize),
+    wind: &dyn Fn(f64, f64, f64, f64) -> [f64; 3],
+) -> State {
+    let h = duration_s / steps.max(1) as f64;
+    let derivative = |s: &State, t: f64| {
+        let mut d = state_derivative(s, control, speed_m_s);
+        let w = wind(s.x_m, s.y_m, s.z_m, t);
+        d[0] += w[0];
+        d[1] += w[1];
+        d[2] += w[2];
+        d
+    };
+    let add = |s: &State, k: &[f64; 5], f: f64| State {
+        x_m: s.x_m + f * k[0],
+        y_m: s.y_m + f * k[1],
+        z_m: s.z_m + f * k[2],
+        theta_rad: s.theta_rad + f * k[3],
+        psi_rad: s.psi_rad + f * k[4],
+    };
+    let mut s = *state;
+    let mut t = t0_s;
+    for _ in 0..steps.max(1) {
+        let k1 = derivative(&s, t);
+        let k2 = derivative(&add(&s, &k1, 0.5 * h), t + 0.5 * h);
+        let k3 = derivative(&add(&s, &k2, 0.5 * h), t + 0.5 * h);
+        let k4 = derivative(&add(&s, &k3, h), t + h);
+        let mut k = [0.0; 5];
+        for i in 0..5 {
+            k[i] = (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0;
+        }
+        s = add(&s, &k, h);
+        t += h;
+    }
+    s
+}
+
 /// The discrete control set U of section 4.1:
 /// `μ = j_μ U_max / n_μ`, `j_μ = −n_μ..=n_μ`, and `φ = j_φ Φ_max / n_φ`,
 /// `j_φ = −n_φ..=n_φ`; `(2n_μ+1)(2n_φ+1)` controls, ordered by `j_μ` then `j_φ`.
@@ -375,6 +420,54 @@ mod tests {
             assert!((a.theta_rad - b.theta_rad).abs() < 1e-12);
             assert!((a.psi_rad - b.psi_rad).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn straight_flight_in_a_constant_wind_drifts_by_w_t_golden() {
+        // Level, heading east at 15 m/s for 120 s in a wind of (3, −4) m/s: the air path is
+        // 1800 m east; the wind adds (3, −4) · 120 = (360, −480) m: the end is (2160, −480, 0).
+        let wind = |_: f64, _: f64, _: f64, _: f64| [3.0, -4.0, 0.0];
+        let e = propagate_rk4_in_wind(
+            &origin_heading_east(),
+            &control(0.0, 0.0),
+            V,
+            (0.0, 120.0, 120),
+            &wind,
+        );
+        assert!((e.x_m - 2160.0).abs() < 1e-9, "{e:?}");
+        assert!((e.y_m + 480.0).abs() < 1e-9, "{e:?}");
+        assert!(e.z_m.abs() < 1e-9 && e.psi_rad.abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_full_bank_circle_in_a_constant_wind_is_a_trochoid_whose_centre_drifts_by_w_golden() {
+        // φ = 5°: ω = 0.0571985 rad/s, R = 262.245 m (as in level_turn_is_a_circle_golden). In
+        // still air a full turn (t = 2π/ω = 109.849 s) returns to the start; in a wind w the
+        // air-mass circle's centre moves by w t, so after a full turn the UAV is at w · 2π/ω,
+        // and halfway (t = π/ω) it is at (0, 2R) + w π/ω.
+        let c = control(0.0, 5f64.to_radians());
+        let w_rad_s = heading_rate_rad_s(c.phi_rad, V);
+        let r = turn_radius_m(c.phi_rad, V);
+        let wind_v = [2.0, 1.0, 0.0];
+        let wind = move |_: f64, _: f64, _: f64, _: f64| wind_v;
+        let full = 2.0 * std::f64::consts::PI / w_rad_s;
+        assert!((full - 109.849).abs() < 1e-3, "{full}");
+        let s = origin_heading_east();
+        let e = propagate_rk4_in_wind(&s, &c, V, (0.0, full, 2000), &wind);
+        assert!((e.x_m - 2.0 * full).abs() < 1e-6, "{e:?}");
+        assert!((e.y_m - full).abs() < 1e-6, "{e:?}");
+        let h = propagate_rk4_in_wind(&s, &c, V, (0.0, 0.5 * full, 1000), &wind);
+        assert!((h.x_m - full).abs() < 1e-6, "{h:?}");
+        assert!((h.y_m - (2.0 * r + 0.5 * full)).abs() < 1e-6, "{h:?}");
+    }
+
+    #[test]
+    fn rk4_in_a_calm_wind_is_the_still_air_rk4() {
+        let calm = |_: f64, _: f64, _: f64, _: f64| [0.0; 3];
+        let c = control(2e-4, -0.05);
+        let a = propagate_rk4_in_wind(&s0(), &c, V, (0.0, 120.0, 40), &calm);
+        let b = propagate_rk4(&s0(), &c, V, 120.0, 40);
+        assert!(distance_m(&a, &b) < 1e-12);
     }
 
     #[test]

@@ -69,7 +69,7 @@ pub struct BoundInput<'a> {
     pub safety_distance_m: f64,
     /// Top of the flight space [m] (`f64::INFINITY` for none).
     pub ceiling_m: f64,
-    /// V [m/s].
+    /// The largest ground speed [m/s]: V, plus the wind's bound in a wind.
     pub speed_m_s: f64,
     /// ε, the largest distance from a point of a disk's boundary to its
     /// nearest sample [m]; > 0, default 10.

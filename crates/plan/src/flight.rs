@@ -14,12 +14,22 @@
 //! the trajectory output all use this one definition; the validator
 //! (`validate`) recomputes it with its own, brute-force world queries.
 //!
+//! **Wind.** With a wind field `w` ([`FlightModel::wind`]) the ground
+//! position is the air position plus the drift `∫ w dt`; the attitude, and so
+//! every power, is the still-air one (θ̇ = μ and ψ̇ = g tan φ / V hold in the air
+//! mass). The drift over a sub-step is `Δt · w(m, t_mid)` at the sub-step's
+//! predicted middle `m` (the air chord's middle plus the drift so far plus half
+//! a sub-step of the previous sub-step's wind): exact for a uniform wind, whose
+//! drift is `w t`; second order in Δt otherwise (the independent check integrates
+//! the same equations by RK4 at its own steps).
+//!
 //! **Constraints along the arc.** Clearance (10d) is checked at every
 //! sub-step boundary against a clearance map built for
-//! `d_s + V·Δt/2` (the caller builds it so): the distance to the surface is
-//! 1-Lipschitz along a path travelled at speed V, so clearance at the
-//! boundaries with that extra half-step proves it for every point of the
-//! arc. Energy is linear inside a sub-step, so checking the boundaries proves
+//! `d_s + (V + W)·Δt/2` (the caller builds it so; W bounds the wind's speed,
+//! [`FlightModel::max_ground_speed_m_s`]): the distance to the surface is
+//! 1-Lipschitz along a path travelled at ground speed at most V + W, so
+//! clearance at the boundaries with that extra half-step proves it for every
+//! point of the arc (with a varying wind, for the path the sub-steps define). Energy is linear inside a sub-step, so checking the boundaries proves
 //! (10e) for the whole arc. `|θ| ≤ θ_max` holds on the arc iff it holds at
 //! both ends (θ is linear).
 
@@ -33,6 +43,8 @@ use solar_uav_model::kinematics::{
 };
 use solar_uav_model::power::{motor_power_from_sin_cos_w, Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::SunTrack;
+use solar_uav_world::weather::WindField;
+use std::sync::Arc;
 
 /// The world as the planner sees it: the validity checker and the shadow.
 pub trait Environment: Sync {
@@ -81,6 +93,8 @@ pub struct FlightModel {
     /// flight space less the overshoot possible between boundaries);
     /// `f64::INFINITY` for none.
     pub ceiling_m: f64,
+    /// The wind the UAV flies in, `None` for still air.
+    pub wind: Option<Arc<dyn WindField>>,
 }
 
 impl FlightModel {
@@ -108,6 +122,27 @@ impl FlightModel {
 }
 
 impl FlightModel {
+    /// The largest ground speed [m/s]: the airspeed V plus the bound on the
+    /// wind's speed (V in still air).
+    pub fn max_ground_speed_m_s(&self) -> f64 {
+        self.physics.airframe.speed_m_s + self.wind.as_ref().map_or(0.0, |w| w.max_speed_m_s())
+    }
+
+    /// The wind's drift [m, ENU] over `duration_s` [s] from `state` at `t_s`
+    /// [s after the start], as far as it can be told without flying: exact
+    /// (`true`) in still air (zero) and in a uniform wind (`w · duration`);
+    /// otherwise the wind at the start held for the duration (`false`: an
+    /// estimate, for choosing controls, never for proving anything).
+    pub fn drift_estimate_m(&self, state: &State, t_s: f64, duration_s: f64) -> ([f64; 3], bool) {
+        match &self.wind {
+            None => ([0.0; 3], true),
+            Some(w) => {
+                let v = w.wind_enu_m_s(state.x_m, state.y_m, state.z_m, t_s);
+                (v.map(|c| c * duration_s), w.is_uniform())
+            }
+        }
+    }
+
     /// The control set U of section 4.1 from U_max [rad/s], Φ_max [rad], n_μ, n_φ.
     pub fn control_set(mu_max_rad_s: f64, phi_max_rad: f64, n_mu: u32, n_phi: u32) -> Vec<Control> {
         discrete_control_set(mu_max_rad_s, phi_max_rad, n_mu, n_phi)
@@ -367,18 +402,36 @@ pub fn fly_edge(
     let sin_cos_phi = control.phi_rad.sin_cos();
     let mut stepper = UniformArcStepper::new(&start.state, control, speed, dt);
     let mut prev = [start.state.x_m, start.state.y_m, start.state.z_m];
+    // The wind's drift so far [m] and the wind of the last sub-step [m/s].
+    let wind = model.wind.as_deref();
+    let mut drift = [0.0; 3];
+    let mut last_wind = wind.map_or([0.0; 3], |w| {
+        w.wind_enu_m_s(start.state.x_m, start.state.y_m, start.state.z_m, start.t_s)
+    });
     for k in 0..m {
         let t_mid = start.t_s + (k as f64 + 0.5) * dt;
         let sub = stepper.step();
-        let end = sub.end_m;
+        let air_end = sub.end_m;
         // The sub-step's midpoint: exact attitude (θ and ψ are linear in time), position at the
         // chord's middle, within V²Δt²κ/8 of the arc's (0.1 m at full bank).
-        let mid = [
-            0.5 * (prev[0] + end[0]),
-            0.5 * (prev[1] + end[1]),
-            0.5 * (prev[2] + end[2]),
+        let mut mid = [
+            0.5 * (prev[0] + air_end[0]),
+            0.5 * (prev[1] + air_end[1]),
+            0.5 * (prev[2] + air_end[2]),
         ];
-        prev = end;
+        prev = air_end;
+        let mut end = air_end;
+        if let Some(w) = wind {
+            let predicted: [f64; 3] =
+                std::array::from_fn(|i| mid[i] + drift[i] + 0.5 * dt * last_wind[i]);
+            let here = w.wind_enu_m_s(predicted[0], predicted[1], predicted[2], t_mid);
+            for i in 0..3 {
+                mid[i] += drift[i] + 0.5 * dt * here[i];
+                drift[i] += dt * here[i];
+                end[i] += drift[i];
+            }
+            last_wind = here;
+        }
         let (p_s, p_m, lit, elevation) = model.powers_at_attitude(
             env,
             mid,
@@ -430,10 +483,13 @@ pub fn fly_edge(
         }
     }
     let (end_state, t_end) = stopped.unwrap_or_else(|| {
-        (
-            propagate_exact(&start.state, control, speed, duration_s),
-            start.t_s + duration_s,
-        )
+        let mut air = propagate_exact(&start.state, control, speed, duration_s);
+        if wind.is_some() {
+            air.x_m += drift[0];
+            air.y_m += drift[1];
+            air.z_m += drift[2];
+        }
+        (air, start.t_s + duration_s)
     });
     Edge {
         end: end_state,

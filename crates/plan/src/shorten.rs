@@ -300,7 +300,8 @@ impl<'a> BackwardPass<'a> {
                 return None;
             }
             let cv = self.trees.legs[leg].tree.vertices[c as usize];
-            let Some((control, _)) = reachable(self.model, &self.reach, &cv.state, &tv.state)
+            let Some((control, _)) =
+                reachable(self.model, &self.reach, &cv.state, cv.t_s, &tv.state)
             else {
                 continue;
             };

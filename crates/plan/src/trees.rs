@@ -314,6 +314,18 @@ pub fn controls_by_distance_with_ends(
     from: &State,
     target: [f64; 3],
 ) -> Vec<(f64, Control, State)> {
+    controls_by_distance_in_drift(model, settings, from, [0.0; 3], target)
+}
+
+/// [`controls_by_distance_with_ends`] with every end moved by the wind's
+/// drift over δ, `drift_m` [m] ([`FlightModel::drift_estimate_m`]).
+fn controls_by_distance_in_drift(
+    model: &FlightModel,
+    settings: &TreeSettings,
+    from: &State,
+    drift_m: [f64; 3],
+    target: [f64; 3],
+) -> Vec<(f64, Control, State)> {
     let v = model.physics.airframe.speed_m_s;
     let mut scored: Vec<(f64, usize, State)> = model
         .controls
@@ -324,7 +336,10 @@ pub fn controls_by_distance_with_ends(
                 <= model.physics.theta_max_rad + 1e-12
         })
         .map(|(i, c)| {
-            let e = propagate_exact(from, c, v, settings.delta_s);
+            let mut e = propagate_exact(from, c, v, settings.delta_s);
+            e.x_m += drift_m[0];
+            e.y_m += drift_m[1];
+            e.z_m += drift_m[2];
             let d2 = (e.x_m - target[0]).powi(2)
                 + (e.y_m - target[1]).powi(2)
                 + (e.z_m - target[2]).powi(2);
@@ -382,7 +397,10 @@ pub fn suitable_input(p: &LegProblem, from: &Vertex, target: [f64; 3]) -> Option
     let mut best: Option<(Control, Edge, f64)> = None;
     let mut first_valid_distance = f64::INFINITY;
     let mut flown_after_valid = 0;
-    for (d, c, end) in controls_by_distance_with_ends(p.model, s, &from.state, target) {
+    // In a wind the ends are moved by its drift: exactly in a uniform one (and in still
+    // air), so that the skip below stays a proof; otherwise estimated, and nothing skipped.
+    let (drift, exact) = p.model.drift_estimate_m(&from.state, from.t_s, s.delta_s);
+    for (d, c, end) in controls_by_distance_in_drift(p.model, s, &from.state, drift, target) {
         if d > first_valid_distance + s.suitable_tolerance_m
             || flown_after_valid >= s.suitable_candidates.max(1)
         {
@@ -392,7 +410,7 @@ pub fn suitable_input(p: &LegProblem, from: &Vertex, target: [f64; 3]) -> Option
             flown_after_valid += 1;
         }
         // An edge that would certainly be refused counts as flown, unflown.
-        if edge_end_certainly_invalid(p, &end) {
+        if exact && edge_end_certainly_invalid(p, &end) {
             continue;
         }
         let e = fly(p, from, &c);
@@ -423,11 +441,13 @@ pub fn energy_with_altitude_wh(model: &FlightModel, edge: &Edge, z_start_m: f64)
 /// Reachable(τ₁, τ₂) in one edge: the control of U that carries `from` closest
 /// to `target` in one δ — the pitch rate that makes θ match and the bank that
 /// best matches the heading — if the state it reaches is within the connect
-/// tolerances of `target`. Returns the control and the reached state.
+/// tolerances of `target`, departing at `t_s` [s] (in a wind, its drift estimated
+/// by [`FlightModel::drift_estimate_m`]). Returns the control and the reached state.
 pub fn reachable(
     model: &FlightModel,
     settings: &TreeSettings,
     from: &State,
+    t_s: f64,
     target: &State,
 ) -> Option<(Control, State)> {
     let d = settings.delta_s;
@@ -447,7 +467,11 @@ pub fn reachable(
         }
     }
     let (_, c) = best?;
-    let reached = propagate_exact(from, &c, v, d);
+    let mut reached = propagate_exact(from, &c, v, d);
+    let (drift, _) = model.drift_estimate_m(from, t_s, d);
+    reached.x_m += drift[0];
+    reached.y_m += drift[1];
+    reached.z_m += drift[2];
     let dp = ((reached.x_m - target.x_m).powi(2)
         + (reached.y_m - target.y_m).powi(2)
         + (reached.z_m - target.z_m).powi(2))
@@ -735,7 +759,7 @@ pub fn grow_tree(
                 if !tree.extendable(cand, s.horizon_s, s.delta_s) {
                     continue;
                 }
-                let Some((c, _)) = reachable(p.model, s, &cv.state, &edge.end) else {
+                let Some((c, _)) = reachable(p.model, s, &cv.state, cv.t_s, &edge.end) else {
                     continue;
                 };
                 let e = fly(p, &cv, &c);
@@ -809,7 +833,7 @@ fn try_rewire(p: &LegProblem, tree: &mut Tree, new_id: u32, child: u32) -> Rewir
     if nv.t_s + s.delta_s > s.horizon_s + 1e-9 {
         return RewireOutcome::NotBetter;
     }
-    let Some((control, _)) = reachable(p.model, s, &nv.state, &cv.state) else {
+    let Some((control, _)) = reachable(p.model, s, &nv.state, nv.t_s, &cv.state) else {
         return RewireOutcome::NotBetter;
     };
     let e = fly(p, &nv, &control);

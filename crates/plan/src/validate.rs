@@ -4,14 +4,16 @@
 //! terrain shadow by a fine ray march instead of the lowest-lit-altitude
 //! maps, the clearance by a brute-force nearest-surface search instead of
 //! the clearance map — and checks (10a)–(10e), `E ≤ E_max`, the control and
-//! pitch bounds, and that the sites are entered in order. It shares only the
+//! pitch bounds, and that the sites are entered in order. In a wind it
+//! integrates the ground-frame equations by RK4 with the wind evaluated by
+//! the caller's own function ([`ValidationSetup::wind`]). It shares only the
 //! one-line physics functions of the model layer (eqs. (4), (8), (9)).
 
 use solar_uav_model::battery::{battery_net_power_w, battery_step};
 use solar_uav_model::harvest::{
     cloud_attenuation_factor, cosine_of_incidence, panel_normal_enu, solar_power_w,
 };
-use solar_uav_model::kinematics::{propagate_rk4, State};
+use solar_uav_model::kinematics::{propagate_rk4, propagate_rk4_in_wind, State};
 use solar_uav_model::power::motor_power_w;
 use solar_uav_world::{HeightField, Neighbourhood};
 
@@ -44,6 +46,9 @@ pub struct ValidationSetup<'a> {
     pub sun: &'a (dyn Fn(f64) -> (f64, f64) + Sync),
     /// Step of the check [s], ≤ 1.
     pub step_s: f64,
+    /// The wind `(x, y, z, t) → [east, north, up]` [m, s → m/s], evaluated
+    /// independently of the planner's field; `None` for still air.
+    pub wind: Option<&'a (dyn Fn(f64, f64, f64, f64) -> [f64; 3] + Sync)>,
 }
 
 /// The first violated constraint.
@@ -399,7 +404,11 @@ impl<'a> Check<'a> {
     fn step(&mut self, seg: &Segment, h: f64) {
         let (setup, c) = (self.setup, seg.control);
         let v = setup.physics.airframe.speed_m_s;
-        let mid = propagate_rk4(&self.state, &c, v, 0.5 * h, 2);
+        let fly = |duration_s: f64, steps: usize| match setup.wind {
+            None => propagate_rk4(&self.state, &c, v, duration_s, steps),
+            Some(w) => propagate_rk4_in_wind(&self.state, &c, v, (self.t, duration_s, steps), w),
+        };
+        let mid = fly(0.5 * h, 2);
         let p_m = motor_power_w(
             &setup.physics.airframe,
             mid.theta_rad,
@@ -413,7 +422,7 @@ impl<'a> Check<'a> {
             setup.physics.e_max_wh,
         );
         self.energy = step.energy_wh;
-        self.state = propagate_rk4(&self.state, &c, v, h, 4);
+        self.state = fly(h, 4);
         self.t += h;
         self.report.steps += 1;
     }

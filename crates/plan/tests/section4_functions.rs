@@ -201,14 +201,15 @@ fn reachable_finds_the_control_that_was_flown_and_refuses_far_targets() {
     let s = level(0.0, 0.0, 1000.0, 0.3);
     for &c in &m.controls {
         let target = propagate_exact(&s, &c, 15.0, 120.0);
-        let (found, reached) = reachable(&m, &st, &s, &target).expect("a flown edge is reachable");
+        let (found, reached) =
+            reachable(&m, &st, &s, 0.0, &target).expect("a flown edge is reachable");
         assert!(
             (reached.x_m - target.x_m).abs() < 1e-6 && (reached.y_m - target.y_m).abs() < 1e-6,
             "{c:?} → {found:?}"
         );
     }
     let far = level(5000.0, 0.0, 1000.0, 0.3);
-    assert!(reachable(&m, &st, &s, &far).is_none());
+    assert!(reachable(&m, &st, &s, 0.0, &far).is_none());
 }
 
 #[test]

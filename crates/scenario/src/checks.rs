@@ -13,7 +13,7 @@ use crate::limits::{
 };
 use crate::scenario::{
     Aircraft, Altitude, Clouds, Energy, GeoPosition, InitialHeading, Mission, NeighbourhoodSpec,
-    Planner, Scenario, ShapeKind, Site, Terrain, TerrainSource,
+    Planner, Scenario, ShapeKind, Site, Terrain, TerrainSource, Wind, WindModel,
 };
 
 impl Scenario {
@@ -26,6 +26,7 @@ impl Scenario {
         check_aircraft(&self.aircraft, &v)?;
         check_energy(&self.energy, &v)?;
         check_clouds(&self.clouds, &v)?;
+        check_wind(&self.wind, &v)?;
         check_mission(&self.mission, &self.aircraft, &v)?;
         check_neighbourhood(&self.neighbourhood, &v)?;
         check_terrain(&self.terrain, &v)?;
@@ -158,6 +159,118 @@ fn check_clouds(c: &Clouds, v: &Checker) -> Result<(), ScenarioError> {
         c.beta_c_per_m,
         "an absorption coefficient per metre",
     )?;
+    Ok(())
+}
+
+/// Fastest wind accepted [m/s]: well above any a small UAV meets and far from overflowing anything.
+pub const MAX_WIND_SPEED_M_S: f64 = 100.0;
+
+/// `[wind]`: the fields of the model chosen, and only those.
+fn check_wind(w: &Wind, v: &Checker) -> Result<(), ScenarioError> {
+    let speed = |field: &str, x: f64| {
+        v.range(
+            field,
+            x,
+            0.0,
+            MAX_WIND_SPEED_M_S,
+            &format!("a wind speed in m/s from 0 to {MAX_WIND_SPEED_M_S}"),
+        )
+    };
+    let from = |field: &str, x: f64| {
+        v.range(
+            field,
+            x,
+            0.0,
+            360.0,
+            "the direction the wind blows from, in degrees clockwise from true north, 0 to 360",
+        )
+    };
+    let model = match w.model {
+        WindModel::None => "none",
+        WindModel::Constant => "constant",
+        WindModel::Layers => "layers",
+        WindModel::Grib2 => "grib2",
+    };
+    let only_with = |field: &str, given: bool, wanted: &str| {
+        v.refuse_if(
+            given,
+            field,
+            format!("given with wind.model = \"{model}\""),
+            "only with wind.model",
+            format!("\"{wanted}\""),
+        )
+    };
+    only_with(
+        "wind.speed_m_s",
+        w.speed_m_s.is_some() && w.model != WindModel::Constant,
+        "constant",
+    )?;
+    only_with(
+        "wind.from_deg",
+        w.from_deg.is_some() && w.model != WindModel::Constant,
+        "constant",
+    )?;
+    only_with(
+        "wind.layers",
+        !w.layers.is_empty() && w.model != WindModel::Layers,
+        "layers",
+    )?;
+    only_with(
+        "wind.paths",
+        !w.paths.is_empty() && w.model != WindModel::Grib2,
+        "grib2",
+    )?;
+    match w.model {
+        WindModel::None => {}
+        WindModel::Constant => {
+            let (Some(s), Some(f)) = (w.speed_m_s, w.from_deg) else {
+                return Err(ScenarioError::value(
+                    v.file,
+                    "wind.model",
+                    "\"constant\"",
+                    "with both wind.speed_m_s and wind.from_deg",
+                ));
+            };
+            speed("wind.speed_m_s", s)?;
+            from("wind.from_deg", f)?;
+        }
+        WindModel::Layers => {
+            if w.layers.is_empty() {
+                return Err(ScenarioError::value(
+                    v.file,
+                    "wind.layers",
+                    "[]",
+                    "at least one layer { altitude_m, speed_m_s, from_deg }",
+                ));
+            }
+            for (i, l) in w.layers.iter().enumerate() {
+                v.altitude(&format!("wind.layers[{i}].altitude_m"), l.altitude_m)?;
+                speed(&format!("wind.layers[{i}].speed_m_s"), l.speed_m_s)?;
+                from(&format!("wind.layers[{i}].from_deg"), l.from_deg)?;
+                if let Some(j) = w.layers[..i]
+                    .iter()
+                    .position(|o| o.altitude_m == l.altitude_m)
+                {
+                    return Err(ScenarioError::value(
+                        v.file,
+                        &format!("wind.layers[{i}].altitude_m"),
+                        Shown(l.altitude_m),
+                        format!("an altitude no other layer has (wind.layers[{j}] has it)"),
+                    ));
+                }
+            }
+        }
+        WindModel::Grib2 => {
+            if w.paths.is_empty() {
+                return Err(ScenarioError::value(
+                    v.file,
+                    "wind.paths",
+                    "[]",
+                    "at least one GRIB2 file holding the u and v wind components",
+                ));
+            }
+        }
+    }
     Ok(())
 }
 

@@ -47,6 +47,7 @@ impl Scenario {
                 z_up_m: 8000.0,
                 beta_c_per_m: 0.01,
             },
+            wind: Wind::default(),
             mission: Mission {
                 safety_distance_m: 100.0,
                 ceiling_m: 8000.0,

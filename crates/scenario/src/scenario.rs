@@ -32,6 +32,9 @@ pub struct Scenario {
     pub energy: Energy,
     /// The cloud layer of eq. (4).
     pub clouds: Clouds,
+    /// The wind the UAV flies in (`model = "none"` when left out).
+    #[serde(default, skip_serializing_if = "Wind::is_none")]
+    pub wind: Wind,
     /// Depot, initial state, safety distance and visiting order.
     pub mission: Mission,
     /// The shape of every site's neighbourhood (eq. (2)).
@@ -145,6 +148,66 @@ pub struct Clouds {
     pub z_up_m: f64,
     /// β_c, absorption coefficient [1/m].
     pub beta_c_per_m: f64,
+}
+
+/// Which wind the UAV flies in.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum WindModel {
+    /// Still air (eq. (1) as the paper has it).
+    #[default]
+    None,
+    /// One wind everywhere and always: `speed_m_s`, `from_deg`.
+    Constant,
+    /// A profile in altitude: `layers`, the east and north components
+    /// interpolated linearly in altitude and held beyond the ends.
+    Layers,
+    /// A forecast: the GRIB2 files at `paths` (u and v wind components).
+    Grib2,
+}
+
+/// One layer of `wind.layers`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WindLayerSpec {
+    /// Altitude above sea level [m].
+    pub altitude_m: f64,
+    /// Wind speed [m/s], ≥ 0.
+    pub speed_m_s: f64,
+    /// Direction the wind blows **from** [° clockwise from true north], 0–360.
+    pub from_deg: f64,
+}
+
+/// The wind (`docs/MODEL.md`, "Wind"): ground velocity = air velocity of
+/// eq. (1) + wind; directions are meteorological (blowing from, clockwise
+/// from true north).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Wind {
+    /// "none" (the default), "constant", "layers" or "grib2".
+    #[serde(default)]
+    pub model: WindModel,
+    /// `model = "constant"`: wind speed [m/s], ≥ 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "f64")]
+    pub speed_m_s: Option<f64>,
+    /// `model = "constant"`: direction the wind blows from [° clockwise from true north], 0–360.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "f64")]
+    pub from_deg: Option<f64>,
+    /// `model = "layers"`: the profile, in any order of altitude.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub layers: Vec<WindLayerSpec>,
+    /// `model = "grib2"`: GRIB2 files, relative to the scenario file.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub paths: Vec<String>,
+}
+
+impl Wind {
+    /// True for still air (`model = "none"`).
+    pub fn is_none(&self) -> bool {
+        self.model == WindModel::None
+    }
 }
 
 /// A point of the local ENU frame [m], optionally given by latitude and

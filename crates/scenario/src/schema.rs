@@ -78,6 +78,19 @@ pub(crate) const BOUNDS: &[(&str, End, End)] = &[
     ("clouds.z_up_m", Incl(-A), Incl(A)),
     ("clouds.beta_c_per_m", Incl(0.0), Open),
     (
+        "wind.speed_m_s",
+        Incl(0.0),
+        Incl(crate::checks::MAX_WIND_SPEED_M_S),
+    ),
+    ("wind.from_deg", Incl(0.0), Incl(360.0)),
+    ("wind.layers[].altitude_m", Incl(-A), Incl(A)),
+    (
+        "wind.layers[].speed_m_s",
+        Incl(0.0),
+        Incl(crate::checks::MAX_WIND_SPEED_M_S),
+    ),
+    ("wind.layers[].from_deg", Incl(0.0), Incl(360.0)),
+    (
         "mission.safety_distance_m",
         Excl(0.0),
         Incl(MAX_SAFETY_DISTANCE_M),
@@ -338,6 +351,18 @@ mod tests {
         match path {
             "clouds.z_up_m" => vec![("clouds.z_low_m", toml::Value::Float(-A))],
             "mission.depot.z_m" => vec![("mission.ceiling_m", toml::Value::Float(A))],
+            // The wind's fields exist only with their model.
+            "wind.speed_m_s" | "wind.from_deg" => vec![(
+                "wind",
+                toml::from_str("model = \"constant\"\nspeed_m_s = 1.0\nfrom_deg = 0.0").unwrap(),
+            )],
+            p if p.starts_with("wind.layers") => vec![(
+                "wind",
+                toml::from_str(
+                    "model = \"layers\"\nlayers = [{ altitude_m = 1000.0, speed_m_s = 1.0, from_deg = 0.0 }]",
+                )
+                .unwrap(),
+            )],
             // Only a resampled DEM takes a grid spacing.
             "terrain.cell_size_m" => vec![
                 ("terrain.source", toml::Value::String("geotiff".into())),

@@ -125,7 +125,9 @@ pub fn estimate(s: &Scenario, g: &GridSize) -> MemoryEstimate {
     let long_side = g.ncols.max(g.nrows) as f64;
     let k = planner_subdivision_for(g);
     let m = map_nodes(g, k) as f64;
-    let inflated = s.mission.safety_distance_m + 0.5 * s.aircraft.speed_m_s * SUBSTEP_S;
+    let wind_m_s = crate::weather::wind_speed_bound_m_s(s).unwrap_or(0.0);
+    let inflated =
+        s.mission.safety_distance_m + 0.5 * (s.aircraft.speed_m_s + wind_m_s) * SUBSTEP_S;
     let table_side = inflated / (g.cell_size_m / k as f64) + 1.0;
     let horizon_s = s.planner.horizon_h * 3600.0 + 3600.0;
     let slices = (horizon_s / SHADOW_SLICE_S).ceil().max(1.0);

@@ -5,6 +5,7 @@
 //! * [`positions`]: geographic positions into the local frame;
 //! * [`world`]: the [`World`] of a scenario (terrain, sites and their
 //!   neighbourhoods) with every terrain-dependent check;
+//! * [`weather`]: the scenario's wind, for the planner and for the check;
 //! * [`budget`]: the memory a run will need, refused before allocating;
 //! * [`planning`]: the [`Planning`] problem (flight model, the planner's
 //!   world, goals in visiting order, tunables, initial state) and the
@@ -38,6 +39,7 @@ mod enterable;
 pub mod planning;
 pub mod positions;
 pub mod terrain;
+pub mod weather;
 pub mod world;
 
 pub use enterable::{check_goals_enterable, enterable_shortfall_m, Goals};

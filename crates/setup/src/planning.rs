@@ -105,6 +105,9 @@ pub struct Planning {
     pub initial: EdgeStart,
     /// The sun, for the validator: SPA per call (azimuth, elevation) [rad].
     pub sun_direct: Arc<dyn Fn(f64) -> (f64, f64) + Send + Sync>,
+    /// The wind, for the validator: its own evaluation of the scenario's
+    /// (`crate::weather::check_wind`); `None` in still air.
+    pub wind_for_check: Option<crate::weather::CheckWind>,
 }
 
 /// Spacing the planner's clearance map aims at [m]. The map's conservative
@@ -294,8 +297,15 @@ pub fn prepare_from(
     };
     let ordered_sites: Vec<ResolvedSite> = order.iter().map(|&i| world.sites[i].clone()).collect();
     let (goals, goal_names) = goals_in_order(s, &ordered_sites);
-    let model = flight_model(s, &sun);
-    let env = planning_world(s, world, &sun, horizon_s, file)?;
+    let model = flight_model(s, &sun, crate::weather::wind_field(s, file)?);
+    let env = planning_world(
+        s,
+        world,
+        &sun,
+        model.max_ground_speed_m_s(),
+        horizon_s,
+        file,
+    )?;
     let settings = tree_settings(s, sample_box(s, world, &ordered_sites), horizon_s);
     let initial = match air_start {
         Some(a) => a.edge_start(),
@@ -311,6 +321,7 @@ pub fn prepare_from(
         settings,
         initial,
         sun_direct: sun_by_spa(s, start),
+        wind_for_check: crate::weather::check_wind(s),
     };
     if air_start.is_none() && s.mission.visiting_order == VisitingOrder::Fastest {
         choose_fastest_order(&mut planning, s, world);
@@ -375,8 +386,12 @@ fn goals_in_order(
 
 /// The planner's dynamics: the airframe, power and sun of the scenario, the
 /// paper's control set, and the ceiling lowered by what the altitude can
-/// overshoot between two sub-step boundaries.
-fn flight_model(s: &Scenario, sun: &SunTrack) -> FlightModel {
+/// overshoot between two sub-step boundaries, in the wind `wind`.
+fn flight_model(
+    s: &Scenario,
+    sun: &SunTrack,
+    wind: Option<Arc<dyn solar_uav_world::weather::WindField>>,
+) -> FlightModel {
     let air = airframe(s);
     FlightModel {
         physics: UavPhysics {
@@ -405,6 +420,7 @@ fn flight_model(s: &Scenario, sun: &SunTrack) -> FlightModel {
         // V·Δt/2 · sin θ_max (|ż| ≤ V sin θ_max): the ceiling is lowered by that.
         ceiling_m: s.mission.ceiling_m
             - 0.5 * air.speed_m_s * SUBSTEP_S * s.aircraft.theta_max_deg.to_radians().sin(),
+        wind,
     }
 }
 
@@ -413,16 +429,18 @@ fn planning_world(
     s: &Scenario,
     world: &World,
     sun: &SunTrack,
+    max_ground_speed_m_s: f64,
     horizon_s: f64,
     file: &str,
 ) -> Result<PlanningWorld, ScenarioError> {
-    // Clearance proven along arcs: the map is built for d_s plus half a sub-step's travel,
+    // Clearance proven along arcs: the map is built for d_s plus half a sub-step's travel at
+    // the largest ground speed (airspeed plus the wind's bound),
     // plus the independent check's search error (`brute_force_overestimate_m`: its nearest-
     // surface search may overstate a distance by that much, so it asks for d_s plus it). Without
     // the second term a tour grazing the map's bound on steep terrain (slope 6: 9.2 m > 7.5 m)
     // is proven safe by the planner and then rejected by the check.
     let inflated = s.mission.safety_distance_m
-        + 0.5 * s.aircraft.speed_m_s * SUBSTEP_S
+        + 0.5 * max_ground_speed_m_s * SUBSTEP_S
         + solar_uav_plan::validate::brute_force_overestimate_m(&world.terrain);
     let clearance = ClearanceMap::build_with_subdivision(
         &world.terrain,
@@ -592,6 +610,10 @@ impl Planning {
             goal_names: self.goal_names.clone(),
             sun: &*self.sun_direct,
             step_s: 1.0,
+            wind: self
+                .wind_for_check
+                .as_deref()
+                .map(|w| w as &(dyn Fn(f64, f64, f64, f64) -> [f64; 3] + Sync)),
         }
     }
 }
@@ -665,7 +687,8 @@ impl Prepared {
             terrain: &self.world.terrain,
             safety_distance_m: self.scenario.mission.safety_distance_m,
             ceiling_m: self.scenario.mission.ceiling_m,
-            speed_m_s: self.scenario.aircraft.speed_m_s,
+            // The fastest the UAV can go over the ground: the airspeed plus the wind's bound.
+            speed_m_s: self.planning.model.max_ground_speed_m_s(),
             epsilon_m: BOUND_EPSILON_M,
             max_rounds: BOUND_MAX_ROUNDS,
         })

@@ -142,6 +142,8 @@ struct Circling {
 /// A flight under way.
 struct Flying<'r> {
     reference: &'r Reference,
+    /// The wind the steering law corrects for.
+    wind: Option<&'r dyn solar_uav_world::weather::WindField>,
     opt: &'r FlyOptions,
     /// V [m/s].
     v: f64,
@@ -161,9 +163,10 @@ struct Flying<'r> {
 }
 
 impl<'r> Flying<'r> {
-    fn new(problem: &MissionProblem<'_>, reference: &'r Reference, opt: &'r FlyOptions) -> Self {
+    fn new(problem: &'r MissionProblem<'_>, reference: &'r Reference, opt: &'r FlyOptions) -> Self {
         Flying {
             reference,
+            wind: problem.model.wind.as_deref(),
             opt,
             v: problem.model.physics.airframe.speed_m_s,
             path_len: reference.path.length_m(),
@@ -224,7 +227,11 @@ impl<'r> Flying<'r> {
         let ahead = (s + 0.5 * v * opt.step_s).min(self.path_len.max(s));
         let (_, _, kappa) = path.at(ahead);
         let pr = path.project([st.x_m, st.y_m], s - 1.0, s + 1.0);
-        let phi = bank(st, &pr, kappa, &opt.gains, &opt.limits);
+        let wind = self.wind.map_or([0.0; 2], |w| {
+            let [e, n, _] = w.wind_enu_m_s(st.x_m, st.y_m, st.z_m, self.at.t_s);
+            [e, n]
+        });
+        let phi = bank(st, &pr, kappa, wind, &opt.gains, &opt.limits);
         (phi, opt.step_s, self.reference.u_at_s(s))
     }
 

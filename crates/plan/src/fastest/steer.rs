@@ -57,12 +57,36 @@ pub fn bank_for_turn_rate(omega_rad_s: f64, v_m_s: f64) -> f64 {
 
 /// Lateral law: φ [rad] from the state's heading ψ and θ, and the path's
 /// heading and the lateral offset e at the state's projection on it, with
-/// the path's curvature κ [1/m].
-pub fn bank(state: &State, at: &Projection, curvature_per_m: f64, g: &Gains, lim: &Limits) -> f64 {
+/// the path's curvature κ [1/m], in the horizontal wind `wind_m_s` [m/s,
+/// east and north] at the state.
+///
+/// In a wind the law steers the ground track: the heading is offset into the
+/// wind by the crab angle `−asin(w_n / (V cos θ))` (w_n the wind's component to
+/// the left of the path; its ratio held below 0.95, past which no heading
+/// keeps the track), and the feedforward turn rate is κ times the ground
+/// speed along the path, `V cos θ cos(crab) + w_t`. In still air both are
+/// the plain law's.
+pub fn bank(
+    state: &State,
+    at: &Projection,
+    curvature_per_m: f64,
+    wind_m_s: [f64; 2],
+    g: &Gains,
+    lim: &Limits,
+) -> f64 {
     let v = lim.speed_m_s;
-    let desired = at.psi_rad - (at.lateral_m / g.lateral_length_m).atan();
-    let omega = curvature_per_m * v * state.theta_rad.cos()
-        + g.heading_gain_per_s * wrap_pi(desired - state.psi_rad);
+    let mut desired = at.psi_rad - (at.lateral_m / g.lateral_length_m).atan();
+    let mut feedforward = curvature_per_m * v * state.theta_rad.cos();
+    if wind_m_s != [0.0; 2] {
+        let horizontal = v * state.theta_rad.cos();
+        let (sp, cp) = at.psi_rad.sin_cos();
+        let along = wind_m_s[0] * cp + wind_m_s[1] * sp;
+        let to_the_left = -wind_m_s[0] * sp + wind_m_s[1] * cp;
+        let crab = -(to_the_left / horizontal).clamp(-0.95, 0.95).asin();
+        desired += crab;
+        feedforward = curvature_per_m * (horizontal * crab.cos() + along);
+    }
+    let omega = feedforward + g.heading_gain_per_s * wrap_pi(desired - state.psi_rad);
     let phi = bank_for_turn_rate(omega, v);
     if phi.is_finite() {
         phi.clamp(-lim.phi_max_rad, lim.phi_max_rad)

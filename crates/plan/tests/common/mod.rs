@@ -43,5 +43,6 @@ pub fn flight_model(start: &str, sun_hours: f64) -> FlightModel {
         sun: SunTrack::compute(-33.87, 151.21, &start, sun_hours * 3600.0, 60.0).unwrap(),
         max_substep_s: 1.0,
         ceiling_m: f64::INFINITY,
+        wind: None,
     }
 }

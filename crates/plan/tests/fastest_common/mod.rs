@@ -198,6 +198,7 @@ pub fn scenario(o: &Options) -> Scenario {
         sun,
         max_substep_s: 1.0,
         ceiling_m: CEILING_M - 0.5 * SPEED_M_S * theta_max.sin(),
+        wind: None,
     };
     let shape = NeighbourhoodShape::Cylinder {
         radius_m: 1500.0,
@@ -339,6 +340,7 @@ impl Scenario {
                 .collect(),
             sun: &*self.sun,
             step_s: 1.0,
+            wind: None,
         }
     }
 
