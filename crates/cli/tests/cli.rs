@@ -304,8 +304,10 @@ fn validate_prints_the_measured_least_clearance_and_labels_the_bound() {
         measured <= csv_least + 0.05 && measured >= csv_least - 25.0,
         "measured {measured} m, trajectory.csv's least {csv_least} m: {line}"
     );
-    // The bound never exceeds what was measured (to the search's overestimate).
-    assert!(bound <= measured + 5.0, "{line}");
+    // What the check proves at every step is d_s (the scenario's 100 m), which a valid tour's
+    // measured least clearance is never below.
+    assert_eq!(bound, 100.0, "{line}");
+    assert!(bound <= measured, "{line}");
 }
 
 #[test]

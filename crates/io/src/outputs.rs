@@ -22,6 +22,11 @@ pub const CONTROLS_HEADER: &str = "start_s,duration_s,mu_rad_s,phi_rad";
 /// Header of `trajectory.csv`.
 pub const TRAJECTORY_HEADER: &str = "t_s,x_m,y_m,z_m,theta_rad,psi_rad,mu_rad_s,phi_rad,energy_wh,p_solar_w,p_motor_w,lit,clearance_m,lat_deg,lon_deg,alt_amsl_m";
 /// Header of `trajectory.csv` before the geographic columns were appended (still read).
+/// The columns `trajectory.csv` appends in a wind: the wind at the row [m/s,
+/// east-north-up], the airspeed V and the ground speed |air velocity + wind|.
+pub const TRAJECTORY_WIND_COLUMNS: &str =
+    "wind_east_m_s,wind_north_m_s,wind_up_m_s,airspeed_m_s,ground_speed_m_s";
+/// The header of an older `trajectory.csv` without the geographic columns.
 pub const TRAJECTORY_HEADER_WITHOUT_GEOGRAPHY: &str = "t_s,x_m,y_m,z_m,theta_rad,psi_rad,mu_rad_s,phi_rad,energy_wh,p_solar_w,p_motor_w,lit,clearance_m";
 
 /// Writes `controls.csv`: one row per segment, its start time and duration
@@ -139,19 +144,25 @@ pub fn read_controls_csv(text: &str, file: &str) -> Result<Vec<Segment>, String>
 /// 500 m, which means "at least 500"); `lat_deg`, `lon_deg` the WGS 84
 /// position of `(x_m, y_m)` in the scenario's local `frame` (8 decimals, about
 /// a millimetre) and `alt_amsl_m` = `z_m`, the altitude above sea level.
+/// In a wind (`wind`: the field and the airspeed V [m/s]) the
+/// [`TRAJECTORY_WIND_COLUMNS`] follow; in still air the file has none.
 pub fn write_trajectory_csv(
     w: &mut dyn Write,
     rows: &[(Sample, SubstepPowers)],
     clearance_m: &dyn Fn(&State) -> f64,
     frame: &solar_uav_world::geodesy::LocalFrame,
+    wind: Option<(&dyn solar_uav_world::weather::WindField, f64)>,
 ) -> std::io::Result<()> {
-    writeln!(w, "{TRAJECTORY_HEADER}")?;
+    match wind {
+        None => writeln!(w, "{TRAJECTORY_HEADER}")?,
+        Some(_) => writeln!(w, "{TRAJECTORY_HEADER},{TRAJECTORY_WIND_COLUMNS}")?,
+    }
     for (s, p) in rows {
         let st = &s.state;
         let (lat, lon) = frame
             .to_geographic(st.x_m, st.y_m)
             .unwrap_or((f64::NAN, f64::NAN));
-        writeln!(
+        write!(
             w,
             "{:.3},{:.3},{:.3},{:.3},{:.9},{:.9},{:.9},{:.9},{:.6},{:.4},{:.4},{},{:.2},{:.8},{:.8},{:.3}",
             s.t_s,
@@ -171,15 +182,34 @@ pub fn write_trajectory_csv(
             lon,
             st.z_m
         )?;
+        if let Some((field, airspeed_m_s)) = wind {
+            let v = field.wind_enu_m_s(st.x_m, st.y_m, st.z_m, s.t_s);
+            let ground = solar_uav_model::wind::ground_velocity_m_s(
+                airspeed_m_s,
+                st.theta_rad,
+                st.psi_rad,
+                v,
+            );
+            let ground_speed = (ground[0].powi(2) + ground[1].powi(2) + ground[2].powi(2)).sqrt();
+            write!(
+                w,
+                ",{:.3},{:.3},{:.3},{:.3},{:.3}",
+                v[0], v[1], v[2], airspeed_m_s, ground_speed
+            )?;
+        }
+        writeln!(w)?;
     }
     Ok(())
 }
 
 /// Reads `trajectory.csv` back into samples (for the validator's comparison).
 pub fn read_trajectory_csv(text: &str, file: &str) -> Result<Vec<Sample>, String> {
-    let legacy = text.lines().next().map(str::trim) == Some(TRAJECTORY_HEADER_WITHOUT_GEOGRAPHY);
-    let header = if legacy {
+    let first = text.lines().next().map(str::trim);
+    let with_wind = format!("{TRAJECTORY_HEADER},{TRAJECTORY_WIND_COLUMNS}");
+    let header = if first == Some(TRAJECTORY_HEADER_WITHOUT_GEOGRAPHY) {
         TRAJECTORY_HEADER_WITHOUT_GEOGRAPHY
+    } else if first == Some(with_wind.as_str()) {
+        with_wind.as_str()
     } else {
         TRAJECTORY_HEADER
     };

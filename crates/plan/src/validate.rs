@@ -83,11 +83,12 @@ pub struct ValidationReport {
     pub final_energy_wh: f64,
     /// Least energy [Wh].
     pub min_energy_wh: f64,
-    /// Least lower bound on the distance to the terrain [m] over the steps:
-    /// what the check compares with d_s. Where a point is far above every
-    /// surface point within d_s, the bound is its height above the highest
-    /// of them, which can be well below the distance; so this is a bound, not
-    /// the measured least clearance ([`Self::measured_min_clearance_m`]).
+    /// Least of the figures the check compares with d_s (plus its search
+    /// error) over the steps [m]. Where a point is far above every surface
+    /// point within that distance horizontally, the figure is its height above
+    /// the highest of them: that proves the distance is at least d_s, but can
+    /// lie above or below the distance itself; so this is neither the measured
+    /// least clearance ([`Self::measured_min_clearance_m`]) nor a bound on it.
     pub min_clearance_m: f64,
     /// Least distance to the terrain [m] over the steps, measured by the
     /// brute-force nearest-surface search (as `trajectory.csv`'s

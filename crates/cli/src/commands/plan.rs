@@ -175,7 +175,13 @@ fn post_methods_reserve_s(prepared: &Prepared, methods: &MethodSet, no_report: b
         }];
         let checked = prepared.sample_and_check(&flight);
         if let Some(frame) = &frame {
-            let _ = write_trajectory_csv(&mut std::io::sink(), &checked.rows, &clearance, frame);
+            let _ = write_trajectory_csv(
+                &mut std::io::sink(),
+                &checked.rows,
+                &clearance,
+                frame,
+                wind_columns(prepared),
+            );
         }
         (t0.elapsed().as_secs_f64(), checked.rows.len() as f64)
     };
@@ -773,7 +779,13 @@ fn write_tours(
                         write_controls_csv(w, &feasible.segments)
                     })?;
                     write_atomically(&dir.join("trajectory.csv"), |w| {
-                        write_trajectory_csv(w, &checked.rows, &clearance, &frame)
+                        write_trajectory_csv(
+                            w,
+                            &checked.rows,
+                            &clearance,
+                            &frame,
+                            wind_columns(prepared),
+                        )
                     })?;
                     tour.verdict = Some(true);
                     tour.rows = Some(checked.rows);
@@ -846,6 +858,9 @@ fn write_summary(
             "reached": reached,
         });
     }
+    if let Some(weather) = weather_json(prepared, reported) {
+        summary["weather"] = weather;
+    }
     for r in reported {
         if let Some(v) = &r.rejection {
             summary["algorithms"][r.method.name()]["rejection"] =
@@ -862,6 +877,69 @@ fn write_summary(
         w.write_all(b"\n")
     })?;
     Ok(summary)
+}
+
+/// The wind for `trajectory.csv`'s wind columns: the field and the airspeed
+/// V [m/s]; `None` in still air (no columns).
+fn wind_columns(prepared: &Prepared) -> Option<(&dyn solar_uav_world::weather::WindField, f64)> {
+    let model = &prepared.planning.model;
+    model
+        .wind
+        .as_deref()
+        .map(|w| (w, model.physics.airframe.speed_m_s))
+}
+
+/// `summary.json`'s `weather` in a wind (`None` in still air, so that a
+/// still-air summary is unchanged): the wind and cloud models and their
+/// sources, the bound on the wind's speed, and along each reported tour the
+/// mean and the largest headwind and crosswind [m/s] (headwind positive
+/// against the heading; crosswind as a magnitude), from its samples.
+fn weather_json(prepared: &Prepared, reported: &[ReportedTour]) -> Option<serde_json::Value> {
+    use solar_uav_model::wind::headwind_and_crosswind_m_s;
+    let field = prepared.planning.model.wind.as_deref()?;
+    let s = &prepared.scenario;
+    let mut tours = serde_json::Map::new();
+    for r in reported {
+        let Some(rows) = &r.rows else { continue };
+        let (mut head_sum, mut cross_sum, mut head_max, mut cross_max) =
+            (0.0, 0.0, f64::MIN, 0.0f64);
+        for (sample, _) in rows {
+            let st = &sample.state;
+            let [e, n, _] = field.wind_enu_m_s(st.x_m, st.y_m, st.z_m, sample.t_s);
+            let (head, cross) = headwind_and_crosswind_m_s(st.psi_rad, e, n);
+            head_sum += head;
+            cross_sum += cross.abs();
+            head_max = head_max.max(head);
+            cross_max = cross_max.max(cross.abs());
+        }
+        let count = rows.len().max(1) as f64;
+        tours.insert(
+            r.method.name().to_string(),
+            serde_json::json!({
+                "mean_headwind_m_s": head_sum / count,
+                "max_headwind_m_s": if rows.is_empty() { 0.0 } else { head_max },
+                "mean_crosswind_m_s": cross_sum / count,
+                "max_crosswind_m_s": cross_max,
+            }),
+        );
+    }
+    let model = serde_json::to_value(s.wind.model).expect("a wind model serialises");
+    let source = match s.wind.model {
+        solar_uav_scenario::WindModel::Grib2 => serde_json::json!(s.wind.paths),
+        _ => serde_json::json!("scenario"),
+    };
+    Some(serde_json::json!({
+        "wind": {
+            "model": model,
+            "source": source,
+            "max_speed_m_s": field.max_speed_m_s(),
+        },
+        "clouds": {
+            "source": "layer",
+            "enabled": s.clouds.enabled,
+        },
+        "tours": tours,
+    }))
 }
 
 /// The ground-station exports of every accepted tour (they read summary.json back).

@@ -87,13 +87,13 @@ pub fn validate(args: ValidateArgs) -> Result<(), Failure> {
         });
     }
     outln!(
-        "valid {}: {} steps of ≤ 1 s; sites entered at {:?} s; least energy {:.3} Wh; least clearance {:.1} m (measured; the check proved at least {:.1} m); final energy {:.3} Wh; replay matches trajectory.csv to {:.3} m and {:.4} Wh",
+        "valid {}: {} steps of ≤ 1 s; sites entered at {:?} s; least energy {:.3} Wh; least clearance {:.1} m (measured; the check proved at least {} m, d_s, at every step); final energy {:.3} Wh; replay matches trajectory.csv to {:.3} m and {:.4} Wh",
         dir.display(),
         report.steps,
         report.goal_entries_s.iter().map(|t| t.round() as i64).collect::<Vec<_>>(),
         report.min_energy_wh,
         report.measured_min_clearance_m,
-        report.min_clearance_m,
+        prepared.scenario.mission.safety_distance_m,
         report.final_energy_wh,
         report.max_position_difference_m,
         report.max_energy_difference_wh

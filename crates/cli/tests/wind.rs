@@ -1,0 +1,139 @@
+//! Planning in a wind through the binary: the outputs show it (the appended
+//! `trajectory.csv` columns, `summary.json`'s `weather`), `validate` checks in
+//! it, and a bad `[wind]` is refused in one line.
+
+use std::path::PathBuf;
+
+mod common;
+use common::{plan, read_summary, run, stderr, stdout, two_site_toml};
+
+fn scratch(name: &str) -> PathBuf {
+    common::scratch("wind", name)
+}
+
+/// The quick two-site scenario with `wind` (TOML lines) as its `[wind]`.
+fn with_wind(name: &str, wind: &str) -> PathBuf {
+    let d = scratch(name);
+    let text = two_site_toml();
+    let cut = text.find("[mission]").expect("a [mission] section");
+    let f = d.join("s.toml");
+    std::fs::write(
+        &f,
+        format!("{}[wind]\n{wind}\n\n{}", &text[..cut], &text[cut..]),
+    )
+    .unwrap();
+    f
+}
+
+#[test]
+fn a_plan_in_a_constant_wind_writes_the_wind_columns_and_the_weather_and_validates() {
+    let f = with_wind(
+        "constant",
+        "model = \"constant\"\nspeed_m_s = 6.0\nfrom_deg = 270.0",
+    );
+    let out = f.parent().unwrap().join("out");
+    let o = plan(&f, &out, &["--methods", "fastest", "--no-report"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("fastest").join("trajectory.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    // The still-air columns first, unchanged; the wind's appended.
+    assert_eq!(header[..3], ["t_s", "x_m", "y_m"]);
+    assert_eq!(
+        header[header.len() - 5..],
+        [
+            "wind_east_m_s",
+            "wind_north_m_s",
+            "wind_up_m_s",
+            "airspeed_m_s",
+            "ground_speed_m_s"
+        ]
+    );
+    // A wind from the west blows east at 6 m/s: (6, 0, 0) on every row; the ground speed
+    // lies between V − 6 and V + 6.
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        assert_eq!(v[col("wind_east_m_s")], 6.0);
+        assert_eq!(v[col("wind_north_m_s")], 0.0);
+        assert_eq!(v[col("airspeed_m_s")], 15.0);
+        let g = v[col("ground_speed_m_s")];
+        assert!((9.0 - 1e-3..=21.0 + 1e-3).contains(&g), "{line}");
+    }
+    let summary = read_summary(&out);
+    let weather = &summary["weather"];
+    assert_eq!(weather["wind"]["model"], "constant");
+    assert_eq!(weather["wind"]["max_speed_m_s"], 6.0);
+    let tour = &weather["tours"]["fastest"];
+    for key in [
+        "mean_headwind_m_s",
+        "max_headwind_m_s",
+        "mean_crosswind_m_s",
+        "max_crosswind_m_s",
+    ] {
+        let v = tour[key]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{key}: {tour}"));
+        assert!(v.abs() <= 6.0 + 1e-9, "{key} = {v}");
+    }
+    // `validate` re-simulates in the same wind and accepts the tour.
+    let v = run(&["validate", out.join("fastest").to_str().unwrap()]);
+    assert_eq!(v.status.code(), Some(0), "{}{}", stdout(&v), stderr(&v));
+}
+
+#[test]
+fn a_still_air_summary_has_no_weather_and_its_trajectory_no_wind_columns() {
+    let f = with_wind("none", "model = \"none\"");
+    let out = f.parent().unwrap().join("out");
+    let o = plan(&f, &out, &["--methods", "fastest", "--no-report"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(read_summary(&out).get("weather").is_none());
+    let csv = std::fs::read_to_string(out.join("fastest").join("trajectory.csv")).unwrap();
+    assert!(!csv.lines().next().unwrap().contains("wind"));
+}
+
+#[test]
+fn a_bad_wind_is_refused_in_one_line_naming_the_field() {
+    for (case, wind, needles) in [
+        (
+            "speed",
+            "model = \"constant\"\nspeed_m_s = -3.0\nfrom_deg = 90.0",
+            vec!["wind.speed_m_s", "-3", "0 to 100"],
+        ),
+        (
+            "from",
+            "model = \"constant\"\nspeed_m_s = 3.0\nfrom_deg = 400.0",
+            vec!["wind.from_deg", "400", "blows from"],
+        ),
+        (
+            "missing",
+            "model = \"constant\"\nspeed_m_s = 3.0",
+            vec!["wind.model", "wind.from_deg"],
+        ),
+        (
+            "stray",
+            "model = \"none\"\nspeed_m_s = 3.0",
+            vec!["wind.speed_m_s", "only with wind.model"],
+        ),
+        (
+            "layers",
+            "model = \"layers\"\nlayers = [{ altitude_m = 7000.0, speed_m_s = 3.0, from_deg = 0.0 }, { altitude_m = 7000.0, speed_m_s = 5.0, from_deg = 10.0 }]",
+            vec!["wind.layers[1].altitude_m", "7000", "wind.layers[0]"],
+        ),
+        (
+            "model",
+            "model = \"hurricane\"",
+            vec!["wind.model", "hurricane"],
+        ),
+    ] {
+        let f = with_wind(&format!("bad-{case}"), wind);
+        let out = f.parent().unwrap().join("out");
+        let o = plan(&f, &out, &["--methods", "fastest", "--no-report"]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{case}: {e}");
+        assert_eq!(e.trim().lines().count(), 1, "{case}: {e}");
+        for n in needles {
+            assert!(e.contains(n), "{case}: {n:?} not in {e}");
+        }
+        assert!(!out.join("summary.json").exists(), "{case}");
+    }
+}
