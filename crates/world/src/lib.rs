@@ -16,7 +16,8 @@
 //!
 //! A site's neighbourhood `N_i` of eq. (2) is a [`Neighbourhood`] of a
 //! [`NeighbourhoodShape`]. Every fallible constructor returns a
-//! [`WorldError`] (or, for DEM files, a [`dem::DemError`]) that names the
+//! [`WorldError`] (or, for DEM files, a [`dem::DemError`]; for GRIB2
+//! forecasts, a [`Grib2Error`]) that names the
 //! parameter, the value and what is allowed. Frames and conventions (ENU
 //! metres, azimuth clockwise from north) are in `docs/MODEL.md`.
 //!
@@ -60,7 +61,7 @@
 //! | [`esri_ascii`] | ESRI ASCII grids in the local frame |
 //! | [`dem`] | georeferenced DEMs and their resampling into the local frame |
 //! | [`geodesy`] | WGS 84, the local ENU frame, UTM |
-//! | [`weather`] | wind fields: constant, layered in altitude |
+//! | [`weather`] | wind fields: constant, layered in altitude, GRIB2 forecasts (wind and clouds) |
 
 /// Implements `Debug` for a type whose stored values are too many to print,
 /// as `Type { name: value, … }` over the summary fields given: `this` names
@@ -98,4 +99,7 @@ pub use height_field::HeightField;
 pub use neighbourhood::{Neighbourhood, NeighbourhoodShape};
 pub use shadow::{LowestLitAltitudeMap, ShadowCache};
 pub use synthetic::{Peak, Ridge, SyntheticRange};
-pub use weather::{ConstantWind, LayeredWind, WindField, WindLayer};
+pub use weather::{
+    ConstantWind, Grib2CloudField, Grib2Clouds, Grib2Coverage, Grib2Error, Grib2Wind,
+    Grib2WindField, LatLonBox, LayeredWind, WindField, WindLayer,
+};

@@ -10,10 +10,17 @@
 //! * [`ConstantWind`]: one vector everywhere and always;
 //! * [`LayeredWind`]: a profile in altitude, the east and north components
 //!   interpolated linearly between layers (not the speed and the angle) and
-//!   held beyond the lowest and the highest.
+//!   held beyond the lowest and the highest;
+//! * [`Grib2Wind`]: a weather model's forecast read from GRIB2 files
+//!   ([`grib2`]), interpolated in space, altitude and time; [`Grib2Clouds`]
+//!   the cloud base, top and cover of the same files.
 
+pub mod grib2;
 mod layered;
 
+pub use grib2::{
+    Grib2CloudField, Grib2Clouds, Grib2Coverage, Grib2Error, Grib2Wind, Grib2WindField, LatLonBox,
+};
 pub use layered::{ConstantWind, LayeredWind, WindLayer};
 
 /// A wind field over the mission: local frame, time from the mission's start.
