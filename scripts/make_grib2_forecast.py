@@ -16,6 +16,7 @@ are numpy expressions of `lat`, `lon` [deg], `lev` (the level: hPa, or m) and `s
         --orog (the surface's height [m], written for above-ground levels)
     clouds: --base, --top (HGT at level types 2 and 3 [gpm]), --tcc (TCDC [%], level type 1),
         --clear (where there is no cloud: base and top are missing values there)
+    --missing (where u is a missing value, for the reader's refusal; nowhere by default)
 
 Every message uses --packing (grid_simple by default) with --bits bits per value (16). --only
 keeps some of the parameters (u, v, gh, orog, base, top, tcc, t; `t` is temperature, 0/0/0,
@@ -48,6 +49,7 @@ DEFAULTS = {
     "top": "2300 + 200*(lat-45) + 100*(lon-7) + 100*step",
     "tcc": "np.clip(60 + 40*(lon-7) - 10*step + 0*lat, 0, 100)",
     "clear": "lat > 45.6",
+    "missing": "lat < -100",
 }
 
 # (discipline, category, number) of each parameter.
@@ -117,6 +119,7 @@ def main():
     def first_last_lon(v):
         return v % 360.0 if a.lon_0_360 else v
 
+    written = []
     with open(a.out, "wb") as out:
         for step in steps:
             for name in params:
@@ -168,14 +171,20 @@ def main():
                         ec.codes_set(h, "bitmapPresent", 1)
                         values = np.where(clear, 9999.0, values)
                         ec.codes_set(h, "missingValue", 9999.0)
+                    missing = evaluate(a.missing, la, lo, 0, 0).astype(bool)
+                    if name == "u" and missing.any():
+                        ec.codes_set(h, "bitmapPresent", 1)
+                        values = np.where(missing, 9999.0, values)
+                        ec.codes_set(h, "missingValue", 9999.0)
                     ec.codes_set(h, "bitsPerValue", a.bits)
                     ec.codes_set(h, "packingType", a.packing)
                     ec.codes_set_values(h, values.ravel())
                     ec.codes_write(h, out)
                     ec.codes_release(h)
+                    written.append([None if v == 9999.0 else float(v) for v in values.ravel()])
 
     if a.json:
-        write_json(a)
+        write_json(a, written)
 
 
 def read_back(path):
@@ -272,8 +281,10 @@ def wind_at(msgs, lat, lon, alt, t):
     return ((1 - f) * at_time(times[k]) + f * at_time(times[k + 1])).tolist()
 
 
-def write_json(a):
+def write_json(a, written):
     msgs = read_back(a.out)
+    for m, w in zip(msgs, written):
+        m["written"] = w
     doc = {"messages": msgs, "queries": []}
     for q in a.query:
         lat, lon, alt, t = (float(x) for x in q.split(","))

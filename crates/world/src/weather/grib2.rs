@@ -858,6 +858,35 @@ impl Grib2Wind {
         }
     }
 
+    /// The forecast's valid times [Unix s, UTC], increasing.
+    pub fn times_unix_s(&self) -> &[i64] {
+        &self.data.times
+    }
+
+    /// The levels at latitude, longitude [deg] and the valid time
+    /// `times_unix_s()[time]`, lowest first: `[altitude m above sea level,
+    /// east m/s, north m/s]` each interpolated bilinearly between the four
+    /// grid points around the point. Empty for a time index out of range.
+    pub fn profile_at(&self, lat_deg: f64, lon_deg: f64, time: usize) -> Vec<[f64; 3]> {
+        let d = &self.data;
+        let Some(levels) = d.levels.get(time) else {
+            return Vec::new();
+        };
+        let cell = locate(&d.grid, lat_deg, lon_deg);
+        let mut col: Vec<[f64; 3]> = levels
+            .iter()
+            .map(|l| {
+                [
+                    bilinear(&l.altitude_m, &cell),
+                    bilinear(&l.u, &cell),
+                    bilinear(&l.v, &cell),
+                ]
+            })
+            .collect();
+        col.sort_by(|a, b| a[0].total_cmp(&b[0]));
+        col
+    }
+
     /// The wind `[east, north]` [m/s] at latitude, longitude [deg], altitude
     /// [m above sea level] and time [Unix s, UTC], interpolated as the module
     /// docs say.

@@ -723,16 +723,15 @@ fn unpack(
         ),
         template,
     };
-    if s5.len() < 21 {
+    if s5.len() < 11 {
         return Err(msg.format(format!(
-            "{}: section 5 has {} bytes; allowed: at least 21",
+            "{}: section 5 has {} bytes; allowed: at least 11",
             param.name(),
             s5.len()
         )));
     }
     let encoded = be_u32(s5, 5) as usize;
     let template = be_u16(s5, 9);
-    let bits = s5[19] as usize;
     if !matches!(template, 0 | 2 | 3 | 41 | 42) {
         let name = match template {
             1 => " (matrix values)",
@@ -745,6 +744,14 @@ fn unpack(
         };
         return Err(unsupported(format!("5.{template}{name}")));
     }
+    if s5.len() < 21 {
+        return Err(msg.format(format!(
+            "{}: section 5 has {} bytes; allowed: at least 21 for template 5.{template}",
+            param.name(),
+            s5.len()
+        )));
+    }
+    let bits = s5[19] as usize;
     if bits > 32 {
         return Err(msg.format(format!(
             "{}: {bits} bits per value; allowed: at most 32",
