@@ -10,6 +10,7 @@ use solar_uav_world::dem::geotiff::read_geotiff_from;
 use solar_uav_world::dem::srtm_hgt::{read_srtm_hgt_bytes, SRTM_SIDES, SRTM_VOID};
 use solar_uav_world::dem::{GeoRaster, VoidPolicy};
 use solar_uav_world::esri_ascii::{read_esri_ascii, read_esri_ascii_header, write_esri_ascii};
+use solar_uav_world::{Grib2Clouds, Grib2Coverage, Grib2Error, Grib2Wind, LatLonBox};
 
 use solar_uav_io::outputs::{read_controls_csv, read_trajectory_csv, write_controls_csv};
 use solar_uav_scenario::{Scenario, TerrainSource};
@@ -175,6 +176,110 @@ pub fn srtm_hgt(data: &[u8]) {
     check_raster(&r);
 }
 
+/// Invariants of an accepted forecast's coverage: a finite box with south
+/// below north and west below east, valid times in order.
+fn check_coverage(c: &Grib2Coverage) {
+    let a = &c.area;
+    assert!(
+        a.south_deg < a.north_deg && a.west_deg < a.east_deg,
+        "coverage box {a:?}"
+    );
+    assert!(
+        [a.south_deg, a.north_deg, a.west_deg, a.east_deg]
+            .iter()
+            .all(|v| v.is_finite()),
+        "{a:?}"
+    );
+    assert!(c.first_unix_s <= c.last_unix_s, "times {c:?}");
+    // The box and times it reports itself are covered.
+    c.check_covers(
+        a,
+        c.altitude_m.unwrap_or((0.0, 0.0)),
+        (c.first_unix_s, c.last_unix_s),
+    )
+    .unwrap_or_else(|e| panic!("a forecast does not cover its own coverage: {e}"));
+}
+
+/// A refusal is one line.
+fn check_error(e: &Grib2Error) {
+    let text = e.to_string();
+    assert!(
+        !text.contains('\n'),
+        "a GRIB2 error of several lines: {text}"
+    );
+}
+
+/// The GRIB2 readers (wind and clouds, from memory, named `fuzz.grib2`). An
+/// accepted wind has a finite speed bound, increasing valid times and a
+/// coverage that covers itself, and its interpolated wind at points inside,
+/// outside and on the edges of that coverage, at every altitude and time, is
+/// finite and within the bound; accepted clouds give, where they give one, a
+/// finite base at or below a finite top. A refusal is one line.
+pub fn grib2(data: &[u8]) {
+    match Grib2Wind::from_bytes("fuzz.grib2", data) {
+        Ok(w) => {
+            let bound = w.max_speed_m_s();
+            assert!(bound.is_finite() && bound >= 0.0, "speed bound {bound}");
+            assert!(w.times_unix_s().windows(2).all(|t| t[0] < t[1]));
+            let c = w.coverage().clone();
+            check_coverage(&c);
+            let a = c.area;
+            let (t0, t1) = (c.first_unix_s as f64, c.last_unix_s as f64);
+            for lat in [
+                a.south_deg - 1.0,
+                a.south_deg,
+                (a.south_deg + a.north_deg) / 2.0,
+                a.north_deg,
+            ] {
+                for lon in [
+                    a.west_deg - 1.0,
+                    a.west_deg,
+                    (a.west_deg + a.east_deg) / 2.0,
+                    a.east_deg,
+                    a.east_deg + 1.0,
+                ] {
+                    for z in [-500.0, 0.0, 1500.0, 20_000.0] {
+                        for t in [t0 - 60.0, t0, (t0 + t1) / 2.0, t1 + 60.0] {
+                            let [e, n] = w.east_north_at_m_s(lat, lon, z, t);
+                            let s = e.hypot(n);
+                            assert!(
+                                s.is_finite() && s <= bound * (1.0 + 1e-9) + 1e-9,
+                                "wind ({e}, {n}) at ({lat}, {lon}, {z}, {t}), bound {bound}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        Err(e) => check_error(&e),
+    }
+    match Grib2Clouds::from_bytes("fuzz.grib2", data) {
+        Ok(clouds) => {
+            let c = clouds.coverage().clone();
+            check_coverage(&c);
+            let a = c.area;
+            let t = (c.first_unix_s + c.last_unix_s) as f64 / 2.0;
+            for lat in [a.south_deg, (a.south_deg + a.north_deg) / 2.0, a.north_deg] {
+                for lon in [a.west_deg, (a.west_deg + a.east_deg) / 2.0, a.east_deg] {
+                    if let Some((base, top)) = clouds.cloud_at_lat_lon(lat, lon, t) {
+                        assert!(
+                            base.is_finite() && top.is_finite() && base <= top + 1e-3,
+                            "cloud {base}–{top} at ({lat}, {lon})"
+                        );
+                    }
+                }
+            }
+        }
+        Err(e) => check_error(&e),
+    }
+    let _ = LatLonBox {
+        south_deg: 0.0,
+        north_deg: 0.0,
+        west_deg: 0.0,
+        east_deg: 0.0,
+    };
+}
+
 /// The entry point of a fuzz target by its name (the folder names under
 /// `fuzz/corpus/` and `tests/fuzz_regressions/`).
 pub fn entry_point(target: &str) -> Option<fn(&[u8])> {
@@ -186,12 +291,13 @@ pub fn entry_point(target: &str) -> Option<fn(&[u8])> {
         "summary_json" => summary_json,
         "geotiff" => geotiff,
         "srtm_hgt" => srtm_hgt,
+        "grib2" => grib2,
         _ => return None,
     })
 }
 
 /// Every fuzz target, by name.
-pub const TARGETS: [&str; 7] = [
+pub const TARGETS: [&str; 8] = [
     "scenario_toml",
     "esri_ascii",
     "controls_csv",
@@ -199,11 +305,77 @@ pub const TARGETS: [&str; 7] = [
     "summary_json",
     "geotiff",
     "srtm_hgt",
+    "grib2",
 ];
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The committed GRIB2 corpus, each file mutated many times by a fixed
+    /// pseudo-random sequence (bytes overwritten with random, 0x00 or 0xFF
+    /// values, cut, duplicated, removed): a fuzzer's work in small, on stable,
+    /// in every `cargo test`. Every mutant must be handled by [`grib2`].
+    #[test]
+    fn grib2_entry_point_survives_mutations_of_the_corpus() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/grib2");
+        let mut seeds: Vec<Vec<u8>> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| std::fs::read(e.unwrap().path()).unwrap())
+            .collect();
+        seeds.sort();
+        assert!(seeds.len() >= 4);
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut accepted = 0;
+        for seed in &seeds {
+            grib2(seed);
+            accepted += Grib2Wind::from_bytes("s", seed).is_ok() as usize
+                + Grib2Clouds::from_bytes("s", seed).is_ok() as usize;
+            for _ in 0..5000 {
+                let mut m = seed.clone();
+                for _ in 0..1 + next() % 4 {
+                    if m.is_empty() {
+                        break;
+                    }
+                    let at = (next() % m.len() as u64) as usize;
+                    match next() % 6 {
+                        0 => m[at] = next() as u8,
+                        1 => m[at] = 0xff,
+                        2 => m[at] = 0,
+                        3 => m.truncate(at),
+                        4 => {
+                            let b = m[at];
+                            m.insert(at, b);
+                        }
+                        _ => {
+                            m.remove(at);
+                        }
+                    }
+                }
+                grib2(&m);
+            }
+        }
+        // The untruncated seeds are accepted (by one reader or the other).
+        assert!(accepted >= 6, "{accepted} seeds accepted");
+        // A complex-packed field whose last group claims 2³¹ − 1 values (the
+        // decoder once allocated them, 34 GB) is refused before unpacking.
+        let hostile = std::fs::read(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(
+                "../setup/tests/fuzz_regressions/grib2/complex_packing_last_group_longer_than_the_grid.grib2",
+            ),
+        )
+        .unwrap();
+        let e = Grib2Wind::from_bytes("h.grib2", &hostile)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("the group lengths add up to"), "{e}");
+    }
 
     /// A valid tile is 2.9 MB, too big for the committed corpus and out of the
     /// fuzzer's reach (`-max_len=65536`): the accepted path is exercised here.

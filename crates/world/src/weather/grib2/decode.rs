@@ -823,6 +823,14 @@ fn unpack(
             });
         }
     }
+    if matches!(template, 2 | 3) {
+        check_complex(s5, &s7[5..], template, encoded, bits).map_err(|m| {
+            msg.format(format!(
+                "{}: complex packing (template 5.{template}): {m}",
+                param.name()
+            ))
+        })?;
+    }
     let decode_err = |e: grib::GribError| {
         let text = e
             .to_string()
@@ -849,6 +857,141 @@ fn unpack(
         )));
     }
     Ok(values)
+}
+
+/// `n` bits at bit `at` of `data` (big-endian), or `None` past its end.
+fn bits_at(data: &[u8], at: u64, n: u32) -> Option<u64> {
+    let mut v = 0u64;
+    for k in 0..n as u64 {
+        let bit = at + k;
+        let byte = *data.get(usize::try_from(bit / 8).ok()?)?;
+        v = (v << 1) | ((byte >> (7 - bit % 8)) & 1) as u64;
+    }
+    Some(v)
+}
+
+/// Checks the groups of complex packing (templates 5.2 and 5.3) against the
+/// bytes present and the number of values before the decoder reads them:
+/// every group width at most 29 bits, the group lengths adding up to the
+/// number of values encoded, the groups' bits within the data section, and
+/// for spatial differencing a bound on the reconstructed values that keeps
+/// 64-bit arithmetic from overflowing.
+fn check_complex(
+    s5: &[u8],
+    data: &[u8],
+    template: u16,
+    encoded: usize,
+    bits: usize,
+) -> Result<(), String> {
+    let need = if template == 3 { 49 } else { 47 };
+    if s5.len() < need {
+        return Err(format!(
+            "section 5 has {} bytes; allowed: at least {need}",
+            s5.len()
+        ));
+    }
+    let ng = be_u32(s5, 31) as u64;
+    let (width_ref, width_bits) = (s5[35] as u64, s5[36] as u32);
+    let (len_ref, len_inc, len_last, len_bits) = (
+        be_u32(s5, 37) as u64,
+        s5[41] as u64,
+        be_u32(s5, 42) as u64,
+        s5[46] as u32,
+    );
+    if bits > 29 || width_bits > 29 || len_bits > 32 {
+        return Err(format!(
+            "{bits} bits per group reference, {width_bits} per group width, {len_bits} per group length; allowed: at most 29, 29 and 32"
+        ));
+    }
+    if ng == 0 || ng > encoded.max(1) as u64 {
+        return Err(format!(
+            "{ng} groups for {encoded} values; allowed: 1 to {encoded}"
+        ));
+    }
+    let mut at = 0u64;
+    let mut z_min_bits = 0u32;
+    if template == 3 {
+        let (order, octets) = (s5[47] as u64, s5[48] as u64);
+        if !(1..=2).contains(&order) || !(1..=4).contains(&octets) || (encoded as u64) < order {
+            return Err(format!(
+                "spatial differencing of order {order} with {octets}-octet descriptors for {encoded} values; allowed: order 1 or 2, 1 to 4 octets"
+            ));
+        }
+        let z = data
+            .get(((order * octets) as usize)..((order + 1) * octets) as usize)
+            .ok_or("the data section is shorter than its spatial differencing descriptors")?;
+        let mag =
+            z.iter().fold(0u64, |a, b| (a << 8) | *b as u64) & ((1u64 << (8 * octets - 1)) - 1);
+        z_min_bits = 64 - mag.leading_zeros();
+        if z_min_bits > 29 {
+            return Err(format!(
+                "the overall minimum of the differences has {z_min_bits} bits; allowed: at most 29"
+            ));
+        }
+        at = (order + 1) * octets * 8;
+    }
+    let refs = at;
+    let widths = refs + (ng * bits as u64).div_ceil(8) * 8;
+    let lengths = widths + (ng * width_bits as u64).div_ceil(8) * 8;
+    let values = lengths + (ng * len_bits as u64).div_ceil(8) * 8;
+    let have = data.len() as u64 * 8;
+    if values > have {
+        return Err(format!(
+            "the group descriptors of {ng} groups need {} bytes, the data section has {}",
+            values.div_ceil(8),
+            data.len()
+        ));
+    }
+    let (mut total_len, mut total_bits, mut max_width) = (0u64, 0u64, 0u64);
+    for g in 0..ng {
+        let w = width_ref
+            + bits_at(data, widths + g * width_bits as u64, width_bits).unwrap_or(u64::MAX / 4);
+        let l = if g + 1 == ng {
+            len_last
+        } else {
+            len_ref
+                + len_inc
+                    * bits_at(data, lengths + g * len_bits as u64, len_bits)
+                        .unwrap_or(u64::MAX / 4 / 256)
+        };
+        if w > 29 {
+            return Err(format!("group {g} is {w} bits wide; allowed: at most 29"));
+        }
+        max_width = max_width.max(w);
+        total_len += l;
+        total_bits += w * l;
+        if total_len > encoded as u64 || values + total_bits > have {
+            break;
+        }
+    }
+    if total_len != encoded as u64 {
+        return Err(format!(
+            "the group lengths add up to {total_len}{} values, {encoded} are encoded",
+            if total_len > encoded as u64 {
+                " or more"
+            } else {
+                ""
+            }
+        ));
+    }
+    if values + total_bits > have {
+        return Err(format!(
+            "the groups need {} bytes, the data section has {}",
+            (values + total_bits).div_ceil(8),
+            data.len()
+        ));
+    }
+    if template == 3 {
+        // |difference| < 2^(m+1); order 2 sums them twice: |value| < n² 2^(m+1).
+        let m = (bits as u32).max(max_width as u32).max(z_min_bits) + 2;
+        let log_n = 64 - (encoded as u64).leading_zeros();
+        if 2 * log_n + m > 62 {
+            return Err(format!(
+                "{encoded} values of up to {m} bits could overflow when the differences are summed; allowed: fewer values or narrower groups"
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The values in the reader's order (row 0 southernmost, west to east) from
