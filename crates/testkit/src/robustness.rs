@@ -10,7 +10,7 @@ use solar_uav_world::dem::geotiff::read_geotiff_from;
 use solar_uav_world::dem::srtm_hgt::{read_srtm_hgt_bytes, SRTM_SIDES, SRTM_VOID};
 use solar_uav_world::dem::{GeoRaster, VoidPolicy};
 use solar_uav_world::esri_ascii::{read_esri_ascii, read_esri_ascii_header, write_esri_ascii};
-use solar_uav_world::{Grib2Clouds, Grib2Coverage, Grib2Error, Grib2Wind, LatLonBox};
+use solar_uav_world::{Grib2Clouds, Grib2Coverage, Grib2Error, Grib2Wind};
 
 use solar_uav_io::outputs::{read_controls_csv, read_trajectory_csv, write_controls_csv};
 use solar_uav_scenario::{Scenario, TerrainSource};
@@ -272,12 +272,6 @@ pub fn grib2(data: &[u8]) {
         }
         Err(e) => check_error(&e),
     }
-    let _ = LatLonBox {
-        south_deg: 0.0,
-        north_deg: 0.0,
-        west_deg: 0.0,
-        east_deg: 0.0,
-    };
 }
 
 /// The entry point of a fuzz target by its name (the folder names under

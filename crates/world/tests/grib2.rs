@@ -350,7 +350,7 @@ fn coverage_and_the_one_line_coverage_error() {
     let Some(py) = python() else { return };
     let dir = temp_dir("coverage");
     let (path, _) = make(&py, &dir, "forecast.grib2", &[]);
-    let wind = Grib2Wind::read(&[path.clone()]).unwrap();
+    let wind = Grib2Wind::read(std::slice::from_ref(&path)).unwrap();
     let c = wind.coverage();
     assert_eq!(
         (
@@ -526,7 +526,9 @@ fn malformed_forecasts_are_refused_in_one_line() {
         bytes.len() - 1,
     ] {
         std::fs::write(&cut, &bytes[..n]).unwrap();
-        let e = Grib2Wind::read(&[cut.clone()]).unwrap_err().to_string();
+        let e = Grib2Wind::read(std::slice::from_ref(&cut))
+            .unwrap_err()
+            .to_string();
         let words: &[&str] = if n < 4 {
             &["not a GRIB2 file"]
         } else {
@@ -537,7 +539,9 @@ fn malformed_forecasts_are_refused_in_one_line() {
     let text = dir.join("notes.grib2");
     std::fs::write(&text, "wind 10 kt from the west\n").unwrap();
     assert_one_line(
-        &Grib2Wind::read(&[text.clone()]).unwrap_err().to_string(),
+        &Grib2Wind::read(std::slice::from_ref(&text))
+            .unwrap_err()
+            .to_string(),
         &text,
         &["not a GRIB2 file", "77 69 6e 64", "allowed"],
     );
@@ -605,7 +609,9 @@ fn malformed_forecasts_are_refused_in_one_line() {
     ];
     for (name, args, words) in cases {
         let path = make_file(&py, &dir, name, &args);
-        let e = Grib2Wind::read(&[path.clone()]).unwrap_err().to_string();
+        let e = Grib2Wind::read(std::slice::from_ref(&path))
+            .unwrap_err()
+            .to_string();
         assert_one_line(&e, &path, &words);
     }
     // Two files on different grids.
@@ -633,7 +639,9 @@ fn malformed_forecasts_are_refused_in_one_line() {
         .to_string();
     assert_one_line(&e, &good, &["is given twice"]);
     // Clouds from a wind file.
-    let e = Grib2Clouds::read(&[good.clone()]).unwrap_err().to_string();
+    let e = Grib2Clouds::read(std::slice::from_ref(&good))
+        .unwrap_err()
+        .to_string();
     assert_one_line(&e, &good, &["no clouds", "cloud base"]);
     let _ = std::fs::remove_dir_all(&dir);
 }

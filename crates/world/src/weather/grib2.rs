@@ -311,6 +311,16 @@ fn fmt_range(a: f64, b: f64, dec: usize, f: fn(f64, usize) -> String) -> String 
     }
 }
 
+/// `a ≥ b`, false when either is NaN (so a NaN is never covered).
+fn ge(a: f64, b: f64) -> bool {
+    a >= b
+}
+
+/// `a > b`, false when either is NaN.
+fn gt(a: f64, b: f64) -> bool {
+    a > b
+}
+
 /// The fewest decimals (1 to 4) at which `a` and `b` print differently.
 fn decimals_to_tell(a: f64, b: f64) -> usize {
     (1..=4)
@@ -320,10 +330,7 @@ fn decimals_to_tell(a: f64, b: f64) -> usize {
 
 impl Grib2Coverage {
     fn describe(&self, dec: usize, seconds: bool) -> String {
-        let mut s = format!(
-            "{}",
-            fmt_range(self.area.south_deg, self.area.north_deg, dec, fmt_lat)
-        );
+        let mut s = fmt_range(self.area.south_deg, self.area.north_deg, dec, fmt_lat);
         if self.global {
             s.push_str(", all longitudes");
         } else {
@@ -367,10 +374,10 @@ impl Grib2Coverage {
             short.push(what);
             dec = dec.max(decimals_to_tell(x, y));
         };
-        if !(area.south_deg >= a.south_deg) {
+        if !ge(area.south_deg, a.south_deg) {
             note("south", area.south_deg, a.south_deg, &mut short);
         }
-        if !(area.north_deg <= a.north_deg) {
+        if !ge(a.north_deg, area.north_deg) {
             note("north", area.north_deg, a.north_deg, &mut short);
         }
         if !self.global {
@@ -379,19 +386,19 @@ impl Grib2Coverage {
             let span = a.east_deg - a.west_deg;
             let ws = (area.west_deg - a.west_deg + 180.0).rem_euclid(360.0) - 180.0;
             let es = ws + (area.east_deg - area.west_deg).rem_euclid(360.0);
-            if !(ws >= 0.0) {
+            if !ge(ws, 0.0) {
                 note("west", area.west_deg, a.west_deg, &mut short);
             }
-            if !(es <= span) {
+            if !ge(span, es) {
                 note("east", area.east_deg, a.east_deg, &mut short);
             }
         }
         let mut alt_short = Vec::new();
         if let Some((lo, hi)) = self.altitude_m {
-            if !(altitude_m.0 >= lo.floor()) {
+            if !ge(altitude_m.0, lo.floor()) {
                 alt_short.push("below the lowest level");
             }
-            if !(altitude_m.1 <= hi.ceil()) {
+            if !ge(hi.ceil(), altitude_m.1) {
                 alt_short.push("above the highest level");
             }
         }
@@ -602,7 +609,7 @@ fn bilinear(values: &[f32], (idx, w): &([usize; 4], [f64; 4])) -> f64 {
 /// The forecast times around `t` and the weight of the later one.
 fn bracket(times: &[i64], t: f64) -> (usize, usize, f64) {
     let n = times.len();
-    if n == 1 || !(t > times[0] as f64) {
+    if n == 1 || !gt(t, times[0] as f64) {
         return (0, 0, 0.0);
     }
     if t >= times[n - 1] as f64 {

@@ -361,9 +361,9 @@ pub(crate) fn read_fields(
     Ok(fields)
 }
 
-fn read_message<'a>(
+fn read_message(
     msg: &mut Msg<'_>,
-    m: &'a [u8],
+    m: &[u8],
     wanted: &dyn Fn(Param, u8) -> bool,
     budget: &mut u64,
     out: &mut Vec<RawField>,
