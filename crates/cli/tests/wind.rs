@@ -137,3 +137,75 @@ fn a_bad_wind_is_refused_in_one_line_naming_the_field() {
         assert!(!out.join("summary.json").exists(), "{case}");
     }
 }
+
+/// Writes a GRIB2 forecast over the built-in place with ecCodes
+/// (`scripts/make_grib2_forecast.py`): 6 m/s east and 1 m/s north on the
+/// 500, 400 and 300 hPa levels (about 5.6, 7.2 and 9.2 km), at `steps` hours
+/// after 2021-01-01 00:00 UTC. `None` (skipped) without the venv.
+fn forecast(dir: &std::path::Path, name: &str, steps: &str) -> Option<PathBuf> {
+    let py = common::venv_python()?;
+    let out = dir.join(name);
+    let o = std::process::Command::new(py)
+        .arg(common::workspace().join("scripts/make_grib2_forecast.py"))
+        .arg(&out)
+        .args([
+            "--south", "-34.5", "--north", "-33.0", "--west", "150.8", "--east", "152.0",
+        ])
+        .args(["--step-deg", "0.25", "--date", "20210101", "--time", "0"])
+        .args(["--steps", steps, "--levels", "500,400,300"])
+        .args([
+            "--u",
+            "6 + 0*lat + 0*lev + 0*step",
+            "--v",
+            "1 + 0*lat + 0*lev + 0*step",
+        ])
+        .args(["--gh", "44330*(1-(lev/1013.25)**0.1903) + 0*lat + 0*step"])
+        .output()
+        .expect("python runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    Some(out)
+}
+
+#[test]
+fn a_plan_with_a_grib2_forecast_flies_its_wind_and_one_that_ends_too_early_is_refused() {
+    let f = with_wind("grib2", "model = \"grib2\"\npaths = [\"forecast.grib2\"]");
+    let d = f.parent().unwrap().to_path_buf();
+    // The built-in starts at 02:00 UTC with a 10 h horizon: steps 0, 6, 12 h cover it.
+    if forecast(&d, "forecast.grib2", "0,6,12").is_none() {
+        return;
+    }
+    let out = d.join("out");
+    let o = plan(&f, &out, &["--methods", "fastest", "--no-report"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("fastest").join("trajectory.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    // The forecast's wind, to its 16-bit packing, on every row.
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        assert!((v[col("wind_east_m_s")] - 6.0).abs() < 0.01, "{line}");
+        assert!((v[col("wind_north_m_s")] - 1.0).abs() < 0.01, "{line}");
+    }
+    let summary = read_summary(&out);
+    assert_eq!(summary["weather"]["wind"]["model"], "grib2");
+    // The forecast's path is absolute in the summary, so `validate` finds it from anywhere.
+    let v = run(&["validate", out.join("fastest").to_str().unwrap()]);
+    assert_eq!(v.status.code(), Some(0), "{}{}", stdout(&v), stderr(&v));
+    // Steps 0 and 3 h end at 03:00 UTC, before the mission's hours do.
+    forecast(&d, "forecast.grib2", "0,3").unwrap();
+    let late = d.join("late");
+    let o = plan(&f, &late, &["--methods", "fastest", "--no-report"]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    for needle in [
+        "wind.paths",
+        "forecast.grib2 covers",
+        "00:00–03:00 UTC",
+        "the mission needs",
+        "planner.horizon_h",
+    ] {
+        assert!(e.contains(needle), "{needle:?} not in {e}");
+    }
+    assert!(!late.join("summary.json").exists());
+}

@@ -297,7 +297,7 @@ pub fn prepare_from(
     };
     let ordered_sites: Vec<ResolvedSite> = order.iter().map(|&i| world.sites[i].clone()).collect();
     let (goals, goal_names) = goals_in_order(s, &ordered_sites);
-    let model = flight_model(s, &sun, crate::weather::wind_field(s, file)?);
+    let model = flight_model(s, &sun, crate::weather::wind_field(s, world, file)?);
     let env = planning_world(
         s,
         world,
@@ -321,7 +321,7 @@ pub fn prepare_from(
         settings,
         initial,
         sun_direct: sun_by_spa(s, start),
-        wind_for_check: crate::weather::check_wind(s),
+        wind_for_check: crate::weather::check_wind(s, world, file)?,
     };
     if air_start.is_none() && s.mission.visiting_order == VisitingOrder::Fastest {
         choose_fastest_order(&mut planning, s, world);

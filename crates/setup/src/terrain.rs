@@ -100,10 +100,10 @@ pub fn relative_to_scenario(file: &str, rel: &str) -> PathBuf {
     }
 }
 
-/// Rewrites the terrain files of `s` (`terrain.path`, `terrain.paths`) as
+/// Rewrites the files of `s` (`terrain.path`, `terrain.paths`, `wind.paths`) as
 /// absolute paths, taken relative to the folder of `scenario_file`; paths
 /// that do not exist are left as they are (the loader reports them).
-pub fn absolutize_terrain_paths(s: &mut Scenario, scenario_file: Option<&Path>) {
+pub fn absolutize_file_paths(s: &mut Scenario, scenario_file: Option<&Path>) {
     let base = scenario_file
         .and_then(|p| p.parent().map(Path::to_path_buf))
         .unwrap_or_default();
@@ -123,6 +123,7 @@ pub fn absolutize_terrain_paths(s: &mut Scenario, scenario_file: Option<&Path>) 
     if let Some(ps) = s.terrain.paths.clone() {
         s.terrain.paths = Some(ps.iter().map(|p| fix(p)).collect());
     }
+    s.wind.paths = s.wind.paths.iter().map(|p| fix(p)).collect();
 }
 
 fn dem_error(file: &str, field: &str, shown: &str, e: dem::DemError) -> ScenarioError {

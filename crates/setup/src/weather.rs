@@ -5,11 +5,21 @@ use std::sync::Arc;
 
 use solar_uav_model::wind::wind_east_north_from_direction_m_s;
 use solar_uav_scenario::{Scenario, ScenarioError, Wind, WindModel};
-use solar_uav_world::weather::{ConstantWind, LayeredWind, WindField, WindLayer};
+use solar_uav_world::weather::{
+    ConstantWind, Grib2Wind, LatLonBox, LayeredWind, WindField, WindLayer,
+};
 
-/// The planner's wind field for `s`, `None` for still air. `file` names the
-/// scenario in errors.
-pub fn wind_field(s: &Scenario, file: &str) -> Result<Option<Arc<dyn WindField>>, ScenarioError> {
+use crate::terrain::relative_to_scenario;
+use crate::world::World;
+
+/// The planner's wind field for `s` over `world`, `None` for still air.
+/// `file` is the scenario file: GRIB2 paths are relative to its folder, and
+/// errors name it. A forecast must cover the mission ([`read_forecast`]).
+pub fn wind_field(
+    s: &Scenario,
+    world: &World,
+    file: &str,
+) -> Result<Option<Arc<dyn WindField>>, ScenarioError> {
     let w = &s.wind;
     Ok(match w.model {
         WindModel::None => None,
@@ -39,14 +49,72 @@ pub fn wind_field(s: &Scenario, file: &str) -> Result<Option<Arc<dyn WindField>>
             Some(Arc::new(field))
         }
         WindModel::Grib2 => {
-            return Err(ScenarioError::value(
-                file,
-                "wind.model",
-                "\"grib2\"",
-                "\"none\", \"constant\" or \"layers\" (this build reads no GRIB2 forecast)",
-            ))
+            let forecast = read_forecast(s, world, file)?;
+            let frame = s.local_frame(file)?;
+            let start = s.start_time()?.timestamp();
+            Some(Arc::new(forecast.field(&frame, start)))
         }
     })
+}
+
+/// The GRIB2 forecast of `wind.paths`, read and checked to cover the
+/// mission: the flight space (the terrain's extent), the altitudes from the
+/// lowest site or depot to `mission.ceiling_m`, and the hours from the start
+/// to the start plus `planner.horizon_h`. `file` as for [`wind_field`].
+pub fn read_forecast(s: &Scenario, world: &World, file: &str) -> Result<Grib2Wind, ScenarioError> {
+    let paths: Vec<_> = s
+        .wind
+        .paths
+        .iter()
+        .map(|p| relative_to_scenario(file, p))
+        .collect();
+    let shown = format!("{:?}", s.wind.paths);
+    let forecast = Grib2Wind::read(&paths).map_err(|e| {
+        ScenarioError::value(
+            file,
+            "wind.paths",
+            &shown,
+            format!("a GRIB2 wind forecast ({e})"),
+        )
+    })?;
+    let frame = s.local_frame(file)?;
+    let (x0, x1, y0, y1) = world.terrain.extent_m();
+    let corners: Vec<(f64, f64)> = [(x0, y0), (x0, y1), (x1, y0), (x1, y1)]
+        .iter()
+        .filter_map(|&(x, y)| frame.to_geographic(x, y))
+        .collect();
+    let area = LatLonBox {
+        south_deg: corners.iter().map(|c| c.0).fold(f64::INFINITY, f64::min),
+        north_deg: corners
+            .iter()
+            .map(|c| c.0)
+            .fold(f64::NEG_INFINITY, f64::max),
+        west_deg: corners.iter().map(|c| c.1).fold(f64::INFINITY, f64::min),
+        east_deg: corners
+            .iter()
+            .map(|c| c.1)
+            .fold(f64::NEG_INFINITY, f64::max),
+    };
+    let lowest = world
+        .sites
+        .iter()
+        .map(|r| r.position_m[2])
+        .fold(s.mission.depot.z_m, f64::min);
+    let start = s.start_time()?.timestamp();
+    let end = start + (s.planner.horizon_h * 3600.0).ceil() as i64;
+    forecast
+        .check_covers(&area, (lowest, s.mission.ceiling_m), (start, end))
+        .map_err(|e| {
+            ScenarioError::value(
+                file,
+                "wind.paths",
+                &shown,
+                format!(
+                    "a forecast over the mission's area, altitudes and hours (from the start to planner.horizon_h later): {e}"
+                ),
+            )
+        })?;
+    Ok(forecast)
 }
 
 /// The east and north components [m/s] of `model = "constant"`.
@@ -72,11 +140,17 @@ pub type CheckWind = Arc<dyn Fn(f64, f64, f64, f64) -> [f64; 3] + Send + Sync>;
 
 /// The independent check's wind: the scenario's numbers evaluated by their
 /// own code (a direct scan of the layers, not [`LayeredWind`]'s search), so
-/// that a mistake in the planner's field is not shared by the check. `None`
-/// for still air.
-pub fn check_wind(s: &Scenario) -> Option<CheckWind> {
+/// that a mistake in the planner's field is not shared by the check. A
+/// forecast is read again from its files and interpolated by latitude and
+/// longitude (the reader's interpolation, tested against numpy), not through
+/// the planner's field. `None` for still air.
+pub fn check_wind(
+    s: &Scenario,
+    world: &World,
+    file: &str,
+) -> Result<Option<CheckWind>, ScenarioError> {
     let w = &s.wind;
-    match w.model {
+    Ok(match w.model {
         WindModel::None => None,
         WindModel::Constant => {
             let [e, n] = constant_components_m_s(w);
@@ -116,6 +190,17 @@ pub fn check_wind(s: &Scenario) -> Option<CheckWind> {
                 [last.1, last.2, 0.0]
             }))
         }
-        WindModel::Grib2 => None,
-    }
+        WindModel::Grib2 => {
+            let forecast = read_forecast(s, world, file)?;
+            let frame = s.local_frame(file)?;
+            let start = s.start_time()?.timestamp() as f64;
+            Some(Arc::new(move |x, y, z, t| {
+                let (lat, lon) = frame
+                    .to_geographic(x, y)
+                    .unwrap_or((frame.origin_lat_deg(), frame.origin_lon_deg()));
+                let [e, n] = forecast.east_north_at_m_s(lat, lon, z, start + t);
+                [e, n, 0.0]
+            }))
+        }
+    })
 }

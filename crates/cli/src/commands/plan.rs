@@ -21,7 +21,7 @@ use solar_uav_plan::{Method, MethodSet};
 use solar_uav_report::mission_report::{plan_report_files, TourInput};
 use solar_uav_scenario::{apply_start, Scenario, Start, Zone};
 use solar_uav_setup::budget;
-use solar_uav_setup::terrain::absolutize_terrain_paths;
+use solar_uav_setup::terrain::absolutize_file_paths;
 use solar_uav_setup::world::build_world_resolving;
 use solar_uav_setup::{prepare_from, AirStart, Prepared};
 
@@ -641,7 +641,7 @@ pub(crate) fn prepare_within_budget(
     file: &str,
     air_start: Option<&AirStart>,
 ) -> Result<Prepared, Failure> {
-    absolutize_terrain_paths(&mut s, scenario_path);
+    absolutize_file_paths(&mut s, scenario_path);
     budget::check_before_loading(&s, memory_budget_mb, file)?;
     let world = build_world_resolving(&mut s, file)?;
     budget::check_loaded(&s, &world.terrain, memory_budget_mb, file)?;

@@ -21,7 +21,7 @@ use solar_uav_scenario::{
     utc_offset, Altitude, GeoPosition, InitialHeading, Point, Scenario, ScenarioError,
     VisitingOrder,
 };
-use solar_uav_setup::terrain::absolutize_terrain_paths;
+use solar_uav_setup::terrain::absolutize_file_paths;
 use solar_uav_setup::world::{build_world, build_world_resolving};
 use solar_uav_setup::{budget, planning::visiting_order, prepare_from, Prepared};
 
@@ -229,7 +229,7 @@ pub fn replan(args: ReplanArgs) -> Result<(), Failure> {
             state.labels.source
         ))
     })?;
-    absolutize_terrain_paths(&mut rest, scenario_path.as_deref());
+    absolutize_file_paths(&mut rest, scenario_path.as_deref());
     budget::check_before_loading(&rest, args.run.memory_budget_mb, &file)?;
     let world = build_world_resolving(&mut rest, &file).map_err(as_home)?;
     budget::check_loaded(&rest, &world.terrain, args.run.memory_budget_mb, &file)?;
@@ -461,7 +461,7 @@ fn from_tour(args: &ReplanArgs, t: f64) -> Result<Origin, Failure> {
         &controls_path.display().to_string(),
     )
     .map_err(Failure::input)?;
-    absolutize_terrain_paths(&mut scenario, Some(&summary_path));
+    absolutize_file_paths(&mut scenario, Some(&summary_path));
     let original = prepare_within_budget(
         scenario.clone(),
         Some(&summary_path),
@@ -555,7 +555,7 @@ fn refuse_same_folder(out: &Path, source: &Path) -> Result<(), Failure> {
 /// `--state-from-tlog`, and its sites in the order `plan` flies them.
 fn mission_scenario(args: &ReplanArgs) -> Result<(Scenario, String, Vec<String>), Failure> {
     let (mut s, file) = load_scenario(args.source.as_ref())?;
-    absolutize_terrain_paths(&mut s, args.source.as_deref());
+    absolutize_file_paths(&mut s, args.source.as_deref());
     let order = match s.mission.visiting_order {
         VisitingOrder::Given => s.sites.iter().map(|x| x.name.clone()).collect(),
         VisitingOrder::Tsp | VisitingOrder::Fastest => {

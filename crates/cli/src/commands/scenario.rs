@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use solar_uav_scenario::Scenario;
-use solar_uav_setup::terrain::absolutize_terrain_paths;
+use solar_uav_setup::terrain::absolutize_file_paths;
 use solar_uav_setup::world::build_world;
 use solar_uav_setup::Prepared;
 
@@ -45,7 +45,7 @@ pub fn scenario(args: ScenarioArgs) -> Result<(), Failure> {
     }
     let (mut s, file) = load_scenario(args.scenario.as_ref())?;
     if args.scenario.is_some() {
-        absolutize_terrain_paths(&mut s, args.scenario.as_deref());
+        absolutize_file_paths(&mut s, args.scenario.as_deref());
         Prepared::new(s.clone(), &file)?;
     } else {
         build_world(&s, &file)?;
