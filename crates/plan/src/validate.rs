@@ -22,6 +22,11 @@ use crate::tour::{Sample, Segment};
 pub struct ValidationSetup<'a> {
     /// Terrain.
     pub terrain: &'a HeightField,
+    /// The flight space's horizontal bounds `(x_min, x_max, y_min, y_max)`
+    /// [m] when smaller than the terrain (the mission's region of a DEM,
+    /// whose terrain reaches beyond it for the shadows); `None`: the terrain's
+    /// extent.
+    pub flight_region_m: Option<(f64, f64, f64, f64)>,
     /// d_s [m].
     pub safety_distance_m: f64,
     /// The UAV's physics (the planner's, which it shares).
@@ -448,6 +453,18 @@ impl<'a> Check<'a> {
                     setup.physics.theta_max_rad.to_degrees()
                 ),
             );
+        }
+        if let Some((x0, x1, y0, y1)) = setup.flight_region_m {
+            if !(state.x_m >= x0 && state.x_m <= x1 && state.y_m >= y0 && state.y_m <= y1) {
+                return violation_at(
+                    t,
+                    "(X)",
+                    format!(
+                        "position ({:.1}, {:.1}) m outside the flight space's region x {x0:.1}..{x1:.1} m, y {y0:.1}..{y1:.1} m",
+                        state.x_m, state.y_m
+                    ),
+                );
+            }
         }
         if state.z_m > setup.ceiling_m + 1e-6 {
             return violation_at(

@@ -540,6 +540,8 @@ fn check_dem_terrain(file: &str, t: &Terrain) -> Result<(), ScenarioError> {
         ("terrain.x_max_m", t.x_max_m),
         ("terrain.y_min_m", t.y_min_m),
         ("terrain.y_max_m", t.y_max_m),
+        ("terrain.region", t.region.map(|_| 0.0)),
+        ("terrain.region_margin_m", t.region_margin_m),
     ];
     for (name, v) in grid_fields {
         if v.is_some() && !resampled {
@@ -563,6 +565,27 @@ fn check_dem_terrain(file: &str, t: &Terrain) -> Result<(), ScenarioError> {
                 "terrain.cell_size_m",
                 c,
                 "a positive spacing in metres",
+            ));
+        }
+    }
+    if let Some(m) = t.region_margin_m {
+        if !(0.0..=crate::limits::MAX_COORDINATE_M).contains(&m) {
+            return Err(ScenarioError::value(
+                file,
+                "terrain.region_margin_m",
+                m,
+                format!(
+                    "a margin from 0 to {} m around the depot's and the sites' bounding box",
+                    crate::limits::MAX_COORDINATE_M
+                ),
+            ));
+        }
+        if t.region == Some(crate::TerrainRegion::Dem) {
+            return Err(ScenarioError::value(
+                file,
+                "terrain.region_margin_m",
+                m,
+                "terrain.region_margin_m only with terrain.region = \"mission\" (\"dem\" flies over the whole DEM)",
             ));
         }
     }

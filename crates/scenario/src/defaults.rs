@@ -25,6 +25,13 @@ pub const NEAR_RADIUS_MAX_M: f64 = 800.0;
 /// Default largest subtree one rewire may re-propagate (`planner.rewire_subtree_limit`).
 pub const REWIRE_SUBTREE_LIMIT: u64 = 256;
 
+/// Default flight space of a resampled DEM (`terrain.region`).
+pub const TERRAIN_REGION: crate::TerrainRegion = crate::TerrainRegion::Mission;
+/// Default margin of the mission's region around the depot's and the sites'
+/// bounding box [m] (`terrain.region_margin_m`): docs/MODEL.md gives the
+/// measurement it rests on.
+pub const REGION_MARGIN_M: f64 = 3000.0;
+
 /// The paper's edge duration δ [s] (two minutes).
 pub const PAPER_DELTA_S: f64 = 120.0;
 /// The paper's samples per tree K.

@@ -43,6 +43,7 @@ pub use error::{ScenarioError, Shown};
 pub use scenario::{
     utc_offset, Aircraft, Altitude, Clouds, Energy, GeoPosition, InitialHeading, Mission,
     NegativeThrust, NeighbourhoodSpec, Peak, Place, Planner, Point, Ridge, Scenario, ShapeKind,
-    Site, StartTime, SyntheticTerrain, Terrain, TerrainSource, VisitingOrder, VoidHandling,
+    Site, StartTime, SyntheticTerrain, Terrain, TerrainRegion, TerrainSource, VisitingOrder,
+    VoidHandling,
 };
 pub use start::{apply_date_and_zone, apply_start, parse_date, Start, Zone};

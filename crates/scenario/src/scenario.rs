@@ -371,6 +371,28 @@ pub enum VoidHandling {
     Refuse,
 }
 
+/// Which part of a resampled DEM is the flight space.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum TerrainRegion {
+    /// The mission's region: the bounding box of the depot and the sites plus
+    /// `terrain.region_margin_m`; the terrain grid reaches further up-sun as
+    /// far as terrain can shade the region (docs/MODEL.md).
+    Mission,
+    /// The whole DEM (or `terrain.x_min_m` … `y_max_m`).
+    Dem,
+}
+
+impl TerrainRegion {
+    /// The scenario's words for it.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            TerrainRegion::Mission => "mission",
+            TerrainRegion::Dem => "dem",
+        }
+    }
+}
+
 /// Terrain source and its parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -420,6 +442,17 @@ pub struct Terrain {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(with = "f64")]
     pub y_max_m: Option<f64>,
+    /// The flight space of a resampled DEM: "mission" (default: the bounding
+    /// box of the depot and the sites plus `terrain.region_margin_m`) or
+    /// "dem" (the whole DEM).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "TerrainRegion")]
+    pub region: Option<TerrainRegion>,
+    /// Margin around the depot's and the sites' bounding box that the mission's
+    /// region adds on every side [m] (clipped to the DEM); default 3000.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "f64")]
+    pub region_margin_m: Option<f64>,
 }
 
 impl Terrain {
@@ -441,7 +474,20 @@ impl Terrain {
             x_max_m: None,
             y_min_m: None,
             y_max_m: None,
+            region: None,
+            region_margin_m: None,
         }
+    }
+
+    /// `terrain.region`, its default when absent.
+    pub fn region_or_default(&self) -> TerrainRegion {
+        self.region.unwrap_or(crate::defaults::TERRAIN_REGION)
+    }
+
+    /// `terrain.region_margin_m`, its default when absent [m].
+    pub fn region_margin_or_default_m(&self) -> f64 {
+        self.region_margin_m
+            .unwrap_or(crate::defaults::REGION_MARGIN_M)
     }
 }
 

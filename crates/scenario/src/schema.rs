@@ -85,6 +85,7 @@ pub(crate) const BOUNDS: &[(&str, End, End)] = &[
     ("mission.ceiling_m", Incl(-A), Incl(A)),
     ("neighbourhood.radius_m", Incl(MIN_LENGTH_M), Incl(C)),
     ("terrain.cell_size_m", Excl(0.0), Open),
+    ("terrain.region_margin_m", Incl(0.0), Incl(C)),
     ("terrain.synthetic.x_min_m", Incl(-C), Incl(C)),
     ("terrain.synthetic.y_min_m", Incl(-C), Incl(C)),
     ("terrain.synthetic.width_m", Excl(0.0), Open),
@@ -167,6 +168,12 @@ impl Scenario {
                 "required": ["synthetic"],
                 "properties": {"synthetic": synthetic_bounds}
             });
+        }
+        if let Some(margin) = resolve(&mut schema, "terrain.region_margin_m") {
+            margin["default"] = json!(crate::defaults::REGION_MARGIN_M);
+        }
+        if let Some(region) = resolve(&mut schema, "terrain.region") {
+            region["default"] = json!(crate::defaults::TERRAIN_REGION.as_str());
         }
         if let Some(offset) = resolve(&mut schema, "place.utc_offset_h") {
             offset["multipleOf"] = json!(0.25);
@@ -339,7 +346,7 @@ mod tests {
             "clouds.z_up_m" => vec![("clouds.z_low_m", toml::Value::Float(-A))],
             "mission.depot.z_m" => vec![("mission.ceiling_m", toml::Value::Float(A))],
             // Only a resampled DEM takes a grid spacing.
-            "terrain.cell_size_m" => vec![
+            "terrain.cell_size_m" | "terrain.region_margin_m" => vec![
                 ("terrain.source", toml::Value::String("geotiff".into())),
                 ("terrain.path", toml::Value::String("dem.tif".into())),
             ],

@@ -118,23 +118,32 @@ pub fn planner_subdivision_for(g: &GridSize) -> u64 {
     k
 }
 
-/// The estimate for scenario `s` over a terrain of size `g`.
+/// The estimate for scenario `s` over a terrain of size `g`, flown all over.
 pub fn estimate(s: &Scenario, g: &GridSize) -> MemoryEstimate {
+    estimate_split(s, g, g)
+}
+
+/// The estimate for scenario `s` over a terrain grid of size `g` (the
+/// heights and the shadow maps) whose flight space, with the halo the
+/// clearance map needs, has size `flight` (the clearance map and the trees'
+/// bucket index).
+pub fn estimate_split(s: &Scenario, g: &GridSize, flight: &GridSize) -> MemoryEstimate {
     let n = (g.ncols * g.nrows) as f64;
-    let cells = ((g.ncols - 1) * (g.nrows - 1)) as f64;
     let long_side = g.ncols.max(g.nrows) as f64;
-    let k = planner_subdivision_for(g);
-    let m = map_nodes(g, k) as f64;
+    let f = flight;
+    let cells = ((f.ncols - 1) * (f.nrows - 1)) as f64;
+    let k = planner_subdivision_for(f);
+    let m = map_nodes(f, k) as f64;
     let inflated = s.mission.safety_distance_m + 0.5 * s.aircraft.speed_m_s * SUBSTEP_S;
-    let table_side = inflated / (g.cell_size_m / k as f64) + 1.0;
+    let table_side = inflated / (f.cell_size_m / k as f64) + 1.0;
     let horizon_s = s.planner.horizon_h * 3600.0 + 3600.0;
     let slices = (horizon_s / SHADOW_SLICE_S).ceil().max(1.0);
     let legs = s.sites.len() as f64 + 1.0;
     let samples = s.planner.k as f64 + 1.0;
-    let width_km = ((g.ncols - 1) as f64 * g.cell_size_m / 1000.0)
+    let width_km = ((f.ncols - 1) as f64 * f.cell_size_m / 1000.0)
         .ceil()
         .clamp(1.0, 4096.0);
-    let depth_km = ((g.nrows - 1) as f64 * g.cell_size_m / 1000.0)
+    let depth_km = ((f.nrows - 1) as f64 * f.cell_size_m / 1000.0)
         .ceil()
         .clamp(1.0, 4096.0);
     MemoryEstimate {
@@ -205,7 +214,19 @@ pub fn grid_size_before_loading(
 /// Refuses `s` over a terrain of size `g` if its estimated peak exceeds
 /// `budget_mb` MiB. The message names the largest part and how to shrink it.
 pub fn check(s: &Scenario, g: &GridSize, budget_mb: u64, file: &str) -> Result<(), ScenarioError> {
-    let e = estimate(s, g);
+    check_split(s, g, g, budget_mb, file)
+}
+
+/// [`check`] for a terrain grid of size `g` whose flight space has size
+/// `flight` ([`estimate_split`]).
+pub fn check_split(
+    s: &Scenario,
+    g: &GridSize,
+    flight: &GridSize,
+    budget_mb: u64,
+    file: &str,
+) -> Result<(), ScenarioError> {
+    let e = estimate_split(s, g, flight);
     let peak = e.peak();
     if peak <= budget_mb as f64 * MIB {
         return Ok(());
@@ -217,12 +238,24 @@ pub fn check(s: &Scenario, g: &GridSize, budget_mb: u64, file: &str) -> Result<(
             s.planner.k.to_string(),
             "fewer samples K or fewer sites",
         ),
-        (
-            e.shadow,
-            "planner.horizon_h",
-            s.planner.horizon_h.to_string(),
-            "a shorter horizon or a coarser terrain grid",
-        ),
+        if resampled_dem(s) {
+            (
+                e.shadow,
+                "terrain",
+                format!(
+                    "{} x {} nodes of {} m (their shadow maps)",
+                    g.ncols, g.nrows, g.cell_size_m
+                ),
+                "a smaller terrain.region_margin_m, a smaller region, or a larger terrain.cell_size_m",
+            )
+        } else {
+            (
+                e.shadow,
+                "planner.horizon_h",
+                s.planner.horizon_h.to_string(),
+                "a shorter horizon or a coarser terrain grid",
+            )
+        },
         (
             e.clearance_build.max(e.clearance) + e.terrain,
             "terrain",
@@ -250,6 +283,15 @@ pub fn check(s: &Scenario, g: &GridSize, budget_mb: u64, file: &str) -> Result<(
     ))
 }
 
+/// True for a DEM resampled onto the local frame (geotiff, srtm-hgt, esri-ascii with a CRS).
+fn resampled_dem(s: &Scenario) -> bool {
+    match s.terrain.source {
+        TerrainSource::Geotiff | TerrainSource::SrtmHgt => true,
+        TerrainSource::EsriAscii => s.terrain.crs.is_some(),
+        TerrainSource::Synthetic => false,
+    }
+}
+
 /// The check before loading the terrain (when its size is known from the scenario).
 pub fn check_before_loading(s: &Scenario, budget_mb: u64, file: &str) -> Result<(), ScenarioError> {
     match grid_size_before_loading(s, file)? {
@@ -258,15 +300,22 @@ pub fn check_before_loading(s: &Scenario, budget_mb: u64, file: &str) -> Result<
     }
 }
 
-/// The check once the terrain is loaded (any source), before the clearance
+/// The check once the world is built (any source), before the clearance
 /// map, the shadow maps and the trees are allocated.
 pub fn check_loaded(
     s: &Scenario,
-    terrain: &HeightField,
+    world: &crate::World,
     budget_mb: u64,
     file: &str,
 ) -> Result<(), ScenarioError> {
-    check(s, &GridSize::of(terrain), budget_mb, file)
+    let g = GridSize::of(&world.terrain);
+    let flight = match world.flight_region_m {
+        Some(r) => {
+            crate::region::flight_grid_size(s, world.terrain.x0_m(), world.terrain.y0_m(), &g, r)
+        }
+        None => g,
+    };
+    check_split(s, &g, &flight, budget_mb, file)
 }
 
 #[cfg(test)]

@@ -37,6 +37,7 @@ pub mod budget;
 mod enterable;
 pub mod planning;
 pub mod positions;
+pub mod region;
 pub mod terrain;
 pub mod world;
 

@@ -51,10 +51,19 @@ pub struct PlanningWorld {
     pub clearance: ClearanceMap,
     /// Shadow maps.
     pub shadow: ShadowCache,
+    /// The flight space's horizontal bounds `(x_min, x_max, y_min, y_max)` [m]
+    /// when smaller than the clearance map (the mission's region of a DEM):
+    /// nothing outside is clear.
+    pub flight_region_m: Option<crate::region::Rect>,
 }
 
 impl Environment for PlanningWorld {
     fn is_clear(&self, x_m: f64, y_m: f64, z_m: f64) -> bool {
+        if let Some((x0, x1, y0, y1)) = self.flight_region_m {
+            if !(x_m >= x0 && x_m <= x1 && y_m >= y0 && y_m <= y1) {
+                return false;
+            }
+        }
         self.clearance.is_clear(x_m, y_m, z_m)
     }
     fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> bool {
@@ -424,10 +433,18 @@ fn planning_world(
     let inflated = s.mission.safety_distance_m
         + 0.5 * s.aircraft.speed_m_s * SUBSTEP_S
         + solar_uav_plan::validate::brute_force_overestimate_m(&world.terrain);
+    // Over the mission's region the map covers the region and the terrain within the
+    // inflated distance of it (the grid beyond is there for the shadows).
+    let cropped = world.flight_region_m.map(|r| {
+        let halo = crate::region::clearance_halo_m(s, world.terrain.cell_size_m())
+            .max(inflated + 2.0 * world.terrain.cell_size_m());
+        crate::region::crop(&world.terrain, r, halo)
+    });
+    let map_terrain = cropped.as_ref().unwrap_or(&world.terrain);
     let clearance = ClearanceMap::build_with_subdivision(
-        &world.terrain,
+        map_terrain,
         inflated,
-        planner_clearance_subdivision(&world.terrain),
+        planner_clearance_subdivision(map_terrain),
     )
     .map_err(|e| {
         ScenarioError::value(
@@ -445,10 +462,15 @@ fn planning_world(
         horizon_s + 3600.0,
     )
     .map_err(|e| ScenarioError::value(file, "planner.horizon_h", s.planner.horizon_h, e))?;
-    Ok(PlanningWorld { clearance, shadow })
+    Ok(PlanningWorld {
+        clearance,
+        shadow,
+        flight_region_m: world.flight_region_m,
+    })
 }
 
-/// The box the trees sample from: the terrain's extent, and in altitude the
+/// The box the trees sample from: the flight space's horizontal bounds (the
+/// terrain's extent, or the mission's region of a DEM), and in altitude the
 /// scenario's band or by default from the lowest neighbourhood top (or the
 /// depot) up to 500 m above the cloud top (or above the highest neighbourhood
 /// top without clouds). Samples lower than every neighbourhood's top only drag
@@ -456,7 +478,7 @@ fn planning_world(
 /// neighbourhoods, down to the sites.
 fn sample_box(s: &Scenario, world: &World, ordered_sites: &[ResolvedSite]) -> SampleBox {
     let d = s.mission.depot;
-    let (x0, x1, y0, y1) = world.terrain.extent_m();
+    let (x0, x1, y0, y1) = world.flight_bounds_m();
     let tops: Vec<f64> = ordered_sites
         .iter()
         .map(|r| neighbourhood_top_m(&r.neighbourhood))
@@ -569,6 +591,7 @@ impl Planning {
             // sun, shadow and clearance, not in the physics of the UAV.
             physics: self.model.physics,
             terrain: &world.terrain,
+            flight_region_m: world.flight_region_m,
             safety_distance_m: s.mission.safety_distance_m,
             // The tour's own E_0: the scenario's, or the energy of a start in the air.
             e0_wh: self.initial.energy_wh,

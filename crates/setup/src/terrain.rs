@@ -9,6 +9,8 @@ use solar_uav_world::dem::{self, Crs, LocalGridSpec, VoidPolicy};
 use solar_uav_world::height_field::HeightField;
 use solar_uav_world::synthetic::{Peak, Ridge, SyntheticRange};
 
+use crate::region::{self, Rect};
+
 /// The synthetic generator's parameters from the scenario's table.
 pub fn synthetic_range(s: &SyntheticTerrain) -> SyntheticRange {
     SyntheticRange {
@@ -183,19 +185,83 @@ pub fn load_dem_raster(s: &Scenario, file: &str) -> Result<dem::GeoRaster, Scena
     Ok(raster)
 }
 
-/// Loads a DEM terrain source and resamples it onto the local frame.
+/// A scenario's terrain as loaded.
+pub struct LoadedTerrain {
+    /// The terrain grid.
+    pub field: HeightField,
+    /// The flight space's horizontal bounds when it is smaller than the grid
+    /// (a DEM planned in the mission's region): `(x_min, x_max, y_min, y_max)` [m].
+    pub flight_region_m: Option<Rect>,
+    /// The grid spacing chosen [m] when the memory budget made it coarser
+    /// than the DEM's own (to be recorded as `terrain.cell_size_m`).
+    pub coarsened_cell_size_m: Option<f64>,
+    /// One line for standard error saying why the spacing was coarsened.
+    pub note: Option<String>,
+}
+
+/// Loads or generates the scenario's terrain, a DEM over the mission's
+/// region ([`crate::region`]) at a spacing that fits `budget_mb` MiB when a
+/// budget is given (else at the DEM's own spacing or `terrain.cell_size_m`).
+pub fn load_terrain_within(
+    scenario: &Scenario,
+    file: &str,
+    budget_mb: Option<u64>,
+) -> Result<LoadedTerrain, ScenarioError> {
+    let resampled = match scenario.terrain.source {
+        TerrainSource::Geotiff | TerrainSource::SrtmHgt => true,
+        TerrainSource::EsriAscii => scenario.terrain.crs.is_some(),
+        TerrainSource::Synthetic => false,
+    };
+    if !resampled {
+        return Ok(LoadedTerrain {
+            field: load_terrain(scenario, file)?,
+            flight_region_m: None,
+            coarsened_cell_size_m: None,
+            note: None,
+        });
+    }
+    load_dem_terrain_within(scenario, file, budget_mb)
+}
+
+/// Loads a DEM terrain source and resamples it onto the local frame (over
+/// the mission's region by default).
 pub fn load_dem_terrain(s: &Scenario, file: &str) -> Result<HeightField, ScenarioError> {
+    load_dem_terrain_within(s, file, None).map(|t| t.field)
+}
+
+fn load_dem_terrain_within(
+    s: &Scenario,
+    file: &str,
+    budget_mb: Option<u64>,
+) -> Result<LoadedTerrain, ScenarioError> {
     let raster = load_dem_raster(s, file)?;
     let frame = s.local_frame(file)?;
     let t = &s.terrain;
-    let spec = LocalGridSpec {
-        cell_size_m: t.cell_size_m,
-        x_min_m: t.x_min_m,
-        x_max_m: t.x_max_m,
-        y_min_m: t.y_min_m,
-        y_max_m: t.y_max_m,
+    let inputs = region::layout_inputs(s, file, &raster, &frame)?;
+    let (layout, note) = region::choose_layout(s, file, &inputs, budget_mb)?;
+    let coarsened = (t.cell_size_m.is_none() && layout.cell_size_m != inputs.native_cell_m)
+        .then_some(layout.cell_size_m);
+    let spec = if layout.mission {
+        let (x0, _, y0, _) = layout.grid_m;
+        let c = layout.cell_size_m;
+        // Half a cell beyond the last node: the resampler counts whole cells.
+        LocalGridSpec {
+            cell_size_m: Some(c),
+            x_min_m: Some(x0),
+            x_max_m: Some(x0 + (layout.ncols as f64 - 0.5) * c),
+            y_min_m: Some(y0),
+            y_max_m: Some(y0 + (layout.nrows as f64 - 0.5) * c),
+        }
+    } else {
+        LocalGridSpec {
+            cell_size_m: t.cell_size_m.or(coarsened),
+            x_min_m: t.x_min_m,
+            x_max_m: t.x_max_m,
+            y_min_m: t.y_min_m,
+            y_max_m: t.y_max_m,
+        }
     };
-    dem::resample_to_local(&raster, &frame, &spec).map_err(|e| {
+    let field = dem::resample_to_local(&raster, &frame, &spec).map_err(|e| {
         ScenarioError::value(
             file,
             "terrain",
@@ -205,5 +271,11 @@ pub fn load_dem_terrain(s: &Scenario, file: &str) -> Result<HeightField, Scenari
             ),
             format!("a DEM covering the local grid ({e})"),
         )
+    })?;
+    Ok(LoadedTerrain {
+        field,
+        flight_region_m: layout.flight_region(),
+        coarsened_cell_size_m: coarsened,
+        note,
     })
 }

@@ -11,7 +11,8 @@ use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 
 use solar_uav_scenario::{Scenario, ScenarioError, ShapeKind};
 
-use crate::terrain::load_terrain;
+use crate::region::Rect;
+use crate::terrain::{load_terrain_within, LoadedTerrain};
 
 /// A site placed in the world.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,6 +31,22 @@ pub struct World {
     pub terrain: Arc<HeightField>,
     /// The sites in file order.
     pub sites: Vec<ResolvedSite>,
+    /// The flight space's horizontal bounds `(x_min, x_max, y_min, y_max)`
+    /// [m] when it is smaller than the terrain grid (a DEM planned over the
+    /// mission's region, the grid reaching beyond it for the terrain that can
+    /// shade it); `None`: the whole grid.
+    pub flight_region_m: Option<Rect>,
+    /// One line for standard error when the terrain's spacing was coarsened
+    /// to fit the memory budget.
+    pub terrain_note: Option<String>,
+}
+
+impl World {
+    /// The flight space's horizontal bounds [m]: the region, or the terrain's extent.
+    pub fn flight_bounds_m(&self) -> Rect {
+        self.flight_region_m
+            .unwrap_or_else(|| self.terrain.extent_m())
+    }
 }
 
 /// Builds the world of a validated scenario and checks what needs the
@@ -38,10 +55,10 @@ pub struct World {
 /// are resolved on a copy of the scenario (use [`build_world_resolving`] to
 /// have them written into it, as planning needs).
 pub fn build_world(scenario: &Scenario, file: &str) -> Result<World, ScenarioError> {
-    let terrain = load_terrain(scenario, file)?;
+    let terrain = load_terrain_within(scenario, file, None)?;
     if scenario.has_geographic_positions() {
         let mut s = scenario.clone();
-        crate::positions::resolve_positions(&mut s, &terrain, file)?;
+        crate::positions::resolve_positions(&mut s, &terrain.field, file)?;
         return build_world_with_terrain(&s, file, terrain);
     }
     build_world_with_terrain(scenario, file, terrain)
@@ -50,19 +67,43 @@ pub fn build_world(scenario: &Scenario, file: &str) -> Result<World, ScenarioErr
 /// [`build_world`] that also writes the local coordinates of every
 /// geographic position (depot and sites) into `scenario`, loading the terrain once.
 pub fn build_world_resolving(scenario: &mut Scenario, file: &str) -> Result<World, ScenarioError> {
-    let terrain = load_terrain(scenario, file)?;
-    crate::positions::resolve_positions(scenario, &terrain, file)?;
+    build_world_resolving_within(scenario, file, None)
+}
+
+/// [`build_world_resolving`] with a DEM's grid spacing coarsened, where the
+/// scenario leaves it to the DEM, until the run's memory estimate fits
+/// `budget_mb` MiB ([`crate::region::choose_layout`]); the spacing chosen is
+/// then written into `scenario` as `terrain.cell_size_m`, so that the
+/// scenario recorded with the tours rebuilds the same world.
+pub fn build_world_resolving_within(
+    scenario: &mut Scenario,
+    file: &str,
+    budget_mb: Option<u64>,
+) -> Result<World, ScenarioError> {
+    let terrain = load_terrain_within(scenario, file, budget_mb)?;
+    if let Some(c) = terrain.coarsened_cell_size_m {
+        scenario.terrain.cell_size_m = Some(c);
+    }
+    crate::positions::resolve_positions(scenario, &terrain.field, file)?;
     build_world_with_terrain(scenario, file, terrain)
 }
 
 fn build_world_with_terrain(
     scenario: &Scenario,
     file: &str,
-    terrain: HeightField,
+    loaded: LoadedTerrain,
 ) -> Result<World, ScenarioError> {
+    let LoadedTerrain {
+        field: terrain,
+        flight_region_m,
+        note: terrain_note,
+        ..
+    } = loaded;
     let d_s = scenario.mission.safety_distance_m;
-    let (x0, x1, y0, y1) = terrain.extent_m();
+    let (x0, x1, y0, y1) = flight_region_m.unwrap_or_else(|| terrain.extent_m());
     let extent = format!("x from {x0} to {x1} m and y from {y0} to {y1} m");
+    let inside =
+        |x: f64, y: f64| flight_region_m.is_none() || (x >= x0 && x <= x1 && y >= y0 && y <= y1);
     let shape = match scenario.neighbourhood.shape {
         ShapeKind::Cylinder => NeighbourhoodShape::Cylinder {
             radius_m: scenario.neighbourhood.radius_m,
@@ -74,14 +115,17 @@ fn build_world_with_terrain(
     };
     let mut sites = Vec::with_capacity(scenario.sites.len());
     for (i, s) in scenario.sites.iter().enumerate() {
-        let ground = terrain.height_at_m(s.x_m, s.y_m).ok_or_else(|| {
-            ScenarioError::value(
-                file,
-                &format!("sites[{i}] ({:?})", s.name),
-                format!("({}, {})", s.x_m, s.y_m),
-                format!("a position inside the terrain: {extent}"),
-            )
-        })?;
+        let ground = terrain
+            .height_at_m(s.x_m, s.y_m)
+            .filter(|_| inside(s.x_m, s.y_m))
+            .ok_or_else(|| {
+                ScenarioError::value(
+                    file,
+                    &format!("sites[{i}] ({:?})", s.name),
+                    format!("({}, {})", s.x_m, s.y_m),
+                    format!("a position inside the terrain: {extent}"),
+                )
+            })?;
         let z = match s.z_m {
             Some(z) if z < ground - SITE_BELOW_GROUND_TOLERANCE_M => {
                 return Err(ScenarioError::value(
@@ -104,14 +148,17 @@ fn build_world_with_terrain(
         });
     }
     let d = scenario.mission.depot;
-    let ground = terrain.height_at_m(d.x_m, d.y_m).ok_or_else(|| {
-        ScenarioError::value(
-            file,
-            "mission.depot",
-            format!("({}, {})", d.x_m, d.y_m),
-            format!("a position inside the terrain: {extent}"),
-        )
-    })?;
+    let ground = terrain
+        .height_at_m(d.x_m, d.y_m)
+        .filter(|_| inside(d.x_m, d.y_m))
+        .ok_or_else(|| {
+            ScenarioError::value(
+                file,
+                "mission.depot",
+                format!("({}, {})", d.x_m, d.y_m),
+                format!("a position inside the terrain: {extent}"),
+            )
+        })?;
     // One point: the max-filter of eq. (3) evaluated there directly, on a
     // 0.5 m lattice (within G·0.35 m of the exact bound, G the local slope).
     let need = minimum_safe_altitude_brute_force_m(&terrain, d.x_m, d.y_m, d_s, DEPOT_CHECK_STEP_M)
@@ -129,6 +176,8 @@ fn build_world_with_terrain(
     Ok(World {
         terrain: Arc::new(terrain),
         sites,
+        flight_region_m,
+        terrain_note,
     })
 }
 

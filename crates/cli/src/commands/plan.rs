@@ -22,7 +22,7 @@ use solar_uav_report::mission_report::{plan_report_files, TourInput};
 use solar_uav_scenario::{apply_start, Scenario, Start, Zone};
 use solar_uav_setup::budget;
 use solar_uav_setup::terrain::absolutize_terrain_paths;
-use solar_uav_setup::world::build_world_resolving;
+use solar_uav_setup::world::build_world_resolving_within;
 use solar_uav_setup::{prepare_from, AirStart, Prepared};
 
 use super::plan_report;
@@ -637,8 +637,11 @@ pub(crate) fn prepare_within_budget(
 ) -> Result<Prepared, Failure> {
     absolutize_terrain_paths(&mut s, scenario_path);
     budget::check_before_loading(&s, memory_budget_mb, file)?;
-    let world = build_world_resolving(&mut s, file)?;
-    budget::check_loaded(&s, &world.terrain, memory_budget_mb, file)?;
+    let world = build_world_resolving_within(&mut s, file, Some(memory_budget_mb))?;
+    if let Some(note) = &world.terrain_note {
+        eprintln!("{note}");
+    }
+    budget::check_loaded(&s, &world, memory_budget_mb, file)?;
     let planning = prepare_from(&s, &world, file, air_start)?;
     Ok(Prepared {
         scenario: s,

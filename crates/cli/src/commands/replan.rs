@@ -22,7 +22,7 @@ use solar_uav_scenario::{
     VisitingOrder,
 };
 use solar_uav_setup::terrain::absolutize_terrain_paths;
-use solar_uav_setup::world::{build_world, build_world_resolving};
+use solar_uav_setup::world::{build_world, build_world_resolving_within};
 use solar_uav_setup::{budget, planning::visiting_order, prepare_from, Prepared};
 
 use super::plan::{
@@ -231,8 +231,12 @@ pub fn replan(args: ReplanArgs) -> Result<(), Failure> {
     })?;
     absolutize_terrain_paths(&mut rest, scenario_path.as_deref());
     budget::check_before_loading(&rest, args.run.memory_budget_mb, &file)?;
-    let world = build_world_resolving(&mut rest, &file).map_err(as_home)?;
-    budget::check_loaded(&rest, &world.terrain, args.run.memory_budget_mb, &file)?;
+    let world = build_world_resolving_within(&mut rest, &file, Some(args.run.memory_budget_mb))
+        .map_err(as_home)?;
+    if let Some(note) = &world.terrain_note {
+        eprintln!("{note}");
+    }
+    budget::check_loaded(&rest, &world, args.run.memory_budget_mb, &file)?;
     let air = state.air_start(&rest, &world, &frame)?;
     let planning = prepare_from(&rest, &world, &file, Some(&air)).map_err(as_home)?;
     let prepared = Prepared {

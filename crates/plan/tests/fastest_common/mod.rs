@@ -327,6 +327,7 @@ impl Scenario {
                 mu_max_rad_s: self.model.physics.mu_max_rad_s,
             },
             terrain: &self.terrain,
+            flight_region_m: None,
             safety_distance_m: SAFETY_M,
             e0_wh: self.initial.energy_wh,
             reserve_wh: self.reserve_wh,

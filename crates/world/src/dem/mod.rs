@@ -396,11 +396,21 @@ impl GeoRaster {
     /// Native spacing [m]: the smaller of the east–west and north–south
     /// sample spacings at the raster's centre.
     pub fn native_spacing_m(&self) -> f64 {
+        let lat = self.y0 + 0.5 * (self.nrows - 1) as f64 * self.dy;
+        let lon = self.x0 + 0.5 * (self.ncols - 1) as f64 * self.dx;
+        match self.crs {
+            Crs::Utm(_) => self.dx.abs().min(self.dy.abs()),
+            Crs::Wgs84Geographic => self.native_spacing_at_m(lat, lon),
+        }
+    }
+
+    /// Native spacing [m] at a latitude and longitude [deg]: the smaller of
+    /// the east–west and north–south sample spacings there (a UTM raster's
+    /// steps, wherever).
+    pub fn native_spacing_at_m(&self, lat: f64, lon: f64) -> f64 {
         match self.crs {
             Crs::Utm(_) => self.dx.abs().min(self.dy.abs()),
             Crs::Wgs84Geographic => {
-                let lat = self.y0 + 0.5 * (self.nrows - 1) as f64 * self.dy;
-                let lon = self.x0 + 0.5 * (self.ncols - 1) as f64 * self.dx;
                 let f = LocalFrame::new(lat.clamp(-89.0, 89.0), lon).expect("a valid latitude");
                 let (ex, _) = f.to_local_xy(lat, lon + self.dx.abs());
                 let (_, ny) = f.to_local_xy(lat + self.dy.abs(), lon);
