@@ -197,7 +197,7 @@ fn region_dem_is_the_whole_dem_and_its_refusal_names_the_terrain() {
     let o = plan(
         &s,
         &dir.join("out"),
-        &["--methods", "fastest", "--memory-budget-mb", "2048"],
+        &["--methods", "fastest", "--memory-budget-mb", "1024"],
     );
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     let e = stderr(&o);
