@@ -310,6 +310,8 @@ pub struct LayoutInputs {
     /// The DEM's native spacing at the region's centre, rounded [m].
     pub native_cell_m: f64,
     mission: bool,
+    /// The scenario's `terrain.x_min_m`, `y_min_m`: the nodes' lattice passes through them.
+    anchor: (Option<f64>, Option<f64>),
 }
 
 /// Checks the depot and the sites against the DEM and computes the region,
@@ -341,6 +343,7 @@ pub fn layout_inputs(
             reach_m: [0.0; 4],
             native_cell_m: raster.native_spacing_m().round().max(1.0),
             mission,
+            anchor: (t.x_min_m, t.y_min_m),
         });
     }
     let eps = 1e-3;
@@ -411,6 +414,7 @@ pub fn layout_inputs(
         reach_m,
         native_cell_m,
         mission,
+        anchor: (t.x_min_m, t.y_min_m),
     })
 }
 
@@ -433,19 +437,27 @@ pub fn layout_at(inputs: &LayoutInputs, c: f64) -> DemLayout {
     let [w, e, so, n] = inputs.reach_m.map(|v| v + 2.0 * c);
     let (gx0, gx1) = ((r.0 - w).max(d.0), (r.1 + e).min(d.1));
     let (gy0, gy1) = ((r.2 - so).max(d.2), (r.3 + n).min(d.3));
-    // Nodes on the lattice through the region's south-west corner.
-    let x0 = r.0 - ((r.0 - gx0) / c).floor() * c;
-    let y0 = r.2 - ((r.2 - gy0) / c).floor() * c;
-    let ncols = (((gx1 - x0) / c).floor().max(1.0) as usize) + 1;
-    let nrows = (((gy1 - y0) / c).floor().max(1.0) as usize) + 1;
+    // Nodes on the lattice through the scenario's x_min_m/y_min_m where given, else
+    // through the region's south-west corner; the first node at or inside the grid's edge.
+    let (ox, oy) = (
+        inputs.anchor.0.unwrap_or(r.0),
+        inputs.anchor.1.unwrap_or(r.2),
+    );
+    let first = |g: f64, o: f64| o + ((g - o) / c - 1e-9).ceil() * c;
+    let (x0, y0) = (first(gx0, ox), first(gy0, oy));
+    let ncols = (((gx1 - x0) / c + 1e-9).floor().max(1.0) as usize) + 1;
+    let nrows = (((gy1 - y0) / c + 1e-9).floor().max(1.0) as usize) + 1;
     let x_last = x0 + (ncols - 1) as f64 * c;
     let y_last = y0 + (nrows - 1) as f64 * c;
     // The region snapped outward to nodes, within the grid, at least one cell.
-    let snap_up = |v: f64, o: f64, last: f64| (o + ((v - o) / c - 1e-9).ceil() * c).min(last);
-    let rx1 = snap_up(r.1, x0, x_last).max((r.0 + c).min(x_last));
-    let ry1 = snap_up(r.3, y0, y_last).max((r.2 + c).min(y_last));
+    let down = |v: f64, o: f64, lo: f64| (o + ((v - o) / c + 1e-9).floor() * c).max(lo);
+    let up = |v: f64, o: f64, hi: f64| (o + ((v - o) / c - 1e-9).ceil() * c).min(hi);
+    let rx0 = down(r.0, x0, x0);
+    let ry0 = down(r.2, y0, y0);
+    let rx1 = up(r.1, x0, x_last).max((rx0 + c).min(x_last));
+    let ry1 = up(r.3, y0, y_last).max((ry0 + c).min(y_last));
     DemLayout {
-        region_m: (r.0, rx1, r.2, ry1),
+        region_m: (rx0, rx1, ry0, ry1),
         grid_m: (x0, x_last, y0, y_last),
         cell_size_m: c,
         ncols,
