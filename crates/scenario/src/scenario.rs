@@ -442,14 +442,14 @@ pub struct Terrain {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(with = "f64")]
     pub y_max_m: Option<f64>,
-    /// The flight space of a resampled DEM: "mission" (default: the bounding
+    /// The flight space of a resampled DEM: "mission" (the bounding
     /// box of the depot and the sites plus `terrain.region_margin_m`) or
     /// "dem" (the whole DEM).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(with = "TerrainRegion")]
     pub region: Option<TerrainRegion>,
     /// Margin around the depot's and the sites' bounding box that the mission's
-    /// region adds on every side [m] (clipped to the DEM); default 3000.
+    /// region adds on every side [m] (clipped to the DEM).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(with = "f64")]
     pub region_margin_m: Option<f64>,

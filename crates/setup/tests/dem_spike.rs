@@ -62,6 +62,8 @@ fn spike_scenario(dir: &std::path::Path, depot_z_m: f64, ceiling_m: f64) -> (Sce
     t.x_max_m = Some(5625.0);
     t.y_min_m = Some(-5625.0);
     t.y_max_m = Some(5625.0);
+    // The whole grid is the flight space (the spike, not the region, is under test).
+    t.region = Some(solar_uav_scenario::TerrainRegion::Dem);
     s.terrain = t;
     s.mission.depot = Point::xyz(-4000.0, 0.0, depot_z_m);
     s.sites = vec![Site {
