@@ -362,6 +362,40 @@ pub fn layout_inputs(
             ));
         }
     }
+    for (field, v, inside) in [
+        (
+            "terrain.x_min_m",
+            t.x_min_m,
+            t.x_min_m.is_none_or(|v| v >= dem_m.0),
+        ),
+        (
+            "terrain.x_max_m",
+            t.x_max_m,
+            t.x_max_m.is_none_or(|v| v <= dem_m.1),
+        ),
+        (
+            "terrain.y_min_m",
+            t.y_min_m,
+            t.y_min_m.is_none_or(|v| v >= dem_m.2),
+        ),
+        (
+            "terrain.y_max_m",
+            t.y_max_m,
+            t.y_max_m.is_none_or(|v| v <= dem_m.3),
+        ),
+    ] {
+        if let (Some(v), false) = (v, inside) {
+            return Err(ScenarioError::value(
+                file,
+                field,
+                v,
+                format!(
+                    "a bound inside the DEM's data ({v} m lies outside the DEM, which covers {})",
+                    coverage(raster, (bx0, bx1, by0, by1))
+                ),
+            ));
+        }
+    }
     let m = t.region_margin_or_default_m();
     let fold = |f: fn(f64, f64) -> f64, init: f64, pick: fn(&(String, String, f64, f64)) -> f64| {
         points.iter().map(pick).fold(init, f)

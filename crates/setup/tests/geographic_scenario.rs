@@ -82,6 +82,8 @@ fn tiles_scenario(dir: &Path) -> Scenario {
     t.x_max_m = Some(20_000.0);
     t.y_min_m = Some(-20_000.0);
     t.y_max_m = Some(20_000.0);
+    // The grid is these bounds, all of it flown.
+    t.region = Some(solar_uav_scenario::TerrainRegion::Dem);
     s.terrain = t;
     s.mission.depot = Point {
         x_m: f64::NAN,
