@@ -274,7 +274,8 @@ pub fn caster_reach_m(s: &Scenario, file: &str, rise_m: f64) -> Result<[f64; 4],
             e,
         )
     })?;
-    debug_assert!(SHADOW_SLICE_S % (2.0 * SUN_SAMPLE_STEP_S) == 0.0);
+    // The shadow maps' slice mid-times are among the samples.
+    const { assert!(SHADOW_SLICE_S % (2.0 * SUN_SAMPLE_STEP_S) == 0.0) };
     let steps = (span_s / SUN_SAMPLE_STEP_S).ceil() as usize;
     for k in 0..=steps {
         let t = (k as f64 * SUN_SAMPLE_STEP_S).min(span_s);
