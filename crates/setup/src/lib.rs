@@ -38,6 +38,7 @@ pub mod budget;
 mod enterable;
 pub mod planning;
 pub mod positions;
+pub mod region;
 pub mod terrain;
 pub mod weather;
 pub mod world;

@@ -58,7 +58,7 @@ pub fn wind_field(
 }
 
 /// The GRIB2 forecast of `wind.paths`, read and checked to cover the
-/// mission: the flight space (the terrain's extent), the altitudes from the
+/// mission: the flight space (`World::flight_bounds_m`), the altitudes from the
 /// lowest site or depot to `mission.ceiling_m`, and the hours from the start
 /// to the start plus `planner.horizon_h`. `file` as for [`wind_field`].
 pub fn read_forecast(s: &Scenario, world: &World, file: &str) -> Result<Grib2Wind, ScenarioError> {
@@ -78,7 +78,7 @@ pub fn read_forecast(s: &Scenario, world: &World, file: &str) -> Result<Grib2Win
         )
     })?;
     let frame = s.local_frame(file)?;
-    let (x0, x1, y0, y1) = world.terrain.extent_m();
+    let (x0, x1, y0, y1) = world.flight_bounds_m();
     let corners: Vec<(f64, f64)> = [(x0, y0), (x0, y1), (x1, y0), (x1, y1)]
         .iter()
         .filter_map(|&(x, y)| frame.to_geographic(x, y))
