@@ -209,3 +209,25 @@ fn a_plan_with_a_grib2_forecast_flies_its_wind_and_one_that_ends_too_early_is_re
     }
     assert!(!late.join("summary.json").exists());
 }
+
+#[test]
+fn a_headwind_beyond_the_airspeed_is_named_as_why_there_is_no_tour() {
+    // The first leg runs from the depot (20, 15) km to A (16, 20) km: bearing
+    // atan2(−4, 5) = −38.66°, i.e. 321.34°. A 20 m/s wind from there is a 20 m/s headwind
+    // along the whole leg, more than the 15 m/s airspeed.
+    let f = with_wind(
+        "headwind",
+        "model = \"constant\"\nspeed_m_s = 20.0\nfrom_deg = 321.34",
+    );
+    let out = f.parent().unwrap().join("out");
+    let o = plan(&f, &out, &["--methods", "fastest", "--no-report"]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    for needle in [
+        "leg 1 (to \"A\")",
+        "the headwind on the way reaches 20.0 m/s, at least the airspeed 15.0 m/s",
+        "no feasible tour: leg 1: the headwind",
+    ] {
+        assert!(e.contains(needle), "{needle:?} not in {e}");
+    }
+}

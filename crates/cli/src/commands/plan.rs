@@ -523,6 +523,19 @@ fn no_tour_reason(prepared: &Prepared, methods: &MethodSet) -> String {
             s.energy.e_max_wh
         );
     }
+    if let Some(w) = (0..prepared.planning.goals.len())
+        .find_map(|leg| headwind_beyond_airspeed(prepared, leg).map(|w| (leg, w)))
+    {
+        return format!("leg {}: {}", w.0 + 1, w.1);
+    }
+    if let Some(field) = prepared.planning.model.wind.as_deref() {
+        if trees_ran && !methods.contains(Method::Fastest) {
+            return format!(
+                "the wind (up to {:.1} m/s) drifts the paper's random-control trees; plan with --methods fastest, which steers against it",
+                field.max_speed_m_s()
+            );
+        }
+    }
     if e0_wh < s.energy.e_max_wh {
         return format!(
             "E_0 = {} Wh may be too little; --min-initial-energy finds the least E_0, up to E_max = {} Wh, for which a tour exists",
@@ -805,8 +818,11 @@ fn write_tours(
                     .get(*failed_leg)
                     .cloned()
                     .unwrap_or_default();
+                let wind = headwind_beyond_airspeed(prepared, *failed_leg)
+                    .map(|w| format!("; {w}"))
+                    .unwrap_or_default();
                 eprintln!(
-                    "{name}: no tour: leg {} (to {to:?}) never entered its neighbourhood; best residual energy reached there {best_energy_wh:.2} Wh",
+                    "{name}: no tour: leg {} (to {to:?}) never entered its neighbourhood; best residual energy reached there {best_energy_wh:.2} Wh{wind}",
                     failed_leg + 1
                 );
                 remove_tour_files(&dir);
@@ -815,6 +831,57 @@ fn write_tours(
         reported.push(tour);
     }
     Ok(reported)
+}
+
+/// Points along a leg where [`headwind_beyond_airspeed`] looks at the wind.
+const LEG_WIND_SAMPLES: usize = 64;
+
+/// In a wind, whether leg `leg` (from the previous goal's site, or the start,
+/// to its goal's site, in a straight line at altitudes between theirs, at the
+/// start of the mission) meets a headwind at least the airspeed V somewhere:
+/// then no heading makes headway there, and the sentence says so, with the
+/// stretch where it happens.
+fn headwind_beyond_airspeed(prepared: &Prepared, leg: usize) -> Option<String> {
+    let p = &prepared.planning;
+    let field = p.model.wind.as_deref()?;
+    let speed = p.model.physics.airframe.speed_m_s;
+    let to = p.goals.get(leg)?.0.site_m;
+    let from = match leg {
+        0 => {
+            let s = p.initial.state;
+            [s.x_m, s.y_m, s.z_m]
+        }
+        _ => p.goals[leg - 1].0.site_m,
+    };
+    let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
+    let length = dx.hypot(dy);
+    if length == 0.0 {
+        return None;
+    }
+    let (ux, uy) = (dx / length, dy / length);
+    let mut strongest = (f64::MIN, 0.0, 0.0);
+    let mut stretch: Option<(f64, f64)> = None;
+    for i in 0..=LEG_WIND_SAMPLES {
+        let f = i as f64 / LEG_WIND_SAMPLES as f64;
+        let at: [f64; 3] = std::array::from_fn(|k| from[k] + f * (to[k] - from[k]));
+        let [e, n, _] = field.wind_enu_m_s(at[0], at[1], at[2], p.initial.t_s);
+        let head = -(e * ux + n * uy);
+        if head > strongest.0 {
+            strongest = (head, at[0], at[1]);
+        }
+        if head >= speed {
+            let s = f * length;
+            stretch = Some(stretch.map_or((s, s), |(a, _)| (a, s)));
+        }
+    }
+    let (a, b) = stretch?;
+    Some(format!(
+        "the headwind on the way reaches {:.1} m/s, at least the airspeed {speed:.1} m/s, from {:.1} to {:.1} km along the {:.1} km leg: no heading makes headway there",
+        strongest.0,
+        a / 1000.0,
+        b / 1000.0,
+        length / 1000.0
+    ))
 }
 
 /// What summary.json says beyond the scenario, the methods and the time limit.
