@@ -1,6 +1,7 @@
-//! Planning in a wind through the binary: the outputs show it (the appended
-//! `trajectory.csv` columns, `summary.json`'s `weather`), `validate` checks in
-//! it, and a bad `[wind]` is refused in one line.
+//! Planning in the weather through the binary: in a wind the outputs show it
+//! (the appended `trajectory.csv` columns, `summary.json`'s `weather`),
+//! `validate` checks in it, and a bad `[wind]` is refused in one line; a
+//! GRIB2 forecast gives the wind or the clouds.
 
 use std::path::PathBuf;
 
@@ -230,4 +231,125 @@ fn a_headwind_beyond_the_airspeed_is_named_as_why_there_is_no_tour() {
     ] {
         assert!(e.contains(needle), "{needle:?} not in {e}");
     }
+}
+
+/// The quick two-site scenario with its cloud layer (3.5–8 km, as built in)
+/// replaced by the forecast `forecast.grib2`.
+fn with_cloud_forecast(name: &str) -> PathBuf {
+    let d = scratch(name);
+    let text = two_site_toml().replace("enabled = false", "enabled = true");
+    let cut = text.find("[mission]").expect("a [mission] section");
+    let f = d.join("s.toml");
+    let (head, tail) = text[..cut].split_at(text.find("[clouds]").unwrap());
+    let clouds_end = tail.find("\n\n").unwrap();
+    let clouds = format!(
+        "{}\nsource = \"grib2\"\npaths = [\"forecast.grib2\"]",
+        &tail[..clouds_end]
+    );
+    std::fs::write(
+        &f,
+        format!("{head}{clouds}{}{}", &tail[clouds_end..], &text[cut..]),
+    )
+    .unwrap();
+    f
+}
+
+/// Writes a GRIB2 cloud forecast over the built-in place with ecCodes: base
+/// and top `base`, `top` [m] and total cover `tcc` [%] (numpy expressions),
+/// clear (no base or top) where `clear` holds.
+fn cloud_forecast(
+    dir: &std::path::Path,
+    base: &str,
+    top: &str,
+    tcc: &str,
+    clear: &str,
+) -> Option<()> {
+    let py = common::venv_python()?;
+    let o = std::process::Command::new(py)
+        .arg(common::workspace().join("scripts/make_grib2_forecast.py"))
+        .arg(dir.join("forecast.grib2"))
+        .args(["--kind", "clouds"])
+        .args([
+            "--south", "-34.5", "--north", "-33.0", "--west", "150.8", "--east", "152.0",
+        ])
+        .args([
+            "--step-deg",
+            "0.25",
+            "--date",
+            "20210101",
+            "--time",
+            "0",
+            "--steps",
+            "0,6,12",
+        ])
+        .args(["--base", base, "--top", top, "--tcc", tcc, "--clear", clear])
+        .output()
+        .expect("python runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    Some(())
+}
+
+/// The fastest tour's energy harvested [Wh] with the clouds of `f`'s forecast, validated.
+fn harvest_with(f: &std::path::Path, out: &std::path::Path) -> f64 {
+    let o = plan(f, out, &["--methods", "fastest", "--no-report"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v = run(&["validate", out.join("fastest").to_str().unwrap()]);
+    assert_eq!(v.status.code(), Some(0), "{}{}", stdout(&v), stderr(&v));
+    read_summary(out)["algorithms"]["fastest"]["energy_harvested_wh"]
+        .as_f64()
+        .unwrap()
+}
+
+#[test]
+fn a_cloud_forecast_sets_where_the_cloud_is_in_the_planner_and_the_check() {
+    // The same deck as the built-in layer (3.5–8 km, full cover) everywhere: the tour harvests
+    // what it harvests under the layer. A clear sky everywhere: no attenuation, more harvest.
+    let layer = with_cloud_forecast("clouds-layer");
+    let d = layer.parent().unwrap().to_path_buf();
+    let same = "0*lat + 0*lon + 0*step";
+    if cloud_forecast(
+        &d,
+        &format!("3500 + {same}"),
+        &format!("8000 + {same}"),
+        &format!("100 + {same}"),
+        "lat < -100",
+    )
+    .is_none()
+    {
+        return;
+    }
+    let under_deck = harvest_with(&layer, &d.join("out"));
+    let text = std::fs::read_to_string(&layer).unwrap();
+    let flat = d.join("flat.toml");
+    std::fs::write(
+        &flat,
+        text.replace("source = \"grib2\"\npaths = [\"forecast.grib2\"]\n", ""),
+    )
+    .unwrap();
+    let under_layer = harvest_with(&flat, &d.join("out-flat"));
+    assert!(
+        (under_deck - under_layer).abs() <= 0.01 * under_layer,
+        "deck {under_deck} Wh, layer {under_layer} Wh"
+    );
+    cloud_forecast(
+        &d,
+        &format!("3500 + {same}"),
+        &format!("8000 + {same}"),
+        &format!("0 + {same}"),
+        "lat > -100",
+    )
+    .unwrap();
+    let clear = harvest_with(&layer, &d.join("out-clear"));
+    let summary = read_summary(&d.join("out-clear"));
+    let flight_h = summary["algorithms"]["fastest"]["completion_time_h"]
+        .as_f64()
+        .unwrap();
+    let deck_h = read_summary(&d.join("out"))["algorithms"]["fastest"]["completion_time_h"]
+        .as_f64()
+        .unwrap();
+    // Per hour flown, a clear sky harvests more than the deck does.
+    assert!(
+        clear / flight_h > under_deck / deck_h,
+        "clear {clear} Wh in {flight_h} h, deck {under_deck} Wh in {deck_h} h"
+    );
 }

@@ -43,7 +43,7 @@ use solar_uav_model::kinematics::{
 };
 use solar_uav_model::power::{motor_power_from_sin_cos_w, Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::SunTrack;
-use solar_uav_world::weather::WindField;
+use solar_uav_world::weather::{CloudField, WindField};
 use std::sync::Arc;
 
 /// The world as the planner sees it: the validity checker and the shadow.
@@ -95,6 +95,11 @@ pub struct FlightModel {
     pub ceiling_m: f64,
     /// The wind the UAV flies in, `None` for still air.
     pub wind: Option<Arc<dyn WindField>>,
+    /// Where the cloud is when a forecast gives it (its base and top vary
+    /// over the ground and in time; β_c is the layer's of
+    /// [`UavPhysics::clouds`]); `None`: the flat layer of
+    /// [`UavPhysics::clouds`].
+    pub cloud_field: Option<Arc<dyn CloudField>>,
 }
 
 impl FlightModel {
@@ -198,7 +203,19 @@ impl FlightModel {
             &panel_normal_enu_from_sin_cos(sin_cos_theta, sin_cos_psi, sin_cos_phi),
             &sun,
         );
-        let cloud = cloud_attenuation_factor(z, self.physics.clouds.as_ref());
+        let cloud = match (&self.cloud_field, &self.physics.clouds) {
+            (Some(field), Some(layer)) => {
+                let here = field
+                    .cloud_base_and_top_m(x, y, t_s)
+                    .map(|(base, top)| CloudLayer {
+                        z_low_m: base,
+                        z_up_m: top,
+                        beta_c_per_m: layer.beta_c_per_m,
+                    });
+                cloud_attenuation_factor(z, here.as_ref())
+            }
+            _ => cloud_attenuation_factor(z, self.physics.clouds.as_ref()),
+        };
         (
             solar_power_w(self.physics.peak_solar_power_w, true, cos, cloud, elevation),
             p_m,

@@ -20,6 +20,9 @@ use solar_uav_world::{HeightField, Neighbourhood};
 use crate::flight::UavPhysics;
 use crate::tour::{Sample, Segment};
 
+/// A cloud's `(x, y, t) → (base, top)` [m, s → m]: `None` for a clear sky.
+pub type CloudsAt = dyn Fn(f64, f64, f64) -> Option<(f64, f64)> + Sync;
+
 /// Everything the check needs, from the scenario (not from the planner).
 pub struct ValidationSetup<'a> {
     /// Terrain.
@@ -54,6 +57,10 @@ pub struct ValidationSetup<'a> {
     /// The wind `(x, y, z, t) → [east, north, up]` [m, s → m/s], evaluated
     /// independently of the planner's field; `None` for still air.
     pub wind: Option<&'a (dyn Fn(f64, f64, f64, f64) -> [f64; 3] + Sync)>,
+    /// The cloud's `(x, y, t) → (base, top)` [m, s → m] where a forecast
+    /// gives it (`None` there: clear sky), evaluated independently of the
+    /// planner's field; `None`: the flat layer of [`UavPhysics::clouds`].
+    pub clouds_at: Option<&'a CloudsAt>,
 }
 
 /// The first violated constraint.
@@ -195,7 +202,17 @@ fn solar_and_lit(setup: &ValidationSetup, s: &State, phi: f64, t: f64) -> (f64, 
     }
     let sun = [el.cos() * az.sin(), el.cos() * az.cos(), el.sin()];
     let cos = cosine_of_incidence(&panel_normal_enu(s.theta_rad, s.psi_rad, phi), &sun);
-    let cloud = cloud_attenuation_factor(s.z_m, setup.physics.clouds.as_ref());
+    let cloud = match (setup.clouds_at, &setup.physics.clouds) {
+        (Some(at), Some(layer)) => {
+            let here = at(s.x_m, s.y_m, t).map(|(base, top)| solar_uav_model::CloudLayer {
+                z_low_m: base,
+                z_up_m: top,
+                beta_c_per_m: layer.beta_c_per_m,
+            });
+            cloud_attenuation_factor(s.z_m, here.as_ref())
+        }
+        _ => cloud_attenuation_factor(s.z_m, setup.physics.clouds.as_ref()),
+    };
     (
         solar_power_w(
             setup.physics.peak_solar_power_w,

@@ -12,8 +12,8 @@ use crate::limits::{
     MAX_SPEED_M_S, MIN_SPEED_M_S,
 };
 use crate::scenario::{
-    Aircraft, Altitude, Clouds, Energy, GeoPosition, InitialHeading, Mission, NeighbourhoodSpec,
-    Planner, Scenario, ShapeKind, Site, Terrain, TerrainSource, Wind, WindModel,
+    Aircraft, Altitude, CloudSource, Clouds, Energy, GeoPosition, InitialHeading, Mission,
+    NeighbourhoodSpec, Planner, Scenario, ShapeKind, Site, Terrain, TerrainSource, Wind, WindModel,
 };
 
 impl Scenario {
@@ -159,6 +159,32 @@ fn check_clouds(c: &Clouds, v: &Checker) -> Result<(), ScenarioError> {
         c.beta_c_per_m,
         "an absorption coefficient per metre",
     )?;
+    match c.source {
+        CloudSource::Layer => v.refuse_if(
+            !c.paths.is_empty(),
+            "clouds.paths",
+            "given with clouds.source = \"layer\"",
+            "only with clouds.source",
+            "\"grib2\"",
+        )?,
+        CloudSource::Grib2 => {
+            if c.paths.is_empty() {
+                return Err(ScenarioError::value(
+                    v.file,
+                    "clouds.paths",
+                    "[]",
+                    "at least one GRIB2 file with the cloud base and top heights",
+                ));
+            }
+            v.refuse_if(
+                !c.enabled,
+                "clouds.source",
+                "\"grib2\" with clouds.enabled = false",
+                "clouds.enabled",
+                "true",
+            )?;
+        }
+    }
     Ok(())
 }
 

@@ -25,8 +25,6 @@ pub const NEAR_RADIUS_MAX_M: f64 = 800.0;
 /// Default largest subtree one rewire may re-propagate (`planner.rewire_subtree_limit`).
 pub const REWIRE_SUBTREE_LIMIT: u64 = 256;
 
-/// Default flight space of a resampled DEM (`terrain.region`).
-pub const TERRAIN_REGION: crate::TerrainRegion = crate::TerrainRegion::Mission;
 /// Default margin of the mission's region around the depot's and the sites'
 /// bounding box [m] (`terrain.region_margin_m`): docs/MODEL.md gives the
 /// measurement it rests on.

@@ -41,9 +41,9 @@ mod start;
 
 pub use error::{ScenarioError, Shown};
 pub use scenario::{
-    utc_offset, Aircraft, Altitude, Clouds, Energy, GeoPosition, InitialHeading, Mission,
-    NegativeThrust, NeighbourhoodSpec, Peak, Place, Planner, Point, Ridge, Scenario, ShapeKind,
-    Site, StartTime, SyntheticTerrain, Terrain, TerrainRegion, TerrainSource, VisitingOrder,
-    VoidHandling, Wind, WindLayerSpec, WindModel,
+    utc_offset, Aircraft, Altitude, CloudSource, Clouds, Energy, GeoPosition, InitialHeading,
+    Mission, NegativeThrust, NeighbourhoodSpec, Peak, Place, Planner, Point, Ridge, Scenario,
+    ShapeKind, Site, StartTime, SyntheticTerrain, Terrain, TerrainRegion, TerrainSource,
+    VisitingOrder, VoidHandling, Wind, WindLayerSpec, WindModel,
 };
 pub use start::{apply_date_and_zone, apply_start, parse_date, Start, Zone};

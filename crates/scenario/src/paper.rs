@@ -46,6 +46,8 @@ impl Scenario {
                 z_low_m: 3500.0,
                 z_up_m: 8000.0,
                 beta_c_per_m: 0.01,
+                source: CloudSource::Layer,
+                paths: vec![],
             },
             wind: Wind::default(),
             mission: Mission {

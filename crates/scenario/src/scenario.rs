@@ -148,6 +148,33 @@ pub struct Clouds {
     pub z_up_m: f64,
     /// β_c, absorption coefficient [1/m].
     pub beta_c_per_m: f64,
+    /// Where the cloud is: "layer" (the default: from `z_low_m` to `z_up_m`
+    /// everywhere) or "grib2" (its base and top over the ground and in time
+    /// from the forecast files at `paths`; β_c as above).
+    #[serde(default, skip_serializing_if = "CloudSource::is_layer")]
+    pub source: CloudSource,
+    /// `source = "grib2"`: GRIB2 files with the cloud base and top heights
+    /// (and the total cloud cover), relative to the scenario file.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub paths: Vec<String>,
+}
+
+/// Where the cloud of eq. (4) comes from.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum CloudSource {
+    /// One flat layer, `z_low_m` to `z_up_m`, everywhere and always.
+    #[default]
+    Layer,
+    /// A forecast's cloud base and top per place and time (`paths`).
+    Grib2,
+}
+
+impl CloudSource {
+    /// True for the flat layer (the default).
+    pub fn is_layer(&self) -> bool {
+        *self == CloudSource::Layer
+    }
 }
 
 /// Which wind the UAV flies in.
@@ -435,12 +462,13 @@ pub enum VoidHandling {
 }
 
 /// Which part of a resampled DEM is the flight space.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum TerrainRegion {
-    /// The mission's region: the bounding box of the depot and the sites plus
-    /// `terrain.region_margin_m`; the terrain grid reaches further up-sun as
-    /// far as terrain can shade the region (docs/MODEL.md).
+    /// The mission's region (the default): the bounding box of the depot and
+    /// the sites plus `terrain.region_margin_m`; the terrain grid reaches
+    /// further up-sun as far as terrain can shade the region (docs/MODEL.md).
+    #[default]
     Mission,
     /// The whole DEM (or `terrain.x_min_m` … `y_max_m`).
     Dem,
@@ -544,7 +572,7 @@ impl Terrain {
 
     /// `terrain.region`, its default when absent.
     pub fn region_or_default(&self) -> TerrainRegion {
-        self.region.unwrap_or(crate::defaults::TERRAIN_REGION)
+        self.region.unwrap_or_default()
     }
 
     /// `terrain.region_margin_m`, its default when absent [m].

@@ -186,7 +186,7 @@ impl Scenario {
             margin["default"] = json!(crate::defaults::REGION_MARGIN_M);
         }
         if let Some(region) = resolve(&mut schema, "terrain.region") {
-            region["default"] = json!(crate::defaults::TERRAIN_REGION.as_str());
+            region["default"] = json!(crate::TerrainRegion::default().as_str());
         }
         if let Some(offset) = resolve(&mut schema, "place.utc_offset_h") {
             offset["multipleOf"] = json!(0.25);

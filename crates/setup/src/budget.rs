@@ -33,7 +33,7 @@
 use solar_uav_world::clearance::{DEFAULT_MAX_MAP_NODES, DEFAULT_SPACING_DIVISOR};
 use solar_uav_world::HeightField;
 
-use crate::planning::{
+use crate::tunables::{
     PLANNER_CLEARANCE_MAX_NODES, PLANNER_CLEARANCE_SPACING_M, SHADOW_SLICE_S, SUBSTEP_S,
 };
 use solar_uav_scenario::ScenarioError;
@@ -134,7 +134,7 @@ pub fn estimate_split(s: &Scenario, g: &GridSize, flight: &GridSize) -> MemoryEs
     let cells = ((f.ncols - 1) * (f.nrows - 1)) as f64;
     let k = planner_subdivision_for(f);
     let m = map_nodes(f, k) as f64;
-    let wind_m_s = crate::weather::wind_speed_bound_m_s(s).unwrap_or(0.0);
+    let wind_m_s = wind_speed_bound_m_s(s).unwrap_or(0.0);
     let inflated =
         s.mission.safety_distance_m + 0.5 * (s.aircraft.speed_m_s + wind_m_s) * SUBSTEP_S;
     let table_side = inflated / (f.cell_size_m / k as f64) + 1.0;
@@ -160,7 +160,7 @@ pub fn estimate_split(s: &Scenario, g: &GridSize, flight: &GridSize) -> MemoryEs
 /// The terrain's size from the scenario alone, without reading or generating
 /// the heights: `[terrain.synthetic]`'s extent and spacing, or the ESRI
 /// grid's header. `None` for a source whose size is known only once loaded
-/// (checked then, with [`check_loaded`]).
+/// (checked then, with `World::check_memory_budget`).
 pub fn grid_size_before_loading(
     s: &Scenario,
     file: &str,
@@ -171,7 +171,7 @@ pub fn grid_size_before_loading(
             let Some(t) = &s.terrain.synthetic else {
                 return Ok(None);
             };
-            let range = crate::terrain::synthetic_range(t);
+            let range = crate::synthetic::synthetic_range(t);
             let (ncols, nrows) = range
                 .grid_dimensions()
                 .map_err(|e| ScenarioError::value(file, "terrain.synthetic", "(the range)", e))?;
@@ -208,7 +208,7 @@ pub fn grid_size_before_loading(
                 cell_size_m: header.cell_size_m,
             }))
         }
-        // GeoTIFF and SRTM grids are sized once loaded (`check_loaded`).
+        // GeoTIFF and SRTM grids are sized once loaded (`World::check_memory_budget`).
         _ => Ok(None),
     }
 }
@@ -302,22 +302,19 @@ pub fn check_before_loading(s: &Scenario, budget_mb: u64, file: &str) -> Result<
     }
 }
 
-/// The check once the world is built (any source), before the clearance
-/// map, the shadow maps and the trees are allocated.
-pub fn check_loaded(
-    s: &Scenario,
-    world: &crate::World,
-    budget_mb: u64,
-    file: &str,
-) -> Result<(), ScenarioError> {
-    let g = GridSize::of(&world.terrain);
-    let flight = match world.flight_region_m {
-        Some(r) => {
-            crate::region::flight_grid_size(s, world.terrain.x0_m(), world.terrain.y0_m(), &g, r)
-        }
-        None => g,
-    };
-    check_split(s, &g, &flight, budget_mb, file)
+/// A bound on the wind's speed [m/s] known from the scenario alone (0 in
+/// still air; the fastest layer of a profile); `None` where only the
+/// forecast file tells (its bound then only widens the clearance map's
+/// search table a little, which the estimate leaves out).
+fn wind_speed_bound_m_s(s: &Scenario) -> Option<f64> {
+    use solar_uav_scenario::WindModel;
+    let w = &s.wind;
+    match w.model {
+        WindModel::None => Some(0.0),
+        WindModel::Constant => Some(w.speed_m_s.unwrap_or(0.0)),
+        WindModel::Layers => Some(w.layers.iter().map(|l| l.speed_m_s).fold(0.0, f64::max)),
+        WindModel::Grib2 => None,
+    }
 }
 
 #[cfg(test)]

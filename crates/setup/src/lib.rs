@@ -39,7 +39,9 @@ mod enterable;
 pub mod planning;
 pub mod positions;
 pub mod region;
+mod synthetic;
 pub mod terrain;
+mod tunables;
 pub mod weather;
 pub mod world;
 

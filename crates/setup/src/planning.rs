@@ -25,24 +25,21 @@ use solar_uav_world::clearance::ClearanceMap;
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 use solar_uav_world::shadow::ShadowCache;
 
+pub use crate::tunables::{
+    PLANNER_CLEARANCE_MAX_NODES, PLANNER_CLEARANCE_SPACING_M, SHADOW_SLICE_S, SUBSTEP_S,
+    SUN_TABLE_STEP_S,
+};
+
 use crate::enterable::{check_goals_enterable, Goals};
 use crate::world::{ResolvedSite, World};
 use solar_uav_scenario::ScenarioError;
 use solar_uav_scenario::{defaults, InitialHeading, NegativeThrust, Scenario, VisitingOrder};
 
-/// Longest sub-step of the canonical dynamics [s].
-pub const SUBSTEP_S: f64 = 1.0;
-/// Length of a shadow-map time slice [s]: the sun moves about 0.25° per
-/// minute, so within a 180 s slice (its maps for the sun at the slice's
-/// middle) the sun is off by at most ~0.4°.
-pub const SHADOW_SLICE_S: f64 = 180.0;
 /// The lower bound's sampling of each disk's boundary [m] (its error is
 /// subtracted, so a coarser value only weakens the bound).
 pub const BOUND_EPSILON_M: f64 = 10.0;
 /// The lower bound's most rounds of obstacle generation (fewer only weaken it).
 pub const BOUND_MAX_ROUNDS: usize = 64;
-/// Step of the sun table [s].
-pub const SUN_TABLE_STEP_S: f64 = 60.0;
 
 /// The planner's view of the world: clearance for `d_s + V·Δt/2` and the
 /// terrain shadow per time slice.
@@ -117,16 +114,10 @@ pub struct Planning {
     /// The wind, for the validator: its own evaluation of the scenario's
     /// (`crate::weather::check_wind`); `None` in still air.
     pub wind_for_check: Option<crate::weather::CheckWind>,
+    /// A forecast's clouds, for the validator: its own evaluation
+    /// (`crate::weather::check_clouds`); `None` for the flat layer.
+    pub clouds_for_check: Option<crate::weather::CheckClouds>,
 }
-
-/// Spacing the planner's clearance map aims at [m]. The map's conservative
-/// interpolation margin grows with the square of its spacing on steep
-/// terrain; on the built-in range, 12.5 m instead of the default 25 m cuts
-/// the median overshoot within 1 km of the ridges from 62 m to 18 m
-/// (`cargo run --release -p solar-uav-setup --example clearance_margins [4]`).
-pub const PLANNER_CLEARANCE_SPACING_M: f64 = 12.5;
-/// Largest planner clearance map [nodes] before falling back to the default spacing.
-pub const PLANNER_CLEARANCE_MAX_NODES: u64 = 20_000_000;
 
 /// Subdivision of the terrain cells for the planner's clearance map.
 pub fn planner_clearance_subdivision(terrain: &solar_uav_world::HeightField) -> usize {
@@ -306,7 +297,8 @@ pub fn prepare_from(
     };
     let ordered_sites: Vec<ResolvedSite> = order.iter().map(|&i| world.sites[i].clone()).collect();
     let (goals, goal_names) = goals_in_order(s, &ordered_sites);
-    let model = flight_model(s, &sun, crate::weather::wind_field(s, world, file)?);
+    let mut model = flight_model(s, &sun, crate::weather::wind_field(s, world, file)?);
+    model.cloud_field = crate::weather::cloud_field(s, world, file)?;
     let env = planning_world(
         s,
         world,
@@ -331,6 +323,7 @@ pub fn prepare_from(
         initial,
         sun_direct: sun_by_spa(s, start),
         wind_for_check: crate::weather::check_wind(s, world, file)?,
+        clouds_for_check: crate::weather::check_clouds(s, world, file)?,
     };
     if air_start.is_none() && s.mission.visiting_order == VisitingOrder::Fastest {
         choose_fastest_order(&mut planning, s, world);
@@ -430,6 +423,7 @@ fn flight_model(
         ceiling_m: s.mission.ceiling_m
             - 0.5 * air.speed_m_s * SUBSTEP_S * s.aircraft.theta_max_deg.to_radians().sin(),
         wind,
+        cloud_field: None,
     }
 }
 
@@ -637,6 +631,10 @@ impl Planning {
                 .wind_for_check
                 .as_deref()
                 .map(|w| w as &(dyn Fn(f64, f64, f64, f64) -> [f64; 3] + Sync)),
+            clouds_at: self
+                .clouds_for_check
+                .as_deref()
+                .map(|c| c as &solar_uav_plan::validate::CloudsAt),
         }
     }
 }

@@ -23,7 +23,7 @@ use solar_uav_world::geodesy::LocalFrame;
 use solar_uav_world::height_field::HeightField;
 
 use crate::budget::{self, GridSize, MemoryEstimate};
-use crate::planning::{SHADOW_SLICE_S, SUBSTEP_S, SUN_TABLE_STEP_S};
+use crate::tunables::{SHADOW_SLICE_S, SUBSTEP_S, SUN_TABLE_STEP_S};
 
 /// A rectangle of the local frame: `(x_min, x_max, y_min, y_max)` [m].
 pub type Rect = (f64, f64, f64, f64);

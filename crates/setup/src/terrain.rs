@@ -4,49 +4,13 @@
 
 use std::path::{Path, PathBuf};
 
-use solar_uav_scenario::{Scenario, ScenarioError, SyntheticTerrain, TerrainSource, VoidHandling};
+use solar_uav_scenario::{Scenario, ScenarioError, TerrainSource, VoidHandling};
 use solar_uav_world::dem::{self, Crs, LocalGridSpec, VoidPolicy};
 use solar_uav_world::height_field::HeightField;
-use solar_uav_world::synthetic::{Peak, Ridge, SyntheticRange};
 
 use crate::region::{self, Rect};
 
-/// The synthetic generator's parameters from the scenario's table.
-pub fn synthetic_range(s: &SyntheticTerrain) -> SyntheticRange {
-    SyntheticRange {
-        x_min_m: s.x_min_m,
-        y_min_m: s.y_min_m,
-        width_m: s.width_m,
-        depth_m: s.depth_m,
-        cell_size_m: s.cell_size_m,
-        base_height_m: s.base_height_m,
-        peaks: s
-            .peaks
-            .iter()
-            .map(|p| Peak {
-                x_m: p.x_m,
-                y_m: p.y_m,
-                height_m: p.height_m,
-                radius_m: p.radius_m,
-            })
-            .collect(),
-        ridges: s
-            .ridges
-            .iter()
-            .map(|r| Ridge {
-                x0_m: r.x0_m,
-                y0_m: r.y0_m,
-                x1_m: r.x1_m,
-                y1_m: r.y1_m,
-                height_m: r.height_m,
-                half_width_m: r.half_width_m,
-            })
-            .collect(),
-        noise_amplitude_m: s.noise_amplitude_m,
-        noise_wavelength_m: s.noise_wavelength_m,
-        seed: s.seed,
-    }
-}
+pub use crate::synthetic::synthetic_range;
 
 /// Loads or generates the scenario's terrain. `file` is the scenario's path
 /// (file sources are relative to its folder) or `<built-in>`.
@@ -102,7 +66,8 @@ pub fn relative_to_scenario(file: &str, rel: &str) -> PathBuf {
     }
 }
 
-/// Rewrites the files of `s` (`terrain.path`, `terrain.paths`, `wind.paths`) as
+/// Rewrites the files of `s` (`terrain.path`, `terrain.paths`, `wind.paths`,
+/// `clouds.paths`) as
 /// absolute paths, taken relative to the folder of `scenario_file`; paths
 /// that do not exist are left as they are (the loader reports them).
 pub fn absolutize_file_paths(s: &mut Scenario, scenario_file: Option<&Path>) {
@@ -126,6 +91,7 @@ pub fn absolutize_file_paths(s: &mut Scenario, scenario_file: Option<&Path>) {
         s.terrain.paths = Some(ps.iter().map(|p| fix(p)).collect());
     }
     s.wind.paths = s.wind.paths.iter().map(|p| fix(p)).collect();
+    s.clouds.paths = s.clouds.paths.iter().map(|p| fix(p)).collect();
 }
 
 fn dem_error(file: &str, field: &str, shown: &str, e: dem::DemError) -> ScenarioError {

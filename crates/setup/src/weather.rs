@@ -1,12 +1,14 @@
-//! The scenario's `[wind]` as the planner's [`WindField`], and the
-//! independent check's own evaluation of it.
+//! The scenario's `[wind]` as the planner's [`WindField`] and a forecast's
+//! clouds as its [`CloudField`], and the independent check's own evaluation
+//! of each.
 
 use std::sync::Arc;
 
 use solar_uav_model::wind::wind_east_north_from_direction_m_s;
+use solar_uav_scenario::CloudSource;
 use solar_uav_scenario::{Scenario, ScenarioError, Wind, WindModel};
 use solar_uav_world::weather::{
-    ConstantWind, Grib2Wind, LatLonBox, LayeredWind, WindField, WindLayer,
+    CloudField, ConstantWind, Grib2Clouds, Grib2Wind, LatLonBox, LayeredWind, WindField, WindLayer,
 };
 
 use crate::terrain::relative_to_scenario;
@@ -78,23 +80,7 @@ pub fn read_forecast(s: &Scenario, world: &World, file: &str) -> Result<Grib2Win
         )
     })?;
     let frame = s.local_frame(file)?;
-    let (x0, x1, y0, y1) = world.flight_bounds_m();
-    let corners: Vec<(f64, f64)> = [(x0, y0), (x0, y1), (x1, y0), (x1, y1)]
-        .iter()
-        .filter_map(|&(x, y)| frame.to_geographic(x, y))
-        .collect();
-    let area = LatLonBox {
-        south_deg: corners.iter().map(|c| c.0).fold(f64::INFINITY, f64::min),
-        north_deg: corners
-            .iter()
-            .map(|c| c.0)
-            .fold(f64::NEG_INFINITY, f64::max),
-        west_deg: corners.iter().map(|c| c.1).fold(f64::INFINITY, f64::min),
-        east_deg: corners
-            .iter()
-            .map(|c| c.1)
-            .fold(f64::NEG_INFINITY, f64::max),
-    };
+    let area = flight_area(world, &frame);
     let lowest = world
         .sites
         .iter()
@@ -104,35 +90,115 @@ pub fn read_forecast(s: &Scenario, world: &World, file: &str) -> Result<Grib2Win
     let end = start + (s.planner.horizon_h * 3600.0).ceil() as i64;
     forecast
         .check_covers(&area, (lowest, s.mission.ceiling_m), (start, end))
-        .map_err(|e| {
-            ScenarioError::value(
-                file,
-                "wind.paths",
-                &shown,
-                format!(
-                    "a forecast over the mission's area, altitudes and hours (from the start to planner.horizon_h later): {e}"
-                ),
-            )
-        })?;
+        .map_err(|e| not_covered(file, "wind.paths", &shown, e))?;
     Ok(forecast)
+}
+
+/// The refusal of a forecast that does not cover the mission.
+fn not_covered(file: &str, field: &str, shown: &str, e: impl std::fmt::Display) -> ScenarioError {
+    ScenarioError::value(
+        file,
+        field,
+        shown,
+        format!(
+            "a forecast over the mission's area, altitudes and hours (from the start to planner.horizon_h later): {e}"
+        ),
+    )
+}
+
+/// The latitude and longitude box of the flight space.
+fn flight_area(world: &World, frame: &solar_uav_world::LocalFrame) -> LatLonBox {
+    let (x0, x1, y0, y1) = world.flight_bounds_m();
+    let corners: Vec<(f64, f64)> = [(x0, y0), (x0, y1), (x1, y0), (x1, y1)]
+        .iter()
+        .filter_map(|&(x, y)| frame.to_geographic(x, y))
+        .collect();
+    let (lats, lons) = (corners.iter().map(|c| c.0), corners.iter().map(|c| c.1));
+    LatLonBox {
+        south_deg: lats.clone().fold(f64::INFINITY, f64::min),
+        north_deg: lats.fold(f64::NEG_INFINITY, f64::max),
+        west_deg: lons.clone().fold(f64::INFINITY, f64::min),
+        east_deg: lons.fold(f64::NEG_INFINITY, f64::max),
+    }
+}
+
+/// The cloud forecast of `clouds.paths` (`clouds.source = "grib2"`), read
+/// and checked to cover the flight space and the hours from the start to
+/// `planner.horizon_h` later; `None` for the flat layer.
+pub fn read_cloud_forecast(
+    s: &Scenario,
+    world: &World,
+    file: &str,
+) -> Result<Option<Grib2Clouds>, ScenarioError> {
+    if s.clouds.source != CloudSource::Grib2 {
+        return Ok(None);
+    }
+    let paths: Vec<_> = s
+        .clouds
+        .paths
+        .iter()
+        .map(|p| relative_to_scenario(file, p))
+        .collect();
+    let shown = format!("{:?}", s.clouds.paths);
+    let forecast = Grib2Clouds::read(&paths).map_err(|e| {
+        ScenarioError::value(
+            file,
+            "clouds.paths",
+            &shown,
+            format!("a GRIB2 cloud forecast ({e})"),
+        )
+    })?;
+    let frame = s.local_frame(file)?;
+    let start = s.start_time()?.timestamp();
+    let end = start + (s.planner.horizon_h * 3600.0).ceil() as i64;
+    forecast
+        .check_covers(&flight_area(world, &frame), (start, end))
+        .map_err(|e| not_covered(file, "clouds.paths", &shown, e))?;
+    Ok(Some(forecast))
+}
+
+/// The planner's cloud field (`clouds.source = "grib2"`), `None` for the flat layer.
+pub fn cloud_field(
+    s: &Scenario,
+    world: &World,
+    file: &str,
+) -> Result<Option<Arc<dyn CloudField>>, ScenarioError> {
+    let Some(forecast) = read_cloud_forecast(s, world, file)? else {
+        return Ok(None);
+    };
+    let frame = s.local_frame(file)?;
+    let start = s.start_time()?.timestamp();
+    Ok(Some(Arc::new(forecast.field(&frame, start))))
+}
+
+/// The independent check's clouds `(x, y, t) → (base, top)` [m, s → m].
+pub type CheckClouds = Arc<dyn Fn(f64, f64, f64) -> Option<(f64, f64)> + Send + Sync>;
+
+/// The independent check's clouds: the forecast read again from its files and
+/// interpolated by latitude and longitude (the reader's interpolation, tested
+/// against ecCodes' values), not through the planner's field; `None` for the
+/// flat layer.
+pub fn check_clouds(
+    s: &Scenario,
+    world: &World,
+    file: &str,
+) -> Result<Option<CheckClouds>, ScenarioError> {
+    let Some(forecast) = read_cloud_forecast(s, world, file)? else {
+        return Ok(None);
+    };
+    let frame = s.local_frame(file)?;
+    let start = s.start_time()?.timestamp() as f64;
+    Ok(Some(Arc::new(move |x, y, t| {
+        let (lat, lon) = frame
+            .to_geographic(x, y)
+            .unwrap_or((frame.origin_lat_deg(), frame.origin_lon_deg()));
+        forecast.cloud_at_lat_lon(lat, lon, start + t)
+    })))
 }
 
 /// The east and north components [m/s] of `model = "constant"`.
 fn constant_components_m_s(w: &Wind) -> [f64; 2] {
     wind_east_north_from_direction_m_s(w.speed_m_s.unwrap_or(0.0), w.from_deg.unwrap_or(0.0))
-}
-
-/// A bound on the wind's speed [m/s] known from the scenario alone (0 in
-/// still air; the fastest layer of a profile); `None` where only the
-/// forecast file tells.
-pub fn wind_speed_bound_m_s(s: &Scenario) -> Option<f64> {
-    let w = &s.wind;
-    match w.model {
-        WindModel::None => Some(0.0),
-        WindModel::Constant => Some(w.speed_m_s.unwrap_or(0.0)),
-        WindModel::Layers => Some(w.layers.iter().map(|l| l.speed_m_s).fold(0.0, f64::max)),
-        WindModel::Grib2 => None,
-    }
 }
 
 /// The independent check's wind `(x, y, z, t) → [east, north, up]` [m, s → m/s].

@@ -42,6 +42,26 @@ pub struct World {
 }
 
 impl World {
+    /// The memory check once the world is built (any source), before the
+    /// clearance map, the shadow maps and the trees are allocated: the
+    /// terrain grid, and the flight region's grid the clearance map covers,
+    /// against `budget_mb` [MiB] (`crate::budget::check_split`).
+    pub fn check_memory_budget(
+        &self,
+        s: &Scenario,
+        budget_mb: u64,
+        file: &str,
+    ) -> Result<(), ScenarioError> {
+        let g = crate::budget::GridSize::of(&self.terrain);
+        let flight = match self.flight_region_m {
+            Some(r) => {
+                crate::region::flight_grid_size(s, self.terrain.x0_m(), self.terrain.y0_m(), &g, r)
+            }
+            None => g,
+        };
+        crate::budget::check_split(s, &g, &flight, budget_mb, file)
+    }
+
     /// The flight space's horizontal bounds [m]: the region, or the terrain's extent.
     pub fn flight_bounds_m(&self) -> Rect {
         self.flight_region_m

@@ -660,7 +660,7 @@ pub(crate) fn prepare_within_budget(
     if let Some(note) = &world.terrain_note {
         eprintln!("{note}");
     }
-    budget::check_loaded(&s, &world, memory_budget_mb, file)?;
+    world.check_memory_budget(&s, memory_budget_mb, file)?;
     let planning = prepare_from(&s, &world, file, air_start)?;
     Ok(Prepared {
         scenario: s,

@@ -236,7 +236,7 @@ pub fn replan(args: ReplanArgs) -> Result<(), Failure> {
     if let Some(note) = &world.terrain_note {
         eprintln!("{note}");
     }
-    budget::check_loaded(&rest, &world, args.run.memory_budget_mb, &file)?;
+    world.check_memory_budget(&rest, args.run.memory_budget_mb, &file)?;
     let air = state.air_start(&rest, &world, &frame)?;
     let planning = prepare_from(&rest, &world, &file, Some(&air)).map_err(as_home)?;
     let prepared = Prepared {

@@ -44,5 +44,6 @@ pub fn flight_model(start: &str, sun_hours: f64) -> FlightModel {
         max_substep_s: 1.0,
         ceiling_m: f64::INFINITY,
         wind: None,
+        cloud_field: None,
     }
 }

@@ -199,6 +199,7 @@ pub fn scenario(o: &Options) -> Scenario {
         max_substep_s: 1.0,
         ceiling_m: CEILING_M - 0.5 * SPEED_M_S * theta_max.sin(),
         wind: None,
+        cloud_field: None,
     };
     let shape = NeighbourhoodShape::Cylinder {
         radius_m: 1500.0,
@@ -342,6 +343,7 @@ impl Scenario {
             sun: &*self.sun,
             step_s: 1.0,
             wind: None,
+            clouds_at: None,
         }
     }
 

@@ -1,4 +1,4 @@
-//! Weather fields: the wind the UAV flies in.
+//! Weather fields: the wind the UAV flies in and the clouds over it.
 //!
 //! A [`WindField`] answers one question, the wind vector at a point of the
 //! local frame and a time of the mission, and bounds its speed (the planner
@@ -34,5 +34,20 @@ pub trait WindField: Send + Sync + std::fmt::Debug {
     /// flight is then the drift `w t`, exactly).
     fn is_uniform(&self) -> bool {
         false
+    }
+}
+
+/// A cloud field over the mission: where the cloud of eq. (4) is, as a base
+/// and a top that vary with the position and the time.
+pub trait CloudField: Send + Sync + std::fmt::Debug {
+    /// The cloud's `(base, top)` [m above sea level] over `(x_m, y_m)` [m,
+    /// local frame] at `t_s` [s after the mission's start], or `None` for a
+    /// clear sky there.
+    fn cloud_base_and_top_m(&self, x_m: f64, y_m: f64, t_s: f64) -> Option<(f64, f64)>;
+}
+
+impl CloudField for Grib2CloudField {
+    fn cloud_base_and_top_m(&self, x_m: f64, y_m: f64, t_s: f64) -> Option<(f64, f64)> {
+        self.cloud_at(x_m, y_m, t_s)
     }
 }
