@@ -60,9 +60,12 @@ fn schema_is_pretty_json_with_every_section_and_the_required_fields() {
         .map(String::as_str)
         .collect();
     properties.sort();
+    // The sections, and `[wind]`, which may be left out (still air).
     let mut expected = sections.to_vec();
+    expected.push("wind");
     expected.sort();
     assert_eq!(properties, expected);
+    assert!(!names(&s["required"]).contains(&"wind"));
     assert_eq!(names(&s["required"]).len(), sections.len());
     let aircraft = &s["$defs"]["Aircraft"];
     assert_eq!(aircraft["additionalProperties"], false);

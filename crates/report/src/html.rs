@@ -172,6 +172,57 @@ th{background:#f2f2f2}td.label{text-align:left}#view3d{width:1150px;height:700px
 img{max-width:100%;border:1px solid #ddd}pre{background:#f7f7f7;padding:10px;overflow:auto;font-size:12px}\
 .ok{color:#176b17;font-weight:bold}.bad{color:#b00;font-weight:bold}.none{color:#777}";
 
+/// The weather the tours were planned and checked in, in one sentence, when
+/// `summary.json` has a `weather` object (a wind, or clouds from a forecast);
+/// `None` otherwise (still air under the scenario's layer, as the paper).
+pub fn weather_sentence(s: &serde_json::Value) -> Option<String> {
+    let w = s.get("weather")?;
+    let scenario_wind = &s["scenario"]["wind"];
+    let fastest = w["wind"]["max_speed_m_s"].as_f64().unwrap_or(0.0);
+    let files = |v: &serde_json::Value| -> String {
+        v.as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|p| p.as_str())
+                    .map(|p| p.rsplit('/').next().unwrap_or(p).to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .unwrap_or_default()
+    };
+    let wind = match scenario_wind["model"].as_str().unwrap_or("none") {
+        "constant" => format!(
+            "a constant wind of {:.1} m/s from {:.0}°",
+            scenario_wind["speed_m_s"].as_f64().unwrap_or(0.0),
+            scenario_wind["from_deg"].as_f64().unwrap_or(0.0)
+        ),
+        "layers" => format!(
+            "a wind in {} layers by altitude, up to {fastest:.1} m/s",
+            scenario_wind["layers"].as_array().map_or(0, Vec::len)
+        ),
+        "grib2" => format!(
+            "the wind of the forecast {} (up to {fastest:.1} m/s)",
+            files(&scenario_wind["paths"])
+        ),
+        _ => "still air".to_string(),
+    };
+    let c = &s["scenario"]["clouds"];
+    let clouds = if c["enabled"] != true {
+        "no clouds".to_string()
+    } else if c["source"] == "grib2" {
+        format!("the clouds of the forecast {}", files(&c["paths"]))
+    } else {
+        format!(
+            "a cloud layer from {:.0} to {:.0} m",
+            c["z_low_m"].as_f64().unwrap_or(f64::NAN),
+            c["z_up_m"].as_f64().unwrap_or(f64::NAN)
+        )
+    };
+    Some(format!(
+        "Weather: {wind}; {clouds}. Directions are where the wind blows from, clockwise from true north; the tours are planned and checked in it."
+    ))
+}
+
 /// The whole page.
 pub fn report_html(p: &ReportPage) -> String {
     let s = p.summary;
@@ -204,6 +255,9 @@ pub fn report_html(p: &ReportPage) -> String {
         s["scenario"]["planner"]["seed"],
         s["scenario"]["planner"]["k"]
     );
+    if let Some(weather) = weather_sentence(s) {
+        let _ = writeln!(h, "<p id=\"weather\">{}</p>", escape(&weather));
+    }
     h.push_str("<h2>Table 3</h2>\n<table id=\"table3\">\n<tr><th></th>");
     let methods = table3_methods(s);
     for m in &methods {
@@ -359,5 +413,41 @@ mod tests {
         assert!(!script_src.contains("unsafe-inline"), "{script_src}");
         assert_eq!(script_src.matches("'sha256-").count(), 2);
         assert!(csp.starts_with("default-src 'none'"));
+    }
+}
+
+#[cfg(test)]
+mod weather_tests {
+    use super::weather_sentence;
+    use serde_json::json;
+
+    #[test]
+    fn the_weather_sentence_names_the_wind_and_the_clouds_and_is_absent_in_still_air() {
+        let still =
+            json!({"scenario": {"clouds": {"enabled": true, "z_low_m": 3500.0, "z_up_m": 8000.0}}});
+        assert_eq!(weather_sentence(&still), None);
+        let windy = json!({
+            "weather": {"wind": {"max_speed_m_s": 8.0}},
+            "scenario": {
+                "wind": {"model": "constant", "speed_m_s": 8.0, "from_deg": 270.0},
+                "clouds": {"enabled": true, "z_low_m": 3500.0, "z_up_m": 8000.0},
+            },
+        });
+        let s = weather_sentence(&windy).unwrap();
+        assert!(
+            s.starts_with(
+                "Weather: a constant wind of 8.0 m/s from 270°; a cloud layer from 3500 to 8000 m."
+            ),
+            "{s}"
+        );
+        let forecast = json!({
+            "weather": {"wind": {"max_speed_m_s": 6.3}},
+            "scenario": {
+                "wind": {"model": "grib2", "paths": ["/data/gfs.f003"]},
+                "clouds": {"enabled": true, "source": "grib2", "paths": ["/data/clouds.grib2"]},
+            },
+        });
+        let s = weather_sentence(&forecast).unwrap();
+        assert!(s.contains("the wind of the forecast gfs.f003 (up to 6.3 m/s); the clouds of the forecast clouds.grib2"), "{s}");
     }
 }

@@ -959,15 +959,25 @@ fn wind_columns(prepared: &Prepared) -> Option<(&dyn solar_uav_world::weather::W
         .map(|w| (w, model.physics.airframe.speed_m_s))
 }
 
-/// `summary.json`'s `weather` in a wind (`None` in still air, so that a
-/// still-air summary is unchanged): the wind and cloud models and their
+/// `summary.json`'s `weather` in a wind or under a cloud forecast (`None`
+/// in still air under the flat layer, so that such a summary is unchanged): the wind and cloud models and their
 /// sources, the bound on the wind's speed, and along each reported tour the
 /// mean and the largest headwind and crosswind [m/s] (headwind positive
 /// against the heading; crosswind as a magnitude), from its samples.
 fn weather_json(prepared: &Prepared, reported: &[ReportedTour]) -> Option<serde_json::Value> {
     use solar_uav_model::wind::headwind_and_crosswind_m_s;
-    let field = prepared.planning.model.wind.as_deref()?;
     let s = &prepared.scenario;
+    let cloud_forecast = s.clouds.source == solar_uav_scenario::CloudSource::Grib2;
+    let calm = solar_uav_world::ConstantWind {
+        east_m_s: 0.0,
+        north_m_s: 0.0,
+    };
+    let field: &dyn solar_uav_world::weather::WindField =
+        match prepared.planning.model.wind.as_deref() {
+            Some(w) => w,
+            None if cloud_forecast => &calm,
+            None => return None,
+        };
     let mut tours = serde_json::Map::new();
     for r in reported {
         let Some(rows) = &r.rows else { continue };
@@ -1005,7 +1015,7 @@ fn weather_json(prepared: &Prepared, reported: &[ReportedTour]) -> Option<serde_
             "max_speed_m_s": field.max_speed_m_s(),
         },
         "clouds": {
-            "source": "layer",
+            "source": if cloud_forecast { serde_json::json!(s.clouds.paths) } else { serde_json::json!("layer") },
             "enabled": s.clouds.enabled,
         },
         "tours": tours,
