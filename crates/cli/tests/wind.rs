@@ -353,3 +353,21 @@ fn a_cloud_forecast_sets_where_the_cloud_is_in_the_planner_and_the_check() {
         "clear {clear} Wh in {flight_h} h, deck {under_deck} Wh in {deck_h} h"
     );
 }
+
+#[test]
+fn the_report_states_the_weather_and_the_map_draws_the_wind() {
+    let f = with_wind(
+        "report",
+        "model = \"constant\"\nspeed_m_s = 6.0\nfrom_deg = 270.0",
+    );
+    let out = f.parent().unwrap().join("out");
+    let o = plan(&f, &out, &["--methods", "fastest"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("<p id=\"weather\">Weather: a constant wind of 6.0 m/s from 270°;"),
+        "no weather sentence"
+    );
+    let map = std::fs::read_to_string(out.join("mission_map.svg")).unwrap();
+    assert!(map.contains("up to 6.0 m/s"), "no wind legend on the map");
+}

@@ -62,4 +62,16 @@ pub struct MissionData<'a> {
     pub neighbourhood_band_m: (f64, f64),
     /// The tours (feasible ones only).
     pub traces: Vec<Trace>,
+    /// The wind the map draws as arrows; none in still air.
+    pub wind_arrows: WindArrows,
+}
+
+/// The wind on a grid over the map at one altitude, at the start.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct WindArrows {
+    /// The altitude the wind is taken at [m].
+    pub altitude_m: f64,
+    /// Each grid position `(x, y)` [m] with the wind's east and north
+    /// components there [m/s]; empty in still air.
+    pub arrows: Vec<([f64; 2], [f64; 2])>,
 }

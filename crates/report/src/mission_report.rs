@@ -156,6 +156,7 @@ pub fn write_plan_report(
             ),
         },
         traces,
+        wind_arrows: wind_arrows(planning, terrain, scenario.mission.depot.z_m),
     };
     let mut files = Vec::new();
     let [map, profile, power] = PLAN_FIGURES;
@@ -188,4 +189,38 @@ pub fn write_plan_report(
     solar_uav_io::write_atomically(&path, |w| w.write_all(html.as_bytes()))?;
     files.push(path);
     Ok(files)
+}
+
+/// Arrows per side of the map's wind grid.
+const WIND_ARROWS_PER_SIDE: usize = 7;
+
+/// The wind at altitude `z_m` [m] (the depot's: the cruise) at the start, on a
+/// grid of [`WIND_ARROWS_PER_SIDE`]² points inside the terrain's extent; none
+/// in still air.
+fn wind_arrows(
+    planning: &solar_uav_setup::Planning,
+    terrain: &solar_uav_world::HeightField,
+    z_m: f64,
+) -> crate::mission_data::WindArrows {
+    let Some(field) = planning.model.wind.as_deref() else {
+        return crate::mission_data::WindArrows {
+            altitude_m: z_m,
+            arrows: Vec::new(),
+        };
+    };
+    let (x0, x1, y0, y1) = terrain.extent_m();
+    let n = WIND_ARROWS_PER_SIDE as f64;
+    let mut arrows = Vec::new();
+    for i in 0..WIND_ARROWS_PER_SIDE {
+        for j in 0..WIND_ARROWS_PER_SIDE {
+            let x = x0 + (x1 - x0) * (i as f64 + 0.5) / n;
+            let y = y0 + (y1 - y0) * (j as f64 + 0.5) / n;
+            let [e, north, _] = field.wind_enu_m_s(x, y, z_m, planning.initial.t_s);
+            arrows.push(([x, y], [e, north]));
+        }
+    }
+    crate::mission_data::WindArrows {
+        altitude_m: z_m,
+        arrows,
+    }
 }

@@ -456,9 +456,47 @@ impl Figure for MissionMap<'_> {
                 ))
                 .map_err(err)?;
         }
+        let km_per_px = (x1 - x0) / 1000.0 / pw as f64;
+        // The wind at the cruise altitude: grey arrows, the strongest as long as
+        // a twentieth of the map, each in proportion to its speed.
+        let (wind_z_m, arrows) = (d.wind_arrows.altitude_m, &d.wind_arrows.arrows);
+        let strongest = arrows
+            .iter()
+            .map(|(_, w)| w[0].hypot(w[1]))
+            .fold(0.0, f64::max);
+        if strongest > 0.0 {
+            let grey = RGBColor(90, 90, 90);
+            let km_per_m_s = (x1 - x0) / 1000.0 / 20.0 / strongest;
+            for (p, w) in arrows {
+                let speed = w[0].hypot(w[1]);
+                if speed == 0.0 {
+                    continue;
+                }
+                let tail = (p[0] / 1000.0, p[1] / 1000.0);
+                let tip = (tail.0 + w[0] * km_per_m_s, tail.1 + w[1] * km_per_m_s);
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![tail, tip],
+                        grey.stroke_width(2),
+                    )))
+                    .map_err(err)?;
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        arrow_head_km(tip, (w[0] / speed, w[1] / speed), 8.0 * km_per_px),
+                        grey.stroke_width(2),
+                    )))
+                    .map_err(err)?;
+            }
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    format!("wind at {wind_z_m:.0} m (grey): up to {strongest:.1} m/s"),
+                    (x0 / 1000.0 + 6.0 * km_per_px, y1 / 1000.0 - 6.0 * km_per_px),
+                    font(15.0).color(&BLACK),
+                )))
+                .map_err(err)?;
+        }
         // Where the tours diverge they stay apart to the eye: an arrow every
         // twelfth of the map's width along each, and a ring at each visit.
-        let km_per_px = (x1 - x0) / 1000.0 / pw as f64;
         let arrow_every_km = (x1 - x0).max(y1 - y0) / 1000.0 / 12.0;
         for tr in drawing_order(&d.traces) {
             let c = method_colour(tr.method);
