@@ -371,3 +371,21 @@ fn the_report_states_the_weather_and_the_map_draws_the_wind() {
     let map = std::fs::read_to_string(out.join("mission_map.svg")).unwrap();
     assert!(map.contains("up to 6.0 m/s"), "no wind legend on the map");
 }
+
+#[test]
+fn the_forecast_wind_example_plans_and_validates_as_its_readme_says() {
+    // examples/forecast-wind/README.md's commands, into a scratch folder.
+    let d = scratch("example");
+    let out = d.join("out-forecast");
+    let scenario = common::workspace().join("examples/forecast-wind/scenario.toml");
+    let o = plan(&scenario, &out, &["--methods", "fastest", "--no-report"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let summary = read_summary(&out);
+    assert_eq!(summary["weather"]["wind"]["model"], "grib2");
+    let h = summary["algorithms"]["fastest"]["completion_time_h"]
+        .as_f64()
+        .unwrap();
+    assert!((h - 1.18).abs() < 0.005, "the README says 1.18 h; {h} h");
+    let v = run(&["validate", out.join("fastest").to_str().unwrap()]);
+    assert_eq!(v.status.code(), Some(0), "{}{}", stdout(&v), stderr(&v));
+}
