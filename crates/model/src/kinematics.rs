@@ -235,27 +235,8 @@ pub fn propagate_rk4(
     duration_s: f64,
     steps: usize,
 ) -> State {
-    let h = duration_s / steps.max(1) as f64;
-    let add = |s: &State, k: &[f64; 5], f: f64| State {
-        x_m: s.x_m + f * k[0],
-        y_m: s.y_m + f * k[1],
-        z_m: s.z_m + f * k[2],
-        theta_rad: s.theta_rad + f * k[3],
-        psi_rad: s.psi_rad + f * k[4],
-    };
-    let mut s = *state;
-    for _ in 0..steps.max(1) {
-        let k1 = state_derivative(&s, control, speed_m_s);
-        let k2 = state_derivative(&add(&s, &k1, 0.5 * h), control, speed_m_s);
-        let k3 = state_derivative(&add(&s, &k2, 0.5 * h), control, speed_m_s);
-        let k4 = state_derivative(&add(&s, &k3, h), control, speed_m_s);
-        let mut k = [0.0; 5];
-        for i in 0..5 {
-            k[i] = (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0;
-        }
-        s = add(&s, &k, h);
-    }
-    s
+    let calm = |_: f64, _: f64, _: f64, _: f64| [0.0; 3];
+    propagate_rk4_in_wind(state, control, speed_m_s, (0.0, duration_s, steps), &calm)
 }
 
 /// Eq. (1) over the ground in a wind, integrated by classical fourth-order

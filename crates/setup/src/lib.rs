@@ -39,6 +39,7 @@ mod enterable;
 pub mod planning;
 pub mod positions;
 pub mod region;
+mod sun_table;
 mod synthetic;
 pub mod terrain;
 mod tunables;

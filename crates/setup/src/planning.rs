@@ -290,7 +290,7 @@ pub fn prepare_from(
 ) -> Result<Planning, ScenarioError> {
     let start = s.start_time()?.fixed_offset();
     let horizon_s = s.planner.horizon_h * 3600.0;
-    let sun = sun_track(s, &start, horizon_s, file)?;
+    let sun = crate::sun_table::sun_track(s, &start, horizon_s, file)?;
     let order = match air_start {
         Some(_) => (0..world.sites.len()).collect(),
         None => visiting_order(s, world),
@@ -336,30 +336,6 @@ pub fn prepare_from(
     };
     check_goals_enterable(&goals, s, file)?;
     Ok(planning)
-}
-
-/// The sun table from the start to the horizon plus an hour.
-fn sun_track(
-    s: &Scenario,
-    start: &DateTime<FixedOffset>,
-    horizon_s: f64,
-    file: &str,
-) -> Result<SunTrack, ScenarioError> {
-    SunTrack::compute(
-        s.place.latitude_deg,
-        s.place.longitude_deg,
-        start,
-        horizon_s + 3600.0,
-        SUN_TABLE_STEP_S,
-    )
-    .map_err(|e| {
-        ScenarioError::value(
-            file,
-            "place",
-            format!("({}, {})", s.place.latitude_deg, s.place.longitude_deg),
-            e,
-        )
-    })
 }
 
 /// The goals: the sites' neighbourhoods in visiting order, then the depot's

@@ -23,7 +23,7 @@ use solar_uav_world::geodesy::LocalFrame;
 use solar_uav_world::height_field::HeightField;
 
 use crate::budget::{self, GridSize, MemoryEstimate};
-use crate::tunables::{SHADOW_SLICE_S, SUBSTEP_S, SUN_TABLE_STEP_S};
+use crate::tunables::{SHADOW_SLICE_S, SUBSTEP_S};
 
 /// A rectangle of the local frame: `(x_min, x_max, y_min, y_max)` [m].
 pub type Rect = (f64, f64, f64, f64);
@@ -259,21 +259,7 @@ pub fn caster_reach_m(s: &Scenario, file: &str, rise_m: f64) -> Result<[f64; 4],
     }
     let start = s.start_time()?.fixed_offset();
     let span_s = s.planner.horizon_h * 3600.0 + 3600.0;
-    let sun = solar_uav_model::sun::SunTrack::compute(
-        s.place.latitude_deg,
-        s.place.longitude_deg,
-        &start,
-        span_s,
-        SUN_TABLE_STEP_S,
-    )
-    .map_err(|e| {
-        ScenarioError::value(
-            file,
-            "place",
-            format!("({}, {})", s.place.latitude_deg, s.place.longitude_deg),
-            e,
-        )
-    })?;
+    let sun = crate::sun_table::sun_track(s, &start, span_s - 3600.0, file)?;
     // The shadow maps' slice mid-times are among the samples.
     const { assert!(SHADOW_SLICE_S % (2.0 * SUN_SAMPLE_STEP_S) == 0.0) };
     let steps = (span_s / SUN_SAMPLE_STEP_S).ceil() as usize;
