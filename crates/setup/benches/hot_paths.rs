@@ -47,6 +47,46 @@ fn hot_paths(c: &mut Criterion) {
             b.iter(|| fly_tree_edge(&p.model, &p.env, black_box(&from), &turn, 120.0, 0.2, None))
         },
     );
+    // The same edge in a wind: what the drift costs per sub-step (a uniform wind: three
+    // additions; a layered one: its interpolation in altitude as well).
+    for (name, wind) in [
+        (
+            "fly_edge: the same edge in a constant 8 m/s wind",
+            std::sync::Arc::new(solar_uav_world::ConstantWind {
+                east_m_s: 8.0,
+                north_m_s: 0.0,
+            }) as std::sync::Arc<dyn solar_uav_world::WindField>,
+        ),
+        (
+            "fly_edge: the same edge in a two-layer wind",
+            std::sync::Arc::new(
+                solar_uav_world::LayeredWind::new(vec![
+                    solar_uav_world::WindLayer {
+                        altitude_m: 6000.0,
+                        east_m_s: 4.0,
+                        north_m_s: 0.0,
+                    },
+                    solar_uav_world::WindLayer {
+                        altitude_m: 9000.0,
+                        east_m_s: 6.0,
+                        north_m_s: 6.0,
+                    },
+                ])
+                .unwrap(),
+            ),
+        ),
+    ] {
+        let mut model = p.model.clone();
+        model.wind = Some(wind);
+        let from = EdgeStart {
+            state: start,
+            energy_wh: 10.0,
+            t_s: 600.0,
+        };
+        c.bench_function(name, |b| {
+            b.iter(|| fly_tree_edge(&model, &p.env, black_box(&from), &turn, 120.0, 0.2, None))
+        });
+    }
     // CollisionFree alone, as fly_tree_edge does it: the arc stepped at 1 s by the phasor stepper,
     // the inflated clearance map asked at each of the 120 sub-step boundaries.
     c.bench_function(
