@@ -39,6 +39,21 @@ fn comment_for(section: &str, key: &str) -> Option<&'static str> {
         ("clouds", "z_low_m") => "Z_low, m above sea level",
         ("clouds", "z_up_m") => "Z_up, m above sea level",
         ("clouds", "beta_c_per_m") => "β_c, 1/m (as in the paper's reference [23])",
+        ("clouds", "source") => {
+            "optional: \"layer\" (default: z_low_m..z_up_m everywhere) or \"grib2\" (a forecast's base and top)"
+        }
+        ("clouds", "paths") => "GRIB2 files with the cloud base and top, relative to this file",
+        ("wind", "model") => "\"none\" (still air), \"constant\", \"layers\" or \"grib2\"",
+        ("wind", "speed_m_s") => "m/s, 0..100",
+        ("wind", "from_deg") => "deg clockwise from true north, where the wind blows FROM",
+        ("wind", "paths") => "GRIB2 files with UGRD/VGRD, relative to this file",
+        ("wind.layers", "altitude_m") => "m above sea level; u and v are linear between layers",
+        ("wind.layers", "speed_m_s") => "m/s, 0..100",
+        ("wind.layers", "from_deg") => "deg clockwise from true north, where the wind blows FROM",
+        ("terrain", "region") => {
+            "optional: \"mission\" (default: the sites' box plus region_margin_m) or \"dem\" (the whole DEM)"
+        }
+        ("terrain", "region_margin_m") => "optional, m around the depot's and the sites' box (default 3000)",
         ("mission", "safety_distance_m") => "d_s, m: least Euclidean distance to the terrain",
         ("mission", "ceiling_m") => {
             "m above sea level: top of the flight space X (the paper states none; docs/MODEL.md, interpretations)"
