@@ -257,6 +257,16 @@ struct Msg<'a> {
 }
 
 impl Msg<'_> {
+    /// `PARAM (message N at byte B)`, naming a field of this message in refusals.
+    fn label(&self, param: Param) -> String {
+        format!(
+            "{} (message {} at byte {})",
+            param.name(),
+            self.number,
+            self.offset
+        )
+    }
+
     fn format(&self, message: String) -> Grib2Error {
         Grib2Error::Format {
             file: self.file.to_string(),
@@ -589,24 +599,14 @@ fn read_grid(msg: &Msg<'_>, param: Param, s3: &[u8]) -> Result<Grid, Grib2Error>
         };
         return Err(Grib2Error::UnsupportedGrid {
             file: msg.file.to_string(),
-            what: format!(
-                "{} (message {} at byte {})",
-                param.name(),
-                msg.number,
-                msg.offset
-            ),
+            what: msg.label(param),
             template: format!("3.{template}{name}"),
         });
     }
     if s3[5] != 0 {
         return Err(Grib2Error::UnsupportedGrid {
             file: msg.file.to_string(),
-            what: format!(
-                "{} (message {} at byte {})",
-                param.name(),
-                msg.number,
-                msg.offset
-            ),
+            what: msg.label(param),
             template: "3.0 with a list of the number of points per row (a quasi-regular grid)"
                 .into(),
         });
@@ -715,12 +715,7 @@ fn unpack(
 ) -> Result<Vec<f32>, Grib2Error> {
     let unsupported = |template: String| Grib2Error::UnsupportedPacking {
         file: msg.file.to_string(),
-        what: format!(
-            "{} (message {} at byte {})",
-            param.name(),
-            msg.number,
-            msg.offset
-        ),
+        what: msg.label(param),
         template,
     };
     if s5.len() < 11 {
