@@ -297,8 +297,10 @@ pub fn prepare_from(
     };
     let ordered_sites: Vec<ResolvedSite> = order.iter().map(|&i| world.sites[i].clone()).collect();
     let (goals, goal_names) = goals_in_order(s, &ordered_sites);
-    let mut model = flight_model(s, &sun, crate::weather::wind_field(s, world, file)?);
-    model.cloud_field = crate::weather::cloud_field(s, world, file)?;
+    // Each forecast is read (and its coverage checked) once, for the planner and the check.
+    let forecasts = crate::weather::Forecasts::read(s, world, file)?;
+    let mut model = flight_model(s, &sun, crate::weather::wind_field(s, &forecasts, file)?);
+    model.cloud_field = crate::weather::cloud_field(s, &forecasts, file)?;
     let env = planning_world(
         s,
         world,
@@ -322,8 +324,8 @@ pub fn prepare_from(
         settings,
         initial,
         sun_direct: sun_by_spa(s, start),
-        wind_for_check: crate::weather::check_wind(s, world, file)?,
-        clouds_for_check: crate::weather::check_clouds(s, world, file)?,
+        wind_for_check: crate::weather::check_wind(s, &forecasts, file)?,
+        clouds_for_check: crate::weather::check_clouds(s, &forecasts, file)?,
     };
     if air_start.is_none() && s.mission.visiting_order == VisitingOrder::Fastest {
         choose_fastest_order(&mut planning, s, world);

@@ -14,15 +14,41 @@ use solar_uav_world::weather::{
 use crate::terrain::relative_to_scenario;
 use crate::world::World;
 
+/// The scenario's forecasts, each read from its files and checked to cover
+/// the mission once ([`read_forecast`], [`read_cloud_forecast`]); the
+/// planner's fields and the check's evaluations are made from them.
+#[derive(Clone, Default)]
+pub struct Forecasts {
+    /// `wind.model = "grib2"`'s forecast.
+    pub wind: Option<Grib2Wind>,
+    /// `clouds.source = "grib2"`'s forecast.
+    pub clouds: Option<Grib2Clouds>,
+}
+
+impl Forecasts {
+    /// Reads the forecasts `s` names (none for the other models).
+    pub fn read(s: &Scenario, world: &World, file: &str) -> Result<Forecasts, ScenarioError> {
+        Ok(Forecasts {
+            wind: match s.wind.model {
+                WindModel::Grib2 => Some(read_forecast(s, world, file)?),
+                _ => None,
+            },
+            clouds: read_cloud_forecast(s, world, file)?,
+        })
+    }
+}
+
 /// The planner's wind field for `s` over `world`, `None` for still air.
 /// `file` is the scenario file: GRIB2 paths are relative to its folder, and
 /// errors name it. A forecast must cover the mission ([`read_forecast`]).
 pub fn wind_field(
     s: &Scenario,
-    world: &World,
+    forecasts: &Forecasts,
     file: &str,
 ) -> Result<Option<Arc<dyn WindField>>, ScenarioError> {
     let w = &s.wind;
+    let frame = s.local_frame(file)?;
+    let start = s.start_time()?.timestamp();
     Ok(match w.model {
         WindModel::None => None,
         WindModel::Constant => {
@@ -50,12 +76,10 @@ pub fn wind_field(
                 .map_err(|e| ScenarioError::value(file, "wind.layers", "", e))?;
             Some(Arc::new(field))
         }
-        WindModel::Grib2 => {
-            let forecast = read_forecast(s, world, file)?;
-            let frame = s.local_frame(file)?;
-            let start = s.start_time()?.timestamp();
-            Some(Arc::new(forecast.field(&frame, start)))
-        }
+        WindModel::Grib2 => forecasts
+            .wind
+            .as_ref()
+            .map(|forecast| -> Arc<dyn WindField> { Arc::new(forecast.field(&frame, start)) }),
     })
 }
 
@@ -64,13 +88,7 @@ pub fn wind_field(
 /// lowest site or depot to `mission.ceiling_m`, and the hours from the start
 /// to the start plus `planner.horizon_h`. `file` as for [`wind_field`].
 pub fn read_forecast(s: &Scenario, world: &World, file: &str) -> Result<Grib2Wind, ScenarioError> {
-    let paths: Vec<_> = s
-        .wind
-        .paths
-        .iter()
-        .map(|p| relative_to_scenario(file, p))
-        .collect();
-    let shown = format!("{:?}", s.wind.paths);
+    let (paths, shown) = forecast_paths(file, &s.wind.paths);
     let forecast = Grib2Wind::read(&paths).map_err(|e| {
         ScenarioError::value(
             file,
@@ -92,6 +110,16 @@ pub fn read_forecast(s: &Scenario, world: &World, file: &str) -> Result<Grib2Win
         .check_covers(&area, (lowest, s.mission.ceiling_m), (start, end))
         .map_err(|e| not_covered(file, "wind.paths", &shown, e))?;
     Ok(forecast)
+}
+
+/// The files of a forecast, taken relative to the scenario `file`, and as the
+/// scenario gives them (for messages).
+fn forecast_paths(file: &str, given: &[String]) -> (Vec<std::path::PathBuf>, String) {
+    let paths = given
+        .iter()
+        .map(|p| relative_to_scenario(file, p))
+        .collect();
+    (paths, format!("{given:?}"))
 }
 
 /// The refusal of a forecast that does not cover the mission.
@@ -133,13 +161,7 @@ pub fn read_cloud_forecast(
     if s.clouds.source != CloudSource::Grib2 {
         return Ok(None);
     }
-    let paths: Vec<_> = s
-        .clouds
-        .paths
-        .iter()
-        .map(|p| relative_to_scenario(file, p))
-        .collect();
-    let shown = format!("{:?}", s.clouds.paths);
+    let (paths, shown) = forecast_paths(file, &s.clouds.paths);
     let forecast = Grib2Clouds::read(&paths).map_err(|e| {
         ScenarioError::value(
             file,
@@ -160,10 +182,10 @@ pub fn read_cloud_forecast(
 /// The planner's cloud field (`clouds.source = "grib2"`), `None` for the flat layer.
 pub fn cloud_field(
     s: &Scenario,
-    world: &World,
+    forecasts: &Forecasts,
     file: &str,
 ) -> Result<Option<Arc<dyn CloudField>>, ScenarioError> {
-    let Some(forecast) = read_cloud_forecast(s, world, file)? else {
+    let Some(forecast) = &forecasts.clouds else {
         return Ok(None);
     };
     let frame = s.local_frame(file)?;
@@ -174,16 +196,15 @@ pub fn cloud_field(
 /// The independent check's clouds `(x, y, t) → (base, top)` [m, s → m].
 pub type CheckClouds = Arc<dyn Fn(f64, f64, f64) -> Option<(f64, f64)> + Send + Sync>;
 
-/// The independent check's clouds: the forecast read again from its files and
-/// interpolated by latitude and longitude (the reader's interpolation, tested
-/// against ecCodes' values), not through the planner's field; `None` for the
-/// flat layer.
+/// The independent check's clouds: the forecast evaluated by latitude and
+/// longitude through the reader (its interpolation tested against ecCodes'
+/// values), not through the planner's field; `None` for the flat layer.
 pub fn check_clouds(
     s: &Scenario,
-    world: &World,
+    forecasts: &Forecasts,
     file: &str,
 ) -> Result<Option<CheckClouds>, ScenarioError> {
-    let Some(forecast) = read_cloud_forecast(s, world, file)? else {
+    let Some(forecast) = forecasts.clouds.clone() else {
         return Ok(None);
     };
     let frame = s.local_frame(file)?;
@@ -207,12 +228,12 @@ pub type CheckWind = Arc<dyn Fn(f64, f64, f64, f64) -> [f64; 3] + Send + Sync>;
 /// The independent check's wind: the scenario's numbers evaluated by their
 /// own code (a direct scan of the layers, not [`LayeredWind`]'s search), so
 /// that a mistake in the planner's field is not shared by the check. A
-/// forecast is read again from its files and interpolated by latitude and
-/// longitude (the reader's interpolation, tested against numpy), not through
-/// the planner's field. `None` for still air.
+/// forecast is evaluated by latitude and longitude through the reader's own
+/// interpolation (tested against numpy), not through the planner's field in
+/// the local frame. `None` for still air.
 pub fn check_wind(
     s: &Scenario,
-    world: &World,
+    forecasts: &Forecasts,
     file: &str,
 ) -> Result<Option<CheckWind>, ScenarioError> {
     let w = &s.wind;
@@ -257,7 +278,9 @@ pub fn check_wind(
             }))
         }
         WindModel::Grib2 => {
-            let forecast = read_forecast(s, world, file)?;
+            let Some(forecast) = forecasts.wind.clone() else {
+                return Ok(None);
+            };
             let frame = s.local_frame(file)?;
             let start = s.start_time()?.timestamp() as f64;
             Some(Arc::new(move |x, y, z, t| {
