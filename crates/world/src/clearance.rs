@@ -1221,6 +1221,52 @@ impl<'a> SampleLattice<'a> {
         dx * dx
     }
 
+    /// The least of `offset2(self, k)` over `k0 ..= k1` [m²]: the signed
+    /// offset grows with k (clamping included), so its square is least at
+    /// the end nearer zero, or zero where the range straddles the point.
+    #[inline]
+    fn least_offset2(&self, k0: i64, k1: i64, offset2: fn(&Self, i64) -> f64) -> f64 {
+        if k0 <= 0 && k1 >= 0 {
+            offset2(self, 0)
+        } else {
+            offset2(self, k0).min(offset2(self, k1))
+        }
+    }
+
+    /// The highest node [m] under the samples `a0 ..= a1` × `b0 ..= b1`
+    /// (clamped), plus a rounding allowance: no bilinear height of those
+    /// samples exceeds it. The nodes are those [`HeightField::height_at_m`]
+    /// interpolates for them (the cell index is monotone in the sample's
+    /// position). `+∞` if a node is not finite.
+    fn highest_node_under(&self, a0: i64, a1: i64, b0: i64, b1: i64) -> f64 {
+        let f = self.field;
+        let (x_min, x_max, y_min, y_max) = self.extent;
+        let c = f.cell_size_m();
+        // The grid coordinate of a lattice offset, as the height query computes it.
+        let grid = |k: i64, centre: f64, lo: f64, hi: f64, origin: f64| {
+            ((centre + k as f64 * self.step_m).clamp(lo, hi) - origin) / c
+        };
+        let (last_col, last_row) = (f.ncols() - 1, f.nrows() - 1);
+        let first = |g: f64, last: usize| (g.floor().max(0.0) as usize).min(last - 1);
+        let col0 = first(grid(a0, self.x_m, x_min, x_max, f.x0_m()), last_col);
+        let col1 = first(grid(a1, self.x_m, x_min, x_max, f.x0_m()), last_col) + 1;
+        let row0 = first(grid(b0, self.y_m, y_min, y_max, f.y0_m()), last_row);
+        let row1 = first(grid(b1, self.y_m, y_min, y_max, f.y0_m()), last_row) + 1;
+        let (heights, ncols) = (f.heights_m(), f.ncols());
+        let mut top = f32::NEG_INFINITY;
+        for row in row0..=row1 {
+            for &h in &heights[row * ncols + col0..=row * ncols + col1] {
+                if !h.is_finite() {
+                    return f64::INFINITY;
+                }
+                top = top.max(h);
+            }
+        }
+        let top = top as f64;
+        // A bilinear combination of nodes can round a few ulps above the largest.
+        top + 1e-9 * (1.0 + top.abs())
+    }
+
     /// Sample (a, b): its squared horizontal and squared 3-D distance from
     /// the point [m²], or None outside the search radius or the surface.
     #[inline]
@@ -1240,13 +1286,21 @@ impl<'a> SampleLattice<'a> {
 }
 
 /// The value of [`distance_to_surface_brute_force_m`] — the minimum over the
-/// same lattice samples — found without visiting every sample [m]: a first
-/// pass over every fourth lattice line (a subset, so its minimum bounds the
-/// answer from above), then the full lattice row by row outward from the
-/// centre, leaving a row or the rest of a row as soon as its horizontal
-/// offset alone reaches the best squared distance so far (offsets only grow
-/// outward, clamping included). Same samples, same minimum; tested against
-/// the brute force on random points. Cost about O((d/step)²) for a distance d.
+/// same lattice samples — found without visiting every sample [m]. The
+/// lattice is cut into square blocks of about two cells; a block is skipped
+/// when a lower bound of every one of its samples' squared distances,
+/// `h²_min + max(0, z − H)²` (`h_min` the block's least horizontal offset,
+/// `H` the highest node under its footprint, which no bilinear sample in it
+/// exceeds), is not below the best squared distance so far; the others are
+/// visited sample by sample. Blocks are visited by block rows outward from
+/// the centre, leaving a block row or the rest of one as soon as its
+/// horizontal offset alone reaches the best so far (offsets only grow
+/// outward, clamping included). Each sample's squared distance is computed
+/// as the brute force computes it and rounding is monotone, so the bound
+/// never exceeds a skipped sample's value: same samples, same minimum,
+/// tested bit for bit against the brute force on random points. Cost: a few
+/// node reads per block near the point, and the samples of the blocks that
+/// can hold the minimum.
 pub fn distance_to_surface_lattice_pruned_m(
     field: &HeightField,
     x_m: f64,
@@ -1257,42 +1311,48 @@ pub fn distance_to_surface_lattice_pruned_m(
 ) -> f64 {
     let lattice = SampleLattice::new(field, (x_m, y_m, z_m), search_radius_m, step_m);
     let (n, r2) = (lattice.n, lattice.r2);
-    let mut best2 = f64::INFINITY;
-    // Coarse pass: lattice lines that are multiples of 4.
-    let coarse = 4;
-    let mut b = -(n / coarse) * coarse;
-    while b <= n {
-        let mut a = -(n / coarse) * coarse;
-        while a <= n {
-            if let Some((_, d2)) = lattice.sample(a, b) {
-                best2 = best2.min(d2);
-            }
-            a += coarse;
-        }
-        b += coarse;
-    }
-    // Full pass, outward from the centre.
-    for dir_b in [1i64, -1] {
-        let mut b: i64 = if dir_b > 0 { 0 } else { -1 };
-        while b.abs() <= n {
-            let dy2 = lattice.row_offset2(b);
+    // The sample right below the point bounds the answer from above at once.
+    let mut best2 = lattice.sample(0, 0).map_or(f64::INFINITY, |(_, d2)| d2);
+    let block = ((2.0 * field.cell_size_m() / step_m).round() as i64).clamp(2, 64);
+    // Block p covers lattice indices p·block ..= p·block + block − 1 (within ±n).
+    let (p_lo, p_hi) = ((-n).div_euclid(block), n.div_euclid(block));
+    let p_centre = 0;
+    let span = |p: i64| ((p * block).max(-n), (p * block + block - 1).min(n));
+    for dir_q in [1i64, -1] {
+        let mut q = if dir_q > 0 { p_centre } else { p_centre - 1 };
+        while (p_lo..=p_hi).contains(&q) {
+            let (b0, b1) = span(q);
+            let dy2 = lattice.least_offset2(b0, b1, SampleLattice::row_offset2);
             if dy2 >= best2 || dy2 > r2 {
                 break;
             }
-            for dir_a in [1i64, -1] {
-                let mut a: i64 = if dir_a > 0 { 0 } else { -1 };
-                while a.abs() <= n {
-                    let h2 = dy2 + lattice.col_offset2(a);
+            for dir_p in [1i64, -1] {
+                let mut p = if dir_p > 0 { p_centre } else { p_centre - 1 };
+                while (p_lo..=p_hi).contains(&p) {
+                    let (a0, a1) = span(p);
+                    let h2 = dy2 + lattice.least_offset2(a0, a1, SampleLattice::col_offset2);
                     if h2 >= best2 || h2 > r2 {
                         break;
                     }
-                    if let Some((_, d2)) = lattice.sample(a, b) {
-                        best2 = best2.min(d2);
+                    let top = lattice.highest_node_under(a0, a1, b0, b1);
+                    let below = (z_m - top).max(0.0);
+                    if h2 + below * below < best2 {
+                        for b in b0..=b1 {
+                            let dy2 = lattice.row_offset2(b);
+                            for a in a0..=a1 {
+                                if dy2 + lattice.col_offset2(a) >= best2 {
+                                    continue;
+                                }
+                                if let Some((_, d2)) = lattice.sample(a, b) {
+                                    best2 = best2.min(d2);
+                                }
+                            }
+                        }
                     }
-                    a += dir_a;
+                    p += dir_p;
                 }
             }
-            b += dir_b;
+            q += dir_q;
         }
     }
     best2.sqrt()
