@@ -60,7 +60,12 @@ def median(xs):
     return xs[n // 2] if n % 2 else 0.5 * (xs[n // 2 - 1] + xs[n // 2])
 
 
-def plan(scenario, k=None, out="plan", extra=()):
+PAPER = ["--methods", "rrt,rrt_star,shortened"]
+
+
+def plan(scenario, k=None, out="plan", extra=(), summary=None):
+    """(wall_s, peak_rss_mib, {method: feasible}) of `solar-uav plan`; `summary`, a
+    dict, receives summary.json."""
     cmd = [BIN, "plan"] + ([scenario] if scenario else [])
     cmd += ["--out", os.path.join(args.out, out), "--no-report"]
     if k is not None:
@@ -69,7 +74,9 @@ def plan(scenario, k=None, out="plan", extra=()):
     wall, rss, _ = timed(cmd, check_rc=(0, 1))
     with open(os.path.join(args.out, out, "summary.json")) as f:
         s = json.load(f)
-    feasible = {a: s["algorithms"][a]["feasible"] for a in ("rrt", "rrt_star", "shortened")}
+    if summary is not None:
+        summary.update(s)
+    feasible = {a: s["algorithms"][a]["feasible"] for a in s["algorithms"]}
     return wall, rss, feasible
 
 
@@ -87,7 +94,7 @@ started = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
 
 # 1. The built-in plan, K = 5000, all three algorithms.
 reps = 1 if args.quick else 3
-runs = [plan(None, out="builtin") for _ in range(reps)]
+runs = [plan(None, out="builtin", extra=PAPER) for _ in range(reps)]
 t5000 = median([r[0] for r in runs])
 rss5000 = median([r[1] for r in runs])
 row(
@@ -101,7 +108,7 @@ ks = [5000, 40000] if args.quick else [5000, 10000, 20000, 40000]
 growth = {5000: (t5000, rss5000)}
 for k in ks:
     if k not in growth:
-        w, r, _ = plan(None, k=k, out=f"k{k}")
+        w, r, _ = plan(None, k=k, out=f"k{k}", extra=PAPER)
         growth[k] = (w, r)
 ratio = growth[40000][0] / growth[5000][0]
 row(
@@ -135,9 +142,9 @@ row(
 # 3. 30 sites over 100 km x 100 km: order, plan (three algorithms) and validate.
 w30, r30, f30 = plan(os.path.join(inputs, "thirty_sites.toml"), out="thirty")
 row(
-    "30-site synthetic scenario over 100 km x 100 km: order, plan and validate <= 30 s",
-    f"{w30:.1f} s, {r30:.0f} MiB, feasible {sum(f30.values())}/3",
-    w30 <= 30.0 and all(f30.values()),
+    "30-site synthetic scenario over 100 km x 100 km: order, plan (every method) and validate <= 15 s",
+    f"{w30:.1f} s, {r30:.0f} MiB, feasible {sum(f30.values())}/{len(f30)}",
+    w30 <= 15.0 and all(f30.values()),
 )
 
 # 4. A 3601 x 3601 DEM: load + shadow structures for 3 h; a 4-site plan's peak RSS.
@@ -156,11 +163,27 @@ wp, rp, fp = plan(
 )
 row(
     "4-site plan on the 3601 x 3601 DEM: peak RSS <= 1.5 GB",
-    f"{rp:.0f} MiB ({wp:.0f} s, feasible {sum(fp.values())}/3)",
+    f"{rp:.0f} MiB ({wp:.0f} s, feasible {sum(fp.values())}/{len(fp)})",
     rp <= 1536.0,
 )
 
-# 5. Sweeps on 2 threads against 1.
+# 5. Two SRTM tiles side by side, four sites 35 km apart, the default mission region.
+for arc, limit, rss_limit in (("3", 20.0, None), ("1", 60.0, 1536.0)):
+    s2 = {}
+    w, r, f = plan(os.path.join(inputs, f"srtm{arc}", "two_tiles.toml"), out=f"srtm{arc}", summary=s2)
+    fastest = s2["algorithms"]["fastest"]
+    bound = fastest["lower_bound_h"]
+    ratio = fastest["completion_over_bound"] if fastest.get("feasible") else float("inf")
+    mem = f", peak RSS {r:.0f} MiB" + (f" (<= {rss_limit / 1024:.1f} GB)" if rss_limit else "")
+    row(
+        f"two {arc}\u2033 SRTM tiles, 4 sites 35 km apart: plan (every method) <= {limit:.0f} s"
+        + (", peak RSS <= 1.5 GB" if rss_limit else "")
+        + "; fastest within 1.3x of the lower bound",
+        f"{w:.1f} s{mem}, feasible {sum(f.values())}/{len(f)}; fastest {ratio:.2f}x of {bound:.2f} h",
+        w <= limit and (rss_limit is None or r <= rss_limit) and ratio <= 1.3 and all(f.values()),
+    )
+
+# 6. Sweeps on 2 threads against 1.
 sweep = [BIN, "sweep", "k", "--k", "500,1000,2000", "--seeds", "1-4", "--quiet"]
 w1, _, _ = timed(sweep + ["--out", os.path.join(args.out, "sweep1"), "--threads", "1"], one_core=False)
 w2, _, _ = timed(sweep + ["--out", os.path.join(args.out, "sweep2"), "--threads", "2"], one_core=False)
@@ -169,6 +192,20 @@ row(
     f"`sweep k --k 500,1000,2000 --seeds 1-4`: {w1:.1f} s on 1 thread, {w2:.1f} s on 2: {w1 / w2:.2f}x",
     w1 / w2 >= 1.7,
 )
+
+# 7. The default sweeps on 2 threads, against a fifth of the 75 s and 197 s that `sweep k` and
+# `sweep start-time` took on the towers terrain when this target was set (not in --quick).
+if not args.quick:
+    for name, limit in (("k", 75.0 / 5), ("start-time", 197.0 / 5)):
+        w, _, _ = timed(
+            [BIN, "sweep", name, "--out", os.path.join(args.out, f"sweep-{name}"), "--threads", "2", "--quiet"],
+            one_core=False,
+        )
+        row(
+            f"default `sweep {name}` on 2 threads <= {limit:.1f} s",
+            f"{w:.1f} s",
+            w <= limit,
+        )
 
 cpu = platform.processor() or platform.machine()
 try:

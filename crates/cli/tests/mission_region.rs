@@ -13,57 +13,21 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::{plan, read, read_summary, run, scratch, stderr, text};
-use solar_uav_world::dem::srtm_hgt::write_srtm_hgt;
 
-/// Local metres east and north of (46.5° N, 11° E), roughly (for the terrain's shape only).
-fn xy(lat: f64, lon: f64) -> (f64, f64) {
-    (
-        (lon - 11.0) * 111_320.0 * 46.5f64.to_radians().cos(),
-        (lat - 46.5) * 110_900.0,
-    )
-}
+use solar_uav_testkit::fixtures::alpine_tiles::{self, SITES};
 
-/// A smooth terrain: a plateau at 6000 m undulating by ±150 m with a few
-/// Gaussian peaks, some inside the sites' box, some outside it.
-fn height(lat: f64, lon: f64) -> f64 {
-    let (x, y) = xy(lat, lon);
-    let peaks = [
-        (46.50, 10.90, 900.0, 2500.0),
-        (46.45, 11.10, 800.0, 2000.0),
-        (46.60, 11.00, 700.0, 3000.0),
-        // South and east of the region: terrain that can shade it.
-        (46.28, 11.00, 1000.0, 2000.0),
-        (46.51, 11.42, 1000.0, 2500.0),
-        // Far off, in the west tile.
-        (46.80, 10.30, 1000.0, 3000.0),
-    ];
-    let mut h = 6000.0 + 150.0 * (x / 7000.0).sin() * (y / 9000.0).cos();
-    for (plat, plon, ph, r) in peaks {
-        let (px, py) = xy(plat, plon);
-        let d2 = (x - px).powi(2) + (y - py).powi(2);
-        h += ph * (-d2 / (2.0 * r * r)).exp();
-    }
-    h
-}
-
-/// Writes N46E010.hgt and N46E011.hgt (1″, 3601 × 3601) into `dir` once per
-/// test process and returns their folder.
+/// Writes N46E010.hgt and N46E011.hgt (1″, 3601 × 3601) into `dir` and
+/// returns their folder.
 fn tiles(dir: &Path) -> PathBuf {
-    for name in ["N46E010.hgt", "N46E011.hgt"] {
-        let p = dir.join(name);
-        write_srtm_hgt(&p, 3601, |lat, lon| Some(height(lat, lon))).unwrap();
-        assert_eq!(std::fs::metadata(&p).unwrap().len(), 3601 * 3601 * 2);
+    alpine_tiles::write(dir, 3601).unwrap();
+    for name in alpine_tiles::FILE_NAMES {
+        assert_eq!(
+            std::fs::metadata(dir.join(name)).unwrap().len(),
+            3601 * 3601 * 2
+        );
     }
     dir.to_path_buf()
 }
-
-/// The four sites (name, latitude, longitude): a 34.5 km × 33.3 km rectangle.
-const SITES: [(&str, f64, f64); 4] = [
-    ("south-west", 46.36, 10.78),
-    ("south-east", 46.36, 11.23),
-    ("north-east", 46.66, 11.23),
-    ("north-west", 46.66, 10.78),
-];
 
 /// The scenario over the two tiles: the built-in aircraft, battery, clouds
 /// and flight band (depot 7850 m, sites 7400 m, ceiling 8000 m) at 46.5° N on

@@ -185,19 +185,46 @@ impl FlightModel {
         sin_cos_phi: (f64, f64),
         t_s: f64,
     ) -> (f64, f64, bool, f64) {
-        let p_m = motor_power_from_sin_cos_w(
+        let p_m = self.motor_power_w(sin_cos_theta);
+        let (p_s, lit, elevation) = self.solar_power_at_attitude(
+            env,
+            position_m,
+            sin_cos_theta,
+            sin_cos_psi,
+            sin_cos_phi,
+            t_s,
+        );
+        (p_s, p_m, lit, elevation)
+    }
+
+    /// P_m of eq. (8) without P_0 [W] from the `(sin, cos)` of θ [1].
+    pub fn motor_power_w(&self, sin_cos_theta: (f64, f64)) -> f64 {
+        motor_power_from_sin_cos_w(
             &self.physics.airframe,
             sin_cos_theta.0,
             sin_cos_theta.1,
             self.physics.negative_thrust,
-        );
+        )
+    }
+
+    /// P_s of eq. (4) at the position [m] and attitude (`(sin, cos)` pairs
+    /// [1] of θ, ψ, φ) at `t_s` [s]: (P_s [W], lit, sun elevation [°]).
+    pub fn solar_power_at_attitude(
+        &self,
+        env: &dyn Environment,
+        position_m: [f64; 3],
+        sin_cos_theta: (f64, f64),
+        sin_cos_psi: (f64, f64),
+        sin_cos_phi: (f64, f64),
+        t_s: f64,
+    ) -> (f64, bool, f64) {
         let (sun, elevation) = self.sun.unit_vector_enu_and_elevation_deg_at(t_s);
         if elevation <= 0.0 {
-            return (0.0, p_m, false, elevation);
+            return (0.0, false, elevation);
         }
         let [x, y, z] = position_m;
         if !env.is_lit(x, y, z, t_s) {
-            return (0.0, p_m, false, elevation);
+            return (0.0, false, elevation);
         }
         let cos = cosine_of_incidence(
             &panel_normal_enu_from_sin_cos(sin_cos_theta, sin_cos_psi, sin_cos_phi),
@@ -218,7 +245,6 @@ impl FlightModel {
         };
         (
             solar_power_w(self.physics.peak_solar_power_w, true, cos, cloud, elevation),
-            p_m,
             true,
             elevation,
         )
@@ -422,6 +448,7 @@ pub fn fly_edge(
     // The wind's drift so far [m] and the wind of the last sub-step [m/s].
     let wind = model.wind.as_deref();
     let mut drift = [0.0; 3];
+    let mut motor = ((f64::NAN, f64::NAN), 0.0);
     let mut last_wind = wind.map_or([0.0; 3], |w| {
         w.wind_enu_m_s(start.state.x_m, start.state.y_m, start.state.z_m, start.t_s)
     });
@@ -449,7 +476,16 @@ pub fn fly_edge(
             }
             last_wind = here;
         }
-        let (p_s, p_m, lit, elevation) = model.powers_at_attitude(
+        // P_m depends on θ alone: held at a constant θ (μ = 0, whose phasor keeps
+        // θ's sine and cosine to the bit), it is computed once.
+        if motor.0 != sub.mid_sin_cos_theta {
+            motor = (
+                sub.mid_sin_cos_theta,
+                model.motor_power_w(sub.mid_sin_cos_theta),
+            );
+        }
+        let p_m = motor.1;
+        let (p_s, lit, elevation) = model.solar_power_at_attitude(
             env,
             mid,
             sub.mid_sin_cos_theta,

@@ -11,7 +11,13 @@
 //! * `S34E151.hgt`: an SRTM 1″ tile's size (3601 × 3601 big-endian `i16`
 //!   heights, 1° × 1° at 33–34° S, 151–152° E), made from a synthetic range of
 //!   the same kind as the built-in one, and `srtm_four_sites.toml`, a
-//!   4-site mission on it (resampled to 30 m, the DEM's own spacing).
+//!   4-site mission on it (resampled to 30 m, the DEM's own spacing);
+//! * `srtm3/` and `srtm1/`: two adjacent SRTM tiles of 3″ (1201 × 1201) and
+//!   1″ (3601 × 3601) samples, `N46E010.hgt` and `N46E011.hgt`, of the
+//!   mission-region tests' Alpine range, each with `two_tiles.toml`: the
+//!   built-in aircraft, battery, clouds and flight band at 46.5° N on 21 June
+//!   from 10:00 CEST, four sites about 35 km apart, a 6 h horizon, and the
+//!   default mission region and grid spacing.
 //!
 //! Deterministic: the same files every run.
 //!
@@ -253,6 +259,52 @@ fn srtm_tile(dir: &Path) {
     write_atomically(&dir.join("srtm_four_sites.toml"), text.as_bytes());
 }
 
+fn two_tiles(dir: &Path, samples: usize) {
+    use solar_uav_testkit::fixtures::alpine_tiles;
+    std::fs::create_dir_all(dir).expect("output folder");
+    alpine_tiles::write(dir, samples).expect("SRTM tiles");
+    let mut v: Value = toml::from_str(&Scenario::paper().to_toml_string()).expect("paper TOML");
+    let root = v.as_table_mut().expect("a table");
+    let parse = |text: &str| -> Value { toml::from_str(text).expect("TOML") };
+    root.insert(
+        "place".into(),
+        parse("latitude_deg = 46.5\nlongitude_deg = 11.0\nutc_offset_h = 2.0"),
+    );
+    root.insert(
+        "time".into(),
+        parse("start_local = \"2021-06-21T10:00:00\""),
+    );
+    root.insert(
+        "terrain".into(),
+        parse("source = \"srtm-hgt\"\npaths = [\"N46E010.hgt\", \"N46E011.hgt\"]"),
+    );
+    root.insert(
+        "planner".into(),
+        parse("delta_s = 120.0\nk = 5000\nseed = 1\ngoal_bias = 0.15\nhorizon_h = 6.0"),
+    );
+    let depot = table(&mut v, &["mission"]);
+    depot.insert(
+        "depot".into(),
+        parse("lat_deg = 46.51\nlon_deg = 11.005\nalt_amsl_m = 7850.0"),
+    );
+    let sites = alpine_tiles::SITES
+        .iter()
+        .map(|(name, lat, lon)| {
+            parse(&format!(
+                "name = \"{name}\"\nlat_deg = {lat}\nlon_deg = {lon}\nalt_amsl_m = 7400.0"
+            ))
+        })
+        .collect();
+    v.as_table_mut()
+        .unwrap()
+        .insert("sites".into(), Value::Array(sites));
+    let text = format!(
+        "# 4 sites 35 km apart on two SRTM tiles of {samples} samples a side (made by the make_bench_inputs example)\n{}",
+        toml::to_string(&v).expect("TOML")
+    );
+    write_atomically(&dir.join("two_tiles.toml"), text.as_bytes());
+}
+
 fn main() {
     let dir: PathBuf = std::env::args()
         .nth(1)
@@ -261,5 +313,7 @@ fn main() {
     std::fs::create_dir_all(&dir).expect("output folder");
     thirty_sites(&dir);
     srtm_tile(&dir);
+    two_tiles(&dir.join("srtm3"), 1201);
+    two_tiles(&dir.join("srtm1"), 3601);
     println!("wrote {}", dir.display());
 }

@@ -107,3 +107,67 @@ pub fn geographic_esri_grid(
     }
     text
 }
+
+/// Two adjacent SRTM tiles of a made-up Alpine range, `N46E010.hgt` and
+/// `N46E011.hgt` (2° × 1° at 46.5° N): the DEM of the mission-region tests
+/// and of the two-tile performance targets.
+pub mod alpine_tiles {
+    use std::path::Path;
+
+    use solar_uav_world::dem::srtm_hgt::write_srtm_hgt;
+
+    /// The tiles' file names, west to east.
+    pub const FILE_NAMES: [&str; 2] = ["N46E010.hgt", "N46E011.hgt"];
+
+    /// Four sites (name, latitude [°], longitude [°]) on a 34.5 km × 33.3 km
+    /// rectangle around (46.51° N, 11.005° E).
+    pub const SITES: [(&str, f64, f64); 4] = [
+        ("south-west", 46.36, 10.78),
+        ("south-east", 46.36, 11.23),
+        ("north-east", 46.66, 11.23),
+        ("north-west", 46.66, 10.78),
+    ];
+
+    /// Local metres east and north of (46.5° N, 11° E), roughly (for the
+    /// terrain's shape only): `(lat [°], lon [°])` → `(x, y)` [m].
+    fn xy(lat: f64, lon: f64) -> (f64, f64) {
+        (
+            (lon - 11.0) * 111_320.0 * 46.5f64.to_radians().cos(),
+            (lat - 46.5) * 110_900.0,
+        )
+    }
+
+    /// The terrain's height [m] at `(lat, lon)` [°]: a plateau at 6000 m
+    /// undulating by ±150 m with Gaussian peaks, three inside the sites'
+    /// box, two south and east of it (terrain that can shade it) and one far
+    /// off in the west tile.
+    pub fn height_m(lat: f64, lon: f64) -> f64 {
+        let (x, y) = xy(lat, lon);
+        let peaks = [
+            (46.50, 10.90, 900.0, 2500.0),
+            (46.45, 11.10, 800.0, 2000.0),
+            (46.60, 11.00, 700.0, 3000.0),
+            (46.28, 11.00, 1000.0, 2000.0),
+            (46.51, 11.42, 1000.0, 2500.0),
+            (46.80, 10.30, 1000.0, 3000.0),
+        ];
+        let mut h = 6000.0 + 150.0 * (x / 7000.0).sin() * (y / 9000.0).cos();
+        for (plat, plon, ph, r) in peaks {
+            let (px, py) = xy(plat, plon);
+            let d2 = (x - px).powi(2) + (y - py).powi(2);
+            h += ph * (-d2 / (2.0 * r * r)).exp();
+        }
+        h
+    }
+
+    /// Writes the two tiles into `dir` with `samples` samples a side (1201
+    /// for 3″, 3601 for 1″).
+    pub fn write(dir: &Path, samples: usize) -> std::io::Result<()> {
+        for name in FILE_NAMES {
+            write_srtm_hgt(&dir.join(name), samples, |lat, lon| {
+                Some(height_m(lat, lon))
+            })?;
+        }
+        Ok(())
+    }
+}
