@@ -354,15 +354,17 @@ fn controls_by_distance_in_drift(
 }
 
 /// True when an edge ending (in closed form, eq. (1)) at `end` is certainly
-/// invalid, so that flying it can be skipped: its end is not clear of the
-/// terrain, or lies above the ceiling or cannot avoid it, by more than 1 µm
-/// (the sub-stepped flight ends within 1e-9 m of the closed form). `fly_tree_edge`
+/// invalid, so that flying it can be skipped: its end lies above the ceiling
+/// or cannot avoid it, or is not clear of the terrain even 1 µm higher. The
+/// sub-stepped flight ends within 1e-9 m of the closed form, so its end is
+/// refused too unless it lies within 1e-9 m of the flight region's edge or
+/// where the least clear altitude is steeper than 1000 m/m. `fly_tree_edge`
 /// checks the same two conditions at every sub-step boundary, the end
 /// included, so it would reject the edge too; skipping only saves the flight.
 pub fn edge_end_certainly_invalid(p: &LegProblem, end: &State) -> bool {
     let m = p.model;
     !m.can_stay_below_ceiling_at(end.z_m - 1e-6, end.theta_rad, end.theta_rad.cos())
-        || !p.env.is_clear(end.x_m, end.y_m, end.z_m)
+        || !p.env.is_clear(end.x_m, end.y_m, end.z_m + 1e-6)
 }
 
 /// SuitableInput(τ₁, τ₂): the controls ordered by how close they bring
