@@ -298,7 +298,8 @@ impl SunTrack {
     fn index_and_fraction(&self, t_s: f64) -> (usize, f64) {
         let last = self.unit_vectors_enu.len() - 1;
         let u = (t_s / self.step_s).clamp(0.0, last as f64);
-        let i = (u.floor() as usize).min(last.saturating_sub(1));
+        // u ≥ 0 (or NaN, which `as` maps to 0): truncation is the floor, without a call.
+        let i = (u as usize).min(last.saturating_sub(1));
         (i, (u - i as f64).clamp(0.0, 1.0))
     }
 }

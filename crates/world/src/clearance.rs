@@ -1247,7 +1247,8 @@ impl<'a> SampleLattice<'a> {
             ((centre + k as f64 * self.step_m).clamp(lo, hi) - origin) / c
         };
         let (last_col, last_row) = (f.ncols() - 1, f.nrows() - 1);
-        let first = |g: f64, last: usize| (g.floor().max(0.0) as usize).min(last - 1);
+        // `as` truncates toward zero and saturates below at 0: the floor, clamped at 0.
+        let first = |g: f64, last: usize| (g as usize).min(last - 1);
         let col0 = first(grid(a0, self.x_m, x_min, x_max, f.x0_m()), last_col);
         let col1 = first(grid(a1, self.x_m, x_min, x_max, f.x0_m()), last_col) + 1;
         let row0 = first(grid(b0, self.y_m, y_min, y_max, f.y0_m()), last_row);
@@ -1313,7 +1314,7 @@ pub fn distance_to_surface_lattice_pruned_m(
     let (n, r2) = (lattice.n, lattice.r2);
     // The sample right below the point bounds the answer from above at once.
     let mut best2 = lattice.sample(0, 0).map_or(f64::INFINITY, |(_, d2)| d2);
-    let block = ((2.0 * field.cell_size_m() / step_m).round() as i64).clamp(2, 64);
+    let block = ((field.cell_size_m() / step_m).round() as i64).clamp(2, 64);
     // Block p covers lattice indices p·block ..= p·block + block − 1 (within ±n).
     let (p_lo, p_hi) = ((-n).div_euclid(block), n.div_euclid(block));
     let p_centre = 0;

@@ -243,8 +243,10 @@ impl HeightField {
         }
         let fx = (x_m - self.x0_m) / self.cell_size_m;
         let fy = (y_m - self.y0_m) / self.cell_size_m;
-        let col = (fx.floor().max(0.0) as usize).min(self.ncols - 2);
-        let row = (fy.floor().max(0.0) as usize).min(self.nrows - 2);
+        // `as` truncates toward zero and saturates below at 0 (and maps NaN to 0): for
+        // every fx, the floor clamped at 0, without a call to `floor`.
+        let col = (fx as usize).min(self.ncols - 2);
+        let row = (fy as usize).min(self.nrows - 2);
         let tx = (fx - col as f64).clamp(0.0, 1.0);
         let ty = (fy - row as f64).clamp(0.0, 1.0);
         Some((col, row, tx, ty))
