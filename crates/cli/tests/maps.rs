@@ -1,7 +1,9 @@
 //! The mission map of a place on Earth carries latitude and longitude
 //! ticks (at round values, placed where the meridians and parallels cross
 //! the map's edges); the map of the synthetic range, which is no place on
-//! Earth, carries none.
+//! Earth, carries none. A DEM flown in the mission's region shows the
+//! region's rectangle (the terrain drawn reaches beyond it for the terrain
+//! that can shade it); the synthetic range, flown whole, shows none.
 
 mod common;
 
@@ -19,6 +21,10 @@ fn a_real_terrain_map_has_latitude_and_longitude_ticks_and_the_synthetic_one_non
     for tick in ["36.6° N", "84.2° W"] {
         assert!(svg.contains(tick), "no {tick:?} tick on the map");
     }
+    assert!(
+        svg.contains("flight region"),
+        "no flight region on the DEM's map"
+    );
     let synthetic = dir.join("synthetic");
     let o = plan(
         &small_scenario(&dir),
@@ -30,5 +36,9 @@ fn a_real_terrain_map_has_latitude_and_longitude_ticks_and_the_synthetic_one_non
     assert!(
         !svg.contains("° N") && !svg.contains("° S"),
         "ticks on the synthetic range"
+    );
+    assert!(
+        !svg.contains("flight region"),
+        "a flight region on the synthetic range, which is flown whole"
     );
 }

@@ -64,6 +64,10 @@ pub struct MissionData<'a> {
     pub traces: Vec<Trace>,
     /// The wind the map draws as arrows; none in still air.
     pub wind_arrows: WindArrows,
+    /// The flight space's rectangle (x min, x max, y min, y max) [m] where
+    /// it is smaller than the terrain drawn (a DEM planned in the mission's
+    /// region); `None` when the whole terrain is flown.
+    pub flight_region_m: Option<(f64, f64, f64, f64)>,
 }
 
 /// The wind on a grid over the map at one altitude, at the start.

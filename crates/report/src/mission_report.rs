@@ -157,6 +157,10 @@ pub fn write_plan_report(
         },
         traces,
         wind_arrows: wind_arrows(planning, terrain, scenario.mission.depot.z_m),
+        flight_region_m: world.flight_region_m.filter(|&(a, b, c, e)| {
+            let (x0, x1, y0, y1) = terrain.extent_m();
+            a > x0 || b < x1 || c > y0 || e < y1
+        }),
     };
     let mut files = Vec::new();
     let [map, profile, power] = PLAN_FIGURES;

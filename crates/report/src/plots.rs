@@ -370,6 +370,12 @@ impl MissionMap<'_> {
                 Symbol::Line(RGBColor(0, 210, 240), 2),
             ));
         }
+        if d.flight_region_m.is_some() {
+            v.push((
+                "flight region (the sites' box plus the margin)".to_string(),
+                Symbol::Line(BLACK, 1),
+            ));
+        }
         v.push((
             format!("terrain contours every {CONTOUR_STEP_M:.0} m"),
             Symbol::Line(RGBColor(90, 70, 50), 0),
@@ -429,6 +435,19 @@ impl Figure for MissionMap<'_> {
             .map_err(err)?;
         if let Some(frame) = d.frame {
             draw_geographic_ticks(&main, &chart, &frame, (x0, x1, y0, y1))?;
+        }
+        // The flight region, where the DEM is flown only in the mission's region.
+        if let Some((rx0, rx1, ry0, ry1)) = d.flight_region_m {
+            let corners = [(rx0, ry0), (rx1, ry0), (rx1, ry1), (rx0, ry1), (rx0, ry0)];
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    corners
+                        .iter()
+                        .map(|(x, y)| (x / 1000.0, y / 1000.0))
+                        .collect::<Vec<_>>(),
+                    BLACK.stroke_width(1),
+                )))
+                .map_err(err)?;
         }
         // Neighbourhoods.
         for (_, p) in &d.sites {
