@@ -343,3 +343,145 @@ fn export_refuses_bad_input_with_exit_code_2() {
     assert_eq!(o.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Writes `lat,lon` lines, converts them with PROJ (`proj_local_frame.py`)
+/// and returns PROJ's local `(x, y)` [m] of each.
+fn proj_local_xy(
+    py: &std::path::Path,
+    dir: &std::path::Path,
+    name: &str,
+    frame: &LocalFrame,
+    points: &[(f64, f64)],
+) -> Vec<(f64, f64)> {
+    let src = dir.join(format!("{name}.csv"));
+    let dst = dir.join(format!("{name}_xy.csv"));
+    let lines: String = points
+        .iter()
+        .map(|(lat, lon)| format!("{lat:.12},{lon:.12}\n"))
+        .collect();
+    std::fs::write(&src, lines).unwrap();
+    let (lat0, lon0) = (
+        frame.origin_lat_deg().to_string(),
+        frame.origin_lon_deg().to_string(),
+    );
+    let o = python(
+        py,
+        "proj_local_frame.py",
+        &[
+            lat0.as_str(),
+            lon0.as_str(),
+            src.to_str().unwrap(),
+            dst.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let out = std::fs::read_to_string(&dst).unwrap();
+    let xy: Vec<(f64, f64)> = out
+        .lines()
+        .map(|l| {
+            let (x, y) = l.split_once(',').unwrap();
+            (x.parse().unwrap(), y.parse().unwrap())
+        })
+        .collect();
+    assert_eq!(xy.len(), points.len());
+    xy
+}
+
+/// A coarse geographic GeoTIFF (0.02° pixels: 1.5 km × 2.2 km at 47° N, written
+/// by rasterio): the planning grid's nodes, at the DEM's own spacing and at
+/// 100 m, sit where PROJ puts them within 1 cm up to ~75 km from the frame's
+/// origin, and the grid's heights at the DEM's own sample points (placed by
+/// PROJ) are the samples where the sample is a summit (the highest within
+/// 4 samples: the grid bounds the DEM surface from above, docs/MODEL.md, so
+/// elsewhere it is at or above the sample, by up to the rise over a cell).
+/// The 100 m rows interpolate between exact nodes (the stride bounded to
+/// 1 cm, `dem::geographic_row`); the 1.5 km grid converts every node.
+#[test]
+fn coarse_geotiff_grid_nodes_agree_with_proj_within_a_centimetre() {
+    let Some(py) = venv_python() else { return };
+    let d = scratch("coarse");
+    let o = python(
+        &py,
+        "write_test_geotiffs.py",
+        &[d.to_str().unwrap(), "coarse"],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let r = dem::geotiff::read_geotiff(&d.join("coarse_geo.tif")).unwrap();
+    assert_eq!((r.ncols, r.nrows, r.crs), (100, 80, Crs::Wgs84Geographic));
+    let frame = LocalFrame::new(47.1, 11.0).unwrap();
+    let coarse = dem::resample_to_local(&r, &frame, &dem::LocalGridSpec::default()).unwrap();
+    let c = coarse.cell_size_m();
+    assert!(c >= 1000.0, "{c}");
+    // Every node of the coarse grid, and every 40th row of a 100 m grid over the same DEM.
+    let fine_spec = dem::LocalGridSpec {
+        cell_size_m: Some(100.0),
+        ..Default::default()
+    };
+    let fine = dem::resample_to_local(&r, &frame, &fine_spec).unwrap();
+    let mut nodes = Vec::new();
+    let mut positions = Vec::new();
+    let mut row = Vec::new();
+    for (f, every) in [(&coarse, 1), (&fine, 40)] {
+        for j in (0..f.nrows()).step_by(every) {
+            let y = f.node_y_m(j);
+            dem::geographic_row(&frame, f.x0_m(), f.cell_size_m(), f.ncols(), y, &mut row);
+            for (i, g) in row.iter().enumerate() {
+                nodes.push((f.node_x_m(i), y));
+                positions.push(g.expect("a node on the ellipsoid"));
+            }
+        }
+    }
+    let xy = proj_local_xy(&py, &d, "nodes", &frame, &positions);
+    let worst = nodes
+        .iter()
+        .zip(&xy)
+        .map(|(a, b)| (a.0 - b.0).hypot(a.1 - b.1))
+        .fold(0.0f64, f64::max);
+    eprintln!(
+        "{} nodes ({} × {} at {c} m, and rows at 100 m): farthest from PROJ's {:.2} mm",
+        nodes.len(),
+        coarse.ncols(),
+        coarse.nrows(),
+        worst * 1e3
+    );
+    assert!(worst < 0.01, "a node is {worst} m from where PROJ puts it");
+    // The DEM's sample points, placed by PROJ.
+    let samples: Vec<(f64, f64)> = (0..r.nrows)
+        .flat_map(|row| (0..r.ncols).map(move |col| (col, row)))
+        .map(|(col, row)| {
+            let (x, y) = (r.x0 + col as f64 * r.dx, r.y0 + row as f64 * r.dy);
+            r.crs.to_geographic(x, y)
+        })
+        .collect();
+    let sxy = proj_local_xy(&py, &d, "samples", &frame, &samples);
+    let (mut summits, mut inside) = (0, 0);
+    for (k, &(x, y)) in sxy.iter().enumerate() {
+        let Some(h) = coarse.height_at_m(x, y) else {
+            continue;
+        };
+        inside += 1;
+        let (col, row) = (k % r.ncols, k / r.ncols);
+        let v = r.values[k] as f64;
+        assert!(
+            h >= v - 1e-3,
+            "sample ({col}, {row}) {v} m above the grid's {h} m"
+        );
+        let summit = (row.saturating_sub(4)..(row + 5).min(r.nrows)).all(|rr| {
+            (col.saturating_sub(4)..(col + 5).min(r.ncols))
+                .all(|cc| (rr, cc) == (row, col) || r.values[rr * r.ncols + cc] < r.values[k])
+        });
+        if summit {
+            summits += 1;
+            assert!(
+                (h - v).abs() < 1e-3,
+                "summit sample ({col}, {row}) {v} m, the grid there {h} m"
+            );
+        }
+    }
+    eprintln!("{inside} DEM samples inside the grid, {summits} of them summits");
+    assert!(
+        summits >= 10 && inside > 4000,
+        "{summits} summits, {inside} samples"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}

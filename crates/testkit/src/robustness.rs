@@ -116,7 +116,8 @@ pub const VOID_FILL_CHECK_MAX_SAMPLES: usize = 1 << 16;
 /// Invariants of every accepted DEM raster: at least 2 × 2 samples, as many
 /// values as samples, each finite or NaN (a void), a finite georeferencing
 /// with a positive x step and a non-zero y step; and, for a small raster,
-/// filling its voids leaves none (or it is refused as all voids).
+/// filling its voids fills exactly the interior ones and leaves exactly
+/// those outside the data (or it is refused as all voids).
 fn check_raster(r: &GeoRaster) {
     assert!(r.ncols >= 2 && r.nrows >= 2, "{} × {}", r.ncols, r.nrows);
     assert_eq!(r.values.len(), r.ncols * r.nrows, "values against the grid");
@@ -134,11 +135,13 @@ fn check_raster(r: &GeoRaster) {
     assert!(r.dx > 0.0 && r.dy != 0.0, "steps ({}, {})", r.dx, r.dy);
     if r.values.len() <= VOID_FILL_CHECK_MAX_SAMPLES {
         let voids = r.void_count();
+        let outside = r.outside_data().iter().filter(|&&o| o).count() as u64;
         let mut filled = r.clone();
         match filled.fill_voids(VoidPolicy::Fill) {
             Ok(n) => {
-                assert_eq!(n, voids, "voids filled against voids counted");
-                assert_eq!(filled.void_count(), 0, "voids left after filling");
+                assert_eq!(n, voids - outside, "voids filled against interior voids");
+                assert_eq!(filled.void_count(), outside, "voids left after filling");
+                assert_eq!(filled.outside_data(), r.outside_data(), "outside the data");
             }
             Err(_) => assert_eq!(voids, r.values.len() as u64, "a fill refused"),
         }

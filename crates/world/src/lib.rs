@@ -60,6 +60,7 @@
 //! | [`synthetic`] | deterministic synthetic mountain ranges |
 //! | [`esri_ascii`] | ESRI ASCII grids in the local frame |
 //! | [`dem`] | georeferenced DEMs and their resampling into the local frame |
+//! | [`no_data`] | where a DEM has no terrain data: the cells the flight space excludes |
 //! | [`geodesy`] | WGS 84, the local ENU frame, UTM |
 //! | [`weather`] | wind fields: constant, layered in altitude, GRIB2 forecasts (wind and clouds) |
 
@@ -86,6 +87,7 @@ pub mod esri_ascii;
 pub mod geodesy;
 pub mod height_field;
 pub mod neighbourhood;
+pub mod no_data;
 pub mod shadow;
 pub mod synthetic;
 mod tile_maxima;

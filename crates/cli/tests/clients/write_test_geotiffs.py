@@ -1,6 +1,7 @@
 """Writes GeoTIFF DEMs with rasterio (GDAL) for the reader tests.
 
-    python write_test_geotiffs.py OUTDIR
+    python write_test_geotiffs.py OUTDIR          # the four reader files below
+    python write_test_geotiffs.py OUTDIR coarse   # coarse_geo.tif (below)
 
 Heights are the analytic surface h(lat, lon) below, sampled at each pixel
 centre (for the UTM files at the pixel centre's latitude and longitude, from
@@ -13,6 +14,12 @@ Files (all single band, region lat 47.30..47.70, lon 11.30..11.70):
   geo_float64.tif    EPSG:4326, Float64, strips, uncompressed
   utm_float32.tif    EPSG:32632, Float32, 256 x 256 tiles, LZW + floating-point predictor, nodata -9999
   utm_int32.tif      EPSG:32632, Int32, 128 x 128 tiles, Deflate
+
+With `coarse`:
+  coarse_geo.tif     EPSG:4326, Float32, 0.02 deg pixels (1.5 km x 2.2 km at 47 N),
+                     100 x 80 pixels, lon 10.0..12.0, lat 46.3..47.9, heights
+                     h_coarse(lat, lon) at the pixel centres: isolated summits
+                     18 x 15 pixels apart
 """
 
 import math
@@ -41,9 +48,30 @@ def write(path, z, crs, transform, dtype, **kw):
         out.write(z.astype(dtype), 1)
 
 
+def h_coarse(lat, lon):
+    return (
+        1200.0
+        + 700.0 * np.sin(2 * math.pi * (lon - 10.0) / 0.36) * np.cos(2 * math.pi * (lat - 46.3) / 0.3)
+        + 100.0 * (lat - 46.3)
+    )
+
+
+def write_coarse(out):
+    step = 0.02
+    cols, rows = 100, 80
+    lons = 10.0 + (np.arange(cols) + 0.5) * step
+    lats = 47.9 - (np.arange(rows) + 0.5) * step
+    lon_g, lat_g = np.meshgrid(lons, lats)
+    write(out / "coarse_geo.tif", h_coarse(lat_g, lon_g), "EPSG:4326", from_origin(10.0, 47.9, step, step), "float32")
+    print(f"wrote coarse_geo.tif to {out}")
+
+
 def main():
     out = pathlib.Path(sys.argv[1])
     out.mkdir(parents=True, exist_ok=True)
+    if sys.argv[2:] == ["coarse"]:
+        write_coarse(out)
+        return
     # Geographic: 0.001 deg pixels, west 11.30, north 47.70 (pixel corners).
     step = 0.001
     n = 400

@@ -97,16 +97,16 @@ pub enum DemError {
         /// Number of samples.
         samples: u64,
     },
-    /// A void where voids are refused.
-    #[error("{file}: {count} void sample(s), the first at column {col}, row {row} (0-based, row 0 first in the file) = ({x}, {y}) in {crs}; voids are refused (terrain.voids = \"refuse\"); allowed: a DEM without voids, or terrain.voids = \"fill\"")]
+    /// An interior void (nodata surrounded by data) where voids are refused.
+    #[error("{file}: {count} void sample(s) inside the data (nodata surrounded by heights), the first at column {col}, row {row} (0-based, row 0 first in the file) = ({x}, {y}) in {crs}; terrain.voids = \"refuse\" refuses them (nodata reaching the DEM's edge is not refused: it is outside the data, where nothing is flown); allowed: a DEM without interior voids, or terrain.voids = \"fill\" (fills each hole from its rim)")]
     VoidRefused {
         /// The file.
         file: String,
-        /// Number of voids.
+        /// Number of interior voids.
         count: u64,
-        /// Column of the first void.
+        /// Column of the first.
         col: usize,
-        /// Row of the first void.
+        /// Row of the first.
         row: usize,
         /// Its x (longitude or easting).
         x: f64,
@@ -256,12 +256,13 @@ pub struct GeoRaster {
     pub values: Vec<f32>,
 }
 
-/// What to do with voids (nodata samples).
+/// What to do with interior voids (nodata samples surrounded by data, see
+/// [`GeoRaster::outside_data`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum VoidPolicy {
-    /// Fill every void by the neighbour rule of [`GeoRaster::fill_voids`].
+    /// Fill every interior void by the neighbour rule of [`GeoRaster::fill_voids`].
     Fill,
-    /// Refuse a DEM with any void.
+    /// Refuse a DEM with any interior void.
     Refuse,
 }
 
@@ -271,15 +272,53 @@ impl GeoRaster {
         self.values.iter().filter(|v| v.is_nan()).count() as u64
     }
 
-    /// Fills or refuses voids and returns how many were filled.
+    /// Which samples lie outside the DEM's data: the voids connected to the
+    /// raster's edge through voids (8-neighbour steps), as the nodata corners
+    /// of a reprojected file or the sea beyond a coast's data. The other
+    /// voids are interior holes, surrounded by data. Row-major, `true` outside.
+    pub fn outside_data(&self) -> Vec<bool> {
+        let (nc, nr) = (self.ncols, self.nrows);
+        let mut outside = vec![false; self.values.len()];
+        let mut stack = Vec::new();
+        for r in 0..nr {
+            for c in 0..nc {
+                let i = r * nc + c;
+                if (r == 0 || c == 0 || r == nr - 1 || c == nc - 1) && self.values[i].is_nan() {
+                    outside[i] = true;
+                    stack.push(i);
+                }
+            }
+        }
+        while let Some(i) = stack.pop() {
+            let (c, r) = ((i % nc) as i64, (i / nc) as i64);
+            for dr in -1..=1 {
+                for dc in -1..=1 {
+                    let (cc, rr) = (c + dc, r + dr);
+                    if cc < 0 || rr < 0 || cc >= nc as i64 || rr >= nr as i64 {
+                        continue;
+                    }
+                    let k = rr as usize * nc + cc as usize;
+                    if !outside[k] && self.values[k].is_nan() {
+                        outside[k] = true;
+                        stack.push(k);
+                    }
+                }
+            }
+        }
+        outside
+    }
+
+    /// Fills or refuses the interior voids (see [`Self::outside_data`]) and
+    /// returns how many were filled; voids outside the data stay voids (NaN:
+    /// no terrain data, outside the flight space).
     ///
-    /// The fill rule: in passes, every void with at least one non-void sample
-    /// among its 8 neighbours takes the mean of those neighbours (as they were
-    /// at the start of the pass), until no void is left. So a void is
-    /// interpolated from the nearest surrounding heights, a hole is closed
-    /// from its rim inward, and the result does not depend on the order of
-    /// the samples. A DEM whose samples are all voids is refused whatever the
-    /// policy.
+    /// The fill rule: in passes, every interior void with at least one
+    /// non-void sample among its 8 neighbours takes the mean of those
+    /// neighbours (as they were at the start of the pass), until no interior
+    /// void is left. So a void is interpolated from the nearest surrounding
+    /// heights, a hole is closed from its rim inward, and the result does not
+    /// depend on the order of the samples. A DEM whose samples are all voids
+    /// is refused whatever the policy.
     pub fn fill_voids(&mut self, policy: VoidPolicy) -> Result<u64, DemError> {
         let count = self.void_count();
         if count == 0 {
@@ -291,12 +330,19 @@ impl GeoRaster {
                 samples: count,
             });
         }
+        let outside = self.outside_data();
+        let voids: Vec<usize> = (0..self.values.len())
+            .filter(|&i| self.values[i].is_nan() && !outside[i])
+            .collect();
+        if voids.is_empty() {
+            return Ok(0);
+        }
         if policy == VoidPolicy::Refuse {
-            let i = self.values.iter().position(|v| v.is_nan()).unwrap_or(0);
+            let i = voids[0];
             let (col, row) = (i % self.ncols, i / self.ncols);
             return Err(DemError::VoidRefused {
                 file: self.source.clone(),
-                count,
+                count: voids.len() as u64,
                 col,
                 row,
                 x: self.x0 + col as f64 * self.dx,
@@ -304,47 +350,9 @@ impl GeoRaster {
                 crs: self.crs.to_string(),
             });
         }
-        let (nc, nr) = (self.ncols, self.nrows);
-        let mut voids: Vec<usize> = (0..self.values.len())
-            .filter(|&i| self.values[i].is_nan())
-            .collect();
-        let mut updates = Vec::new();
-        while !voids.is_empty() {
-            updates.clear();
-            let mut remaining = Vec::new();
-            for &i in &voids {
-                let (c, r) = ((i % nc) as i64, (i / nc) as i64);
-                let (mut sum, mut n) = (0.0f64, 0u32);
-                for dr in -1..=1 {
-                    for dc in -1..=1 {
-                        let (cc, rr) = (c + dc, r + dr);
-                        if (dr, dc) == (0, 0)
-                            || cc < 0
-                            || rr < 0
-                            || cc >= nc as i64
-                            || rr >= nr as i64
-                        {
-                            continue;
-                        }
-                        let v = self.values[rr as usize * nc + cc as usize];
-                        if !v.is_nan() {
-                            sum += v as f64;
-                            n += 1;
-                        }
-                    }
-                }
-                if n > 0 {
-                    updates.push((i, (sum / n as f64) as f32));
-                } else {
-                    remaining.push(i);
-                }
-            }
-            for &(i, v) in &updates {
-                self.values[i] = v;
-            }
-            voids = remaining;
-        }
-        Ok(count)
+        let filled = voids.len() as u64;
+        fill_by_neighbour_means(&mut self.values, self.ncols, self.nrows, voids);
+        Ok(filled)
     }
 
     /// Bilinear interpolation at `(x, y)` in the raster's CRS; `None` outside
@@ -582,19 +590,111 @@ pub fn local_bounds_inside(raster: &GeoRaster, frame: &LocalFrame) -> (f64, f64,
     (x_min, x_max, y_min, y_max)
 }
 
-/// Nodes between two exact conversions in [`geographic_row`].
-pub const GEOGRAPHIC_ROW_STRIDE: usize = 8;
+/// Largest error [m] of a node position that [`geographic_row`] interpolates
+/// instead of converting: 1 cm, far below any DEM's own geolocation and
+/// below the raster rectangles' slack ([`NODE_RECTANGLE_SLACK`]: 2 % of a
+/// cell, at least 2 cm at the 1 m cells the grid allows).
+pub const GEOGRAPHIC_ROW_TOLERANCE_M: f64 = 0.01;
+
+/// Most nodes between two exact conversions in [`geographic_row`]: past it
+/// the conversions saved no longer matter.
+pub const GEOGRAPHIC_ROW_MAX_STRIDE: usize = 64;
+
+/// Smallest radius of curvature of the WGS 84 ellipsoid, a (1 − e²) [m] (the
+/// meridian's at the equator): the sphere radius of
+/// [`row_position_second_derivative_bound_per_m`]'s bound.
+const MIN_RADIUS_OF_CURVATURE_M: f64 = 6_335_439.327;
+
+/// Factor on the sphere's bound for the ellipsoid: its radii of curvature lie
+/// within (1 − e²)^(−3/2) = 1.0101 of each other, so its curvature terms
+/// differ from the sphere's by about 1–3 %; 1.25 leaves room (and the tests
+/// compare the bound with the exact conversion at 0°, 33.5° S, 36.6° N and 69° N).
+const ELLIPSOID_FACTOR: f64 = 1.25;
+
+/// Bound [1/m] on the second derivative, along a grid row (`y` fixed), of
+/// the map from the local plane to the ellipsoid, measured as ground
+/// displacement: `|d²P/dx²|` in metres per metre², where `P(x)` is the
+/// ellipsoid point `(lat(x), lon(x))` and a change of latitude or longitude
+/// counts as the ground distance it spans (R·Δφ north, R cos φ·Δλ east).
+/// Linear interpolation of `P` between two exact points `S` metres apart is
+/// then off by at most `S² K / 8` metres (the chord error of a curve of
+/// second derivative ≤ K).
+///
+/// Arguments: `x_abs_max_m` the largest |x| [m] on the row segment,
+/// `y_m` the row, `sin_lat0_abs` |sin φ₀| of the frame's origin, and
+/// `cos_lat_min` the smallest cos φ [1] on the segment. `None` where the
+/// bound does not hold (the segment reaches the ellipsoid's horizon or the
+/// poles: cos φ or w below 0.01).
+///
+/// Derivation, on a sphere of radius R (the ellipsoid's smallest radius of
+/// curvature, times [`ELLIPSOID_FACTOR`] at the end): with u = x/R, v = y/R,
+/// w = √(1 − u² − v²), the plane point (x, y) is the sphere point u·E + v·N
+/// + w·U of the origin's east, north and up axes. Its latitude has
+/// sin φ = v cos φ₀ + w sin φ₀ and its longitude λ − λ₀ = atan2(u, b) with
+/// b = −v sin φ₀ + w cos φ₀ (u² + b² = cos² φ). Along the row,
+/// w′ = −u/(R w) and w″ = −(1 − v²)/(R² w³), so
+///
+/// * R |φ″| = R |s″/cos φ + s′² sin φ / cos³ φ| ≤
+///   [ |sin φ₀| (1 − v²) / (w³ cos φ) + u² sin² φ₀ / (w² cos³ φ) ] / R
+///   (s = sin φ, s′ = w′ sin φ₀, s″ = w″ sin φ₀, |sin φ| ≤ 1);
+/// * R cos φ |λ″| with λ″ = −u b″/ρ² − 2 (b/R − u b′)(u/R + b b′)/ρ⁴, ρ = cos φ,
+///   |b| ≤ ρ, |b′| ≤ |u|/(R w), |b″| ≤ (1 − v²)/(R² w³):
+///   ≤ [ |u| / (w³ ρ) + 2 |u| (ρ + u²/w)(1 + 1/w) / ρ³ ] / R;
+///
+/// and |P″| ≤ R|φ″| + R cos φ|λ″|. At 69° N, 100 km east and north of the
+/// origin, this gives 6.5e-7 /m (`row_bound_by_hand`): 1 cm over 11 cells of
+/// 30 m, where the interpolation is off by up to 6.3 mm (measured against
+/// the exact conversion in `geographic_row_is_within_a_centimetre_of_the_exact_conversion`).
+pub fn row_position_second_derivative_bound_per_m(
+    x_abs_max_m: f64,
+    y_m: f64,
+    sin_lat0_abs: f64,
+    cos_lat_min: f64,
+) -> Option<f64> {
+    let r = MIN_RADIUS_OF_CURVATURE_M;
+    let (u, v) = (x_abs_max_m.abs() / r, y_m / r);
+    let w2 = 1.0 - u * u - v * v;
+    let rho = cos_lat_min;
+    if !(w2 >= 1e-4 && rho >= 0.01 && u.is_finite()) {
+        return None;
+    }
+    let w = w2.sqrt();
+    let s0 = sin_lat0_abs.min(1.0);
+    let lat = s0 * (1.0 - v * v) / (w2 * w * rho) + u * u * s0 * s0 / (w2 * rho.powi(3));
+    let lon = u / (w2 * w * rho) + 2.0 * u * (rho + u * u / w) * (1.0 + 1.0 / w) / rho.powi(3);
+    Some(ELLIPSOID_FACTOR * (lat + lon) / r)
+}
+
+/// Nodes between two exact conversions [1] on a row of cells `c_m` [m]
+/// whose position map has second derivative at most `k_per_m` [1/m]: the
+/// most `s` (up to [`GEOGRAPHIC_ROW_MAX_STRIDE`]) with
+/// `(s c)² k / 8 ≤ tolerance_m`, and 1 (every node exact) where no bound
+/// is known.
+pub fn row_stride(c_m: f64, k_per_m: Option<f64>, tolerance_m: f64) -> usize {
+    match k_per_m {
+        Some(k) if k > 0.0 && c_m > 0.0 => {
+            let span = (8.0 * tolerance_m / k).sqrt();
+            ((span / c_m).floor() as usize).clamp(1, GEOGRAPHIC_ROW_MAX_STRIDE)
+        }
+        Some(_) => GEOGRAPHIC_ROW_MAX_STRIDE,
+        None => 1,
+    }
+}
 
 /// The geographic positions `(lat, lon)` [deg] of the `n` nodes
-/// `(x0 + i c, y)` [m] of one local grid row, into `out`: exact
-/// ([`LocalFrame::to_geographic`]) at every [`GEOGRAPHIC_ROW_STRIDE`]-th node
-/// and at the last, linear in between. The map from the tangent plane to
-/// latitude and longitude is smooth: over 8 cells of 30 m the linear
-/// interpolation is off by millimetres 100 km from the frame's origin
-/// (tested: under 5 mm at (±100 km, ±100 km); a DEM cell is 30–90 m), while it saves 7 in 8 of
-/// the conversions, which would otherwise take ~90 % of the time to load a DEM. `None` where a node has no
-/// geographic position (off the ellipsoid), and for its interpolated
-/// neighbours.
+/// `(x0 + i c, y)` [m] of one local grid row, into `out`; returns the stride
+/// used. Every `stride`-th node and the last are converted exactly
+/// ([`LocalFrame::to_geographic`]), the nodes between linearly interpolated,
+/// with the stride the largest whose interpolation error is proven below
+/// [`GEOGRAPHIC_ROW_TOLERANCE_M`] ([`row_stride`] from
+/// [`row_position_second_derivative_bound_per_m`] over the row, with the
+/// row's least cos φ from its exact latitudes at both ends and at x = 0 —
+/// the frame is symmetric about its meridian and latitude along a row is
+/// monotone in |x|, so its extremes are there). So a grid of 30 m cells
+/// converts one node in 11 (69° N) to 64 (the equator), and one of 2.4 km
+/// every node (tested). `None` where a node
+/// has no geographic position (off the ellipsoid); a segment with such an
+/// end is converted node by node.
 pub fn geographic_row(
     frame: &LocalFrame,
     x0_m: f64,
@@ -602,19 +702,40 @@ pub fn geographic_row(
     n: usize,
     y_m: f64,
     out: &mut Vec<Option<(f64, f64)>>,
-) {
+) -> usize {
     out.clear();
     out.resize(n, None);
     if n == 0 {
-        return;
+        return 1;
     }
     let exact = |i: usize| frame.to_geographic(x0_m + i as f64 * c_m, y_m);
+    let x_last = x0_m + (n - 1) as f64 * c_m;
+    let mut lats = vec![exact(0), exact(n - 1)];
+    if x0_m < 0.0 && x_last > 0.0 {
+        lats.push(frame.to_geographic(0.0, y_m));
+    }
+    let k = if lats.iter().all(Option::is_some) {
+        let lat_max = lats
+            .iter()
+            .flatten()
+            .map(|g| g.0.abs())
+            .fold(0.0f64, f64::max);
+        row_position_second_derivative_bound_per_m(
+            x0_m.abs().max(x_last.abs()),
+            y_m,
+            frame.origin_lat_deg().to_radians().sin().abs(),
+            lat_max.to_radians().cos(),
+        )
+    } else {
+        None
+    };
+    let stride = row_stride(c_m, k, GEOGRAPHIC_ROW_TOLERANCE_M);
     let mut a = 0usize;
-    let mut ga = exact(0);
+    let mut ga = lats[0];
     out[0] = ga;
     while a + 1 < n {
-        let b = (a + GEOGRAPHIC_ROW_STRIDE).min(n - 1);
-        let gb = exact(b);
+        let b = (a + stride).min(n - 1);
+        let gb = if b == n - 1 { lats[1] } else { exact(b) };
         out[b] = gb;
         if let (Some((lat_a, lon_a)), Some((lat_b, lon_b))) = (ga, gb) {
             for (k, slot) in out.iter_mut().enumerate().take(b).skip(a + 1) {
@@ -629,13 +750,8 @@ pub fn geographic_row(
         a = b;
         ga = gb;
     }
+    stride
 }
-
-/// Above this cell size [m] every node's position is converted exactly
-/// instead of by [`geographic_row`]'s interpolation (whose error grows with
-/// the square of the cell size); coarser grids have few nodes, so the exact
-/// conversion costs little there.
-pub const EXACT_POSITIONS_ABOVE_CELL_M: f64 = 240.0;
 
 /// Relative slack [1] by which [`node_bound_rectangle`] widens the raster
 /// rectangle spanned by a node's neighbours, on each side, as a fraction of
@@ -645,8 +761,7 @@ pub const EXACT_POSITIONS_ABOVE_CELL_M: f64 = 240.0;
 /// converted, stay inside the widened rectangle up to 100 km from the
 /// frame's origin at 33.5° S, 47° N and 69° N, in geographic and UTM
 /// rasters) and the error of [`geographic_row`]'s interpolated positions
-/// (within 5 mm of exact at 30 m cells, tested; positions are exact above
-/// [`EXACT_POSITIONS_ABOVE_CELL_M`]).
+/// (proven below [`GEOGRAPHIC_ROW_TOLERANCE_M`]).
 pub const NODE_RECTANGLE_SLACK: f64 = 0.01;
 
 /// The raster's bilinear surface at fractional index coordinates
@@ -779,13 +894,62 @@ pub fn node_bound_rectangle(
 ///
 /// Default bounds are shrunk inward by a thousandth of a cell so that
 /// rounding never puts a node outside; a node outside the DEM is an error
-/// naming it. Node positions come from [`geographic_row`] for cells up to
-/// [`EXACT_POSITIONS_ABOVE_CELL_M`], exact conversions beyond.
+/// naming it. Node positions come from [`geographic_row`] (within
+/// [`GEOGRAPHIC_ROW_TOLERANCE_M`] of the exact conversion at any cell size).
+/// A node whose cells touch a void is refused as outside the DEM;
+/// [`resample_to_local_marking_no_data`] marks such nodes instead.
 pub fn resample_to_local(
     raster: &GeoRaster,
     frame: &LocalFrame,
     spec: &LocalGridSpec,
 ) -> Result<HeightField, DemError> {
+    let r = resample_to_local_marking_no_data(raster, frame, spec)?;
+    match r
+        .no_data_nodes
+        .as_ref()
+        .and_then(|m| m.iter().position(|&v| v))
+    {
+        None => Ok(r.field),
+        Some(k) => {
+            let (i, j) = (k % r.field.ncols(), k / r.field.ncols());
+            let (x_m, y_m) = (r.field.node_x_m(i), r.field.node_y_m(j));
+            let (lat_deg, lon_deg) = frame
+                .to_geographic(x_m, y_m)
+                .unwrap_or((f64::NAN, f64::NAN));
+            Err(DemError::OutsideDem {
+                file: raster.source.clone(),
+                x_m,
+                y_m,
+                lat_deg,
+                lon_deg,
+            })
+        }
+    }
+}
+
+/// A DEM resampled onto the local grid, with the nodes that have no terrain data.
+#[derive(Debug, Clone)]
+pub struct ResampledDem {
+    /// The grid. Its heights at no-data nodes are placeholders (the
+    /// neighbour-mean fill of [`GeoRaster::fill_voids`] from the data nodes
+    /// around them), not terrain: they only keep the grid's slopes those of the
+    /// data, for the bounds that use them.
+    pub field: HeightField,
+    /// Row-major over the grid's nodes, `true` where the node's adjacent
+    /// cells touch a DEM sample without data (a void left by
+    /// [`GeoRaster::fill_voids`]: outside the DEM's data); `None` when every
+    /// node has data.
+    pub no_data_nodes: Option<Vec<bool>>,
+}
+
+/// [`resample_to_local`], marking instead of refusing the nodes whose
+/// adjacent cells touch a void (see [`ResampledDem`]); refused when every
+/// node is such.
+pub fn resample_to_local_marking_no_data(
+    raster: &GeoRaster,
+    frame: &LocalFrame,
+    spec: &LocalGridSpec,
+) -> Result<ResampledDem, DemError> {
     let file = raster.source.clone();
     let c = match spec.cell_size_m {
         Some(c) => c,
@@ -828,16 +992,11 @@ pub fn resample_to_local(
         });
     }
     let (nc, nr) = (ncols as usize, nrows as usize);
-    let exact = c > EXACT_POSITIONS_ABOVE_CELL_M;
     // Geographic position and raster index coordinates of every node of row j.
     let row_positions = |j: usize| -> Vec<NodePosition> {
         let y = y0 + j as f64 * c;
         let mut geo = Vec::with_capacity(nc);
-        if exact {
-            geo.extend((0..nc).map(|i| frame.to_geographic(x0 + i as f64 * c, y)));
-        } else {
-            geographic_row(frame, x0, c, nc, y, &mut geo);
-        }
+        geographic_row(frame, x0, c, nc, y, &mut geo);
         geo.into_iter()
             .map(|g| {
                 let index = g.map(|(lat, lon)| {
@@ -849,6 +1008,7 @@ pub fn resample_to_local(
             .collect()
     };
     let mut heights = Vec::with_capacity(nc * nr);
+    let mut no_data = Vec::new();
     let mut prev: Option<Vec<_>> = None;
     let mut cur = row_positions(0);
     for j in 0..nr {
@@ -880,16 +1040,41 @@ pub fn resample_to_local(
                 .into_iter()
                 .flatten()
                 .flat_map(|row| row[i_lo..=i_hi].iter().map(|&(_, index)| index));
-            let h = node_bound_rectangle(neighbours)
-                .and_then(|(a, b, cc, d)| max_bilinear_over_index_rect(raster, a, b, cc, d))
-                .ok_or_else(|| outside(geo))?;
-            heights.push(round_up_f32(h));
+            let (a, b, cc, d) = node_bound_rectangle(neighbours).ok_or_else(|| outside(geo))?;
+            // The node is inside the raster, so its rectangle meets it: `None` is a void.
+            match max_bilinear_over_index_rect(raster, a, b, cc, d) {
+                Some(h) => heights.push(round_up_f32(h)),
+                None => {
+                    no_data.push(heights.len());
+                    heights.push(f32::NAN);
+                }
+            }
         }
         prev = Some(std::mem::replace(&mut cur, next.unwrap_or_default()));
     }
-    HeightField::new(x0, y0, c, nc, nr, heights).map_err(|e| DemError::LocalGrid {
+    if no_data.len() == heights.len() {
+        return Err(DemError::LocalGrid {
+            file,
+            message: format!(
+                "every one of the {nc} × {nr} nodes touches a sample without data (nodata)"
+            ),
+        });
+    }
+    let mask = (!no_data.is_empty()).then(|| {
+        let mut m = vec![false; heights.len()];
+        for &k in &no_data {
+            m[k] = true;
+        }
+        m
+    });
+    fill_by_neighbour_means(&mut heights, nc, nr, no_data);
+    let field = HeightField::new(x0, y0, c, nc, nr, heights).map_err(|e| DemError::LocalGrid {
         file,
         message: e.to_string(),
+    })?;
+    Ok(ResampledDem {
+        field,
+        no_data_nodes: mask,
     })
 }
 
@@ -911,36 +1096,155 @@ fn round_up_f32(v: f64) -> f32 {
     }
 }
 
+/// Fills the samples `voids` of a row-major `ncols × nrows` grid in passes:
+/// each void with at least one non-NaN value among its 8 neighbours takes
+/// their mean (as they were at the start of the pass), until every void is
+/// filled or none can be (those stay NaN). Order-free.
+fn fill_by_neighbour_means(values: &mut [f32], nc: usize, nr: usize, mut voids: Vec<usize>) {
+    let mut updates = Vec::new();
+    while !voids.is_empty() {
+        updates.clear();
+        let mut remaining = Vec::new();
+        for &i in &voids {
+            let (c, r) = ((i % nc) as i64, (i / nc) as i64);
+            let (mut sum, mut n) = (0.0f64, 0u32);
+            for dr in -1..=1 {
+                for dc in -1..=1 {
+                    let (cc, rr) = (c + dc, r + dr);
+                    if (dr, dc) == (0, 0) || cc < 0 || rr < 0 || cc >= nc as i64 || rr >= nr as i64
+                    {
+                        continue;
+                    }
+                    let v = values[rr as usize * nc + cc as usize];
+                    if !v.is_nan() {
+                        sum += v as f64;
+                        n += 1;
+                    }
+                }
+            }
+            if n > 0 {
+                updates.push((i, (sum / n as f64) as f32));
+            } else {
+                remaining.push(i);
+            }
+        }
+        if updates.is_empty() {
+            return;
+        }
+        for &(i, v) in &updates {
+            values[i] = v;
+        }
+        voids = remaining;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// The interpolated row positions are within 5 mm of the exact conversion
-    /// out to (±100 km, ±100 km) from the origin, at low, mid and high
-    /// latitudes (a stride of 16 would give 3.0 mm at 33.5° S and 11 mm at 69° N); nodes on the
-    /// stride are exact.
+    /// The row positions are within [`GEOGRAPHIC_ROW_TOLERANCE_M`] (1 cm) of
+    /// the exact conversion out to (±100 km, ±100 km) from the origin, at
+    /// low, mid and high latitudes, for cells of 1 m to 2.4 km, and within
+    /// the bound `(s c)² K / 8` the stride was chosen by; nodes on the
+    /// stride are exact. The error is measured in the plane: the local
+    /// position of the interpolated latitude and longitude against the node.
+    /// At 30 m cells the stride saves most conversions (≥ 8 nodes a
+    /// conversion everywhere here); at 2.4 km every node is converted.
     #[test]
-    fn geographic_row_is_within_five_millimetres_of_the_exact_conversion() {
+    fn geographic_row_is_within_a_centimetre_of_the_exact_conversion() {
+        let mut report = Vec::new();
         for (lat0, lon0) in [(-33.5, 151.5), (36.59, -84.25), (69.0, 18.9), (0.1, 10.0)] {
             let frame = LocalFrame::new(lat0, lon0).unwrap();
             let mut row = Vec::new();
-            for y in [-100_000.0, -3_000.0, 0.0, 55_555.5, 100_000.0] {
-                geographic_row(&frame, -100_000.0, 30.0, 6667, y, &mut row);
+            for c in [1.0, 30.0, 90.0, 240.0, 2400.0] {
+                let n = (200_000.0 / c) as usize + 1;
+                let n = n.min(20_001);
+                let x0 = -100_000.0;
                 let mut worst: f64 = 0.0;
-                for (i, g) in row.iter().enumerate() {
-                    let x = -100_000.0 + i as f64 * 30.0;
-                    let (lat, lon) = g.unwrap();
-                    let (elat, elon) = frame.to_geographic(x, y).unwrap();
-                    if i % GEOGRAPHIC_ROW_STRIDE == 0 || i == row.len() - 1 {
-                        assert_eq!((lat, lon), (elat, elon));
+                let mut strides = Vec::new();
+                for y in [-100_000.0, -3_000.0, 0.0, 55_555.5, 100_000.0] {
+                    let stride = geographic_row(&frame, x0, c, n, y, &mut row);
+                    strides.push(stride);
+                    let x_last = x0 + (n - 1) as f64 * c;
+                    let lat_max = [x0, 0.0, x_last]
+                        .iter()
+                        .map(|&x| frame.to_geographic(x, y).unwrap().0.abs())
+                        .fold(0.0f64, f64::max);
+                    let k = row_position_second_derivative_bound_per_m(
+                        100_000.0,
+                        y,
+                        lat0.to_radians().sin().abs(),
+                        lat_max.to_radians().cos(),
+                    )
+                    .unwrap();
+                    // Stride 1 interpolates nothing: its nodes are exact.
+                    let bound = if stride > 1 {
+                        (stride as f64 * c).powi(2) * k / 8.0
+                    } else {
+                        0.0
+                    };
+                    assert!(bound <= GEOGRAPHIC_ROW_TOLERANCE_M, "{bound}");
+                    let mut row_worst: f64 = 0.0;
+                    for (i, g) in row.iter().enumerate() {
+                        let x = x0 + i as f64 * c;
+                        let (lat, lon) = g.unwrap();
+                        if i % stride == 0 || i == row.len() - 1 {
+                            assert_eq!((lat, lon), frame.to_geographic(x, y).unwrap());
+                        }
+                        let (px, py) = frame.to_local_xy(lat, lon);
+                        row_worst = row_worst.max((px - x).hypot(py - y));
                     }
-                    let dn = (lat - elat).to_radians() * 6_371_000.0;
-                    let de = (lon - elon).to_radians() * 6_371_000.0 * elat.to_radians().cos();
-                    worst = worst.max(dn.hypot(de));
+                    assert!(
+                        row_worst <= bound + 1e-6,
+                        "({lat0}, {lon0}) c {c} y {y}: {row_worst} m above the bound {bound} m"
+                    );
+                    worst = worst.max(row_worst);
                 }
-                assert!(worst < 5e-3, "({lat0}, {lon0}) y {y}: {worst} m");
+                assert!(
+                    worst < GEOGRAPHIC_ROW_TOLERANCE_M,
+                    "({lat0}, {lon0}) c {c}: {worst} m"
+                );
+                if c == 30.0 {
+                    assert!(strides.iter().all(|&s| s >= 8), "{strides:?}");
+                }
+                if c == 2400.0 {
+                    assert!(strides.iter().all(|&s| s == 1), "{strides:?}");
+                }
+                report.push(format!(
+                    "({lat0}, {lon0}) c {c} m: strides {strides:?}, worst {:.2} mm",
+                    worst * 1e3
+                ));
             }
         }
+        eprintln!("{}", report.join("\n"));
+    }
+
+    /// The bound at 69° N, 100 km east and north of the origin, by hand:
+    /// u = v = 1e5 / 6 335 439 = 0.015784, w = 0.999751, cos φ = cos 69.89° =
+    /// 0.34385, sin φ₀ = 0.93358: latitude term 0.93358 · 0.999751 /
+    /// (0.999253 · 0.34385) + 2.2e-4 · 0.87157 / 0.040655 = 2.7167 + 0.0047;
+    /// longitude term 0.015784 / 0.34359 + 2 · 0.015784 · 0.34410 · 2.000249
+    /// / 0.040655 = 0.0459 + 0.5345; sum 3.3018, times 1.25 / 6 335 439 m =
+    /// 6.515e-7 /m.
+    #[test]
+    fn row_bound_by_hand() {
+        let cos_lat = 69.89f64.to_radians().cos();
+        let k = row_position_second_derivative_bound_per_m(
+            100_000.0,
+            100_000.0,
+            69f64.to_radians().sin(),
+            cos_lat,
+        )
+        .unwrap();
+        assert!((k - 6.515e-7).abs() < 0.005e-7, "{k}");
+        // Stride at 30 m cells: (8 · 0.01 / 6.515e-7)^½ = 350.4 m, 11 cells.
+        assert_eq!(row_stride(30.0, Some(k), 0.01), 11);
+        assert_eq!(row_stride(2400.0, Some(k), 0.01), 1);
+        assert_eq!(row_stride(30.0, None, 0.01), 1);
+        assert_eq!(
+            row_position_second_derivative_bound_per_m(1e5, 0.0, 1.0, 0.001),
+            None
+        );
     }
 
     fn geo(values: Vec<f32>, ncols: usize, nrows: usize) -> GeoRaster {
@@ -964,11 +1268,24 @@ mod tests {
         let mut r = geo(vec![1., 2., 3., 4., n, 5., 6., 7., 8.], 3, 3);
         assert_eq!(r.fill_voids(VoidPolicy::Fill).unwrap(), 1);
         assert_eq!(r.values[4], 4.5);
-        // A 1 × 3 strip of voids beside a wall of 10s: the first pass fills
-        // column 1 from column 0 only (10), the second column 2 from column 1.
-        let mut r = geo(vec![10., n, n, 10., n, n, 10., n, n], 3, 3);
-        r.fill_voids(VoidPolicy::Fill).unwrap();
+        // An interior hole of 2 × 2 voids inside a rim of 10s: the first pass
+        // fills each from its rim neighbours (10), whatever the order.
+        let mut v = vec![10.0f32; 16];
+        for k in [5, 6, 9, 10] {
+            v[k] = n;
+        }
+        let mut r = geo(v, 4, 4);
+        assert_eq!(r.fill_voids(VoidPolicy::Fill).unwrap(), 4);
         assert!(r.values.iter().all(|&v| v == 10.0), "{:?}", r.values);
+        // Voids reaching the edge (a strip along the east side, and a void
+        // diagonally next to it) are outside the data: never filled.
+        let mut r = geo(vec![10., 10., n, 10., n, n, 10., 10., n], 3, 3);
+        assert_eq!(
+            r.outside_data(),
+            vec![false, false, true, false, true, true, false, false, true]
+        );
+        assert_eq!(r.fill_voids(VoidPolicy::Fill).unwrap(), 0);
+        assert_eq!(r.void_count(), 4);
     }
 
     #[test]
@@ -979,10 +1296,20 @@ mod tests {
             r.fill_voids(VoidPolicy::Fill),
             Err(DemError::AllVoid { samples: 4, .. })
         ));
-        let mut r = geo(vec![1., 2., n, 4.], 2, 2);
+        // An interior void is refused, naming its place.
+        let mut r = geo(vec![1., 2., 3., 4., n, 5., 6., 7., 8.], 3, 3);
         let e = r.fill_voids(VoidPolicy::Refuse).unwrap_err();
-        assert!(e.to_string().contains("column 0, row 1"), "{e}");
-        assert!(e.to_string().contains("(10, 46.99)"), "{e}");
+        assert!(
+            e.to_string().contains("1 void sample(s) inside the data"),
+            "{e}"
+        );
+        assert!(e.to_string().contains("column 1, row 1"), "{e}");
+        assert!(e.to_string().contains("(10.01, 46.99)"), "{e}");
+        assert!(!e.to_string().contains('\n'), "{e}");
+        // A void on the edge is outside the data: not refused, left a void.
+        let mut r = geo(vec![1., 2., n, 4.], 2, 2);
+        assert_eq!(r.fill_voids(VoidPolicy::Refuse).unwrap(), 0);
+        assert!(r.values[2].is_nan());
     }
 
     #[test]
