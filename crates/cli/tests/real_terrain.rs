@@ -485,3 +485,188 @@ fn coarse_geotiff_grid_nodes_agree_with_proj_within_a_centimetre() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A scenario over `dem` (a GeoTIFF in `dir`) at (47.5° N, 11.5° E): the
+/// built-in aircraft, battery, clouds and flight band (depot 7850 m, sites
+/// 7400 m), 21 June from 10:00 CEST; `terrain` extra lines, `sites` (name,
+/// latitude, longitude).
+fn geotiff_scenario(
+    dir: &std::path::Path,
+    dem: &str,
+    terrain: &str,
+    sites: &[(&str, f64, f64)],
+) -> PathBuf {
+    let built_in = common::built_in_toml();
+    let middle =
+        &built_in[built_in.find("[aircraft]").unwrap()..built_in.find("[mission.depot]").unwrap()];
+    let neighbourhood =
+        &built_in[built_in.find("[neighbourhood]").unwrap()..built_in.find("[terrain]").unwrap()];
+    let mut toml = format!(
+        "[place]\nlatitude_deg = 47.5\nlongitude_deg = 11.5\nutc_offset_h = 2.0\n\n\
+         [time]\nstart_local = \"2021-06-21T10:00:00\"\n\n{middle}\
+         [mission.depot]\nlat_deg = 47.5\nlon_deg = 11.5\nalt_amsl_m = 7850.0\n\n{neighbourhood}\
+         [terrain]\nsource = \"geotiff\"\npath = \"{dem}\"\n{terrain}\n\
+         [planner]\ndelta_s = 120.0\nk = 5000\nseed = 1\ngoal_bias = 0.15\nhorizon_h = 6.0\n\n"
+    );
+    for (name, lat, lon) in sites {
+        toml.push_str(&format!(
+            "[[sites]]\nname = \"{name}\"\nlat_deg = {lat}\nlon_deg = {lon}\nalt_amsl_m = 7400.0\n\n"
+        ));
+    }
+    let p = dir.join(format!("scenario-{}.toml", toml.len()));
+    std::fs::write(&p, toml).unwrap();
+    p
+}
+
+/// Two sites near the south-west and north-east of the data, whose region
+/// (their box and the depot's plus 3 km) reaches into the nodata strips.
+const NODATA_SITES: [(&str, f64, f64); 2] =
+    [("south-west", 47.33, 11.33), ("north-east", 47.66, 11.66)];
+
+/// A reprojected UTM GeoTIFF with nodata outside its data (the warp's corners
+/// and strips to the west and south, written by rasterio): the grid's nodes
+/// with data have the heights of the same file with those pixels filled in
+/// (no terrain invented next to the nodata, none under it), the nodes
+/// without are marked; planned, no tour point lies over a DEM cell without
+/// data and the tours validate. A site in the nodata, and an interior hole
+/// with `voids = "refuse"`, are each one clear line, exit 2.
+#[test]
+fn reprojected_utm_geotiff_with_nodata_corners_is_planned_without_invented_terrain() {
+    let Some(py) = venv_python() else { return };
+    let d = scratch("nodata");
+    let o = python(
+        &py,
+        "write_test_geotiffs.py",
+        &[d.to_str().unwrap(), "nodata"],
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    let mut r = dem::geotiff::read_geotiff(&d.join("utm_nodata.tif")).unwrap();
+    let outside = r.outside_data().iter().filter(|&&o| o).count() as u64;
+    assert!(
+        outside > 10_000 && outside == r.void_count(),
+        "{outside} of {}",
+        r.void_count()
+    );
+    assert_eq!(r.fill_voids(dem::VoidPolicy::Refuse).unwrap(), 0);
+    let mut full = dem::geotiff::read_geotiff(&d.join("utm_full.tif")).unwrap();
+    assert_eq!(full.fill_voids(dem::VoidPolicy::Refuse).unwrap(), 0);
+    assert_eq!(full.void_count(), 0);
+    // The same grid from both: equal wherever the nodata file has data.
+    let frame = LocalFrame::new(47.5, 11.5).unwrap();
+    let spec = dem::LocalGridSpec::default();
+    let a = dem::resample_to_local_marking_no_data(&r, &frame, &spec).unwrap();
+    let b = dem::resample_to_local(&full, &frame, &spec).unwrap();
+    let mask = a.no_data_nodes.as_ref().expect("nodes without data");
+    let marked = mask.iter().filter(|&&m| m).count();
+    assert!(marked > 1000, "{marked} nodes without data");
+    for (k, (&ha, &hb)) in a.field.heights_m().iter().zip(b.heights_m()).enumerate() {
+        if !mask[k] {
+            assert_eq!(ha, hb, "node {k}");
+        }
+    }
+    eprintln!(
+        "{marked} of {} grid nodes without data; the others equal the filled file's",
+        mask.len()
+    );
+    // Planned: every trajectory point over DEM cells with data.
+    let s = geotiff_scenario(&d, "utm_nodata.tif", "", &NODATA_SITES);
+    let out = d.join("out");
+    let o = bin()
+        .args(["plan", s.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "--methods",
+            "rrt,fastest",
+            "--k",
+            "1500",
+            "--no-report",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let mut points = 0;
+    for method in ["rrt", "fastest"] {
+        let csv = out.join(method).join("trajectory.csv");
+        if !csv.exists() {
+            continue;
+        }
+        let v = bin()
+            .args(["validate", out.join(method).to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(v.status.success(), "{method}: {}", text(&v));
+        let body = std::fs::read_to_string(&csv).unwrap();
+        let mut lines = body.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+        let (ix, iy) = (col("x_m"), col("y_m"));
+        for l in lines {
+            let f: Vec<&str> = l.split(',').collect();
+            let (x, y): (f64, f64) = (f[ix].parse().unwrap(), f[iy].parse().unwrap());
+            let (lat, lon) = frame.to_geographic(x, y).unwrap();
+            assert!(
+                r.sample_geographic(lat, lon).is_some(),
+                "{method}: ({x:.1}, {y:.1}) m lies over a DEM cell without data"
+            );
+            points += 1;
+        }
+    }
+    assert!(points > 100, "no tour: {}", text(&o));
+    // A site in the nodata strip to the west: one line naming it.
+    let mut sites = NODATA_SITES.to_vec();
+    sites[0] = ("in the nodata", 47.40, 11.29);
+    let s = geotiff_scenario(&d, "utm_nodata.tif", "", &sites);
+    let o = bin()
+        .args([
+            "plan",
+            s.to_str().unwrap(),
+            "--out",
+            d.join("out2").to_str().unwrap(),
+        ])
+        .args(["--methods", "fastest", "--quiet"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let e = common::stderr(&o);
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    assert!(e.contains("sites[0] (\"in the nodata\")"), "{e}");
+    assert!(e.contains("has no data there"), "{e}");
+    assert!(!e.contains("Some(") && !e.contains("panicked"), "{e}");
+    // An interior hole: filled by default, refused with voids = "refuse" in one line.
+    let s = geotiff_scenario(&d, "utm_hole.tif", "", &NODATA_SITES);
+    let t = bin()
+        .args([
+            "terrain",
+            s.to_str().unwrap(),
+            "--out",
+            d.join("hole.asc").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(t.status.success(), "{}", text(&t));
+    let s = geotiff_scenario(&d, "utm_hole.tif", "voids = \"refuse\"\n", &NODATA_SITES);
+    let o = bin()
+        .args([
+            "plan",
+            s.to_str().unwrap(),
+            "--out",
+            d.join("out3").to_str().unwrap(),
+        ])
+        .args(["--methods", "fastest", "--quiet"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    let e = common::stderr(&o);
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    for want in [
+        "utm_hole.tif",
+        "9 void sample(s) inside the data",
+        "terrain.voids",
+        "\"fill\"",
+        "in EPSG:32632",
+    ] {
+        assert!(e.contains(want), "{want}: {e}");
+    }
+    assert!(!e.contains("Some(") && !e.contains("panicked"), "{e}");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -27,6 +27,12 @@ pub type CloudsAt = dyn Fn(f64, f64, f64) -> Option<(f64, f64)> + Sync;
 pub struct ValidationSetup<'a> {
     /// Terrain.
     pub terrain: &'a HeightField,
+    /// The terrain that casts the shadows: `terrain`, or where the DEM has no
+    /// data a copy whose nodes there are lowered so as to cast none.
+    pub shadow_terrain: &'a HeightField,
+    /// Where the DEM has no terrain data, with d_s around it: outside the
+    /// flight space. `None`: data everywhere.
+    pub no_data: Option<&'a solar_uav_world::no_data::NoDataMask>,
     /// The flight space's horizontal bounds `(x_min, x_max, y_min, y_max)`
     /// [m] when smaller than the terrain (the mission's region of a DEM,
     /// whose terrain reaches beyond it for the shadows); `None`: the terrain's
@@ -187,9 +193,9 @@ fn solar_and_lit(setup: &ValidationSetup, s: &State, phi: f64, t: f64) -> (f64, 
     if el <= 0.0 {
         return (0.0, false);
     }
-    let step = setup.terrain.cell_size_m() / 4.0;
+    let step = setup.shadow_terrain.cell_size_m() / 4.0;
     let lit = solar_uav_world::shadow::is_lit_brute_force(
-        setup.terrain,
+        setup.shadow_terrain,
         s.x_m,
         s.y_m,
         s.z_m,
@@ -492,6 +498,19 @@ impl<'a> Check<'a> {
                     ),
                 );
             }
+        }
+        if setup
+            .no_data
+            .is_some_and(|m| !m.allows(state.x_m, state.y_m))
+        {
+            return violation_at(
+                t,
+                "(X)",
+                format!(
+                    "position ({:.1}, {:.1}) m within d_s = {} m of where the DEM has no terrain data",
+                    state.x_m, state.y_m, setup.safety_distance_m
+                ),
+            );
         }
         if state.z_m > setup.ceiling_m + 1e-6 {
             return violation_at(

@@ -52,12 +52,19 @@ pub struct PlanningWorld {
     /// when smaller than the clearance map (the mission's region of a DEM):
     /// nothing outside is clear.
     pub flight_region_m: Option<crate::region::Rect>,
+    /// Where the DEM has no terrain data (and d_s around it): nothing there is clear.
+    pub no_data: Option<Arc<solar_uav_world::no_data::NoDataMask>>,
 }
 
 impl Environment for PlanningWorld {
     fn is_clear(&self, x_m: f64, y_m: f64, z_m: f64) -> bool {
         if let Some((x0, x1, y0, y1)) = self.flight_region_m {
             if !(x_m >= x0 && x_m <= x1 && y_m >= y0 && y_m <= y1) {
+                return false;
+            }
+        }
+        if let Some(m) = &self.no_data {
+            if !m.allows(x_m, y_m) {
                 return false;
             }
         }
@@ -446,7 +453,7 @@ fn planning_world(
     })?;
     let sun_for_shadow = sun.clone();
     let shadow = ShadowCache::new(
-        Arc::clone(&world.terrain),
+        Arc::clone(&world.shadow_terrain),
         Box::new(move |t| sun_for_shadow.azimuth_elevation_rad_at(t)),
         SHADOW_SLICE_S,
         horizon_s + 3600.0,
@@ -456,6 +463,7 @@ fn planning_world(
         clearance,
         shadow,
         flight_region_m: world.flight_region_m,
+        no_data: world.no_data.clone(),
     })
 }
 
@@ -581,6 +589,8 @@ impl Planning {
             // sun, shadow and clearance, not in the physics of the UAV.
             physics: self.model.physics,
             terrain: &world.terrain,
+            shadow_terrain: &world.shadow_terrain,
+            no_data: world.no_data.as_deref(),
             flight_region_m: world.flight_region_m,
             safety_distance_m: s.mission.safety_distance_m,
             // The tour's own E_0: the scenario's, or the energy of a start in the air.

@@ -98,7 +98,9 @@ fn dem_error(file: &str, field: &str, shown: &str, e: dem::DemError) -> Scenario
     ScenarioError::value(file, field, shown, format!("a usable DEM ({e})"))
 }
 
-/// Reads the scenario's DEM file(s) in their own CRS, voids filled or refused.
+/// Reads the scenario's DEM file(s) in their own CRS, interior voids filled
+/// or refused (`terrain.voids`); nodata reaching the DEM's edge stays without
+/// data (outside the flight space).
 pub fn load_dem_raster(s: &Scenario, file: &str) -> Result<dem::GeoRaster, ScenarioError> {
     let t = &s.terrain;
     let policy = match t.voids.unwrap_or(VoidHandling::Fill) {
@@ -164,6 +166,10 @@ pub struct LoadedTerrain {
     pub coarsened_cell_size_m: Option<f64>,
     /// One line for standard error saying why the spacing was coarsened.
     pub note: Option<String>,
+    /// The grid's nodes without terrain data (row-major, `true` without),
+    /// where the DEM's nodata outside its data region reaches; `None` when
+    /// every node has data.
+    pub no_data_nodes: Option<Vec<bool>>,
 }
 
 /// Loads or generates the scenario's terrain, a DEM over the mission's
@@ -185,6 +191,7 @@ pub fn load_terrain_within(
             flight_region_m: None,
             coarsened_cell_size_m: None,
             note: None,
+            no_data_nodes: None,
         });
     }
     load_dem_terrain_within(scenario, file, budget_mb)
@@ -228,21 +235,23 @@ fn load_dem_terrain_within(
             y_max_m: t.y_max_m,
         }
     };
-    let field = dem::resample_to_local(&raster, &frame, &spec).map_err(|e| {
-        ScenarioError::value(
-            file,
-            "terrain",
-            format!(
-                "{:?}",
-                t.path.as_ref().or(t.paths.as_ref().and_then(|p| p.first()))
-            ),
-            format!("a DEM covering the local grid ({e})"),
-        )
-    })?;
+    let resampled =
+        dem::resample_to_local_marking_no_data(&raster, &frame, &spec).map_err(|e| {
+            ScenarioError::value(
+                file,
+                "terrain",
+                format!(
+                    "{:?}",
+                    t.path.as_ref().or(t.paths.as_ref().and_then(|p| p.first()))
+                ),
+                format!("a DEM covering the local grid ({e})"),
+            )
+        })?;
     Ok(LoadedTerrain {
-        field,
+        field: resampled.field,
         flight_region_m: layout.flight_region(),
         coarsened_cell_size_m: coarsened,
         note,
+        no_data_nodes: resampled.no_data_nodes,
     })
 }

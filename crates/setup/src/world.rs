@@ -8,6 +8,7 @@ use std::sync::Arc;
 use solar_uav_world::clearance::minimum_safe_altitude_brute_force_m;
 use solar_uav_world::height_field::HeightField;
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
+use solar_uav_world::no_data::NoDataMask;
 
 use solar_uav_scenario::{Scenario, ScenarioError, ShapeKind};
 
@@ -39,6 +40,15 @@ pub struct World {
     /// One line for standard error when the terrain's spacing was coarsened
     /// to fit the memory budget.
     pub terrain_note: Option<String>,
+    /// Where the DEM has no terrain data (its nodata outside the data
+    /// region): the cells within d_s of it are outside the flight space, for
+    /// the planner and the check. `None` when every node has data.
+    pub no_data: Option<Arc<NoDataMask>>,
+    /// The terrain the shadows are cast by: [`Self::terrain`], except that
+    /// nodes without data stand at the lowest data node's height, so that the
+    /// placeholder heights there cast no shadow (docs/MODEL.md, "Terrain
+    /// without data").
+    pub shadow_terrain: Arc<HeightField>,
 }
 
 impl World {
@@ -117,9 +127,20 @@ fn build_world_with_terrain(
         field: terrain,
         flight_region_m,
         note: terrain_note,
+        no_data_nodes,
         ..
     } = loaded;
     let d_s = scenario.mission.safety_distance_m;
+    let no_data = no_data_nodes
+        .as_ref()
+        .map(|m| NoDataMask::new(&terrain, m, d_s));
+    let dem_name = || {
+        let t = &scenario.terrain;
+        t.path
+            .clone()
+            .or_else(|| t.paths.as_ref().map(|p| p.join(", ")))
+            .unwrap_or_default()
+    };
     let (x0, x1, y0, y1) = flight_region_m.unwrap_or_else(|| terrain.extent_m());
     let extent = format!("x from {x0} to {x1} m and y from {y0} to {y1} m");
     let inside =
@@ -146,6 +167,20 @@ fn build_world_with_terrain(
                     format!("a position inside the terrain: {extent}"),
                 )
             })?;
+        if no_data
+            .as_ref()
+            .is_some_and(|m| m.over_no_data(s.x_m, s.y_m))
+        {
+            return Err(ScenarioError::value(
+                file,
+                &format!("sites[{i}] ({:?})", s.name),
+                format!("({:.1}, {:.1}) m", s.x_m, s.y_m),
+                format!(
+                    "a position over the DEM's data: {} has no data there (nodata reaching the DEM's edge: outside its data, where nothing is flown)",
+                    dem_name()
+                ),
+            ));
+        }
         let z = match s.z_m {
             Some(z) if z < ground - SITE_BELOW_GROUND_TOLERANCE_M => {
                 return Err(ScenarioError::value(
@@ -179,6 +214,17 @@ fn build_world_with_terrain(
                 format!("a position inside the terrain: {extent}"),
             )
         })?;
+    if no_data.as_ref().is_some_and(|m| !m.allows(d.x_m, d.y_m)) {
+        return Err(ScenarioError::value(
+            file,
+            "mission.depot",
+            format!("({:.1}, {:.1}) m", d.x_m, d.y_m),
+            format!(
+                "a position at least d_s = {d_s} m from where the DEM has no data: {} has none within that distance (nodata reaching the DEM's edge: outside its data, where nothing is flown)",
+                dem_name()
+            ),
+        ));
+    }
     // One point: the max-filter of eq. (3) evaluated there directly, on a
     // 0.5 m lattice (within G·0.35 m of the exact bound, G the local slope).
     let need = minimum_safe_altitude_brute_force_m(&terrain, d.x_m, d.y_m, d_s, DEPOT_CHECK_STEP_M)
@@ -193,12 +239,48 @@ fn build_world_with_terrain(
             ),
         ));
     }
+    let terrain = Arc::new(terrain);
+    let shadow_terrain = match &no_data_nodes {
+        Some(m) => Arc::new(without_shadows_from_no_data(&terrain, m)),
+        None => Arc::clone(&terrain),
+    };
     Ok(World {
-        terrain: Arc::new(terrain),
+        terrain,
         sites,
         flight_region_m,
         terrain_note,
+        no_data: no_data.map(Arc::new),
+        shadow_terrain,
     })
+}
+
+/// `terrain` with its nodes without data (`no_data_nodes`, row-major) lowered
+/// to the lowest height of a node with data: a caster no higher than every
+/// point of the data region shadows none of them (a point at altitude
+/// z ≥ that height is shaded only by terrain above z).
+pub fn without_shadows_from_no_data(terrain: &HeightField, no_data_nodes: &[bool]) -> HeightField {
+    let lowest = terrain
+        .heights_m()
+        .iter()
+        .zip(no_data_nodes)
+        .filter(|(_, &n)| !n)
+        .map(|(&h, _)| h)
+        .fold(f32::INFINITY, f32::min);
+    let heights = terrain
+        .heights_m()
+        .iter()
+        .zip(no_data_nodes)
+        .map(|(&h, &n)| if n { lowest } else { h })
+        .collect();
+    HeightField::new(
+        terrain.x0_m(),
+        terrain.y0_m(),
+        terrain.cell_size_m(),
+        terrain.ncols(),
+        terrain.nrows(),
+        heights,
+    )
+    .expect("the same grid with finite heights")
 }
 
 /// Lattice step of the depot's clearance check [m].

@@ -2,6 +2,7 @@
 
     python write_test_geotiffs.py OUTDIR          # the four reader files below
     python write_test_geotiffs.py OUTDIR coarse   # coarse_geo.tif (below)
+    python write_test_geotiffs.py OUTDIR nodata   # utm_nodata.tif, utm_full.tif, utm_hole.tif (below)
 
 Heights are the analytic surface h(lat, lon) below, sampled at each pixel
 centre (for the UTM files at the pixel centre's latitude and longitude, from
@@ -20,6 +21,16 @@ With `coarse`:
                      100 x 80 pixels, lon 10.0..12.0, lat 46.3..47.9, heights
                      h_coarse(lat, lon) at the pixel centres: isolated summits
                      18 x 15 pixels apart
+
+With `nodata`: the geographic surface h over lat 47.30..47.70, lon 11.30..11.70
+(geo_float64.tif's samples) warped by rasterio.warp.reproject (bilinear) onto
+UTM 32N, 100 m pixels over that region's UTM bounding box widened by 2 km to
+the west and south, Float32, nodata -9999:
+  utm_nodata.tif     nodata outside the warped data (the strips to the west and
+                     south and the warp's corners), all reaching the edge
+  utm_full.tif       the same pixels, with h at the pixel centre wherever
+                     utm_nodata.tif has nodata (so its data pixels are the same)
+  utm_hole.tif       utm_nodata.tif with a 3 x 3 hole of nodata in the middle
 """
 
 import math
@@ -66,11 +77,49 @@ def write_coarse(out):
     print(f"wrote coarse_geo.tif to {out}")
 
 
+def write_nodata(out):
+    from rasterio.warp import Resampling, reproject
+
+    step = 0.001
+    n = 400
+    lons = 11.30 + (np.arange(n) + 0.5) * step
+    lats = 47.70 - (np.arange(n) + 0.5) * step
+    lon_g, lat_g = np.meshgrid(lons, lats)
+    src = h(lat_g, lon_g)
+    src_t = from_origin(11.30, 47.70, step, step)
+    xs, ys = warp("EPSG:4326", "EPSG:32632", [11.30, 11.70, 11.30, 11.70], [47.30, 47.30, 47.70, 47.70])
+    px = 100.0
+    west, east = min(xs) - 2000.0, max(xs)
+    south, north = min(ys) - 2000.0, max(ys)
+    cols = int((east - west) // px)
+    rows = int((north - south) // px)
+    dst_t = from_origin(west, north, px, px)
+    dst = np.full((rows, cols), -9999.0, dtype="float64")
+    reproject(
+        src, dst, src_transform=src_t, src_crs="EPSG:4326", dst_transform=dst_t, dst_crs="EPSG:32632",
+        resampling=Resampling.bilinear, src_nodata=-9999.0, dst_nodata=-9999.0,
+    )
+    write(out / "utm_nodata.tif", dst, "EPSG:32632", dst_t, "float32", nodata=-9999)
+    ex = west + (np.arange(cols) + 0.5) * px
+    ny = north - (np.arange(rows) + 0.5) * px
+    e_g, n_g = np.meshgrid(ex, ny)
+    lon_u, lat_u = warp("EPSG:32632", "EPSG:4326", e_g.ravel(), n_g.ravel())
+    full = np.where(dst == -9999.0, h(np.array(lat_u), np.array(lon_u)).reshape(rows, cols), dst)
+    write(out / "utm_full.tif", full, "EPSG:32632", dst_t, "float32", nodata=-9999)
+    hole = dst.copy()
+    hole[rows // 2 - 1 : rows // 2 + 2, cols // 2 - 1 : cols // 2 + 2] = -9999.0
+    write(out / "utm_hole.tif", hole, "EPSG:32632", dst_t, "float32", nodata=-9999)
+    print(f"wrote utm_nodata.tif, utm_full.tif, utm_hole.tif ({cols} x {rows}, {int((dst == -9999.0).sum())} nodata) to {out}")
+
+
 def main():
     out = pathlib.Path(sys.argv[1])
     out.mkdir(parents=True, exist_ok=True)
     if sys.argv[2:] == ["coarse"]:
         write_coarse(out)
+        return
+    if sys.argv[2:] == ["nodata"]:
+        write_nodata(out)
         return
     # Geographic: 0.001 deg pixels, west 11.30, north 47.70 (pixel corners).
     step = 0.001

@@ -329,6 +329,8 @@ impl Scenario {
                 mu_max_rad_s: self.model.physics.mu_max_rad_s,
             },
             terrain: &self.terrain,
+            shadow_terrain: &self.terrain,
+            no_data: None,
             flight_region_m: None,
             safety_distance_m: SAFETY_M,
             e0_wh: self.initial.energy_wh,
