@@ -77,7 +77,7 @@ fn comment_for(section: &str, key: &str) -> Option<&'static str> {
         ("terrain", "path") => "file; a relative path is taken from this scenario file's folder",
         ("terrain", "paths") => "SRTM tiles side by side; relative paths from this scenario file's folder",
         ("terrain", "crs") => "optional, esri-ascii only: \"EPSG:4326\" or \"EPSG:326zz\"/\"EPSG:327zz\" (UTM)",
-        ("terrain", "voids") => "optional: \"fill\" (neighbour mean, default) or \"refuse\"",
+        ("terrain", "voids") => "optional, for holes inside the DEM's data: \"fill\" (neighbour mean, default) or \"refuse\"; nodata reaching the DEM's edge is never flown over",
         ("terrain", "cell_size_m") => "optional, m: local grid spacing (default: the DEM's)",
         ("terrain", "x_min_m") | ("terrain", "x_max_m") | ("terrain", "y_min_m") | ("terrain", "y_max_m") => {
             "optional, m: local grid bounds (default: as far as the DEM reaches)"

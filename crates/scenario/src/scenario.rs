@@ -451,13 +451,15 @@ pub enum TerrainSource {
     SrtmHgt,
 }
 
-/// What to do with DEM voids.
+/// What to do with a DEM's interior voids (nodata surrounded by data; nodata
+/// reaching the DEM's edge is outside its data, never filled: nothing is
+/// flown within d_s of it).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum VoidHandling {
-    /// Fill each void with the mean of its non-void neighbours, in passes (docs/MODEL.md).
+    /// Fill each interior void with the mean of its non-void neighbours, in passes (docs/MODEL.md).
     Fill,
-    /// Refuse a DEM with any void.
+    /// Refuse a DEM with any interior void.
     Refuse,
 }
 
@@ -509,7 +511,8 @@ pub struct Terrain {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(with = "String")]
     pub crs: Option<String>,
-    /// DEM voids: "fill" (default) or "refuse".
+    /// DEM voids inside the data: "fill" (default) or "refuse"; nodata reaching the DEM's edge
+    /// is outside the flight space either way.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(with = "VoidHandling")]
     pub voids: Option<VoidHandling>,

@@ -212,16 +212,16 @@ fn dem_errors_name_the_file_and_the_field() {
         e.contains("N47E013.hgt") && e.contains("cannot read"),
         "{e}"
     );
-    // A void refused.
+    // A hole inside the data refused (nodata reaching the edge would not be: it is outside the data).
     write_srtm_hgt(&d.join("N47E012.hgt"), 1201, |lat, lon| {
-        (lat > 47.6 || lon > 12.1).then(|| surface(lat, lon))
+        (!((47.3..47.4).contains(&lat) && (12.3..12.4).contains(&lon))).then(|| surface(lat, lon))
     })
     .unwrap();
     s.terrain.paths = Some(vec!["N47E011.hgt".into(), "N47E012.hgt".into()]);
     s.terrain.voids = Some(VoidHandling::Refuse);
     let e = world_error(&s, &file);
     assert!(
-        e.contains("terrain.voids = \"refuse\"") && e.contains("void sample(s)"),
+        e.contains("terrain.voids = \"refuse\"") && e.contains("void sample(s) inside the data"),
         "{e}"
     );
     // The scenario's words, never Rust debug text.
