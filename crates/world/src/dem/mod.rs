@@ -628,8 +628,8 @@ const ELLIPSOID_FACTOR: f64 = 1.25;
 ///
 /// Derivation, on a sphere of radius R (the ellipsoid's smallest radius of
 /// curvature, times [`ELLIPSOID_FACTOR`] at the end): with u = x/R, v = y/R,
-/// w = √(1 − u² − v²), the plane point (x, y) is the sphere point u·E + v·N
-/// + w·U of the origin's east, north and up axes. Its latitude has
+/// w = √(1 − u² − v²), the plane point (x, y) is the sphere point
+/// u·E + v·N + w·U of the origin's east, north and up axes. Its latitude has
 /// sin φ = v cos φ₀ + w sin φ₀ and its longitude λ − λ₀ = atan2(u, b) with
 /// b = −v sin φ₀ + w cos φ₀ (u² + b² = cos² φ). Along the row,
 /// w′ = −u/(R w) and w″ = −(1 − v²)/(R² w³), so
