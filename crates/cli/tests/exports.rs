@@ -8,7 +8,10 @@
 //! refused below the mandatory items), and every CSV the run writes read
 //! back by Python's csv module (no text cell that a spreadsheet would take
 //! for a formula). The client script is `clients/check_exports.py`; the
-//! real-terrain tour without the notice is checked in `real_terrain.rs`.
+//! real-terrain tour without the notice is checked in `real_terrain.rs`. A tour
+//! planned in a constant wind names the wind (model, speed, direction) and
+//! the cloud source in the KML, GeoJSON and `.plan` metadata; a still-air
+//! tour under the flat layer names no weather (the checker checks both).
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -311,5 +314,77 @@ fn the_built_in_scenario_says_in_every_export_that_it_is_not_a_place_on_earth() 
     let Some(py) = venv_python() else { return };
     let t = check(&py, &tour, &[]);
     assert!(t.contains("metadata and notice"), "{t}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_tour_planned_in_a_constant_wind_names_the_wind_in_every_export_with_text() {
+    let d = common::scratch("exports", "wind");
+    let text_in = common::two_site_toml();
+    let cut = text_in.find("[mission]").expect("a [mission] section");
+    let scenario = d.join("wind.toml");
+    std::fs::write(
+        &scenario,
+        format!(
+            "{}[wind]\nmodel = \"constant\"\nspeed_m_s = 7.5\nfrom_deg = 250.0\n\n{}",
+            &text_in[..cut],
+            &text_in[cut..]
+        ),
+    )
+    .unwrap();
+    let out = d.join("out");
+    let o = common::plan(&scenario, &out, &["--methods", "fastest", "--no-report"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let tour = out.join("fastest");
+    let kml = read(&tour.join("tour.kml"));
+    for (name, value) in [
+        ("wind_model", "constant"),
+        ("wind_speed_m_s", "7.5"),
+        ("wind_from_deg", "250.0"),
+        ("clouds_source", "layer"),
+        ("clouds_enabled", "false"),
+    ] {
+        let entry = format!("<Data name=\"{name}\"><value>{value}</value></Data>");
+        assert!(kml.contains(&entry), "{entry} not in the KML:\n{kml}");
+    }
+    assert!(
+        kml.contains("Weather: a constant wind of 7.5 m/s from 250°; no clouds."),
+        "{kml}"
+    );
+    // The scenario's words exactly; the planner's bound on the speed is the
+    // speed again, up to the rounding of its components.
+    let named = |wind: &serde_json::Value| {
+        assert_eq!(wind["model"], "constant", "{wind}");
+        assert_eq!(wind["speed_m_s"], 7.5, "{wind}");
+        assert_eq!(wind["from_deg"], 250.0, "{wind}");
+        let bound = wind["max_speed_m_s"].as_f64().unwrap();
+        assert!((bound - 7.5).abs() < 1e-9, "{wind}");
+    };
+    let geojson: serde_json::Value =
+        serde_json::from_str(&read(&tour.join("tour.geojson"))).unwrap();
+    named(&geojson["features"][0]["properties"]["weather"]["wind"]);
+    let plan: serde_json::Value = serde_json::from_str(&read(&tour.join("tour.plan"))).unwrap();
+    named(&plan["solarUav"]["weather"]["wind"]);
+    assert_eq!(plan["solarUav"]["weather"]["clouds"]["source"], "layer");
+    // Only the tour feature carries the weather, not every point.
+    assert!(geojson["features"][1]["properties"]
+        .get("weather")
+        .is_none());
+    // `export` reads the weather back from summary.json and writes the same files.
+    let before: Vec<Vec<u8>> = ["tour.plan", "tour.kml", "tour.geojson"]
+        .iter()
+        .map(|f| std::fs::read(tour.join(f)).unwrap())
+        .collect();
+    let o = export(&tour, &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    for (f, b) in ["tour.plan", "tour.kml", "tour.geojson"]
+        .iter()
+        .zip(&before)
+    {
+        assert_eq!(&std::fs::read(tour.join(f)).unwrap(), b, "{f}");
+    }
+    let Some(py) = venv_python() else { return };
+    let t = check(&py, &tour, &[]);
+    assert!(t.contains("weather constant wind"), "{t}");
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -11,6 +11,8 @@
 //!   in a MAVLink telemetry log (`.tlog`), for a re-plan from the air;
 //! * [`export`]: a tour for a ground station (QGroundControl `.plan`, `QGC
 //!   WPL 110`, KML, GeoJSON);
+//! * [`weather`]: the weather a run was planned in, in the scenario's words
+//!   (for the report and the exports);
 //! * [`write_atomically`]: every file written to a temporary name and
 //!   renamed, so that nothing is ever half-written ([`WriteError`] names the path).
 //!
@@ -35,5 +37,6 @@ pub mod outputs;
 pub mod summary_reader;
 pub mod table3;
 pub mod tlog;
+pub mod weather;
 
 pub use atomic::{write_atomically, WriteError};

@@ -176,51 +176,7 @@ img{max-width:100%;border:1px solid #ddd}pre{background:#f7f7f7;padding:10px;ove
 /// `summary.json` has a `weather` object (a wind, or clouds from a forecast);
 /// `None` otherwise (still air under the scenario's layer, as the paper).
 pub fn weather_sentence(s: &serde_json::Value) -> Option<String> {
-    let w = s.get("weather")?;
-    let scenario_wind = &s["scenario"]["wind"];
-    let fastest = w["wind"]["max_speed_m_s"].as_f64().unwrap_or(0.0);
-    let files = |v: &serde_json::Value| -> String {
-        v.as_array()
-            .map(|a| {
-                a.iter()
-                    .filter_map(|p| p.as_str())
-                    .map(|p| p.rsplit('/').next().unwrap_or(p).to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            })
-            .unwrap_or_default()
-    };
-    let wind = match scenario_wind["model"].as_str().unwrap_or("none") {
-        "constant" => format!(
-            "a constant wind of {:.1} m/s from {:.0}°",
-            scenario_wind["speed_m_s"].as_f64().unwrap_or(0.0),
-            scenario_wind["from_deg"].as_f64().unwrap_or(0.0)
-        ),
-        "layers" => format!(
-            "a wind in {} layers by altitude, up to {fastest:.1} m/s",
-            scenario_wind["layers"].as_array().map_or(0, Vec::len)
-        ),
-        "grib2" => format!(
-            "the wind of the forecast {} (up to {fastest:.1} m/s)",
-            files(&scenario_wind["paths"])
-        ),
-        _ => "still air".to_string(),
-    };
-    let c = &s["scenario"]["clouds"];
-    let clouds = if c["enabled"] != true {
-        "no clouds".to_string()
-    } else if c["source"] == "grib2" {
-        format!("the clouds of the forecast {}", files(&c["paths"]))
-    } else {
-        format!(
-            "a cloud layer from {:.0} to {:.0} m",
-            c["z_low_m"].as_f64().unwrap_or(f64::NAN),
-            c["z_up_m"].as_f64().unwrap_or(f64::NAN)
-        )
-    };
-    Some(format!(
-        "Weather: {wind}; {clouds}. Directions are where the wind blows from, clockwise from true north; the tours are planned and checked in it."
-    ))
+    solar_uav_io::weather::Weather::of_summary(s).map(|w| w.sentence())
 }
 
 /// The whole page.

@@ -29,6 +29,15 @@ Beyond the formats, what the files say is checked against DIR/summary.json
 - a tour whose scenario has terrain.source = "synthetic" carries the
   notice in the .plan (top-level "notice"), the KML (description and
   ExtendedData) and the GeoJSON (every feature); any other carries none;
+- the weather: a tour planned in a wind or under a cloud forecast (a
+  scenario whose wind.model is not "none" or whose clouds.source is
+  "grib2") names its wind model with its parameters (constant: speed_m_s
+  and from_deg; layers: their count and lowest and highest altitude;
+  grib2: the file names) and its cloud source (layer: z_low_m and z_up_m;
+  grib2: the file names) in the KML's ExtendedData (wind_model, wind_...,
+  clouds_source, clouds_...), the GeoJSON tour's properties and the .plan's
+  solarUav (weather.wind, weather.clouds), and the KML's description ends
+  with the weather; any other tour says nothing of the weather;
 - --max-items N: the mission has at most N items;
 - --csv: every CSV under DIR, read with Python's csv module: no text cell
   (one that is not a number) starts with =, +, -, @, a tab or a carriage
@@ -87,6 +96,75 @@ class Expected:
         self.max_items = args.max_items
         radius = self.speed**2 / (STANDARD_GRAVITY * math.tan(math.radians(self.bank)))
         self.loiter_radius = math.ceil(radius)
+        self.weather = expected_weather(sc)
+
+
+def file_names(paths):
+    return [p.replace("\\", "/").rsplit("/", 1)[-1] for p in paths]
+
+
+def expected_weather(sc):
+    """The wind and clouds entries the exports must hold, from the scenario; None in still
+    air under the flat layer (then they must hold none)."""
+    wind = sc.get("wind", {})
+    clouds = sc["clouds"]
+    model = wind.get("model", "none")
+    source = clouds.get("source", "layer")
+    if model == "none" and source == "layer":
+        return None
+    w = {"model": model}
+    if model == "constant":
+        w["speed_m_s"] = wind["speed_m_s"]
+        w["from_deg"] = wind["from_deg"]
+    elif model == "layers":
+        alts = [l["altitude_m"] for l in wind["layers"]]
+        w["layers"] = len(alts)
+        w["altitude_min_m"] = min(alts)
+        w["altitude_max_m"] = max(alts)
+    elif model == "grib2":
+        w["files"] = file_names(wind["paths"])
+    c = {"source": source, "enabled": clouds["enabled"]}
+    if source == "layer":
+        c["z_low_m"] = clouds["z_low_m"]
+        c["z_up_m"] = clouds["z_up_m"]
+    else:
+        c["files"] = file_names(clouds["paths"])
+    return {"wind": w, "clouds": c}
+
+
+def same_value(got, want):
+    """A JSON value (or a KML text, when got is a str and want is not) equal to want."""
+    if isinstance(got, str) and not isinstance(want, str):
+        if isinstance(want, bool):
+            return got == ("true" if want else "false")
+        if isinstance(want, list):
+            return got == ", ".join(want)
+        try:
+            return float(got) == float(want)
+        except ValueError:
+            return False
+    if isinstance(want, bool) or isinstance(got, bool):
+        return got is want
+    if isinstance(want, (int, float)):
+        return is_num(got) and float(got) == float(want)
+    return got == want
+
+
+def check_weather_json(where, weather, exp):
+    """A .plan's or GeoJSON's weather object against the scenario's."""
+    if exp.weather is None:
+        if weather is not None:
+            fail(f"{where}: a weather {weather!r} in still air under the flat cloud layer")
+        return
+    if not isinstance(weather, dict):
+        fail(f"{where}: no weather object; the scenario has {exp.weather!r}")
+    for group, want in exp.weather.items():
+        got = weather.get(group, {})
+        for k, v in want.items():
+            if not same_value(got.get(k), v):
+                fail(f"{where}: weather.{group}.{k} = {got.get(k)!r}, the scenario has {v!r}")
+    if not str(weather.get("description", "")).startswith("Weather: "):
+        fail(f"{where}: weather.description {weather.get('description')!r}")
 
 
 def check_waypoints(path, exp):
@@ -174,6 +252,17 @@ def check_kml(path, exp):
             fail(f"{path}: ExtendedData {k} = {data.get(k)!r}, expected {v!r}")
     if float(data.get("airspeed_m_s", "nan")) != exp.speed or float(data.get("bank_max_deg", "nan")) != exp.bank:
         fail(f"{path}: ExtendedData airspeed {data.get('airspeed_m_s')!r} bank {data.get('bank_max_deg')!r}")
+    if exp.weather is None:
+        if any(k.startswith(("wind_", "clouds_")) or k == "weather" for k in data) or "Weather: " in text:
+            fail(f"{path}: weather entries in still air under the flat cloud layer")
+    else:
+        for group, want in exp.weather.items():
+            for k, v in want.items():
+                got = data.get(f"{group}_{k}")
+                if got is None or not same_value(got, v):
+                    fail(f"{path}: ExtendedData {group}_{k} = {got!r}, the scenario has {v!r}")
+        if not data.get("weather", "").startswith("Weather: ") or data["weather"] not in document.description:
+            fail(f"{path}: ExtendedData weather {data.get('weather')!r} is not in the description")
     if document.times is None or document.times.begin.dt.isoformat() != exp.start_time:
         fail(f"{path}: Document TimeSpan does not begin at {exp.start_time}")
     has_notice = document.description.startswith(NOTICE_START) and data.get("notice", "").startswith(NOTICE_START)
@@ -198,6 +287,7 @@ def check_kml(path, exp):
     print(
         f"ok {path}: valid KML 2.2 (fastkml schema), {len(placemarks)} placemarks, {len(line.coords)} line positions, "
         f"{len(visits)} visits, metadata{' and notice' if exp.synthetic else ''}"
+        f"{', weather ' + exp.weather['wind']['model'] + ' wind' if exp.weather else ''}"
     )
 
 
@@ -232,6 +322,7 @@ def check_geojson(path, exp):
                  ("bank_max_deg", exp.bank), ("end", exp.end)):
         if tour.get(k) != v:
             fail(f"{path}: tour property {k} = {tour.get(k)!r}, expected {v!r}")
+    check_weather_json(f"{path}: tour properties", tour.get("weather"), exp)
     sites = [f["properties"]["name"] for f in obj["features"] if f["properties"].get("kind") == "site"]
     if sites != exp.site_names:
         fail(f"{path}: site names {sites!r}, expected {exp.site_names!r}")
@@ -328,6 +419,7 @@ def check_plan(path, exp, wpl_items):
                  ("bank_max_deg", exp.bank), ("end", exp.end), ("synthetic_terrain", exp.synthetic)):
         if s.get(k) != v:
             fail(f"{path}: solarUav.{k} = {s.get(k)!r}, expected {v!r}")
+    check_weather_json(f"{path}: solarUav", s.get("weather"), exp)
     visits = s.get("visits", [])
     if ", ".join(v["name"] for v in visits) != ", ".join(exp.goal_names):
         fail(f"{path}: solarUav.visits {[v['name'] for v in visits]!r}, goals {exp.goal_names!r}")

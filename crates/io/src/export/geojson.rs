@@ -9,7 +9,9 @@
 //! `notice` when it is). The tour's properties hold the method, the start
 //! and end times, the airspeed and bank limit, the thinning tolerance
 //! (`max_deviation_m` and `thinning_tolerance_m`, the stated bound), the
-//! end and the visits.
+//! end and the visits, and for a tour planned in a wind or under a cloud
+//! forecast `weather` ([`crate::weather::Weather::json`]: the wind model
+//! and its parameters, the cloud source, and the sentence).
 
 use serde_json::{json, Map, Value};
 
@@ -61,25 +63,32 @@ pub fn geojson_value(tour: &TourExport) -> Value {
         .collect();
     let m = &tour.meta;
     let last_t = tour.waypoints.last().map(|p| p.t_s).unwrap_or(0.0);
+    let mut tour_properties = properties(
+        tour,
+        json!({
+                "name": "tour",
+                "algorithm": tour.algorithm,
+                "method_label": m.method_label,
+                "start_time": m.start_time(),
+                "end_time": m.time_after_start(last_t),
+                "airspeed_m_s": tour.cruise_speed_m_s,
+                "bank_max_deg": m.bank_max_deg,
+                "max_deviation_m": tour.tolerance_m,
+                "thinning_tolerance_m": tour.tolerance_m,
+                "trajectory_samples": tour.samples,
+                "visits": visits_json,
+                "cruise_speed_m_s": tour.cruise_speed_m_s,
+                "end": tour.end.name(),
+                "mission_items": tour.mission_item_count(),
+        }),
+    );
+    if let Some(w) = &m.weather {
+        tour_properties["weather"] = w.json();
+    }
     let mut features = vec![json!({
         "type": "Feature",
         "geometry": {"type": "LineString", "coordinates": line},
-        "properties": properties(tour, json!({
-            "name": "tour",
-            "algorithm": tour.algorithm,
-            "method_label": m.method_label,
-            "start_time": m.start_time(),
-            "end_time": m.time_after_start(last_t),
-            "airspeed_m_s": tour.cruise_speed_m_s,
-            "bank_max_deg": m.bank_max_deg,
-            "max_deviation_m": tour.tolerance_m,
-            "thinning_tolerance_m": tour.tolerance_m,
-            "trajectory_samples": tour.samples,
-            "visits": visits_json,
-            "cruise_speed_m_s": tour.cruise_speed_m_s,
-            "end": tour.end.name(),
-            "mission_items": tour.mission_item_count(),
-        })),
+        "properties": tour_properties,
     })];
     for mk in std::iter::once(&tour.home).chain(&tour.sites) {
         features.push(json!({

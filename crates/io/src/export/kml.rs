@@ -9,9 +9,12 @@
 //! synthetic-terrain notice, for a tour over the synthetic range); its
 //! `TimeSpan` is the tour's start and end; its `ExtendedData` holds
 //! `method`, `method_label`, `start_time`, `airspeed_m_s`, `bank_max_deg`,
-//! `thinning_tolerance_m`, `end`, `synthetic_terrain` (`true`/`false`) and,
-//! for the synthetic range, `notice`. Every text is escaped for XML
-//! ([`xml_escape`]).
+//! `thinning_tolerance_m`, `end`, `synthetic_terrain` (`true`/`false`),
+//! for the synthetic range, `notice`, and for a tour planned in a wind or
+//! under a cloud forecast the weather's pairs
+//! ([`crate::weather::Weather::pairs`]: `wind_model`, its parameters
+//! `wind_…`, `clouds_source`, `clouds_…` and `weather`, the sentence the
+//! description ends with). Every text is escaped for XML ([`xml_escape`]).
 
 use super::mission::waypoint_item_number;
 use super::{round_to, TourEnd, TourExport};
@@ -108,11 +111,15 @@ fn description(tour: &TourExport) -> String {
         TourEnd::Loiter => ". Ends loitering over the depot.",
         TourEnd::Rtl => ". Ends with a return to launch.",
     });
+    if let Some(w) = &m.weather {
+        d.push(' ');
+        d.push_str(&w.sentence());
+    }
     d
 }
 
 /// The Document's `ExtendedData` entries (name, value).
-fn extended_data(tour: &TourExport) -> Vec<(&'static str, String)> {
+fn extended_data(tour: &TourExport) -> Vec<(String, String)> {
     let m = &tour.meta;
     let mut data = vec![("method", tour.algorithm.clone())];
     if let Some(l) = &m.method_label {
@@ -133,6 +140,11 @@ fn extended_data(tour: &TourExport) -> Vec<(&'static str, String)> {
     ));
     if let Some(n) = &m.synthetic_notice {
         data.push(("notice", n.clone()));
+    }
+    let mut data: Vec<(String, String)> =
+        data.into_iter().map(|(k, v)| (k.to_string(), v)).collect();
+    if let Some(w) = &m.weather {
+        data.extend(w.pairs());
     }
     data
 }

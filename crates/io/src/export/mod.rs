@@ -20,7 +20,9 @@
 //! number of mission items by thinning to a larger tolerance
 //! ([`TourExport::tolerance_m`]). A tour over the synthetic range
 //! (`terrain.source = "synthetic"`) carries [`TourMeta::synthetic_notice`]
-//! in every format that has room for text (all but `.waypoints`).
+//! in every format that has room for text (all but `.waypoints`), and a
+//! tour planned in a wind or under a cloud forecast carries the weather
+//! ([`TourMeta::weather`]) in the same formats.
 
 pub mod geojson;
 pub mod kml;
@@ -36,6 +38,7 @@ use serde_json::Value;
 use solar_uav_world::geodesy::LocalFrame;
 
 use crate::atomic::{write_atomically, WriteError};
+use crate::weather::Weather;
 use solar_uav_scenario::{Scenario, TerrainSource};
 
 /// The stated largest distance [m] of the flown path from the exported legs.
@@ -134,10 +137,15 @@ pub struct TourMeta {
     /// Said by every export of a tour over terrain that is not a place on
     /// Earth (the synthetic range); `None` for real terrain.
     pub synthetic_notice: Option<String>,
+    /// The weather the tour was planned in, from its `summary.json` (which
+    /// holds the planner's bound on the wind's speed); `None` in still air
+    /// under the flat cloud layer, whose exports say nothing of the weather.
+    pub weather: Option<Weather>,
 }
 
 impl TourMeta {
-    /// The metadata of a tour of `scenario` planned by `algorithm`.
+    /// The metadata of a tour of `scenario` planned by `algorithm`, without
+    /// the weather (which [`tour_export_from_dir`] reads from the summary).
     pub fn of_scenario(scenario: &Scenario, algorithm: &str) -> TourMeta {
         TourMeta {
             method_label: solar_uav_plan::Method::from_name(algorithm)
@@ -149,6 +157,7 @@ impl TourMeta {
             synthetic_notice: (scenario.terrain.source == TerrainSource::Synthetic).then(|| {
                 synthetic_terrain_notice(scenario.place.latitude_deg, scenario.place.longitude_deg)
             }),
+            weather: None,
         }
     }
 
@@ -207,7 +216,7 @@ pub struct TourExport {
     pub mandatory_items: usize,
     /// How the mission ends.
     pub end: TourEnd,
-    /// Method, start time, limits and the synthetic-terrain notice.
+    /// Method, start time, limits, the synthetic-terrain notice and the weather.
     pub meta: TourMeta,
 }
 
@@ -583,6 +592,8 @@ pub fn tour_export_from_dir_with(
         .map(|s| (s.t_s, [s.state.x_m, s.state.y_m, s.state.z_m]))
         .collect();
     let d = scenario.mission.depot;
+    let mut meta = TourMeta::of_scenario(&scenario, &algorithm);
+    meta.weather = Weather::of_summary(&summary);
     build_tour_export_with(
         &TourInput {
             algorithm: &algorithm,
@@ -593,7 +604,7 @@ pub fn tour_export_from_dir_with(
             sites: &sites,
             depot_m: [d.x_m, d.y_m, d.z_m],
             cruise_speed_m_s: scenario.aircraft.speed_m_s,
-            meta: TourMeta::of_scenario(&scenario, &algorithm),
+            meta,
         },
         options,
     )

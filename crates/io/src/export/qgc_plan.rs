@@ -17,8 +17,10 @@
 //! keys it does not know, so two more hold the rest: `solarUav`, an object
 //! with the method, the start time, the airspeed and bank limit, the
 //! thinning tolerance, the end and the site visits (`visits`: the name, the
-//! mission item and the time of each); and, for a tour over the synthetic
-//! range, `notice`, [`super::TourMeta::synthetic_notice`].
+//! mission item and the time of each), and for a tour planned in a wind or
+//! under a cloud forecast `weather` ([`crate::weather::Weather::json`]);
+//! and, for a tour over the synthetic range, `notice`,
+//! [`super::TourMeta::synthetic_notice`].
 
 use serde_json::{json, Value};
 
@@ -94,7 +96,7 @@ pub fn solar_uav_json(tour: &TourExport) -> Value {
         })
         .collect();
     let m = &tour.meta;
-    json!({
+    let mut s = json!({
         "method": tour.algorithm,
         "method_label": m.method_label,
         "start_time": m.start_time(),
@@ -107,7 +109,11 @@ pub fn solar_uav_json(tour: &TourExport) -> Value {
         "altitude_reference": super::geojson::ALTITUDE_REFERENCE,
         "synthetic_terrain": m.synthetic_notice.is_some(),
         "visits": visits,
-    })
+    });
+    if let Some(w) = &m.weather {
+        s["weather"] = w.json();
+    }
+    s
 }
 
 /// The `.plan` document.
