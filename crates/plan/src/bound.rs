@@ -155,6 +155,96 @@ pub fn straight_gap_lower_bound_s(
     d / speed_m_s
 }
 
+/// The least time [s] in which a flight at airspeed `airspeed_m_s` in the
+/// uniform wind `wind_enu_m_s` can go from some point of a set to some point
+/// of another, given `gap(t)`: a lower bound on the distance between the
+/// first set shifted by the wind's drift `w t` and the second.
+///
+/// Why: a flight of duration τ moves through the air by a vector of length
+/// exactly V τ (eq. (1): its speed is V) and is carried by the drift `w τ`,
+/// so its ground displacement Δ satisfies |Δ − w τ| ≤ V τ; with P in the
+/// first set and P + Δ in the second, the first set shifted by `w τ` comes
+/// within V τ of the second: `gap(τ) ≤ V τ`. Every `t` with
+/// `gap(t) > V t` is therefore below τ. The bisection keeps such a `t` as its
+/// lower end and returns it, so the result is below every possible τ whether
+/// or not the gap is exact. For a point to a point (gap `|Δ − w t|`) the
+/// least τ is `|Δ| / g`, `g = w·d + √(V² − |w × d|²)` the fastest ground
+/// speed along the direction d of Δ, which the bisection reaches to within
+/// 2⁻⁶⁰ of its bracket.
+fn least_time_in_uniform_wind_s(
+    gap: impl Fn(f64) -> f64,
+    airspeed_m_s: f64,
+    wind_enu_m_s: [f64; 3],
+) -> f64 {
+    let v = airspeed_m_s;
+    let w = (wind_enu_m_s[0].powi(2) + wind_enu_m_s[1].powi(2) + wind_enu_m_s[2].powi(2)).sqrt();
+    let d0 = gap(0.0);
+    if d0.is_nan() || d0 <= 0.0 {
+        return 0.0;
+    }
+    if !(w < v) || !v.is_finite() {
+        // A wind as fast as the airspeed: only the speed bound V + |w| is left.
+        return d0 / (v + w);
+    }
+    // At hi the drift has moved the first set by |w| hi, so the gap is at
+    // most d0 + |w| hi = V hi: hi is reachable.
+    let (mut lo, mut hi) = (0.0, d0 / (v - w));
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if gap(mid) > v * mid {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// The straight-gap bound in a uniform wind [s]: over the legs (the start to
+/// N_1, then each neighbourhood to the next) the sum of the least time of
+/// each leg, found with the direction of the leg and the wind together
+/// ([`least_time_in_uniform_wind_s`]) instead of the ground speed V + |w|
+/// in every direction. It is a bound because the legs are flown one after
+/// another: the tour is in N_i at t_i and in N_{i+1} at t_{i+1} ≥ t_i, and
+/// each difference is at least its leg's least time. It is never below
+/// [`straight_gap_lower_bound_s`] at V + |w| (for a wind slower than V, up to
+/// the bisection's rounding), and equals it when the wind is calm.
+pub fn straight_gap_lower_bound_in_uniform_wind_s(
+    start_m: [f64; 3],
+    goals: &[Neighbourhood],
+    airspeed_m_s: f64,
+    wind_enu_m_s: [f64; 3],
+) -> f64 {
+    let Some(first) = goals.first() else {
+        return 0.0;
+    };
+    let w = wind_enu_m_s;
+    let shifted = |p: [f64; 3], t: f64| [p[0] + w[0] * t, p[1] + w[1] * t, p[2] + w[2] * t];
+    let mut total = least_time_in_uniform_wind_s(
+        |t| {
+            let p = shifted(start_m, t);
+            first.distance_to_point_m(p[0], p[1], p[2])
+        },
+        airspeed_m_s,
+        w,
+    );
+    for pair in goals.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        total += least_time_in_uniform_wind_s(
+            |t| {
+                let moved = Neighbourhood {
+                    site_m: shifted(a.site_m, t),
+                    ..*a
+                };
+                moved.least_distance_to_m(b)
+            },
+            airspeed_m_s,
+            w,
+        );
+    }
+    total
+}
+
 /// L_v: the least total variation [m] of an altitude that starts at `z0_m`
 /// and then lies in each band in order (bands cut at the ceiling).
 pub fn least_vertical_travel_m(z0_m: f64, goals: &[Neighbourhood], ceiling_m: f64) -> f64 {
@@ -310,5 +400,122 @@ pub fn connected_lower_bound(input: &BoundInput<'_>) -> ConnectedBound {
         path: path.points,
         avoids_all_blocked: path.complete,
         obstacle_components: obstacles[0].comps.len(),
+    }
+}
+
+#[cfg(test)]
+mod uniform_wind_tests {
+    use super::*;
+
+    /// The least time [s] of a straight flight by `d` [m] at airspeed `v` in the
+    /// wind `w`: the positive root of |d − w τ| = V τ.
+    fn straight_flight_s(d: [f64; 3], v: f64, w: [f64; 3]) -> f64 {
+        let dot = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
+        let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+        (-dot + (dot * dot + (v * v - ww) * dd).sqrt()) / (v * v - ww)
+    }
+
+    fn point(p: [f64; 3]) -> Neighbourhood {
+        Neighbourhood {
+            site_m: p,
+            shape: NeighbourhoodShape::Sphere { radius_m: 0.0 },
+        }
+    }
+
+    #[test]
+    fn between_points_it_is_the_distance_over_the_fastest_ground_speed_along_the_leg() {
+        let v = 15.0;
+        let goals = [
+            point([3000.0, 4000.0, 100.0]),
+            point([3000.0, -2000.0, 0.0]),
+        ];
+        for w in [
+            [0.0, 0.0, 0.0],
+            [6.0, 0.0, 0.0],
+            [-4.0, 9.0, 0.0],
+            [0.0, -14.0, 0.0],
+        ] {
+            let got = straight_gap_lower_bound_in_uniform_wind_s([0.0; 3], &goals, v, w);
+            let want = straight_flight_s([3000.0, 4000.0, 100.0], v, w)
+                + straight_flight_s([0.0, -6000.0, -100.0], v, w);
+            assert!(
+                (got - want).abs() <= 1e-6 * want,
+                "wind {w:?}: {got} vs {want}"
+            );
+            let speed = (w[0] * w[0] + w[1] * w[1]).sqrt();
+            let loose = straight_gap_lower_bound_s([0.0; 3], &goals, v + speed);
+            assert!(got >= loose * (1.0 - 1e-9), "wind {w:?}: {got} < {loose}");
+            if speed > 0.0 {
+                assert!(got > loose * 1.01, "wind {w:?}: {got} not above {loose}");
+            }
+        }
+        // A wind as fast as the airspeed leaves the bound at V + |w|.
+        let w = [20.0, 0.0, 0.0];
+        let got = straight_gap_lower_bound_in_uniform_wind_s([0.0; 3], &goals, v, w);
+        let loose = straight_gap_lower_bound_s([0.0; 3], &goals, v + 20.0);
+        assert!((got - loose).abs() <= 1e-9 * loose, "{got} vs {loose}");
+    }
+
+    #[test]
+    fn between_cylinders_it_is_below_every_straight_flight_from_one_to_the_other() {
+        let v = 15.0;
+        let a = Neighbourhood {
+            site_m: [0.0, 0.0, 1000.0],
+            shape: NeighbourhoodShape::Cylinder {
+                radius_m: 300.0,
+                height_m: 200.0,
+            },
+        };
+        let b = Neighbourhood {
+            site_m: [2500.0, 1500.0, 1500.0],
+            shape: NeighbourhoodShape::Cylinder {
+                radius_m: 400.0,
+                height_m: 100.0,
+            },
+        };
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut unit = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let inside = |n: &Neighbourhood, u: &mut dyn FnMut() -> f64| {
+            let NeighbourhoodShape::Cylinder { radius_m, height_m } = n.shape else {
+                unreachable!()
+            };
+            let (r, a) = (radius_m * u().sqrt(), std::f64::consts::TAU * u());
+            [
+                n.site_m[0] + r * a.cos(),
+                n.site_m[1] + r * a.sin(),
+                n.site_m[2] + height_m * u(),
+            ]
+        };
+        for k in 0..16 {
+            let from = std::f64::consts::TAU * k as f64 / 16.0;
+            let w = [10.0 * from.sin(), 10.0 * from.cos(), 0.0];
+            let bound =
+                straight_gap_lower_bound_in_uniform_wind_s([0.0, 0.0, 1100.0], &[a, b], v, w);
+            let loose = straight_gap_lower_bound_s([0.0, 0.0, 1100.0], &[a, b], v + 10.0);
+            assert!(bound >= loose * (1.0 - 1e-9), "{bound} < {loose}");
+            let mut best = f64::INFINITY;
+            for _ in 0..4000 {
+                let p = inside(&a, &mut unit);
+                let q = inside(&b, &mut unit);
+                let t = straight_flight_s([q[0] - p[0], q[1] - p[1], q[2] - p[2]], v, w);
+                assert!(
+                    bound <= t * (1.0 + 1e-9),
+                    "wind {w:?}: bound {bound} above a flight of {t}"
+                );
+                best = best.min(t);
+            }
+            // And not far below the quickest of them (random points inside miss the
+            // nearest ones, on the boundaries, by a few hundred metres).
+            assert!(
+                bound >= 0.75 * best,
+                "wind {w:?}: bound {bound}, quickest sampled {best}"
+            );
+        }
     }
 }

@@ -9,7 +9,9 @@ use solar_uav_model::harvest::{peak_solar_power_w, CloudLayer};
 use solar_uav_model::kinematics::State;
 use solar_uav_model::power::{Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::SunTrack;
-use solar_uav_plan::bound::{connected_lower_bound, BoundInput};
+use solar_uav_plan::bound::{
+    connected_lower_bound, straight_gap_lower_bound_in_uniform_wind_s, BoundInput,
+};
 use solar_uav_plan::fastest::{plan_fastest_with, FastestSettings};
 use solar_uav_plan::flight::SubstepPowers;
 use solar_uav_plan::flight::{EdgeStart, Environment, FlightModel, UavPhysics};
@@ -677,10 +679,29 @@ impl Prepared {
     /// neighbourhoods in order, around every column the ceiling leaves no
     /// room to pass, with the least vertical travel, over V
     /// (`solar_uav_plan::bound`; docs/PLANNER.md says why it is a bound).
+    /// In a wind it goes at the fastest ground speed V + |w| around the
+    /// terrain; in a uniform wind it is also at least the straight-gap bound
+    /// that takes each leg's direction against the wind into account
+    /// ([`straight_gap_lower_bound_in_uniform_wind_s`]).
     pub fn lower_bound_s(&self) -> f64 {
         let setup = self.validation_setup();
         let s = setup.initial;
-        connected_lower_bound(&BoundInput {
+        let uniform = self
+            .planning
+            .model
+            .wind
+            .as_deref()
+            .filter(|w| w.is_uniform())
+            .map(|w| {
+                straight_gap_lower_bound_in_uniform_wind_s(
+                    [s.x_m, s.y_m, s.z_m],
+                    &setup.goals,
+                    self.planning.model.physics.airframe.speed_m_s,
+                    w.wind_enu_m_s(s.x_m, s.y_m, s.z_m, 0.0),
+                )
+            })
+            .unwrap_or(0.0);
+        let around = connected_lower_bound(&BoundInput {
             start_m: [s.x_m, s.y_m, s.z_m],
             goals: &setup.goals,
             terrain: &self.world.terrain,
@@ -691,7 +712,8 @@ impl Prepared {
             epsilon_m: BOUND_EPSILON_M,
             max_rounds: BOUND_MAX_ROUNDS,
         })
-        .time_s
+        .time_s;
+        around.max(uniform)
     }
 
     /// Samples the tour `segments` every second and runs the independent check on it.
