@@ -76,6 +76,12 @@ fn a_plan_in_a_constant_wind_writes_the_wind_columns_and_the_weather_and_validat
             .unwrap_or_else(|| panic!("{key}: {tour}"));
         assert!(v.abs() <= 6.0 + 1e-9, "{key} = {v}");
     }
+    // The proven bound (in a uniform wind it takes each leg's direction
+    // against the wind) stays below the validated tour.
+    let fastest = &summary["algorithms"]["fastest"];
+    let t = fastest["completion_time_h"].as_f64().unwrap();
+    let bound = fastest["lower_bound_h"].as_f64().unwrap();
+    assert!(bound > 0.0 && t >= bound, "tour {t} h, bound {bound} h");
     // `validate` re-simulates in the same wind and accepts the tour.
     let v = run(&["validate", out.join("fastest").to_str().unwrap()]);
     assert_eq!(v.status.code(), Some(0), "{}{}", stdout(&v), stderr(&v));

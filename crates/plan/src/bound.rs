@@ -182,7 +182,7 @@ fn least_time_in_uniform_wind_s(
     if d0.is_nan() || d0 <= 0.0 {
         return 0.0;
     }
-    if !(w < v) || !v.is_finite() {
+    if w.is_nan() || w >= v || !v.is_finite() {
         // A wind as fast as the airspeed: only the speed bound V + |w| is left.
         return d0 / (v + w);
     }
