@@ -306,10 +306,11 @@ pub const TARGETS: [&str; 8] = [
 mod tests {
     use super::*;
 
-    /// The committed GRIB2 corpus, each file mutated many times by a fixed
-    /// pseudo-random sequence (bytes overwritten with random, 0x00 or 0xFF
-    /// values, cut, duplicated, removed): a fuzzer's work in small, on stable,
-    /// in every `cargo test`. Every mutant must be handled by [`grib2`].
+    /// The committed GRIB2 corpus, its files mutated 50 000 times in all (as
+    /// evenly as the count of files allows, at least 50 times each) by a
+    /// fixed pseudo-random sequence (bytes overwritten with random, 0x00 or
+    /// 0xFF values, cut, duplicated, removed): a fuzzer's work in small, on
+    /// stable, in every `cargo test`. Every mutant must be handled by [`grib2`].
     #[test]
     fn grib2_entry_point_survives_mutations_of_the_corpus() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/grib2");
@@ -327,11 +328,12 @@ mod tests {
             state
         };
         let mut accepted = 0;
+        let mutants_per_file = (50_000 / seeds.len()).max(50);
         for seed in &seeds {
             grib2(seed);
             accepted += Grib2Wind::from_bytes("s", seed).is_ok() as usize
                 + Grib2Clouds::from_bytes("s", seed).is_ok() as usize;
-            for _ in 0..5000 {
+            for _ in 0..mutants_per_file {
                 let mut m = seed.clone();
                 for _ in 0..1 + next() % 4 {
                     if m.is_empty() {

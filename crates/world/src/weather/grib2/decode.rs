@@ -837,8 +837,18 @@ fn unpack(
             param.name()
         ))
     };
-    let decoder = grib::Grib2SubmessageDecoder::new(n, s5.to_vec(), s6.to_vec(), s7.to_vec())
-        .map_err(decode_err)?;
+    let mut s5 = s5.to_vec();
+    if template == 41 && bits == 0 {
+        // A PNG field of 0 bits per value holds no image: every value is the
+        // reference value, as in simple packing, whose octets 12–21 5.41
+        // shares. The `grib` crate's PNG decoder gives the same values but
+        // prints a warning of its own on standard error for this case, so the
+        // field is handed to it as simple packing (template 5.0).
+        s5[9] = 0;
+        s5[10] = 0;
+    }
+    let decoder =
+        grib::Grib2SubmessageDecoder::new(n, s5, s6.to_vec(), s7.to_vec()).map_err(decode_err)?;
     let values: Vec<f32> = decoder
         .dispatch()
         .map_err(decode_err)?
@@ -1034,6 +1044,38 @@ mod tests {
         for z in [-1000, 0, 20_635, 60_000] {
             let (y, m, d) = civil_from_days(z);
             assert_eq!(days_from_civil(y, m, d), z);
+        }
+    }
+
+    /// Sections 5, 6 and 7 of a field of `n` values, all the reference value
+    /// `r`, packed with `template` at 0 bits per value, no bitmap.
+    fn zero_bit_sections(template: u16, n: u32, r: f32) -> (Vec<u8>, Vec<u8>, Vec<u8>) {
+        let mut s5 = vec![0u8; 21];
+        s5[..4].copy_from_slice(&21u32.to_be_bytes());
+        s5[4] = 5;
+        s5[5..9].copy_from_slice(&n.to_be_bytes());
+        s5[9..11].copy_from_slice(&template.to_be_bytes());
+        s5[11..15].copy_from_slice(&r.to_bits().to_be_bytes());
+        // E = D = 0, 0 bits, floating-point values.
+        let s6 = vec![0, 0, 0, 6, 6, 255];
+        let s7 = vec![0, 0, 0, 5, 7];
+        (s5, s6, s7)
+    }
+
+    #[test]
+    fn a_zero_bit_png_field_is_its_reference_value_everywhere_as_simple_packing() {
+        let msg = Msg {
+            file: "f.grib2",
+            number: 1,
+            offset: 0,
+            discipline: 0,
+            ref_unix_s: 0,
+        };
+        for template in [0u16, 41] {
+            let (s5, s6, s7) = zero_bit_sections(template, 6, 7.25);
+            let v = unpack(&msg, Param::Ugrd, 6, &s5, &s6, &s7)
+                .unwrap_or_else(|e| panic!("template 5.{template}: {e}"));
+            assert_eq!(v, vec![7.25f32; 6], "template 5.{template}");
         }
     }
 
