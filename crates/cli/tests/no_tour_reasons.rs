@@ -89,3 +89,54 @@ fn too_little_initial_energy_points_to_min_initial_energy() {
         "{line}"
     );
 }
+
+/// `plan --methods rrt --k 300` of the small scenario under a cloud deck
+/// from 6 km to `z_up_m`: its `rrt: no tour: leg …` line.
+fn no_tour_line_under_a_deck(name: &str, z_up_m: &str) -> String {
+    let dir = scratch("no-tour", name);
+    let path = small_scenario(&dir);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let clouds_at = text.find("[clouds]").unwrap();
+    let (head, clouds) = text.split_at(clouds_at);
+    let clouds = with_value(clouds, "enabled", "true");
+    let clouds = with_value(&clouds, "z_low_m", "6000.0");
+    let clouds = with_value(&clouds, "z_up_m", z_up_m);
+    std::fs::write(&path, format!("{head}{clouds}")).unwrap();
+    let o = plan(
+        &path,
+        &dir.join("out"),
+        &["--no-report", "--methods", "rrt", "--k", "300"],
+    );
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    e.lines()
+        .find(|l| l.starts_with("rrt: no tour: leg "))
+        .unwrap_or_else(|| panic!("no rrt line: {e}"))
+        .to_string()
+}
+
+/// Sites under the cloud top, where eq. (4) leaves almost no harvest: the
+/// second leg starts near site A (about 7.1 km) with about 5.4 Wh and cannot
+/// afford the climb back to the light; its line says what that climb costs
+/// and what would help. Under an 8.8 km top the climb (1.7 km at 15 sin 10° =
+/// 2.6 m/s: about 11 min) costs more than the battery holds, so a larger E_0
+/// is not offered; under a 7.8 km top (about 4 min) it is.
+#[test]
+fn a_leg_under_the_cloud_top_says_what_the_climb_to_the_light_costs() {
+    let line = no_tour_line_under_a_deck("cloud-climb-high", "8800.0");
+    assert!(
+        line.contains("under the cloud top at 8800 m")
+            && line.contains("the climb back to the light at the steepest pitch (θ_max = 10°)")
+            && line.contains("more than the battery holds (E_max = 20 Wh)")
+            && line.contains("a higher approach to the sites (nearer 8800 m)")
+            && !line.contains("energy.e0_wh"),
+        "{line}"
+    );
+    let line = no_tour_line_under_a_deck("cloud-climb-low", "7800.0");
+    assert!(
+        line.contains("under the cloud top at 7800 m")
+            && line.contains("Wh the leg starts with")
+            && line.contains("a larger energy.e0_wh (up to E_max = 20 Wh)"),
+        "{line}"
+    );
+}

@@ -269,6 +269,7 @@ pub fn algorithm_json(run: &AlgorithmRun, lower_bound_h: f64, validated: Option<
             failed_leg,
             best_energy_wh,
             closest_approach_m,
+            ..
         } => no_tour_json(
             run,
             lower_bound_h,

@@ -75,6 +75,9 @@ pub enum Outcome {
         best_energy_wh: f64,
         /// Least distance to the goal reached in that tree [m].
         closest_approach_m: f64,
+        /// Where the failed leg started and with what energy: its tree's
+        /// root ([m], [Wh]); `None` where no tree was grown.
+        leg_start: Option<([f64; 3], f64)>,
     },
 }
 
@@ -191,10 +194,15 @@ impl MissionProblem<'_> {
                 .iter()
                 .map(|v| goal.distance_m(v.state.x_m, v.state.y_m, v.state.z_m))
                 .fold(f64::INFINITY, f64::min);
+            let root = &tree.vertices[0];
             return Outcome::Infeasible {
                 failed_leg: leg,
                 best_energy_wh,
                 closest_approach_m,
+                leg_start: Some((
+                    [root.state.x_m, root.state.y_m, root.state.z_m],
+                    root.energy_wh,
+                )),
             };
         }
         let segs = tour_segments_from_trees(trees, self.settings.delta_s);
@@ -224,6 +232,7 @@ impl MissionProblem<'_> {
                 failed_leg: r.goal_entries_s.len().min(legs.saturating_sub(1)),
                 best_energy_wh: r.end.energy_wh,
                 closest_approach_m: f64::NAN,
+                leg_start: None,
             },
         }
     }

@@ -810,6 +810,7 @@ fn write_tours(
             Outcome::Infeasible {
                 failed_leg,
                 best_energy_wh,
+                leg_start,
                 ..
             } => {
                 let to = prepared
@@ -819,8 +820,10 @@ fn write_tours(
                     .cloned()
                     .unwrap_or_default();
                 let wind = headwind_beyond_airspeed(prepared, *failed_leg)
+                    .into_iter()
+                    .chain(leg_start.and_then(|(at, e)| climb_to_light_costs_more(prepared, at, e)))
                     .map(|w| format!("; {w}"))
-                    .unwrap_or_default();
+                    .collect::<String>();
                 eprintln!(
                     "{name}: no tour: leg {} (to {to:?}) never entered its neighbourhood; best residual energy reached there {best_energy_wh:.2} Wh{wind}",
                     failed_leg + 1
@@ -831,6 +834,61 @@ fn write_tours(
         reported.push(tour);
     }
     Ok(reported)
+}
+
+/// Under the flat cloud layer, whether the climb from a failed leg's start
+/// `at_m` [m] back to the light (the cloud top, where eq. (4) no longer
+/// attenuates) costs more than the energy `energy_wh` [Wh] the leg starts
+/// with: then the sentence says what the climb costs and what would help.
+/// The climb is taken at the steepest pitch θ_max, the cheapest in energy
+/// (eq. (8)'s climb power W V sin θ / η buys height at a fixed price, while
+/// the other powers last as long as the climb), from level and at once (an
+/// estimate: the pitch-up at U_max is left out), and its harvest is bounded
+/// from above by the layer's attenuation at full sun and incidence:
+/// `P_s,max (1 − e^{−β_c Δz}) / (β_c v_z)` over the climb.
+fn climb_to_light_costs_more(
+    prepared: &Prepared,
+    at_m: [f64; 3],
+    energy_wh: f64,
+) -> Option<String> {
+    let m = &prepared.planning.model;
+    let phys = &m.physics;
+    let layer = phys.clouds.filter(|_| m.cloud_field.is_none())?;
+    let climb_m = layer.z_up_m - at_m[2];
+    if climb_m.is_nan() || climb_m <= 0.0 || !energy_wh.is_finite() {
+        return None;
+    }
+    let rate_m_s = phys.airframe.speed_m_s * phys.theta_max_rad.sin();
+    let time_s = climb_m / rate_m_s;
+    let consumed_w = m.motor_power_w(phys.theta_max_rad.sin_cos()) + phys.static_power_w;
+    let beta = layer.beta_c_per_m;
+    let harvest_j = if beta > 0.0 {
+        phys.peak_solar_power_w * (1.0 - (-beta * climb_m).exp()) / (beta * rate_m_s)
+    } else {
+        phys.peak_solar_power_w * time_s
+    };
+    let net_wh = (consumed_w * time_s - harvest_j) / 3600.0;
+    (net_wh > energy_wh).then(|| {
+        let (against, more_energy) = if net_wh > phys.e_max_wh {
+            (
+                format!("more than the battery holds (E_max = {:.0} Wh)", phys.e_max_wh),
+                String::new(),
+            )
+        } else {
+            (
+                format!("more than the {energy_wh:.1} Wh the leg starts with"),
+                format!(", a larger energy.e0_wh (up to E_max = {:.0} Wh)", phys.e_max_wh),
+            )
+        };
+        format!(
+            "from its start at {:.0} m, under the cloud top at {:.0} m, the climb back to the light at the steepest pitch (θ_max = {:.0}°) takes {:.1} min and costs about {net_wh:.1} Wh, {against}: a higher approach to the sites (nearer {:.0} m){more_energy} or another start (solar-uav launch-window) would help",
+            at_m[2],
+            layer.z_up_m,
+            phys.theta_max_rad.to_degrees(),
+            time_s / 60.0,
+            layer.z_up_m,
+        )
+    })
 }
 
 /// Points along a leg where [`headwind_beyond_airspeed`] looks at the wind.

@@ -150,6 +150,7 @@ pub fn infeasible(problem: &MissionProblem<'_>, progress: &Progress) -> Outcome 
             progress.energy_wh
         },
         closest_approach_m: f64::NAN,
+        leg_start: None,
     }
 }
 
