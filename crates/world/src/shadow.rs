@@ -813,6 +813,20 @@ impl LowestLitAltitudeMap {
             ((x_m - field.x0_m()) * self.inverse_cell_size).clamp(0.0, (field.ncols() - 1) as f64);
         let gy =
             ((y_m - field.y0_m()) * self.inverse_cell_size).clamp(0.0, (field.nrows() - 1) as f64);
+        self.lowest_lit_altitude_at_grid(gx, gy, node)
+    }
+
+    /// L [m] at the grid coordinates `(gx, gy)` of a point inside the field
+    /// (clamped to it), under a sun above the horizon, reading lattice nodes
+    /// through `node` (see [`Self::lowest_lit_altitude_with`]).
+    #[inline(always)]
+    fn lowest_lit_altitude_at_grid(
+        &self,
+        gx: f64,
+        gy: f64,
+        node: impl Fn(usize, usize) -> (f32, f32),
+    ) -> f64 {
+        let field = &*self.field;
         let ground_m = field
             .height_at_grid_coordinates_m(gx, gy)
             .unwrap_or(f64::NEG_INFINITY);
@@ -876,6 +890,9 @@ impl LowestLitAltitudeMap {
                     return true;
                 }
             }
+            // The full query from the same grid coordinates.
+            return z_m
+                >= self.lowest_lit_altitude_at_grid(gx, gy, |j, kk| self.node_pair_m(j, kk));
         }
         z_m >= self.lowest_lit_altitude_m(x_m, y_m)
     }
