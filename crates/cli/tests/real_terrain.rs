@@ -570,6 +570,30 @@ fn reprojected_utm_geotiff_with_nodata_corners_is_planned_without_invented_terra
     );
     // Planned: every trajectory point over DEM cells with data.
     let s = geotiff_scenario(&d, "utm_nodata.tif", "", &NODATA_SITES);
+    // `terrain` writes the grid's nodes without data as NODATA, not as their placeholders.
+    let t = bin()
+        .args([
+            "terrain",
+            s.to_str().unwrap(),
+            "--out",
+            d.join("nodata.asc").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(t.status.success(), "{}", text(&t));
+    assert!(
+        common::stderr(&t).contains("nodes without terrain data written as NODATA"),
+        "{}",
+        text(&t)
+    );
+    let asc = std::fs::read_to_string(d.join("nodata.asc")).unwrap();
+    let nodata = asc
+        .lines()
+        .skip(6)
+        .flat_map(|l| l.split(' '))
+        .filter(|v| *v == "-9999")
+        .count();
+    assert!(nodata > 100, "{nodata} NODATA nodes in the terrain grid");
     let out = d.join("out");
     let o = bin()
         .args(["plan", s.to_str().unwrap(), "--out", out.to_str().unwrap()])

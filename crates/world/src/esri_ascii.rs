@@ -30,11 +30,38 @@ pub const ESRI_NODATA_VALUE: f64 = -9999.0;
 /// Fails with [`std::io::ErrorKind::InvalidData`] if a node height equals
 /// the NODATA value −9999 m (it could not be read back), else only on I/O
 /// errors.
-pub fn write_esri_ascii(field: &HeightField, mut out: impl Write) -> std::io::Result<()> {
+pub fn write_esri_ascii(field: &HeightField, out: impl Write) -> std::io::Result<()> {
+    write_esri_ascii_with_no_data(field, None, out)
+}
+
+/// [`write_esri_ascii`] with the nodes where `no_data` (row-major, one per
+/// node, `true` without terrain data) holds written as the NODATA value
+/// instead of their heights.
+///
+/// Fails with [`std::io::ErrorKind::InvalidInput`] if `no_data` has not one
+/// entry per node, and as [`write_esri_ascii`] for a node with data at −9999 m.
+pub fn write_esri_ascii_with_no_data(
+    field: &HeightField,
+    no_data: Option<&[bool]>,
+    mut out: impl Write,
+) -> std::io::Result<()> {
     let c = field.cell_size_m();
     let ncols = field.ncols();
     let heights = field.heights_m();
-    if let Some(i) = heights.iter().position(|&h| h as f64 == ESRI_NODATA_VALUE) {
+    if no_data.is_some_and(|m| m.len() != heights.len()) {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!(
+                "a no-data mask of {} entries for a grid of {} nodes",
+                no_data.map_or(0, |m| m.len()),
+                heights.len()
+            ),
+        ));
+    }
+    let has_data = |i: usize| no_data.is_none_or(|m| !m[i]);
+    if let Some(i) =
+        (0..heights.len()).find(|&i| has_data(i) && heights[i] as f64 == ESRI_NODATA_VALUE)
+    {
         return Err(std::io::Error::new(
             std::io::ErrorKind::InvalidData,
             format!(
@@ -59,7 +86,11 @@ pub fn write_esri_ascii(field: &HeightField, mut out: impl Write) -> std::io::Re
                 line.push(' ');
             }
             use std::fmt::Write as _;
-            let _ = write!(line, "{}", h);
+            if has_data(row * ncols + col) {
+                let _ = write!(line, "{}", h);
+            } else {
+                let _ = write!(line, "{}", ESRI_NODATA_VALUE);
+            }
         }
         line.push('\n');
         out.write_all(line.as_bytes())?;
@@ -592,5 +623,31 @@ mod tests {
         let f = HeightField::new(0.0, 0.0, 1.0, 2, 2, vec![0.0, -9999.0, 0.0, 0.0]).unwrap();
         let e = write_esri_ascii(&f, Vec::new()).unwrap_err();
         assert_eq!(e.kind(), std::io::ErrorKind::InvalidData);
+    }
+
+    /// Nodes without data are written as NODATA and read back as voids; the
+    /// others keep their heights; a mask of the wrong size is refused.
+    #[test]
+    fn nodes_without_data_are_written_as_nodata() {
+        let field = sample_field();
+        // Row-major from the south: the south-west node and the north-east one.
+        let mut mask = vec![false; 12];
+        mask[0] = true;
+        mask[11] = true;
+        let mut bytes = Vec::new();
+        write_esri_ascii_with_no_data(&field, Some(&mask), &mut bytes).unwrap();
+        let text = String::from_utf8(bytes).unwrap();
+        let rows: Vec<&str> = text.lines().skip(6).collect();
+        // North first: the north-east node ends the first row, the south-west one starts the last.
+        assert!(rows[0].ends_with(" -9999"), "{}", rows[0]);
+        assert!(rows[2].starts_with("-9999 "), "{}", rows[2]);
+        assert_eq!(rows.join("\n").matches("-9999").count(), 2, "{text}");
+        let heights: Vec<&str> = rows[1].split(' ').collect();
+        assert_eq!(heights[1], format!("{}", field.heights_m()[5]));
+        let e = write_esri_ascii_with_no_data(&field, Some(&mask[..11]), Vec::new()).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+        // A node without data may hold −9999 m: it is not written as a height.
+        let f = HeightField::new(0.0, 0.0, 1.0, 2, 2, vec![0.0, -9999.0, 0.0, 0.0]).unwrap();
+        write_esri_ascii_with_no_data(&f, Some(&[false, true, false, false]), Vec::new()).unwrap();
     }
 }
