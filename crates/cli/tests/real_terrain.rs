@@ -639,20 +639,25 @@ fn reprojected_utm_geotiff_with_nodata_corners_is_planned_without_invented_terra
     // A site in the nodata strip to the west: one line naming it.
     let mut sites = NODATA_SITES.to_vec();
     sites[0] = ("in the nodata", 47.40, 11.29);
+    // `plan --methods fastest` of `scenario` into `out`: refused (exit 2) in one line, that line.
+    let refusal = |scenario: &std::path::Path, out: &str| -> String {
+        let o = bin()
+            .args([
+                "plan",
+                scenario.to_str().unwrap(),
+                "--out",
+                d.join(out).to_str().unwrap(),
+            ])
+            .args(["--methods", "fastest", "--quiet"])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        let e = common::stderr(&o);
+        assert_eq!(e.trim().lines().count(), 1, "{e}");
+        e
+    };
     let s = geotiff_scenario(&d, "utm_nodata.tif", "", &sites);
-    let o = bin()
-        .args([
-            "plan",
-            s.to_str().unwrap(),
-            "--out",
-            d.join("out2").to_str().unwrap(),
-        ])
-        .args(["--methods", "fastest", "--quiet"])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
-    let e = common::stderr(&o);
-    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    let e = refusal(&s, "out2");
     assert!(e.contains("sites[0] (\"in the nodata\")"), "{e}");
     assert!(e.contains("has no data there"), "{e}");
     assert!(!e.contains("Some(") && !e.contains("panicked"), "{e}");
@@ -669,19 +674,7 @@ fn reprojected_utm_geotiff_with_nodata_corners_is_planned_without_invented_terra
         .unwrap();
     assert!(t.status.success(), "{}", text(&t));
     let s = geotiff_scenario(&d, "utm_hole.tif", "voids = \"refuse\"\n", &NODATA_SITES);
-    let o = bin()
-        .args([
-            "plan",
-            s.to_str().unwrap(),
-            "--out",
-            d.join("out3").to_str().unwrap(),
-        ])
-        .args(["--methods", "fastest", "--quiet"])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
-    let e = common::stderr(&o);
-    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    let e = refusal(&s, "out3");
     for want in [
         "utm_hole.tif",
         "9 void sample(s) inside the data",
