@@ -33,29 +33,13 @@ fn tiles(dir: &Path) -> PathBuf {
 /// and flight band (depot 7850 m, sites 7400 m, ceiling 8000 m) at 46.5° N on
 /// 21 June from 10:00 CEST, a 6 h horizon; `terrain` extra lines.
 fn scenario(dir: &Path, terrain: &str, sites: &[(&str, f64, f64)]) -> PathBuf {
-    let built_in = common::built_in_toml();
-    // The built-in file from [aircraft] up to [mission.depot] (place, time, terrain and sites replaced).
-    let start = built_in.find("[aircraft]").unwrap();
-    let end = built_in.find("[mission.depot]").unwrap();
-    let middle = &built_in[start..end];
-    let neighbourhood_start = built_in.find("[neighbourhood]").unwrap();
-    let neighbourhood_end = built_in.find("[terrain]").unwrap();
-    let neighbourhood = &built_in[neighbourhood_start..neighbourhood_end];
-    let mut toml = format!(
-        "[place]\nlatitude_deg = 46.5\nlongitude_deg = 11.0\nutc_offset_h = 2.0\n\n\
-         [time]\nstart_local = \"2021-06-21T10:00:00\"\n\n{middle}\
-         [mission.depot]\nlat_deg = 46.51\nlon_deg = 11.005\nalt_amsl_m = 7850.0\n\n{neighbourhood}\
-         [terrain]\nsource = \"srtm-hgt\"\npaths = [\"N46E010.hgt\", \"N46E011.hgt\"]\n{terrain}\n\
-         [planner]\ndelta_s = 120.0\nk = 5000\nseed = 1\ngoal_bias = 0.15\nhorizon_h = 6.0\n\n"
-    );
-    for (name, lat, lon) in sites {
-        toml.push_str(&format!(
-            "[[sites]]\nname = \"{name}\"\nlat_deg = {lat}\nlon_deg = {lon}\nalt_amsl_m = 7400.0\n\n"
-        ));
-    }
-    let p = dir.join(format!("scenario-{}.toml", toml.len()));
-    std::fs::write(&p, toml).unwrap();
-    p
+    common::geographic_scenario(
+        dir,
+        (46.5, 11.0),
+        (46.51, 11.005),
+        &format!("source = \"srtm-hgt\"\npaths = [\"N46E010.hgt\", \"N46E011.hgt\"]\n{terrain}"),
+        sites,
+    )
 }
 
 /// The flight space and sites of a plan: the region is the sites' box plus the

@@ -496,26 +496,13 @@ fn geotiff_scenario(
     terrain: &str,
     sites: &[(&str, f64, f64)],
 ) -> PathBuf {
-    let built_in = common::built_in_toml();
-    let middle =
-        &built_in[built_in.find("[aircraft]").unwrap()..built_in.find("[mission.depot]").unwrap()];
-    let neighbourhood =
-        &built_in[built_in.find("[neighbourhood]").unwrap()..built_in.find("[terrain]").unwrap()];
-    let mut toml = format!(
-        "[place]\nlatitude_deg = 47.5\nlongitude_deg = 11.5\nutc_offset_h = 2.0\n\n\
-         [time]\nstart_local = \"2021-06-21T10:00:00\"\n\n{middle}\
-         [mission.depot]\nlat_deg = 47.5\nlon_deg = 11.5\nalt_amsl_m = 7850.0\n\n{neighbourhood}\
-         [terrain]\nsource = \"geotiff\"\npath = \"{dem}\"\n{terrain}\n\
-         [planner]\ndelta_s = 120.0\nk = 5000\nseed = 1\ngoal_bias = 0.15\nhorizon_h = 6.0\n\n"
-    );
-    for (name, lat, lon) in sites {
-        toml.push_str(&format!(
-            "[[sites]]\nname = \"{name}\"\nlat_deg = {lat}\nlon_deg = {lon}\nalt_amsl_m = 7400.0\n\n"
-        ));
-    }
-    let p = dir.join(format!("scenario-{}.toml", toml.len()));
-    std::fs::write(&p, toml).unwrap();
-    p
+    common::geographic_scenario(
+        dir,
+        (47.5, 11.5),
+        (47.5, 11.5),
+        &format!("source = \"geotiff\"\npath = \"{dem}\"\n{terrain}"),
+        sites,
+    )
 }
 
 /// Two sites near the south-west and north-east of the data, whose region

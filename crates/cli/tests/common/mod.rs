@@ -219,3 +219,40 @@ pub fn commands_under(readme: &str, heading: &str) -> Vec<String> {
         .filter(|l| l.starts_with("solar-uav "))
         .collect()
 }
+
+/// A scenario at a place on Earth for real-terrain tests, written into `dir`:
+/// the built-in aircraft, battery, clouds and flight band (depot 7850 m,
+/// sites 7400 m), `place` (latitude, longitude [°]) at UTC+2 on 21 June from
+/// 10:00, the depot at `depot` (latitude, longitude [°]), `[terrain]` from
+/// `terrain_lines`, K = 5000 over a 6 h horizon, and `sites` (name,
+/// latitude, longitude). Returns its path.
+pub fn geographic_scenario(
+    dir: &Path,
+    place: (f64, f64),
+    depot: (f64, f64),
+    terrain_lines: &str,
+    sites: &[(&str, f64, f64)],
+) -> PathBuf {
+    let built_in = built_in_toml();
+    // The built-in file from [aircraft] up to [mission.depot], and its [neighbourhood].
+    let middle =
+        &built_in[built_in.find("[aircraft]").unwrap()..built_in.find("[mission.depot]").unwrap()];
+    let neighbourhood =
+        &built_in[built_in.find("[neighbourhood]").unwrap()..built_in.find("[terrain]").unwrap()];
+    let mut toml = format!(
+        "[place]\nlatitude_deg = {:?}\nlongitude_deg = {:?}\nutc_offset_h = 2.0\n\n\
+         [time]\nstart_local = \"2021-06-21T10:00:00\"\n\n{middle}\
+         [mission.depot]\nlat_deg = {:?}\nlon_deg = {:?}\nalt_amsl_m = 7850.0\n\n{neighbourhood}\
+         [terrain]\n{terrain_lines}\n\
+         [planner]\ndelta_s = 120.0\nk = 5000\nseed = 1\ngoal_bias = 0.15\nhorizon_h = 6.0\n\n",
+        place.0, place.1, depot.0, depot.1
+    );
+    for (name, lat, lon) in sites {
+        toml.push_str(&format!(
+            "[[sites]]\nname = \"{name}\"\nlat_deg = {lat}\nlon_deg = {lon}\nalt_amsl_m = 7400.0\n\n"
+        ));
+    }
+    let p = dir.join(format!("scenario-{}.toml", toml.len()));
+    std::fs::write(&p, toml).unwrap();
+    p
+}
