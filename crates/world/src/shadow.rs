@@ -31,9 +31,9 @@
 //! each ray** (no interpolation of upstream values, hence no numerical
 //! diffusion however long the shadow): the first term is sampled at
 //! `⌈4Δ/c⌉` equal steps (≤ c/4, as the brute force), the second is the stored
-//! value of the next node of the same ray. O(cells · Δ/(c/4)) work, no
-//! allocation besides the dense lattice (`ncols × (nrows + 10)` `f32` when
-//! a = x), of which the map keeps only the blocks it needs (see Cost).
+//! value of the next node of the same ray. O(cells · Δ/(c/4)) work; the
+//! sweep holds a few columns of the lattice at a time and the map keeps
+//! only the blocks it needs (see Cost).
 //! Padding rows beyond the field edges keep every query's four nodes inside
 //! the map; a padding node whose ray never meets the terrain stores the
 //! clamped edge height so that interpolation stays tame.
@@ -83,9 +83,10 @@
 //! with the terrain (31 ms for 3080 × 3694 nodes, release). A query: one
 //! bilinear height and two node values.
 //!
-//! Memory. While it is built a map holds the dense lattice,
-//! `4·(n_a)(n_b + 10)` bytes (2 MB for the built-in range, 52 MB for a 3601²
-//! tile), freed once built. It keeps the lattice in blocks of 16 columns ×
+//! Memory. The dense lattice, `4·(n_a)(n_b + 10)` bytes (2 MB for the
+//! built-in range, 52 MB for a 3601² tile), is never held: the sweep hands
+//! over one column at a time and the build keeps the 16 columns of the
+//! block column being swept. The map keeps the lattice in blocks of 16 columns ×
 //! 16 rays, and stores a block (1 KiB) only if some node's value differs,
 //! bit for bit, from its *ground value*: the terrain's height at the node,
 //! recomputed from the height field with the sweep's own arithmetic. The two
@@ -94,7 +95,8 @@
 //! the field when read (two or three terrain nodes), so every answer is the
 //! dense map's, bit for bit (tested on every lattice node and on random
 //! queries). To the stored blocks add 4 B per block, 24 B per column and
-//! the tile tables (8 B per 32 × 32 nodes): a map with every block stored
+//! the value tile table (4 B per 32 × 32 nodes; the terrain's tile table is
+//! one per [`ShadowCache`], shared by its maps): a map with every block stored
 //! would exceed the dense size by a few per cent, one over gentle terrain
 //! under a high sun takes 2.1–2.6 % of it (test
 //! `gentle_terrain_under_a_high_sun_stores_no_block`). Measured on the
@@ -119,7 +121,7 @@ use std::sync::{Arc, OnceLock};
 
 use crate::error::WorldError;
 use crate::height_field::HeightField;
-use crate::tile_maxima::{TileMaxima, TILE_NODES};
+use crate::tile_maxima::{TileMaxima, TileMaximaBuilder, TILE_NODES};
 
 /// Extra ray rows stored beyond each field edge (in cells).
 const PADDING_ROWS: i64 = 5;
@@ -178,8 +180,8 @@ pub struct LowestLitAltitudeMap {
     block_values_m: Vec<f32>,
     /// Maxima of the node values over tiles (rays × columns).
     value_tiles: TileMaxima,
-    /// Maxima of the terrain's nodes over tiles.
-    ground_tiles: TileMaxima,
+    /// Maxima of the terrain's nodes over tiles (one table shared by the maps of a cache).
+    ground_tiles: Arc<TileMaxima>,
 }
 
 // Debug shows the sun direction and sizes (not the stored values).
@@ -295,6 +297,22 @@ impl Lattice {
             Some(col[r] + (col[r + 1] - col[r]) * w)
         }
     }
+
+    /// The rays kk of column j whose node lies on the field: those for which
+    /// `lerp_column` at the node's row `k_lo[j] + kk + ⌊j q⌋` and fraction is
+    /// `Some` (the others are padding nodes).
+    fn rays_on_field(&self, j: usize) -> std::ops::Range<usize> {
+        let (_, here_off, here_w) = self.column_phase(j);
+        let first_row = self.k_lo[j] + here_off;
+        let row_max = if here_w > 0.0 {
+            self.nb_last - 1
+        } else {
+            self.nb_last
+        };
+        let lo = (-first_row).clamp(0, self.nk as i64) as usize;
+        let hi = (row_max - first_row + 1).clamp(0, self.nk as i64) as usize;
+        lo..hi.max(lo)
+    }
 }
 
 /// The sweep over the lattice's columns from the sun's side, evaluating the
@@ -308,6 +326,9 @@ impl Lattice {
 struct Sweep<'a> {
     field: &'a HeightField,
     lattice: &'a Lattice,
+    /// The terrain at the current column's nodes (s = 0), −∞ off the field:
+    /// the node's ground value before it is stored as `f32`.
+    ground: Vec<f64>,
     /// L of the previous column's nodes (the next node of each ray toward the sun).
     upstream: Vec<f64>,
     /// L of the current column's nodes, being computed.
@@ -326,6 +347,7 @@ impl<'a> Sweep<'a> {
         Self {
             field,
             lattice,
+            ground: vec![f64::NEG_INFINITY; nk],
             upstream: vec![f64::NEG_INFINITY; nk],
             current: vec![f64::NEG_INFINITY; nk],
             col_here: Vec::with_capacity(nb + 1),
@@ -334,10 +356,14 @@ impl<'a> Sweep<'a> {
         }
     }
 
-    /// The dense node values (`na × nk`, column-major).
-    fn run(mut self) -> Vec<f32> {
+    /// Sweeps the columns from the sun's side, handing each to `take`: its
+    /// index j, its `nk` node values as stored and, per node, whether that
+    /// value differs bit for bit from the node's ground value
+    /// (`LowestLitAltitudeMap::ground_node_value_m`).
+    fn run(mut self, mut take: impl FnMut(usize, &[f32], &[bool])) {
         let (na, nk, sigma) = (self.lattice.na, self.lattice.nk, self.lattice.sigma);
-        let mut values_m = vec![0f32; na * nk];
+        let mut values_m = vec![0f32; nk];
+        let mut differs = vec![false; nk];
         for sweep in 0..na {
             let j = if sigma > 0 { na - 1 - sweep } else { sweep };
             std::mem::swap(&mut self.col_here, &mut self.col_sun);
@@ -348,10 +374,19 @@ impl<'a> Sweep<'a> {
                 self.take_terrain_between_columns(j);
                 self.take_upstream(j);
             }
-            self.write_column(j, &mut values_m[j * nk..(j + 1) * nk]);
+            self.write_column(j, &mut values_m, &mut differs);
+            take(j, &values_m, &differs);
             std::mem::swap(&mut self.upstream, &mut self.current);
         }
-        values_m
+    }
+
+    /// The dense node values (`na × nk`, column-major).
+    #[cfg(test)]
+    fn dense_values(self) -> Vec<f32> {
+        let nk = self.lattice.nk;
+        let mut dense = vec![0f32; self.lattice.na * nk];
+        self.run(|j, values, _| dense[j * nk..(j + 1) * nk].copy_from_slice(values));
+        dense
     }
 
     /// `col_here` = the heights along the field's line `a = j`.
@@ -360,7 +395,14 @@ impl<'a> Sweep<'a> {
         let out = &mut self.col_here;
         out.clear();
         if self.lattice.primary_is_x {
-            out.extend((0..nb).map(|r| field.node_height_m(j, r)));
+            // Field column j: every ncols-th height from node (j, 0).
+            out.extend(
+                field.heights_m()[j..]
+                    .iter()
+                    .step_by(field.ncols())
+                    .take(nb)
+                    .map(|&h| h as f64),
+            );
         } else {
             out.extend(
                 field.heights_m()[j * nb..(j + 1) * nb]
@@ -371,16 +413,23 @@ impl<'a> Sweep<'a> {
         out.push(out[nb - 1]);
     }
 
-    /// `current` = the terrain at each node of column j (s = 0), −∞ off the field.
+    /// `ground` and `current` = the terrain at each node of column j (s = 0),
+    /// −∞ off the field: `lerp_column` at each node, as one straight loop
+    /// over the nodes on the field.
     fn take_terrain_at_nodes(&mut self, j: usize) {
         let lattice = self.lattice;
-        let (_, here_off, here_w) = lattice.column_phase(j);
-        let kj = lattice.k_lo[j];
-        for (kk, slot) in self.current.iter_mut().enumerate() {
-            *slot = lattice
-                .lerp_column(&self.col_here, kj + kk as i64 + here_off, here_w)
-                .unwrap_or(f64::NEG_INFINITY);
+        let (_, here_off, w) = lattice.column_phase(j);
+        let on_field = lattice.rays_on_field(j);
+        self.ground[..on_field.start].fill(f64::NEG_INFINITY);
+        self.ground[on_field.end..].fill(f64::NEG_INFINITY);
+        if !on_field.is_empty() {
+            let r0 = (lattice.k_lo[j] + on_field.start as i64 + here_off) as usize;
+            let rows = &self.col_here[r0..r0 + on_field.len() + 1];
+            for (i, slot) in self.ground[on_field].iter_mut().enumerate() {
+                *slot = rows[i] + (rows[i + 1] - rows[i]) * w;
+            }
         }
+        self.current.copy_from_slice(&self.ground);
     }
 
     /// The first term of the recurrence: the terrain sampled between column
@@ -437,29 +486,29 @@ impl<'a> Sweep<'a> {
     }
 
     /// Column j's stored values: `current`, and for a padding node at least
-    /// the clamped edge height, which keeps interpolation tame.
-    fn write_column(&self, j: usize, out: &mut [f32]) {
+    /// the clamped edge height, which keeps interpolation tame; and per node
+    /// whether that value differs bit for bit from its ground value (the
+    /// terrain at a node on the field, the clamped edge height at a padding
+    /// node, both as `f32`: the arithmetic of `ground_node_value_m`).
+    fn write_column(&self, j: usize, out: &mut [f32], differs: &mut [bool]) {
         let lattice = self.lattice;
+        let on_field = lattice.rays_on_field(j);
+        for kk in on_field.clone() {
+            let v = self.current[kk] as f32;
+            out[kk] = v;
+            differs[kk] = v.to_bits() != (self.ground[kk] as f32).to_bits();
+        }
         let nb_last = lattice.nb_last;
-        let (here_phase, here_off, here_w) = lattice.column_phase(j);
+        let here_phase = lattice.column_phase(j).0;
         let kj = lattice.k_lo[j];
-        for (kk, &best) in self.current.iter().enumerate() {
-            let k = kj + kk as i64;
-            let display = if lattice
-                .lerp_column(&self.col_here, k + here_off, here_w)
-                .is_some()
-            {
-                best
-            } else {
-                let b = (k as f64 + here_phase).clamp(0.0, nb_last as f64);
-                let row = (b.floor() as i64).min(nb_last);
-                best.max(
-                    lattice
-                        .lerp_column(&self.col_here, row, b - row as f64)
-                        .unwrap_or(f64::NEG_INFINITY),
-                )
-            };
-            out[kk] = display as f32;
+        for kk in (0..on_field.start).chain(on_field.end..lattice.nk) {
+            let b = ((kj + kk as i64) as f64 + here_phase).clamp(0.0, nb_last as f64);
+            let row = (b.floor() as i64).min(nb_last);
+            let edge = lattice.lerp_column(&self.col_here, row, b - row as f64);
+            let v = self.current[kk].max(edge.unwrap_or(f64::NEG_INFINITY)) as f32;
+            out[kk] = v;
+            // Without an edge height the ground value is NaN, which no value equals.
+            differs[kk] = edge.is_none_or(|e| v.to_bits() != (e as f32).to_bits());
         }
     }
 }
@@ -493,7 +542,7 @@ impl LowestLitAltitudeMap {
             block_slots: Vec::new(),
             block_values_m: Vec::new(),
             value_tiles: TileMaxima::of_grid(&[], 0, 0),
-            ground_tiles: TileMaxima::of_grid(&[], 0, 0),
+            ground_tiles: Arc::new(TileMaxima::of_grid(&[], 0, 0)),
         }
     }
 
@@ -506,26 +555,76 @@ impl LowestLitAltitudeMap {
         azimuth_rad: f64,
         elevation_rad: f64,
     ) -> Result<Self, WorldError> {
-        Self::build_with_dense_values(field, azimuth_rad, elevation_rad).map(|(map, _)| map)
+        let ground_tiles = Arc::new(TileMaxima::of_grid(
+            field.heights_m(),
+            field.ncols(),
+            field.nrows(),
+        ));
+        Self::build_with_ground_tiles(field, ground_tiles, azimuth_rad, elevation_rad)
     }
 
-    /// [`Self::build`], also returning the dense node values of the sweep
-    /// (`na × nk`, column-major; empty for a dark map), from which the map's
-    /// blocks were taken.
-    fn build_with_dense_values(
+    /// [`Self::build`] with the terrain's tile maxima already made (they are
+    /// the same for every sun, so a [`ShadowCache`] shares one table).
+    ///
+    /// The sweep hands over one column at a time; the map keeps the column's
+    /// values until its block column (`BLOCK_COLUMNS` columns) is complete,
+    /// then stores the blocks in which some node differs from its ground
+    /// value, so the dense lattice is never held.
+    fn build_with_ground_tiles(
         field: Arc<HeightField>,
+        ground_tiles: Arc<TileMaxima>,
         azimuth_rad: f64,
         elevation_rad: f64,
-    ) -> Result<(Self, Vec<f32>), WorldError> {
+    ) -> Result<Self, WorldError> {
         check_finite_angle("azimuth_rad", azimuth_rad)?;
         check_finite_angle("elevation_rad", elevation_rad)?;
         if elevation_rad <= 0.0 {
-            return Ok((Self::dark(field, azimuth_rad, elevation_rad), Vec::new()));
+            return Ok(Self::dark(field, azimuth_rad, elevation_rad));
         }
         let lattice = Lattice::new(&field, azimuth_rad, elevation_rad);
-        let values_m = Sweep::new(&field, &lattice).run();
-        let value_tiles = TileMaxima::of_grid(&values_m, lattice.nk, lattice.na);
-        let ground_tiles = TileMaxima::of_grid(field.heights_m(), field.ncols(), field.nrows());
+        let (na, nk) = (lattice.na, lattice.nk);
+        let blocks_per_column = nk.div_ceil(BLOCK_RAYS);
+        let mut block_slots =
+            vec![GROUND_LIT_BLOCK; na.div_ceil(BLOCK_COLUMNS) * blocks_per_column];
+        let mut block_values_m: Vec<f32> = Vec::new();
+        let mut value_tiles = TileMaximaBuilder::new(nk, na);
+        // The block column being swept: its columns' values and, per block, whether some
+        // node differs from its ground value.
+        let mut pending_m = vec![0f32; BLOCK_COLUMNS * nk];
+        let mut pending_differs = vec![false; blocks_per_column];
+        let mut pending_columns = 0;
+        Sweep::new(&field, &lattice).run(|j, values, differs| {
+            value_tiles.add_row(j, values);
+            pending_m[(j % BLOCK_COLUMNS) * nk..][..nk].copy_from_slice(values);
+            for (bk, d) in pending_differs.iter_mut().enumerate() {
+                let rays = bk * BLOCK_RAYS..((bk + 1) * BLOCK_RAYS).min(nk);
+                *d |= differs[rays].contains(&true);
+            }
+            pending_columns += 1;
+            // The sweep takes a block column's columns one after another.
+            let bj = j / BLOCK_COLUMNS;
+            let width = BLOCK_COLUMNS.min(na - bj * BLOCK_COLUMNS);
+            if pending_columns == width {
+                for (bk, d) in pending_differs.iter_mut().enumerate() {
+                    if std::mem::take(d) {
+                        // At most na·nk / BLOCK_NODES blocks (MAX_GRID_NODES bounds the
+                        // field), far below u32::MAX, the marker of a block not stored.
+                        block_slots[bj * blocks_per_column + bk] =
+                            (block_values_m.len() / BLOCK_NODES) as u32;
+                        let rays = bk * BLOCK_RAYS..((bk + 1) * BLOCK_RAYS).min(nk);
+                        let at = block_values_m.len();
+                        block_values_m.resize(at + BLOCK_NODES, 0.0);
+                        for jj in 0..width {
+                            block_values_m[at + jj * BLOCK_RAYS..][..rays.len()].copy_from_slice(
+                                &pending_m[jj * nk + rays.start..jj * nk + rays.end],
+                            );
+                        }
+                    }
+                }
+                pending_columns = 0;
+            }
+        });
+        block_values_m.shrink_to_fit();
         let columns = lattice.columns();
         let (stride_j, stride_r) = if lattice.primary_is_x {
             (1, field.ncols())
@@ -533,15 +632,15 @@ impl LowestLitAltitudeMap {
             (field.ncols(), 1)
         };
         let inverse_cell_size = 1.0 / field.cell_size_m();
-        let mut map = Self {
+        Ok(Self {
             field,
             azimuth_rad,
             elevation_rad,
             sun_above_horizon: true,
             primary_is_x: lattice.primary_is_x,
             inverse_cell_size,
-            na: lattice.na,
-            nk: lattice.nk,
+            na,
+            nk,
             shear: lattice.shear,
             sun_side: lattice.sigma,
             drop_per_step_m: lattice.drop_per_step_m,
@@ -549,20 +648,37 @@ impl LowestLitAltitudeMap {
             nb_last: lattice.nb_last,
             stride_j,
             stride_r,
-            blocks_per_column: lattice.nk.div_ceil(BLOCK_RAYS),
-            block_slots: Vec::new(),
-            block_values_m: Vec::new(),
-            value_tiles,
+            blocks_per_column,
+            block_slots,
+            block_values_m,
+            value_tiles: value_tiles.finish(),
             ground_tiles,
-        };
-        map.store_blocks(&values_m);
-        Ok((map, values_m))
+        })
+    }
+
+    /// [`Self::build`], also returning the dense node values of the sweep
+    /// (`na × nk`, column-major; empty for a dark map), from a second sweep.
+    #[cfg(test)]
+    fn build_with_dense_values(
+        field: Arc<HeightField>,
+        azimuth_rad: f64,
+        elevation_rad: f64,
+    ) -> Result<(Self, Vec<f32>), WorldError> {
+        let map = Self::build(field.clone(), azimuth_rad, elevation_rad)?;
+        if !map.sun_above_horizon {
+            return Ok((map, Vec::new()));
+        }
+        let lattice = Lattice::new(&field, azimuth_rad, elevation_rad);
+        let dense = Sweep::new(&field, &lattice).dense_values();
+        Ok((map, dense))
     }
 
     /// Keeps the blocks of `dense` (`na × nk` node values, column-major) in
     /// which some node's value differs, bit for bit, from its ground value
     /// (`ground_node_value_m`); the others are not stored. Reading a node
-    /// through `node_value_m` then gives exactly `dense`'s value.
+    /// through `node_value_m` then gives exactly `dense`'s value. The
+    /// reference that the build's streaming choice of blocks is tested against.
+    #[cfg(test)]
     fn store_blocks(&mut self, dense: &[f32]) {
         let (na, nk) = (self.na, self.nk);
         let blocks_j = na.div_ceil(BLOCK_COLUMNS);
@@ -612,6 +728,7 @@ impl LowestLitAltitudeMap {
     /// for every kk in `rays`. Away from the field's edges it walks the
     /// field's line `a = j` once (each row read once) with `ground_lerp_m`,
     /// the arithmetic of `ground_node_value_m`.
+    #[cfg(test)]
     fn ground_run_matches(&self, j: usize, rays: std::ops::Range<usize>, values: &[f32]) -> bool {
         let column = self.columns[j];
         let first = column.ground_row0 + rays.start as i64;
@@ -763,7 +880,9 @@ impl LowestLitAltitudeMap {
 
     /// Bytes the map holds: the stored blocks, the block index, the
     /// per-column tables and the two tile tables (the terrain is shared, not
-    /// counted). The dense lattice would take `4·na·nk` bytes.
+    /// counted; the terrain's tile table, shared by a [`ShadowCache`]'s maps,
+    /// is counted in each, so a cache's sum is an upper bound). The dense
+    /// lattice would take `4·na·nk` bytes.
     pub fn memory_bytes(&self) -> usize {
         // TileMaxima keeps one f32 per tile of TILE_NODES × TILE_NODES nodes.
         let tiles = |ni: usize, nj: usize| {
@@ -1003,6 +1122,8 @@ pub struct ShadowCache {
     slice_duration_s: f64,
     horizon_s: f64,
     slices: Vec<OnceLock<LowestLitAltitudeMap>>,
+    /// The terrain's tile maxima, shared by every slice's map.
+    ground_tiles: Arc<TileMaxima>,
 }
 
 // Debug shows the slices and how many are built (not their maps).
@@ -1046,7 +1167,13 @@ impl ShadowCache {
             });
         }
         let slices = (0..count as usize).map(|_| OnceLock::new()).collect();
+        let ground_tiles = Arc::new(TileMaxima::of_grid(
+            field.heights_m(),
+            field.ncols(),
+            field.nrows(),
+        ));
         Ok(Self {
+            ground_tiles,
             field,
             sun_direction_at,
             slice_duration_s,
@@ -1103,9 +1230,13 @@ impl ShadowCache {
     pub fn map_for_slice(&self, index: usize) -> &LowestLitAltitudeMap {
         self.slices[index].get_or_init(|| {
             let (azimuth, elevation) = (self.sun_direction_at)(self.slice_mid_time_s(index));
-            LowestLitAltitudeMap::build(self.field.clone(), azimuth, elevation).unwrap_or_else(
-                |_| LowestLitAltitudeMap::dark(self.field.clone(), azimuth, elevation),
+            LowestLitAltitudeMap::build_with_ground_tiles(
+                self.field.clone(),
+                self.ground_tiles.clone(),
+                azimuth,
+                elevation,
             )
+            .unwrap_or_else(|_| LowestLitAltitudeMap::dark(self.field.clone(), azimuth, elevation))
         })
     }
 
@@ -1263,6 +1394,59 @@ mod tests {
                         }
                     }
                 }
+            }
+        }
+    }
+
+    /// The build chooses and stores blocks while it sweeps, never holding the
+    /// dense lattice: it keeps exactly the blocks that `store_blocks` keeps
+    /// from the dense values (a node compared with its ground value, bit for
+    /// bit), with the same values, and its value tiles are the dense
+    /// lattice's, for every terrain and sun of the tests above (suns from
+    /// both sides of both axes, so columns swept up and down).
+    #[test]
+    fn streamed_blocks_and_tiles_equal_those_of_the_dense_lattice() {
+        for field in [rough_field(), flat_field(), cliff_field()] {
+            let field = Arc::new(field);
+            for (az, el) in sun_directions() {
+                let (map, dense) =
+                    LowestLitAltitudeMap::build_with_dense_values(field.clone(), az, el).unwrap();
+                if !map.sun_above_horizon {
+                    continue;
+                }
+                let mut reference = map.clone();
+                reference.store_blocks(&dense);
+                assert_eq!(map.block_slots.len(), reference.block_slots.len());
+                for (b, (&slot, &ref_slot)) in map
+                    .block_slots
+                    .iter()
+                    .zip(&reference.block_slots)
+                    .enumerate()
+                {
+                    assert_eq!(
+                        slot == GROUND_LIT_BLOCK,
+                        ref_slot == GROUND_LIT_BLOCK,
+                        "block {b}, az {az} el {el}"
+                    );
+                    if slot != GROUND_LIT_BLOCK {
+                        let ours =
+                            &map.block_values_m[slot as usize * BLOCK_NODES..][..BLOCK_NODES];
+                        let theirs = &reference.block_values_m[ref_slot as usize * BLOCK_NODES..]
+                            [..BLOCK_NODES];
+                        assert!(
+                            ours.iter()
+                                .zip(theirs)
+                                .all(|(a, b)| a.to_bits() == b.to_bits()),
+                            "block {b}, az {az} el {el}"
+                        );
+                    }
+                }
+                assert_eq!(
+                    map.stored_block_count(),
+                    reference.stored_block_count(),
+                    "az {az} el {el}"
+                );
+                assert_eq!(map.value_tiles, TileMaxima::of_grid(&dense, map.nk, map.na));
             }
         }
     }

@@ -23,47 +23,11 @@ impl TileMaxima {
     /// Tile maxima of `values` [m], a row-major grid of `ni` columns and `nj` rows.
     pub fn of_grid(values: &[f32], ni: usize, nj: usize) -> TileMaxima {
         assert_eq!(values.len(), ni * nj, "grid of {ni} × {nj} nodes");
-        let tiles_i = ni.div_ceil(TILE_NODES).max(1);
-        let tiles_j = nj.div_ceil(TILE_NODES).max(1);
-        let mut max_m = vec![f32::NEG_INFINITY; tiles_i * tiles_j];
-        // Row by row: the maximum of each tile's span of the row (NaN noted apart, since
-        // `f32::max` skips it), then into the one or two tile rows the row belongs to.
-        let mut row_max = vec![f32::NEG_INFINITY; tiles_i];
+        let mut builder = TileMaximaBuilder::new(ni, nj);
         for j in 0..nj {
-            let row = &values[j * ni..(j + 1) * ni];
-            for (ti, m) in row_max.iter_mut().enumerate() {
-                let lo = ti * TILE_NODES;
-                let hi = (lo + TILE_NODES).min(ni - 1);
-                let span = &row[lo..=hi];
-                let top = span.iter().fold(f32::NEG_INFINITY, |a, &v| a.max(v));
-                // A NaN node makes its tile +∞: the tile then always says "look closer".
-                *m = if span.iter().any(|v| v.is_nan()) {
-                    f32::INFINITY
-                } else {
-                    top
-                };
-            }
-            // A node on a tile border belongs to both tiles (the overlap).
-            let tj_hi = j / TILE_NODES;
-            let tj_lo = if j % TILE_NODES == 0 && j > 0 {
-                tj_hi - 1
-            } else {
-                tj_hi
-            };
-            for tj in tj_lo..=tj_hi.min(tiles_j - 1) {
-                for (m, &r) in max_m[tj * tiles_i..(tj + 1) * tiles_i]
-                    .iter_mut()
-                    .zip(&row_max)
-                {
-                    *m = m.max(r);
-                }
-            }
+            builder.add_row(j, &values[j * ni..(j + 1) * ni]);
         }
-        TileMaxima {
-            tiles_i,
-            tiles_j,
-            max_m,
-        }
+        builder.finish()
     }
 
     /// True when `z_m` [m] is at or above every node of the tile holding cell
@@ -73,6 +37,74 @@ impl TileMaxima {
     pub fn is_at_or_above(&self, i: usize, j: usize, z_m: f64) -> bool {
         let (ti, tj) = (i / TILE_NODES, j / TILE_NODES);
         ti < self.tiles_i && tj < self.tiles_j && z_m >= self.max_m[tj * self.tiles_i + ti] as f64
+    }
+}
+
+/// [`TileMaxima`] of a grid given row by row, in any order (each row once):
+/// the maxima of a grid that is never held whole, such as a shadow map's
+/// lattice, whose columns a sweep produces one at a time.
+#[derive(Debug, Clone)]
+pub struct TileMaximaBuilder {
+    ni: usize,
+    maxima: TileMaxima,
+    /// The maximum of each tile's span of the row being added.
+    row_max: Vec<f32>,
+}
+
+impl TileMaximaBuilder {
+    /// A builder for a row-major grid of `ni` columns and `nj` rows, no row added yet.
+    pub fn new(ni: usize, nj: usize) -> Self {
+        let tiles_i = ni.div_ceil(TILE_NODES).max(1);
+        let tiles_j = nj.div_ceil(TILE_NODES).max(1);
+        Self {
+            ni,
+            maxima: TileMaxima {
+                tiles_i,
+                tiles_j,
+                max_m: vec![f32::NEG_INFINITY; tiles_i * tiles_j],
+            },
+            row_max: vec![f32::NEG_INFINITY; tiles_i],
+        }
+    }
+
+    /// Adds row `j` (its `ni` values [m]): the maximum of each tile's span of
+    /// the row (NaN noted apart, since `f32::max` skips it), then into the one
+    /// or two tile rows the row belongs to.
+    pub fn add_row(&mut self, j: usize, row: &[f32]) {
+        assert_eq!(row.len(), self.ni, "row of {} nodes", self.ni);
+        let (tiles_i, tiles_j) = (self.maxima.tiles_i, self.maxima.tiles_j);
+        for (ti, m) in self.row_max.iter_mut().enumerate() {
+            let lo = ti * TILE_NODES;
+            let hi = (lo + TILE_NODES).min(self.ni - 1);
+            let span = &row[lo..=hi];
+            let top = span.iter().fold(f32::NEG_INFINITY, |a, &v| a.max(v));
+            // A NaN node makes its tile +∞: the tile then always says "look closer".
+            *m = if span.iter().any(|v| v.is_nan()) {
+                f32::INFINITY
+            } else {
+                top
+            };
+        }
+        // A node on a tile border belongs to both tiles (the overlap).
+        let tj_hi = j / TILE_NODES;
+        let tj_lo = if j.is_multiple_of(TILE_NODES) && j > 0 {
+            tj_hi - 1
+        } else {
+            tj_hi
+        };
+        for tj in tj_lo..=tj_hi.min(tiles_j - 1) {
+            for (m, &r) in self.maxima.max_m[tj * tiles_i..(tj + 1) * tiles_i]
+                .iter_mut()
+                .zip(&self.row_max)
+            {
+                *m = m.max(r);
+            }
+        }
+    }
+
+    /// The maxima of the rows added.
+    pub fn finish(self) -> TileMaxima {
+        self.maxima
     }
 }
 
