@@ -337,6 +337,10 @@ struct Sweep<'a> {
     /// copy of its last node so that b = nb − 1 (w = 0) reads in range.
     col_here: Vec<f64>,
     col_sun: Vec<f64>,
+    /// `H_j(r + 1) − H_j(r)` for every row r of `col_here` and `col_sun`, so that each
+    /// interpolation is one multiply-add (the same difference the interpolation takes).
+    step_here: Vec<f64>,
+    step_sun: Vec<f64>,
     /// (f, row offset, w) of each sample between the columns, for the current column.
     samples: Vec<(f64, i64, f64)>,
 }
@@ -352,6 +356,8 @@ impl<'a> Sweep<'a> {
             current: vec![f64::NEG_INFINITY; nk],
             col_here: Vec::with_capacity(nb + 1),
             col_sun: Vec::with_capacity(nb + 1),
+            step_here: Vec::with_capacity(nb),
+            step_sun: Vec::with_capacity(nb),
             samples: Vec::with_capacity(lattice.substeps),
         }
     }
@@ -367,6 +373,7 @@ impl<'a> Sweep<'a> {
         for sweep in 0..na {
             let j = if sigma > 0 { na - 1 - sweep } else { sweep };
             std::mem::swap(&mut self.col_here, &mut self.col_sun);
+            std::mem::swap(&mut self.step_here, &mut self.step_sun);
             self.load_column(j);
             self.take_terrain_at_nodes(j);
             if sweep > 0 {
@@ -411,6 +418,9 @@ impl<'a> Sweep<'a> {
             );
         }
         out.push(out[nb - 1]);
+        self.step_here.clear();
+        self.step_here
+            .extend(self.col_here.windows(2).map(|pair| pair[1] - pair[0]));
     }
 
     /// `ground` and `current` = the terrain at each node of column j (s = 0),
@@ -424,9 +434,10 @@ impl<'a> Sweep<'a> {
         self.ground[on_field.end..].fill(f64::NEG_INFINITY);
         if !on_field.is_empty() {
             let r0 = (lattice.k_lo[j] + on_field.start as i64 + here_off) as usize;
-            let rows = &self.col_here[r0..r0 + on_field.len() + 1];
-            for (i, slot) in self.ground[on_field].iter_mut().enumerate() {
-                *slot = rows[i] + (rows[i + 1] - rows[i]) * w;
+            let rows = &self.col_here[r0..r0 + on_field.len()];
+            let steps = &self.step_here[r0..r0 + on_field.len()];
+            for ((slot, &h), &dh) in self.ground[on_field].iter_mut().zip(rows).zip(steps) {
+                *slot = h + dh * w;
             }
         }
         self.current.copy_from_slice(&self.ground);
@@ -459,15 +470,16 @@ impl<'a> Sweep<'a> {
             }
             let n = (kk_hi - kk_lo + 1) as usize;
             let r0 = (kj + kk_lo + offset) as usize;
-            let here_rows = &self.col_here[r0..r0 + n + 1];
-            let sun_rows = &self.col_sun[r0..r0 + n + 1];
             let out = &mut self.current[kk_lo as usize..kk_lo as usize + n];
             let fd = f * lattice.drop_per_step_m;
-            for (i, slot) in out.iter_mut().enumerate() {
-                let a = here_rows[i] + (here_rows[i + 1] - here_rows[i]) * w;
-                let b = sun_rows[i] + (sun_rows[i + 1] - sun_rows[i]) * w;
-                *slot = slot.max(a + (b - a) * f - fd);
-            }
+            take_samples(
+                out,
+                [&self.col_here[r0..r0 + n], &self.step_here[r0..r0 + n]],
+                [&self.col_sun[r0..r0 + n], &self.step_sun[r0..r0 + n]],
+                w,
+                f,
+                fd,
+            );
         }
     }
 
@@ -510,6 +522,56 @@ impl<'a> Sweep<'a> {
             // Without an edge height the ground value is NaN, which no value equals.
             differs[kk] = edge.is_none_or(|e| v.to_bits() != (e as f32).to_bits());
         }
+    }
+}
+
+/// One sample of the sweep for consecutive rays: `out[i] = max(out[i], a + (b − a) f − fd)`
+/// with `a`, `b` the column heights `h + Δh·w` on the node's column and the sun-side one
+/// (`here`, `sun`: heights and row steps). The same IEEE operations in the same order on
+/// every instruction set, so the AVX2 form (chosen at run time where the CPU has it)
+/// gives the same bits as the portable one, only more lanes at once.
+#[inline]
+fn take_samples(out: &mut [f64], here: [&[f64]; 2], sun: [&[f64]; 2], w: f64, f: f64, fd: f64) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { take_samples_avx2(out, here, sun, w, f, fd) };
+        }
+    }
+    take_samples_portable(out, here, sun, w, f, fd);
+}
+
+/// [`take_samples`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn take_samples_avx2(
+    out: &mut [f64],
+    here: [&[f64]; 2],
+    sun: [&[f64]; 2],
+    w: f64,
+    f: f64,
+    fd: f64,
+) {
+    take_samples_portable(out, here, sun, w, f, fd);
+}
+
+/// [`take_samples`] for any CPU.
+#[inline(always)]
+fn take_samples_portable(
+    out: &mut [f64],
+    [here_h, here_dh]: [&[f64]; 2],
+    [sun_h, sun_dh]: [&[f64]; 2],
+    w: f64,
+    f: f64,
+    fd: f64,
+) {
+    let n = out.len();
+    let (here_h, here_dh, sun_h, sun_dh) = (&here_h[..n], &here_dh[..n], &sun_h[..n], &sun_dh[..n]);
+    for i in 0..n {
+        let a = here_h[i] + here_dh[i] * w;
+        let b = sun_h[i] + sun_dh[i] * w;
+        out[i] = out[i].max(a + (b - a) * f - fd);
     }
 }
 
@@ -1404,6 +1466,53 @@ mod tests {
     /// bit), with the same values, and its value tiles are the dense
     /// lattice's, for every terrain and sun of the tests above (suns from
     /// both sides of both axes, so columns swept up and down).
+    /// The sweep's sample loop gives the same bits in its AVX2 form (where
+    /// this CPU has it) as in its portable form: random heights, steps,
+    /// weights and lengths (odd lengths exercise the loop's scalar tail),
+    /// NaN and infinite starting values included.
+    #[test]
+    fn sample_loop_gives_the_same_bits_on_every_instruction_set() {
+        let mut rng = ChaCha8Rng::seed_from_u64(41);
+        for _ in 0..2000 {
+            let n = rng.random_range(0..70);
+            let mut column =
+                || -> Vec<f64> { (0..n).map(|_| rng.random_range(-500.0..9000.0)).collect() };
+            let (here_h, here_dh, sun_h, sun_dh) = (column(), column(), column(), column());
+            let start: Vec<f64> = (0..n)
+                .map(|i| match i % 7 {
+                    0 => f64::NEG_INFINITY,
+                    1 => f64::NAN,
+                    _ => rng.random_range(-500.0..9000.0),
+                })
+                .collect();
+            let (w, f, fd) = (
+                rng.random_range(0.0..1.0),
+                rng.random_range(0.0..1.0),
+                rng.random_range(0.0..300.0),
+            );
+            let mut dispatched = start.clone();
+            take_samples(
+                &mut dispatched,
+                [&here_h, &here_dh],
+                [&sun_h, &sun_dh],
+                w,
+                f,
+                fd,
+            );
+            let mut portable = start;
+            take_samples_portable(
+                &mut portable,
+                [&here_h, &here_dh],
+                [&sun_h, &sun_dh],
+                w,
+                f,
+                fd,
+            );
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&dispatched), bits(&portable));
+        }
+    }
+
     #[test]
     fn streamed_blocks_and_tiles_equal_those_of_the_dense_lattice() {
         for field in [rough_field(), flat_field(), cliff_field()] {
