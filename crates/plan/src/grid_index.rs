@@ -35,13 +35,13 @@ impl GridIndex {
         }
     }
 
+    /// The bucket of `(x, y)` [m], clamped into the grid. The saturating cast
+    /// is the floor clamped to `[0, n − 1]` without a `floor` call: it
+    /// truncates (the floor for values ≥ 0), maps every value below 1 and NaN
+    /// to 0, and `min` clamps the top.
     fn cell_of(&self, x: f64, y: f64) -> (usize, usize) {
-        let cx = ((x - self.x0) / self.cell_m)
-            .floor()
-            .clamp(0.0, (self.nx - 1) as f64) as usize;
-        let cy = ((y - self.y0) / self.cell_m)
-            .floor()
-            .clamp(0.0, (self.ny - 1) as f64) as usize;
+        let cx = (((x - self.x0) / self.cell_m) as usize).min(self.nx - 1);
+        let cy = (((y - self.y0) / self.cell_m) as usize).min(self.ny - 1);
         (cx, cy)
     }
 

@@ -1019,7 +1019,7 @@ impl LowestLitAltitudeMap {
         let j0 = (fa as usize).min(self.na - 2);
         let t = (fa - j0 as f64).clamp(0.0, 1.0);
         let eta = fb - fa * self.shear;
-        let k0f = eta.floor();
+        let k0f = floor_of_finite(eta);
         let w = eta - k0f;
         let k0 = k0f as i64;
         // The column of the cell on the sun's side, and how far along the
@@ -1063,7 +1063,7 @@ impl LowestLitAltitudeMap {
                     (gy, gx)
                 };
                 let j0 = (fa as usize).min(self.na - 2);
-                let k0 = (fb - fa * self.shear).floor() as i64;
+                let k0 = floor_of_finite(fb - fa * self.shear) as i64;
                 let js = if self.sun_side > 0 { j0 + 1 } else { j0 };
                 let last = self.nk as i64 - 2;
                 let kk = (k0 - self.columns[js].k_lo).clamp(0, last) as usize;
@@ -1076,6 +1076,21 @@ impl LowestLitAltitudeMap {
                 >= self.lowest_lit_altitude_at_grid(gx, gy, |j, kk| self.node_pair_m(j, kk));
         }
         z_m >= self.lowest_lit_altitude_m(x_m, y_m)
+    }
+}
+
+/// `x.floor()` for finite `x` of magnitude below 2⁶³ (the shadow query's
+/// ray coordinates), by truncation without a `floor` call, which the
+/// baseline x86-64 instruction set lacks. It differs from `floor` only in
+/// the sign of a zero result (`−0.0` gives `0.0`), which no comparison
+/// sees, and gives 0 for NaN, whose fraction `x − 0` stays NaN.
+#[inline(always)]
+fn floor_of_finite(x: f64) -> f64 {
+    let truncated = x as i64 as f64;
+    if truncated > x {
+        truncated - 1.0
+    } else {
+        truncated
     }
 }
 
@@ -1273,12 +1288,9 @@ impl ShadowCache {
     /// times past the horizon (and NaN) the nearest end.
     #[inline]
     pub fn slice_index(&self, t_s: f64) -> usize {
-        let i = (t_s / self.slice_duration_s).floor();
-        if i >= 0.0 {
-            (i as usize).min(self.slices.len() - 1)
-        } else {
-            0
-        }
+        // The saturating cast truncates (the floor for t ≥ 0) and maps every
+        // quotient below 1 and NaN to 0.
+        ((t_s / self.slice_duration_s) as usize).min(self.slices.len() - 1)
     }
 
     /// Mid-time of slice `index` [s]: its sun direction is taken there.
@@ -1466,6 +1478,21 @@ mod tests {
     /// bit), with the same values, and its value tiles are the dense
     /// lattice's, for every terrain and sun of the tests above (suns from
     /// both sides of both axes, so columns swept up and down).
+    /// `floor_of_finite` equals `floor` on random values of every magnitude,
+    /// integers, halves and values next to them, both signs.
+    #[test]
+    fn floor_of_finite_equals_floor() {
+        let mut rng = ChaCha8Rng::seed_from_u64(43);
+        let mut values: Vec<f64> = vec![0.0, 1.0, -1.0, 0.5, -0.5, 2f64.powi(52), -2f64.powi(53)];
+        for _ in 0..100_000 {
+            let x = rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-3..18));
+            values.extend([x, x.round(), x.round().next_up(), x.round().next_down()]);
+        }
+        for x in values {
+            assert_eq!(floor_of_finite(x), x.floor(), "floor of {x}");
+        }
+    }
+
     /// The sweep's sample loop gives the same bits in its AVX2 form (where
     /// this CPU has it) as in its portable form: random heights, steps,
     /// weights and lengths (odd lengths exercise the loop's scalar tail),
