@@ -402,13 +402,13 @@ impl<'a> Sweep<'a> {
         let out = &mut self.col_here;
         out.clear();
         if self.lattice.primary_is_x {
-            // Field column j: every ncols-th height from node (j, 0).
+            // Field column j: node j of every row.
             out.extend(
-                field.heights_m()[j..]
-                    .iter()
-                    .step_by(field.ncols())
+                field
+                    .heights_m()
+                    .chunks_exact(field.ncols())
                     .take(nb)
-                    .map(|&h| h as f64),
+                    .map(|row| row[j] as f64),
             );
         } else {
             out.extend(
@@ -430,17 +430,25 @@ impl<'a> Sweep<'a> {
         let lattice = self.lattice;
         let (_, here_off, w) = lattice.column_phase(j);
         let on_field = lattice.rays_on_field(j);
-        self.ground[..on_field.start].fill(f64::NEG_INFINITY);
-        self.ground[on_field.end..].fill(f64::NEG_INFINITY);
+        for values in [&mut self.ground, &mut self.current] {
+            values[..on_field.start].fill(f64::NEG_INFINITY);
+            values[on_field.end..].fill(f64::NEG_INFINITY);
+        }
         if !on_field.is_empty() {
             let r0 = (lattice.k_lo[j] + on_field.start as i64 + here_off) as usize;
             let rows = &self.col_here[r0..r0 + on_field.len()];
             let steps = &self.step_here[r0..r0 + on_field.len()];
-            for ((slot, &h), &dh) in self.ground[on_field].iter_mut().zip(rows).zip(steps) {
-                *slot = h + dh * w;
+            // Both in one pass: the terrain is where the recurrence starts.
+            for (((ground, current), &h), &dh) in self.ground[on_field.clone()]
+                .iter_mut()
+                .zip(&mut self.current[on_field])
+                .zip(rows)
+                .zip(steps)
+            {
+                *ground = h + dh * w;
+                *current = *ground;
             }
         }
-        self.current.copy_from_slice(&self.ground);
     }
 
     /// The first term of the recurrence: the terrain sampled between column
