@@ -47,5 +47,8 @@ pub mod weather;
 pub mod world;
 
 pub use enterable::{check_goals_enterable, enterable_shortfall_m, Goals};
-pub use planning::{prepare, prepare_from, AirStart, CheckedTour, Planning, Prepared};
+pub use planning::{
+    prepare, prepare_from, prepare_sharing_clearance, AirStart, CheckedTour, ClearanceMaps,
+    Planning, Prepared,
+};
 pub use world::World;

@@ -2,7 +2,7 @@
 //! planner sees it (inflated clearance map and shadow cache), the goals in
 //! visiting order, the tree settings, and the validation setup.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use chrono::{DateTime, FixedOffset};
 use solar_uav_model::harvest::{peak_solar_power_w, CloudLayer};
@@ -24,6 +24,7 @@ use solar_uav_plan::tour::{sample_tour, Sample, Segment};
 use solar_uav_plan::trees::{SampleBox, TreeSettings};
 use solar_uav_plan::validate::{validate_tour, ValidationReport, ValidationSetup};
 use solar_uav_world::clearance::ClearanceMap;
+use solar_uav_world::height_field::HeightField;
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
 use solar_uav_world::shadow::ShadowCache;
 
@@ -46,8 +47,9 @@ pub const BOUND_MAX_ROUNDS: usize = 64;
 /// The planner's view of the world: clearance for `d_s + V·Δt/2` and the
 /// terrain shadow per time slice.
 pub struct PlanningWorld {
-    /// Clearance map at the inflated distance.
-    pub clearance: ClearanceMap,
+    /// Clearance map at the inflated distance (shared between the plans of a
+    /// sweep that need the same one: [`ClearanceMaps`]).
+    pub clearance: Arc<ClearanceMap>,
     /// Shadow maps.
     pub shadow: ShadowCache,
     /// The flight space's horizontal bounds `(x_min, x_max, y_min, y_max)` [m]
@@ -282,7 +284,72 @@ impl AirStart {
 
 /// Builds everything needed to plan `s` over `world`. `file` names the scenario in errors.
 pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, ScenarioError> {
-    prepare_from(s, world, file, None)
+    prepare_with(s, world, file, None, None)
+}
+
+/// [`prepare`], the clearance map taken from `shared` when a plan prepared
+/// on the same world has already built the same one (same terrain, flight
+/// region, distance and coverage), else built and kept there. The map is a
+/// function of those alone, so the plan is the same, bit for bit, as
+/// [`prepare`]'s; a sweep over start times or seeds builds it once.
+pub fn prepare_sharing_clearance(
+    s: &Scenario,
+    world: &World,
+    file: &str,
+    shared: &ClearanceMaps,
+) -> Result<Planning, ScenarioError> {
+    prepare_with(s, world, file, None, Some(shared))
+}
+
+/// Clearance maps built by [`prepare_sharing_clearance`], by what each is a
+/// function of. Each entry holds its terrain (so the terrain's address, part
+/// of the key, is not reused while the entry lives).
+#[derive(Default)]
+pub struct ClearanceMaps {
+    built: Mutex<Vec<(ClearanceKey, Arc<ClearanceMap>)>>,
+}
+
+// Debug shows how many maps are kept, not the maps.
+impl std::fmt::Debug for ClearanceMaps {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = self.built.lock().map_or(0, |built| built.len());
+        write!(f, "ClearanceMaps({n} built)")
+    }
+}
+
+/// What a planner's clearance map is a function of: the terrain, the flight
+/// region and the halo kept around it (bits), and the inflated distance (bits).
+struct ClearanceKey {
+    terrain: Arc<HeightField>,
+    region_and_halo: Option<([u64; 4], u64)>,
+    inflated_bits: u64,
+}
+
+impl ClearanceKey {
+    fn same_as(&self, other: &ClearanceKey) -> bool {
+        Arc::ptr_eq(&self.terrain, &other.terrain)
+            && self.region_and_halo == other.region_and_halo
+            && self.inflated_bits == other.inflated_bits
+    }
+}
+
+impl ClearanceMaps {
+    /// The map for `key`, built by `build` (under the lock, so that threads
+    /// needing the same map wait for one build) unless already kept.
+    fn get_or_build<E>(
+        &self,
+        key: ClearanceKey,
+        build: impl FnOnce() -> Result<ClearanceMap, E>,
+    ) -> Result<Arc<ClearanceMap>, E> {
+        // A panic while building (a bug) poisons the lock; the entries are still whole.
+        let mut built = self.built.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, map)) = built.iter().find(|(k, _)| k.same_as(&key)) {
+            return Ok(Arc::clone(map));
+        }
+        let map = Arc::new(build()?);
+        built.push((key, Arc::clone(&map)));
+        Ok(map)
+    }
 }
 
 /// [`prepare`], the tour starting at `start` instead of the depot when it is
@@ -296,6 +363,16 @@ pub fn prepare_from(
     world: &World,
     file: &str,
     air_start: Option<&AirStart>,
+) -> Result<Planning, ScenarioError> {
+    prepare_with(s, world, file, air_start, None)
+}
+
+fn prepare_with(
+    s: &Scenario,
+    world: &World,
+    file: &str,
+    air_start: Option<&AirStart>,
+    shared_clearance: Option<&ClearanceMaps>,
 ) -> Result<Planning, ScenarioError> {
     let start = s.start_time()?.fixed_offset();
     let horizon_s = s.planner.horizon_h * 3600.0;
@@ -314,9 +391,9 @@ pub fn prepare_from(
         s,
         world,
         &sun,
-        model.max_ground_speed_m_s(),
-        horizon_s,
+        (model.max_ground_speed_m_s(), horizon_s),
         file,
+        shared_clearance,
     )?;
     let settings = tree_settings(s, sample_box(s, world, &ordered_sites), horizon_s);
     let initial = match air_start {
@@ -419,9 +496,9 @@ fn planning_world(
     s: &Scenario,
     world: &World,
     sun: &SunTrack,
-    max_ground_speed_m_s: f64,
-    horizon_s: f64,
+    (max_ground_speed_m_s, horizon_s): (f64, f64),
     file: &str,
+    shared_clearance: Option<&ClearanceMaps>,
 ) -> Result<PlanningWorld, ScenarioError> {
     // Clearance proven along arcs: the map is built for d_s plus half a sub-step's travel at
     // the largest ground speed (airspeed plus the wind's bound),
@@ -434,25 +511,44 @@ fn planning_world(
         + solar_uav_plan::validate::brute_force_overestimate_m(&world.terrain);
     // Over the mission's region the map covers the region and the terrain within the
     // inflated distance of it (the grid beyond is there for the shadows).
-    let cropped = world.flight_region_m.map(|r| {
+    let region_and_halo = world.flight_region_m.map(|r| {
         let halo = crate::region::clearance_halo_m(s, world.terrain.cell_size_m())
             .max(inflated + 2.0 * world.terrain.cell_size_m());
-        crate::region::crop(&world.terrain, r, halo)
+        (r, halo)
     });
-    let map_terrain = cropped.as_ref().unwrap_or(&world.terrain);
-    let clearance = ClearanceMap::build_with_subdivision(
-        map_terrain,
-        inflated,
-        planner_clearance_subdivision(map_terrain),
-    )
-    .map_err(|e| {
-        ScenarioError::value(
-            file,
-            "mission.safety_distance_m",
-            s.mission.safety_distance_m,
-            e,
+    let build = || {
+        let cropped = region_and_halo.map(|(r, halo)| crate::region::crop(&world.terrain, r, halo));
+        let map_terrain = cropped.as_ref().unwrap_or(&world.terrain);
+        ClearanceMap::build_with_subdivision(
+            map_terrain,
+            inflated,
+            planner_clearance_subdivision(map_terrain),
         )
-    })?;
+        .map_err(|e| {
+            ScenarioError::value(
+                file,
+                "mission.safety_distance_m",
+                s.mission.safety_distance_m,
+                e,
+            )
+        })
+    };
+    let clearance = match shared_clearance {
+        Some(shared) => {
+            let key = ClearanceKey {
+                terrain: Arc::clone(&world.terrain),
+                region_and_halo: region_and_halo.map(|((x0, x1, y0, y1), halo)| {
+                    (
+                        [x0.to_bits(), x1.to_bits(), y0.to_bits(), y1.to_bits()],
+                        halo.to_bits(),
+                    )
+                }),
+                inflated_bits: inflated.to_bits(),
+            };
+            shared.get_or_build(key, build)?
+        }
+        None => Arc::new(build()?),
+    };
     let sun_for_shadow = sun.clone();
     let shadow = ShadowCache::new(
         Arc::clone(&world.shadow_terrain),

@@ -19,6 +19,7 @@
 use std::path::Path;
 
 use solar_uav_plan::MethodSet;
+use solar_uav_setup::ClearanceMaps;
 
 use super::{
     fnv1a64, hhmm, parse_hhmm, parse_u64_list, prepare, run_spec, start_methods, stopped,
@@ -484,6 +485,7 @@ pub fn run_start_time_shard(
         world,
         file,
         grid,
+        clearance: ClearanceMaps::default(),
     };
     run_shard(&spec, ShardGrid::Start(grid.clone()), shard, opts)
 }
