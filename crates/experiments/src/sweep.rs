@@ -34,7 +34,7 @@ use solar_uav_plan::planner::Outcome;
 use solar_uav_plan::termination::Termination;
 use solar_uav_plan::{Method, MethodSet};
 use solar_uav_scenario::Scenario;
-use solar_uav_setup::{prepare, prepare_sharing_clearance, ClearanceMaps, Planning, World};
+use solar_uav_setup::{prepare, prepare_sharing_maps, Planning, SharedMaps, World};
 
 use crate::error::ExperimentError;
 
@@ -522,8 +522,9 @@ struct StartSpec<'a> {
     world: &'a World,
     file: &'a str,
     grid: &'a StartGrid,
-    /// The planner's clearance map, the same for every start time: built once.
-    clearance: ClearanceMaps,
+    /// The planner's maps shared by the cases: the clearance map, and each
+    /// shadow map of a sun direction several cases see, built once.
+    maps: SharedMaps,
 }
 
 impl StartSpec<'_> {
@@ -573,7 +574,7 @@ impl Spec for StartSpec<'_> {
         if let Some(k) = self.grid.k {
             s.planner.k = k;
         }
-        let planning = prepare_sharing_clearance(&s, self.world, self.file, &self.clearance)?;
+        let planning = prepare_sharing_maps(&s, self.world, self.file, &self.maps)?;
         let problem = planning.problem();
         let runs = problem.run_methods(&self.grid.methods, &Termination::never());
         let start = hhmm(minutes);
@@ -682,7 +683,7 @@ pub fn run_start_time_sweep(
         world,
         file,
         grid,
-        clearance: ClearanceMaps::default(),
+        maps: SharedMaps::default(),
     };
     let (rows, ran, journal) = run_spec(&spec, opts)?;
     let total = spec.cases();

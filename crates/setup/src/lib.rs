@@ -48,7 +48,7 @@ pub mod world;
 
 pub use enterable::{check_goals_enterable, enterable_shortfall_m, Goals};
 pub use planning::{
-    prepare, prepare_from, prepare_sharing_clearance, AirStart, CheckedTour, ClearanceMaps,
-    Planning, Prepared,
+    prepare, prepare_from, prepare_sharing_maps, AirStart, CheckedTour, Planning, Prepared,
+    SharedMaps,
 };
 pub use world::World;

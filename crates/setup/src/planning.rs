@@ -26,7 +26,7 @@ use solar_uav_plan::validate::{validate_tour, ValidationReport, ValidationSetup}
 use solar_uav_world::clearance::ClearanceMap;
 use solar_uav_world::height_field::HeightField;
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
-use solar_uav_world::shadow::ShadowCache;
+use solar_uav_world::shadow::{ShadowCache, SharedShadowMaps};
 
 pub use crate::tunables::{
     PLANNER_CLEARANCE_MAX_NODES, PLANNER_CLEARANCE_SPACING_M, SHADOW_SLICE_S, SUBSTEP_S,
@@ -48,7 +48,7 @@ pub const BOUND_MAX_ROUNDS: usize = 64;
 /// terrain shadow per time slice.
 pub struct PlanningWorld {
     /// Clearance map at the inflated distance (shared between the plans of a
-    /// sweep that need the same one: [`ClearanceMaps`]).
+    /// sweep that need the same one: [`SharedMaps`]).
     pub clearance: Arc<ClearanceMap>,
     /// Shadow maps.
     pub shadow: ShadowCache,
@@ -287,33 +287,41 @@ pub fn prepare(s: &Scenario, world: &World, file: &str) -> Result<Planning, Scen
     prepare_with(s, world, file, None, None)
 }
 
-/// [`prepare`], the clearance map taken from `shared` when a plan prepared
-/// on the same world has already built the same one (same terrain, flight
-/// region, distance and coverage), else built and kept there. The map is a
-/// function of those alone, so the plan is the same, bit for bit, as
-/// [`prepare`]'s; a sweep over start times or seeds builds it once.
-pub fn prepare_sharing_clearance(
+/// [`prepare`], taking the planner's maps from `shared` where a plan
+/// prepared on the same world has already built them: the clearance map when
+/// it is the same one (same terrain, flight region, distance and coverage)
+/// and every shadow map whose sun direction is the same, bit for bit (start
+/// times a whole number of shadow slices apart); the rest are built and kept
+/// there. The maps are functions of those alone, so the plan is the same,
+/// bit for bit, as [`prepare`]'s; a sweep over start times builds each once.
+pub fn prepare_sharing_maps(
     s: &Scenario,
     world: &World,
     file: &str,
-    shared: &ClearanceMaps,
+    shared: &SharedMaps,
 ) -> Result<Planning, ScenarioError> {
     prepare_with(s, world, file, None, Some(shared))
 }
 
-/// Clearance maps built by [`prepare_sharing_clearance`], by what each is a
-/// function of. Each entry holds its terrain (so the terrain's address, part
-/// of the key, is not reused while the entry lives).
+/// The planner's maps built by [`prepare_sharing_maps`] for the plans of one
+/// sweep, kept as long as it lives. Each entry holds its terrain (so the
+/// terrain's address, part of the key, is not reused while the entry lives).
 #[derive(Default)]
-pub struct ClearanceMaps {
-    built: Mutex<Vec<(ClearanceKey, Arc<ClearanceMap>)>>,
+pub struct SharedMaps {
+    clearance: Mutex<Vec<(ClearanceKey, Arc<ClearanceMap>)>>,
+    /// One store of shadow maps per shadow terrain.
+    shadow: Mutex<Vec<Arc<SharedShadowMaps>>>,
 }
 
 // Debug shows how many maps are kept, not the maps.
-impl std::fmt::Debug for ClearanceMaps {
+impl std::fmt::Debug for SharedMaps {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let n = self.built.lock().map_or(0, |built| built.len());
-        write!(f, "ClearanceMaps({n} built)")
+        let clearance = self.clearance.lock().map_or(0, |built| built.len());
+        let shadow: usize = self
+            .shadow
+            .lock()
+            .map_or(0, |stores| stores.iter().map(|s| s.map_count()).sum());
+        write!(f, "SharedMaps({clearance} clearance, {shadow} shadow)")
     }
 }
 
@@ -333,16 +341,28 @@ impl ClearanceKey {
     }
 }
 
-impl ClearanceMaps {
-    /// The map for `key`, built by `build` (under the lock, so that threads
-    /// needing the same map wait for one build) unless already kept.
-    fn get_or_build<E>(
+impl SharedMaps {
+    /// The store of shadow maps over `terrain`, made now if this is the first.
+    fn shadow_maps_over(&self, terrain: &Arc<HeightField>) -> Arc<SharedShadowMaps> {
+        // A panic while the lock is held (a bug) poisons it; the entries are still whole.
+        let mut stores = self.shadow.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(store) = stores.iter().find(|s| Arc::ptr_eq(s.field(), terrain)) {
+            return Arc::clone(store);
+        }
+        let store = Arc::new(SharedShadowMaps::new(Arc::clone(terrain)));
+        stores.push(Arc::clone(&store));
+        store
+    }
+
+    /// The clearance map for `key`, built by `build` (under the lock, so that
+    /// threads needing the same map wait for one build) unless already kept.
+    fn clearance_map<E>(
         &self,
         key: ClearanceKey,
         build: impl FnOnce() -> Result<ClearanceMap, E>,
     ) -> Result<Arc<ClearanceMap>, E> {
         // A panic while building (a bug) poisons the lock; the entries are still whole.
-        let mut built = self.built.lock().unwrap_or_else(|e| e.into_inner());
+        let mut built = self.clearance.lock().unwrap_or_else(|e| e.into_inner());
         if let Some((_, map)) = built.iter().find(|(k, _)| k.same_as(&key)) {
             return Ok(Arc::clone(map));
         }
@@ -372,7 +392,7 @@ fn prepare_with(
     world: &World,
     file: &str,
     air_start: Option<&AirStart>,
-    shared_clearance: Option<&ClearanceMaps>,
+    shared: Option<&SharedMaps>,
 ) -> Result<Planning, ScenarioError> {
     let start = s.start_time()?.fixed_offset();
     let horizon_s = s.planner.horizon_h * 3600.0;
@@ -393,7 +413,7 @@ fn prepare_with(
         &sun,
         (model.max_ground_speed_m_s(), horizon_s),
         file,
-        shared_clearance,
+        shared,
     )?;
     let settings = tree_settings(s, sample_box(s, world, &ordered_sites), horizon_s);
     let initial = match air_start {
@@ -498,7 +518,7 @@ fn planning_world(
     sun: &SunTrack,
     (max_ground_speed_m_s, horizon_s): (f64, f64),
     file: &str,
-    shared_clearance: Option<&ClearanceMaps>,
+    shared: Option<&SharedMaps>,
 ) -> Result<PlanningWorld, ScenarioError> {
     // Clearance proven along arcs: the map is built for d_s plus half a sub-step's travel at
     // the largest ground speed (airspeed plus the wind's bound),
@@ -533,7 +553,7 @@ fn planning_world(
             )
         })
     };
-    let clearance = match shared_clearance {
+    let clearance = match shared {
         Some(shared) => {
             let key = ClearanceKey {
                 terrain: Arc::clone(&world.terrain),
@@ -545,17 +565,27 @@ fn planning_world(
                 }),
                 inflated_bits: inflated.to_bits(),
             };
-            shared.get_or_build(key, build)?
+            shared.clearance_map(key, build)?
         }
         None => Arc::new(build()?),
     };
     let sun_for_shadow = sun.clone();
-    let shadow = ShadowCache::new(
-        Arc::clone(&world.shadow_terrain),
-        Box::new(move |t| sun_for_shadow.azimuth_elevation_rad_at(t)),
-        SHADOW_SLICE_S,
-        horizon_s + 3600.0,
-    )
+    let sun_direction_at: solar_uav_world::shadow::SunDirectionFn =
+        Box::new(move |t| sun_for_shadow.azimuth_elevation_rad_at(t));
+    let shadow = match shared {
+        Some(shared) => ShadowCache::sharing(
+            shared.shadow_maps_over(&world.shadow_terrain),
+            sun_direction_at,
+            SHADOW_SLICE_S,
+            horizon_s + 3600.0,
+        ),
+        None => ShadowCache::new(
+            Arc::clone(&world.shadow_terrain),
+            sun_direction_at,
+            SHADOW_SLICE_S,
+            horizon_s + 3600.0,
+        ),
+    }
     .map_err(|e| ScenarioError::value(file, "planner.horizon_h", s.planner.horizon_h, e))?;
     Ok(PlanningWorld {
         clearance,

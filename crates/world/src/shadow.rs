@@ -115,9 +115,13 @@
 //! mid-time), built on first use behind a `OnceLock`, so planners on several
 //! threads share them. The sun moves about 0.25° a minute, and the direction
 //! used is that of a time at most half a slice away: for the mission layer's
-//! 180 s slices, 90 s, about 0.4°.
+//! 180 s slices, 90 s, about 0.4°. Caches made [`ShadowCache::sharing`] one
+//! [`SharedShadowMaps`] (the plans of a sweep over start times) take each
+//! map from it, one per sun direction, so a direction that several plans see
+//! is swept once.
 
-use std::sync::{Arc, OnceLock};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use crate::error::WorldError;
 use crate::height_field::HeightField;
@@ -1206,9 +1210,97 @@ pub struct ShadowCache {
     sun_direction_at: SunDirectionFn,
     slice_duration_s: f64,
     horizon_s: f64,
-    slices: Vec<OnceLock<LowestLitAltitudeMap>>,
+    slices: Vec<OnceLock<Arc<LowestLitAltitudeMap>>>,
     /// The terrain's tile maxima, shared by every slice's map.
     ground_tiles: Arc<TileMaxima>,
+    /// Maps shared with other caches over the same terrain, when given.
+    shared: Option<Arc<SharedShadowMaps>>,
+}
+
+/// Lowest-lit-altitude maps shared by the [`ShadowCache`]s of several plans
+/// over one terrain, such as a sweep over start times: a map is a function
+/// of the terrain and the sun's direction alone, so slices of different
+/// caches that see the same direction, bit for bit (start times a whole
+/// number of slices apart, whose slice mid-times are the same instants),
+/// share one map, built once. Maps are kept as long as the store lives.
+pub struct SharedShadowMaps {
+    field: Arc<HeightField>,
+    ground_tiles: Arc<TileMaxima>,
+    /// Per sun direction (the bits of azimuth and elevation): its map, built on first use.
+    maps: Mutex<HashMap<(u64, u64), Arc<MapSlot>>>,
+}
+
+/// A shared map, built by the first cache that asks for it.
+type MapSlot = OnceLock<Arc<LowestLitAltitudeMap>>;
+
+// Debug shows how many maps are kept (not the maps).
+summary_debug!(SharedShadowMaps, |this| {
+    maps: this.map_count(),
+});
+
+impl SharedShadowMaps {
+    /// An empty store for maps over `field`.
+    pub fn new(field: Arc<HeightField>) -> Self {
+        let ground_tiles = Arc::new(TileMaxima::of_grid(
+            field.heights_m(),
+            field.ncols(),
+            field.nrows(),
+        ));
+        Self {
+            field,
+            ground_tiles,
+            maps: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// The terrain the maps are over.
+    pub fn field(&self) -> &Arc<HeightField> {
+        &self.field
+    }
+
+    /// Sun directions whose map the store holds (or is building).
+    pub fn map_count(&self) -> usize {
+        self.maps.lock().map_or(0, |maps| maps.len())
+    }
+
+    /// The map for the sun at `azimuth_rad`, `elevation_rad`, built now if no
+    /// cache has asked for that direction before. Caches asking for one
+    /// direction at once wait for one build; different directions build in
+    /// parallel (the lock is held only to find the direction's slot).
+    fn map_for(&self, azimuth_rad: f64, elevation_rad: f64) -> Arc<LowestLitAltitudeMap> {
+        let slot = {
+            // A panic while the lock is held (a bug) poisons it; the table is still whole.
+            let mut maps = self.maps.lock().unwrap_or_else(|e| e.into_inner());
+            Arc::clone(
+                maps.entry((azimuth_rad.to_bits(), elevation_rad.to_bits()))
+                    .or_default(),
+            )
+        };
+        Arc::clone(slot.get_or_init(|| {
+            Arc::new(build_or_dark(
+                &self.field,
+                &self.ground_tiles,
+                azimuth_rad,
+                elevation_rad,
+            ))
+        }))
+    }
+}
+
+/// The map for one sun direction, or a dark map when the direction is not finite.
+fn build_or_dark(
+    field: &Arc<HeightField>,
+    ground_tiles: &Arc<TileMaxima>,
+    azimuth_rad: f64,
+    elevation_rad: f64,
+) -> LowestLitAltitudeMap {
+    LowestLitAltitudeMap::build_with_ground_tiles(
+        Arc::clone(field),
+        Arc::clone(ground_tiles),
+        azimuth_rad,
+        elevation_rad,
+    )
+    .unwrap_or_else(|_| LowestLitAltitudeMap::dark(Arc::clone(field), azimuth_rad, elevation_rad))
 }
 
 // Debug shows the slices and how many are built (not their maps).
@@ -1225,6 +1317,47 @@ impl ShadowCache {
     /// slices). Nothing is built yet.
     pub fn new(
         field: Arc<HeightField>,
+        sun_direction_at: SunDirectionFn,
+        slice_duration_s: f64,
+        horizon_s: f64,
+    ) -> Result<Self, WorldError> {
+        let ground_tiles = Arc::new(TileMaxima::of_grid(
+            field.heights_m(),
+            field.ncols(),
+            field.nrows(),
+        ));
+        Self::with_maps(
+            (field, ground_tiles, None),
+            sun_direction_at,
+            slice_duration_s,
+            horizon_s,
+        )
+    }
+
+    /// [`Self::new`] over the terrain of `shared`, taking every slice's map
+    /// from it: the same maps, bit for bit, built once for all the caches
+    /// that share the store.
+    pub fn sharing(
+        shared: Arc<SharedShadowMaps>,
+        sun_direction_at: SunDirectionFn,
+        slice_duration_s: f64,
+        horizon_s: f64,
+    ) -> Result<Self, WorldError> {
+        let (field, ground_tiles) = (Arc::clone(&shared.field), Arc::clone(&shared.ground_tiles));
+        Self::with_maps(
+            (field, ground_tiles, Some(shared)),
+            sun_direction_at,
+            slice_duration_s,
+            horizon_s,
+        )
+    }
+
+    fn with_maps(
+        (field, ground_tiles, shared): (
+            Arc<HeightField>,
+            Arc<TileMaxima>,
+            Option<Arc<SharedShadowMaps>>,
+        ),
         sun_direction_at: SunDirectionFn,
         slice_duration_s: f64,
         horizon_s: f64,
@@ -1252,11 +1385,6 @@ impl ShadowCache {
             });
         }
         let slices = (0..count as usize).map(|_| OnceLock::new()).collect();
-        let ground_tiles = Arc::new(TileMaxima::of_grid(
-            field.heights_m(),
-            field.ncols(),
-            field.nrows(),
-        ));
         Ok(Self {
             ground_tiles,
             field,
@@ -1264,6 +1392,7 @@ impl ShadowCache {
             slice_duration_s,
             horizon_s,
             slices,
+            shared,
         })
     }
 
@@ -1312,13 +1441,15 @@ impl ShadowCache {
     pub fn map_for_slice(&self, index: usize) -> &LowestLitAltitudeMap {
         self.slices[index].get_or_init(|| {
             let (azimuth, elevation) = (self.sun_direction_at)(self.slice_mid_time_s(index));
-            LowestLitAltitudeMap::build_with_ground_tiles(
-                self.field.clone(),
-                self.ground_tiles.clone(),
-                azimuth,
-                elevation,
-            )
-            .unwrap_or_else(|_| LowestLitAltitudeMap::dark(self.field.clone(), azimuth, elevation))
+            match &self.shared {
+                Some(shared) => shared.map_for(azimuth, elevation),
+                None => Arc::new(build_or_dark(
+                    &self.field,
+                    &self.ground_tiles,
+                    azimuth,
+                    elevation,
+                )),
+            }
         })
     }
 

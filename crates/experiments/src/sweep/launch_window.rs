@@ -12,7 +12,7 @@ use solar_uav_plan::planner::Outcome;
 use solar_uav_plan::termination::Termination;
 use solar_uav_plan::{Method, MethodSet};
 use solar_uav_scenario::Scenario;
-use solar_uav_setup::{prepare_sharing_clearance, ClearanceMaps, World};
+use solar_uav_setup::{prepare_sharing_maps, SharedMaps, World};
 
 use super::{
     cell, check_grid, run_spec, stopped, with_start, write_csv, RunOptions, Spec, SweepEnd,
@@ -109,8 +109,9 @@ struct LaunchSpec<'a> {
     world: &'a World,
     file: &'a str,
     grid: &'a LaunchGrid,
-    /// The planner's clearance map, the same for every launch time: built once.
-    clearance: ClearanceMaps,
+    /// The planner's maps shared by the cases: the clearance map, and each
+    /// shadow map of a sun direction several cases see, built once.
+    maps: SharedMaps,
 }
 
 impl Spec for LaunchSpec<'_> {
@@ -141,7 +142,7 @@ impl Spec for LaunchSpec<'_> {
     }
     fn run_case(&self, i: usize) -> Result<Vec<String>, ExperimentError> {
         let s = with_start(self.scenario, self.grid.starts_min[i]);
-        let planning = prepare_sharing_clearance(&s, self.world, self.file, &self.clearance)?;
+        let planning = prepare_sharing_maps(&s, self.world, self.file, &self.maps)?;
         let methods = MethodSet::new(&[LAUNCH_METHOD]).expect("one method is a set");
         let runs = planning
             .problem()
@@ -206,7 +207,7 @@ pub fn run_launch_window(
         world,
         file,
         grid,
-        clearance: ClearanceMaps::default(),
+        maps: SharedMaps::default(),
     };
     let (rows, ran, journal) = run_spec(&spec, opts)?;
     let total = spec.cases();

@@ -19,7 +19,7 @@
 use std::path::Path;
 
 use solar_uav_plan::MethodSet;
-use solar_uav_setup::ClearanceMaps;
+use solar_uav_setup::SharedMaps;
 
 use super::{
     fnv1a64, hhmm, parse_hhmm, parse_u64_list, prepare, run_spec, start_methods, stopped,
@@ -485,7 +485,7 @@ pub fn run_start_time_shard(
         world,
         file,
         grid,
-        clearance: ClearanceMaps::default(),
+        maps: SharedMaps::default(),
     };
     run_shard(&spec, ShardGrid::Start(grid.clone()), shard, opts)
 }
