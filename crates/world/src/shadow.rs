@@ -347,7 +347,16 @@ struct Sweep<'a> {
     step_sun: Vec<f64>,
     /// (f, row offset, w) of each sample between the columns, for the current column.
     samples: Vec<(f64, i64, f64)>,
+    /// When the lattice's columns are the field's columns (a = x), which are
+    /// strided in its row-major heights: the heights of `COLUMN_BLOCK`
+    /// consecutive field columns starting at `block_start`, column-major, so
+    /// that the rows are read a cache line at a time, not a node at a time.
+    block: Vec<f32>,
+    block_start: Option<usize>,
 }
+
+/// Field columns read together when the lattice's columns are the field's (a = x).
+const COLUMN_BLOCK: usize = 16;
 
 impl<'a> Sweep<'a> {
     fn new(field: &'a HeightField, lattice: &'a Lattice) -> Self {
@@ -363,6 +372,8 @@ impl<'a> Sweep<'a> {
             step_here: Vec::with_capacity(nb),
             step_sun: Vec::with_capacity(nb),
             samples: Vec::with_capacity(lattice.substeps),
+            block: Vec::new(),
+            block_start: None,
         }
     }
 
@@ -406,14 +417,20 @@ impl<'a> Sweep<'a> {
         let out = &mut self.col_here;
         out.clear();
         if self.lattice.primary_is_x {
-            // Field column j: node j of every row.
-            out.extend(
-                field
-                    .heights_m()
-                    .chunks_exact(field.ncols())
-                    .take(nb)
-                    .map(|row| row[j] as f64),
-            );
+            // Field column j: node j of every row, from the block of columns holding it.
+            let start = j - j % COLUMN_BLOCK;
+            let width = COLUMN_BLOCK.min(field.ncols() - start);
+            if self.block_start != Some(start) {
+                self.block.resize(width * nb, 0.0);
+                for (r, row) in field.heights_m().chunks_exact(field.ncols()).enumerate() {
+                    for (c, &h) in row[start..start + width].iter().enumerate() {
+                        self.block[c * nb + r] = h;
+                    }
+                }
+                self.block_start = Some(start);
+            }
+            let column = &self.block[(j - start) * nb..(j - start + 1) * nb];
+            out.extend(column.iter().map(|&h| h as f64));
         } else {
             out.extend(
                 field.heights_m()[j * nb..(j + 1) * nb]
