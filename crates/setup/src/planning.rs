@@ -684,12 +684,26 @@ fn sun_by_spa(
     start: DateTime<FixedOffset>,
 ) -> Arc<dyn Fn(f64) -> (f64, f64) + Send + Sync> {
     let (lat, lon) = (s.place.latitude_deg, s.place.longitude_deg);
+    // The check of every tour of a plan asks for the same instants (the tours share the
+    // start and the one-second sub-step grid): each instant's SPA result is kept, so it is
+    // computed once, and every answer is still SPA's at that instant.
+    let known: std::sync::Mutex<std::collections::HashMap<i64, (f64, f64)>> = Default::default();
     Arc::new(move |t: f64| {
-        let when = start + chrono::Duration::microseconds((t * 1e6).round() as i64);
-        match solar_uav_model::sun::sun_position(lat, lon, 0.0, &when) {
+        let micros = (t * 1e6).round() as i64;
+        let lookup =
+            |known: &std::collections::HashMap<i64, (f64, f64)>| known.get(&micros).copied();
+        if let Some(direction) = known.lock().ok().as_deref().and_then(lookup) {
+            return direction;
+        }
+        let when = start + chrono::Duration::microseconds(micros);
+        let direction = match solar_uav_model::sun::sun_position(lat, lon, 0.0, &when) {
             Ok(p) => (p.azimuth_deg.to_radians(), p.elevation_deg.to_radians()),
             Err(_) => (0.0, -1.0),
+        };
+        if let Ok(mut known) = known.lock() {
+            known.insert(micros, direction);
         }
+        direction
     })
 }
 
@@ -926,5 +940,43 @@ mod within_flight_space_tests {
             shape: NeighbourhoodShape::Sphere { radius_m: 500.0 },
         };
         assert_eq!(within_flight_space(sphere, 8000.0), sphere);
+    }
+}
+
+#[cfg(test)]
+mod sun_by_spa_tests {
+    use super::*;
+
+    /// The check's sun answers SPA's own result at every instant, whether it
+    /// is asked for the first time or again (its kept results are SPA's),
+    /// for instants on and off the whole second.
+    #[test]
+    fn the_checks_sun_is_spa_at_every_instant_asked_again_or_not() {
+        let s = Scenario::paper();
+        let start = s.start_time().unwrap().fixed_offset();
+        let sun = sun_by_spa(&s, start);
+        let spa = |t: f64| {
+            let when = start + chrono::Duration::microseconds((t * 1e6).round() as i64);
+            let p = solar_uav_model::sun::sun_position(
+                s.place.latitude_deg,
+                s.place.longitude_deg,
+                0.0,
+                &when,
+            )
+            .unwrap();
+            (p.azimuth_deg.to_radians(), p.elevation_deg.to_radians())
+        };
+        let times = [0.0, 1.0, 2.0, 2.5, 3600.0, 0.0, 7200.0, 7200.25, 2.5, 3600.0];
+        for t in times {
+            let (a, e) = sun(t);
+            let (a_spa, e_spa) = spa(t);
+            assert_eq!(
+                (a.to_bits(), e.to_bits()),
+                (a_spa.to_bits(), e_spa.to_bits()),
+                "t = {t}"
+            );
+        }
+        // Kept results are per instant: a second later is another sun.
+        assert_ne!(sun(10.0), sun(11.0));
     }
 }
