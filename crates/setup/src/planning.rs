@@ -966,7 +966,9 @@ mod sun_by_spa_tests {
             .unwrap();
             (p.azimuth_deg.to_radians(), p.elevation_deg.to_radians())
         };
-        let times = [0.0, 1.0, 2.0, 2.5, 3600.0, 0.0, 7200.0, 7200.25, 2.5, 3600.0];
+        let times = [
+            0.0, 1.0, 2.0, 2.5, 3600.0, 0.0, 7200.0, 7200.25, 2.5, 3600.0,
+        ];
         for t in times {
             let (a, e) = sun(t);
             let (a_spa, e_spa) = spa(t);
