@@ -646,11 +646,7 @@ impl LowestLitAltitudeMap {
         azimuth_rad: f64,
         elevation_rad: f64,
     ) -> Result<Self, WorldError> {
-        let ground_tiles = Arc::new(TileMaxima::of_grid(
-            field.heights_m(),
-            field.ncols(),
-            field.nrows(),
-        ));
+        let ground_tiles = terrain_tile_maxima(&field);
         Self::build_with_ground_tiles(field, ground_tiles, azimuth_rad, elevation_rad)
     }
 
@@ -1258,11 +1254,7 @@ summary_debug!(SharedShadowMaps, |this| {
 impl SharedShadowMaps {
     /// An empty store for maps over `field`.
     pub fn new(field: Arc<HeightField>) -> Self {
-        let ground_tiles = Arc::new(TileMaxima::of_grid(
-            field.heights_m(),
-            field.ncols(),
-            field.nrows(),
-        ));
+        let ground_tiles = terrain_tile_maxima(&field);
         Self {
             field,
             ground_tiles,
@@ -1304,6 +1296,16 @@ impl SharedShadowMaps {
     }
 }
 
+/// The terrain's tile maxima, the ground term's tile test of every map over
+/// `field` (the same for every sun, so shared by a cache's maps).
+fn terrain_tile_maxima(field: &HeightField) -> Arc<TileMaxima> {
+    Arc::new(TileMaxima::of_grid(
+        field.heights_m(),
+        field.ncols(),
+        field.nrows(),
+    ))
+}
+
 /// The map for one sun direction, or a dark map when the direction is not finite.
 fn build_or_dark(
     field: &Arc<HeightField>,
@@ -1338,11 +1340,7 @@ impl ShadowCache {
         slice_duration_s: f64,
         horizon_s: f64,
     ) -> Result<Self, WorldError> {
-        let ground_tiles = Arc::new(TileMaxima::of_grid(
-            field.heights_m(),
-            field.ncols(),
-            field.nrows(),
-        ));
+        let ground_tiles = terrain_tile_maxima(&field);
         Self::with_maps(
             (field, ground_tiles, None),
             sun_direction_at,
@@ -1628,12 +1626,6 @@ mod tests {
         }
     }
 
-    /// The build chooses and stores blocks while it sweeps, never holding the
-    /// dense lattice: it keeps exactly the blocks that `store_blocks` keeps
-    /// from the dense values (a node compared with its ground value, bit for
-    /// bit), with the same values, and its value tiles are the dense
-    /// lattice's, for every terrain and sun of the tests above (suns from
-    /// both sides of both axes, so columns swept up and down).
     /// `floor_of_finite` equals `floor` on random values of every magnitude,
     /// integers, halves and values next to them, both signs.
     #[test]
@@ -1696,6 +1688,12 @@ mod tests {
         }
     }
 
+    /// The build chooses and stores blocks while it sweeps, never holding the
+    /// dense lattice: it keeps exactly the blocks that `store_blocks` keeps
+    /// from the dense values (a node compared with its ground value, bit for
+    /// bit), with the same values, and its value tiles are the dense
+    /// lattice's, for every terrain and sun of the tests above (suns from
+    /// both sides of both axes, so columns swept up and down).
     #[test]
     fn streamed_blocks_and_tiles_equal_those_of_the_dense_lattice() {
         for field in [rough_field(), flat_field(), cliff_field()] {
