@@ -32,6 +32,15 @@
 //! point of the arc (with a varying wind, for the path the sub-steps define). Energy is linear inside a sub-step, so checking the boundaries proves
 //! (10e) for the whole arc. `|θ| ≤ θ_max` holds on the arc iff it holds at
 //! both ends (θ is linear).
+//!
+//! **Queries skipped by certificates.** Clearance at a boundary and the line
+//! of sight at a sub-step's midpoint are asked of the world only where no
+//! certificate already answers them: a query may answer with a ball
+//! ([`Environment::clear_radius_m`], [`Environment::lit_ball`]) inside which
+//! the world's own answer is the same yes, and the points of the next
+//! sub-steps, at most `(V + W) Δt` apart, are taken as answered while they
+//! stay inside it. This changes no answer, so no edge, boundary or energy
+//! (tested against asking at every sub-step); it only saves the queries.
 
 use solar_uav_model::battery::{battery_net_power_w, battery_step};
 use solar_uav_model::harvest::{
@@ -44,6 +53,7 @@ use solar_uav_model::kinematics::{
 use solar_uav_model::power::{motor_power_from_sin_cos_w, Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::SunTrack;
 use solar_uav_world::weather::{CloudField, WindField};
+pub use solar_uav_world::LitBall;
 use std::sync::Arc;
 
 /// The world as the planner sees it: the validity checker and the shadow.
@@ -53,6 +63,24 @@ pub trait Environment: Sync {
     fn is_clear(&self, x_m: f64, y_m: f64, z_m: f64) -> bool;
     /// Line of sight `l` of eq. (4) at `(x, y, z)` [m] and `t_s` [s after the start].
     fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> bool;
+    /// [`Environment::is_clear`] with a certificate: `Some(r)` when the point
+    /// is clear, every point within `r` [m] (Euclidean) of it being clear as
+    /// well, by `is_clear`'s own answer; `None` when it is not clear. The
+    /// default knows nothing around a point (`r` = 0).
+    fn clear_radius_m(&self, x_m: f64, y_m: f64, z_m: f64) -> Option<f64> {
+        self.is_clear(x_m, y_m, z_m).then_some(0.0)
+    }
+    /// [`Environment::is_lit`] with a certificate: `Some` when the point is
+    /// lit at `t_s`, every point within the ball's radius of it being lit as
+    /// well, by `is_lit`'s own answer, at every instant from `t_s` to the
+    /// ball's `until_s`; `None` when it is not lit. The default knows nothing
+    /// around a point (radius 0, until `t_s`).
+    fn lit_ball(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> Option<LitBall> {
+        self.is_lit(x_m, y_m, z_m, t_s).then_some(LitBall {
+            radius_m: 0.0,
+            until_s: t_s,
+        })
+    }
 }
 
 /// The UAV's physics, the same for the planner and the independent check:
@@ -218,12 +246,33 @@ impl FlightModel {
         sin_cos_phi: (f64, f64),
         t_s: f64,
     ) -> (f64, bool, f64) {
+        self.solar_power_with_line_of_sight(
+            position_m,
+            sin_cos_theta,
+            sin_cos_psi,
+            sin_cos_phi,
+            t_s,
+            || env.is_lit(position_m[0], position_m[1], position_m[2], t_s),
+        )
+    }
+
+    /// [`FlightModel::solar_power_at_attitude`] with the line of sight `l`
+    /// of eq. (4) given by `line_of_sight`, asked only when the sun is up.
+    pub fn solar_power_with_line_of_sight(
+        &self,
+        position_m: [f64; 3],
+        sin_cos_theta: (f64, f64),
+        sin_cos_psi: (f64, f64),
+        sin_cos_phi: (f64, f64),
+        t_s: f64,
+        line_of_sight: impl FnOnce() -> bool,
+    ) -> (f64, bool, f64) {
         let (sun, elevation) = self.sun.unit_vector_enu_and_elevation_deg_at(t_s);
         if elevation <= 0.0 {
             return (0.0, false, elevation);
         }
         let [x, y, z] = position_m;
-        if !env.is_lit(x, y, z, t_s) {
+        if !line_of_sight() {
             return (0.0, false, elevation);
         }
         let cos = cosine_of_incidence(
@@ -423,10 +472,22 @@ pub fn fly_edge(
         goal_entry_energy_wh: f64::NAN,
         violation: None,
     };
-    if !env.is_clear(start.state.x_m, start.state.y_m, start.state.z_m) {
+    // Clearance and the line of sight are asked of the world only where no
+    // certificate already answers them (see `Stretch`).
+    let reach_per_substep_m = model.max_ground_speed_m_s() * dt * (1.0 + 1e-9);
+    let mut clear = Stretch::NONE;
+    let (x0, y0, z0) = (start.state.x_m, start.state.y_m, start.state.z_m);
+    if !clear.answer(
+        0,
+        start.t_s,
+        reach_per_substep_m,
+        || env.is_clear(x0, y0, z0),
+        || env.clear_radius_m(x0, y0, z0).map(|r| (r, f64::INFINITY)),
+    ) {
         end.violation = Some(EdgeViolation::Collision { t_s: start.t_s });
         return end;
     }
+    let mut lit = Stretch::NONE;
     if observe(&Boundary {
         t_s: start.t_s,
         state: start.state,
@@ -485,13 +546,24 @@ pub fn fly_edge(
             );
         }
         let p_m = motor.1;
-        let (p_s, lit, elevation) = model.solar_power_at_attitude(
-            env,
+        let (p_s, lit_here, elevation) = model.solar_power_with_line_of_sight(
             mid,
             sub.mid_sin_cos_theta,
             sub.mid_sin_cos_psi,
             sin_cos_phi,
             t_mid,
+            || {
+                lit.answer(
+                    k,
+                    t_mid,
+                    reach_per_substep_m,
+                    || env.is_lit(mid[0], mid[1], mid[2], t_mid),
+                    || {
+                        env.lit_ball(mid[0], mid[1], mid[2], t_mid)
+                            .map(|ball| (ball.radius_m, ball.until_s))
+                    },
+                )
+            },
         );
         let net = battery_net_power_w(p_s, p_m, model.physics.static_power_w);
         let step = battery_step(energy, net, dt, model.physics.e_max_wh);
@@ -500,7 +572,7 @@ pub fn fly_edge(
             p_m + model.physics.static_power_w,
             p_s,
             step.wasted_wh,
-            !lit && elevation > 0.0,
+            !lit_here && elevation > 0.0,
             dt,
         );
         let t_b = start.t_s + (k as f64 + 1.0) * dt;
@@ -514,15 +586,26 @@ pub fn fly_edge(
         min_energy = min_energy.min(energy);
         violation = boundary_violation(
             model,
-            env,
             &b,
             sub.end_cos_theta,
             (t_b, energy, energy_floor_wh),
+            || {
+                clear.answer(
+                    k + 1,
+                    t_b,
+                    reach_per_substep_m,
+                    || env.is_clear(b.x_m, b.y_m, b.z_m),
+                    || {
+                        env.clear_radius_m(b.x_m, b.y_m, b.z_m)
+                            .map(|r| (r, f64::INFINITY))
+                    },
+                )
+            },
         );
         let powers = SubstepPowers {
             solar_w: p_s,
             motor_w: p_m,
-            lit,
+            lit: lit_here,
         };
         let stop = observe(&Boundary {
             t_s: t_b,
@@ -556,23 +639,104 @@ pub fn fly_edge(
     }
 }
 
+/// A stretch of an edge on which a world query's answer is known without
+/// asking: every point within `radius_m` [m] of the point asked at sub-step
+/// `anchor` is clear (or lit) up to `until_s` [s]. The point of sub-step
+/// `n` is at most `(n − anchor)` sub-steps of travel from the anchor, each
+/// at most `(V + W) Δt` long (the chord of an air arc is at most its length
+/// `V Δt`, the drift at most `W Δt`; a sub-step's midpoint moves by the same
+/// bound from one sub-step to the next), so the certificate covers it while
+/// that distance is within the radius.
+///
+/// A certificate costs more than the plain query; where they cover nothing
+/// (near terrain, in and around shade) the plain query is asked instead,
+/// for a run of sub-steps that doubles with each useless certificate (up to
+/// [`Stretch::MAX_BACKOFF`]) and starts again at one after a useful one.
+#[derive(Debug, Clone, Copy)]
+struct Stretch {
+    anchor: usize,
+    radius_m: f64,
+    until_s: f64,
+    /// The first sub-step at which a certificate is asked again.
+    retry_at: usize,
+    /// Plain queries after the next useless certificate.
+    backoff: usize,
+}
+
+impl Stretch {
+    /// The longest run of plain queries between certificates.
+    const MAX_BACKOFF: usize = 16;
+
+    /// A stretch covering nothing yet.
+    const NONE: Stretch = Stretch {
+        anchor: 0,
+        radius_m: -1.0,
+        until_s: f64::NEG_INFINITY,
+        retry_at: 0,
+        backoff: 1,
+    };
+
+    /// The world's answer at sub-step `n` and `t_s` [s], each sub-step
+    /// moving at most `reach_per_substep_m` [m]: known when the stretch
+    /// covers it, else `plain()` or `certified()` (`Some((radius [m], until
+    /// [s]))` for yes, `None` for no), which may start a new stretch.
+    #[inline]
+    fn answer(
+        &mut self,
+        n: usize,
+        t_s: f64,
+        reach_per_substep_m: f64,
+        plain: impl FnOnce() -> bool,
+        certified: impl FnOnce() -> Option<(f64, f64)>,
+    ) -> bool {
+        if n >= self.anchor
+            && t_s <= self.until_s
+            && (n - self.anchor) as f64 * reach_per_substep_m <= self.radius_m
+        {
+            return true;
+        }
+        if n < self.retry_at {
+            return plain();
+        }
+        match certified() {
+            Some((radius_m, until_s)) => {
+                self.anchor = n;
+                self.radius_m = radius_m;
+                self.until_s = until_s;
+                if radius_m >= reach_per_substep_m {
+                    self.backoff = 1;
+                } else {
+                    self.retry_at = n + 1 + self.backoff;
+                    self.backoff = (2 * self.backoff).min(Self::MAX_BACKOFF);
+                }
+                true
+            }
+            None => {
+                self.retry_at = n + 1 + self.backoff;
+                self.backoff = (2 * self.backoff).min(Self::MAX_BACKOFF);
+                false
+            }
+        }
+    }
+}
+
 /// The first constraint a sub-step boundary `b` at `(t_b [s], energy [Wh],
 /// floor [Wh])` violates, in the order the integrator checks them: energy
-/// above the floor, clearance, and the ceiling with the braking rise
-/// (`end_cos_theta` = cos θ there).
+/// above the floor, clearance (`is_clear`, asked only then), and the ceiling
+/// with the braking rise (`end_cos_theta` = cos θ there).
 fn boundary_violation(
     model: &FlightModel,
-    env: &dyn Environment,
     b: &State,
     end_cos_theta: f64,
     (t_b, energy_wh, energy_floor_wh): (f64, f64, f64),
+    is_clear: impl FnOnce() -> bool,
 ) -> Option<EdgeViolation> {
     if energy_wh <= energy_floor_wh {
         Some(EdgeViolation::Energy {
             t_s: t_b,
             energy_wh,
         })
-    } else if !env.is_clear(b.x_m, b.y_m, b.z_m) {
+    } else if !is_clear() {
         Some(EdgeViolation::Collision { t_s: t_b })
     } else if !model.can_stay_below_ceiling_at(b.z_m, b.theta_rad, end_cos_theta) {
         Some(EdgeViolation::Ceiling { t_s: t_b })

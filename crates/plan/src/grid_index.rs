@@ -95,28 +95,37 @@ impl GridIndex {
                 }
             }
             let (r, cxi, cyi) = (ring as isize, cx as isize, cy as isize);
-            for y in (cyi - r)..=(cyi + r) {
+            let mut visit = |x: isize, y: isize| {
+                if x < 0 || y < 0 || x >= self.nx as isize || y >= self.ny as isize {
+                    return;
+                }
+                for &id in &self.buckets[y as usize * self.nx + x as usize] {
+                    if !accept(id) {
+                        continue;
+                    }
+                    let d2 = Self::dist2(&self.positions[id as usize], &q);
+                    if best.is_none_or(|(bd, bid)| d2 < bd || (d2 == bd && id < bid)) {
+                        best = Some((d2, id));
+                    }
+                }
+            };
+            // The ring's cells only (the answer, the least (distance, id), does not
+            // depend on the order): its bottom and top rows, then the two ends of
+            // the rows between.
+            for y in [cyi - r, cyi + r]
+                .into_iter()
+                .take(if r == 0 { 1 } else { 2 })
+            {
                 if y < 0 || y >= self.ny as isize {
                     continue;
                 }
-                for x in (cxi - r)..=(cxi + r) {
-                    if x < 0 || x >= self.nx as isize {
-                        continue;
-                    }
-                    let on_ring = (x - cxi).abs() == r || (y - cyi).abs() == r;
-                    if !on_ring {
-                        continue;
-                    }
-                    for &id in &self.buckets[y as usize * self.nx + x as usize] {
-                        if !accept(id) {
-                            continue;
-                        }
-                        let d2 = Self::dist2(&self.positions[id as usize], &q);
-                        if best.is_none_or(|(bd, bid)| d2 < bd || (d2 == bd && id < bid)) {
-                            best = Some((d2, id));
-                        }
-                    }
+                for x in (cxi - r).max(0)..=(cxi + r).min(self.nx as isize - 1) {
+                    visit(x, y);
                 }
+            }
+            for y in (cyi - r + 1).max(0)..=(cyi + r - 1).min(self.ny as isize - 1) {
+                visit(cxi - r, y);
+                visit(cxi + r, y);
             }
         }
         best.map(|(_, id)| id)

@@ -26,7 +26,7 @@ use solar_uav_plan::validate::{validate_tour, ValidationReport, ValidationSetup}
 use solar_uav_world::clearance::ClearanceMap;
 use solar_uav_world::height_field::HeightField;
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
-use solar_uav_world::shadow::{ShadowCache, SharedShadowMaps};
+use solar_uav_world::shadow::{LitBall, ShadowCache, SharedShadowMaps};
 
 pub use crate::tunables::{
     PLANNER_CLEARANCE_MAX_NODES, PLANNER_CLEARANCE_SPACING_M, SHADOW_SLICE_S, SUBSTEP_S,
@@ -76,6 +76,26 @@ impl Environment for PlanningWorld {
     }
     fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> bool {
         self.shadow.is_lit(x_m, y_m, z_m, t_s)
+    }
+    fn clear_radius_m(&self, x_m: f64, y_m: f64, z_m: f64) -> Option<f64> {
+        // The flight region's edges bound the ball (less a slack far above
+        // the coordinates' rounding); a no-data mask gives no ball at all.
+        let mut region_edge_m = f64::INFINITY;
+        if let Some((x0, x1, y0, y1)) = self.flight_region_m {
+            if !(x_m >= x0 && x_m <= x1 && y_m >= y0 && y_m <= y1) {
+                return None;
+            }
+            region_edge_m = (x_m - x0).min(x1 - x_m).min(y_m - y0).min(y1 - y_m) - 1e-6;
+        }
+        if self.no_data.is_some() {
+            return self.is_clear(x_m, y_m, z_m).then_some(0.0);
+        }
+        self.clearance
+            .clear_radius_m(x_m, y_m, z_m)
+            .map(|r| r.min(region_edge_m).max(0.0))
+    }
+    fn lit_ball(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> Option<LitBall> {
+        self.shadow.lit_ball(x_m, y_m, z_m, t_s)
     }
 }
 

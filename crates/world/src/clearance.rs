@@ -1101,6 +1101,32 @@ impl ClearanceMap {
         }
     }
 
+    /// [`Self::is_clear`] with a certificate for the points around:
+    /// `Some(r)` when `(x, y, z)` [m] is clear, every point within `r` [m]
+    /// (Euclidean) of it being clear as well, by `is_clear`'s own answer
+    /// (the ball lies in tiles of the map whose maxima it clears, see
+    /// [`TileMaxima::ball_radius_at_or_above_m`]); `r` is 0 when the point is
+    /// clear by its own cell's nodes only. `None` when it is not clear.
+    ///
+    /// [`TileMaxima::ball_radius_at_or_above_m`]: crate::tile_maxima::TileMaxima::ball_radius_at_or_above_m
+    pub fn clear_radius_m(&self, x_m: f64, y_m: f64, z_m: f64) -> Option<f64> {
+        if x_m >= self.x0_m && x_m <= self.x_max_m && y_m >= self.y0_m && y_m <= self.y_max_m {
+            // The grid coordinates exactly as `is_clear` computes them.
+            let fx = (x_m - self.x0_m) * self.inverse_map_cell_size;
+            let fy = (y_m - self.y0_m) * self.inverse_map_cell_size;
+            let r = self.tiles.ball_radius_at_or_above_m(
+                (fx, fy),
+                z_m,
+                self.map_cell_size_m,
+                (self.ni, self.nj),
+            );
+            if r >= 0.0 {
+                return Some(r);
+            }
+        }
+        self.is_clear(x_m, y_m, z_m).then_some(0.0)
+    }
+
     /// The largest stated margin over the whole map [m]: nowhere does
     /// [`Self::minimum_safe_altitude_m`] exceed the exact H by more.
     pub fn discretisation_margin_m(&self) -> f64 {
@@ -1592,6 +1618,47 @@ pub(crate) mod tests {
             };
             assert_eq!(map.is_clear(x, y, z), z >= h, "({x}, {y}, {z})");
         }
+    }
+
+    /// `clear_radius_m` answers as `is_clear` at the point, and every point
+    /// of the ball it certifies is clear by `is_clear`, on seeded random
+    /// points of a rough range near and far above the map.
+    #[test]
+    fn every_point_of_a_certified_clear_ball_is_clear() {
+        let field = rough_range().generate_height_field().unwrap();
+        let map = ClearanceMap::build(&field, 100.0).unwrap();
+        let (x0, x1, y0, y1) = field.extent_m();
+        let mut rng = ChaCha8Rng::seed_from_u64(19);
+        let mut wide = 0;
+        for _ in 0..20_000 {
+            let x = rng.random_range(x0..=x1);
+            let y = rng.random_range(y0..=y1);
+            let h = map.minimum_safe_altitude_m(x, y).unwrap();
+            let z = h + rng.random_range(-20.0..600.0);
+            let certified = map.clear_radius_m(x, y, z);
+            assert_eq!(
+                certified.is_some(),
+                map.is_clear(x, y, z),
+                "({x}, {y}, {z})"
+            );
+            let Some(r) = certified else { continue };
+            wide += usize::from(r > 200.0);
+            for k in 0..20 {
+                let d: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..=1.0));
+                let n = d.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-9);
+                let len = if k % 4 == 0 {
+                    r
+                } else {
+                    r * rng.random_range(0.0..=1.0)
+                } / n.max(1.0);
+                let q = [x + d[0] * len, y + d[1] * len, z + d[2] * len];
+                assert!(
+                    map.is_clear(q[0], q[1], q[2]),
+                    "{q:?} in the ball of radius {r} m around ({x}, {y}, {z})"
+                );
+            }
+        }
+        assert!(wide > 2000, "{wide} balls wider than 200 m");
     }
 
     /// The pruned lattice search returns exactly the brute force's minimum

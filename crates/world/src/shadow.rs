@@ -125,7 +125,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use crate::error::WorldError;
 use crate::height_field::HeightField;
-use crate::tile_maxima::{TileMaxima, TileMaximaBuilder, TILE_NODES};
+use crate::tile_maxima::{TileMaxima, TileMaximaBuilder, FINE_TILE_NODES, TILE_NODES};
 
 /// Extra ray rows stored beyond each field edge (in cells).
 const PADDING_ROWS: i64 = 5;
@@ -1102,6 +1102,89 @@ impl LowestLitAltitudeMap {
         }
         z_m >= self.lowest_lit_altitude_m(x_m, y_m)
     }
+
+    /// [`Self::is_lit`] with a certificate for the points around: `Some(r)`
+    /// when `(x, y, z)` [m] is lit, every point within `r` [m] (Euclidean) of
+    /// it being lit as well, by `is_lit`'s own answer; `r` is 0 when nothing
+    /// around is known. `None` when the point is not lit.
+    ///
+    /// The ball is one where `is_lit`'s tile test says yes for every point:
+    /// it lies in ground tiles whose maxima it clears
+    /// ([`TileMaxima::ball_radius_at_or_above_m`]), and every lattice node a
+    /// point of it can read (columns `⌊a⌋` ± the radius, rays
+    /// `⌊b − a·shear⌋` ± the radius times `1 + |shear|`) lies in value tiles
+    /// whose maxima it clears.
+    pub fn lit_radius_m(&self, x_m: f64, y_m: f64, z_m: f64) -> Option<f64> {
+        if self.sun_above_horizon && self.field.contains_xy(x_m, y_m) {
+            let field = &*self.field;
+            // The grid coordinates exactly as `is_lit` computes them.
+            let gx = ((x_m - field.x0_m()) * self.inverse_cell_size)
+                .clamp(0.0, (field.ncols() - 1) as f64);
+            let gy = ((y_m - field.y0_m()) * self.inverse_cell_size)
+                .clamp(0.0, (field.nrows() - 1) as f64);
+            let ground_r = self.ground_tiles.ball_radius_at_or_above_m(
+                (gx, gy),
+                z_m,
+                field.cell_size_m(),
+                (field.ncols(), field.nrows()),
+            );
+            if ground_r >= 0.0 {
+                let (fa, fb) = if self.primary_is_x {
+                    (gx, gy)
+                } else {
+                    (gy, gx)
+                };
+                let rho = ground_r * self.inverse_cell_size * (1.0 + 1e-9) + 1e-6;
+                let top = self.value_maximum_within(fa, fb, rho);
+                let r = ground_r.min((z_m - top) * (1.0 - 1e-9) - 1e-6);
+                if r >= 0.0 {
+                    return Some(r);
+                }
+            }
+        }
+        self.is_lit(x_m, y_m, z_m).then_some(0.0)
+    }
+
+    /// The largest value tile [m] holding a lattice node that `is_lit` reads
+    /// for a point whose primary and secondary grid coordinates lie within
+    /// `rho` [cells] of `(fa, fb)` (inside the field). Columns are taken a
+    /// fine tile at a time: a column's first ray `k_lo = ⌊−j·shear⌋ − pad`
+    /// is monotone in j, so over a run of columns it lies between the run's
+    /// ends.
+    fn value_maximum_within(&self, fa: f64, fb: f64, rho: f64) -> f64 {
+        let step = usize::from(self.sun_side > 0);
+        let js_lo = ((fa - rho).max(0.0) as usize).min(self.na - 2) + step;
+        let js_hi = ((fa + rho).max(0.0) as usize).min(self.na - 2) + step;
+        let eta = fb - fa * self.shear;
+        let spread = rho * (1.0 + self.shear.abs()) + 1e-6;
+        let (e_lo, e_hi) = (
+            floor_of_finite(eta - spread) as i64,
+            floor_of_finite(eta + spread) as i64,
+        );
+        let last = self.nk as i64 - 2;
+        let mut top = f64::NEG_INFINITY;
+        let mut ja = js_lo;
+        while ja <= js_hi {
+            let jb = (ja - ja % FINE_TILE_NODES + FINE_TILE_NODES - 1).min(js_hi);
+            let (ka, kb) = (self.columns[ja].k_lo, self.columns[jb].k_lo);
+            let kk_lo = (e_lo - ka.max(kb)).clamp(0, last) as usize;
+            let kk_hi = (e_hi - ka.min(kb)).clamp(0, last) as usize;
+            top = top.max(self.value_tiles.max_over_cells_m((kk_lo, kk_hi), (ja, jb)));
+            ja = jb + 1;
+        }
+        top
+    }
+}
+
+/// The certificate of [`ShadowCache::lit_ball`]: every point within
+/// `radius_m` [m] of the point asked about is lit at every time from the one
+/// asked about to `until_s` [s after the start].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LitBall {
+    /// Radius [m] (0: the point alone).
+    pub radius_m: f64,
+    /// The last instant it holds for [s after the start].
+    pub until_s: f64,
 }
 
 /// `x.floor()` for finite `x` of magnitude below 2⁶³ (the shadow query's
@@ -1484,6 +1567,23 @@ impl ShadowCache {
     #[inline]
     pub fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> bool {
         self.map_at_time(t_s).is_lit(x_m, y_m, z_m)
+    }
+
+    /// [`Self::is_lit`] with a certificate ([`LitBall`]): `Some` when
+    /// `(x, y, z)` [m] is lit at `t_s` [s], with a radius within which every
+    /// point is lit too ([`LowestLitAltitudeMap::lit_radius_m`]) until the
+    /// end of `t_s`'s slice, taken a relative 10⁻¹² early so that every
+    /// instant up to it falls in the same slice however the division in
+    /// [`Self::slice_index`] rounds. `None` when the point is not lit.
+    pub fn lit_ball(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> Option<LitBall> {
+        let index = self.slice_index(t_s);
+        let radius_m = self.map_for_slice(index).lit_radius_m(x_m, y_m, z_m)?;
+        let until_s = if index + 1 >= self.slices.len() {
+            f64::INFINITY
+        } else {
+            (index + 1) as f64 * self.slice_duration_s * (1.0 - 1e-12)
+        };
+        Some(LitBall { radius_m, until_s })
     }
 }
 
@@ -1977,6 +2077,70 @@ mod tests {
             }
         }
         g
+    }
+
+    /// `lit_radius_m` answers as `is_lit` at the point, and every point of
+    /// the ball it certifies is lit by `is_lit`, for suns on every side
+    /// (either primary axis, either sign of the shear, low and high), on
+    /// seeded random points of a rough range; a cache's ball holds until its
+    /// slice ends and no later.
+    #[test]
+    fn every_point_of_a_certified_lit_ball_is_lit() {
+        let field = Arc::new(
+            crate::clearance::tests::rough_range()
+                .generate_height_field()
+                .unwrap(),
+        );
+        let (x0, x1, y0, y1) = field.extent_m();
+        let mut rng = ChaCha8Rng::seed_from_u64(23);
+        let mut wide = 0;
+        for case in 0..16 {
+            let az = case as f64 * 0.41;
+            let el = [0.08, 0.35, 0.9, 1.4][case % 4];
+            let map = LowestLitAltitudeMap::build(field.clone(), az, el).unwrap();
+            for _ in 0..3000 {
+                let x = rng.random_range(x0..=x1);
+                let y = rng.random_range(y0..=y1);
+                let z = map.lowest_lit_altitude_m(x, y) + rng.random_range(-20.0..700.0);
+                let certified = map.lit_radius_m(x, y, z);
+                assert_eq!(certified.is_some(), map.is_lit(x, y, z), "({x}, {y}, {z})");
+                let Some(r) = certified else { continue };
+                wide += usize::from(r > 150.0);
+                for k in 0..20 {
+                    let d: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..=1.0));
+                    let n = d.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-9);
+                    let len = if k % 4 == 0 {
+                        r
+                    } else {
+                        r * rng.random_range(0.0..=1.0)
+                    } / n.max(1.0);
+                    let q = [x + d[0] * len, y + d[1] * len, z + d[2] * len];
+                    assert!(
+                        map.is_lit(q[0], q[1], q[2]),
+                        "azimuth {az}, elevation {el}: {q:?} in the ball of radius {r} m around ({x}, {y}, {z})"
+                    );
+                }
+            }
+        }
+        assert!(wide > 2000, "{wide} balls wider than 150 m");
+
+        let slice_s = 300.0;
+        let cache = ShadowCache::new(field.clone(), Box::new(test_sun), slice_s, 43_200.0).unwrap();
+        let top = field.max_height_m() + 2000.0;
+        for _ in 0..2000 {
+            let t = rng.random_range(0.0..43_200.0);
+            let ball = cache
+                .lit_ball(5000.0, 4000.0, top, t)
+                .expect("lit far above the range");
+            let slice = cache.slice_index(t);
+            assert_eq!(cache.slice_index(ball.until_s), slice, "t = {t}");
+            assert!(ball.until_s >= t);
+            if slice + 1 < cache.slice_count() {
+                assert!(ball.until_s > (slice as f64 + 1.0) * slice_s - 1e-6);
+            } else {
+                assert_eq!(ball.until_s, f64::INFINITY);
+            }
+        }
     }
 
     #[test]

@@ -8,15 +8,115 @@
 /// Tile edge in nodes.
 pub const TILE_NODES: usize = 32;
 
-/// The largest value over each tile of a row-major `ni × nj` node grid, the
-/// tile `(ti, tj)` covering nodes `ti·T ..= ti·T + T` and `tj·T ..= tj·T + T`
-/// (one node of overlap, so that every cell `(i, j)`, whose nodes are
-/// `i ..= i + 1` and `j ..= j + 1`, lies inside tile `(i / T, j / T)`).
+/// How far inside its tiles' edges [nodes] a ball of
+/// [`TileMaxima::ball_radius_at_or_above_m`] stays: far above the rounding
+/// of grid coordinates (about 10⁻¹¹ nodes on the largest grids).
+pub const BALL_SLACK_NODES: f64 = 1e-6;
+
+/// How far above its tiles' maxima [m] a ball of
+/// [`TileMaxima::ball_radius_at_or_above_m`] stays.
+pub const BALL_SLACK_M: f64 = 1e-6;
+
+/// Tile edge in nodes of the finer level, which only the certificates
+/// ([`TileMaxima::ball_radius_at_or_above_m`]) read: a ball must clear the
+/// tiles it lies in, and tiles a quarter as wide let it reach much nearer
+/// to the terrain.
+pub const FINE_TILE_NODES: usize = 8;
+
+/// The largest value over each tile of a row-major `ni × nj` node grid, at
+/// two tile sizes ([`TILE_NODES`] for the queries, [`FINE_TILE_NODES`] for the
+/// certificates). A tile `(ti, tj)` of edge `T` covers nodes `ti·T ..= ti·T + T`
+/// and `tj·T ..= tj·T + T` (one node of overlap, so that every cell `(i, j)`,
+/// whose nodes are `i ..= i + 1` and `j ..= j + 1`, lies inside tile
+/// `(i / T, j / T)`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TileMaxima {
+    coarse: TileLevel,
+    fine: TileLevel,
+}
+
+/// One tile size's maxima.
+#[derive(Debug, Clone, PartialEq)]
+struct TileLevel {
+    tile_nodes: usize,
+    /// log₂ of `tile_nodes`: tile indices by shifts, not divisions.
+    shift: u32,
     tiles_i: usize,
     tiles_j: usize,
     max_m: Vec<f32>,
+}
+
+impl TileLevel {
+    fn new(ni: usize, nj: usize, tile_nodes: usize) -> Self {
+        let tiles_i = ni.div_ceil(tile_nodes).max(1);
+        let tiles_j = nj.div_ceil(tile_nodes).max(1);
+        debug_assert!(tile_nodes.is_power_of_two());
+        Self {
+            tile_nodes,
+            shift: tile_nodes.trailing_zeros(),
+            tiles_i,
+            tiles_j,
+            max_m: vec![f32::NEG_INFINITY; tiles_i * tiles_j],
+        }
+    }
+
+    /// The largest value [m] over the tiles holding cells `i_lo ..= i_hi` ×
+    /// `j_lo ..= j_hi` (clipped to the table; +∞ when a tile holds a NaN).
+    fn max_over_cells_m(&self, (i_lo, i_hi): (usize, usize), (j_lo, j_hi): (usize, usize)) -> f64 {
+        let sh = self.shift;
+        let ti_hi = (i_hi >> sh).min(self.tiles_i - 1);
+        let ti_lo = (i_lo >> sh).min(ti_hi);
+        let mut top = f32::NEG_INFINITY;
+        for tj in j_lo >> sh..=(j_hi >> sh).min(self.tiles_j - 1) {
+            for &m in &self.max_m[tj * self.tiles_i + ti_lo..=tj * self.tiles_i + ti_hi] {
+                top = top.max(m);
+            }
+        }
+        top as f64
+    }
+
+    /// A ball of this level (see [`TileMaxima::ball_radius_at_or_above_m`])
+    /// and whether its radius is limited by the height above a tile block
+    /// rather than by the block's edges, which ends the search.
+    fn ball_radius_m(
+        &self,
+        (fx, fy): (f64, f64),
+        z_m: f64,
+        cell_size_m: f64,
+        (ni, nj): (usize, usize),
+    ) -> (f64, bool) {
+        let (t, sh) = (self.tile_nodes, self.shift);
+        let i = (fx as usize).min(ni - 2);
+        let j = (fy as usize).min(nj - 2);
+        let (ti, tj) = (i >> sh, j >> sh);
+        let mut best = f64::NEG_INFINITY;
+        for around in [0, 1] {
+            let (ti_lo, ti_hi) = (ti.saturating_sub(around), ti + around);
+            let (tj_lo, tj_hi) = (tj.saturating_sub(around), tj + around);
+            // The cells `lo .. hi` (node coordinates) are those of the tiles.
+            let (x_lo, x_hi) = (ti_lo * t, ((ti_hi + 1) * t).min(ni - 1));
+            let (y_lo, y_hi) = (tj_lo * t, ((tj_hi + 1) * t).min(nj - 1));
+            let top = self.max_over_cells_m((x_lo, x_hi - 1), (y_lo, y_hi - 1));
+            if !(z_m >= top) {
+                // The smaller block's maximum is at most the larger's.
+                return (best, true);
+            }
+            let edge_nodes = (fx - x_lo as f64)
+                .min(x_hi as f64 - fx)
+                .min(fy - y_lo as f64)
+                .min(y_hi as f64 - fy)
+                - BALL_SLACK_NODES;
+            let height_m = (z_m - top) * (1.0 - 1e-9) - BALL_SLACK_M;
+            let edge_m = edge_nodes * cell_size_m * (1.0 - 1e-9);
+            best = best.max(height_m.min(edge_m));
+            if height_m <= edge_m {
+                // Limited by the height: a larger block, whose maximum is at
+                // least as high, seldom does better.
+                return (best, true);
+            }
+        }
+        (best, false)
+    }
 }
 
 impl TileMaxima {
@@ -35,8 +135,51 @@ impl TileMaxima {
     /// False means only "look at the nodes".
     #[inline]
     pub fn is_at_or_above(&self, i: usize, j: usize, z_m: f64) -> bool {
+        let c = &self.coarse;
         let (ti, tj) = (i / TILE_NODES, j / TILE_NODES);
-        ti < self.tiles_i && tj < self.tiles_j && z_m >= self.max_m[tj * self.tiles_i + ti] as f64
+        ti < c.tiles_i && tj < c.tiles_j && z_m >= c.max_m[tj * c.tiles_i + ti] as f64
+    }
+
+    /// The largest value [m] over the fine tiles holding cells `i_lo ..= i_hi`
+    /// × `j_lo ..= j_hi` (clipped to the grid; +∞ when a tile holds a NaN):
+    /// at least every node of those cells.
+    pub fn max_over_cells_m(&self, i: (usize, usize), j: (usize, usize)) -> f64 {
+        self.fine.max_over_cells_m(i, j)
+    }
+
+    /// The radius r [m] of a ball around a point, at grid coordinates
+    /// `(fx, fy)` [nodes] of this `ni × nj` grid whose nodes are
+    /// `cell_size_m` [m] apart and at altitude `z_m` [m], such that every
+    /// point of the ball is at or above every node of its cell (`(⌊fx⌋, ⌊fy⌋)`
+    /// clamped to `ni − 2`, `nj − 2`, as the maps compute it), so that any
+    /// interpolation there is at most the point's altitude. Negative when
+    /// there is no such ball (NaN never gives one).
+    ///
+    /// Up to four candidates, in turn: the point's own tile and the 3 × 3
+    /// tiles around it, fine tiles first; each gives the smaller of the
+    /// height above its maximum and the distance to its edges, and the
+    /// largest is returned. The search ends at the first candidate limited by
+    /// its height (a larger block is seldom lower).
+    /// All are shortened by a slack ([`BALL_SLACK_NODES`] in the plane,
+    /// [`BALL_SLACK_M`] in height, and a relative 10⁻⁹) far above the
+    /// rounding of the grid coordinates a caller computes for the ball's
+    /// points.
+    pub fn ball_radius_at_or_above_m(
+        &self,
+        at: (f64, f64),
+        z_m: f64,
+        cell_size_m: f64,
+        grid: (usize, usize),
+    ) -> f64 {
+        let (fx, fy) = at;
+        if !(fx >= 0.0 && fy >= 0.0 && z_m.is_finite()) || grid.0 < 2 || grid.1 < 2 {
+            return f64::NEG_INFINITY;
+        }
+        let (fine, done) = self.fine.ball_radius_m(at, z_m, cell_size_m, grid);
+        if done || !(fine >= 0.0) {
+            return fine;
+        }
+        fine.max(self.coarse.ball_radius_m(at, z_m, cell_size_m, grid).0)
     }
 }
 
@@ -47,57 +190,88 @@ impl TileMaxima {
 pub struct TileMaximaBuilder {
     ni: usize,
     maxima: TileMaxima,
-    /// The maximum of each tile's span of the row being added.
-    row_max: Vec<f32>,
+    /// The maximum of each tile's span of the row being added, per level.
+    row_max: [Vec<f32>; 2],
 }
 
 impl TileMaximaBuilder {
     /// A builder for a row-major grid of `ni` columns and `nj` rows, no row added yet.
     pub fn new(ni: usize, nj: usize) -> Self {
-        let tiles_i = ni.div_ceil(TILE_NODES).max(1);
-        let tiles_j = nj.div_ceil(TILE_NODES).max(1);
+        let maxima = TileMaxima {
+            coarse: TileLevel::new(ni, nj, TILE_NODES),
+            fine: TileLevel::new(ni, nj, FINE_TILE_NODES),
+        };
+        let row_max = [
+            vec![f32::NEG_INFINITY; maxima.coarse.tiles_i],
+            vec![f32::NEG_INFINITY; maxima.fine.tiles_i],
+        ];
         Self {
             ni,
-            maxima: TileMaxima {
-                tiles_i,
-                tiles_j,
-                max_m: vec![f32::NEG_INFINITY; tiles_i * tiles_j],
-            },
-            row_max: vec![f32::NEG_INFINITY; tiles_i],
+            maxima,
+            row_max,
         }
     }
 
-    /// Adds row `j` (its `ni` values [m]): the maximum of each tile's span of
-    /// the row (NaN noted apart, since `f32::max` skips it), then into the one
-    /// or two tile rows the row belongs to.
+    /// Adds row `j` (its `ni` values [m]): the maximum of each fine tile's
+    /// span of the row (`FINE_TILE_NODES + 1` nodes, NaN noted apart since
+    /// `f32::max` skips it), each coarse span's as the maximum of the fine
+    /// spans that make it up (a coarse span `32t ..= 32t + 32` is the union
+    /// of the fine spans `32t + 8u ..= 32t + 8u + 8`, u = 0 … 3), then into
+    /// the one or two tile rows of each level the row belongs to.
     pub fn add_row(&mut self, j: usize, row: &[f32]) {
         assert_eq!(row.len(), self.ni, "row of {} nodes", self.ni);
-        let (tiles_i, tiles_j) = (self.maxima.tiles_i, self.maxima.tiles_j);
-        for (ti, m) in self.row_max.iter_mut().enumerate() {
-            let lo = ti * TILE_NODES;
-            let hi = (lo + TILE_NODES).min(self.ni - 1);
-            let span = &row[lo..=hi];
-            let top = span.iter().fold(f32::NEG_INFINITY, |a, &v| a.max(v));
-            // A NaN node makes its tile +∞: the tile then always says "look closer".
-            *m = if span.iter().any(|v| v.is_nan()) {
-                f32::INFINITY
-            } else {
-                top
-            };
-        }
-        // A node on a tile border belongs to both tiles (the overlap).
-        let tj_hi = j / TILE_NODES;
-        let tj_lo = if j.is_multiple_of(TILE_NODES) && j > 0 {
-            tj_hi - 1
-        } else {
-            tj_hi
+        let ni = self.ni;
+        let [coarse_max, fine_max] = &mut self.row_max;
+        // Eight nodes at a time (a loop the compiler vectorises), then the
+        // node of overlap with the next span.
+        let span_max = |span: &[f32]| {
+            let mut top = f32::NEG_INFINITY;
+            let mut nan = false;
+            for &v in span {
+                top = if v > top { v } else { top };
+                nan |= v.is_nan();
+            }
+            (top, nan)
         };
-        for tj in tj_lo..=tj_hi.min(tiles_j - 1) {
-            for (m, &r) in self.maxima.max_m[tj * tiles_i..(tj + 1) * tiles_i]
-                .iter_mut()
-                .zip(&self.row_max)
-            {
-                *m = m.max(r);
+        for (ti, m) in fine_max.iter_mut().enumerate() {
+            let lo = ti * FINE_TILE_NODES;
+            let hi = (lo + FINE_TILE_NODES).min(ni - 1);
+            let (top, nan) = match row.get(lo..lo + FINE_TILE_NODES + 1) {
+                // A whole span: a fixed length the compiler unrolls.
+                Some(span) => {
+                    let span: &[f32; FINE_TILE_NODES + 1] = span.try_into().expect("length");
+                    span_max(span)
+                }
+                None => span_max(&row[lo..=hi]),
+            };
+            // A NaN node makes its tile +∞: the tile then always says "look closer".
+            *m = if nan { f32::INFINITY } else { top };
+        }
+        const PER_COARSE: usize = TILE_NODES / FINE_TILE_NODES;
+        for (ti, m) in coarse_max.iter_mut().enumerate() {
+            let spans = &fine_max[ti * PER_COARSE..((ti + 1) * PER_COARSE).min(fine_max.len())];
+            *m = spans.iter().fold(f32::NEG_INFINITY, |a, &v| a.max(v));
+        }
+        for (level, row_max) in [&mut self.maxima.coarse, &mut self.maxima.fine]
+            .into_iter()
+            .zip([&*coarse_max, &*fine_max])
+        {
+            let t = level.tile_nodes;
+            // A node on a tile border belongs to both tiles (the overlap).
+            let tj_hi = j / t;
+            let tj_lo = if j.is_multiple_of(t) && j > 0 {
+                tj_hi - 1
+            } else {
+                tj_hi
+            };
+            let tiles_i = level.tiles_i;
+            for tj in tj_lo..=tj_hi.min(level.tiles_j - 1) {
+                for (m, &r) in level.max_m[tj * tiles_i..(tj + 1) * tiles_i]
+                    .iter_mut()
+                    .zip(row_max.iter())
+                {
+                    *m = m.max(r);
+                }
             }
         }
     }
@@ -139,25 +313,28 @@ mod tests {
                     }
                 })
                 .collect();
-            let t = TileMaxima::of_grid(&values, ni, nj);
-            for tj in 0..t.tiles_j {
-                for ti in 0..t.tiles_i {
-                    let mut want = f32::NEG_INFINITY;
-                    for j in tj * TILE_NODES..=(tj * TILE_NODES + TILE_NODES).min(nj - 1) {
-                        for i in ti * TILE_NODES..=(ti * TILE_NODES + TILE_NODES).min(ni - 1) {
-                            let v = values[j * ni + i];
-                            want = if v.is_nan() || want == f32::INFINITY {
-                                f32::INFINITY
-                            } else {
-                                want.max(v)
-                            };
+            let maxima = TileMaxima::of_grid(&values, ni, nj);
+            for t in [&maxima.coarse, &maxima.fine] {
+                let tn = t.tile_nodes;
+                for tj in 0..t.tiles_j {
+                    for ti in 0..t.tiles_i {
+                        let mut want = f32::NEG_INFINITY;
+                        for j in tj * tn..=(tj * tn + tn).min(nj - 1) {
+                            for i in ti * tn..=(ti * tn + tn).min(ni - 1) {
+                                let v = values[j * ni + i];
+                                want = if v.is_nan() || want == f32::INFINITY {
+                                    f32::INFINITY
+                                } else {
+                                    want.max(v)
+                                };
+                            }
                         }
+                        assert_eq!(
+                            t.max_m[tj * t.tiles_i + ti],
+                            want,
+                            "{ni}x{nj} tile ({ti}, {tj}) of {tn} nodes"
+                        );
                     }
-                    assert_eq!(
-                        t.max_m[tj * t.tiles_i + ti],
-                        want,
-                        "{ni}x{nj} tile ({ti}, {tj})"
-                    );
                 }
             }
         }
@@ -190,6 +367,86 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A point of the ball around `(fx, fy, z)` [nodes, nodes, m] of radius
+    /// `r` [m] on a grid of cell `cell_m` [m]: a random direction, at a random
+    /// distance or, one time in four, on the ball's surface.
+    fn point_in_ball(
+        rng: &mut ChaCha8Rng,
+        (fx, fy, z): (f64, f64, f64),
+        r: f64,
+        cell_m: f64,
+    ) -> (f64, f64, f64) {
+        loop {
+            let d = [
+                rng.random_range(-1.0..=1.0f64),
+                rng.random_range(-1.0..=1.0f64),
+                rng.random_range(-1.0..=1.0f64),
+            ];
+            let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            if n > 1.0 || n < 1e-3 {
+                continue;
+            }
+            let len = if rng.random_bool(0.25) {
+                r
+            } else {
+                r * rng.random_range(0.0..=1.0)
+            };
+            let k = len / n;
+            return (fx + d[0] * k / cell_m, fy + d[1] * k / cell_m, z + d[2] * k);
+        }
+    }
+
+    /// The ball certificate: on seeded random smooth-and-rough grids, every
+    /// point of a ball `ball_radius_at_or_above_m` gives is at or above
+    /// every node of its cell, and balls do reach beyond one cell.
+    #[test]
+    fn every_point_of_a_certified_ball_is_above_its_cells_nodes() {
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let cell_m = 30.0;
+        let mut wide = 0;
+        for &(ni, nj) in &[(2, 2), (9, 40), (33, 33), (120, 77), (257, 130)] {
+            let values: Vec<f32> = (0..ni * nj)
+                .map(|n| {
+                    let (i, j) = ((n % ni) as f64, (n / ni) as f64);
+                    (400.0 * (i / 17.0).sin() * (j / 23.0).cos() + rng.random_range(0.0..30.0))
+                        as f32
+                })
+                .collect();
+            let t = TileMaxima::of_grid(&values, ni, nj);
+            let cell_top = |i: usize, j: usize| {
+                [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)]
+                    .iter()
+                    .map(|&(a, b)| values[b * ni + a] as f64)
+                    .fold(f64::NEG_INFINITY, f64::max)
+            };
+            for _ in 0..4000 {
+                let fx = rng.random_range(0.0..=(ni - 1) as f64);
+                let fy = rng.random_range(0.0..=(nj - 1) as f64);
+                let z = rng.random_range(-450.0..700.0);
+                let r = t.ball_radius_at_or_above_m((fx, fy), z, cell_m, (ni, nj));
+                if r < 0.0 {
+                    continue;
+                }
+                wide += usize::from(r > 2.0 * cell_m);
+                for _ in 0..20 {
+                    let (qx, qy, qz) = point_in_ball(&mut rng, (fx, fy, z), r, cell_m);
+                    assert!(qx >= 0.0 && qy >= 0.0, "({qx}, {qy}) outside the grid");
+                    let (i, j) = ((qx as usize).min(ni - 2), (qy as usize).min(nj - 2));
+                    assert!(
+                        qx <= (ni - 1) as f64 && qy <= (nj - 1) as f64 && qz >= cell_top(i, j),
+                        "{ni}x{nj}: ({qx}, {qy}, {qz}) in the ball of radius {r} m around ({fx}, {fy}, {z})"
+                    );
+                }
+            }
+        }
+        assert!(wide > 1000, "{wide} balls wider than two cells");
+        // NaN and points below their cell give none.
+        let t = TileMaxima::of_grid(&[0.0; 100], 10, 10);
+        assert!(t.ball_radius_at_or_above_m((3.0, 3.0), f64::NAN, 1.0, (10, 10)) < 0.0);
+        assert!(t.ball_radius_at_or_above_m((3.0, 3.0), -1.0, 1.0, (10, 10)) < 0.0);
+        assert!(t.ball_radius_at_or_above_m((f64::NAN, 3.0), 5.0, 1.0, (10, 10)) < 0.0);
     }
 
     #[test]
