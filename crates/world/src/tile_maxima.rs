@@ -97,7 +97,7 @@ impl TileLevel {
             let (x_lo, x_hi) = (ti_lo * t, ((ti_hi + 1) * t).min(ni - 1));
             let (y_lo, y_hi) = (tj_lo * t, ((tj_hi + 1) * t).min(nj - 1));
             let top = self.max_over_cells_m((x_lo, x_hi - 1), (y_lo, y_hi - 1));
-            if !(z_m >= top) {
+            if z_m < top {
                 // The smaller block's maximum is at most the larger's.
                 return (best, true);
             }
@@ -176,7 +176,7 @@ impl TileMaxima {
             return f64::NEG_INFINITY;
         }
         let (fine, done) = self.fine.ball_radius_m(at, z_m, cell_size_m, grid);
-        if done || !(fine >= 0.0) {
+        if done || fine.is_nan() || fine < 0.0 {
             return fine;
         }
         fine.max(self.coarse.ball_radius_m(at, z_m, cell_size_m, grid).0)
