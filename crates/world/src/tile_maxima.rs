@@ -385,7 +385,7 @@ mod tests {
                 rng.random_range(-1.0..=1.0f64),
             ];
             let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-            if n > 1.0 || n < 1e-3 {
+            if !(1e-3..=1.0).contains(&n) {
                 continue;
             }
             let len = if rng.random_bool(0.25) {
