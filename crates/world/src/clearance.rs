@@ -168,6 +168,32 @@ summary_debug!(ClearanceMap, |this| {
     discretisation_margin_m: this.max_margin_bound_m,
 });
 
+/// `x.floor() as i64` without the `floor` call the baseline x86-64
+/// instruction set needs: truncate, then step down where the truncation lies
+/// above `x`. The same value for every `x` (saturating at the ends of i64,
+/// 0 for NaN, as the cast does).
+#[inline(always)]
+fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
+}
+
+/// `x.ceil() as i64` the same way: truncate, then step up where the
+/// truncation lies below `x`.
+#[inline(always)]
+fn ceil_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) < x {
+        t.saturating_add(1)
+    } else {
+        t
+    }
+}
+
 /// One of the four triangles a cell of T⁺ can have, named by where it lies
 /// in the cell (local coordinates ξ east, ζ north, both in [0, 1]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -502,14 +528,14 @@ impl ScatterContext<'_> {
                 }
                 let hv = self.field.node_height_m(col, row);
                 let rho = maximiser_offset_bound_m(self.d, self.slope_around_node(col, row));
-                let reach = ((rho / s).floor() as i64).min(dmax);
+                let reach = floor_i64(rho / s).min(dmax);
                 let (i0, j0) = (k * col as i64, k * row as i64);
                 for dj in (-reach).max(map.j_lo - j0)..=reach.min(map.j_hi - 1 - j0) {
                     let rem = rho * rho - (dj as f64 * s).powi(2);
                     if rem < 0.0 {
                         continue;
                     }
-                    let wi = ((rem.sqrt() / s).floor() as i64).min(dmax);
+                    let wi = floor_i64(rem.sqrt() / s).min(dmax);
                     let (lo, hi) = ((-wi).max(-i0), wi.min(ni - 1 - i0));
                     if lo > hi {
                         continue;
@@ -548,7 +574,7 @@ impl ScatterContext<'_> {
         let stretch = (1.0 + m * m).sqrt();
         let m_hat = m / stretch;
         let dmax = (self.phi_table_width - 1) as i64;
-        let reach = ((rho / s).floor() as i64).min(dmax);
+        let reach = floor_i64(rho / s).min(dmax);
         let (i0, j0) = (k * col as i64, k * row as i64);
         // The edge's start along and across it, and the band's node ranges that way.
         let (i_range, j_range) = ((0, map.ni - 1), (map.j_lo, map.j_hi - 1));
@@ -564,8 +590,8 @@ impl ScatterContext<'_> {
             if offset * offset + perpendicular * perpendicular > rho * rho {
                 continue;
             }
-            let lo = ((-offset / s).ceil() as i64).max(along_range.0 - along0);
-            let hi = (((c - offset) / s).floor() as i64).min(along_range.1 - along0);
+            let lo = ceil_i64(-offset / s).max(along_range.0 - along0);
+            let hi = floor_i64((c - offset) / s).min(along_range.1 - along0);
             let base = ha + r * stretch;
             for a in lo..=hi {
                 let value = base + m * (a as f64 * s);
@@ -1598,6 +1624,38 @@ pub(crate) mod tests {
             }
         }
         g
+    }
+
+    /// `floor_i64` and `ceil_i64` equal `floor` and `ceil` then the cast, on
+    /// integers and their neighbours, halves, tiny and huge values of both
+    /// signs, the infinities and NaN, and random values.
+    #[test]
+    fn floor_and_ceil_by_cast_equal_the_library_calls() {
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MAX,
+            f64::MIN,
+            9.3e18,
+            -9.3e18,
+            9.223372036854775e18,
+            -9.223372036854775e18,
+            1e-300,
+            -1e-300,
+        ];
+        for i in -300..=300 {
+            let v = i as f64 * 0.5;
+            xs.extend([v, v.next_up(), v.next_down()]);
+        }
+        xs.extend((0..100_000).map(|_| rng.random_range(-1e6..1e6)));
+        for x in xs {
+            assert_eq!(floor_i64(x), x.floor() as i64, "floor of {x}");
+            assert_eq!(ceil_i64(x), x.ceil() as i64, "ceil of {x}");
+        }
     }
 
     /// The tile early-out of `is_clear` never changes an answer.
