@@ -742,8 +742,15 @@ fn write_tours(
 ) -> Result<Vec<ReportedTour>, Failure> {
     let frame = prepared.scenario.local_frame(file)?;
     let terrain = &prepared.world.terrain;
+    // The tours of one plan often share stretches (Algorithm 3 keeps most of the
+    // tour it shortens), and a shared row is the same position to the bit: its
+    // distance to the terrain, a pure function of the position, is searched once.
+    let distances = std::cell::RefCell::new(std::collections::HashMap::new());
     let clearance = |st: &State| {
-        clearance_for_report_m(terrain, st.x_m, st.y_m, st.z_m, CLEARANCE_REPORT_CAP_M)
+        let key = [st.x_m.to_bits(), st.y_m.to_bits(), st.z_m.to_bits()];
+        *distances.borrow_mut().entry(key).or_insert_with(|| {
+            clearance_for_report_m(terrain, st.x_m, st.y_m, st.z_m, CLEARANCE_REPORT_CAP_M)
+        })
     };
     let mut reported = Vec::new();
     // A method not run leaves no tour of an earlier run behind.
