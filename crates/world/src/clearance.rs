@@ -1701,15 +1701,8 @@ pub(crate) mod tests {
             );
             let Some(r) = certified else { continue };
             wide += usize::from(r > 200.0);
-            for k in 0..20 {
-                let d: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..=1.0));
-                let n = d.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-9);
-                let len = if k % 4 == 0 {
-                    r
-                } else {
-                    r * rng.random_range(0.0..=1.0)
-                } / n.max(1.0);
-                let q = [x + d[0] * len, y + d[1] * len, z + d[2] * len];
+            for _ in 0..20 {
+                let q = crate::tile_maxima::tests::point_in_ball(&mut rng, [x, y, z], r);
                 assert!(
                     map.is_clear(q[0], q[1], q[2]),
                     "{q:?} in the ball of radius {r} m around ({x}, {y}, {z})"

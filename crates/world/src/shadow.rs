@@ -2106,15 +2106,8 @@ mod tests {
                 assert_eq!(certified.is_some(), map.is_lit(x, y, z), "({x}, {y}, {z})");
                 let Some(r) = certified else { continue };
                 wide += usize::from(r > 150.0);
-                for k in 0..20 {
-                    let d: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..=1.0));
-                    let n = d.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-9);
-                    let len = if k % 4 == 0 {
-                        r
-                    } else {
-                        r * rng.random_range(0.0..=1.0)
-                    } / n.max(1.0);
-                    let q = [x + d[0] * len, y + d[1] * len, z + d[2] * len];
+                for _ in 0..20 {
+                    let q = crate::tile_maxima::tests::point_in_ball(&mut rng, [x, y, z], r);
                     assert!(
                         map.is_lit(q[0], q[1], q[2]),
                         "azimuth {az}, elevation {el}: {q:?} in the ball of radius {r} m around ({x}, {y}, {z})"

@@ -283,7 +283,7 @@ impl TileMaximaBuilder {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
@@ -369,21 +369,12 @@ mod tests {
         }
     }
 
-    /// A point of the ball around `(fx, fy, z)` [nodes, nodes, m] of radius
-    /// `r` [m] on a grid of cell `cell_m` [m]: a random direction, at a random
-    /// distance or, one time in four, on the ball's surface.
-    fn point_in_ball(
-        rng: &mut ChaCha8Rng,
-        (fx, fy, z): (f64, f64, f64),
-        r: f64,
-        cell_m: f64,
-    ) -> (f64, f64, f64) {
+    /// A point of the ball of radius `r` around `centre` (any units): a
+    /// random direction, at a random distance or, one time in four, on the
+    /// ball's surface.
+    pub(crate) fn point_in_ball(rng: &mut ChaCha8Rng, centre: [f64; 3], r: f64) -> [f64; 3] {
         loop {
-            let d = [
-                rng.random_range(-1.0..=1.0f64),
-                rng.random_range(-1.0..=1.0f64),
-                rng.random_range(-1.0..=1.0f64),
-            ];
+            let d: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..=1.0));
             let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
             if !(1e-3..=1.0).contains(&n) {
                 continue;
@@ -393,8 +384,7 @@ mod tests {
             } else {
                 r * rng.random_range(0.0..=1.0)
             };
-            let k = len / n;
-            return (fx + d[0] * k / cell_m, fy + d[1] * k / cell_m, z + d[2] * k);
+            return std::array::from_fn(|i| centre[i] + d[i] * len / n);
         }
     }
 
@@ -431,7 +421,9 @@ mod tests {
                 }
                 wide += usize::from(r > 2.0 * cell_m);
                 for _ in 0..20 {
-                    let (qx, qy, qz) = point_in_ball(&mut rng, (fx, fy, z), r, cell_m);
+                    // The ball in metres, its plane coordinates in nodes.
+                    let q = point_in_ball(&mut rng, [fx * cell_m, fy * cell_m, z], r);
+                    let (qx, qy, qz) = (q[0] / cell_m, q[1] / cell_m, q[2]);
                     assert!(qx >= 0.0 && qy >= 0.0, "({qx}, {qy}) outside the grid");
                     let (i, j) = ((qx as usize).min(ni - 2), (qy as usize).min(nj - 2));
                     assert!(
