@@ -1079,6 +1079,19 @@ impl ClearanceMap {
         (self.ni, self.nj)
     }
 
+    /// The map coordinates [nodes] of `(x, y)` [m]: the one computation
+    /// that the query, its tile test and the certificate share, so that a
+    /// certificate speaks of the cells the queries read. Multiplying by the
+    /// inverse moves the interpolation weights by ~1e-16: far inside the
+    /// rounding allowance.
+    #[inline(always)]
+    fn map_coordinates(&self, x_m: f64, y_m: f64) -> (f64, f64) {
+        (
+            (x_m - self.x0_m) * self.inverse_map_cell_size,
+            (y_m - self.y0_m) * self.inverse_map_cell_size,
+        )
+    }
+
     /// The lowest altitude [m] at which `(x, y)` [m] is certainly at least
     /// d_s from the surface: an upper bound of the exact H, by at most
     /// [`Self::discretisation_margin_at_m`]. `None` outside the terrain.
@@ -1087,10 +1100,7 @@ impl ClearanceMap {
         if !(x_m >= self.x0_m && x_m <= self.x_max_m && y_m >= self.y0_m && y_m <= self.y_max_m) {
             return None;
         }
-        // Multiplying by the inverse moves the weights by ~1e-16: far inside
-        // the rounding allowance.
-        let fx = (x_m - self.x0_m) * self.inverse_map_cell_size;
-        let fy = (y_m - self.y0_m) * self.inverse_map_cell_size;
+        let (fx, fy) = self.map_coordinates(x_m, y_m);
         let i = (fx as usize).min(self.ni - 2);
         let j = (fy as usize).min(self.nj - 2);
         let tx = (fx - i as f64).clamp(0.0, 1.0);
@@ -1115,8 +1125,11 @@ impl ClearanceMap {
             // Far above the whole tile: clear without reading the (large) node grid. The
             // same cell indices as `minimum_safe_altitude_m`; a bilinear value never exceeds
             // its nodes, so this is exactly the full answer.
-            let i = (((x_m - self.x0_m) * self.inverse_map_cell_size) as usize).min(self.ni - 2);
-            let j = (((y_m - self.y0_m) * self.inverse_map_cell_size) as usize).min(self.nj - 2);
+            let (fx, fy) = self.map_coordinates(x_m, y_m);
+            let (i, j) = (
+                (fx as usize).min(self.ni - 2),
+                (fy as usize).min(self.nj - 2),
+            );
             if self.tiles.is_at_or_above(i, j, z_m) {
                 return true;
             }
@@ -1137,9 +1150,7 @@ impl ClearanceMap {
     /// [`TileMaxima::ball_radius_at_or_above_m`]: crate::tile_maxima::TileMaxima::ball_radius_at_or_above_m
     pub fn clear_radius_m(&self, x_m: f64, y_m: f64, z_m: f64) -> Option<f64> {
         if x_m >= self.x0_m && x_m <= self.x_max_m && y_m >= self.y0_m && y_m <= self.y_max_m {
-            // The grid coordinates exactly as `is_clear` computes them.
-            let fx = (x_m - self.x0_m) * self.inverse_map_cell_size;
-            let fy = (y_m - self.y0_m) * self.inverse_map_cell_size;
+            let (fx, fy) = self.map_coordinates(x_m, y_m);
             let r = self.tiles.ball_radius_at_or_above_m(
                 (fx, fy),
                 z_m,

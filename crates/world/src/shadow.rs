@@ -1014,12 +1014,20 @@ impl LowestLitAltitudeMap {
         if !field.contains_xy(x_m, y_m) {
             return f64::NEG_INFINITY;
         }
-        // Grid coordinates (no division), clamped against rounding at the edges.
-        let gx =
-            ((x_m - field.x0_m()) * self.inverse_cell_size).clamp(0.0, (field.ncols() - 1) as f64);
-        let gy =
-            ((y_m - field.y0_m()) * self.inverse_cell_size).clamp(0.0, (field.nrows() - 1) as f64);
+        let (gx, gy) = self.grid_coordinates(field, x_m, y_m);
         self.lowest_lit_altitude_at_grid(gx, gy, node)
+    }
+
+    /// The grid coordinates of `(x, y)` [m] (no division), clamped against
+    /// rounding at the field's edges: the one computation that `is_lit`, the
+    /// full query and the certificate share, so that a certificate speaks of
+    /// the cells the queries read.
+    #[inline(always)]
+    fn grid_coordinates(&self, field: &HeightField, x_m: f64, y_m: f64) -> (f64, f64) {
+        (
+            ((x_m - field.x0_m()) * self.inverse_cell_size).clamp(0.0, (field.ncols() - 1) as f64),
+            ((y_m - field.y0_m()) * self.inverse_cell_size).clamp(0.0, (field.nrows() - 1) as f64),
+        )
     }
 
     /// L [m] at the grid coordinates `(gx, gy)` of a point inside the field
@@ -1075,10 +1083,7 @@ impl LowestLitAltitudeMap {
     pub fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64) -> bool {
         if self.sun_above_horizon && self.field.contains_xy(x_m, y_m) {
             let field = &*self.field;
-            let gx = ((x_m - field.x0_m()) * self.inverse_cell_size)
-                .clamp(0.0, (field.ncols() - 1) as f64);
-            let gy = ((y_m - field.y0_m()) * self.inverse_cell_size)
-                .clamp(0.0, (field.nrows() - 1) as f64);
+            let (gx, gy) = self.grid_coordinates(field, x_m, y_m);
             let col = (gx as usize).min(field.ncols() - 2);
             let row = (gy as usize).min(field.nrows() - 2);
             if self.ground_tiles.is_at_or_above(col, row, z_m) {
@@ -1117,11 +1122,7 @@ impl LowestLitAltitudeMap {
     pub fn lit_radius_m(&self, x_m: f64, y_m: f64, z_m: f64) -> Option<f64> {
         if self.sun_above_horizon && self.field.contains_xy(x_m, y_m) {
             let field = &*self.field;
-            // The grid coordinates exactly as `is_lit` computes them.
-            let gx = ((x_m - field.x0_m()) * self.inverse_cell_size)
-                .clamp(0.0, (field.ncols() - 1) as f64);
-            let gy = ((y_m - field.y0_m()) * self.inverse_cell_size)
-                .clamp(0.0, (field.nrows() - 1) as f64);
+            let (gx, gy) = self.grid_coordinates(field, x_m, y_m);
             let ground_r = self.ground_tiles.ball_radius_at_or_above_m(
                 (gx, gy),
                 z_m,
@@ -1876,16 +1877,21 @@ mod tests {
         }
     }
 
+    /// The clearance tests' rough range as a shared field.
+    fn rough_range_field() -> Arc<HeightField> {
+        Arc::new(
+            crate::clearance::tests::rough_range()
+                .generate_height_field()
+                .unwrap(),
+        )
+    }
+
     /// The tile early-out of `is_lit` never changes an answer: random points at
     /// every altitude from under the ground to far above the peaks, many at
     /// the map's own L, for suns from every side.
     #[test]
     fn is_lit_with_tiles_equals_the_full_query() {
-        let field = Arc::new(
-            crate::clearance::tests::rough_range()
-                .generate_height_field()
-                .unwrap(),
-        );
+        let field = rough_range_field();
         let (x0, x1, y0, y1) = field.extent_m();
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let mut early = 0;
@@ -2086,11 +2092,7 @@ mod tests {
     /// slice ends and no later.
     #[test]
     fn every_point_of_a_certified_lit_ball_is_lit() {
-        let field = Arc::new(
-            crate::clearance::tests::rough_range()
-                .generate_height_field()
-                .unwrap(),
-        );
+        let field = rough_range_field();
         let (x0, x1, y0, y1) = field.extent_m();
         let mut rng = ChaCha8Rng::seed_from_u64(23);
         let mut wide = 0;

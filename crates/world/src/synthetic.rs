@@ -169,16 +169,22 @@ pub fn deterministic_exp(x: f64) -> f64 {
     if x > 709.0 {
         return f64::INFINITY;
     }
-    // ln 2 split as in fdlibm: LN2_HI has its low 32 bits zero, so k·LN2_HI
-    // is exact for |k| < 2^20.
-    const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
-    const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
     const INV_LN2: f64 = std::f64::consts::LOG2_E;
     // Truncation by a saturating cast (|k| ≤ 1075 here), not the `trunc` call the
     // baseline x86-64 instruction set needs: the same k, but +0 where `trunc` gives
     // −0, which leaves r and the result unchanged (x − 0·c is x either way, and a
     // zero r of either sign gives the same polynomial).
     let k = (x * INV_LN2 + if x < 0.0 { -0.5 } else { 0.5 }) as i64 as f64;
+    exp_reduced(x, k)
+}
+
+/// `e^x` from its reduction `k` (the integer nearest `x / ln 2`, as a float):
+/// `x = k ln 2 + r`, the degree-13 Taylor polynomial of `e^r`, scaled by `2^k`.
+fn exp_reduced(x: f64, k: f64) -> f64 {
+    // ln 2 split as in fdlibm: LN2_HI has its low 32 bits zero, so k·LN2_HI
+    // is exact for |k| < 2^20.
+    const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
     let r = (x - k * LN2_HI) - k * LN2_LO;
     // Horner's rule for Σ_{n=0}^{13} r^n / n!.
     let mut p = 1.0 / 6_227_020_800.0; // 1/13!
@@ -487,40 +493,17 @@ mod tests {
     }
 
     /// The cast that finds k gives the same bits as `trunc` would: the
-    /// exponential with `trunc` (its form before the cast) against the one
-    /// with the cast, on a dense sweep of the range, around zero (where the
-    /// two k differ in the sign of zero) and at random points.
+    /// exponential with k by `trunc` against the one with k by the cast, on
+    /// a dense sweep of the range, around zero (where the two k differ in
+    /// the sign of zero) and at random points.
     #[test]
     fn deterministic_exp_gives_the_bits_of_its_trunc_form() {
         fn with_trunc(x: f64) -> f64 {
             if !(-745.0..=709.0).contains(&x) {
                 return deterministic_exp(x);
             }
-            const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
-            const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
             let k = (x * std::f64::consts::LOG2_E + if x < 0.0 { -0.5 } else { 0.5 }).trunc();
-            let r = (x - k * LN2_HI) - k * LN2_LO;
-            let mut p = 1.0 / 6_227_020_800.0;
-            for c in [
-                1.0 / 479_001_600.0,
-                1.0 / 39_916_800.0,
-                1.0 / 3_628_800.0,
-                1.0 / 362_880.0,
-                1.0 / 40_320.0,
-                1.0 / 5_040.0,
-                1.0 / 720.0,
-                1.0 / 120.0,
-                1.0 / 24.0,
-                1.0 / 6.0,
-                0.5,
-                1.0,
-                1.0,
-            ] {
-                p = p * r + c;
-            }
-            let k = k as i64;
-            let half = k / 2;
-            p * pow2(half) * pow2(k - half)
+            exp_reduced(x, k)
         }
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
