@@ -17,6 +17,13 @@
 //! reduction and a fixed polynomial, only IEEE-754 `+ − × /`, which Rust
 //! evaluates without contraction), so the same parameters give
 //! byte-identical heights on every platform.
+//!
+//! The grid is sampled without the peak and ridge terms that are too small
+//! to change the sum (a tower 3 km away on a 6 km plateau): a term is
+//! skipped only where adding it would round back to the same partial sum,
+//! so the heights are those of every term, bit for bit. The threshold uses
+//! the platform's `ln` with a margin far above its error; whichever side
+//! of it a term falls, the sum is the same.
 
 use crate::error::{WorldError, MAX_GRID_NODES};
 use crate::height_field::HeightField;
@@ -235,6 +242,60 @@ fn squared_distance_to_segment(
     ex * ex + ey * ey
 }
 
+/// What decides that a term `H·exp(q)` cannot change a partial sum `h`.
+///
+/// Rounding to nearest leaves `h` unchanged when `|t| < 2^(e−54)`, half the
+/// spacing of the floats next to `h` on either side (`2^e ≤ |h| < 2^(e+1)`,
+/// the spacing below a power of two being half the one above), which holds
+/// when `|t| ≤ 2^(e−55)`. A term is skipped when
+/// `q < (e − 55) ln 2 − ln|H| − 10⁻³`: then `|H| e^q ≤ 2^(e−55) e^(−10⁻³)`,
+/// and the margin covers [`deterministic_exp`]'s relative error (< 10⁻¹⁵),
+/// the product's rounding and the error of `ln` and of the threshold's own
+/// arithmetic, all below 10⁻¹². Where the result would be subnormal the
+/// absolute errors (≤ 2⁻¹⁰⁷⁴ |H|) are far below `10⁻³·2^(e−55)` because a
+/// skip needs `e ≥ −900` and `|H| ≤ 10³⁰`; a zero, infinite or NaN `h` or `H`
+/// skips nothing. So a skipped term would have left `h` as it was, bit for
+/// bit, and the next term sees the same partial sum either way (tested:
+/// `skipping_negligible_terms_keeps_every_height_to_the_bit`).
+struct NegligibleTerms {
+    /// `ln|H| + 10⁻³` of each peak (+∞: never skipped).
+    peak_log_heights: Vec<f64>,
+    /// The same for each ridge.
+    ridge_log_heights: Vec<f64>,
+}
+
+impl NegligibleTerms {
+    fn of(range: &SyntheticRange) -> Self {
+        fn log_height(h: f64) -> f64 {
+            let a = h.abs();
+            if a > 0.0 && a <= 1e30 {
+                a.ln() + 1e-3
+            } else {
+                f64::INFINITY
+            }
+        }
+        NegligibleTerms {
+            peak_log_heights: range.peaks.iter().map(|p| log_height(p.height_m)).collect(),
+            ridge_log_heights: range
+                .ridges
+                .iter()
+                .map(|r| log_height(r.height_m))
+                .collect(),
+        }
+    }
+}
+
+/// `(e − 55) ln 2` for the partial sum `h` with `2^e ≤ |h| < 2^(e+1)`, `e` from
+/// its bits; −∞ (nothing negligible) unless `h` is finite with `e ≥ −900`.
+fn negligible_exponent_below(h: f64) -> f64 {
+    let biased = ((h.to_bits() >> 52) & 0x7ff) as i64;
+    if (1023 - 900..0x7ff).contains(&biased) {
+        (biased - 1023 - 55) as f64 * std::f64::consts::LN_2
+    } else {
+        f64::NEG_INFINITY
+    }
+}
+
 fn check_finite(name: &'static str, value: f64) -> Result<(), WorldError> {
     if value.is_finite() {
         Ok(())
@@ -307,17 +368,42 @@ impl SyntheticRange {
     }
 
     /// The analytic height [m] at `(x, y)` [m]: the formula of the module
-    /// documentation, evaluated anywhere (also off the grid).
+    /// documentation, evaluated anywhere (also off the grid), every term.
     pub fn height_at_analytic_m(&self, x_m: f64, y_m: f64) -> f64 {
+        self.height_with_skips_m(None, x_m, y_m)
+    }
+
+    /// The analytic height, skipping (with `Some`) every peak and ridge term
+    /// that cannot change the sum so far: the same bits as every term (see
+    /// [`NegligibleTerms`]).
+    fn height_with_skips_m(&self, skips: Option<&NegligibleTerms>, x_m: f64, y_m: f64) -> f64 {
         let mut h = self.base_height_m;
-        for p in &self.peaks {
+        let mut below = skips.map_or(f64::NEG_INFINITY, |_| negligible_exponent_below(h));
+        for (i, p) in self.peaks.iter().enumerate() {
             let (dx, dy) = (x_m - p.x_m, y_m - p.y_m);
-            h += p.height_m
-                * deterministic_exp(-(dx * dx + dy * dy) / (2.0 * p.radius_m * p.radius_m));
+            let q = -(dx * dx + dy * dy) / (2.0 * p.radius_m * p.radius_m);
+            if let Some(s) = skips {
+                if q < below - s.peak_log_heights[i] {
+                    continue;
+                }
+            }
+            h += p.height_m * deterministic_exp(q);
+            if skips.is_some() {
+                below = negligible_exponent_below(h);
+            }
         }
-        for r in &self.ridges {
+        for (i, r) in self.ridges.iter().enumerate() {
             let d2 = squared_distance_to_segment((x_m, y_m), (r.x0_m, r.y0_m), (r.x1_m, r.y1_m));
-            h += r.height_m * deterministic_exp(-d2 / (2.0 * r.half_width_m * r.half_width_m));
+            let q = -d2 / (2.0 * r.half_width_m * r.half_width_m);
+            if let Some(s) = skips {
+                if q < below - s.ridge_log_heights[i] {
+                    continue;
+                }
+            }
+            h += r.height_m * deterministic_exp(q);
+            if skips.is_some() {
+                below = negligible_exponent_below(h);
+            }
         }
         if self.noise_amplitude_m != 0.0 {
             h += self.noise_amplitude_m
@@ -385,13 +471,14 @@ impl SyntheticRange {
     pub fn generate_height_field(&self) -> Result<HeightField, WorldError> {
         self.validate()?;
         let (ncols, nrows) = self.grid_dimensions()?;
+        let skips = NegligibleTerms::of(self);
         let field = HeightField::from_fn(
             self.x_min_m,
             self.y_min_m,
             self.cell_size_m,
             ncols,
             nrows,
-            |x, y| self.height_at_analytic_m(x, y),
+            |x, y| self.height_with_skips_m(Some(&skips), x, y),
         )?;
         Ok(field)
     }
@@ -490,6 +577,124 @@ mod tests {
         assert!((range.height_at_analytic_m(500.0, 50.0) - 200.0 * (-0.5f64).exp()).abs() < 1e-9);
         assert!((range.height_at_analytic_m(1100.0, 0.0) - 200.0 * (-2.0f64).exp()).abs() < 1e-9);
         assert!((range.height_at_analytic_m(400.0, 0.0) - 200.0).abs() < 1e-12);
+    }
+
+    /// The grid's evaluation skips the peak and ridge terms that cannot
+    /// change the partial sum; every height it gives is, bit for bit, the
+    /// one of every term: random ranges (heights of either sign from 10⁻²⁰ m
+    /// to 10⁶ m, bases of zero, −0, tiny and large) at random points from on
+    /// a summit to far beyond where its term underflows, so that many terms
+    /// lie near the skip's threshold.
+    #[test]
+    fn skipping_negligible_terms_keeps_every_height_to_the_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut skipped = 0usize;
+        let mut terms = 0usize;
+        for case in 0..400 {
+            let magnitude = |rng: &mut rand_chacha::ChaCha8Rng| {
+                let m = 10f64.powf(rng.random_range(-20.0..6.0));
+                if rng.random_bool(0.3) {
+                    -m
+                } else {
+                    m
+                }
+            };
+            let base = match case % 5 {
+                0 => 0.0,
+                1 => -0.0,
+                2 => 1e-300,
+                _ => magnitude(&mut rng),
+            };
+            let range = SyntheticRange {
+                base_height_m: base,
+                peaks: (0..rng.random_range(1..12))
+                    .map(|_| Peak {
+                        x_m: rng.random_range(-5e3..5e3),
+                        y_m: rng.random_range(-5e3..5e3),
+                        height_m: magnitude(&mut rng),
+                        radius_m: 10f64.powf(rng.random_range(1.0..3.5)),
+                    })
+                    .collect(),
+                ridges: (0..rng.random_range(0..4))
+                    .map(|_| Ridge {
+                        x0_m: rng.random_range(-5e3..5e3),
+                        y0_m: rng.random_range(-5e3..5e3),
+                        x1_m: rng.random_range(-5e3..5e3),
+                        y1_m: rng.random_range(-5e3..5e3),
+                        height_m: magnitude(&mut rng),
+                        half_width_m: 10f64.powf(rng.random_range(1.0..3.0)),
+                    })
+                    .collect(),
+                noise_amplitude_m: if case % 2 == 0 { 0.0 } else { 50.0 },
+                ..single_peak()
+            };
+            let skips = NegligibleTerms::of(&range);
+            for _ in 0..300 {
+                // Around a random peak, at distances spread over decades.
+                let p = range.peaks[rng.random_range(0..range.peaks.len())];
+                let r = p.radius_m * 10f64.powf(rng.random_range(-1.0..1.5));
+                let a = rng.random_range(0.0..std::f64::consts::TAU);
+                let (x, y) = (p.x_m + r * a.cos(), p.y_m + r * a.sin());
+                let every = range.height_at_analytic_m(x, y);
+                let fast = range.height_with_skips_m(Some(&skips), x, y);
+                assert_eq!(fast.to_bits(), every.to_bits(), "case {case} at ({x}, {y})");
+                // Count the skips the same way the evaluation decides them.
+                let mut h = range.base_height_m;
+                for (i, p) in range.peaks.iter().enumerate() {
+                    let (dx, dy) = (x - p.x_m, y - p.y_m);
+                    let q = -(dx * dx + dy * dy) / (2.0 * p.radius_m * p.radius_m);
+                    terms += 1;
+                    if q < negligible_exponent_below(h) - skips.peak_log_heights[i] {
+                        skipped += 1;
+                    } else {
+                        h += p.height_m * deterministic_exp(q);
+                    }
+                }
+            }
+        }
+        // The test means something only if many terms were skipped and many not.
+        assert!(
+            skipped > terms / 10 && skipped < terms * 9 / 10,
+            "{skipped} of {terms}"
+        );
+    }
+
+    /// The built-in-like case the skip is for: a tower field on a high
+    /// plateau, whose far towers' terms are below the plateau's rounding.
+    #[test]
+    fn a_tower_field_on_a_plateau_gives_the_same_grid_as_every_term() {
+        let range = SyntheticRange {
+            x_min_m: 0.0,
+            y_min_m: 0.0,
+            width_m: 12_000.0,
+            depth_m: 9_000.0,
+            cell_size_m: 50.0,
+            base_height_m: 6_000.0,
+            peaks: (0..12)
+                .map(|i| Peak {
+                    x_m: 1_500.0 + 3_000.0 * (i % 4) as f64,
+                    y_m: 1_500.0 + 3_000.0 * (i / 4) as f64,
+                    height_m: 4_000.0,
+                    radius_m: 250.0,
+                })
+                .collect(),
+            ridges: vec![],
+            noise_amplitude_m: 120.0,
+            noise_wavelength_m: 2_500.0,
+            seed: 2021,
+        };
+        let field = range.generate_height_field().unwrap();
+        for row in 0..field.nrows() {
+            for col in 0..field.ncols() {
+                let (x, y) = (col as f64 * 50.0, row as f64 * 50.0);
+                assert_eq!(
+                    field.node_height_m(col, row),
+                    range.height_at_analytic_m(x, y) as f32 as f64,
+                    "node ({col}, {row})"
+                );
+            }
+        }
     }
 
     /// The cast that finds k gives the same bits as `trunc` would: the
