@@ -41,6 +41,12 @@
 //! sub-steps, at most `(V + W) Δt` apart, are taken as answered while they
 //! stay inside it. This changes no answer, so no edge, boundary or energy
 //! (tested against asking at every sub-step); it only saves the queries.
+//!
+//! **The sun along a tree's edges.** The sun at a sub-step's midpoint
+//! depends on its instant alone, and a tree's edges share their instants
+//! (SuitableInput's candidates start at one vertex, the vertices of one depth
+//! at one sum of δ's): a tree keeps the values it looked up
+//! ([`SunAlongEdges`]), the same bits as looking them up again.
 
 use solar_uav_model::battery::{battery_net_power_w, battery_step};
 use solar_uav_model::harvest::{
@@ -268,6 +274,31 @@ impl FlightModel {
         line_of_sight: impl FnOnce() -> bool,
     ) -> (f64, bool, f64) {
         let (sun, elevation) = self.sun.unit_vector_enu_and_elevation_deg_at(t_s);
+        self.solar_power_in_sun(
+            position_m,
+            sin_cos_theta,
+            sin_cos_psi,
+            sin_cos_phi,
+            t_s,
+            (sun, elevation),
+            line_of_sight,
+        )
+    }
+
+    /// [`FlightModel::solar_power_with_line_of_sight`] with the sun's unit
+    /// vector (ENU) and elevation [°] at `t_s` given, as
+    /// [`SunTrack::unit_vector_enu_and_elevation_deg_at`] gives them.
+    #[allow(clippy::too_many_arguments)]
+    fn solar_power_in_sun(
+        &self,
+        position_m: [f64; 3],
+        sin_cos_theta: (f64, f64),
+        sin_cos_psi: (f64, f64),
+        sin_cos_phi: (f64, f64),
+        t_s: f64,
+        (sun, elevation): ([f64; 3], f64),
+        line_of_sight: impl FnOnce() -> bool,
+    ) -> (f64, bool, f64) {
         if elevation <= 0.0 {
             return (0.0, false, elevation);
         }
@@ -455,9 +486,36 @@ pub fn fly_edge(
     energy_floor_wh: f64,
     observe: &mut dyn FnMut(&Boundary) -> bool,
 ) -> Edge {
+    fly_edge_in_sun(
+        model,
+        env,
+        start,
+        control,
+        duration_s,
+        energy_floor_wh,
+        observe,
+        None,
+    )
+}
+
+/// [`fly_edge`] taking the sun at the sub-steps' midpoints from `sun` where
+/// an earlier edge with the same start instant and sub-step length put it
+/// (the same values: the same instants looked up in the same table).
+#[allow(clippy::too_many_arguments)]
+fn fly_edge_in_sun(
+    model: &FlightModel,
+    env: &dyn Environment,
+    start: &EdgeStart,
+    control: &Control,
+    duration_s: f64,
+    energy_floor_wh: f64,
+    observe: &mut dyn FnMut(&Boundary) -> bool,
+    sun: Option<&SunAlongEdges>,
+) -> Edge {
     let speed = model.physics.airframe.speed_m_s;
     let m = substep_count(duration_s, model.max_substep_s);
     let dt = duration_s / m as f64;
+    let mut sun_samples = sun.map(|memo| memo.samples(start.t_s, dt));
     let mut energy = start.energy_wh;
     let mut totals = Totals::default();
     let mut min_energy = energy;
@@ -546,12 +604,19 @@ pub fn fly_edge(
             );
         }
         let p_m = motor.1;
-        let (p_s, lit_here, elevation) = model.solar_power_with_line_of_sight(
+        let sun_here = match sun_samples.as_mut() {
+            Some(samples) => {
+                samples.at(k, || model.sun.unit_vector_enu_and_elevation_deg_at(t_mid))
+            }
+            None => model.sun.unit_vector_enu_and_elevation_deg_at(t_mid),
+        };
+        let (p_s, lit_here, elevation) = model.solar_power_in_sun(
             mid,
             sub.mid_sin_cos_theta,
             sub.mid_sin_cos_psi,
             sin_cos_phi,
             t_mid,
+            sun_here,
             || {
                 lit.answer(
                     k,
@@ -636,6 +701,79 @@ pub fn fly_edge(
         goal_entry_s: None,
         goal_entry_energy_wh: f64::NAN,
         violation,
+    }
+}
+
+/// The sun at the midpoints of edges' sub-steps, kept by start instant and
+/// sub-step length for one [`FlightModel`]'s sun, so that the next edge
+/// with the same two takes them instead of looking them up again.
+///
+/// A tree's edges all last δ, and the candidates SuitableInput flies from
+/// one vertex start at its instant, as do the vertices of one depth (each
+/// instant the same sum of δ's): most edges find their sun here. A sample
+/// is the table's value at `t_start + (k + ½) Δt`, the instant the flight
+/// computes, so an edge's energies are the same bits with or without this
+/// memo (tested: `the_sun_memo_leaves_every_edge_unchanged`). Direct-mapped: a
+/// start instant that falls on a slot held by another replaces it. Not
+/// `Sync`: one per tree (its thread).
+#[derive(Debug)]
+pub struct SunAlongEdges {
+    slots: std::cell::RefCell<Vec<SunSlot>>,
+}
+
+#[derive(Debug, Default)]
+struct SunSlot {
+    /// The start instant's and the sub-step length's bits; `None`: empty.
+    key: Option<(u64, u64)>,
+    /// Unit vector toward the sun (ENU) and elevation [°] of sub-step k, for
+    /// the first sub-steps some edge has flown.
+    samples: Vec<([f64; 3], f64)>,
+}
+
+/// Slots of [`SunAlongEdges`] (a power of two).
+const SUN_SLOTS: usize = 64;
+
+impl Default for SunAlongEdges {
+    fn default() -> Self {
+        SunAlongEdges {
+            slots: std::cell::RefCell::new((0..SUN_SLOTS).map(|_| SunSlot::default()).collect()),
+        }
+    }
+}
+
+impl SunAlongEdges {
+    /// The slot of an edge starting at `t_start_s` [s] with sub-steps of
+    /// `dt_s` [s], emptied first if it held another.
+    fn samples(&self, t_start_s: f64, dt_s: f64) -> SunSamples<'_> {
+        let key = (t_start_s.to_bits(), dt_s.to_bits());
+        let hash = (key.0 ^ key.1.rotate_left(29)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let index = (hash >> (64 - SUN_SLOTS.trailing_zeros())) as usize;
+        let slots = self.slots.borrow_mut();
+        let mut slot = std::cell::RefMut::map(slots, |s| &mut s[index]);
+        if slot.key != Some(key) {
+            slot.key = Some(key);
+            slot.samples.clear();
+        }
+        SunSamples { slot }
+    }
+}
+
+/// One edge's view of its [`SunAlongEdges`] slot.
+struct SunSamples<'a> {
+    slot: std::cell::RefMut<'a, SunSlot>,
+}
+
+impl SunSamples<'_> {
+    /// The sun of sub-step `k`, from the slot or from `look_up` (then kept);
+    /// sub-steps are asked in order from 0, so `k` is at most the count kept.
+    fn at(&mut self, k: usize, look_up: impl FnOnce() -> ([f64; 3], f64)) -> ([f64; 3], f64) {
+        if let Some(&sample) = self.slot.samples.get(k) {
+            return sample;
+        }
+        debug_assert_eq!(k, self.slot.samples.len());
+        let sample = look_up();
+        self.slot.samples.push(sample);
+        sample
     }
 }
 
@@ -746,7 +884,10 @@ fn boundary_violation(
 }
 
 /// [`fly_edge`] for a tree edge: the full duration, reporting the
-/// first boundary (or the start) inside `goal`, a predicate on positions [m].
+/// first boundary (or the start) inside `goal`, a predicate on positions [m];
+/// with `sun`, the sun at the sub-steps is kept there for the next edges
+/// that start at the same instant (see [`SunAlongEdges`]).
+#[allow(clippy::too_many_arguments)]
 pub fn fly_tree_edge(
     model: &FlightModel,
     env: &dyn Environment,
@@ -755,6 +896,7 @@ pub fn fly_tree_edge(
     duration_s: f64,
     energy_floor_wh: f64,
     goal: Option<&dyn Fn(f64, f64, f64) -> bool>,
+    sun: Option<&SunAlongEdges>,
 ) -> Edge {
     let mut entry: Option<(f64, f64)> = None;
     let mut observe = |b: &Boundary| {
@@ -763,7 +905,7 @@ pub fn fly_tree_edge(
         }
         false
     };
-    let mut e = fly_edge(
+    let mut e = fly_edge_in_sun(
         model,
         env,
         start,
@@ -771,6 +913,7 @@ pub fn fly_tree_edge(
         duration_s,
         energy_floor_wh,
         &mut observe,
+        sun,
     );
     if let Some((t, en)) = entry {
         e.goal_entry_s = Some(t);

@@ -15,7 +15,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use solar_uav_model::kinematics::{heading_rate_rad_s, propagate_exact, Control, State};
 
-use crate::flight::{fly_tree_edge, Edge, EdgeStart, Environment, FlightModel};
+use crate::flight::{fly_tree_edge, Edge, EdgeStart, Environment, FlightModel, SunAlongEdges};
 use crate::grid_index::GridIndex;
 use crate::termination::Termination;
 
@@ -493,6 +493,9 @@ pub struct LegProblem<'a> {
     pub settings: &'a TreeSettings,
     /// Index of the leg (0-based), selecting the sample stream.
     pub leg: usize,
+    /// The sun along the tree's edges, kept for the edges that start at the
+    /// same instant (one per tree; `&SunAlongEdges::default()` for a new one).
+    pub sun: &'a SunAlongEdges,
 }
 
 /// The result of growing one tree.
@@ -560,6 +563,7 @@ fn fly(p: &LegProblem, from: &Vertex, c: &Control) -> Edge {
         p.settings.delta_s,
         p.settings.energy_floor_wh,
         Some(&goal),
+        Some(p.sun),
     )
 }
 
@@ -939,12 +943,14 @@ pub fn grow_chained_trees(
     let mut legs = Vec::with_capacity(goals.len());
     let mut root = initial;
     for (i, goal) in goals.iter().enumerate() {
+        let sun = SunAlongEdges::default();
         let problem = LegProblem {
             model,
             env,
             goal: *goal,
             settings,
             leg: i,
+            sun: &sun,
         };
         let leg_term = term.share(goals.len() - i);
         leg_term.note_leg(algorithm, i, goals.len(), settings.k);

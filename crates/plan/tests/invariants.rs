@@ -5,7 +5,8 @@
 //! * flying a control for t1 then t2 equals flying it for t1 + t2;
 //! * energy stays within [lower bound, E_max] at every sub-step boundary,
 //!   the lower bound being E_0 minus the most the motor and avionics can draw
-//!   in that time with no harvest at all.
+//!   in that time with no harvest at all;
+//! * a tree's sun memo (`flight::SunAlongEdges`) changes no edge.
 //!
 //! The clearance of replayed samples and "every returned tour validates" are
 //! checked on real scenarios in `crates/setup/tests/every_tour_validates.rs`.
@@ -15,7 +16,9 @@ mod common;
 use proptest::prelude::*;
 use solar_uav_model::kinematics::State;
 use solar_uav_model::power::motor_power_w;
-use solar_uav_plan::flight::{fly_edge, EdgeStart, Environment, FlightModel};
+use solar_uav_plan::flight::{
+    fly_edge, fly_tree_edge, EdgeStart, Environment, FlightModel, SunAlongEdges,
+};
 
 /// Clear everywhere; lit east of x = 0 (so that random flights cross the edge
 /// of a shadow), the sun's own elevation deciding the rest.
@@ -126,5 +129,52 @@ proptest! {
             }
             s = EdgeStart { state: e.end, energy_wh: e.energy_wh, t_s: e.t_end_s };
         }
+    }
+}
+
+/// Edges flown with one shared sun memo are, bit for bit, the edges flown
+/// without: 4000 random edges from a few start instants (as a tree's
+/// candidates and depths share them), with durations that give several
+/// sub-step lengths for one instant, energy floors that stop some edges
+/// early (so that a slot holds fewer sub-steps than the next edge needs) and
+/// more instants than the memo has slots (so that slots are replaced).
+#[test]
+fn the_sun_memo_leaves_every_edge_unchanged() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let m = model(15);
+    let memo = SunAlongEdges::default();
+    let instants: Vec<f64> = (0..150)
+        .map(|i| 60.0 * i as f64 + 0.25 * (i % 7) as f64)
+        .collect();
+    let goal = |x: f64, _y: f64, _z: f64| x > 1500.0;
+    for case in 0..4000 {
+        let t0 = instants[rng.random_range(0..if case % 2 == 0 { 6 } else { instants.len() })];
+        let s = start(
+            rng.random_range(-0.1..0.1),
+            rng.random_range(-7.0..7.0),
+            rng.random_range(0.5..20.0),
+            t0,
+        );
+        let c = m.controls[rng.random_range(0..m.controls.len())];
+        let duration = [120.0, 120.0, 60.5, 200.0][rng.random_range(0..4)];
+        let floor = if rng.random_bool(0.3) {
+            rng.random_range(0.0..15.0)
+        } else {
+            f64::NEG_INFINITY
+        };
+        let with = fly_tree_edge(
+            &m,
+            &HalfLit,
+            &s,
+            &c,
+            duration,
+            floor,
+            Some(&goal),
+            Some(&memo),
+        );
+        let without = fly_tree_edge(&m, &HalfLit, &s, &c, duration, floor, Some(&goal), None);
+        // Debug prints each f64 so that it reads back to the same bits.
+        assert_eq!(format!("{with:?}"), format!("{without:?}"), "case {case}");
     }
 }

@@ -95,7 +95,16 @@ fn at_start(state: State, energy_wh: f64) -> EdgeStart {
 /// `control` flown for 120 s through the test world from `start`, above an
 /// energy floor of `floor_wh`.
 fn fly_120_s(start: &EdgeStart, control: &Control, floor_wh: f64) -> Edge {
-    fly_tree_edge(&model(), &TestWorld, start, control, 120.0, floor_wh, None)
+    fly_tree_edge(
+        &model(),
+        &TestWorld,
+        start,
+        control,
+        120.0,
+        floor_wh,
+        None,
+        None,
+    )
 }
 
 /// Level flight due east for 120 s from (`x`, 0, 1000 m) with `energy_wh`,
@@ -435,7 +444,13 @@ fn first_leg<'a>(
         goal,
         settings,
         leg: 0,
+        sun: new_sun_memo(),
     }
+}
+
+/// A new sun memo for a test's tree (leaked: a test's trees are few).
+fn new_sun_memo() -> &'static solar_uav_plan::flight::SunAlongEdges {
+    Box::leak(Box::default())
 }
 
 /// A vertex diving at −8° 400 m above the flat ground cannot level off: at
@@ -530,6 +545,7 @@ fn skipped_candidates_are_edges_fly_edge_refuses() {
                     &c,
                     s.delta_s,
                     s.energy_floor_wh,
+                    None,
                     None,
                 );
                 assert!(e.violation.is_some(), "{st:?} {c:?}: skipped but valid");

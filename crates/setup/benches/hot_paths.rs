@@ -9,7 +9,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use rand::{Rng, SeedableRng};
 use solar_uav_model::kinematics::{propagate_exact, Control, State, UniformArcStepper};
 use solar_uav_plan::fastest::{plan_fastest_with, FastestSettings};
-use solar_uav_plan::flight::{fly_tree_edge, EdgeStart, Environment};
+use solar_uav_plan::flight::{fly_tree_edge, EdgeStart, Environment, SunAlongEdges};
 use solar_uav_plan::grid_index::GridIndex;
 use solar_uav_plan::trees::{grow_tree, Algorithm, LegProblem, Vertex};
 use solar_uav_scenario::Scenario;
@@ -44,7 +44,18 @@ fn hot_paths(c: &mut Criterion) {
                 energy_wh: 10.0,
                 t_s: 600.0,
             };
-            b.iter(|| fly_tree_edge(&p.model, &p.env, black_box(&from), &turn, 120.0, 0.2, None))
+            b.iter(|| {
+                fly_tree_edge(
+                    &p.model,
+                    &p.env,
+                    black_box(&from),
+                    &turn,
+                    120.0,
+                    0.2,
+                    None,
+                    None,
+                )
+            })
         },
     );
     // The same edge in a wind: what the drift costs per sub-step (a uniform wind: three
@@ -84,7 +95,18 @@ fn hot_paths(c: &mut Criterion) {
             t_s: 600.0,
         };
         c.bench_function(name, |b| {
-            b.iter(|| fly_tree_edge(&model, &p.env, black_box(&from), &turn, 120.0, 0.2, None))
+            b.iter(|| {
+                fly_tree_edge(
+                    &model,
+                    &p.env,
+                    black_box(&from),
+                    &turn,
+                    120.0,
+                    0.2,
+                    None,
+                    None,
+                )
+            })
         });
     }
     // CollisionFree alone, as fly_tree_edge does it: the arc stepped at 1 s by the phasor stepper,
@@ -300,14 +322,17 @@ fn hot_paths(c: &mut Criterion) {
     settings.k = 1000;
     let root = Vertex::root(&p.initial);
     group.bench_function("one Algorithm 2 leg, K = 1000", |b| {
-        let leg = LegProblem {
-            model: &p.model,
-            env: &p.env,
-            goal: &p.goals[0],
-            settings: &settings,
-            leg: 0,
-        };
         b.iter(|| {
+            // A new tree, with a new sun memo, each time.
+            let sun = SunAlongEdges::default();
+            let leg = LegProblem {
+                model: &p.model,
+                env: &p.env,
+                goal: &p.goals[0],
+                settings: &settings,
+                leg: 0,
+                sun: &sun,
+            };
             grow_tree(
                 &leg,
                 root,

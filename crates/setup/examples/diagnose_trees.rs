@@ -134,6 +134,7 @@ fn main() {
                         120.0,
                         p.settings.energy_floor_wh,
                         None,
+                        None,
                     );
                     let key = match e.violation {
                         None => "ok".to_string(),

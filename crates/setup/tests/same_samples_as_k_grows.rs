@@ -49,12 +49,14 @@ fn the_sample_stream_of_a_leg_is_a_prefix_for_any_k_and_any_goal_bias() {
 
 /// The first leg's tree grown by `algorithm` with `settings` from the initial state.
 fn grow_first_leg(p: &Planning, settings: &TreeSettings, algorithm: Algorithm) -> LegResult {
+    let sun = solar_uav_plan::flight::SunAlongEdges::default();
     let leg = LegProblem {
         model: &p.model,
         env: &p.env,
         goal: &p.goals[0],
         settings,
         leg: 0,
+        sun: &sun,
     };
     grow_tree(
         &leg,
