@@ -93,6 +93,9 @@ pub const VIEW3D_GRID: usize = 160;
 /// Trajectory sample step in the 3D view [samples, i.e. s].
 pub const VIEW3D_STEP: usize = 10;
 
+/// The 3D view's name for where a re-planned tour starts, as the map's legend says it.
+const START_IN_AIR_LABEL: &str = "start in the air (re-plan)";
+
 /// The plotly traces and layout of the 3D view, as a JavaScript object literal.
 fn view3d_json(d: &MissionData) -> String {
     let t = d.terrain;
@@ -152,13 +155,27 @@ fn view3d_json(d: &MissionData) -> String {
         json_numbers(d.sites.iter().map(|s| s.1[2]), 1),
         names.join(",")
     );
+    // As on the map: a re-planned tour starts where the UAV is and ends at the depot.
+    let depot_label = match d.start_in_air_m {
+        None => "depot",
+        Some(_) => "depot (end)",
+    };
     let _ = write!(
         traces,
-        ",{{type:'scatter3d',mode:'markers+text',name:'depot',x:[{:.3}],y:[{:.3}],z:[{:.1}],text:['depot'],marker:{{size:6,color:'black',symbol:'diamond'}},textposition:'top center'}}",
+        ",{{type:'scatter3d',mode:'markers+text',name:'{depot_label}',x:[{:.3}],y:[{:.3}],z:[{:.1}],text:['{depot_label}'],marker:{{size:6,color:'black',symbol:'diamond'}},textposition:'top center'}}",
         d.depot_m[0] / 1000.0,
         d.depot_m[1] / 1000.0,
         d.depot_m[2]
     );
+    if let Some(s) = d.start_in_air_m {
+        let _ = write!(
+            traces,
+            ",{{type:'scatter3d',mode:'markers+text',name:'{START_IN_AIR_LABEL}',x:[{:.3}],y:[{:.3}],z:[{:.1}],text:['start'],marker:{{size:6,color:'black',symbol:'cross'}},textposition:'top center'}}",
+            s[0] / 1000.0,
+            s[1] / 1000.0,
+            s[2]
+        );
+    }
     let (x0, x1, y0, y1) = t.extent_m();
     let aspect_x = (x1 - x0) / (y1 - y0).max(1.0);
     format!(
@@ -317,6 +334,53 @@ pub fn content_security_policy(scripts: &[&str]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A small mission over flat ground with no tour, starting at `start_in_air_m`.
+    fn view_of(start_in_air_m: Option<[f64; 3]>) -> String {
+        let terrain =
+            solar_uav_world::HeightField::from_fn(0.0, 0.0, 100.0, 11, 11, |_, _| 500.0).unwrap();
+        let lit = |_: f64, _: f64| true;
+        let data = MissionData {
+            terrain: &terrain,
+            surface_lit_at_start: &lit,
+            start_label: "2021-01-01 13:00".into(),
+            clouds_m: None,
+            depot_m: [200.0, 300.0, 600.0],
+            start_in_air_m,
+            sites: vec![("north".into(), [500.0, 800.0, 700.0])],
+            neighbourhood_radius_m: 100.0,
+            e_max_wh: 100.0,
+            energy_floor_wh: 0.0,
+            frame: None,
+            ceiling_m: f64::INFINITY,
+            neighbourhood_band_m: (0.0, 100.0),
+            traces: Vec::new(),
+            wind_arrows: crate::mission_data::WindArrows {
+                altitude_m: 600.0,
+                arrows: Vec::new(),
+            },
+            flight_region_m: None,
+        };
+        view3d_json(&data)
+    }
+
+    /// A re-planned tour's 3D view marks where it starts (km east, km north,
+    /// m) and calls the depot its end, as the map does; a tour from the
+    /// depot has no such marker.
+    #[test]
+    fn the_3d_view_marks_a_start_in_the_air() {
+        let replanned = view_of(Some([1234.5, 6789.0, 7450.25]));
+        assert!(
+            replanned.contains(
+                "name:'start in the air (re-plan)',x:[1.234],y:[6.789],z:[7450.2],text:['start'],marker:{size:6,color:'black',symbol:'cross'}"
+            ),
+            "{replanned}"
+        );
+        assert!(replanned.contains("name:'depot (end)',x:[0.200],y:[0.300],z:[600.0]"));
+        let from_depot = view_of(None);
+        assert!(!from_depot.contains("start in the air"), "{from_depot}");
+        assert!(from_depot.contains("name:'depot',x:[0.200],y:[0.300],z:[600.0]"));
+    }
 
     #[test]
     fn base64_matches_rfc4648_examples() {
