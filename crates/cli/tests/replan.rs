@@ -3,7 +3,8 @@
 //! On the small plateau of the other tests (two sites, A then B) with
 //! `fastest` only: a replan from the middle of a planned tour visits exactly
 //! the remaining site, is validated and starts in the tour's state there; at
-//! T = 0 it plans the whole tour again; `--remaining` and `--home` change the
+//! T = 0 it plans the whole tour again; after the last site it plans the
+//! flight back to the depot alone; `--remaining` and `--home` change the
 //! sites and the end; a JSON state gives the same replan as `--at-s`; a
 //! telemetry log written by pymavlink gives the state of the JSON it was
 //! written from; and bad input is refused with one line and exit code 2.
@@ -288,6 +289,75 @@ fn too_little_energy_gives_no_tour_with_the_reason() {
         read_summary(&out)["algorithms"]["fastest"]["feasible"],
         Value::Bool(false)
     );
+}
+
+/// After the last site, the rest of the mission is the flight back to the
+/// depot: no site, one goal (the depot's neighbourhood, entered where the
+/// tour ends), every method's tour validated again by `validate`, and a
+/// replan of that replan accepted too.
+#[test]
+fn replan_after_the_last_site_flies_back_to_the_depot() {
+    let dir = scratch("home");
+    let (_, plan) = planned(&dir);
+    let e = entries(&read_summary(&plan));
+    let after_last = (0.5 * (e[e.len() - 2] + e[e.len() - 1]))
+        .round()
+        .to_string();
+    let out = dir.join("back");
+    let tour = plan.join("fastest");
+    let o = run(&[
+        "replan",
+        tour.to_str().unwrap(),
+        "--at-s",
+        &after_last,
+        "--out",
+        out.to_str().unwrap(),
+        "--no-report",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        stderr(&o).contains("no site left (visited: A, B), back to the depot"),
+        "{}",
+        text(&o)
+    );
+    let s = read_summary(&out);
+    assert!(sites(&s).is_empty(), "{s}");
+    assert_eq!(s["replan"]["sites"], serde_json::json!([]));
+    assert_eq!(s["replan"]["visited"], serde_json::json!(["A", "B"]));
+    let mut feasible = 0;
+    for (name, a) in s["algorithms"].as_object().unwrap() {
+        if a["feasible"] == Value::Bool(true) {
+            feasible += 1;
+            assert_eq!(a["validated"], Value::Bool(true), "{name}: {a}");
+            assert_eq!(
+                a["site_entry_times_s"].as_array().unwrap().len(),
+                1,
+                "{name}: {a}"
+            );
+            assert_validates(&out.join(name));
+        }
+    }
+    assert!(
+        s["algorithms"]["fastest"]["feasible"] == Value::Bool(true),
+        "{s}"
+    );
+    assert!(feasible >= 1);
+    // The tour ends in the depot's neighbourhood (radius 2 km on the small plateau).
+    let last = trajectory(&out.join("fastest")).pop().unwrap();
+    let depot = &s["scenario"]["mission"]["depot"];
+    let (dx, dy) = (
+        last[X] - depot["x_m"].as_f64().unwrap(),
+        last[Y] - depot["y_m"].as_f64().unwrap(),
+    );
+    let radius = s["scenario"]["neighbourhood"]["radius_m"].as_f64().unwrap();
+    assert!(dx.hypot(dy) <= radius + 1e-6, "{dx} {dy}");
+    // The return re-planned again from its own middle.
+    let again = dir.join("again");
+    let mid = (0.5 * entries(&s)[0]).round().to_string();
+    let back = out.join("fastest");
+    let o = replan(&[back.to_str().unwrap(), "--at-s", &mid], &again);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(sites(&read_summary(&again)).is_empty());
 }
 
 #[test]

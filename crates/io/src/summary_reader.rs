@@ -64,7 +64,9 @@ pub const MAX_INPUT_BYTES: u64 = 256 * 1024 * 1024;
 /// Longest tour `validate` re-simulates [s]: the largest planning horizon (48 h).
 pub const MAX_TOUR_DURATION_S: f64 = 48.0 * 3600.0;
 
-/// Parses `summary.json` text and returns its validated scenario. `file` names it in errors.
+/// Parses `summary.json` text and returns its validated scenario (that of a
+/// re-planned tour, the summary having a `replan` object, may have no site
+/// left). `file` names it in errors.
 pub fn read_summary_scenario(text: &str, file: &str) -> Result<Scenario, String> {
     let summary: serde_json::Value =
         serde_json::from_str(text).map_err(|e| format!("{file}: not JSON: {e}"))?;
@@ -80,9 +82,13 @@ pub fn read_summary_scenario(text: &str, file: &str) -> Result<Scenario, String>
             e.inner()
         )
     })?;
-    scenario
-        .validate(&format!("{file} (scenario)"))
-        .map_err(|e| e.to_string())?;
+    let shown = format!("{file} (scenario)");
+    if summary.get("replan").is_some() {
+        scenario.validate_rest_of_mission(&shown)
+    } else {
+        scenario.validate(&shown)
+    }
+    .map_err(|e| e.to_string())?;
     Ok(scenario)
 }
 

@@ -21,6 +21,17 @@ impl Scenario {
     /// Terrain-dependent checks (sites inside the terrain and above it, depot
     /// clearance) are made when the world is built.
     pub fn validate(&self, file: &str) -> Result<(), ScenarioError> {
+        self.validate_sections(file)?;
+        check_at_least_one_site(&self.sites, file)
+    }
+
+    /// [`Scenario::validate`] for the rest of a mission re-planned from the
+    /// air, which may have no site left: the flight back to the depot.
+    pub fn validate_rest_of_mission(&self, file: &str) -> Result<(), ScenarioError> {
+        self.validate_sections(file)
+    }
+
+    fn validate_sections(&self, file: &str) -> Result<(), ScenarioError> {
         let v = Checker { file };
         check_place_and_time(self, &v)?;
         check_aircraft(&self.aircraft, &v)?;
@@ -515,9 +526,8 @@ fn check_planner(p: &Planner, m: &Mission, v: &Checker) -> Result<(), ScenarioEr
     Ok(())
 }
 
-/// `[[sites]]`: at least one, names unique and non-empty, positions in range.
-fn check_sites(sites: &[Site], v: &Checker) -> Result<(), ScenarioError> {
-    let file = v.file;
+/// `[[sites]]`: at least one (a mission from the depot).
+fn check_at_least_one_site(sites: &[Site], file: &str) -> Result<(), ScenarioError> {
     if sites.is_empty() {
         return Err(ScenarioError::value(
             file,
@@ -526,6 +536,12 @@ fn check_sites(sites: &[Site], v: &Checker) -> Result<(), ScenarioError> {
             "at least one [[sites]] entry",
         ));
     }
+    Ok(())
+}
+
+/// `[[sites]]`: names unique and non-empty, positions in range.
+fn check_sites(sites: &[Site], v: &Checker) -> Result<(), ScenarioError> {
+    let file = v.file;
     if sites.len() > MAX_SITES {
         return Err(ScenarioError::value(
             file,

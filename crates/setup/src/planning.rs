@@ -475,7 +475,7 @@ fn goals_in_order(
     let d = s.mission.depot;
     let depot_goal = Neighbourhood {
         site_m: [d.x_m, d.y_m, d.z_m],
-        shape: ordered_sites[0].neighbourhood.shape,
+        shape: crate::world::neighbourhood_shape(s),
     };
     let mut goals: Vec<NeighbourhoodGoal> = ordered_sites
         .iter()

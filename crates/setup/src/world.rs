@@ -145,15 +145,7 @@ fn build_world_with_terrain(
     let extent = format!("x from {x0} to {x1} m and y from {y0} to {y1} m");
     let inside =
         |x: f64, y: f64| flight_region_m.is_none() || (x >= x0 && x <= x1 && y >= y0 && y <= y1);
-    let shape = match scenario.neighbourhood.shape {
-        ShapeKind::Cylinder => NeighbourhoodShape::Cylinder {
-            radius_m: scenario.neighbourhood.radius_m,
-            height_m: scenario.neighbourhood.height_m,
-        },
-        ShapeKind::Sphere => NeighbourhoodShape::Sphere {
-            radius_m: scenario.neighbourhood.radius_m,
-        },
-    };
+    let shape = neighbourhood_shape(scenario);
     let mut sites = Vec::with_capacity(scenario.sites.len());
     for (i, s) in scenario.sites.iter().enumerate() {
         let ground = terrain
@@ -289,3 +281,16 @@ pub const DEPOT_CHECK_STEP_M: f64 = 0.5;
 /// How far below the interpolated terrain a given site altitude may be [m]
 /// before it counts as inside the mountain (rounding in surveyed heights).
 pub const SITE_BELOW_GROUND_TOLERANCE_M: f64 = 1.0;
+
+/// The shape of every neighbourhood, the sites' and the depot's (`[neighbourhood]`).
+pub fn neighbourhood_shape(scenario: &Scenario) -> NeighbourhoodShape {
+    match scenario.neighbourhood.shape {
+        ShapeKind::Cylinder => NeighbourhoodShape::Cylinder {
+            radius_m: scenario.neighbourhood.radius_m,
+            height_m: scenario.neighbourhood.height_m,
+        },
+        ShapeKind::Sphere => NeighbourhoodShape::Sphere {
+            radius_m: scenario.neighbourhood.radius_m,
+        },
+    }
+}

@@ -47,8 +47,8 @@ own start.
 Order of the remaining sites: the order of --remaining when given; otherwise the order of the \
 original tour (DIR/ALG) or, from --state or a log, the order `plan` visits the scenario's sites \
 in (visiting_order \"given\": the file's; \"tsp\" and \"fastest\": the shortest closed tour from \
-the depot), without the sites visited. A state with every site visited is refused: the return to \
-the depot alone is not re-planned.
+the depot), without the sites visited. From a state with every site visited the rest of the \
+mission is the flight back to the depot (or --home) alone.
 
 The state's conventions: positions are WGS 84 with altitudes above mean sea level, or x_m, y_m, z_m \
 in the scenario's local frame (every scenario has one, at place.latitude_deg/longitude_deg, the \
@@ -183,13 +183,6 @@ pub fn replan(args: ReplanArgs) -> Result<(), Failure> {
             "the original order",
         ),
     };
-    if remaining.is_empty() {
-        return Err(Failure::input(format!(
-            "{}: every site has been visited ({}); allowed: a state with a site left to visit, or --remaining NAMES to fly sites again (the return to the depot alone is not re-planned)",
-            state.labels.source,
-            state.visited.join(", ")
-        )));
-    }
     let frame = base.local_frame(&file)?;
     let offset = utc_offset(base.place.utc_offset_h).ok_or_else(|| {
         Failure::input(format!(
@@ -223,7 +216,7 @@ pub fn replan(args: ReplanArgs) -> Result<(), Failure> {
         }
     };
     set_overrides(&mut rest, &args.run);
-    rest.validate(&file).map_err(|e| {
+    rest.validate_rest_of_mission(&file).map_err(|e| {
         Failure::input(format!(
             "{e} (the scenario of the rest of the mission from {}, after --seed/--k/--reserve-wh)",
             state.labels.source
@@ -256,9 +249,13 @@ pub fn replan(args: ReplanArgs) -> Result<(), Failure> {
         },
     );
     eprintln!(
-        "re-planning from {}: sites {} (visited: {}), back to {}",
+        "re-planning from {}: {} (visited: {}), back to {}",
         state.labels.source,
-        remaining.join(", "),
+        if remaining.is_empty() {
+            "no site left".to_string()
+        } else {
+            format!("sites {}", remaining.join(", "))
+        },
         if state.visited.is_empty() {
             "none".to_string()
         } else {
@@ -445,7 +442,9 @@ fn from_tour(args: &ReplanArgs, t: f64) -> Result<Origin, Failure> {
         .as_array()
         .map(|a| a.iter().filter_map(Value::as_f64).collect())
         .unwrap_or_default();
-    if sites.is_empty() || entries.len() != sites.len() + 1 {
+    // A plan has a site; a re-plan after the last site has none, only the depot.
+    let replanned = summary.get("replan").is_some();
+    if (sites.is_empty() && !replanned) || entries.len() != sites.len() + 1 {
         return Err(Failure::input(format!(
             "{name}: algorithms.{}.site_entry_times_s has {} entries for {} sites; allowed: one per site and one for the depot",
             method.name(),
