@@ -62,17 +62,6 @@ fn sinc(x: f64) -> f64 {
     }
 }
 
-/// `∫₀ᵗ cos(a + b s) ds = t · cos(a + b t/2) · sinc(b t/2)` [s], exact and
-/// stable for `b → 0`. `a` [rad], `b` [rad/s], `t` [s].
-fn integral_of_cos_linear_phase(a: f64, b: f64, t: f64) -> f64 {
-    t * (a + 0.5 * b * t).cos() * sinc(0.5 * b * t)
-}
-
-/// `∫₀ᵗ sin(a + b s) ds = t · sin(a + b t/2) · sinc(b t/2)` [s].
-fn integral_of_sin_linear_phase(a: f64, b: f64, t: f64) -> f64 {
-    t * (a + 0.5 * b * t).sin() * sinc(0.5 * b * t)
-}
-
 /// Eq. (1) integrated exactly: the state after flying `duration_s` [s] from
 /// `state` under the constant `control`, at airspeed `speed_m_s` [m/s].
 ///
@@ -82,25 +71,87 @@ fn integral_of_sin_linear_phase(a: f64, b: f64, t: f64) -> f64 {
 /// integrals of sines and cosines of linear phases, which have closed forms.
 /// The heading is returned unwrapped (not reduced modulo 2π).
 pub fn propagate_exact(state: &State, control: &Control, speed_m_s: f64, duration_s: f64) -> State {
-    let omega = heading_rate_rad_s(control.phi_rad, speed_m_s);
-    let mu = control.mu_rad_s;
-    let (th, ps, t) = (state.theta_rad, state.psi_rad, duration_s);
-    let half_v = 0.5 * speed_m_s;
-    let sum_phase = th + ps;
-    let diff_phase = th - ps;
-    let dx = half_v
-        * (integral_of_cos_linear_phase(sum_phase, mu + omega, t)
-            + integral_of_cos_linear_phase(diff_phase, mu - omega, t));
-    let dy = half_v
-        * (integral_of_sin_linear_phase(sum_phase, mu + omega, t)
-            - integral_of_sin_linear_phase(diff_phase, mu - omega, t));
-    let dz = speed_m_s * integral_of_sin_linear_phase(th, mu, t);
-    State {
-        x_m: state.x_m + dx,
-        y_m: state.y_m + dy,
-        z_m: state.z_m + dz,
-        theta_rad: th + mu * t,
-        psi_rad: ps + omega * t,
+    ArcOfControl::new(control, speed_m_s, duration_s).end_from(state)
+}
+
+/// The factors of [`propagate_exact`] that depend on the control, the
+/// airspeed and the duration alone: ω, and for each linear phase of rate b
+/// its half turn `b t / 2` [rad] and `sinc(b t / 2)`. Made once, they give
+/// the end of that arc from any state ([`ArcOfControl::end_from`]) with the
+/// same bits as [`propagate_exact`], which is made of them; a tree makes one
+/// per control for its edge duration δ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArcOfControl {
+    /// μ [rad/s].
+    mu_rad_s: f64,
+    /// ω [rad/s].
+    omega_rad_s: f64,
+    /// V [m/s].
+    speed_m_s: f64,
+    /// t [s].
+    duration_s: f64,
+    /// `(μ + ω) t / 2` [rad] and its sinc.
+    sum_half_turn_rad: f64,
+    sum_sinc: f64,
+    /// `(μ − ω) t / 2` [rad] and its sinc.
+    diff_half_turn_rad: f64,
+    diff_sinc: f64,
+    /// `μ t / 2` [rad] and its sinc.
+    pitch_half_turn_rad: f64,
+    pitch_sinc: f64,
+}
+
+impl ArcOfControl {
+    /// The arc of `control` flown for `duration_s` [s] at `speed_m_s` [m/s].
+    pub fn new(control: &Control, speed_m_s: f64, duration_s: f64) -> Self {
+        let omega = heading_rate_rad_s(control.phi_rad, speed_m_s);
+        let mu = control.mu_rad_s;
+        let t = duration_s;
+        // `0.5 · b · t`, as `∫ cos(a + b s) ds = t cos(a + b t/2) sinc(b t/2)` evaluates it.
+        let half_turn = |b: f64| 0.5 * b * t;
+        let (sum, diff, pitch) = (half_turn(mu + omega), half_turn(mu - omega), half_turn(mu));
+        ArcOfControl {
+            mu_rad_s: mu,
+            omega_rad_s: omega,
+            speed_m_s,
+            duration_s,
+            sum_half_turn_rad: sum,
+            sum_sinc: sinc(sum),
+            diff_half_turn_rad: diff,
+            diff_sinc: sinc(diff),
+            pitch_half_turn_rad: pitch,
+            pitch_sinc: sinc(pitch),
+        }
+    }
+
+    /// The arc's duration t [s].
+    pub fn duration_s(&self) -> f64 {
+        self.duration_s
+    }
+
+    /// The state at the arc's end from `state` (see [`propagate_exact`]).
+    pub fn end_from(&self, state: &State) -> State {
+        let (th, ps, t) = (state.theta_rad, state.psi_rad, self.duration_s);
+        let half_v = 0.5 * self.speed_m_s;
+        let sum_phase = th + ps;
+        let diff_phase = th - ps;
+        // `t · cos(a + b t/2) · sinc(b t/2)` and the same with sin, term by term.
+        let cos_integral = |a: f64, half_turn: f64, s: f64| t * (a + half_turn).cos() * s;
+        let sin_integral = |a: f64, half_turn: f64, s: f64| t * (a + half_turn).sin() * s;
+        let dx = half_v
+            * (cos_integral(sum_phase, self.sum_half_turn_rad, self.sum_sinc)
+                + cos_integral(diff_phase, self.diff_half_turn_rad, self.diff_sinc));
+        let dy = half_v
+            * (sin_integral(sum_phase, self.sum_half_turn_rad, self.sum_sinc)
+                - sin_integral(diff_phase, self.diff_half_turn_rad, self.diff_sinc));
+        let dz = self.speed_m_s * sin_integral(th, self.pitch_half_turn_rad, self.pitch_sinc);
+        State {
+            x_m: state.x_m + dx,
+            y_m: state.y_m + dy,
+            z_m: state.z_m + dz,
+            theta_rad: th + self.mu_rad_s * t,
+            psi_rad: ps + self.omega_rad_s * t,
+        }
     }
 }
 
@@ -482,6 +533,54 @@ mod tests {
                 failure_persistence: None,
                 ..ProptestConfig::default()
             })]
+            /// The closed form made of [`ArcOfControl`]'s factors gives the bits
+            /// of the formula term by term, each integral
+            /// `t · cos(a + b t/2) · sinc(b t/2)` evaluated whole; also for
+            /// controls with μ = 0 or φ = 0 (the sinc's series branch), and one
+            /// arc serves many states.
+            #[test]
+            fn an_arc_of_control_gives_the_bits_of_the_closed_form_term_by_term(
+                x in -5e4f64..5e4, y in -5e4f64..5e4, z in 0.0f64..1e4,
+                theta in -0.2f64..0.2, psi in -20.0f64..20.0,
+                mu in prop_oneof![Just(0.0), -3e-4f64..3e-4],
+                phi in prop_oneof![Just(0.0), -0.6f64..0.6],
+                t in prop_oneof![Just(120.0), 0.0f64..400.0],
+                speed in 8.0f64..40.0,
+            ) {
+                fn integral_of_cos_linear_phase(a: f64, b: f64, t: f64) -> f64 {
+                    t * (a + 0.5 * b * t).cos() * sinc(0.5 * b * t)
+                }
+                fn integral_of_sin_linear_phase(a: f64, b: f64, t: f64) -> f64 {
+                    t * (a + 0.5 * b * t).sin() * sinc(0.5 * b * t)
+                }
+                let c = Control { mu_rad_s: mu, phi_rad: phi };
+                let arc = ArcOfControl::new(&c, speed, t);
+                for shift in [0.0, 1.0, -2.5] {
+                    let s = State { x_m: x, y_m: y, z_m: z, theta_rad: theta, psi_rad: psi + shift };
+                    let omega = heading_rate_rad_s(phi, speed);
+                    let (sum, diff) = (theta + s.psi_rad, theta - s.psi_rad);
+                    let half_v = 0.5 * speed;
+                    let want = State {
+                        x_m: x + half_v
+                            * (integral_of_cos_linear_phase(sum, mu + omega, t)
+                                + integral_of_cos_linear_phase(diff, mu - omega, t)),
+                        y_m: y + half_v
+                            * (integral_of_sin_linear_phase(sum, mu + omega, t)
+                                - integral_of_sin_linear_phase(diff, mu - omega, t)),
+                        z_m: z + speed * integral_of_sin_linear_phase(theta, mu, t),
+                        theta_rad: theta + mu * t,
+                        psi_rad: s.psi_rad + omega * t,
+                    };
+                    for got in [arc.end_from(&s), propagate_exact(&s, &c, speed, t)] {
+                        prop_assert_eq!(got.x_m.to_bits(), want.x_m.to_bits());
+                        prop_assert_eq!(got.y_m.to_bits(), want.y_m.to_bits());
+                        prop_assert_eq!(got.z_m.to_bits(), want.z_m.to_bits());
+                        prop_assert_eq!(got.theta_rad.to_bits(), want.theta_rad.to_bits());
+                        prop_assert_eq!(got.psi_rad.to_bits(), want.psi_rad.to_bits());
+                    }
+                }
+            }
+
             /// Propagating over t1 then t2 equals propagating over t1 + t2.
             #[test]
             fn propagation_composes(

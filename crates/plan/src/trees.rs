@@ -13,7 +13,9 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use solar_uav_model::kinematics::{heading_rate_rad_s, propagate_exact, Control, State};
+use solar_uav_model::kinematics::{
+    heading_rate_rad_s, propagate_exact, ArcOfControl, Control, State,
+};
 
 use crate::flight::{fly_tree_edge, Edge, EdgeStart, Environment, FlightModel, SunAlongEdges};
 use crate::grid_index::GridIndex;
@@ -314,19 +316,34 @@ pub fn controls_by_distance_with_ends(
     from: &State,
     target: [f64; 3],
 ) -> Vec<(f64, Control, State)> {
-    controls_by_distance_in_drift(model, settings, from, [0.0; 3], target)
+    let arcs = arcs_of_controls(model, settings.delta_s);
+    controls_by_distance_in_drift(model, settings, &arcs, from, [0.0; 3], target)
+}
+
+/// The arcs of the control set U over δ [s] ([`ArcOfControl`]), in the
+/// order of `model.controls`: what a tree's closed-form ends are made of.
+pub fn arcs_of_controls(model: &FlightModel, delta_s: f64) -> Vec<ArcOfControl> {
+    let v = model.physics.airframe.speed_m_s;
+    model
+        .controls
+        .iter()
+        .map(|c| ArcOfControl::new(c, v, delta_s))
+        .collect()
 }
 
 /// [`controls_by_distance_with_ends`] with every end moved by the wind's
-/// drift over δ, `drift_m` [m] ([`FlightModel::drift_estimate_m`]).
+/// drift over δ, `drift_m` [m] ([`FlightModel::drift_estimate_m`]); `arcs`
+/// are [`arcs_of_controls`] for `settings.delta_s`.
 fn controls_by_distance_in_drift(
     model: &FlightModel,
     settings: &TreeSettings,
+    arcs: &[ArcOfControl],
     from: &State,
     drift_m: [f64; 3],
     target: [f64; 3],
 ) -> Vec<(f64, Control, State)> {
-    let v = model.physics.airframe.speed_m_s;
+    debug_assert_eq!(arcs.len(), model.controls.len());
+    debug_assert!(arcs.iter().all(|a| a.duration_s() == settings.delta_s));
     let mut scored: Vec<(f64, usize, State)> = model
         .controls
         .iter()
@@ -335,8 +352,8 @@ fn controls_by_distance_in_drift(
             (from.theta_rad + c.mu_rad_s * settings.delta_s).abs()
                 <= model.physics.theta_max_rad + 1e-12
         })
-        .map(|(i, c)| {
-            let mut e = propagate_exact(from, c, v, settings.delta_s);
+        .map(|(i, _)| {
+            let mut e = arcs[i].end_from(from);
             e.x_m += drift_m[0];
             e.y_m += drift_m[1];
             e.z_m += drift_m[2];
@@ -402,7 +419,8 @@ pub fn suitable_input(p: &LegProblem, from: &Vertex, target: [f64; 3]) -> Option
     // In a wind the ends are moved by its drift: exactly in a uniform one (and in still
     // air), so that the skip below stays a proof; otherwise estimated, and nothing skipped.
     let (drift, exact) = p.model.drift_estimate_m(&from.state, from.t_s, s.delta_s);
-    for (d, c, end) in controls_by_distance_in_drift(p.model, s, &from.state, drift, target) {
+    for (d, c, end) in controls_by_distance_in_drift(p.model, s, p.arcs, &from.state, drift, target)
+    {
         if d > first_valid_distance + s.suitable_tolerance_m
             || flown_after_valid >= s.suitable_candidates.max(1)
         {
@@ -496,6 +514,9 @@ pub struct LegProblem<'a> {
     /// The sun along the tree's edges, kept for the edges that start at the
     /// same instant (one per tree; `&SunAlongEdges::default()` for a new one).
     pub sun: &'a SunAlongEdges,
+    /// The arcs of `model.controls` over `settings.delta_s`
+    /// ([`arcs_of_controls`]), which SuitableInput's closed-form ends are made of.
+    pub arcs: &'a [ArcOfControl],
 }
 
 /// The result of growing one tree.
@@ -942,6 +963,7 @@ pub fn grow_chained_trees(
     } = *p;
     let mut legs = Vec::with_capacity(goals.len());
     let mut root = initial;
+    let arcs = arcs_of_controls(model, settings.delta_s);
     for (i, goal) in goals.iter().enumerate() {
         let sun = SunAlongEdges::default();
         let problem = LegProblem {
@@ -951,6 +973,7 @@ pub fn grow_chained_trees(
             settings,
             leg: i,
             sun: &sun,
+            arcs: &arcs,
         };
         let leg_term = term.share(goals.len() - i);
         leg_term.note_leg(algorithm, i, goals.len(), settings.k);

@@ -445,6 +445,9 @@ fn first_leg<'a>(
         settings,
         leg: 0,
         sun: new_sun_memo(),
+        arcs: Box::leak(
+            solar_uav_plan::trees::arcs_of_controls(m, settings.delta_s).into_boxed_slice(),
+        ),
     }
 }
 

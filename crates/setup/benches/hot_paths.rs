@@ -321,6 +321,7 @@ fn hot_paths(c: &mut Criterion) {
     let mut settings = p.settings.clone();
     settings.k = 1000;
     let root = Vertex::root(&p.initial);
+    let arcs = solar_uav_plan::trees::arcs_of_controls(&p.model, settings.delta_s);
     group.bench_function("one Algorithm 2 leg, K = 1000", |b| {
         b.iter(|| {
             // A new tree, with a new sun memo, each time.
@@ -332,6 +333,7 @@ fn hot_paths(c: &mut Criterion) {
                 settings: &settings,
                 leg: 0,
                 sun: &sun,
+                arcs: &arcs,
             };
             grow_tree(
                 &leg,

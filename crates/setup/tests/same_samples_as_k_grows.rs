@@ -57,6 +57,7 @@ fn grow_first_leg(p: &Planning, settings: &TreeSettings, algorithm: Algorithm) -
         settings,
         leg: 0,
         sun: &sun,
+        arcs: &solar_uav_plan::trees::arcs_of_controls(&p.model, settings.delta_s),
     };
     grow_tree(
         &leg,
