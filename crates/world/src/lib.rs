@@ -88,6 +88,7 @@ pub mod geodesy;
 pub mod height_field;
 pub mod neighbourhood;
 pub mod no_data;
+mod rounding;
 pub mod shadow;
 pub mod synthetic;
 mod tile_maxima;

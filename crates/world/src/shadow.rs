@@ -125,6 +125,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use crate::error::WorldError;
 use crate::height_field::HeightField;
+use crate::rounding::floor_by_cast;
 use crate::tile_maxima::{TileMaxima, TileMaximaBuilder, FINE_TILE_NODES, TILE_NODES};
 
 /// Extra ray rows stored beyond each field edge (in cells).
@@ -1052,7 +1053,7 @@ impl LowestLitAltitudeMap {
         let j0 = (fa as usize).min(self.na - 2);
         let t = (fa - j0 as f64).clamp(0.0, 1.0);
         let eta = fb - fa * self.shear;
-        let k0f = floor_of_finite(eta);
+        let k0f = floor_by_cast(eta);
         let w = eta - k0f;
         let k0 = k0f as i64;
         // The column of the cell on the sun's side, and how far along the
@@ -1093,7 +1094,7 @@ impl LowestLitAltitudeMap {
                     (gy, gx)
                 };
                 let j0 = (fa as usize).min(self.na - 2);
-                let k0 = floor_of_finite(fb - fa * self.shear) as i64;
+                let k0 = floor_by_cast(fb - fa * self.shear) as i64;
                 let js = if self.sun_side > 0 { j0 + 1 } else { j0 };
                 let last = self.nk as i64 - 2;
                 let kk = (k0 - self.columns[js].k_lo).clamp(0, last) as usize;
@@ -1159,8 +1160,8 @@ impl LowestLitAltitudeMap {
         let eta = fb - fa * self.shear;
         let spread = rho * (1.0 + self.shear.abs()) + 1e-6;
         let (e_lo, e_hi) = (
-            floor_of_finite(eta - spread) as i64,
-            floor_of_finite(eta + spread) as i64,
+            floor_by_cast(eta - spread) as i64,
+            floor_by_cast(eta + spread) as i64,
         );
         let last = self.nk as i64 - 2;
         let mut top = f64::NEG_INFINITY;
@@ -1186,21 +1187,6 @@ pub struct LitBall {
     pub radius_m: f64,
     /// The last instant it holds for [s after the start].
     pub until_s: f64,
-}
-
-/// `x.floor()` for finite `x` of magnitude below 2⁶³ (the shadow query's
-/// ray coordinates), by truncation without a `floor` call, which the
-/// baseline x86-64 instruction set lacks. It differs from `floor` only in
-/// the sign of a zero result (`−0.0` gives `0.0`), which no comparison
-/// sees, and gives 0 for NaN, whose fraction `x − 0` stays NaN.
-#[inline(always)]
-fn floor_of_finite(x: f64) -> f64 {
-    let truncated = x as i64 as f64;
-    if truncated > x {
-        truncated - 1.0
-    } else {
-        truncated
-    }
 }
 
 /// The sweep's `here` on a field line between rows of heights `h0` and `h1`
@@ -1724,21 +1710,6 @@ mod tests {
                     }
                 }
             }
-        }
-    }
-
-    /// `floor_of_finite` equals `floor` on random values of every magnitude,
-    /// integers, halves and values next to them, both signs.
-    #[test]
-    fn floor_of_finite_equals_floor() {
-        let mut rng = ChaCha8Rng::seed_from_u64(43);
-        let mut values: Vec<f64> = vec![0.0, 1.0, -1.0, 0.5, -0.5, 2f64.powi(52), -2f64.powi(53)];
-        for _ in 0..100_000 {
-            let x = rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-3..18));
-            values.extend([x, x.round(), x.round().next_up(), x.round().next_down()]);
-        }
-        for x in values {
-            assert_eq!(floor_of_finite(x), x.floor(), "floor of {x}");
         }
     }
 

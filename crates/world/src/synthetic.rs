@@ -133,8 +133,17 @@ fn smoothstep(t: f64) -> f64 {
 
 /// Value noise of one octave at `(u, v)` (lattice units), in [−1, 1].
 pub fn value_noise(seed: u64, octave: u32, u: f64, v: f64) -> f64 {
-    let fu = u.floor();
-    let fv = v.floor();
+    value_noise_with(crate::rounding::floor_by_cast, seed, octave, u, v)
+}
+
+/// [`value_noise`] with the lattice cell found by `floor`. Truncation and
+/// `f64::floor` give the same bits: they differ only in the sign of a zero
+/// cell corner, whose index is 0 either way and whose fraction `u − (±0)` is
+/// a zero of either sign, which the smoothstep squares away (tested).
+#[inline(always)]
+fn value_noise_with(floor: fn(f64) -> f64, seed: u64, octave: u32, u: f64, v: f64) -> f64 {
+    let fu = floor(u);
+    let fv = floor(v);
     let (ix, iy) = (fu as i64, fv as i64);
     let (su, sv) = (smoothstep(u - fu), smoothstep(v - fv));
     let v00 = lattice_value(seed, octave, ix, iy);
@@ -692,6 +701,30 @@ mod tests {
                     field.node_height_m(col, row),
                     range.height_at_analytic_m(x, y) as f32 as f64,
                     "node ({col}, {row})"
+                );
+            }
+        }
+    }
+
+    /// Value noise with its cells found by truncation is, bit for bit, the
+    /// noise with `f64::floor`: around zero (both zeros), at and next to
+    /// integers of either sign, and at random points of every magnitude.
+    #[test]
+    fn value_noise_by_truncation_gives_the_bits_of_floor() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let mut coordinates = vec![0.0, -0.0, 1.0, -1.0, 1e-300, -1e-300, 2.5e15, -7e15, 1e300];
+        for _ in 0..20_000 {
+            let x = rng.random_range(-1.0..1.0) * 10f64.powi(rng.random_range(-3..17));
+            coordinates.extend([x, x.round(), x.round().next_up(), x.round().next_down()]);
+        }
+        for (i, &u) in coordinates.iter().enumerate() {
+            let v = coordinates[(i * 7919 + 13) % coordinates.len()];
+            for octave in 0..NOISE_OCTAVES {
+                assert_eq!(
+                    value_noise(2021, octave, u, v).to_bits(),
+                    value_noise_with(f64::floor, 2021, octave, u, v).to_bits(),
+                    "({u}, {v}) octave {octave}"
                 );
             }
         }
