@@ -384,27 +384,40 @@ impl SyntheticRange {
 
     /// The analytic height, skipping (with `Some`) every peak and ridge term
     /// that cannot change the sum so far: the same bits as every term (see
-    /// [`NegligibleTerms`]).
-    fn height_with_skips_m(&self, skips: Option<&NegligibleTerms>, x_m: f64, y_m: f64) -> f64 {
+    /// [`NegligibleTerms`]). With `Some`, only the peaks of `row_peaks` (in
+    /// order) are looked at, those [`Self::peaks_not_negligible_on_row`]
+    /// keeps for the point's `y`.
+    fn height_with_skips_m(
+        &self,
+        skips: Option<(&NegligibleTerms, &[usize])>,
+        x_m: f64,
+        y_m: f64,
+    ) -> f64 {
         let mut h = self.base_height_m;
         let mut below = skips.map_or(f64::NEG_INFINITY, |_| negligible_exponent_below(h));
-        for (i, p) in self.peaks.iter().enumerate() {
+        let mut add_peak = |i: usize, h: &mut f64| {
+            let p = &self.peaks[i];
             let (dx, dy) = (x_m - p.x_m, y_m - p.y_m);
             let q = -(dx * dx + dy * dy) / (2.0 * p.radius_m * p.radius_m);
-            if let Some(s) = skips {
+            if let Some((s, _)) = skips {
                 if q < below - s.peak_log_heights[i] {
-                    continue;
+                    return;
                 }
             }
-            h += p.height_m * deterministic_exp(q);
+            *h += p.height_m * deterministic_exp(q);
             if skips.is_some() {
-                below = negligible_exponent_below(h);
+                below = negligible_exponent_below(*h);
             }
+        };
+        match skips {
+            Some((_, row_peaks)) => row_peaks.iter().for_each(|&i| add_peak(i, &mut h)),
+            None => (0..self.peaks.len()).for_each(|i| add_peak(i, &mut h)),
         }
+        let mut below = skips.map_or(f64::NEG_INFINITY, |_| negligible_exponent_below(h));
         for (i, r) in self.ridges.iter().enumerate() {
             let d2 = squared_distance_to_segment((x_m, y_m), (r.x0_m, r.y0_m), (r.x1_m, r.y1_m));
             let q = -d2 / (2.0 * r.half_width_m * r.half_width_m);
-            if let Some(s) = skips {
+            if let Some((s, _)) = skips {
                 if q < below - s.ridge_log_heights[i] {
                     continue;
                 }
@@ -423,6 +436,35 @@ impl SyntheticRange {
                 );
         }
         h
+    }
+
+    /// The peaks that may matter somewhere on the grid row at `y_m` [m], in
+    /// order: all of them, unless the base is positive and no peak or ridge
+    /// is negative, when the partial sum never falls below the base. Then a
+    /// peak whose term is negligible against the base even straight across
+    /// the row (`q ≤ −dy²/(2R²)` at every node of it, since `dx² ≥ 0` and
+    /// rounding is monotone) is negligible against every partial sum of
+    /// every node of the row, and [`Self::height_with_skips_m`] would skip it
+    /// there: leaving it out changes no height.
+    fn peaks_not_negligible_on_row(&self, y_m: f64, skips: &NegligibleTerms) -> Vec<usize> {
+        let never_below_base = self.base_height_m > 0.0
+            && self.peaks.iter().all(|p| p.height_m >= 0.0)
+            && self.ridges.iter().all(|r| r.height_m >= 0.0);
+        let below_base = if never_below_base {
+            negligible_exponent_below(self.base_height_m)
+        } else {
+            f64::NEG_INFINITY
+        };
+        (0..self.peaks.len())
+            .filter(|&i| {
+                let p = &self.peaks[i];
+                let dy = y_m - p.y_m;
+                let q_row = -(dy * dy) / (2.0 * p.radius_m * p.radius_m);
+                // Kept unless surely negligible (a NaN keeps it).
+                let negligible = q_row < below_base - skips.peak_log_heights[i];
+                !negligible
+            })
+            .collect()
     }
 
     /// Node columns and rows of the grid.
@@ -481,13 +523,21 @@ impl SyntheticRange {
         self.validate()?;
         let (ncols, nrows) = self.grid_dimensions()?;
         let skips = NegligibleTerms::of(self);
+        // The row's peaks, found again whenever a node of another row is asked.
+        let mut row: Option<(u64, Vec<usize>)> = None;
         let field = HeightField::from_fn(
             self.x_min_m,
             self.y_min_m,
             self.cell_size_m,
             ncols,
             nrows,
-            |x, y| self.height_with_skips_m(Some(&skips), x, y),
+            |x, y| {
+                if row.as_ref().is_none_or(|(bits, _)| *bits != y.to_bits()) {
+                    row = Some((y.to_bits(), self.peaks_not_negligible_on_row(y, &skips)));
+                }
+                let peaks = row.as_ref().map_or(&[][..], |(_, p)| p);
+                self.height_with_skips_m(Some((&skips, peaks)), x, y)
+            },
         )?;
         Ok(field)
     }
@@ -600,10 +650,13 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
         let mut skipped = 0usize;
         let mut terms = 0usize;
+        let mut rows_kept = 0usize;
         for case in 0..400 {
+            // Half the cases with every height positive, so that whole rows leave peaks out.
+            let all_positive = case % 4 >= 2;
             let magnitude = |rng: &mut rand_chacha::ChaCha8Rng| {
                 let m = 10f64.powf(rng.random_range(-20.0..6.0));
-                if rng.random_bool(0.3) {
+                if !all_positive && rng.random_bool(0.3) {
                     -m
                 } else {
                     m
@@ -646,7 +699,9 @@ mod tests {
                 let a = rng.random_range(0.0..std::f64::consts::TAU);
                 let (x, y) = (p.x_m + r * a.cos(), p.y_m + r * a.sin());
                 let every = range.height_at_analytic_m(x, y);
-                let fast = range.height_with_skips_m(Some(&skips), x, y);
+                let row_peaks = range.peaks_not_negligible_on_row(y, &skips);
+                rows_kept += row_peaks.len();
+                let fast = range.height_with_skips_m(Some((&skips, &row_peaks)), x, y);
                 assert_eq!(fast.to_bits(), every.to_bits(), "case {case} at ({x}, {y})");
                 // Count the skips the same way the evaluation decides them.
                 let mut h = range.base_height_m;
@@ -662,11 +717,49 @@ mod tests {
                 }
             }
         }
-        // The test means something only if many terms were skipped and many not.
+        // The test means something only if many terms were skipped and many not,
+        // and whole rows left peaks out.
         assert!(
             skipped > terms / 10 && skipped < terms * 9 / 10,
             "{skipped} of {terms}"
         );
+        assert!(rows_kept < terms * 9 / 10, "{rows_kept} of {terms}");
+
+        // A basin brings the sum from 100 m down to about 1 m before a tiny peak
+        // whose term (1e-12 e^-8 m) is negligible against 100 m but not against
+        // 1 m: no row may leave that peak out.
+        let basin_then_tiny = SyntheticRange {
+            base_height_m: 100.0,
+            peaks: vec![
+                Peak {
+                    x_m: 0.0,
+                    y_m: 0.0,
+                    height_m: -99.0,
+                    radius_m: 1e5,
+                },
+                Peak {
+                    x_m: 0.0,
+                    y_m: 0.0,
+                    height_m: 1e-12,
+                    radius_m: 100.0,
+                },
+            ],
+            ridges: vec![],
+            noise_amplitude_m: 0.0,
+            ..single_peak()
+        };
+        let skips = NegligibleTerms::of(&basin_then_tiny);
+        let row_peaks = basin_then_tiny.peaks_not_negligible_on_row(400.0, &skips);
+        assert_eq!(row_peaks, [0, 1]);
+        let every = basin_then_tiny.height_at_analytic_m(0.0, 400.0);
+        let fast = basin_then_tiny.height_with_skips_m(Some((&skips, &row_peaks)), 0.0, 400.0);
+        assert_eq!(fast.to_bits(), every.to_bits());
+        // The tiny peak's term does change the sum here.
+        let without_tiny = SyntheticRange {
+            peaks: basin_then_tiny.peaks[..1].to_vec(),
+            ..basin_then_tiny.clone()
+        };
+        assert_ne!(without_tiny.height_at_analytic_m(0.0, 400.0), every);
     }
 
     /// The built-in-like case the skip is for: a tower field on a high
