@@ -79,7 +79,7 @@ impl Environment for PlanningWorld {
     }
     fn clear_radius_m(&self, x_m: f64, y_m: f64, z_m: f64) -> Option<f64> {
         // The flight region's edges bound the ball (less a slack far above
-        // the coordinates' rounding); a no-data mask gives no ball at all.
+        // the coordinates' rounding), and so does the no-data mask's disc.
         let mut region_edge_m = f64::INFINITY;
         if let Some((x0, x1, y0, y1)) = self.flight_region_m {
             if !(x_m >= x0 && x_m <= x1 && y_m >= y0 && y_m <= y1) {
@@ -87,12 +87,13 @@ impl Environment for PlanningWorld {
             }
             region_edge_m = (x_m - x0).min(x1 - x_m).min(y_m - y0).min(y1 - y_m) - 1e-6;
         }
-        if self.no_data.is_some() {
-            return self.is_clear(x_m, y_m, z_m).then_some(0.0);
+        let mut allowed_m = f64::INFINITY;
+        if let Some(m) = &self.no_data {
+            allowed_m = m.allowed_radius_m(x_m, y_m)?;
         }
         self.clearance
             .clear_radius_m(x_m, y_m, z_m)
-            .map(|r| r.min(region_edge_m).max(0.0))
+            .map(|r| r.min(region_edge_m).min(allowed_m).max(0.0))
     }
     fn lit_ball(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> Option<LitBall> {
         self.shadow.lit_ball(x_m, y_m, z_m, t_s)

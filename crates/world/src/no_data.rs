@@ -2,6 +2,7 @@
 //! data region), as the part of the plane the flight space excludes.
 
 use crate::height_field::HeightField;
+use crate::tile_maxima::TileMaxima;
 
 /// The cells of a terrain grid over which nothing may be flown because the
 /// terrain within `margin_m` of them is unknown: cell `(i, j)` (between nodes
@@ -24,6 +25,10 @@ pub struct NoDataMask {
     excluded: Vec<bool>,
     /// Cells with a no-data corner (the area itself, without the margin).
     no_data_cells: Vec<bool>,
+    /// Maxima over tiles of a node grid one node larger than the cells, a
+    /// node +∞ where a cell around it is excluded and 0 elsewhere: a disc
+    /// clear of every +∞ tile lies in cells that are allowed.
+    excluded_tiles: TileMaxima,
 }
 
 summary_debug!(NoDataMask, |this| {
@@ -75,6 +80,17 @@ impl NoDataMask {
                 no_data_cells.push(count(i, i + 1, j, j + 1) > 0);
             }
         }
+        // Node (i, j) is a corner of cells (i − 1 ..= i, j − 1 ..= j).
+        let mut corners = vec![0f32; nc * nr];
+        for j in 0..nrc {
+            for i in 0..ncc {
+                if excluded[j * ncc + i] {
+                    for (di, dj) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                        corners[(j + dj) * nc + i + di] = f32::INFINITY;
+                    }
+                }
+            }
+        }
         NoDataMask {
             x0_m: field.x0_m(),
             y0_m: field.y0_m(),
@@ -83,14 +99,23 @@ impl NoDataMask {
             nrows_cells: nrc,
             excluded,
             no_data_cells,
+            excluded_tiles: TileMaxima::of_grid(&corners, nc, nr),
         }
+    }
+
+    /// The grid coordinates of `(x, y)` [m] in cells (the one computation
+    /// that [`Self::allows`] and [`Self::allowed_radius_m`] share).
+    fn grid_coordinates(&self, x_m: f64, y_m: f64) -> (f64, f64) {
+        (
+            (x_m - self.x0_m) / self.cell_size_m,
+            (y_m - self.y0_m) / self.cell_size_m,
+        )
     }
 
     /// The cell holding `(x, y)` [m] (the last cell for points on the far
     /// edges), or `None` outside the grid.
     fn cell(&self, x_m: f64, y_m: f64) -> Option<usize> {
-        let gx = (x_m - self.x0_m) / self.cell_size_m;
-        let gy = (y_m - self.y0_m) / self.cell_size_m;
+        let (gx, gy) = self.grid_coordinates(x_m, y_m);
         let (mc, mr) = (self.ncols_cells as f64, self.nrows_cells as f64);
         if !(gx >= 0.0 && gy >= 0.0 && gx <= mc && gy <= mr) {
             return None;
@@ -105,6 +130,33 @@ impl NoDataMask {
     /// flight space's other bounds).
     pub fn allows(&self, x_m: f64, y_m: f64) -> bool {
         self.cell(x_m, y_m).is_none_or(|k| !self.excluded[k])
+    }
+
+    /// [`Self::allows`] with a certificate: `Some(r)` when `(x, y)` [m] is
+    /// allowed, every point within `r` [m] of it (horizontally, so within a
+    /// ball of that radius too) being allowed as well, by `allows`'s own
+    /// answer; `r` is 0 outside the mask's cells, where nothing is known.
+    /// `None` when it is not allowed. The disc lies in tiles of the mask's
+    /// node grid with no corner of an excluded cell
+    /// ([`TileMaxima::ball_radius_at_or_above_m`] over nodes that are +∞ at
+    /// such corners and 0 elsewhere).
+    pub fn allowed_radius_m(&self, x_m: f64, y_m: f64) -> Option<f64> {
+        if !self.allows(x_m, y_m) {
+            return None;
+        }
+        let (gx, gy) = self.grid_coordinates(x_m, y_m);
+        let (nc, nr) = (self.ncols_cells + 1, self.nrows_cells + 1);
+        if !(gx >= 0.0 && gy >= 0.0 && gx <= (nc - 1) as f64 && gy <= (nr - 1) as f64) {
+            return Some(0.0);
+        }
+        // Any finite height clears a tile of zeros by far and no tile holding +∞.
+        let r = self.excluded_tiles.ball_radius_at_or_above_m(
+            (gx, gy),
+            f64::MAX,
+            self.cell_size_m,
+            (nc, nr),
+        );
+        Some(r.max(0.0))
     }
 
     /// True where `(x, y)` [m] lies in a cell with a corner without data
@@ -143,5 +195,51 @@ mod tests {
         assert_eq!(b.excluded_cells(), 9);
         // Outside the grid: left to the other bounds.
         assert!(b.allows(-5.0, -5.0));
+    }
+
+    /// The certificate: on seeded random masks (voids of a few nodes, with
+    /// and without a margin), every point of a disc `allowed_radius_m`
+    /// gives is allowed, the answer is `None` exactly where `allows` says
+    /// no, and discs do reach across several cells.
+    #[test]
+    fn every_point_of_a_certified_allowed_disc_is_allowed() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(29);
+        let mut wide = 0;
+        for case in 0..12 {
+            let (nc, nr) = (40 + 7 * case, 30 + 5 * case);
+            let c = 25.0;
+            let f = HeightField::new(-300.0, 125.0, c, nc, nr, vec![0.0; nc * nr]).unwrap();
+            let mut voids = vec![false; nc * nr];
+            for _ in 0..(case % 4 + 1) {
+                let (i, j) = (rng.random_range(0..nc), rng.random_range(0..nr));
+                for dj in 0..rng.random_range(1..4) {
+                    for di in 0..rng.random_range(1..4) {
+                        if i + di < nc && j + dj < nr {
+                            voids[(j + dj) * nc + i + di] = true;
+                        }
+                    }
+                }
+            }
+            let mask = NoDataMask::new(&f, &voids, [0.0, 30.0, 80.0][case % 3]);
+            let (x0, x1, y0, y1) = f.extent_m();
+            for _ in 0..2000 {
+                let (x, y) = (rng.random_range(x0..=x1), rng.random_range(y0..=y1));
+                let certified = mask.allowed_radius_m(x, y);
+                assert_eq!(certified.is_some(), mask.allows(x, y), "({x}, {y})");
+                let Some(r) = certified else { continue };
+                wide += usize::from(r > 3.0 * c);
+                for _ in 0..20 {
+                    let q = crate::tile_maxima::tests::point_in_ball(&mut rng, [x, y, 0.0], r);
+                    assert!(
+                        mask.allows(q[0], q[1]),
+                        "({}, {}) in the disc of radius {r} m around ({x}, {y}), case {case}",
+                        q[0],
+                        q[1]
+                    );
+                }
+            }
+        }
+        assert!(wide > 5000, "{wide} discs wider than three cells");
     }
 }
