@@ -783,19 +783,17 @@ fn sample_index(raster: &GeoRaster, gx: f64, gy: f64) -> Option<f64> {
 }
 
 /// The abscissae where the maximum of a bilinear surface over `[lo, hi]`
-/// (index units along one axis) can lie: both ends and every whole index
-/// strictly between them.
-fn candidate_abscissae(lo: f64, hi: f64, out: &mut Vec<f64>) {
-    out.clear();
-    out.push(lo);
-    let mut k = lo.floor() + 1.0;
-    while k < hi {
-        out.push(k);
-        k += 1.0;
-    }
-    if hi > lo {
-        out.push(hi);
-    }
+/// (index units along one axis) can lie, in increasing order: both ends and
+/// every whole index strictly between them. An iterator, so that the
+/// search of every grid node allocates nothing.
+fn candidate_abscissae(lo: f64, hi: f64) -> impl Iterator<Item = f64> + Clone {
+    let first_whole = crate::rounding::floor_by_cast(lo) + 1.0;
+    std::iter::once(lo)
+        .chain(
+            std::iter::successors(Some(first_whole), |k| Some(k + 1.0))
+                .take_while(move |&k| k < hi),
+        )
+        .chain((hi > lo).then_some(hi))
 }
 
 /// Highest value [m] of the raster's bilinear surface over the rectangle
@@ -823,12 +821,10 @@ pub fn max_bilinear_over_index_rect(
     if !(x0 <= x1 && y0 <= y1) {
         return None;
     }
-    let (mut xs, mut ys) = (Vec::new(), Vec::new());
-    candidate_abscissae(x0, x1, &mut xs);
-    candidate_abscissae(y0, y1, &mut ys);
+    let xs = candidate_abscissae(x0, x1);
     let mut top = f64::NEG_INFINITY;
-    for &y in &ys {
-        for &x in &xs {
+    for y in candidate_abscissae(y0, y1) {
+        for x in xs.clone() {
             top = top.max(sample_index(raster, x, y)?);
         }
     }
@@ -1141,6 +1137,45 @@ fn fill_by_neighbour_means(values: &mut [f32], nc: usize, nr: usize, mut voids: 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The candidates of the bilinear maximum are both ends and every whole
+    /// index strictly between, in order, as a loop that pushes them gives
+    /// them: random intervals of every length, ends on and next to whole
+    /// indices, and an empty one (lo = hi).
+    #[test]
+    fn candidate_abscissae_are_the_ends_and_the_whole_indices_between() {
+        use rand::{Rng, SeedableRng};
+        fn pushed(lo: f64, hi: f64) -> Vec<f64> {
+            let mut out = vec![lo];
+            let mut k = lo.floor() + 1.0;
+            while k < hi {
+                out.push(k);
+                k += 1.0;
+            }
+            if hi > lo {
+                out.push(hi);
+            }
+            out
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
+        let mut cases = vec![(0.0, 0.0), (-0.0, 3.0), (2.0, 2.0), (2.0, 5.0), (1.5, 2.0)];
+        for _ in 0..20_000 {
+            let lo: f64 = rng.random_range(0.0..5000.0);
+            let lo = if rng.random_bool(0.2) { lo.round() } else { lo };
+            let hi = lo + rng.random_range(0.0..12.0);
+            let hi = if rng.random_bool(0.2) {
+                hi.round().max(lo)
+            } else {
+                hi
+            };
+            cases.extend([(lo, hi), (lo.next_down().max(0.0), hi.next_up())]);
+        }
+        for (lo, hi) in cases {
+            let got: Vec<u64> = candidate_abscissae(lo, hi).map(f64::to_bits).collect();
+            let want: Vec<u64> = pushed(lo, hi).into_iter().map(f64::to_bits).collect();
+            assert_eq!(got, want, "[{lo}, {hi}]");
+        }
+    }
 
     /// The row positions are within [`GEOGRAPHIC_ROW_TOLERANCE_M`] (1 cm) of
     /// the exact conversion out to (±100 km, ±100 km) from the origin, at
