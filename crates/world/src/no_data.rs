@@ -116,6 +116,11 @@ impl NoDataMask {
     /// edges), or `None` outside the grid.
     fn cell(&self, x_m: f64, y_m: f64) -> Option<usize> {
         let (gx, gy) = self.grid_coordinates(x_m, y_m);
+        self.cell_at_grid(gx, gy)
+    }
+
+    /// The cell at grid coordinates `(gx, gy)` [cells]; `None` outside the grid.
+    fn cell_at_grid(&self, gx: f64, gy: f64) -> Option<usize> {
         let (mc, mr) = (self.ncols_cells as f64, self.nrows_cells as f64);
         if !(gx >= 0.0 && gy >= 0.0 && gx <= mc && gy <= mr) {
             return None;
@@ -141,14 +146,14 @@ impl NoDataMask {
     /// ([`TileMaxima::ball_radius_at_or_above_m`] over nodes that are +∞ at
     /// such corners and 0 elsewhere).
     pub fn allowed_radius_m(&self, x_m: f64, y_m: f64) -> Option<f64> {
-        if !self.allows(x_m, y_m) {
+        let (gx, gy) = self.grid_coordinates(x_m, y_m);
+        let Some(k) = self.cell_at_grid(gx, gy) else {
+            return Some(0.0);
+        };
+        if self.excluded[k] {
             return None;
         }
-        let (gx, gy) = self.grid_coordinates(x_m, y_m);
         let (nc, nr) = (self.ncols_cells + 1, self.nrows_cells + 1);
-        if !(gx >= 0.0 && gy >= 0.0 && gx <= (nc - 1) as f64 && gy <= (nr - 1) as f64) {
-            return Some(0.0);
-        }
         // Any finite height clears a tile of zeros by far and no tile holding +∞.
         let r = self.excluded_tiles.ball_radius_at_or_above_m(
             (gx, gy),

@@ -271,6 +271,10 @@ struct NegligibleTerms {
     peak_log_heights: Vec<f64>,
     /// The same for each ridge.
     ridge_log_heights: Vec<f64>,
+    /// `(e − 55) ln 2` of the base when the partial sum never falls below it
+    /// (a positive base, no negative term), else −∞: what a whole grid row
+    /// may leave out is judged against it ([`SyntheticRange::peaks_not_negligible_on_row`]).
+    row_exponent_below: f64,
 }
 
 impl NegligibleTerms {
@@ -290,6 +294,14 @@ impl NegligibleTerms {
                 .iter()
                 .map(|r| log_height(r.height_m))
                 .collect(),
+            row_exponent_below: if range.base_height_m > 0.0
+                && range.peaks.iter().all(|p| p.height_m >= 0.0)
+                && range.ridges.iter().all(|r| r.height_m >= 0.0)
+            {
+                negligible_exponent_below(range.base_height_m)
+            } else {
+                f64::NEG_INFINITY
+            },
         }
     }
 }
@@ -447,14 +459,7 @@ impl SyntheticRange {
     /// every node of the row, and [`Self::height_with_skips_m`] would skip it
     /// there: leaving it out changes no height.
     fn peaks_not_negligible_on_row(&self, y_m: f64, skips: &NegligibleTerms) -> Vec<usize> {
-        let never_below_base = self.base_height_m > 0.0
-            && self.peaks.iter().all(|p| p.height_m >= 0.0)
-            && self.ridges.iter().all(|r| r.height_m >= 0.0);
-        let below_base = if never_below_base {
-            negligible_exponent_below(self.base_height_m)
-        } else {
-            f64::NEG_INFINITY
-        };
+        let below_base = skips.row_exponent_below;
         (0..self.peaks.len())
             .filter(|&i| {
                 let p = &self.peaks[i];
