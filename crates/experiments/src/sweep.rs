@@ -23,14 +23,14 @@ pub mod launch_window;
 pub mod merge;
 pub mod shard;
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
-use solar_uav_plan::planner::Outcome;
+use solar_uav_plan::planner::{AlgorithmRun, Outcome};
 use solar_uav_plan::termination::Termination;
 use solar_uav_plan::{Method, MethodSet};
 use solar_uav_scenario::Scenario;
@@ -191,6 +191,16 @@ trait Spec: Sync {
     /// A rough relative cost of case `i`, to start the long ones first.
     fn cost(&self, i: usize) -> f64;
     fn run_case(&self, i: usize) -> Result<Vec<String>, ExperimentError>;
+    /// Cases with the same key run together, as one [`Spec::run_group`]
+    /// (by default every case alone).
+    fn group_key(&self, i: usize) -> usize {
+        i
+    }
+    /// The rows of each of `cases` (ascending, all of one group), in their
+    /// order: by default each case run on its own.
+    fn run_group(&self, cases: &[usize]) -> Result<Vec<Vec<String>>, ExperimentError> {
+        cases.iter().map(|&i| self.run_case(i)).collect()
+    }
     /// Called once before the first case runs (not when every case is in the journal).
     fn before_cases(&self) {}
     /// Stem of the journal's file name and first line (a shard's differs from the sweep's).
@@ -293,35 +303,49 @@ fn run_spec(
     let total = spec.cases();
     let completed = AtomicUsize::new(done.len());
     (opts.on_case_done)(done.len(), total);
-    let mut todo: Vec<usize> = (0..total).filter(|i| !done.contains_key(i)).collect();
+    // The cases left, by group (each group's cases ascending).
+    let mut groups: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    for i in (0..total).filter(|i| !done.contains_key(i)) {
+        groups.entry(spec.group_key(i)).or_default().push(i);
+    }
+    let mut todo: Vec<Vec<usize>> = groups.into_values().collect();
     // Longest first (a better packing on few cores); ties in grid order.
-    todo.sort_by(|a, b| spec.cost(*b).total_cmp(&spec.cost(*a)).then(a.cmp(b)));
-    let ran = todo.len();
+    let group_cost = |g: &[usize]| g.iter().map(|&i| spec.cost(i)).fold(0.0, f64::max);
+    todo.sort_by(|a, b| {
+        group_cost(b)
+            .total_cmp(&group_cost(a))
+            .then(a[0].cmp(&b[0]))
+    });
+    let ran = todo.iter().map(Vec::len).sum();
     if ran > 0 && !opts.stop.load(Ordering::SeqCst) {
         spec.before_cases();
     }
-    type CaseResult = Result<Option<(usize, Vec<String>)>, ExperimentError>;
-    let results: Vec<CaseResult> = todo
+    type GroupResult = Result<Vec<(usize, Vec<String>)>, ExperimentError>;
+    let results: Vec<GroupResult> = todo
         .par_iter()
         .with_max_len(1)
-        .map(|&i| {
+        .map(|cases| {
             if opts.stop.load(Ordering::SeqCst) {
-                return Ok(None);
+                return Ok(Vec::new());
             }
-            let rows = spec.run_case(i)?;
-            {
-                let mut f = journal.lock().unwrap_or_else(|p| p.into_inner());
-                f.write_all(journal_line(i, &rows).as_bytes())
-                    .and_then(|_| f.flush())
-                    .map_err(|e| ExperimentError::io(&journal_path, e))?;
+            let rows = spec.run_group(cases)?;
+            let mut finished = Vec::with_capacity(cases.len());
+            for (&i, rows) in cases.iter().zip(rows) {
+                {
+                    let mut f = journal.lock().unwrap_or_else(|p| p.into_inner());
+                    f.write_all(journal_line(i, &rows).as_bytes())
+                        .and_then(|_| f.flush())
+                        .map_err(|e| ExperimentError::io(&journal_path, e))?;
+                }
+                let n = completed.fetch_add(1, Ordering::SeqCst) + 1;
+                (opts.on_case_done)(n, total);
+                finished.push((i, rows));
             }
-            let n = completed.fetch_add(1, Ordering::SeqCst) + 1;
-            (opts.on_case_done)(n, total);
-            Ok(Some((i, rows)))
+            Ok(finished)
         })
         .collect();
     for r in results {
-        if let Some((i, rows)) = r? {
+        for (i, rows) in r? {
             done.insert(i, rows);
         }
     }
@@ -354,7 +378,22 @@ fn write_csv(path: &Path, header: &str, rows: &[String]) -> Result<(), Experimen
     .map_err(ExperimentError::from)
 }
 
+/// A tour's segments to the bit (controls and durations).
+fn segment_bits(segments: &[solar_uav_plan::tour::Segment]) -> Vec<[u64; 3]> {
+    segments
+        .iter()
+        .map(|g| {
+            [
+                g.control.mu_rad_s.to_bits(),
+                g.control.phi_rad.to_bits(),
+                g.duration_s.to_bits(),
+            ]
+        })
+        .collect()
+}
+
 /// What one algorithm run gave, checked by the independent validator.
+#[derive(Debug, Clone, Copy)]
 struct CaseFigures {
     status: &'static str,
     completion_h: f64,
@@ -424,6 +463,10 @@ struct KSpec<'a> {
     world: &'a World,
     planning: &'a Planning,
     grid: &'a KGrid,
+    /// The figures of every tour checked so far, by its segments' bits: the check is a
+    /// function of the tour alone, and the cases of a sweep over K often find the same
+    /// tour (a larger K that adds nothing, or Algorithms 1 and 2 alike).
+    checked: Mutex<HashMap<Vec<[u64; 3]>, CaseFigures>>,
 }
 
 /// The methods of `sweep k` (Figure 12), in the order of its rows.
@@ -432,13 +475,67 @@ pub const K_METHODS: [Method; 2] = [Method::Rrt, Method::RrtStar];
 /// its rows: Algorithms 2 and 3 (`--methods` runs others, see [`StartGrid::methods`]).
 pub const START_METHODS: [Method; 2] = [Method::RrtStar, Method::Shortened];
 
-impl KSpec<'_> {
+impl<'a> KSpec<'a> {
+    fn new(
+        scenario: &'a Scenario,
+        world: &'a World,
+        planning: &'a Planning,
+        grid: &'a KGrid,
+    ) -> Self {
+        KSpec {
+            scenario,
+            world,
+            planning,
+            grid,
+            checked: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// The figures of `outcome`, checked once per tour.
+    fn figures_once(&self, outcome: &Outcome) -> CaseFigures {
+        let Outcome::Feasible(tour) = outcome else {
+            return figures(self.planning, self.scenario, self.world, outcome);
+        };
+        let bits = segment_bits(&tour.segments);
+        let known = self
+            .checked
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .get(&bits)
+            .copied();
+        known.unwrap_or_else(|| {
+            // Two threads may check one tour at once; both find the same figures.
+            let f = figures(self.planning, self.scenario, self.world, outcome);
+            self.checked
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .insert(bits, f);
+            f
+        })
+    }
+
     /// Case `i` → (K, seed, algorithm): K slowest, then seed, then algorithm.
     fn case(&self, i: usize) -> (u64, u64, Method) {
         let per_k = self.grid.seeds.len() * 2;
         let k = self.grid.k_values[i / per_k];
         let seed = self.grid.seeds[(i % per_k) / 2];
         (k, seed, K_METHODS[i % 2])
+    }
+
+    /// The CSV row of case `i` from its run.
+    fn row(&self, i: usize, run: &AlgorithmRun, f: &CaseFigures) -> String {
+        let (k, seed, method) = self.case(i);
+        format!(
+            "{k},{seed},{},{},{},{},{},{},{},{:.3}",
+            method.name(),
+            f.status,
+            cell(f.completion_h, 6),
+            cell(f.residual_wh, 6),
+            cell(f.consumed_wh, 6),
+            cell(f.harvested_wh, 6),
+            run.vertices,
+            run.planning_time_s
+        )
     }
 }
 
@@ -478,24 +575,31 @@ impl Spec for KSpec<'_> {
         });
     }
     fn run_case(&self, i: usize) -> Result<Vec<String>, ExperimentError> {
-        let (k, seed, method) = self.case(i);
+        let mut rows = self.run_group(&[i])?;
+        Ok(rows.pop().unwrap_or_default())
+    }
+    /// The cases of one seed and algorithm share their trees: a tree of K
+    /// samples is the first K samples of a larger K's
+    /// ([`solar_uav_plan::planner::MissionProblem::run_trees_at_each_k`]).
+    fn group_key(&self, i: usize) -> usize {
+        i % (self.grid.seeds.len() * 2)
+    }
+    fn run_group(&self, cases: &[usize]) -> Result<Vec<Vec<String>>, ExperimentError> {
+        let Some(&first) = cases.first() else {
+            return Ok(Vec::new());
+        };
+        let (_, seed, method) = self.case(first);
         let mut problem = self.planning.problem();
-        problem.settings.k = k;
         problem.settings.seed = seed;
+        let ks: Vec<u64> = cases.iter().map(|&i| self.case(i).0).collect();
         let trees = method.trees().expect("the K sweep's methods grow trees");
-        let (run, _trees) = problem.run_trees(trees, &Termination::never());
-        let f = figures(self.planning, self.scenario, self.world, &run.outcome);
-        Ok(vec![format!(
-            "{k},{seed},{},{},{},{},{},{},{},{:.3}",
-            method.name(),
-            f.status,
-            cell(f.completion_h, 6),
-            cell(f.residual_wh, 6),
-            cell(f.consumed_wh, 6),
-            cell(f.harvested_wh, 6),
-            run.vertices,
-            run.planning_time_s
-        )])
+        let runs = problem.run_trees_at_each_k(trees, &ks);
+        // The tours are checked in parallel (a thread that has no group left takes some).
+        Ok(cases
+            .par_iter()
+            .zip(&runs)
+            .map(|(&i, run)| vec![self.row(i, run, &self.figures_once(&run.outcome))])
+            .collect())
     }
 }
 
@@ -616,12 +720,7 @@ pub fn run_k_sweep(
 ) -> Result<SweepEnd, ExperimentError> {
     check_k_grid(grid)?;
     let planning = prepare(scenario, world, file)?;
-    let spec = KSpec {
-        scenario,
-        world,
-        planning: &planning,
-        grid,
-    };
+    let spec = KSpec::new(scenario, world, &planning, grid);
     let (rows, ran, journal) = run_spec(&spec, opts)?;
     let total = spec.cases();
     let Some(rows) = rows else {

@@ -314,3 +314,88 @@ fn start_time_sweep_runs_the_methods_of_its_grid_and_journals_them() {
         "{e}"
     );
 }
+
+/// Each row of `sweep k` is what a run of its K alone gives: the sweep grows one tree per
+/// leg, seed and algorithm for all its K and checks a tour that several cases found once.
+/// On the built-in scenario these K fail, share goal vertices and part (see
+/// `same_samples_as_k_grows.rs`), and give several tours.
+#[test]
+fn every_k_sweep_row_is_what_a_run_of_its_k_alone_gives() {
+    use solar_uav_plan::planner::Outcome;
+    use solar_uav_plan::termination::Termination;
+    let d = scratch("k-alone");
+    let mut s = Scenario::paper();
+    s.planner.k = 600;
+    let world = build_world(&s, "<built-in>").unwrap();
+    let grid = KGrid {
+        k_values: vec![300, 400, 600, 800],
+        seeds: vec![1],
+    };
+    run_k_sweep(&s, &world, "<built-in>", &grid, &never_stopped(&d, false)).unwrap();
+    let csv = read(&d.join("sweep_k.csv"));
+    let rows = rows_under(&csv, K_HEADER);
+    let planning = solar_uav_setup::prepare(&s, &world, "<built-in>").unwrap();
+    let cell = |x: f64| {
+        if x.is_finite() {
+            format!("{x:.6}")
+        } else {
+            String::new()
+        }
+    };
+    let mut tours = Vec::new();
+    for r in &rows {
+        let mut problem = planning.problem();
+        problem.settings.k = r[0].parse().unwrap();
+        problem.settings.seed = r[1].parse().unwrap();
+        let algorithm = Method::from_name(r[2]).unwrap().trees().unwrap();
+        let (run, _) = problem.run_trees(algorithm, &Termination::never());
+        let expected: Vec<String> = match &run.outcome {
+            Outcome::Feasible(tour) => {
+                tours.push(format!("{:?}", tour.segments));
+                let valid = planning
+                    .sample_and_check(&s, &world, &tour.segments)
+                    .is_valid();
+                let t = tour.totals();
+                if valid {
+                    vec![
+                        STATUS_FEASIBLE.to_string(),
+                        cell(tour.completion_s() / 3600.0),
+                        cell(tour.residual_energy_wh()),
+                        cell(t.consumed_wh),
+                        cell(t.harvested_wh),
+                    ]
+                } else {
+                    vec![
+                        STATUS_REJECTED.to_string(),
+                        "".into(),
+                        "".into(),
+                        "".into(),
+                        "".into(),
+                    ]
+                }
+            }
+            Outcome::Infeasible { .. } => {
+                vec![
+                    STATUS_NO_TOUR.to_string(),
+                    "".into(),
+                    "".into(),
+                    "".into(),
+                    "".into(),
+                ]
+            }
+        };
+        assert_eq!(r[3..8], expected[..], "{r:?}");
+        assert_eq!(r[8], run.vertices.to_string(), "{r:?}");
+    }
+    tours.sort();
+    tours.dedup();
+    assert!(
+        tours.len() >= 3,
+        "{} tours: the check's reuse is not exercised",
+        tours.len()
+    );
+    assert!(
+        rows.iter().filter(|r| r[3] == STATUS_FEASIBLE).count() > tours.len(),
+        "no tour found twice:\n{csv}"
+    );
+}

@@ -29,6 +29,7 @@
 
 mod algorithm;
 pub mod bound;
+pub mod each_k;
 pub mod fastest;
 pub mod flight;
 pub mod grid_index;

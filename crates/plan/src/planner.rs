@@ -180,6 +180,43 @@ impl MissionProblem<'_> {
         )
     }
 
+    /// [`MissionProblem::run_trees`] with [`Termination::never`] for every K
+    /// of `ks` (any order, repeats allowed), in the order of `ks`: the same
+    /// outcomes and vertex counts, from trees grown once for all K where
+    /// they coincide ([`crate::each_k`]). Each run's planning time is the
+    /// growth its own K needed plus its replay.
+    pub fn run_trees_at_each_k(&self, algorithm: Algorithm, ks: &[u64]) -> Vec<AlgorithmRun> {
+        let mut distinct = ks.to_vec();
+        distinct.sort_unstable();
+        distinct.dedup();
+        let grown = crate::each_k::grow_chained_trees_at_each_k(
+            &self.chain(),
+            self.root(),
+            algorithm,
+            &distinct,
+        );
+        let runs: Vec<AlgorithmRun> = grown
+            .iter()
+            .map(|(trees, grown_s)| {
+                let t0 = Instant::now();
+                let outcome = self.outcome_of(trees);
+                AlgorithmRun {
+                    outcome,
+                    planning_time_s: grown_s + t0.elapsed().as_secs_f64(),
+                    vertices: trees.legs.iter().map(|l| l.tree.vertices.len()).sum(),
+                }
+            })
+            .collect();
+        ks.iter()
+            .map(|k| {
+                runs[distinct
+                    .binary_search(k)
+                    .expect("every K is among the distinct ones")]
+                .clone()
+            })
+            .collect()
+    }
+
     fn outcome_of(&self, trees: &ChainedTrees) -> Outcome {
         if let Some(leg) = trees.failed_leg {
             let tree = &trees.legs[leg].tree;

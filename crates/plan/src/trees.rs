@@ -738,6 +738,64 @@ pub fn grow_tree(
     last_leg: bool,
     term: &Termination,
 ) -> LegResult {
+    let mut result = None;
+    grow_tree_observed(
+        p,
+        root,
+        algorithm,
+        last_leg,
+        term,
+        &[p.settings.k],
+        &mut |r, _| result = Some(r),
+    );
+    result.expect("grow_tree_observed hands over its last snapshot")
+}
+
+/// [`grow_tree`] for several K at once: the tree of K samples is the tree of
+/// a larger K after its first K samples (the samples of a leg come from one
+/// stream, and nothing but the count depends on K), so one tree grown to the
+/// largest of `ks` (ascending) gives every K's result, each what
+/// [`grow_tree`] returns with that K and [`Termination::never`], bit for bit.
+/// Each comes with the wall time [s] its tree took to reach its K samples and
+/// choose its goal vertex (the copying of the trees of the smaller K left out).
+pub fn grow_tree_at_each_k(
+    p: &LegProblem,
+    root: Vertex,
+    algorithm: Algorithm,
+    last_leg: bool,
+    ks: &[u64],
+) -> Vec<(LegResult, f64)> {
+    let mut results = Vec::with_capacity(ks.len());
+    grow_tree_observed(
+        p,
+        root,
+        algorithm,
+        last_leg,
+        &Termination::never(),
+        ks,
+        &mut |r, seconds| results.push((r, seconds)),
+    );
+    results
+}
+
+/// The tree of Algorithm 1 or 2 grown from `root`, handed to `take` after
+/// each of the sample counts `snapshots` (ascending, at least one; the last
+/// one's tree is moved, the others' copied) together with the wall time [s]
+/// of the growth up to it and of its goal vertex's choice. Once `term` is
+/// reached the tree stops growing, and the counts not reached yet all take
+/// the tree as it is then.
+fn grow_tree_observed(
+    p: &LegProblem,
+    root: Vertex,
+    algorithm: Algorithm,
+    last_leg: bool,
+    term: &Termination,
+    snapshots: &[u64],
+    take: &mut dyn FnMut(LegResult, f64),
+) {
+    let started = std::time::Instant::now();
+    // Time spent copying trees for the snapshots, which no K's own growth includes.
+    let mut copying_s = 0.0;
     let s = p.settings;
     let mut tree = Tree::new(root, &s.sample_box);
     tree.stops_at_goal = last_leg;
@@ -757,7 +815,45 @@ pub fn grow_tree(
         tree.past_goal[0] = true;
     }
     let (mut drawn, mut entered) = (0, tree.vertices[0].goal_entry_s.is_some());
-    for _ in 0..s.k {
+    let (last, earlier) = snapshots
+        .split_last()
+        .expect("at least one sample count to hand over");
+    // The result after the samples drawn so far, for a tree of `samples` samples.
+    let result = |tree: Tree, drawn: u64, counts: (u64, u64, u64)| {
+        let goal_vertex = choose_goal_vertex(&tree, last_leg, root.energy_wh, &|i| {
+            can_recover(p, &tree.vertices[i as usize])
+        });
+        LegResult {
+            tree,
+            goal_vertex,
+            samples: drawn,
+            parent_improvements: counts.0,
+            rewires: counts.1,
+            rewires_refused: counts.2,
+        }
+    };
+    let mut next_snapshot = 0;
+    let mut copy_out = |tree: &Tree, drawn: u64, counts: (u64, u64, u64), copying_s: &mut f64| {
+        let copy_started = std::time::Instant::now();
+        let copy = tree.clone();
+        *copying_s += copy_started.elapsed().as_secs_f64();
+        let grown_s = started.elapsed().as_secs_f64() - *copying_s;
+        let choice_started = std::time::Instant::now();
+        let r = result(copy, drawn, counts);
+        let choice_s = choice_started.elapsed().as_secs_f64();
+        *copying_s += choice_s;
+        take(r, grown_s + choice_s);
+    };
+    for iteration in 0..*last {
+        while earlier.get(next_snapshot) == Some(&iteration) {
+            copy_out(
+                &tree,
+                drawn,
+                (improvements, rewires, refused),
+                &mut copying_s,
+            );
+            next_snapshot += 1;
+        }
         if term.should_stop(entered) {
             break;
         }
@@ -826,17 +922,20 @@ pub fn grow_tree(
             }
         }
     }
-    let goal_vertex = choose_goal_vertex(&tree, last_leg, root.energy_wh, &|i| {
-        can_recover(p, &tree.vertices[i as usize])
-    });
-    LegResult {
-        tree,
-        goal_vertex,
-        samples: drawn,
-        parent_improvements: improvements,
-        rewires,
-        rewires_refused: refused,
+    // The counts reached (or not reached, the tree having stopped) take the tree as it is.
+    while next_snapshot < earlier.len() {
+        copy_out(
+            &tree,
+            drawn,
+            (improvements, rewires, refused),
+            &mut copying_s,
+        );
+        next_snapshot += 1;
     }
+    let grown_s = started.elapsed().as_secs_f64() - copying_s;
+    let choice_started = std::time::Instant::now();
+    let r = result(tree, drawn, (improvements, rewires, refused));
+    take(r, grown_s + choice_started.elapsed().as_secs_f64());
 }
 
 enum RewireOutcome {
@@ -987,22 +1086,26 @@ pub fn grow_chained_trees(
                     failed_leg: Some(i),
                 }
             }
-            Some(g) => {
-                let mut r = legs[i].tree.vertices[g as usize];
-                r.parent = NO_PARENT;
-                r.control = Control {
-                    mu_rad_s: 0.0,
-                    phi_rad: 0.0,
-                };
-                r.goal_entry_s = None;
-                root = r;
-            }
+            Some(g) => root = handed_over_root(&legs[i].tree, g),
         }
     }
     ChainedTrees {
         legs,
         failed_leg: None,
     }
+}
+
+/// The root of the next leg's tree: the goal vertex `g` of `tree` without
+/// its parent, control and goal entry.
+pub fn handed_over_root(tree: &Tree, g: u32) -> Vertex {
+    let mut r = tree.vertices[g as usize];
+    r.parent = NO_PARENT;
+    r.control = Control {
+        mu_rad_s: 0.0,
+        phi_rad: 0.0,
+    };
+    r.goal_entry_s = None;
+    r
 }
 
 #[cfg(test)]

@@ -109,3 +109,92 @@ fn algorithm_1_with_k_250_grows_the_first_vertices_of_k_500() {
     );
     assert!(text(&c.tree.vertices) == text(&d.tree.vertices));
 }
+
+/// Everything a leg's result holds, as text (NaN compares equal to itself here).
+fn leg_text(r: &LegResult) -> String {
+    format!(
+        "{:?} {:?} {:?} {:?} {:?} {} {} {} {}",
+        r.tree.vertices,
+        r.tree.children,
+        r.tree.dead,
+        r.tree.past_goal,
+        r.goal_vertex,
+        r.samples,
+        r.parent_improvements,
+        r.rewires,
+        r.rewires_refused
+    )
+}
+
+#[test]
+fn trees_grown_once_for_every_k_give_each_k_the_trees_and_tour_of_its_own_run() {
+    use solar_uav_plan::each_k::grow_chained_trees_at_each_k;
+    use solar_uav_plan::trees::{grow_chained_trees, ChainProblem};
+    // The built-in scenario, where these K fail, share the first legs' goal vertices and
+    // part at later legs (seed 1: K = 300 and 400 hand over different vertices after the
+    // second leg, K = 400 and 600 after the third).
+    let mut s = Scenario::paper();
+    s.planner.k = 600;
+    let world = build_world(&s, "<built-in>").unwrap();
+    let p = prepare(&s, &world, "<built-in>").unwrap();
+    let ks = [200, 300, 400, 600];
+    let (mut shared, mut parted) = (0, 0);
+    for algorithm in [Algorithm::Rrt, Algorithm::EnergyRrtStar] {
+        let problem = p.problem();
+        let at_each = grow_chained_trees_at_each_k(
+            &problem.chain(),
+            Vertex::root(&p.initial),
+            algorithm,
+            &ks,
+        );
+        assert_eq!(at_each.len(), ks.len());
+        for (&k, (trees, seconds)) in ks.iter().zip(&at_each) {
+            let mut alone = problem.settings.clone();
+            alone.k = k;
+            let chain = ChainProblem {
+                settings: &alone,
+                ..problem.chain()
+            };
+            let own = grow_chained_trees(
+                &chain,
+                Vertex::root(&p.initial),
+                algorithm,
+                &Termination::never(),
+            );
+            assert_eq!(trees.failed_leg, own.failed_leg, "{algorithm:?}, K = {k}");
+            assert_eq!(trees.legs.len(), own.legs.len(), "{algorithm:?}, K = {k}");
+            for (leg, (a, b)) in trees.legs.iter().zip(&own.legs).enumerate() {
+                assert!(
+                    leg_text(a) == leg_text(b),
+                    "{algorithm:?}, K = {k}: leg {leg} differs from its own run"
+                );
+            }
+            assert!(seconds.is_finite() && *seconds >= 0.0);
+        }
+        // Both ways are exercised: later legs grown from one root for two K, and from two.
+        for pair in at_each.windows(2) {
+            for (a, b) in pair[0].0.legs.iter().zip(&pair[1].0.legs).skip(1) {
+                if format!("{:?}", a.tree.vertices[0]) == format!("{:?}", b.tree.vertices[0]) {
+                    shared += 1;
+                } else {
+                    parted += 1;
+                }
+            }
+        }
+        // The runs of the sweep: the same outcomes as one run per K, in the order asked.
+        let asked = [400, 200, 400, 600, 300];
+        let runs = problem.run_trees_at_each_k(algorithm, &asked);
+        for (&k, run) in asked.iter().zip(&runs) {
+            let mut alone = p.problem();
+            alone.settings.k = k;
+            let (own, _) = alone.run_trees(algorithm, &Termination::never());
+            assert_eq!(run.vertices, own.vertices, "{algorithm:?}, K = {k}");
+            assert_eq!(
+                format!("{:?}", run.outcome),
+                format!("{:?}", own.outcome),
+                "{algorithm:?}, K = {k}"
+            );
+        }
+    }
+    assert!(shared > 0 && parted > 0, "shared {shared}, parted {parted}");
+}

@@ -388,6 +388,14 @@ impl Spec for ShardSpec<'_> {
     fn run_case(&self, j: usize) -> Result<Vec<String>, ExperimentError> {
         self.inner.run_case(self.cases[j])
     }
+    fn group_key(&self, j: usize) -> usize {
+        self.inner.group_key(self.cases[j])
+    }
+    fn run_group(&self, js: &[usize]) -> Result<Vec<Vec<String>>, ExperimentError> {
+        // A shard's cases are the inner sweep's in ascending order, so a group stays ascending.
+        let cases: Vec<usize> = js.iter().map(|&j| self.cases[j]).collect();
+        self.inner.run_group(&cases)
+    }
     fn before_cases(&self) {
         self.inner.before_cases()
     }
@@ -459,12 +467,7 @@ pub fn run_k_shard(
 ) -> Result<SweepEnd, ExperimentError> {
     super::check_k_grid(grid)?;
     let planning = prepare(scenario, world, file)?;
-    let spec = KSpec {
-        scenario,
-        world,
-        planning: &planning,
-        grid,
-    };
+    let spec = KSpec::new(scenario, world, &planning, grid);
     run_shard(&spec, ShardGrid::K(grid.clone()), shard, opts)
 }
 
