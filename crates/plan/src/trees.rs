@@ -433,6 +433,14 @@ pub fn suitable_input(p: &LegProblem, from: &Vertex, target: [f64; 3]) -> Option
         if exact && edge_end_certainly_invalid(p, &end) {
             continue;
         }
+        // So does one that cannot leave more than the best so far even with a full battery
+        // at its end (the battery never ends above E_max, or above its start): it would not
+        // be chosen.
+        if let (true, Some((_, _, best_worth))) = (exact, &best) {
+            if most_energy_with_altitude_wh(p.model, from, &end) <= *best_worth {
+                continue;
+            }
+        }
         let e = fly(p, from, &c);
         if e.violation.is_some() {
             continue;
@@ -454,8 +462,40 @@ pub fn suitable_input(p: &LegProblem, from: &Vertex, target: [f64; 3]) -> Option
 /// choice maximises this, so that a dive (cheap for the battery, costly in
 /// altitude, which is harvest inside the clouds) is not mistaken for efficiency.
 pub fn energy_with_altitude_wh(model: &FlightModel, edge: &Edge, z_start_m: f64) -> f64 {
+    energy_with_altitude_at_wh(model, edge.energy_wh, edge.end.z_m, z_start_m)
+}
+
+/// [`energy_with_altitude_wh`] of an edge from `z_start_m` [m] that ends at
+/// `z_end_m` [m] with `energy_wh` [Wh]. Non-decreasing in `energy_wh` and in
+/// `z_end_m`, rounding included (each operation is), so larger arguments
+/// bound it from above.
+pub fn energy_with_altitude_at_wh(
+    model: &FlightModel,
+    energy_wh: f64,
+    z_end_m: f64,
+    z_start_m: f64,
+) -> f64 {
     let a = &model.physics.airframe;
-    edge.energy_wh + a.weight_n * (edge.end.z_m - z_start_m) / (a.motor_efficiency * 3600.0)
+    energy_wh + a.weight_n * (z_end_m - z_start_m) / (a.motor_efficiency * 3600.0)
+}
+
+/// How far above its closed-form end [m] a flown edge's end may lie: the
+/// flight sums the wind's drift sub-step by sub-step, the closed form takes it
+/// at once (equal in still air, and in the uniform winds, which are
+/// horizontal), a difference of rounding only.
+const END_ALTITUDE_SLACK_M: f64 = 1e-3;
+
+/// The most [`energy_with_altitude_wh`] a valid edge from `from` can leave
+/// when its closed-form end is `end` (exact in still air or a uniform wind,
+/// [`FlightModel::drift_estimate_m`]): a full battery at that end's altitude.
+/// The battery never ends above E_max, or above its start.
+pub fn most_energy_with_altitude_wh(model: &FlightModel, from: &Vertex, end: &State) -> f64 {
+    energy_with_altitude_at_wh(
+        model,
+        model.physics.e_max_wh.max(from.energy_wh),
+        end.z_m + END_ALTITUDE_SLACK_M,
+        from.state.z_m,
+    )
 }
 
 /// Reachable(τ₁, τ₂) in one edge: the control of U that carries `from` closest

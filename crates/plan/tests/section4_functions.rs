@@ -563,6 +563,103 @@ fn skipped_candidates_are_edges_fly_edge_refuses() {
     );
 }
 
+/// SuitableInput's choice is that of flying every candidate: its two shortcuts (an end
+/// certainly refused; a candidate that could not leave more than the best so far even with
+/// a full battery, `most_energy_with_altitude_wh`) change no choice. Against the rule
+/// flown in full, at 3000 seeded random vertices of the test world (flat ground, the wall,
+/// the shade west of x = 0, a 1200 m ceiling), half of them with a full battery; the
+/// bound itself is checked on every valid edge, and both shortcuts must fire.
+#[test]
+fn suitable_input_chooses_as_flying_every_candidate_does() {
+    use rand::{Rng, SeedableRng};
+    use solar_uav_plan::trees::{
+        controls_by_distance_with_ends, edge_end_certainly_invalid, energy_with_altitude_wh,
+        most_energy_with_altitude_wh, suitable_input, Vertex,
+    };
+    let mut m = model();
+    m.ceiling_m = 1200.0;
+    let s = settings(10);
+    let goal = goal_9_km_east();
+    let p = first_leg(&m, &goal, &s);
+    let e_max = m.physics.e_max_wh;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let (mut refused_end, mut below_bound) = (0, 0);
+    for i in 0..3000 {
+        let st = State {
+            x_m: rng.random_range(-1500.0..7000.0),
+            y_m: rng.random_range(-1500.0..1500.0),
+            z_m: rng.random_range(110.0..1200.0),
+            theta_rad: (rng.random_range(-10i32..=10) as f64).to_radians(),
+            psi_rad: rng.random_range(-3.2..3.2),
+        };
+        let energy = if i % 2 == 0 {
+            e_max
+        } else {
+            rng.random_range(1.0..e_max)
+        };
+        let from = Vertex::root(&at_start(st, energy));
+        let target = [
+            rng.random_range(-2000.0..12_000.0),
+            rng.random_range(-6000.0..6000.0),
+            rng.random_range(300.0..1200.0),
+        ];
+        // The rule of SuitableInput with every candidate flown.
+        let mut best: Option<(Control, Edge, f64)> = None;
+        let (mut first_valid_distance, mut flown_after_valid) = (f64::INFINITY, 0);
+        for (d, c, end) in controls_by_distance_with_ends(&m, &s, &st, target) {
+            if d > first_valid_distance + s.suitable_tolerance_m
+                || flown_after_valid >= s.suitable_candidates.max(1)
+            {
+                break;
+            }
+            if best.is_some() {
+                flown_after_valid += 1;
+            }
+            let e = fly_tree_edge(
+                &m,
+                &TestWorld,
+                &at_start(st, energy),
+                &c,
+                s.delta_s,
+                s.energy_floor_wh,
+                Some(&|x, y, z| goal.contains(x, y, z)),
+                None,
+            );
+            if edge_end_certainly_invalid(&p, &end) {
+                refused_end += 1;
+            }
+            if e.violation.is_some() {
+                continue;
+            }
+            let worth = energy_with_altitude_wh(&m, &e, st.z_m);
+            let most = most_energy_with_altitude_wh(&m, &from, &end);
+            assert!(
+                worth <= most,
+                "{st:?} {c:?}: leaves {worth}, above the bound {most}"
+            );
+            if best.as_ref().is_some_and(|(_, _, w)| most <= *w) {
+                below_bound += 1;
+            }
+            if best.is_none() {
+                first_valid_distance = d;
+            }
+            if best.as_ref().is_none_or(|(_, _, w)| worth > *w) {
+                best = Some((c, e, worth));
+            }
+        }
+        let chosen = suitable_input(&p, &from, target);
+        assert_eq!(
+            format!("{:?}", chosen),
+            format!("{:?}", best.map(|(c, e, _)| (c, e))),
+            "{st:?}, {energy} Wh, toward {target:?}"
+        );
+    }
+    assert!(
+        refused_end > 100 && below_bound > 100,
+        "ends refused {refused_end}, below the bound {below_bound}"
+    );
+}
+
 #[test]
 fn state_at_is_the_sample_on_a_boundary_and_the_flight_on_between_them() {
     use solar_uav_plan::tour::{sample_tour, state_at, Segment};

@@ -792,6 +792,7 @@ impl Planning {
 
 /// A tour sampled every second by the planner's dynamics and checked by the
 /// independent validator.
+#[derive(Debug, Clone)]
 pub struct CheckedTour {
     /// The samples with their powers: the rows of `trajectory.csv`.
     pub rows: Vec<(Sample, SubstepPowers)>,

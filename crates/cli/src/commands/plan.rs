@@ -15,7 +15,7 @@ use solar_uav_model::kinematics::State;
 use solar_uav_plan::flight::SubstepPowers;
 use solar_uav_plan::planner::{AlgorithmRun, Outcome};
 use solar_uav_plan::termination::Termination;
-use solar_uav_plan::tour::Sample;
+use solar_uav_plan::tour::{Sample, Segment};
 use solar_uav_plan::validate::clearance_for_report_m;
 use solar_uav_plan::{Method, MethodSet};
 use solar_uav_report::mission_report::{plan_report_files, TourInput};
@@ -759,15 +759,42 @@ fn write_tours(
             remove_tour_files(&out.join(method.name()));
         }
     }
-    // The independent checks, one per tour, side by side (each is deterministic).
-    let mut checks: Vec<Option<_>> = runs
-        .par_iter()
-        .map(|(m, run)| match &run.outcome {
-            Outcome::Feasible(feasible) if !unchecked.contains(m) => {
-                Some(prepared.sample_and_check(&feasible.segments))
+    // The independent checks, one per tour, side by side (each is deterministic); two
+    // methods that found the same tour (Algorithms 1 and 2 often do) share its check.
+    let tour_of = |i: usize| -> Option<&[Segment]> {
+        match &runs[i].1.outcome {
+            Outcome::Feasible(feasible) if !unchecked.contains(&runs[i].0) => {
+                Some(&feasible.segments)
             }
             _ => None,
+        }
+    };
+    let same_tour = |a: &[Segment], b: &[Segment]| {
+        a.len() == b.len()
+            && a.iter().zip(b).all(|(x, y)| {
+                x.duration_s.to_bits() == y.duration_s.to_bits()
+                    && x.control.mu_rad_s.to_bits() == y.control.mu_rad_s.to_bits()
+                    && x.control.phi_rad.to_bits() == y.control.phi_rad.to_bits()
+            })
+    };
+    // For each run, the first run with the same tour (itself if none before).
+    let first_with_tour: Vec<usize> = (0..runs.len())
+        .map(|i| match tour_of(i) {
+            Some(t) => (0..i)
+                .find(|&j| tour_of(j).is_some_and(|u| same_tour(t, u)))
+                .unwrap_or(i),
+            None => i,
         })
+        .collect();
+    let distinct: Vec<Option<_>> = (0..runs.len())
+        .into_par_iter()
+        .map(|i| {
+            let t = tour_of(i).filter(|_| first_with_tour[i] == i)?;
+            Some(prepared.sample_and_check(t))
+        })
+        .collect();
+    let mut checks: Vec<Option<_>> = (0..runs.len())
+        .map(|i| tour_of(i).and(distinct[first_with_tour[i]].clone()))
         .collect();
     for ((method, run), checked) in runs.iter().zip(checks.iter_mut()) {
         let method = *method;
