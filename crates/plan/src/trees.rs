@@ -492,10 +492,18 @@ const END_ALTITUDE_SLACK_M: f64 = 1e-3;
 pub fn most_energy_with_altitude_wh(model: &FlightModel, from: &Vertex, end: &State) -> f64 {
     energy_with_altitude_at_wh(
         model,
-        model.physics.e_max_wh.max(from.energy_wh),
+        most_energy_after_edge_wh(model, from.energy_wh),
         end.z_m + END_ALTITUDE_SLACK_M,
         from.state.z_m,
     )
+}
+
+/// The most energy [Wh] any edge started with `start_energy_wh` [Wh] can end
+/// with: every battery step of eq. (9) ends at or below E_max, so an edge
+/// that flies a sub-step ends there too, and one refused before its first
+/// sub-step keeps its start's energy.
+pub fn most_energy_after_edge_wh(model: &FlightModel, start_energy_wh: f64) -> f64 {
+    model.physics.e_max_wh.max(start_energy_wh)
 }
 
 /// Reachable(τ₁, τ₂) in one edge: the control of U that carries `from` closest
@@ -922,6 +930,12 @@ fn grow_tree_observed(
                 if !tree.extendable(cand, s.horizon_s, s.delta_s) {
                     continue;
                 }
+                // No edge from it can end with more than this: it could not improve, unflown.
+                if most_energy_after_edge_wh(p.model, cv.energy_wh)
+                    <= edge.energy_wh + s.min_improvement_wh
+                {
+                    continue;
+                }
                 let Some((c, _)) = reachable(p.model, s, &cv.state, cv.t_s, &edge.end) else {
                     continue;
                 };
@@ -997,6 +1011,10 @@ fn try_rewire(p: &LegProblem, tree: &mut Tree, new_id: u32, child: u32) -> Rewir
     let nv = tree.vertices[new_id as usize];
     let cv = tree.vertices[child as usize];
     if nv.t_s + s.delta_s > s.horizon_s + 1e-9 {
+        return RewireOutcome::NotBetter;
+    }
+    // No edge from `new_id` can end with more than this: the flight below would not be better.
+    if most_energy_after_edge_wh(p.model, nv.energy_wh) <= cv.energy_wh + s.min_improvement_wh {
         return RewireOutcome::NotBetter;
     }
     let Some((control, _)) = reachable(p.model, s, &nv.state, nv.t_s, &cv.state) else {

@@ -565,7 +565,8 @@ fn skipped_candidates_are_edges_fly_edge_refuses() {
 
 /// SuitableInput's choice is that of flying every candidate: its two shortcuts (an end
 /// certainly refused; a candidate that could not leave more than the best so far even with
-/// a full battery, `most_energy_with_altitude_wh`) change no choice. Against the rule
+/// a full battery, `most_energy_with_altitude_wh`) change no choice; and no edge ends with
+/// more than `most_energy_after_edge_wh`, by which choose-parent and rewire skip flights. Against the rule
 /// flown in full, at 3000 seeded random vertices of the test world (flat ground, the wall,
 /// the shade west of x = 0, a 1200 m ceiling), half of them with a full battery; the
 /// bound itself is checked on every valid edge, and both shortcuts must fire.
@@ -574,7 +575,7 @@ fn suitable_input_chooses_as_flying_every_candidate_does() {
     use rand::{Rng, SeedableRng};
     use solar_uav_plan::trees::{
         controls_by_distance_with_ends, edge_end_certainly_invalid, energy_with_altitude_wh,
-        most_energy_with_altitude_wh, suitable_input, Vertex,
+        most_energy_after_edge_wh, most_energy_with_altitude_wh, suitable_input, Vertex,
     };
     let mut m = model();
     m.ceiling_m = 1200.0;
@@ -628,6 +629,11 @@ fn suitable_input_chooses_as_flying_every_candidate_does() {
             if edge_end_certainly_invalid(&p, &end) {
                 refused_end += 1;
             }
+            // The bound choose-parent and rewire skip flights by, on every edge.
+            assert!(
+                e.energy_wh <= most_energy_after_edge_wh(&m, energy),
+                "{st:?} {c:?}"
+            );
             if e.violation.is_some() {
                 continue;
             }
