@@ -30,7 +30,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
-use solar_uav_plan::planner::{AlgorithmRun, Outcome};
+use solar_uav_plan::planner::{AlgorithmRun, Outcome, MAX_K_PER_GROWTH};
 use solar_uav_plan::termination::Termination;
 use solar_uav_plan::{Method, MethodSet};
 use solar_uav_scenario::Scenario;
@@ -467,6 +467,8 @@ struct KSpec<'a> {
     /// function of the tour alone, and the cases of a sweep over K often find the same
     /// tour (a larger K that adds nothing, or Algorithms 1 and 2 alike).
     checked: Mutex<HashMap<Vec<[u64; 3]>, CaseFigures>>,
+    /// The grid's K values, ascending, each once.
+    distinct_k: Vec<u64>,
 }
 
 /// The methods of `sweep k` (Figure 12), in the order of its rows.
@@ -482,12 +484,16 @@ impl<'a> KSpec<'a> {
         planning: &'a Planning,
         grid: &'a KGrid,
     ) -> Self {
+        let mut distinct_k = grid.k_values.clone();
+        distinct_k.sort_unstable();
+        distinct_k.dedup();
         KSpec {
             scenario,
             world,
             planning,
             grid,
             checked: Mutex::new(HashMap::new()),
+            distinct_k,
         }
     }
 
@@ -580,9 +586,13 @@ impl Spec for KSpec<'_> {
     }
     /// The cases of one seed and algorithm share their trees: a tree of K
     /// samples is the first K samples of a larger K's
-    /// ([`solar_uav_plan::planner::MissionProblem::run_trees_at_each_k`]).
+    /// ([`solar_uav_plan::planner::MissionProblem::run_trees_at_each_k`]),
+    /// up to `MAX_K_PER_GROWTH` K a group (the smallest K together, then the
+    /// next ones), so that a long list of K is journaled group by group.
     fn group_key(&self, i: usize) -> usize {
-        i % (self.grid.seeds.len() * 2)
+        let per_k = self.grid.seeds.len() * 2;
+        let rank = self.distinct_k.partition_point(|&k| k < self.case(i).0);
+        (rank / MAX_K_PER_GROWTH) * per_k + i % per_k
     }
     fn run_group(&self, cases: &[usize]) -> Result<Vec<Vec<String>>, ExperimentError> {
         let Some(&first) = cases.first() else {

@@ -61,6 +61,10 @@ impl GoalRegion for NeighbourhoodGoal {
     }
 }
 
+/// The most sample counts K that [`MissionProblem::run_trees_at_each_k`]
+/// grows together (their trees are held until the last is grown).
+pub const MAX_K_PER_GROWTH: usize = 8;
+
 /// One algorithm's outcome.
 #[derive(Debug, Clone)]
 pub enum Outcome {
@@ -185,19 +189,24 @@ impl MissionProblem<'_> {
     /// outcomes and vertex counts, from trees grown once for all K where
     /// they coincide ([`crate::each_k`]). Each run's planning time is the
     /// growth its own K needed plus its replay.
+    ///
+    /// The trees of every K of a growth are held until its K are all
+    /// grown, so at most [`MAX_K_PER_GROWTH`] K share one growth (the
+    /// smallest together, then the next ones), which bounds the memory of
+    /// a long list of K.
     pub fn run_trees_at_each_k(&self, algorithm: Algorithm, ks: &[u64]) -> Vec<AlgorithmRun> {
         let mut distinct = ks.to_vec();
         distinct.sort_unstable();
         distinct.dedup();
-        let grown = crate::each_k::grow_chained_trees_at_each_k(
-            &self.chain(),
-            self.root(),
-            algorithm,
-            &distinct,
-        );
-        let runs: Vec<AlgorithmRun> = grown
-            .iter()
-            .map(|(trees, grown_s)| {
+        let mut runs: Vec<AlgorithmRun> = Vec::with_capacity(distinct.len());
+        for chunk in distinct.chunks(MAX_K_PER_GROWTH) {
+            let grown = crate::each_k::grow_chained_trees_at_each_k(
+                &self.chain(),
+                self.root(),
+                algorithm,
+                chunk,
+            );
+            runs.extend(grown.iter().map(|(trees, grown_s)| {
                 let t0 = Instant::now();
                 let outcome = self.outcome_of(trees);
                 AlgorithmRun {
@@ -205,8 +214,8 @@ impl MissionProblem<'_> {
                     planning_time_s: grown_s + t0.elapsed().as_secs_f64(),
                     vertices: trees.legs.iter().map(|l| l.tree.vertices.len()).sum(),
                 }
-            })
-            .collect();
+            }));
+        }
         ks.iter()
             .map(|k| {
                 runs[distinct

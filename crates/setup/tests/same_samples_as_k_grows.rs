@@ -181,8 +181,10 @@ fn trees_grown_once_for_every_k_give_each_k_the_trees_and_tour_of_its_own_run() 
                 }
             }
         }
-        // The runs of the sweep: the same outcomes as one run per K, in the order asked.
-        let asked = [400, 200, 400, 600, 300];
+        // The runs of the sweep: the same outcomes as one run per K, in the order asked, in
+        // more than one growth (more distinct K than MAX_K_PER_GROWTH).
+        let asked = [400, 200, 400, 600, 300, 20, 50, 100, 150, 250, 350];
+        assert!(asked.len() - 1 > solar_uav_plan::planner::MAX_K_PER_GROWTH);
         let runs = problem.run_trees_at_each_k(algorithm, &asked);
         for (&k, run) in asked.iter().zip(&runs) {
             let mut alone = p.problem();
