@@ -842,7 +842,8 @@ fn grow_tree_observed(
     take: &mut dyn FnMut(LegResult, f64),
 ) {
     let started = std::time::Instant::now();
-    // Time spent copying trees for the snapshots, which no K's own growth includes.
+    // Time spent on the snapshots so far (copying their trees, choosing their goal
+    // vertices), which no later K's growth includes.
     let mut copying_s = 0.0;
     let s = p.settings;
     let mut tree = Tree::new(root, &s.sample_box);
@@ -866,7 +867,7 @@ fn grow_tree_observed(
     let (last, earlier) = snapshots
         .split_last()
         .expect("at least one sample count to hand over");
-    // The result after the samples drawn so far, for a tree of `samples` samples.
+    // The result of the tree as grown so far: `drawn` samples and the counts of Algorithm 2.
     let result = |tree: Tree, drawn: u64, counts: (u64, u64, u64)| {
         let goal_vertex = choose_goal_vertex(&tree, last_leg, root.energy_wh, &|i| {
             can_recover(p, &tree.vertices[i as usize])
