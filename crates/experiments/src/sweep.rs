@@ -321,30 +321,38 @@ fn run_spec(
         spec.before_cases();
     }
     type GroupResult = Result<Vec<(usize, Vec<String>)>, ExperimentError>;
-    let results: Vec<GroupResult> = todo
-        .par_iter()
-        .with_max_len(1)
-        .map(|cases| {
+    let run_one_group = |cases: &Vec<usize>| -> GroupResult {
+        let rows = spec.run_group(cases)?;
+        let mut finished = Vec::with_capacity(cases.len());
+        for (&i, rows) in cases.iter().zip(rows) {
+            {
+                let mut f = journal.lock().unwrap_or_else(|p| p.into_inner());
+                f.write_all(journal_line(i, &rows).as_bytes())
+                    .and_then(|_| f.flush())
+                    .map_err(|e| ExperimentError::io(&journal_path, e))?;
+            }
+            let n = completed.fetch_add(1, Ordering::SeqCst) + 1;
+            (opts.on_case_done)(n, total);
+            finished.push((i, rows));
+        }
+        Ok(finished)
+    };
+    // Each thread that comes free takes the next group in that order (a parallel iterator
+    // over the list would deal it out in halves, the long groups all to one thread).
+    let mut results: Vec<(usize, GroupResult)> = todo
+        .iter()
+        .enumerate()
+        .par_bridge()
+        .map(|(order, cases)| {
             if opts.stop.load(Ordering::SeqCst) {
-                return Ok(Vec::new());
+                return (order, Ok(Vec::new()));
             }
-            let rows = spec.run_group(cases)?;
-            let mut finished = Vec::with_capacity(cases.len());
-            for (&i, rows) in cases.iter().zip(rows) {
-                {
-                    let mut f = journal.lock().unwrap_or_else(|p| p.into_inner());
-                    f.write_all(journal_line(i, &rows).as_bytes())
-                        .and_then(|_| f.flush())
-                        .map_err(|e| ExperimentError::io(&journal_path, e))?;
-                }
-                let n = completed.fetch_add(1, Ordering::SeqCst) + 1;
-                (opts.on_case_done)(n, total);
-                finished.push((i, rows));
-            }
-            Ok(finished)
+            (order, run_one_group(cases))
         })
         .collect();
-    for r in results {
+    // In the list's order, so that the first error reported is the same on every run.
+    results.sort_by_key(|(order, _)| *order);
+    for (_, r) in results {
         for (i, rows) in r? {
             done.insert(i, rows);
         }
