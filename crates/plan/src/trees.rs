@@ -882,27 +882,31 @@ fn grow_tree_observed(
         }
     };
     let mut next_snapshot = 0;
-    let mut copy_out = |tree: &Tree, drawn: u64, counts: (u64, u64, u64), copying_s: &mut f64| {
-        let copy_started = std::time::Instant::now();
-        let copy = tree.clone();
-        *copying_s += copy_started.elapsed().as_secs_f64();
-        let grown_s = started.elapsed().as_secs_f64() - *copying_s;
-        let choice_started = std::time::Instant::now();
-        let r = result(copy, drawn, counts);
-        let choice_s = choice_started.elapsed().as_secs_f64();
-        *copying_s += choice_s;
-        take(r, grown_s + choice_s);
-    };
-    for iteration in 0..*last {
-        while earlier.get(next_snapshot) == Some(&iteration) {
-            copy_out(
-                &tree,
-                drawn,
-                (improvements, rewires, refused),
-                &mut copying_s,
-            );
+    // Hands over the snapshots of `due` samples (all those left when `None`) of the tree.
+    let mut hand_over = |due: Option<u64>,
+                         tree: &Tree,
+                         drawn: u64,
+                         counts: (u64, u64, u64),
+                         copying_s: &mut f64| {
+        while earlier
+            .get(next_snapshot)
+            .is_some_and(|&k| due.is_none_or(|d| k == d))
+        {
+            let copy_started = std::time::Instant::now();
+            let copy = tree.clone();
+            *copying_s += copy_started.elapsed().as_secs_f64();
+            let grown_s = started.elapsed().as_secs_f64() - *copying_s;
+            let choice_started = std::time::Instant::now();
+            let r = result(copy, drawn, counts);
+            let choice_s = choice_started.elapsed().as_secs_f64();
+            *copying_s += choice_s;
+            take(r, grown_s + choice_s);
             next_snapshot += 1;
         }
+    };
+    for iteration in 0..*last {
+        let counts = (improvements, rewires, refused);
+        hand_over(Some(iteration), &tree, drawn, counts, &mut copying_s);
         if term.should_stop(entered) {
             break;
         }
@@ -978,15 +982,8 @@ fn grow_tree_observed(
         }
     }
     // The counts reached (or not reached, the tree having stopped) take the tree as it is.
-    while next_snapshot < earlier.len() {
-        copy_out(
-            &tree,
-            drawn,
-            (improvements, rewires, refused),
-            &mut copying_s,
-        );
-        next_snapshot += 1;
-    }
+    let counts = (improvements, rewires, refused);
+    hand_over(None, &tree, drawn, counts, &mut copying_s);
     let grown_s = started.elapsed().as_secs_f64() - copying_s;
     let choice_started = std::time::Instant::now();
     let r = result(tree, drawn, (improvements, rewires, refused));
