@@ -386,20 +386,6 @@ fn write_csv(path: &Path, header: &str, rows: &[String]) -> Result<(), Experimen
     .map_err(ExperimentError::from)
 }
 
-/// A tour's segments to the bit (controls and durations).
-fn segment_bits(segments: &[solar_uav_plan::tour::Segment]) -> Vec<[u64; 3]> {
-    segments
-        .iter()
-        .map(|g| {
-            [
-                g.control.mu_rad_s.to_bits(),
-                g.control.phi_rad.to_bits(),
-                g.duration_s.to_bits(),
-            ]
-        })
-        .collect()
-}
-
 /// What one algorithm run gave, checked by the independent validator.
 #[derive(Debug, Clone, Copy)]
 struct CaseFigures {
@@ -510,7 +496,7 @@ impl<'a> KSpec<'a> {
         let Outcome::Feasible(tour) = outcome else {
             return figures(self.planning, self.scenario, self.world, outcome);
         };
-        let bits = segment_bits(&tour.segments);
+        let bits = solar_uav_plan::tour::segment_bits(&tour.segments);
         let known = self
             .checked
             .lock()

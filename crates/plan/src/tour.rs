@@ -22,6 +22,21 @@ pub struct Segment {
     pub duration_s: f64,
 }
 
+/// A tour's segments to the bit (μ, φ, duration of each): two tours are the
+/// same tour, flown and checked alike, exactly when these are equal.
+pub fn segment_bits(segments: &[Segment]) -> Vec<[u64; 3]> {
+    segments
+        .iter()
+        .map(|g| {
+            [
+                g.control.mu_rad_s.to_bits(),
+                g.control.phi_rad.to_bits(),
+                g.duration_s.to_bits(),
+            ]
+        })
+        .collect()
+}
+
 /// A flight sample (one row of `trajectory.csv`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
@@ -342,4 +357,38 @@ pub fn sample_tour(
         ));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_bits_tell_tours_apart_by_the_last_bit_of_any_field() {
+        let tour = |mu: f64, phi: f64, d: f64| {
+            vec![
+                Segment {
+                    control: Control {
+                        mu_rad_s: 0.0,
+                        phi_rad: 0.05,
+                    },
+                    duration_s: 120.0,
+                },
+                Segment {
+                    control: Control {
+                        mu_rad_s: mu,
+                        phi_rad: phi,
+                    },
+                    duration_s: d,
+                },
+            ]
+        };
+        let a = segment_bits(&tour(1e-4, -0.05, 37.5));
+        assert_eq!(a, segment_bits(&tour(1e-4, -0.05, 37.5)));
+        let next = |x: f64| f64::from_bits(x.to_bits() + 1);
+        assert_ne!(a, segment_bits(&tour(next(1e-4), -0.05, 37.5)));
+        assert_ne!(a, segment_bits(&tour(1e-4, next(-0.05), 37.5)));
+        assert_ne!(a, segment_bits(&tour(1e-4, -0.05, next(37.5))));
+        assert_ne!(a, segment_bits(&tour(1e-4, -0.05, 37.5)[..1]));
+    }
 }

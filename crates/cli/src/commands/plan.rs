@@ -15,7 +15,7 @@ use solar_uav_model::kinematics::State;
 use solar_uav_plan::flight::SubstepPowers;
 use solar_uav_plan::planner::{AlgorithmRun, Outcome};
 use solar_uav_plan::termination::Termination;
-use solar_uav_plan::tour::{Sample, Segment};
+use solar_uav_plan::tour::{segment_bits, Sample, Segment};
 use solar_uav_plan::validate::clearance_for_report_m;
 use solar_uav_plan::{Method, MethodSet};
 use solar_uav_report::mission_report::{plan_report_files, TourInput};
@@ -769,19 +769,11 @@ fn write_tours(
             _ => None,
         }
     };
-    let same_tour = |a: &[Segment], b: &[Segment]| {
-        a.len() == b.len()
-            && a.iter().zip(b).all(|(x, y)| {
-                x.duration_s.to_bits() == y.duration_s.to_bits()
-                    && x.control.mu_rad_s.to_bits() == y.control.mu_rad_s.to_bits()
-                    && x.control.phi_rad.to_bits() == y.control.phi_rad.to_bits()
-            })
-    };
     // For each run, the first run with the same tour (itself if none before).
     let first_with_tour: Vec<usize> = (0..runs.len())
         .map(|i| match tour_of(i) {
             Some(t) => (0..i)
-                .find(|&j| tour_of(j).is_some_and(|u| same_tour(t, u)))
+                .find(|&j| tour_of(j).is_some_and(|u| segment_bits(t) == segment_bits(u)))
                 .unwrap_or(i),
             None => i,
         })
