@@ -36,41 +36,24 @@ fn hot_paths(c: &mut Criterion) {
     c.bench_function("propagate_exact one control over δ", |b| {
         b.iter(|| propagate_exact(black_box(&start), black_box(&turn), 15.0, 120.0))
     });
-    c.bench_function(
-        "fly_edge: one 120 s edge (energy, shadow, clearance at 1 s)",
-        |b| {
-            let from = EdgeStart {
-                state: start,
-                energy_wh: 10.0,
-                t_s: 600.0,
-            };
-            b.iter(|| {
-                fly_tree_edge(
-                    &p.model,
-                    &p.env,
-                    black_box(&from),
-                    &turn,
-                    120.0,
-                    0.2,
-                    None,
-                    None,
-                )
-            })
-        },
-    );
-    // The same edge in a wind: what the drift costs per sub-step (a uniform wind: three
-    // additions; a layered one: its interpolation in altitude as well).
+    // One edge in still air, then the same edge in a wind: what the drift costs per sub-step
+    // (a uniform wind: three additions; a layered one: its interpolation in altitude as well).
     for (name, wind) in [
         (
+            "fly_edge: one 120 s edge (energy, shadow, clearance at 1 s)",
+            None,
+        ),
+        (
             "fly_edge: the same edge in a constant 8 m/s wind",
-            std::sync::Arc::new(solar_uav_world::ConstantWind {
+            Some(std::sync::Arc::new(solar_uav_world::ConstantWind {
                 east_m_s: 8.0,
                 north_m_s: 0.0,
-            }) as std::sync::Arc<dyn solar_uav_world::WindField>,
+            })
+                as std::sync::Arc<dyn solar_uav_world::WindField>),
         ),
         (
             "fly_edge: the same edge in a two-layer wind",
-            std::sync::Arc::new(
+            Some(std::sync::Arc::new(
                 solar_uav_world::LayeredWind::new(vec![
                     solar_uav_world::WindLayer {
                         altitude_m: 6000.0,
@@ -84,11 +67,11 @@ fn hot_paths(c: &mut Criterion) {
                     },
                 ])
                 .unwrap(),
-            ),
+            )),
         ),
     ] {
         let mut model = p.model.clone();
-        model.wind = Some(wind);
+        model.wind = wind;
         let from = EdgeStart {
             state: start,
             energy_wh: 10.0,
