@@ -183,13 +183,22 @@ for arc, limit, rss_limit in (("3", 20.0, None), ("1", 60.0, 1536.0)):
         w <= limit and (rss_limit is None or r <= rss_limit) and ratio <= 1.3 and all(f.values()),
     )
 
-# 6. Sweeps on 2 threads against 1.
+# 6. Sweeps on 2 threads against 1: runs on 1 and on 2 threads taken in turn (the machine's speed
+# drifts over minutes, which a single pair would read as a speed-up or a loss), the ratio of the
+# medians.
 sweep = [BIN, "sweep", "k", "--k", "500,1000,2000", "--seeds", "1-4", "--quiet"]
-w1, _, _ = timed(sweep + ["--out", os.path.join(args.out, "sweep1"), "--threads", "1"], one_core=False)
-w2, _, _ = timed(sweep + ["--out", os.path.join(args.out, "sweep2"), "--threads", "2"], one_core=False)
+pairs = []
+for _ in range(1 if args.quick else 3):
+    w1, _, _ = timed(sweep + ["--out", os.path.join(args.out, "sweep1"), "--threads", "1"], one_core=False)
+    w2, _, _ = timed(sweep + ["--out", os.path.join(args.out, "sweep2"), "--threads", "2"], one_core=False)
+    pairs.append((w1, w2))
+w1 = median([a for a, _ in pairs])
+w2 = median([b for _, b in pairs])
+each = ", ".join(f"{a:.1f}/{b:.1f}" for a, b in pairs)
 row(
     "sweeps on 2 threads >= 1.7x faster than on 1",
-    f"`sweep k --k 500,1000,2000 --seeds 1-4`: {w1:.1f} s on 1 thread, {w2:.1f} s on 2: {w1 / w2:.2f}x",
+    f"`sweep k --k 500,1000,2000 --seeds 1-4`: {w1:.1f} s on 1 thread, {w2:.1f} s on 2 "
+    f"(medians of {len(pairs)}, taken in turn: {each} s): {w1 / w2:.2f}x",
     w1 / w2 >= 1.7,
 )
 

@@ -1079,7 +1079,9 @@ impl LowestLitAltitudeMap {
     /// (at most its cell's highest node) and an interpolation of two map
     /// values lowered by a non-negative drop (at most the larger value), so a
     /// point at or above both tiles' maxima is lit, exactly as the full query
-    /// would say, without reading the large grids.
+    /// would say, without reading the large grids. The tiles are the fine
+    /// ones (8 × 8 nodes): over steep terrain a 32-node tile nearly always
+    /// holds a summit above the point, while the fine tile often does not.
     #[inline]
     pub fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64) -> bool {
         if self.sun_above_horizon && self.field.contains_xy(x_m, y_m) {
@@ -1087,7 +1089,7 @@ impl LowestLitAltitudeMap {
             let (gx, gy) = self.grid_coordinates(field, x_m, y_m);
             let col = (gx as usize).min(field.ncols() - 2);
             let row = (gy as usize).min(field.nrows() - 2);
-            if self.ground_tiles.is_at_or_above(col, row, z_m) {
+            if self.ground_tiles.is_at_or_above_in_fine_tile(col, row, z_m) {
                 let (fa, fb) = if self.primary_is_x {
                     (gx, gy)
                 } else {
@@ -1098,7 +1100,7 @@ impl LowestLitAltitudeMap {
                 let js = if self.sun_side > 0 { j0 + 1 } else { j0 };
                 let last = self.nk as i64 - 2;
                 let kk = (k0 - self.columns[js].k_lo).clamp(0, last) as usize;
-                if self.value_tiles.is_at_or_above(kk, js, z_m) {
+                if self.value_tiles.is_at_or_above_in_fine_tile(kk, js, z_m) {
                     return true;
                 }
             }

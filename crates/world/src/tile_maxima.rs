@@ -140,6 +140,18 @@ impl TileMaxima {
         ti < c.tiles_i && tj < c.tiles_j && z_m >= c.max_m[tj * c.tiles_i + ti] as f64
     }
 
+    /// [`Self::is_at_or_above`] with the fine tile holding cell `(i, j)`,
+    /// which lies inside the coarse one (its nodes `8t ..= 8t + 8` inside
+    /// `32u ..= 32u + 32` for `u = ⌊t / 4⌋`), so that its maximum is at most
+    /// the coarse tile's: true at least wherever the coarse test is, and
+    /// more often where the grid varies within a coarse tile.
+    #[inline]
+    pub fn is_at_or_above_in_fine_tile(&self, i: usize, j: usize, z_m: f64) -> bool {
+        let f = &self.fine;
+        let (ti, tj) = (i >> f.shift, j >> f.shift);
+        ti < f.tiles_i && tj < f.tiles_j && z_m >= f.max_m[tj * f.tiles_i + ti] as f64
+    }
+
     /// The largest value [m] over the fine tiles holding cells `i_lo ..= i_hi`
     /// × `j_lo ..= j_hi` (clipped to the grid; +∞ when a tile holds a NaN):
     /// at least every node of those cells.
@@ -360,10 +372,17 @@ pub(crate) mod tests {
                         !t.is_at_or_above(i, j, cell_max - 1e-3),
                         "({i}, {j}) in {ni}×{nj}"
                     );
+                    assert!(
+                        !t.is_at_or_above_in_fine_tile(i, j, cell_max - 1e-3),
+                        "({i}, {j}) in {ni}×{nj}, fine"
+                    );
                     let z = rng.random_range(0.0..1000.0);
-                    if t.is_at_or_above(i, j, z) {
+                    let coarse = t.is_at_or_above(i, j, z);
+                    let fine = t.is_at_or_above_in_fine_tile(i, j, z);
+                    if coarse || fine {
                         assert!(z >= cell_max);
                     }
+                    assert!(fine || !coarse, "coarse yes, fine no at ({i}, {j})");
                 }
             }
         }
