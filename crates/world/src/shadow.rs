@@ -1121,7 +1121,10 @@ impl LowestLitAltitudeMap {
     /// ([`TileMaxima::ball_radius_at_or_above_m`]), and every lattice node a
     /// point of it can read (columns `⌊a⌋` ± the radius, rays
     /// `⌊b − a·shear⌋` ± the radius times `1 + |shear|`) lies in value tiles
-    /// whose maxima it clears.
+    /// whose maxima it clears. Where the value tiles of the ground ball's
+    /// radius rise above the point (shade somewhere within it), the ball of
+    /// 0.4 of that radius is tried, whose smaller region often clears them:
+    /// any ball inside the ground ball clears the ground tiles too.
     pub fn lit_radius_m(&self, x_m: f64, y_m: f64, z_m: f64) -> Option<f64> {
         if self.sun_above_horizon && self.field.contains_xy(x_m, y_m) {
             let field = &*self.field;
@@ -1138,11 +1141,15 @@ impl LowestLitAltitudeMap {
                 } else {
                     (gy, gx)
                 };
-                let rho = ground_r * self.inverse_cell_size * (1.0 + 1e-9) + 1e-6;
-                let top = self.value_maximum_within(fa, fb, rho);
-                let r = ground_r.min((z_m - top) * (1.0 - 1e-9) - 1e-6);
-                if r >= 0.0 {
-                    return Some(r);
+                // The ground's ball, else 0.4 of it: the larger the ball,
+                // the likelier some shade within it rises above z.
+                for radius_m in [ground_r, 0.4 * ground_r] {
+                    let rho = radius_m * self.inverse_cell_size * (1.0 + 1e-9) + 1e-6;
+                    let top = self.value_maximum_within(fa, fb, rho);
+                    let r = radius_m.min((z_m - top) * (1.0 - 1e-9) - 1e-6);
+                    if r >= 0.0 {
+                        return Some(r);
+                    }
                 }
             }
         }
@@ -2063,6 +2070,62 @@ mod tests {
     /// (either primary axis, either sign of the shear, low and high), on
     /// seeded random points of a rough range; a cache's ball holds until its
     /// slice ends and no later.
+    #[test]
+    fn a_lit_ball_shrunk_away_from_shade_is_lit_throughout() {
+        // Flat ground at 0 m with one 900 m tower of 3 × 3 nodes (20 m
+        // cells); the sun 0.5 rad high from 250° casts its shade, a strip
+        // some 50 m wide, 1.6 km to the east-north-east. Points 20–400 m
+        // above the ground around it: their ground ball reaches to the
+        // tower's tiles, and where the shade lies within it the certificate
+        // falls back to a ball of 0.4 of it, which must still hold no shade.
+        let field = Arc::new(
+            HeightField::from_fn(0.0, 0.0, 20.0, 301, 301, |x, y| {
+                if (2980.0..=3020.0).contains(&x) && (2980.0..=3020.0).contains(&y) {
+                    900.0
+                } else {
+                    0.0
+                }
+            })
+            .unwrap(),
+        );
+        let map = LowestLitAltitudeMap::build(field.clone(), 250f64.to_radians(), 0.5).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(41);
+        let mut shrunk = 0;
+        for _ in 0..4000 {
+            let x = rng.random_range(2000.0..5500.0);
+            let y = rng.random_range(2000.0..5000.0);
+            let z = rng.random_range(20.0..400.0);
+            let Some(r) = map.lit_radius_m(x, y, z) else {
+                continue;
+            };
+            let (gx, gy) = map.grid_coordinates(&field, x, y);
+            let ground_r = map.ground_tiles.ball_radius_at_or_above_m(
+                (gx, gy),
+                z,
+                field.cell_size_m(),
+                (field.ncols(), field.nrows()),
+            );
+            shrunk += usize::from(r > 0.0 && r <= 0.4 * ground_r);
+            for n in 0..200 {
+                let q = if n % 2 == 0 {
+                    // On the ball's surface, where a ball too wide first
+                    // reaches the shade.
+                    let a = rng.random_range(0.0..std::f64::consts::TAU);
+                    let c: f64 = rng.random_range(-1.0..=1.0);
+                    let s = (1.0 - c * c).sqrt();
+                    [x + r * s * a.cos(), y + r * s * a.sin(), z + r * c]
+                } else {
+                    crate::tile_maxima::tests::point_in_ball(&mut rng, [x, y, z], r)
+                };
+                assert!(
+                    map.is_lit(q[0], q[1], q[2]),
+                    "{q:?} in the ball of radius {r} m around ({x}, {y}, {z})"
+                );
+            }
+        }
+        assert!(shrunk > 100, "{shrunk} balls shrunk away from the shade");
+    }
+
     #[test]
     fn every_point_of_a_certified_lit_ball_is_lit() {
         let field = rough_range_field();
