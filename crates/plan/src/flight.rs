@@ -36,8 +36,8 @@
 //! **Queries skipped by certificates.** Clearance at a boundary and the line
 //! of sight at a sub-step's midpoint are asked of the world only where no
 //! certificate already answers them: a query may answer with a ball
-//! ([`Environment::clear_radius_m`], [`Environment::lit_ball`]) inside which
-//! the world's own answer is the same yes, and the points of the next
+//! ([`Environment::clear_radius_m`], [`Environment::sight_ball`]) inside which
+//! the world's own answer is the same (clear; lit, or in shade), and the points of the next
 //! sub-steps, at most `(V + W) Δt` apart, are taken as answered while they
 //! stay inside it. This changes no answer, so no edge, boundary or energy
 //! (tested against asking at every sub-step); it only saves the queries.
@@ -59,7 +59,7 @@ use solar_uav_model::kinematics::{
 use solar_uav_model::power::{motor_power_from_sin_cos_w, Airframe, NegativeThrustPolicy};
 use solar_uav_model::sun::SunTrack;
 use solar_uav_world::weather::{CloudField, WindField};
-pub use solar_uav_world::LitBall;
+pub use solar_uav_world::SightBall;
 use std::sync::Arc;
 
 /// The world as the planner sees it: the validity checker and the shadow.
@@ -76,16 +76,17 @@ pub trait Environment: Sync {
     fn clear_radius_m(&self, x_m: f64, y_m: f64, z_m: f64) -> Option<f64> {
         self.is_clear(x_m, y_m, z_m).then_some(0.0)
     }
-    /// [`Environment::is_lit`] with a certificate: `Some` when the point is
-    /// lit at `t_s`, every point within the ball's radius of it being lit as
-    /// well, by `is_lit`'s own answer, at every instant from `t_s` to the
-    /// ball's `until_s`; `None` when it is not lit. The default knows nothing
-    /// around a point (radius 0, until `t_s`).
-    fn lit_ball(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> Option<LitBall> {
-        self.is_lit(x_m, y_m, z_m, t_s).then_some(LitBall {
+    /// [`Environment::is_lit`] with a certificate either way: the line of
+    /// sight at the point and `t_s`, every point within the ball's radius of
+    /// it having the same answer by `is_lit`, at every instant from `t_s` to
+    /// the ball's `until_s`. The default knows nothing around a point
+    /// (radius 0, until `t_s`).
+    fn sight_ball(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> SightBall {
+        SightBall {
+            lit: self.is_lit(x_m, y_m, z_m, t_s),
             radius_m: 0.0,
             until_s: t_s,
-        })
+        }
     }
 }
 
@@ -540,7 +541,7 @@ fn fly_edge_in_sun(
         start.t_s,
         reach_per_substep_m,
         || env.is_clear(x0, y0, z0),
-        || env.clear_radius_m(x0, y0, z0).map(|r| (r, f64::INFINITY)),
+        || clear_certificate(env.clear_radius_m(x0, y0, z0)),
     ) {
         end.violation = Some(EdgeViolation::Collision { t_s: start.t_s });
         return end;
@@ -624,8 +625,8 @@ fn fly_edge_in_sun(
                     reach_per_substep_m,
                     || env.is_lit(mid[0], mid[1], mid[2], t_mid),
                     || {
-                        env.lit_ball(mid[0], mid[1], mid[2], t_mid)
-                            .map(|ball| (ball.radius_m, ball.until_s))
+                        let ball = env.sight_ball(mid[0], mid[1], mid[2], t_mid);
+                        (ball.lit, ball.radius_m, ball.until_s)
                     },
                 )
             },
@@ -660,10 +661,7 @@ fn fly_edge_in_sun(
                     t_b,
                     reach_per_substep_m,
                     || env.is_clear(b.x_m, b.y_m, b.z_m),
-                    || {
-                        env.clear_radius_m(b.x_m, b.y_m, b.z_m)
-                            .map(|r| (r, f64::INFINITY))
-                    },
+                    || clear_certificate(env.clear_radius_m(b.x_m, b.y_m, b.z_m)),
                 )
             },
         );
@@ -777,9 +775,20 @@ impl SunSamples<'_> {
     }
 }
 
+/// A clearance certificate ([`Environment::clear_radius_m`]) as
+/// [`Stretch::answer`] takes it: clear within the radius for good, or not
+/// clear with nothing known around.
+fn clear_certificate(radius_m: Option<f64>) -> (bool, f64, f64) {
+    match radius_m {
+        Some(r) => (true, r, f64::INFINITY),
+        None => (false, -1.0, f64::NEG_INFINITY),
+    }
+}
+
 /// A stretch of an edge on which a world query's answer is known without
 /// asking: every point within `radius_m` [m] of the point asked at sub-step
-/// `anchor` is clear (or lit) up to `until_s` [s]. The point of sub-step
+/// `anchor` has the answer `answer` (clear; lit, or in shade) up to
+/// `until_s` [s]. The point of sub-step
 /// `n` is at most `(n − anchor)` sub-steps of travel from the anchor, each
 /// at most `(V + W) Δt` long (the chord of an air arc is at most its length
 /// `V Δt`, the drift at most `W Δt`; a sub-step's midpoint moves by the same
@@ -793,6 +802,7 @@ impl SunSamples<'_> {
 #[derive(Debug, Clone, Copy)]
 struct Stretch {
     anchor: usize,
+    answer: bool,
     radius_m: f64,
     until_s: f64,
     /// The first sub-step at which a certificate is asked again.
@@ -808,6 +818,7 @@ impl Stretch {
     /// A stretch covering nothing yet.
     const NONE: Stretch = Stretch {
         anchor: 0,
+        answer: false,
         radius_m: -1.0,
         until_s: f64::NEG_INFINITY,
         retry_at: 0,
@@ -816,8 +827,9 @@ impl Stretch {
 
     /// The world's answer at sub-step `n` and `t_s` [s], each sub-step
     /// moving at most `reach_per_substep_m` [m]: known when the stretch
-    /// covers it, else `plain()` or `certified()` (`Some((radius [m], until
-    /// [s]))` for yes, `None` for no), which may start a new stretch.
+    /// covers it, else `plain()` or `certified()` (`(answer, radius [m],
+    /// until [s])`, a negative radius for nothing known around), which may
+    /// start a new stretch.
     #[inline]
     fn answer(
         &mut self,
@@ -825,36 +837,31 @@ impl Stretch {
         t_s: f64,
         reach_per_substep_m: f64,
         plain: impl FnOnce() -> bool,
-        certified: impl FnOnce() -> Option<(f64, f64)>,
+        certified: impl FnOnce() -> (bool, f64, f64),
     ) -> bool {
         if n >= self.anchor
             && t_s <= self.until_s
             && (n - self.anchor) as f64 * reach_per_substep_m <= self.radius_m
         {
-            return true;
+            return self.answer;
         }
         if n < self.retry_at {
             return plain();
         }
-        match certified() {
-            Some((radius_m, until_s)) => {
-                self.anchor = n;
-                self.radius_m = radius_m;
-                self.until_s = until_s;
-                if radius_m >= reach_per_substep_m {
-                    self.backoff = 1;
-                } else {
-                    self.retry_at = n + 1 + self.backoff;
-                    self.backoff = (2 * self.backoff).min(Self::MAX_BACKOFF);
-                }
-                true
-            }
-            None => {
-                self.retry_at = n + 1 + self.backoff;
-                self.backoff = (2 * self.backoff).min(Self::MAX_BACKOFF);
-                false
-            }
+        let (answer, radius_m, until_s) = certified();
+        if radius_m >= 0.0 {
+            self.anchor = n;
+            self.answer = answer;
+            self.radius_m = radius_m;
+            self.until_s = until_s;
         }
+        if radius_m >= reach_per_substep_m {
+            self.backoff = 1;
+        } else {
+            self.retry_at = n + 1 + self.backoff;
+            self.backoff = (2 * self.backoff).min(Self::MAX_BACKOFF);
+        }
+        answer
     }
 }
 

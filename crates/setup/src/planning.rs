@@ -26,7 +26,7 @@ use solar_uav_plan::validate::{validate_tour, ValidationReport, ValidationSetup}
 use solar_uav_world::clearance::ClearanceMap;
 use solar_uav_world::height_field::HeightField;
 use solar_uav_world::neighbourhood::{Neighbourhood, NeighbourhoodShape};
-use solar_uav_world::shadow::{LitBall, ShadowCache, SharedShadowMaps};
+use solar_uav_world::shadow::{ShadowCache, SharedShadowMaps, SightBall};
 
 pub use crate::tunables::{
     PLANNER_CLEARANCE_MAX_NODES, PLANNER_CLEARANCE_SPACING_M, SHADOW_SLICE_S, SUBSTEP_S,
@@ -95,8 +95,8 @@ impl Environment for PlanningWorld {
             .clear_radius_m(x_m, y_m, z_m)
             .map(|r| r.min(region_edge_m).min(allowed_m).max(0.0))
     }
-    fn lit_ball(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> Option<LitBall> {
-        self.shadow.lit_ball(x_m, y_m, z_m, t_s)
+    fn sight_ball(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> SightBall {
+        self.shadow.sight_ball(x_m, y_m, z_m, t_s)
     }
 }
 

@@ -1,6 +1,6 @@
 //! The integrator skips the clearance and line-of-sight queries that a
 //! certificate already answers (`Environment::clear_radius_m`,
-//! `Environment::lit_ball`). The skipping must be invisible: on seeded random
+//! `Environment::sight_ball`, lit or in shade). The skipping must be invisible: on seeded random
 //! edges over the built-in towers, in still air and in a wind, flying with
 //! the certificates gives the same edge, bit for bit, and the same sub-step
 //! boundaries as asking the world at every sub-step, while asking it far
@@ -11,7 +11,7 @@ use std::cell::Cell;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use solar_uav_model::kinematics::State;
-use solar_uav_plan::flight::{fly_edge, EdgeStart, Environment, LitBall};
+use solar_uav_plan::flight::{fly_edge, EdgeStart, Environment, SightBall};
 use solar_uav_scenario::{Scenario, Wind, WindModel};
 use solar_uav_setup::Prepared;
 
@@ -23,6 +23,8 @@ struct Counted<'a> {
     certify: bool,
     clear_queries: Cell<usize>,
     lit_queries: Cell<usize>,
+    /// Certificates of shade wider than a point.
+    shade_balls: Cell<usize>,
 }
 
 // The counters are only touched from the test's thread.
@@ -35,6 +37,7 @@ impl<'a> Counted<'a> {
             certify,
             clear_queries: Cell::new(0),
             lit_queries: Cell::new(0),
+            shade_balls: Cell::new(0),
         }
     }
 }
@@ -55,15 +58,20 @@ impl Environment for Counted<'_> {
         self.clear_queries.set(self.clear_queries.get() + 1);
         self.world.clear_radius_m(x_m, y_m, z_m)
     }
-    fn lit_ball(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> Option<LitBall> {
+    fn sight_ball(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> SightBall {
         if !self.certify {
-            return self.is_lit(x_m, y_m, z_m, t_s).then_some(LitBall {
+            return SightBall {
+                lit: self.is_lit(x_m, y_m, z_m, t_s),
                 radius_m: 0.0,
                 until_s: t_s,
-            });
+            };
         }
         self.lit_queries.set(self.lit_queries.get() + 1);
-        self.world.lit_ball(x_m, y_m, z_m, t_s)
+        let ball = self.world.sight_ball(x_m, y_m, z_m, t_s);
+        if !ball.lit && ball.radius_m > 0.0 {
+            self.shade_balls.set(self.shade_balls.get() + 1);
+        }
+        ball
     }
 }
 
@@ -93,8 +101,9 @@ fn flown(
 }
 
 /// Counts of what the random edges met: (edges, valid, collisions, shadowed
-/// sub-steps seen, queries with certificates, queries without).
-fn compare_on_random_edges(p: &Prepared, seed: u64, edges: usize) -> [usize; 6] {
+/// sub-steps seen, queries with certificates, queries without, certificates
+/// of shade).
+fn compare_on_random_edges(p: &Prepared, seed: u64, edges: usize) -> [usize; 7] {
     let env = &p.planning.env;
     let model = &p.planning.model;
     let (x0, x1, y0, y1) = p.world.terrain.extent_m();
@@ -102,7 +111,7 @@ fn compare_on_random_edges(p: &Prepared, seed: u64, edges: usize) -> [usize; 6] 
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let certified = Counted::new(env, true);
     let fine = Counted::new(env, false);
-    let mut counts = [0usize; 6];
+    let mut counts = [0usize; 7];
     for _ in 0..edges {
         let x = rng.random_range(x0..=x1);
         let y = rng.random_range(y0..=y1);
@@ -138,6 +147,7 @@ fn compare_on_random_edges(p: &Prepared, seed: u64, edges: usize) -> [usize; 6] 
     }
     counts[4] = certified.clear_queries.get() + certified.lit_queries.get();
     counts[5] = fine.clear_queries.get() + fine.lit_queries.get();
+    counts[6] = certified.shade_balls.get();
     counts
 }
 
@@ -150,10 +160,12 @@ fn built_in(wind: Option<Wind>) -> Prepared {
     Prepared::new(s, "<built-in>").expect("the scenario prepares")
 }
 
-/// Asserts that the random edges met valid edges, collisions and shade, and
-/// that the certificates saved most queries.
-fn assert_exercised(counts: [usize; 6]) {
-    let [edges, valid, collisions, shaded, with, without] = counts;
+/// Asserts that the random edges met valid edges, collisions and shade,
+/// certificates of shade among them, and that the certificates saved most
+/// queries.
+fn assert_exercised(counts: [usize; 7]) {
+    let [edges, valid, collisions, shaded, with, without, shade_balls] = counts;
+    assert!(shade_balls > 100, "{shade_balls} certificates of shade");
     assert!(valid > edges / 10, "{valid} valid edges of {edges}");
     assert!(
         collisions > edges / 20,

@@ -100,7 +100,7 @@ pub use error::{WorldError, MAX_GRID_NODES};
 pub use geodesy::LocalFrame;
 pub use height_field::HeightField;
 pub use neighbourhood::{Neighbourhood, NeighbourhoodShape};
-pub use shadow::{LitBall, LowestLitAltitudeMap, ShadowCache, SharedShadowMaps};
+pub use shadow::{LitBall, LowestLitAltitudeMap, ShadowCache, SharedShadowMaps, SightBall};
 pub use synthetic::{Peak, Ridge, SyntheticRange};
 pub use weather::{
     ConstantWind, Grib2CloudField, Grib2Clouds, Grib2Coverage, Grib2Error, Grib2Wind,

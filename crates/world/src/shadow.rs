@@ -1085,30 +1085,41 @@ impl LowestLitAltitudeMap {
     #[inline]
     pub fn is_lit(&self, x_m: f64, y_m: f64, z_m: f64) -> bool {
         if self.sun_above_horizon && self.field.contains_xy(x_m, y_m) {
-            let field = &*self.field;
-            let (gx, gy) = self.grid_coordinates(field, x_m, y_m);
-            let col = (gx as usize).min(field.ncols() - 2);
-            let row = (gy as usize).min(field.nrows() - 2);
-            if self.ground_tiles.is_at_or_above_in_fine_tile(col, row, z_m) {
-                let (fa, fb) = if self.primary_is_x {
-                    (gx, gy)
-                } else {
-                    (gy, gx)
-                };
-                let j0 = (fa as usize).min(self.na - 2);
-                let k0 = floor_by_cast(fb - fa * self.shear) as i64;
-                let js = if self.sun_side > 0 { j0 + 1 } else { j0 };
-                let last = self.nk as i64 - 2;
-                let kk = (k0 - self.columns[js].k_lo).clamp(0, last) as usize;
-                if self.value_tiles.is_at_or_above_in_fine_tile(kk, js, z_m) {
-                    return true;
-                }
+            let (gx, gy) = self.grid_coordinates(&self.field, x_m, y_m);
+            if self.tile_test_says_lit((gx, gy), z_m) {
+                return true;
             }
             // The full query from the same grid coordinates.
             return z_m
                 >= self.lowest_lit_altitude_at_grid(gx, gy, |j, kk| self.node_pair_m(j, kk));
         }
         z_m >= self.lowest_lit_altitude_m(x_m, y_m)
+    }
+
+    /// `is_lit`'s tile test at grid coordinates `(gx, gy)` of a point inside
+    /// the field, under a sun above the horizon: true when `z_m` [m] is at or
+    /// above the fine ground tile of its cell and the fine value tile of the
+    /// lattice nodes it reads (then it is lit); false means "ask the full
+    /// query".
+    #[inline(always)]
+    fn tile_test_says_lit(&self, (gx, gy): (f64, f64), z_m: f64) -> bool {
+        let field = &*self.field;
+        let col = (gx as usize).min(field.ncols() - 2);
+        let row = (gy as usize).min(field.nrows() - 2);
+        if !self.ground_tiles.is_at_or_above_in_fine_tile(col, row, z_m) {
+            return false;
+        }
+        let (fa, fb) = if self.primary_is_x {
+            (gx, gy)
+        } else {
+            (gy, gx)
+        };
+        let j0 = (fa as usize).min(self.na - 2);
+        let k0 = floor_by_cast(fb - fa * self.shear) as i64;
+        let js = if self.sun_side > 0 { j0 + 1 } else { j0 };
+        let last = self.nk as i64 - 2;
+        let kk = (k0 - self.columns[js].k_lo).clamp(0, last) as usize;
+        self.value_tiles.is_at_or_above_in_fine_tile(kk, js, z_m)
     }
 
     /// [`Self::is_lit`] with a certificate for the points around: `Some(r)`
@@ -1125,47 +1136,92 @@ impl LowestLitAltitudeMap {
     /// radius rise above the point (shade somewhere within it), the ball of
     /// 0.4 of that radius is tried, whose smaller region often clears them:
     /// any ball inside the ground ball clears the ground tiles too.
+    ///
+    /// A point that fails `is_lit`'s tile test has no such ball (the ball's
+    /// tiles include the point's own), so the search is made only for a
+    /// point that passes it.
     pub fn lit_radius_m(&self, x_m: f64, y_m: f64, z_m: f64) -> Option<f64> {
         if self.sun_above_horizon && self.field.contains_xy(x_m, y_m) {
-            let field = &*self.field;
-            let (gx, gy) = self.grid_coordinates(field, x_m, y_m);
-            let ground_r = self.ground_tiles.ball_radius_at_or_above_m(
-                (gx, gy),
-                z_m,
-                field.cell_size_m(),
-                (field.ncols(), field.nrows()),
-            );
-            if ground_r >= 0.0 {
-                let (fa, fb) = if self.primary_is_x {
-                    (gx, gy)
-                } else {
-                    (gy, gx)
-                };
-                // The ground's ball, else 0.4 of it: the larger the ball,
-                // the likelier some shade within it rises above z.
-                for radius_m in [ground_r, 0.4 * ground_r] {
-                    let rho = radius_m * self.inverse_cell_size * (1.0 + 1e-9) + 1e-6;
-                    let top = self.value_maximum_within(fa, fb, rho);
-                    let r = radius_m.min((z_m - top) * (1.0 - 1e-9) - 1e-6);
-                    if r >= 0.0 {
-                        return Some(r);
-                    }
-                }
+            let (gx, gy) = self.grid_coordinates(&self.field, x_m, y_m);
+            if self.tile_test_says_lit((gx, gy), z_m) {
+                return Some(self.lit_ball_radius_m((gx, gy), z_m).max(0.0));
             }
+            let lit =
+                z_m >= self.lowest_lit_altitude_at_grid(gx, gy, |j, kk| self.node_pair_m(j, kk));
+            return lit.then_some(0.0);
         }
         self.is_lit(x_m, y_m, z_m).then_some(0.0)
     }
 
+    /// The lit ball's radius [m] of [`Self::lit_radius_m`] around a point of
+    /// the field at grid coordinates `(gx, gy)` and altitude `z_m` [m] under
+    /// a sun above the horizon; negative when no ball is found.
+    fn lit_ball_radius_m(&self, (gx, gy): (f64, f64), z_m: f64) -> f64 {
+        let field = &*self.field;
+        let ground_r = self.ground_tiles.ball_radius_at_or_above_m(
+            (gx, gy),
+            z_m,
+            field.cell_size_m(),
+            (field.ncols(), field.nrows()),
+        );
+        if ground_r >= 0.0 {
+            let (fa, fb) = if self.primary_is_x {
+                (gx, gy)
+            } else {
+                (gy, gx)
+            };
+            // The ground's ball, else 0.4 of it: the larger the ball,
+            // the likelier some shade within it rises above z.
+            for radius_m in [ground_r, 0.4 * ground_r] {
+                let rho = radius_m * self.inverse_cell_size * (1.0 + 1e-9) + 1e-6;
+                let top = self.value_maximum_within(fa, fb, rho);
+                let r = radius_m.min((z_m - top) * (1.0 - 1e-9) - 1e-6);
+                if r >= 0.0 {
+                    return r;
+                }
+            }
+        }
+        f64::NEG_INFINITY
+    }
+
     /// The largest value tile [m] holding a lattice node that `is_lit` reads
     /// for a point whose primary and secondary grid coordinates lie within
-    /// `rho` [cells] of `(fa, fb)` (inside the field). Columns are taken a
-    /// fine tile at a time: a column's first ray `k_lo = ⌊−j·shear⌋ − pad`
-    /// is monotone in j, so over a run of columns it lies between the run's
-    /// ends.
+    /// `rho` [cells] of `(fa, fb)` (inside the field).
     fn value_maximum_within(&self, fa: f64, fb: f64, rho: f64) -> f64 {
-        let step = usize::from(self.sun_side > 0);
-        let js_lo = ((fa - rho).max(0.0) as usize).min(self.na - 2) + step;
-        let js_hi = ((fa + rho).max(0.0) as usize).min(self.na - 2) + step;
+        self.fold_value_tiles_within(fa, fb, rho, f64::NEG_INFINITY, |top, cells| {
+            top.max(self.value_tiles.max_over_cells_m(cells.0, cells.1))
+        })
+    }
+
+    /// The least value tile [m] holding a lattice node that `is_lit` reads
+    /// for a point within `rho` [cells] of `(fa, fb)` (as
+    /// [`Self::value_maximum_within`]): at most every such node.
+    fn value_minimum_within(&self, fa: f64, fb: f64, rho: f64) -> f64 {
+        self.fold_value_tiles_within(fa, fb, rho, f64::INFINITY, |bottom, cells| {
+            bottom.min(self.value_tiles.min_over_cells_m(cells.0, cells.1))
+        })
+    }
+
+    /// Folds `step` over the value tiles' cell ranges `((kk_lo, kk_hi),
+    /// (ja, jb))` that hold every lattice node `is_lit` reads for a point
+    /// whose primary and secondary grid coordinates lie within `rho` [cells]
+    /// of `(fa, fb)` (inside the field): columns `⌊a⌋` ± ρ (one further on
+    /// the sun's side), rays `⌊b − a·shear⌋` ± ρ(1 + |shear|). Columns are
+    /// taken a fine tile at a time: a column's first ray
+    /// `k_lo = ⌊−j·shear⌋ − pad` is monotone in j, so over a run of columns
+    /// it lies between the run's ends.
+    #[inline]
+    fn fold_value_tiles_within(
+        &self,
+        fa: f64,
+        fb: f64,
+        rho: f64,
+        init: f64,
+        mut step: impl FnMut(f64, ((usize, usize), (usize, usize))) -> f64,
+    ) -> f64 {
+        let sun_step = usize::from(self.sun_side > 0);
+        let js_lo = ((fa - rho).max(0.0) as usize).min(self.na - 2) + sun_step;
+        let js_hi = ((fa + rho).max(0.0) as usize).min(self.na - 2) + sun_step;
         let eta = fb - fa * self.shear;
         let spread = rho * (1.0 + self.shear.abs()) + 1e-6;
         let (e_lo, e_hi) = (
@@ -1173,17 +1229,125 @@ impl LowestLitAltitudeMap {
             floor_by_cast(eta + spread) as i64,
         );
         let last = self.nk as i64 - 2;
-        let mut top = f64::NEG_INFINITY;
+        let mut acc = init;
         let mut ja = js_lo;
         while ja <= js_hi {
             let jb = (ja - ja % FINE_TILE_NODES + FINE_TILE_NODES - 1).min(js_hi);
             let (ka, kb) = (self.columns[ja].k_lo, self.columns[jb].k_lo);
             let kk_lo = (e_lo - ka.max(kb)).clamp(0, last) as usize;
             let kk_hi = (e_hi - ka.min(kb)).clamp(0, last) as usize;
-            top = top.max(self.value_tiles.max_over_cells_m((kk_lo, kk_hi), (ja, jb)));
+            acc = step(acc, ((kk_lo, kk_hi), (ja, jb)));
             ja = jb + 1;
         }
-        top
+        acc
+    }
+
+    /// A ball of shade around `(x, y, z)` [m]: `Some(r)` when the point is
+    /// not lit, every point within `r` [m] of it being not lit either, by
+    /// `is_lit`'s own answer (`r` = 0 when nothing around is known); `None`
+    /// when the point is lit.
+    ///
+    /// Inside the field, `is_lit` answers `z ≥ L` with
+    /// `L = max(ground, v₀ + (v₁ − v₀) w − c·drop)`, `v₀`, `v₁` two lattice
+    /// nodes, `w` and the columns to the sun `c` in [0, 1]: in floating
+    /// point too, `L ≥ min(v₀, v₁) − drop` (each operation rounds
+    /// monotonically). So a ball inside the field whose top lies below the
+    /// least value tile holding a node its points can read, less one
+    /// column's drop, is in shade throughout. The ball tried first has the
+    /// point's own depth below L as its radius (at most 32 cells), then 0.4
+    /// of that; both are kept a relative 10⁻⁹ and 1 µm inside the bound.
+    /// Points outside the field are lit (nothing shades them), so the ball
+    /// stays inside it; under a sun below the horizon nothing is lit and the
+    /// ball is unbounded.
+    pub fn shade_radius_m(&self, x_m: f64, y_m: f64, z_m: f64) -> Option<f64> {
+        if !self.sun_above_horizon {
+            return (!self.is_lit(x_m, y_m, z_m)).then_some(if z_m.is_finite() {
+                f64::INFINITY
+            } else {
+                0.0
+            });
+        }
+        let field = &*self.field;
+        if !field.contains_xy(x_m, y_m) {
+            return (!self.is_lit(x_m, y_m, z_m)).then_some(0.0);
+        }
+        let (gx, gy) = self.grid_coordinates(field, x_m, y_m);
+        let lowest_lit_m =
+            self.lowest_lit_altitude_at_grid(gx, gy, |j, kk| self.node_pair_m(j, kk));
+        if z_m >= lowest_lit_m {
+            return None;
+        }
+        Some(self.shade_ball_radius_m((gx, gy), (x_m, y_m, z_m), lowest_lit_m))
+    }
+
+    /// The shade ball's radius [m] of [`Self::shade_radius_m`] around a point
+    /// `(x, y, z)` [m] of the field at grid coordinates `(gx, gy)`, known to
+    /// lie below L = `lowest_lit_m` [m]; 0 when no ball is found.
+    fn shade_ball_radius_m(
+        &self,
+        (gx, gy): (f64, f64),
+        (x_m, y_m, z_m): (f64, f64, f64),
+        lowest_lit_m: f64,
+    ) -> f64 {
+        let field = &*self.field;
+        let (x_lo, x_hi, y_lo, y_hi) = field.extent_m();
+        let inside_m =
+            (x_m - x_lo).min(x_hi - x_m).min(y_m - y_lo).min(y_hi - y_m) * (1.0 - 1e-9) - 1e-6;
+        let first_m = (lowest_lit_m - z_m)
+            .min(32.0 * field.cell_size_m())
+            .min(inside_m);
+        // Also NaN (a depth not known) gives no ball.
+        if first_m.is_nan() || first_m <= 0.0 {
+            return 0.0;
+        }
+        let (fa, fb) = if self.primary_is_x {
+            (gx, gy)
+        } else {
+            (gy, gx)
+        };
+        for radius_m in [first_m, 0.4 * first_m] {
+            let rho = radius_m * self.inverse_cell_size * (1.0 + 1e-9) + 1e-6;
+            let bottom = self.value_minimum_within(fa, fb, rho) - self.drop_per_step_m;
+            let r = radius_m.min((bottom - z_m) * (1.0 - 1e-9) - 1e-6);
+            if r >= 0.0 {
+                return r;
+            }
+        }
+        0.0
+    }
+
+    /// The line of sight at `(x, y, z)` [m] with a certificate: `(lit, r)`,
+    /// every point within `r` [m] of it having the same answer by `is_lit`
+    /// (the ball of [`Self::lit_radius_m`] for a lit point, of
+    /// [`Self::shade_radius_m`] for one in shade; `r` = 0 when nothing around
+    /// is known). The line of sight is decided first, as `is_lit` decides it
+    /// (the tile test, else the full query), so that each point is given the
+    /// search for its own kind of ball.
+    pub fn sight_radius_m(&self, x_m: f64, y_m: f64, z_m: f64) -> (bool, f64) {
+        let field = &*self.field;
+        if !self.sun_above_horizon || !field.contains_xy(x_m, y_m) {
+            return match self.shade_radius_m(x_m, y_m, z_m) {
+                Some(r) => (false, r),
+                None => (true, 0.0),
+            };
+        }
+        let (gx, gy) = self.grid_coordinates(field, x_m, y_m);
+        if self.tile_test_says_lit((gx, gy), z_m) {
+            return (true, self.lit_ball_radius_m((gx, gy), z_m).max(0.0));
+        }
+        // No lit ball around a point that fails the tile test (see
+        // `lit_radius_m`): the full query decides, and a point in shade gets
+        // its shade ball.
+        let lowest_lit_m =
+            self.lowest_lit_altitude_at_grid(gx, gy, |j, kk| self.node_pair_m(j, kk));
+        if z_m >= lowest_lit_m {
+            (true, 0.0)
+        } else {
+            (
+                false,
+                self.shade_ball_radius_m((gx, gy), (x_m, y_m, z_m), lowest_lit_m),
+            )
+        }
     }
 }
 
@@ -1192,6 +1356,19 @@ impl LowestLitAltitudeMap {
 /// asked about to `until_s` [s after the start].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LitBall {
+    /// Radius [m] (0: the point alone).
+    pub radius_m: f64,
+    /// The last instant it holds for [s after the start].
+    pub until_s: f64,
+}
+
+/// The certificate of [`ShadowCache::sight_ball`]: every point within
+/// `radius_m` [m] of the point asked about has the line of sight `lit` at
+/// every time from the one asked about to `until_s` [s after the start].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SightBall {
+    /// The line of sight there (and throughout the ball).
+    pub lit: bool,
     /// Radius [m] (0: the point alone).
     pub radius_m: f64,
     /// The last instant it holds for [s after the start].
@@ -1574,12 +1751,37 @@ impl ShadowCache {
     pub fn lit_ball(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> Option<LitBall> {
         let index = self.slice_index(t_s);
         let radius_m = self.map_for_slice(index).lit_radius_m(x_m, y_m, z_m)?;
-        let until_s = if index + 1 >= self.slices.len() {
+        Some(LitBall {
+            radius_m,
+            until_s: self.slice_end_s(index),
+        })
+    }
+
+    /// [`Self::is_lit`] with a certificate either way ([`SightBall`]): the
+    /// line of sight at `(x, y, z)` [m] and `t_s` [s], with a radius within
+    /// which every point has the same one
+    /// ([`LowestLitAltitudeMap::sight_radius_m`]) until the end of `t_s`'s
+    /// slice (as [`Self::lit_ball`]).
+    pub fn sight_ball(&self, x_m: f64, y_m: f64, z_m: f64, t_s: f64) -> SightBall {
+        let index = self.slice_index(t_s);
+        let (lit, radius_m) = self.map_for_slice(index).sight_radius_m(x_m, y_m, z_m);
+        SightBall {
+            lit,
+            radius_m,
+            until_s: self.slice_end_s(index),
+        }
+    }
+
+    /// The last instant [s] a certificate of slice `index` holds for: its
+    /// end, a relative 10⁻¹² early, so that every instant up to it falls in
+    /// the same slice however [`Self::slice_index`]'s division rounds (+∞
+    /// for the last slice).
+    fn slice_end_s(&self, index: usize) -> f64 {
+        if index + 1 >= self.slices.len() {
             f64::INFINITY
         } else {
             (index + 1) as f64 * self.slice_duration_s * (1.0 - 1e-12)
-        };
-        Some(LitBall { radius_m, until_s })
+        }
     }
 }
 
@@ -2124,6 +2326,115 @@ mod tests {
             }
         }
         assert!(shrunk > 100, "{shrunk} balls shrunk away from the shade");
+    }
+
+    #[test]
+    fn a_shade_ball_stays_inside_a_broad_shadow() {
+        // Flat ground at 0 m and a 900 m block 400 m × 2 km (20 m cells); the
+        // sun 0.3 rad high in the west casts a shadow 2 km wide and some
+        // 2.9 km long to the east. Points in and around it at every depth:
+        // a shade ball must end where the lit ground begins, at the shadow's
+        // sides and its far end.
+        let field = Arc::new(
+            HeightField::from_fn(0.0, 0.0, 20.0, 301, 301, |x, y| {
+                if (2800.0..=3200.0).contains(&x) && (2000.0..=4000.0).contains(&y) {
+                    900.0
+                } else {
+                    0.0
+                }
+            })
+            .unwrap(),
+        );
+        let map = LowestLitAltitudeMap::build(field.clone(), 270f64.to_radians(), 0.3).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(43);
+        let mut balls = 0;
+        for _ in 0..6000 {
+            let x = rng.random_range(3200.0..6000.0);
+            let y = rng.random_range(1500.0..4500.0);
+            let l = map.lowest_lit_altitude_m(x, y);
+            let z = rng.random_range(1.0..l.max(2.0));
+            let Some(r) = map.shade_radius_m(x, y, z) else {
+                continue;
+            };
+            balls += usize::from(r > 100.0);
+            for k in 0..100 {
+                let q = if k % 2 == 0 {
+                    let a = rng.random_range(0.0..std::f64::consts::TAU);
+                    let c: f64 = rng.random_range(-1.0..=1.0);
+                    let s = (1.0 - c * c).sqrt();
+                    [x + r * s * a.cos(), y + r * s * a.sin(), z + r * c]
+                } else {
+                    crate::tile_maxima::tests::point_in_ball(&mut rng, [x, y, z], r)
+                };
+                assert!(
+                    !map.is_lit(q[0], q[1], q[2]),
+                    "{q:?} in the shade ball of radius {r} m around ({x}, {y}, {z})"
+                );
+            }
+        }
+        assert!(balls > 500, "{balls} shade balls wider than 100 m");
+    }
+
+    #[test]
+    fn every_point_of_a_certified_shade_ball_is_in_shade() {
+        let field = rough_range_field();
+        let (x0, x1, y0, y1) = field.extent_m();
+        let mut rng = ChaCha8Rng::seed_from_u64(29);
+        let (mut wide, mut balls) = (0, 0);
+        for case in 0..16 {
+            let az = case as f64 * 0.41 + 0.2;
+            let el = [0.05, 0.12, 0.3, 0.9][case % 4];
+            let map = LowestLitAltitudeMap::build(field.clone(), az, el).unwrap();
+            for n in 0..3000 {
+                // Mostly points under the shade's top, some near the ground
+                // and some near the map's edges.
+                let (x, y) = if n % 10 == 0 {
+                    (x0 + rng.random_range(0.0..60.0), rng.random_range(y0..=y1))
+                } else {
+                    (rng.random_range(x0..=x1), rng.random_range(y0..=y1))
+                };
+                let l = map.lowest_lit_altitude_m(x, y);
+                let z = l - rng.random_range(-20.0..600.0);
+                let certified = map.shade_radius_m(x, y, z);
+                assert_eq!(certified.is_some(), !map.is_lit(x, y, z), "({x}, {y}, {z})");
+                let (lit, r) = map.sight_radius_m(x, y, z);
+                assert_eq!(lit, map.is_lit(x, y, z), "({x}, {y}, {z})");
+                if !lit {
+                    assert_eq!(Some(r), certified, "({x}, {y}, {z})");
+                }
+                let Some(r) = certified else { continue };
+                balls += usize::from(r > 0.0);
+                wide += usize::from(r > 150.0);
+                for k in 0..20 {
+                    let q = if k % 4 == 0 {
+                        // On the surface, where a ball too wide first leaves the shade.
+                        let a = rng.random_range(0.0..std::f64::consts::TAU);
+                        let c: f64 = rng.random_range(-1.0..=1.0);
+                        let s = (1.0 - c * c).sqrt();
+                        [x + r * s * a.cos(), y + r * s * a.sin(), z + r * c]
+                    } else {
+                        crate::tile_maxima::tests::point_in_ball(&mut rng, [x, y, z], r)
+                    };
+                    assert!(
+                        !map.is_lit(q[0], q[1], q[2]),
+                        "azimuth {az}, elevation {el}: {q:?} in the shade ball of radius {r} m around ({x}, {y}, {z})"
+                    );
+                }
+            }
+        }
+        assert!(balls > 5000, "{balls} shade balls");
+        assert!(wide > 1000, "{wide} shade balls wider than 150 m");
+
+        // Under a sun below the horizon nothing is lit: the ball is unbounded.
+        let dark = LowestLitAltitudeMap::build(field.clone(), 1.0, -0.1).unwrap();
+        assert_eq!(dark.shade_radius_m(100.0, 200.0, 1e4), Some(f64::INFINITY));
+        assert_eq!(
+            dark.sight_radius_m(100.0, 200.0, 1e4),
+            (false, f64::INFINITY)
+        );
+        // Outside the field everything is lit.
+        let lit = LowestLitAltitudeMap::build(field.clone(), 1.0, 0.3).unwrap();
+        assert_eq!(lit.shade_radius_m(x0 - 10.0, y0, 0.0), None);
     }
 
     #[test]

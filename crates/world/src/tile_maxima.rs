@@ -28,11 +28,15 @@ pub const FINE_TILE_NODES: usize = 8;
 /// certificates). A tile `(ti, tj)` of edge `T` covers nodes `ti·T ..= ti·T + T`
 /// and `tj·T ..= tj·T + T` (one node of overlap, so that every cell `(i, j)`,
 /// whose nodes are `i ..= i + 1` and `j ..= j + 1`, lies inside tile
-/// `(i / T, j / T)`).
+/// `(i / T, j / T)`). The fine tiles also keep their least value, for
+/// certificates that a point lies below a grid everywhere around it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TileMaxima {
     coarse: TileLevel,
     fine: TileLevel,
+    /// The least value over each fine tile (−∞ when it holds a NaN), laid
+    /// out as `fine.max_m`.
+    fine_min_m: Vec<f32>,
 }
 
 /// One tile size's maxima.
@@ -159,6 +163,27 @@ impl TileMaxima {
         self.fine.max_over_cells_m(i, j)
     }
 
+    /// The least value [m] over the fine tiles holding cells `i_lo ..= i_hi`
+    /// × `j_lo ..= j_hi` (clipped to the grid; −∞ when a tile holds a NaN):
+    /// at most every node of those cells.
+    pub fn min_over_cells_m(
+        &self,
+        (i_lo, i_hi): (usize, usize),
+        (j_lo, j_hi): (usize, usize),
+    ) -> f64 {
+        let f = &self.fine;
+        let sh = f.shift;
+        let ti_hi = (i_hi >> sh).min(f.tiles_i - 1);
+        let ti_lo = (i_lo >> sh).min(ti_hi);
+        let mut bottom = f32::INFINITY;
+        for tj in j_lo >> sh..=(j_hi >> sh).min(f.tiles_j - 1) {
+            for &m in &self.fine_min_m[tj * f.tiles_i + ti_lo..=tj * f.tiles_i + ti_hi] {
+                bottom = bottom.min(m);
+            }
+        }
+        bottom as f64
+    }
+
     /// The radius r [m] of a ball around a point, at grid coordinates
     /// `(fx, fy)` [nodes] of this `ni × nj` grid whose nodes are
     /// `cell_size_m` [m] apart and at altitude `z_m` [m], such that every
@@ -204,23 +229,30 @@ pub struct TileMaximaBuilder {
     maxima: TileMaxima,
     /// The maximum of each tile's span of the row being added, per level.
     row_max: [Vec<f32>; 2],
+    /// The minimum of each fine tile's span of the row being added.
+    row_min: Vec<f32>,
 }
 
 impl TileMaximaBuilder {
     /// A builder for a row-major grid of `ni` columns and `nj` rows, no row added yet.
     pub fn new(ni: usize, nj: usize) -> Self {
-        let maxima = TileMaxima {
-            coarse: TileLevel::new(ni, nj, TILE_NODES),
-            fine: TileLevel::new(ni, nj, FINE_TILE_NODES),
-        };
+        let coarse = TileLevel::new(ni, nj, TILE_NODES);
+        let fine = TileLevel::new(ni, nj, FINE_TILE_NODES);
+        let fine_min_m = vec![f32::INFINITY; fine.max_m.len()];
         let row_max = [
-            vec![f32::NEG_INFINITY; maxima.coarse.tiles_i],
-            vec![f32::NEG_INFINITY; maxima.fine.tiles_i],
+            vec![f32::NEG_INFINITY; coarse.tiles_i],
+            vec![f32::NEG_INFINITY; fine.tiles_i],
         ];
+        let row_min = vec![f32::INFINITY; fine.tiles_i];
         Self {
             ni,
-            maxima,
+            maxima: TileMaxima {
+                coarse,
+                fine,
+                fine_min_m,
+            },
             row_max,
+            row_min,
         }
     }
 
@@ -236,28 +268,32 @@ impl TileMaximaBuilder {
         let [coarse_max, fine_max] = &mut self.row_max;
         // Eight nodes at a time (a loop the compiler vectorises), then the
         // node of overlap with the next span.
-        let span_max = |span: &[f32]| {
+        let span_extremes = |span: &[f32]| {
             let mut top = f32::NEG_INFINITY;
+            let mut bottom = f32::INFINITY;
             let mut nan = false;
             for &v in span {
                 top = if v > top { v } else { top };
+                bottom = if v < bottom { v } else { bottom };
                 nan |= v.is_nan();
             }
-            (top, nan)
+            (top, bottom, nan)
         };
-        for (ti, m) in fine_max.iter_mut().enumerate() {
+        for (ti, (m, least)) in fine_max.iter_mut().zip(&mut self.row_min).enumerate() {
             let lo = ti * FINE_TILE_NODES;
             let hi = (lo + FINE_TILE_NODES).min(ni - 1);
-            let (top, nan) = match row.get(lo..lo + FINE_TILE_NODES + 1) {
+            let (top, bottom, nan) = match row.get(lo..lo + FINE_TILE_NODES + 1) {
                 // A whole span: a fixed length the compiler unrolls.
                 Some(span) => {
                     let span: &[f32; FINE_TILE_NODES + 1] = span.try_into().expect("length");
-                    span_max(span)
+                    span_extremes(span)
                 }
-                None => span_max(&row[lo..=hi]),
+                None => span_extremes(&row[lo..=hi]),
             };
-            // A NaN node makes its tile +∞: the tile then always says "look closer".
+            // A NaN node makes its tile +∞ (and its least −∞): the tile then
+            // always says "look closer".
             *m = if nan { f32::INFINITY } else { top };
+            *least = if nan { f32::NEG_INFINITY } else { bottom };
         }
         const PER_COARSE: usize = TILE_NODES / FINE_TILE_NODES;
         for (ti, m) in coarse_max.iter_mut().enumerate() {
@@ -286,6 +322,24 @@ impl TileMaximaBuilder {
                 }
             }
         }
+        let fine = &self.maxima.fine;
+        let t = fine.tile_nodes;
+        let tj_hi = j / t;
+        let tj_lo = if j.is_multiple_of(t) && j > 0 {
+            tj_hi - 1
+        } else {
+            tj_hi
+        };
+        let tiles_i = fine.tiles_i;
+        for tj in tj_lo..=tj_hi.min(fine.tiles_j - 1) {
+            for (m, &r) in self.maxima.fine_min_m[tj * tiles_i..(tj + 1) * tiles_i]
+                .iter_mut()
+                .zip(self.row_min.iter())
+            {
+                // −∞ (a NaN's) stays: `f32::min` keeps the non-NaN operand.
+                *m = m.min(r);
+            }
+        }
     }
 
     /// The maxima of the rows added.
@@ -301,7 +355,8 @@ pub(crate) mod tests {
     use rand_chacha::ChaCha8Rng;
 
     /// Each tile's value is exactly the maximum over its nodes (`ti·T ..= ti·T + T`
-    /// clipped to the grid, likewise in j), +∞ if one of them is NaN: a brute-force
+    /// clipped to the grid, likewise in j), +∞ if one of them is NaN, and each
+    /// fine tile's least value the minimum, −∞ if one is NaN: a brute-force
     /// scan per tile, on random grids with NaNs sprinkled in, including sizes on and
     /// off the tile edge.
     #[test]
@@ -347,6 +402,39 @@ pub(crate) mod tests {
                             "{ni}x{nj} tile ({ti}, {tj}) of {tn} nodes"
                         );
                     }
+                }
+            }
+            let f = &maxima.fine;
+            let tn = f.tile_nodes;
+            for tj in 0..f.tiles_j {
+                for ti in 0..f.tiles_i {
+                    let mut want = f32::INFINITY;
+                    for j in tj * tn..=(tj * tn + tn).min(nj - 1) {
+                        for i in ti * tn..=(ti * tn + tn).min(ni - 1) {
+                            let v = values[j * ni + i];
+                            want = if v.is_nan() || want == f32::NEG_INFINITY {
+                                f32::NEG_INFINITY
+                            } else {
+                                want.min(v)
+                            };
+                        }
+                    }
+                    assert_eq!(
+                        maxima.fine_min_m[tj * f.tiles_i + ti],
+                        want,
+                        "{ni}x{nj} fine tile ({ti}, {tj}), least"
+                    );
+                    let cells = |t: usize, n: usize| (t * tn, (t * tn + tn - 1).min(n.max(2) - 2));
+                    let ((i_lo, i_hi), (j_lo, j_hi)) = (cells(ti, ni), cells(tj, nj));
+                    if i_lo > i_hi || j_lo > j_hi {
+                        // A last tile of the border node alone holds no cell.
+                        continue;
+                    }
+                    assert_eq!(
+                        maxima.min_over_cells_m(cells(ti, ni), cells(tj, nj)),
+                        want as f64,
+                        "{ni}x{nj} fine tile ({ti}, {tj}) by its cells"
+                    );
                 }
             }
         }
