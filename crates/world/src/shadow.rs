@@ -2103,6 +2103,24 @@ mod tests {
         assert!(early > 1000);
     }
 
+    /// Flat ground at 0 m over 6 km × 6 km (20 m cells) with a 900 m block
+    /// over `x` × `y` [m].
+    fn flat_with_block(
+        x: std::ops::RangeInclusive<f64>,
+        y: std::ops::RangeInclusive<f64>,
+    ) -> Arc<HeightField> {
+        Arc::new(
+            HeightField::from_fn(0.0, 0.0, 20.0, 301, 301, |px, py| {
+                if x.contains(&px) && y.contains(&py) {
+                    900.0
+                } else {
+                    0.0
+                }
+            })
+            .unwrap(),
+        )
+    }
+
     /// Flat ground at 0 m with one line of nodes at 100 m: along column
     /// 20 (x = 1000 m) if `north_south`, else along row 20 (y = 1000 m).
     fn wall(north_south: bool) -> HeightField {
@@ -2267,11 +2285,6 @@ mod tests {
         g
     }
 
-    /// `lit_radius_m` answers as `is_lit` at the point, and every point of
-    /// the ball it certifies is lit by `is_lit`, for suns on every side
-    /// (either primary axis, either sign of the shear, low and high), on
-    /// seeded random points of a rough range; a cache's ball holds until its
-    /// slice ends and no later.
     #[test]
     fn a_lit_ball_shrunk_away_from_shade_is_lit_throughout() {
         // Flat ground at 0 m with one 900 m tower of 3 × 3 nodes (20 m
@@ -2280,16 +2293,7 @@ mod tests {
         // above the ground around it: their ground ball reaches to the
         // tower's tiles, and where the shade lies within it the certificate
         // falls back to a ball of 0.4 of it, which must still hold no shade.
-        let field = Arc::new(
-            HeightField::from_fn(0.0, 0.0, 20.0, 301, 301, |x, y| {
-                if (2980.0..=3020.0).contains(&x) && (2980.0..=3020.0).contains(&y) {
-                    900.0
-                } else {
-                    0.0
-                }
-            })
-            .unwrap(),
-        );
+        let field = flat_with_block(2980.0..=3020.0, 2980.0..=3020.0);
         let map = LowestLitAltitudeMap::build(field.clone(), 250f64.to_radians(), 0.5).unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(41);
         let mut shrunk = 0;
@@ -2309,13 +2313,10 @@ mod tests {
             );
             shrunk += usize::from(r > 0.0 && r <= 0.4 * ground_r);
             for n in 0..200 {
+                // Every other point on the surface, where a ball too wide
+                // first reaches the other answer.
                 let q = if n % 2 == 0 {
-                    // On the ball's surface, where a ball too wide first
-                    // reaches the shade.
-                    let a = rng.random_range(0.0..std::f64::consts::TAU);
-                    let c: f64 = rng.random_range(-1.0..=1.0);
-                    let s = (1.0 - c * c).sqrt();
-                    [x + r * s * a.cos(), y + r * s * a.sin(), z + r * c]
+                    crate::tile_maxima::tests::point_on_sphere(&mut rng, [x, y, z], r)
                 } else {
                     crate::tile_maxima::tests::point_in_ball(&mut rng, [x, y, z], r)
                 };
@@ -2335,16 +2336,7 @@ mod tests {
         // 2.9 km long to the east. Points in and around it at every depth:
         // a shade ball must end where the lit ground begins, at the shadow's
         // sides and its far end.
-        let field = Arc::new(
-            HeightField::from_fn(0.0, 0.0, 20.0, 301, 301, |x, y| {
-                if (2800.0..=3200.0).contains(&x) && (2000.0..=4000.0).contains(&y) {
-                    900.0
-                } else {
-                    0.0
-                }
-            })
-            .unwrap(),
-        );
+        let field = flat_with_block(2800.0..=3200.0, 2000.0..=4000.0);
         let map = LowestLitAltitudeMap::build(field.clone(), 270f64.to_radians(), 0.3).unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(43);
         let mut balls = 0;
@@ -2358,11 +2350,10 @@ mod tests {
             };
             balls += usize::from(r > 100.0);
             for k in 0..100 {
+                // Every other point on the surface, where a ball too wide
+                // first reaches the other answer.
                 let q = if k % 2 == 0 {
-                    let a = rng.random_range(0.0..std::f64::consts::TAU);
-                    let c: f64 = rng.random_range(-1.0..=1.0);
-                    let s = (1.0 - c * c).sqrt();
-                    [x + r * s * a.cos(), y + r * s * a.sin(), z + r * c]
+                    crate::tile_maxima::tests::point_on_sphere(&mut rng, [x, y, z], r)
                 } else {
                     crate::tile_maxima::tests::point_in_ball(&mut rng, [x, y, z], r)
                 };
@@ -2406,12 +2397,10 @@ mod tests {
                 balls += usize::from(r > 0.0);
                 wide += usize::from(r > 150.0);
                 for k in 0..20 {
+                    // Every fourth point on the surface, where a ball too
+                    // wide first leaves the shade.
                     let q = if k % 4 == 0 {
-                        // On the surface, where a ball too wide first leaves the shade.
-                        let a = rng.random_range(0.0..std::f64::consts::TAU);
-                        let c: f64 = rng.random_range(-1.0..=1.0);
-                        let s = (1.0 - c * c).sqrt();
-                        [x + r * s * a.cos(), y + r * s * a.sin(), z + r * c]
+                        crate::tile_maxima::tests::point_on_sphere(&mut rng, [x, y, z], r)
                     } else {
                         crate::tile_maxima::tests::point_in_ball(&mut rng, [x, y, z], r)
                     };
@@ -2437,6 +2426,11 @@ mod tests {
         assert_eq!(lit.shade_radius_m(x0 - 10.0, y0, 0.0), None);
     }
 
+    /// `lit_radius_m` answers as `is_lit` at the point, and every point of
+    /// the ball it certifies is lit by `is_lit`, for suns on every side
+    /// (either primary axis, either sign of the shear, low and high), on
+    /// seeded random points of a rough range; a cache's ball holds until its
+    /// slice ends and no later.
     #[test]
     fn every_point_of_a_certified_lit_ball_is_lit() {
         let field = rough_range_field();

@@ -64,6 +64,19 @@ impl TileLevel {
         }
     }
 
+    /// The tile rows that hold node row `j`: one, or two where the row lies
+    /// on a tile border (the overlap).
+    fn tile_rows_holding(&self, j: usize) -> std::ops::RangeInclusive<usize> {
+        let t = self.tile_nodes;
+        let tj_hi = j / t;
+        let tj_lo = if j.is_multiple_of(t) && j > 0 {
+            tj_hi - 1
+        } else {
+            tj_hi
+        };
+        tj_lo..=tj_hi.min(self.tiles_j - 1)
+    }
+
     /// The largest value [m] over the tiles holding cells `i_lo ..= i_hi` ×
     /// `j_lo ..= j_hi` (clipped to the table; +∞ when a tile holds a NaN).
     fn max_over_cells_m(&self, (i_lo, i_hi): (usize, usize), (j_lo, j_hi): (usize, usize)) -> f64 {
@@ -304,16 +317,8 @@ impl TileMaximaBuilder {
             .into_iter()
             .zip([&*coarse_max, &*fine_max])
         {
-            let t = level.tile_nodes;
-            // A node on a tile border belongs to both tiles (the overlap).
-            let tj_hi = j / t;
-            let tj_lo = if j.is_multiple_of(t) && j > 0 {
-                tj_hi - 1
-            } else {
-                tj_hi
-            };
             let tiles_i = level.tiles_i;
-            for tj in tj_lo..=tj_hi.min(level.tiles_j - 1) {
+            for tj in level.tile_rows_holding(j) {
                 for (m, &r) in level.max_m[tj * tiles_i..(tj + 1) * tiles_i]
                     .iter_mut()
                     .zip(row_max.iter())
@@ -323,15 +328,8 @@ impl TileMaximaBuilder {
             }
         }
         let fine = &self.maxima.fine;
-        let t = fine.tile_nodes;
-        let tj_hi = j / t;
-        let tj_lo = if j.is_multiple_of(t) && j > 0 {
-            tj_hi - 1
-        } else {
-            tj_hi
-        };
         let tiles_i = fine.tiles_i;
-        for tj in tj_lo..=tj_hi.min(fine.tiles_j - 1) {
+        for tj in fine.tile_rows_holding(j) {
             for (m, &r) in self.maxima.fine_min_m[tj * tiles_i..(tj + 1) * tiles_i]
                 .iter_mut()
                 .zip(self.row_min.iter())
@@ -474,6 +472,19 @@ pub(crate) mod tests {
                 }
             }
         }
+    }
+
+    /// A point on the sphere of radius `r` around `centre` (any units),
+    /// uniform over its surface.
+    pub(crate) fn point_on_sphere(rng: &mut ChaCha8Rng, centre: [f64; 3], r: f64) -> [f64; 3] {
+        let a = rng.random_range(0.0..std::f64::consts::TAU);
+        let c: f64 = rng.random_range(-1.0..=1.0);
+        let s = (1.0 - c * c).sqrt();
+        [
+            centre[0] + r * s * a.cos(),
+            centre[1] + r * s * a.sin(),
+            centre[2] + r * c,
+        ]
     }
 
     /// A point of the ball of radius `r` around `centre` (any units): a
