@@ -204,15 +204,20 @@ row(
 
 # 7. The default sweeps on 2 threads, against a fifth of the 75 s and 197 s that `sweep k` and
 # `sweep start-time` took on the towers terrain when this target was set (not in --quick).
+# `sweep k`, the shorter, is the median of three runs, as the plans are.
 if not args.quick:
-    for name, limit in (("k", 75.0 / 5), ("start-time", 197.0 / 5)):
-        w, _, _ = timed(
-            [BIN, "sweep", name, "--out", os.path.join(args.out, f"sweep-{name}"), "--threads", "2", "--quiet"],
-            one_core=False,
-        )
+    for name, limit, runs in (("k", 75.0 / 5, 3), ("start-time", 197.0 / 5, 1)):
+        walls = [
+            timed(
+                [BIN, "sweep", name, "--out", os.path.join(args.out, f"sweep-{name}"), "--threads", "2", "--quiet"],
+                one_core=False,
+            )[0]
+            for _ in range(runs)
+        ]
+        w = median(walls)
         row(
             f"default `sweep {name}` on 2 threads <= {limit:.1f} s",
-            f"{w:.1f} s",
+            f"{w:.1f} s" + (f" (median of {runs}: {', '.join(f'{x:.1f}' for x in walls)} s)" if runs > 1 else ""),
             w <= limit,
         )
 
