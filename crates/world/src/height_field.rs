@@ -141,6 +141,45 @@ impl HeightField {
         Self::new(x0_m, y0_m, cell_size_m, ncols, nrows, heights)
     }
 
+    /// [`Self::from_fn`] on `threads` threads, each computing a band of whole
+    /// rows with its own height function (made by `make`, so that each may
+    /// keep what it learnt of its rows): the same heights, bit for bit,
+    /// whatever the number of threads, as long as a node's height depends on
+    /// its coordinates alone.
+    pub fn from_fn_on_threads<F: FnMut(f64, f64) -> f64>(
+        (x0_m, y0_m, cell_size_m): (f64, f64, f64),
+        (ncols, nrows): (usize, usize),
+        threads: usize,
+        make: impl Fn() -> F + Sync,
+    ) -> Result<Self, WorldError> {
+        validate_grid_dimensions(ncols as u64, nrows as u64)?;
+        validate_geometry(x0_m, y0_m, cell_size_m)?;
+        let mut heights = vec![0.0f32; ncols * nrows];
+        let rows_per_band = nrows.div_ceil(threads.max(1)).max(1);
+        let fill = |first_row: usize, band: &mut [f32]| {
+            let mut height_m = make();
+            for (r, row_heights) in band.chunks_mut(ncols).enumerate() {
+                let y = y0_m + (first_row + r) as f64 * cell_size_m;
+                for (col, h) in row_heights.iter_mut().enumerate() {
+                    *h = height_m(x0_m + col as f64 * cell_size_m, y) as f32;
+                }
+            }
+        };
+        std::thread::scope(|scope| {
+            let mut bands = heights.chunks_mut(rows_per_band * ncols).enumerate();
+            // The first band on this thread, the others each on its own.
+            let first = bands.next();
+            for (b, band) in bands {
+                let fill = &fill;
+                scope.spawn(move || fill(b * rows_per_band, band));
+            }
+            if let Some((_, band)) = first {
+                fill(0, band);
+            }
+        });
+        Self::new(x0_m, y0_m, cell_size_m, ncols, nrows, heights)
+    }
+
     /// x of the south-west node (column 0) [m].
     pub fn x0_m(&self) -> f64 {
         self.x0_m
@@ -357,6 +396,33 @@ mod tests {
         assert_eq!(f.max_height_m(), 50.0);
         assert_eq!(f.max_height_in_cell(1, 0), 50.0);
         assert_eq!(f.node_height_checked_m(3, 0), None);
+    }
+
+    /// Bands of rows on any number of threads, more threads than rows
+    /// included, give the heights of `from_fn` bit for bit, with a height
+    /// function that keeps state per row (as the synthetic range's does).
+    #[test]
+    fn heights_on_threads_are_those_of_from_fn() {
+        let height =
+            |x: f64, y: f64| (x * 0.013).sin() * 900.0 + (y * 0.007).cos() * 450.0 + x * 1e-3;
+        let single = HeightField::from_fn(-250.0, 125.5, 30.0, 37, 23, height).unwrap();
+        for threads in [1, 2, 3, 7, 23, 64] {
+            let banded =
+                HeightField::from_fn_on_threads((-250.0, 125.5, 30.0), (37, 23), threads, || {
+                    let mut row_y = f64::NAN;
+                    move |x: f64, y: f64| {
+                        if y.to_bits() != row_y.to_bits() {
+                            row_y = y;
+                        }
+                        height(x, row_y)
+                    }
+                })
+                .unwrap();
+            assert_eq!(banded, single, "{threads} threads");
+        }
+        assert!(
+            HeightField::from_fn_on_threads((0.0, 0.0, 0.0), (3, 3), 2, || |_, _| 0.0).is_err()
+        );
     }
 
     #[test]

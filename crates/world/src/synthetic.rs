@@ -528,20 +528,24 @@ impl SyntheticRange {
         self.validate()?;
         let (ncols, nrows) = self.grid_dimensions()?;
         let skips = NegligibleTerms::of(self);
-        // The row's peaks, found again whenever a node of another row is asked.
-        let mut row: Option<(u64, Vec<usize>)> = None;
-        let field = HeightField::from_fn(
-            self.x_min_m,
-            self.y_min_m,
-            self.cell_size_m,
-            ncols,
-            nrows,
-            |x, y| {
-                if row.as_ref().is_none_or(|(bits, _)| *bits != y.to_bits()) {
-                    row = Some((y.to_bits(), self.peaks_not_negligible_on_row(y, &skips)));
+        // Bands of rows on every core there is (the same heights on any
+        // number: a node's height is a function of its coordinates).
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let field = HeightField::from_fn_on_threads(
+            (self.x_min_m, self.y_min_m, self.cell_size_m),
+            (ncols, nrows),
+            threads,
+            || {
+                // The row's peaks, found again whenever a node of another row is asked.
+                let mut row: Option<(u64, Vec<usize>)> = None;
+                let skips = &skips;
+                move |x: f64, y: f64| {
+                    if row.as_ref().is_none_or(|(bits, _)| *bits != y.to_bits()) {
+                        row = Some((y.to_bits(), self.peaks_not_negligible_on_row(y, skips)));
+                    }
+                    let peaks = row.as_ref().map_or(&[][..], |(_, p)| p);
+                    self.height_with_skips_m(Some((skips, peaks)), x, y)
                 }
-                let peaks = row.as_ref().map_or(&[][..], |(_, p)| p);
-                self.height_with_skips_m(Some((&skips, peaks)), x, y)
             },
         )?;
         Ok(field)
