@@ -1090,10 +1090,18 @@ impl LowestLitAltitudeMap {
                 return true;
             }
             // The full query from the same grid coordinates.
-            return z_m
-                >= self.lowest_lit_altitude_at_grid(gx, gy, |j, kk| self.node_pair_m(j, kk));
+            return z_m >= self.full_query_m(gx, gy);
         }
         z_m >= self.lowest_lit_altitude_m(x_m, y_m)
+    }
+
+    /// L [m] by the full query at grid coordinates `(gx, gy)` of a point
+    /// inside the field under a sun above the horizon: the map's own nodes
+    /// (stored blocks, else the ground), as `is_lit` reads them past its
+    /// tile test.
+    #[inline(always)]
+    fn full_query_m(&self, gx: f64, gy: f64) -> f64 {
+        self.lowest_lit_altitude_at_grid(gx, gy, |j, kk| self.node_pair_m(j, kk))
     }
 
     /// `is_lit`'s tile test at grid coordinates `(gx, gy)` of a point inside
@@ -1146,8 +1154,7 @@ impl LowestLitAltitudeMap {
             if self.tile_test_says_lit((gx, gy), z_m) {
                 return Some(self.lit_ball_radius_m((gx, gy), z_m).max(0.0));
             }
-            let lit =
-                z_m >= self.lowest_lit_altitude_at_grid(gx, gy, |j, kk| self.node_pair_m(j, kk));
+            let lit = z_m >= self.full_query_m(gx, gy);
             return lit.then_some(0.0);
         }
         self.is_lit(x_m, y_m, z_m).then_some(0.0)
@@ -1272,8 +1279,7 @@ impl LowestLitAltitudeMap {
             return (!self.is_lit(x_m, y_m, z_m)).then_some(0.0);
         }
         let (gx, gy) = self.grid_coordinates(field, x_m, y_m);
-        let lowest_lit_m =
-            self.lowest_lit_altitude_at_grid(gx, gy, |j, kk| self.node_pair_m(j, kk));
+        let lowest_lit_m = self.full_query_m(gx, gy);
         if z_m >= lowest_lit_m {
             return None;
         }
@@ -1338,8 +1344,7 @@ impl LowestLitAltitudeMap {
         // No lit ball around a point that fails the tile test (see
         // `lit_radius_m`): the full query decides, and a point in shade gets
         // its shade ball.
-        let lowest_lit_m =
-            self.lowest_lit_altitude_at_grid(gx, gy, |j, kk| self.node_pair_m(j, kk));
+        let lowest_lit_m = self.full_query_m(gx, gy);
         if z_m >= lowest_lit_m {
             (true, 0.0)
         } else {
