@@ -195,6 +195,9 @@ fn a_plan_with_a_grib2_forecast_flies_its_wind_and_one_that_ends_too_early_is_re
     }
     let summary = read_summary(&out);
     assert_eq!(summary["weather"]["wind"]["model"], "grib2");
+    // The exports name the forecast's file, read back by fastkml and from the JSON.
+    let t = check_exports(&out.join("fastest"));
+    assert!(t.contains("weather grib2 wind"), "{t}");
     // The forecast's path is absolute in the summary, so `validate` finds it from anywhere.
     let v = run(&["validate", out.join("fastest").to_str().unwrap()]);
     assert_eq!(v.status.code(), Some(0), "{}{}", stdout(&v), stderr(&v));
@@ -237,6 +240,49 @@ fn a_headwind_beyond_the_airspeed_is_named_as_why_there_is_no_tour() {
     ] {
         assert!(e.contains(needle), "{needle:?} not in {e}");
     }
+}
+
+/// `check_exports.py` on the exports of `tour` (a method's folder): KML
+/// through fastkml, the `.plan`, GeoJSON and `.waypoints` by their clients,
+/// the weather entries against the scenario's. Its output; panics when it
+/// fails. Needs the venv (the callers have made a forecast with it).
+fn check_exports(tour: &std::path::Path) -> String {
+    let py = common::venv_python().expect("the venv that wrote the forecast");
+    let c = common::python(&py, "check_exports.py", &[tour]);
+    let t = common::text(&c);
+    assert!(c.status.success(), "check_exports.py: {t}");
+    t
+}
+
+#[test]
+fn a_plan_in_a_layered_wind_names_its_layers_in_every_export() {
+    // Two layers 2 km apart, 4 m/s from the west below and 8 m/s from the south-west above.
+    let f = with_wind(
+        "layers",
+        "model = \"layers\"\nlayers = [\n  { altitude_m = 6000.0, speed_m_s = 4.0, from_deg = 270.0 },\n  { altitude_m = 8000.0, speed_m_s = 8.0, from_deg = 225.0 },\n]",
+    );
+    let out = f.parent().unwrap().join("out");
+    let o = plan(&f, &out, &["--methods", "fastest", "--no-report"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let wind = &read_summary(&out)["weather"]["wind"];
+    assert_eq!(wind["model"], "layers", "{wind}");
+    let kml = std::fs::read_to_string(out.join("fastest").join("tour.kml")).unwrap();
+    for (name, value) in [
+        ("wind_model", "layers"),
+        ("wind_layers", "2"),
+        ("wind_altitude_min_m", "6000.0"),
+        ("wind_altitude_max_m", "8000.0"),
+    ] {
+        let entry = format!("<Data name=\"{name}\"><value>{value}</value></Data>");
+        assert!(kml.contains(&entry), "{entry} not in the KML:\n{kml}");
+    }
+    let v = run(&["validate", out.join("fastest").to_str().unwrap()]);
+    assert_eq!(v.status.code(), Some(0), "{}{}", stdout(&v), stderr(&v));
+    if common::venv_python().is_none() {
+        return;
+    }
+    let t = check_exports(&out.join("fastest"));
+    assert!(t.contains("weather layers wind"), "{t}");
 }
 
 /// The quick two-site scenario with its cloud layer (3.5–8 km, as built in)
@@ -325,6 +371,8 @@ fn a_cloud_forecast_sets_where_the_cloud_is_in_the_planner_and_the_check() {
         return;
     }
     let under_deck = harvest_with(&layer, &d.join("out"));
+    // The exports name the cloud forecast's file (the clouds_… entries and weather.clouds).
+    check_exports(&d.join("out").join("fastest"));
     let text = std::fs::read_to_string(&layer).unwrap();
     let flat = d.join("flat.toml");
     std::fs::write(
