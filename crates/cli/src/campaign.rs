@@ -141,7 +141,9 @@ pub fn run_with_progress<T>(
     end
 }
 
-/// Sets the number of worker threads (`--threads N`), if given.
+/// Sets the number of worker threads (`--threads N`), if given: the size of
+/// rayon's global pool, which the world's builders follow too, so it must
+/// come before anything runs on the pool (the pool is made once, on first use).
 pub fn set_threads(threads: Option<usize>) -> Result<(), crate::Failure> {
     if let Some(n) = threads {
         if n == 0 {
@@ -152,6 +154,11 @@ pub fn set_threads(threads: Option<usize>) -> Result<(), crate::Failure> {
         let _ = rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build_global();
+        debug_assert_eq!(
+            rayon::current_num_threads(),
+            n,
+            "--threads is set before anything runs on the pool"
+        );
     }
     Ok(())
 }

@@ -1001,10 +1001,7 @@ impl ClearanceMap {
         safety_distance_m: f64,
         subdivision: usize,
     ) -> Result<Self, WorldError> {
-        let threads = std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-            .clamp(1, 8);
+        let threads = crate::worker_threads().clamp(1, 8);
         Self::build_with_threads(field, safety_distance_m, subdivision, threads)
     }
 

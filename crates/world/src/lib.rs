@@ -106,3 +106,12 @@ pub use weather::{
     ConstantWind, Grib2CloudField, Grib2Clouds, Grib2Coverage, Grib2Error, Grib2Wind,
     Grib2WindField, LatLonBox, LayeredWind, WindField, WindLayer,
 };
+
+/// How many threads the world's builders (the synthetic grid's bands, the
+/// clearance map's heights) may use: the size of rayon's pool, which a
+/// sweep's `--threads N` sets (else `RAYON_NUM_THREADS`, else every core),
+/// so that a run asked to use N threads uses no more. The results do not
+/// depend on it.
+fn worker_threads() -> usize {
+    rayon::current_num_threads().max(1)
+}

@@ -528,9 +528,9 @@ impl SyntheticRange {
         self.validate()?;
         let (ncols, nrows) = self.grid_dimensions()?;
         let skips = NegligibleTerms::of(self);
-        // Bands of rows on every core there is (the same heights on any
+        // Bands of rows, one per worker thread (the same heights on any
         // number: a node's height is a function of its coordinates).
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let threads = crate::worker_threads();
         let field = HeightField::from_fn_on_threads(
             (self.x_min_m, self.y_min_m, self.cell_size_m),
             (ncols, nrows),

@@ -158,11 +158,12 @@ pub fn sweep(args: SweepArgs) -> Result<(), Failure> {
         .map(Shard::parse)
         .transpose()
         .map_err(Failure::input)?;
+    // Before the world is built: its builders use as many threads as the pool has.
+    set_threads(common.threads)?;
     let run: Box<RunSweep> = match &args.sweep {
         SweepKind::K(a) => k_sweep(a, shard)?,
         SweepKind::StartTime(a) => start_time_sweep(a, shard)?,
     };
-    set_threads(common.threads)?;
     let stem = shard.map_or(stem.to_string(), |sh| sh.file_stem(stem));
     install_ctrl_c(common.out.join(format!("{stem}.journal")));
     let end = run_with_progress(&common.out, common.resume, common.quiet, |o| run(o));
