@@ -337,16 +337,16 @@ fn a_tour_planned_in_a_constant_wind_names_the_wind_in_every_export_with_text() 
     assert!(o.status.success(), "{}", text(&o));
     let tour = out.join("fastest");
     let kml = read(&tour.join("tour.kml"));
-    for (name, value) in [
-        ("wind_model", "constant"),
-        ("wind_speed_m_s", "7.5"),
-        ("wind_from_deg", "250.0"),
-        ("clouds_source", "layer"),
-        ("clouds_enabled", "false"),
-    ] {
-        let entry = format!("<Data name=\"{name}\"><value>{value}</value></Data>");
-        assert!(kml.contains(&entry), "{entry} not in the KML:\n{kml}");
-    }
+    common::assert_kml_data(
+        &kml,
+        &[
+            ("wind_model", "constant"),
+            ("wind_speed_m_s", "7.5"),
+            ("wind_from_deg", "250.0"),
+            ("clouds_source", "layer"),
+            ("clouds_enabled", "false"),
+        ],
+    );
     assert!(
         kml.contains("Weather: a constant wind of 7.5 m/s from 250°; no clouds."),
         "{kml}"

@@ -267,15 +267,15 @@ fn a_plan_in_a_layered_wind_names_its_layers_in_every_export() {
     let wind = &read_summary(&out)["weather"]["wind"];
     assert_eq!(wind["model"], "layers", "{wind}");
     let kml = std::fs::read_to_string(out.join("fastest").join("tour.kml")).unwrap();
-    for (name, value) in [
-        ("wind_model", "layers"),
-        ("wind_layers", "2"),
-        ("wind_altitude_min_m", "6000.0"),
-        ("wind_altitude_max_m", "8000.0"),
-    ] {
-        let entry = format!("<Data name=\"{name}\"><value>{value}</value></Data>");
-        assert!(kml.contains(&entry), "{entry} not in the KML:\n{kml}");
-    }
+    common::assert_kml_data(
+        &kml,
+        &[
+            ("wind_model", "layers"),
+            ("wind_layers", "2"),
+            ("wind_altitude_min_m", "6000.0"),
+            ("wind_altitude_max_m", "8000.0"),
+        ],
+    );
     let v = run(&["validate", out.join("fastest").to_str().unwrap()]);
     assert_eq!(v.status.code(), Some(0), "{}{}", stdout(&v), stderr(&v));
     if common::venv_python().is_none() {

@@ -256,3 +256,12 @@ pub fn geographic_scenario(
     std::fs::write(&p, toml).unwrap();
     p
 }
+
+/// Panics unless the KML text `kml` holds each entry of `entries` as
+/// `<Data name="NAME"><value>VALUE</value></Data>` (its ExtendedData).
+pub fn assert_kml_data(kml: &str, entries: &[(&str, &str)]) {
+    for (name, value) in entries {
+        let entry = format!("<Data name=\"{name}\"><value>{value}</value></Data>");
+        assert!(kml.contains(&entry), "{entry} not in the KML:\n{kml}");
+    }
+}
