@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 mod common;
-use common::{bin, python, read, read_summary, stderr, text, venv_python};
+use common::{bin, read, read_summary, stderr, text, venv_python};
 
 /// Site names that are hostile to every format the exports and CSVs use.
 const HOSTILE_NAMES: [&str; 5] = [
@@ -84,18 +84,6 @@ fn export(tour: &Path, args: &[&str]) -> Output {
     bin().arg("export").arg(tour).args(args).output().unwrap()
 }
 
-fn check(py: &Path, tour: &Path, args: &[&str]) -> String {
-    let mut all: Vec<&std::ffi::OsStr> = vec![tour.as_os_str()];
-    all.extend(args.iter().map(std::ffi::OsStr::new));
-    let c = python(py, "check_exports.py", &all);
-    assert!(
-        c.status.success(),
-        "check_exports.py {args:?}: {}",
-        text(&c)
-    );
-    text(&c)
-}
-
 /// The mission item numbers of a `.plan`'s items, by command.
 fn commands(plan: &serde_json::Value) -> Vec<u64> {
     plan["mission"]["items"]
@@ -143,7 +131,7 @@ fn hostile_site_names_give_well_formed_exports_and_no_formula_cells() {
         .unwrap();
     assert!(o.status.success(), "{}", text(&o));
     let Some(py) = venv_python() else { return };
-    let t = check(&py, &tour, &["--csv"]);
+    let t = common::check_exports(&py, &tour, &["--csv"]);
     assert_eq!(t.matches("ok ").count(), 5, "{t}");
     assert!(t.contains("0 cells hold site names"), "{t}");
     let _ = std::fs::remove_dir_all(&d);
@@ -180,7 +168,7 @@ fn mission_items_metadata_and_the_notice_of_a_synthetic_tour() {
         assert!(!e.contains(n.trim()), "{n:?} in {e}");
     }
     let Some(py) = venv_python() else { return };
-    let t = check(&py, &tour, &[]);
+    let t = common::check_exports(&py, &tour, &[]);
     assert!(t.contains("metadata and notice"), "{t}");
     let _ = std::fs::remove_dir_all(&d);
 }
@@ -230,14 +218,14 @@ fn end_rtl_and_a_cap_on_the_mission_items_and_its_refusals() {
     assert_eq!(plan["solarUav"]["visits"].as_array().unwrap().len(), 6);
     let cap_s = cap.to_string();
     if let Some(py) = venv_python() {
-        check(&py, &tour, &["--end", "rtl", "--max-items", &cap_s]);
+        common::check_exports(&py, &tour, &["--end", "rtl", "--max-items", &cap_s]);
     }
     // Exactly the mandatory items: only the start, the visits and the return remain.
     let o = export(&tour, &["--max-waypoints", &mandatory.to_string()]);
     assert!(o.status.success(), "{}", text(&o));
     assert_eq!(commands(&items(&tour)).len(), mandatory);
     if let Some(py) = venv_python() {
-        check(&py, &tour, &["--max-items", &mandatory.to_string()]);
+        common::check_exports(&py, &tour, &["--max-items", &mandatory.to_string()]);
     }
     // Refusals: exit 2, one line naming the flag, the value and what is allowed; nothing written.
     let before = std::fs::read(tour.join("tour.plan")).unwrap();
@@ -312,7 +300,7 @@ fn the_built_in_scenario_says_in_every_export_that_it_is_not_a_place_on_earth() 
         );
     }
     let Some(py) = venv_python() else { return };
-    let t = check(&py, &tour, &[]);
+    let t = common::check_exports(&py, &tour, &[]);
     assert!(t.contains("metadata and notice"), "{t}");
     let _ = std::fs::remove_dir_all(&d);
 }
@@ -384,7 +372,7 @@ fn a_tour_planned_in_a_constant_wind_names_the_wind_in_every_export_with_text() 
         assert_eq!(&std::fs::read(tour.join(f)).unwrap(), b, "{f}");
     }
     let Some(py) = venv_python() else { return };
-    let t = check(&py, &tour, &[]);
+    let t = common::check_exports(&py, &tour, &[]);
     assert!(t.contains("weather constant wind"), "{t}");
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -242,16 +242,12 @@ fn a_headwind_beyond_the_airspeed_is_named_as_why_there_is_no_tour() {
     }
 }
 
-/// `check_exports.py` on the exports of `tour` (a method's folder): KML
-/// through fastkml, the `.plan`, GeoJSON and `.waypoints` by their clients,
-/// the weather entries against the scenario's. Its output; panics when it
-/// fails. Needs the venv (the callers have made a forecast with it).
+/// `check_exports.py` on the exports of `tour` (a method's folder), the
+/// weather entries among what it checks. Its output; panics when it fails.
+/// Needs the venv: the callers have made a forecast with it, or looked for it.
 fn check_exports(tour: &std::path::Path) -> String {
-    let py = common::venv_python().expect("the venv that wrote the forecast");
-    let c = common::python(&py, "check_exports.py", &[tour]);
-    let t = common::text(&c);
-    assert!(c.status.success(), "check_exports.py: {t}");
-    t
+    let py = common::venv_python().expect("the venv");
+    common::check_exports(&py, tour, &[])
 }
 
 #[test]

@@ -265,3 +265,20 @@ pub fn assert_kml_data(kml: &str, entries: &[(&str, &str)]) {
         assert!(kml.contains(&entry), "{entry} not in the KML:\n{kml}");
     }
 }
+
+/// `check_exports.py TOUR ARGS…` (`crates/cli/tests/clients/check_exports.py`)
+/// with the venv's Python `py`: the exports of `tour` (a method's folder)
+/// read back by their real clients (pymavlink, fastkml, geojson, the `.plan`
+/// loader's keys) and checked against `summary.json`. Its output; panics when
+/// it fails.
+pub fn check_exports(py: &Path, tour: &Path, args: &[&str]) -> String {
+    let mut all: Vec<&std::ffi::OsStr> = vec![tour.as_os_str()];
+    all.extend(args.iter().map(std::ffi::OsStr::new));
+    let c = python(py, "check_exports.py", &all);
+    assert!(
+        c.status.success(),
+        "check_exports.py {args:?}: {}",
+        text(&c)
+    );
+    text(&c)
+}
