@@ -57,7 +57,8 @@ pub struct LaunchWindowArgs {
     /// Skip the starts already planned in DIR's journal (after an interruption).
     #[arg(long)]
     pub resume: bool,
-    /// Worker threads (default: RAYON_NUM_THREADS, else every core).
+    /// Worker threads, for the cases and for building the terrain and its maps (default:
+    /// RAYON_NUM_THREADS, else every core).
     #[arg(long, value_parser = crate::value_parsers::count)]
     pub threads: Option<usize>,
 }

@@ -56,7 +56,8 @@ struct Common {
     /// Skip the cases already completed in DIR's journal (after an interruption).
     #[arg(long)]
     resume: bool,
-    /// Worker threads (default: RAYON_NUM_THREADS, else every core).
+    /// Worker threads, for the cases and for building the terrain and its maps (default:
+    /// RAYON_NUM_THREADS, else every core).
     #[arg(long, value_parser = crate::value_parsers::count)]
     threads: Option<usize>,
     /// Run only shard I of N of the campaign (1-based: 1/4 … 4/4), e.g.
