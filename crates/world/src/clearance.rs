@@ -1353,7 +1353,8 @@ impl<'a> SampleLattice<'a> {
 /// `h²_min + max(0, z − H)²` (`h_min` the block's least horizontal offset,
 /// `H` the highest node under its footprint, which no bilinear sample in it
 /// exceeds), is not below the best squared distance so far; the others are
-/// visited sample by sample. Blocks are visited by block rows outward from
+/// visited sample by sample, a sample skipped by the same bound with its own
+/// horizontal offset. Blocks are visited by block rows outward from
 /// the centre, leaving a block row or the rest of one as soon as its
 /// horizontal offset alone reaches the best so far (offsets only grow
 /// outward, clamping included). Each sample's squared distance is computed
@@ -1397,11 +1398,13 @@ pub fn distance_to_surface_lattice_pruned_m(
                     }
                     let top = lattice.highest_node_under(a0, a1, b0, b1);
                     let below = (z_m - top).max(0.0);
-                    if h2 + below * below < best2 {
+                    let below2 = below * below;
+                    if h2 + below2 < best2 {
                         for b in b0..=b1 {
                             let dy2 = lattice.row_offset2(b);
                             for a in a0..=a1 {
-                                if dy2 + lattice.col_offset2(a) >= best2 {
+                                // The block's bound for this sample alone.
+                                if dy2 + lattice.col_offset2(a) + below2 >= best2 {
                                     continue;
                                 }
                                 if let Some((_, d2)) = lattice.sample(a, b) {
