@@ -2318,13 +2318,9 @@ mod tests {
             );
             shrunk += usize::from(r > 0.0 && r <= 0.4 * ground_r);
             for n in 0..200 {
-                // Every other point on the surface, where a ball too wide
-                // first reaches the other answer.
-                let q = if n % 2 == 0 {
-                    crate::tile_maxima::tests::point_on_sphere(&mut rng, [x, y, z], r)
-                } else {
-                    crate::tile_maxima::tests::point_in_ball(&mut rng, [x, y, z], r)
-                };
+                // Every other point on the surface.
+                let q =
+                    crate::tile_maxima::tests::point_of_ball(&mut rng, [x, y, z], r, n % 2 == 0);
                 assert!(
                     map.is_lit(q[0], q[1], q[2]),
                     "{q:?} in the ball of radius {r} m around ({x}, {y}, {z})"
@@ -2355,13 +2351,9 @@ mod tests {
             };
             balls += usize::from(r > 100.0);
             for k in 0..100 {
-                // Every other point on the surface, where a ball too wide
-                // first reaches the other answer.
-                let q = if k % 2 == 0 {
-                    crate::tile_maxima::tests::point_on_sphere(&mut rng, [x, y, z], r)
-                } else {
-                    crate::tile_maxima::tests::point_in_ball(&mut rng, [x, y, z], r)
-                };
+                // Every other point on the surface.
+                let q =
+                    crate::tile_maxima::tests::point_of_ball(&mut rng, [x, y, z], r, k % 2 == 0);
                 assert!(
                     !map.is_lit(q[0], q[1], q[2]),
                     "{q:?} in the shade ball of radius {r} m around ({x}, {y}, {z})"
@@ -2402,13 +2394,13 @@ mod tests {
                 balls += usize::from(r > 0.0);
                 wide += usize::from(r > 150.0);
                 for k in 0..20 {
-                    // Every fourth point on the surface, where a ball too
-                    // wide first leaves the shade.
-                    let q = if k % 4 == 0 {
-                        crate::tile_maxima::tests::point_on_sphere(&mut rng, [x, y, z], r)
-                    } else {
-                        crate::tile_maxima::tests::point_in_ball(&mut rng, [x, y, z], r)
-                    };
+                    // Every fourth point on the surface.
+                    let q = crate::tile_maxima::tests::point_of_ball(
+                        &mut rng,
+                        [x, y, z],
+                        r,
+                        k % 4 == 0,
+                    );
                     assert!(
                         !map.is_lit(q[0], q[1], q[2]),
                         "azimuth {az}, elevation {el}: {q:?} in the shade ball of radius {r} m around ({x}, {y}, {z})"

@@ -487,6 +487,22 @@ pub(crate) mod tests {
         ]
     }
 
+    /// A test point of the ball of radius `r` around `centre`: on its
+    /// surface ([`point_on_sphere`]) when `on_surface`, where a ball too wide
+    /// first reaches the other answer, else inside it ([`point_in_ball`]).
+    pub(crate) fn point_of_ball(
+        rng: &mut ChaCha8Rng,
+        centre: [f64; 3],
+        r: f64,
+        on_surface: bool,
+    ) -> [f64; 3] {
+        if on_surface {
+            point_on_sphere(rng, centre, r)
+        } else {
+            point_in_ball(rng, centre, r)
+        }
+    }
+
     /// A point of the ball of radius `r` around `centre` (any units): a
     /// random direction, at a random distance or, one time in four, on the
     /// ball's surface.
