@@ -112,19 +112,71 @@ pub fn motor_power_as_written_w(airframe: &Airframe, theta_rad: f64) -> f64 {
 /// Eq. (8) exactly as written, from `sin θ` and `cos θ` [1] of the flight path
 /// angle (for integrators that carry them): motor power [W].
 pub fn motor_power_as_written_from_sin_cos_w(airframe: &Airframe, sin_t: f64, cos_t: f64) -> f64 {
-    let a = airframe;
-    let v = a.speed_m_s;
-    let parasitic =
-        0.5 * a.air_density_kg_m3 * a.wing_area_m2 * a.parasitic_drag_coefficient * v * v * v;
-    let induced = 2.0 * a.weight_n * a.weight_n * cos_t * cos_t
-        / (a.oswald_efficiency
-            * std::f64::consts::PI
-            * a.air_density_kg_m3
-            * a.wing_area_m2
-            * a.aspect_ratio
-            * v);
-    let climb = a.weight_n * v * sin_t;
-    (parasitic + induced + climb) / a.motor_efficiency
+    MotorPowerTerms::of(airframe).as_written_w(sin_t, cos_t)
+}
+
+/// The factors of eq. (8) that depend on the airframe alone, for an integrator
+/// that evaluates (8) at many θ: each is the product the formula's left-to-right
+/// evaluation forms before θ enters, so [`MotorPowerTerms::as_written_w`] gives
+/// the same bits as evaluating (8) in full.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotorPowerTerms {
+    /// `½ ρ A_w C_D0 V³` [W].
+    parasitic_w: f64,
+    /// `2 W²` [N²].
+    twice_weight_squared_n2: f64,
+    /// `ε π ρ A_w R_a V` [kg/s].
+    induced_denominator_kg_s: f64,
+    /// `W V` [W].
+    weight_times_speed_w: f64,
+    /// η_m [1].
+    motor_efficiency: f64,
+}
+
+impl MotorPowerTerms {
+    /// The factors of eq. (8) for `airframe`.
+    pub fn of(airframe: &Airframe) -> Self {
+        let a = airframe;
+        let v = a.speed_m_s;
+        MotorPowerTerms {
+            parasitic_w: 0.5
+                * a.air_density_kg_m3
+                * a.wing_area_m2
+                * a.parasitic_drag_coefficient
+                * v
+                * v
+                * v,
+            twice_weight_squared_n2: 2.0 * a.weight_n * a.weight_n,
+            induced_denominator_kg_s: a.oswald_efficiency
+                * std::f64::consts::PI
+                * a.air_density_kg_m3
+                * a.wing_area_m2
+                * a.aspect_ratio
+                * v,
+            weight_times_speed_w: a.weight_n * v,
+            motor_efficiency: a.motor_efficiency,
+        }
+    }
+
+    /// Eq. (8) exactly as written from `sin θ` and `cos θ` [1]: motor power [W]
+    /// (negative on descents steeper than the glide angle).
+    #[inline]
+    pub fn as_written_w(&self, sin_t: f64, cos_t: f64) -> f64 {
+        let induced = self.twice_weight_squared_n2 * cos_t * cos_t / self.induced_denominator_kg_s;
+        let climb = self.weight_times_speed_w * sin_t;
+        (self.parasitic_w + induced + climb) / self.motor_efficiency
+    }
+
+    /// Motor power [W] from `sin θ` and `cos θ` [1] under `policy`: eq. (8),
+    /// floored at zero unless `AsWritten`.
+    #[inline]
+    pub fn motor_power_w(&self, sin_t: f64, cos_t: f64, policy: NegativeThrustPolicy) -> f64 {
+        let p = self.as_written_w(sin_t, cos_t);
+        match policy {
+            NegativeThrustPolicy::AsWritten => p,
+            NegativeThrustPolicy::FloorAtZero => p.max(0.0),
+        }
+    }
 }
 
 /// Motor power [W] at flight path angle `theta_rad` [rad] under a
@@ -141,11 +193,7 @@ pub fn motor_power_from_sin_cos_w(
     cos_t: f64,
     policy: NegativeThrustPolicy,
 ) -> f64 {
-    let p = motor_power_as_written_from_sin_cos_w(airframe, sin_t, cos_t);
-    match policy {
-        NegativeThrustPolicy::AsWritten => p,
-        NegativeThrustPolicy::FloorAtZero => p.max(0.0),
-    }
+    MotorPowerTerms::of(airframe).motor_power_w(sin_t, cos_t, policy)
 }
 
 /// The flight path angle [rad] at which eq. (8) crosses zero (the glide angle
@@ -244,5 +292,62 @@ mod tests {
             motor_power_w(&a, shallow, NegativeThrustPolicy::FloorAtZero),
             motor_power_as_written_w(&a, shallow)
         );
+    }
+
+    /// Eq. (8) written out term by term, every product in the order of the
+    /// formula in the module's overview.
+    fn eq8_term_by_term_w(a: &Airframe, sin_t: f64, cos_t: f64) -> f64 {
+        let v = a.speed_m_s;
+        let parasitic =
+            0.5 * a.air_density_kg_m3 * a.wing_area_m2 * a.parasitic_drag_coefficient * v * v * v;
+        let induced = 2.0 * a.weight_n * a.weight_n * cos_t * cos_t
+            / (a.oswald_efficiency
+                * std::f64::consts::PI
+                * a.air_density_kg_m3
+                * a.wing_area_m2
+                * a.aspect_ratio
+                * v);
+        let climb = a.weight_n * v * sin_t;
+        (parasitic + induced + climb) / a.motor_efficiency
+    }
+
+    proptest::proptest! {
+        /// The integrators evaluate (8) from factors computed once per airframe;
+        /// the tours are proofs only if that is the formula itself, to the bit.
+        #[test]
+        fn eq8_from_its_airframe_factors_has_the_bits_of_the_formula(
+            motor_efficiency in 0.05f64..1.0,
+            wing_area_m2 in 0.1f64..20.0,
+            weight_n in 1.0f64..2000.0,
+            speed_m_s in 3.0f64..60.0,
+            parasitic_drag_coefficient in 0.001f64..0.1,
+            aspect_ratio in 2.0f64..40.0,
+            oswald_efficiency in 0.3f64..1.0,
+            air_density_kg_m3 in 0.3f64..1.4,
+            theta_rad in -1.5f64..1.5,
+        ) {
+            let a = Airframe {
+                motor_efficiency,
+                wing_area_m2,
+                weight_n,
+                speed_m_s,
+                parasitic_drag_coefficient,
+                aspect_ratio,
+                oswald_efficiency,
+                air_density_kg_m3,
+            };
+            let (sin_t, cos_t) = theta_rad.sin_cos();
+            let written = eq8_term_by_term_w(&a, sin_t, cos_t);
+            let terms = MotorPowerTerms::of(&a);
+            proptest::prop_assert_eq!(terms.as_written_w(sin_t, cos_t).to_bits(), written.to_bits());
+            proptest::prop_assert_eq!(
+                terms.motor_power_w(sin_t, cos_t, NegativeThrustPolicy::FloorAtZero).to_bits(),
+                written.max(0.0).to_bits()
+            );
+            proptest::prop_assert_eq!(
+                motor_power_w(&a, theta_rad, NegativeThrustPolicy::AsWritten).to_bits(),
+                written.to_bits()
+            );
+        }
     }
 }

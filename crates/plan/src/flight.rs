@@ -56,7 +56,9 @@ use solar_uav_model::harvest::{
 use solar_uav_model::kinematics::{
     discrete_control_set, propagate_exact, Control, State, UniformArcStepper,
 };
-use solar_uav_model::power::{motor_power_from_sin_cos_w, Airframe, NegativeThrustPolicy};
+use solar_uav_model::power::{
+    motor_power_from_sin_cos_w, Airframe, MotorPowerTerms, NegativeThrustPolicy,
+};
 use solar_uav_model::sun::SunTrack;
 use solar_uav_world::weather::{CloudField, WindField};
 pub use solar_uav_world::SightBall;
@@ -569,6 +571,7 @@ fn fly_edge_in_sun(
     let wind = model.wind.as_deref();
     let mut drift = [0.0; 3];
     let mut motor = ((f64::NAN, f64::NAN), 0.0);
+    let motor_terms = MotorPowerTerms::of(&model.physics.airframe);
     let mut last_wind = wind.map_or([0.0; 3], |w| {
         w.wind_enu_m_s(start.state.x_m, start.state.y_m, start.state.z_m, start.t_s)
     });
@@ -599,9 +602,10 @@ fn fly_edge_in_sun(
         // P_m depends on θ alone: held at a constant θ (μ = 0, whose phasor keeps
         // θ's sine and cosine to the bit), it is computed once.
         if motor.0 != sub.mid_sin_cos_theta {
+            let (sin_t, cos_t) = sub.mid_sin_cos_theta;
             motor = (
                 sub.mid_sin_cos_theta,
-                model.motor_power_w(sub.mid_sin_cos_theta),
+                motor_terms.motor_power_w(sin_t, cos_t, model.physics.negative_thrust),
             );
         }
         let p_m = motor.1;
