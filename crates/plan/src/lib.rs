@@ -30,6 +30,7 @@
 mod algorithm;
 pub mod bound;
 pub mod each_k;
+pub mod energy_floor;
 pub mod fastest;
 pub mod flight;
 pub mod grid_index;

@@ -441,10 +441,9 @@ pub fn suitable_input(p: &LegProblem, from: &Vertex, target: [f64; 3]) -> Option
                 continue;
             }
         }
-        let e = fly(p, from, &c);
-        if e.violation.is_some() {
+        let Some(e) = fly_valid(p, from, &c) else {
             continue;
-        }
+        };
         if best.is_none() {
             first_valid_distance = d;
         }
@@ -622,6 +621,26 @@ impl Vertex {
     }
 }
 
+/// The edge from `from` with control `c` if it is valid; `None` when it is
+/// not, proven so before the flight
+/// ([`crate::energy_floor::edge_certainly_runs_out_of_energy`]) or refused by it. The trees
+/// use only valid edges, so the proof only saves flights.
+fn fly_valid(p: &LegProblem, from: &Vertex, c: &Control) -> Option<Edge> {
+    let s = p.settings;
+    let start = from.edge_start();
+    if crate::energy_floor::edge_certainly_runs_out_of_energy(
+        p.model,
+        &start,
+        c,
+        s.delta_s,
+        s.energy_floor_wh,
+    ) {
+        return None;
+    }
+    let e = fly(p, from, c);
+    e.violation.is_none().then_some(e)
+}
+
 fn fly(p: &LegProblem, from: &Vertex, c: &Control) -> Edge {
     let goal = |x: f64, y: f64, z: f64| p.goal.contains(x, y, z);
     fly_tree_edge(
@@ -739,10 +758,9 @@ pub fn can_recover(p: &LegProblem, v: &Vertex) -> bool {
             }) else {
                 return false;
             };
-            let edge = fly(p, &at, c);
-            if edge.violation.is_some() {
+            let Some(edge) = fly_valid(p, &at, c) else {
                 return false;
-            }
+            };
             at.state = edge.end;
             at.energy_wh = edge.energy_wh;
             at.t_s = edge.t_end_s;
@@ -944,8 +962,10 @@ fn grow_tree_observed(
                 let Some((c, _)) = reachable(p.model, s, &cv.state, cv.t_s, &edge.end) else {
                     continue;
                 };
-                let e = fly(p, &cv, &c);
-                if e.violation.is_none() && e.energy_wh > edge.energy_wh + s.min_improvement_wh {
+                let Some(e) = fly_valid(p, &cv, &c) else {
+                    continue;
+                };
+                if e.energy_wh > edge.energy_wh + s.min_improvement_wh {
                     edge = e;
                     control = c;
                     parent = cand;
@@ -1018,11 +1038,10 @@ fn try_rewire(p: &LegProblem, tree: &mut Tree, new_id: u32, child: u32) -> Rewir
     let Some((control, _)) = reachable(p.model, s, &nv.state, nv.t_s, &cv.state) else {
         return RewireOutcome::NotBetter;
     };
-    let e = fly(p, &nv, &control);
-    if e.violation.is_some()
-        || e.energy_wh <= cv.energy_wh + s.min_improvement_wh
-        || !keeps_goal_entry(&cv, &e)
-    {
+    let Some(e) = fly_valid(p, &nv, &control) else {
+        return RewireOutcome::NotBetter;
+    };
+    if e.energy_wh <= cv.energy_wh + s.min_improvement_wh || !keeps_goal_entry(&cv, &e) {
         return RewireOutcome::NotBetter;
     }
     // Re-propagate the subtree of `child` from its new state, breadth first.
@@ -1038,13 +1057,12 @@ fn try_rewire(p: &LegProblem, tree: &mut Tree, new_id: u32, child: u32) -> Rewir
             if v.t_s + s.delta_s > s.horizon_s + 1e-9 {
                 return RewireOutcome::Refused;
             }
-            let ge = fly(p, &v, &gv.control);
             // The re-timed, slightly moved subtree must stay valid and lose nothing: no
             // descendant may end with less energy or lose (or worsen) its goal entry.
-            if ge.violation.is_some()
-                || ge.energy_wh < gv.energy_wh - 1e-9
-                || !keeps_goal_entry(&gv, &ge)
-            {
+            let Some(ge) = fly_valid(p, &v, &gv.control) else {
+                return RewireOutcome::Refused;
+            };
+            if ge.energy_wh < gv.energy_wh - 1e-9 || !keeps_goal_entry(&gv, &ge) {
                 return RewireOutcome::Refused;
             }
             updates.push((g, Vertex::from_edge(id, gv.control, &ge)));

@@ -990,6 +990,10 @@ impl WindField for Grib2WindField {
     fn max_speed_m_s(&self) -> f64 {
         self.data.max_speed_m_s
     }
+    /// Horizontal: the forecast's east and north components only.
+    fn max_up_speed_m_s(&self) -> f64 {
+        0.0
+    }
 }
 
 /// One forecast time's clouds at each grid point.

@@ -22,6 +22,9 @@ impl WindField for ConstantWind {
     fn is_uniform(&self) -> bool {
         true
     }
+    fn max_up_speed_m_s(&self) -> f64 {
+        0.0
+    }
 }
 
 /// One layer of a [`LayeredWind`].
@@ -122,6 +125,9 @@ impl WindField for LayeredWind {
     fn is_uniform(&self) -> bool {
         self.layers.len() == 1
     }
+    fn max_up_speed_m_s(&self) -> f64 {
+        0.0
+    }
 }
 
 #[cfg(test)]
@@ -157,5 +163,25 @@ mod tests {
         assert!(LayeredWind::new(vec![]).is_err());
         assert!(LayeredWind::new(vec![layer(f64::NAN, 1.0, 1.0)]).is_err());
         assert!(LayeredWind::new(vec![layer(10.0, 1.0, 1.0), layer(10.0, 2.0, 1.0)]).is_err());
+    }
+
+    /// The trees' energy proof takes the climb from `max_up_speed_m_s`: it must
+    /// bound the up component everywhere (both fields are horizontal).
+    #[test]
+    fn the_wind_never_rises_faster_than_its_stated_bound() {
+        let layered =
+            LayeredWind::new(vec![layer(1000.0, 10.0, 0.0), layer(2000.0, -3.0, 7.0)]).unwrap();
+        let constant = ConstantWind {
+            east_m_s: 4.0,
+            north_m_s: -3.0,
+        };
+        let fields: [&dyn WindField; 2] = [&layered, &constant];
+        for field in fields {
+            for z in [-100.0, 0.0, 999.0, 1500.0, 2000.0, 9000.0] {
+                let w = field.wind_enu_m_s(123.0, -456.0, z, 789.0);
+                assert!(w[2] <= field.max_up_speed_m_s(), "{field:?} at {z} m");
+                assert!(w[0].hypot(w[1]).hypot(w[2]) <= field.max_speed_m_s() + 1e-12);
+            }
+        }
     }
 }

@@ -35,6 +35,11 @@ pub trait WindField: Send + Sync + std::fmt::Debug {
     fn is_uniform(&self) -> bool {
         false
     }
+    /// An upper bound on the wind's up component anywhere, at any time [m/s]
+    /// (0 for a horizontal field).
+    fn max_up_speed_m_s(&self) -> f64 {
+        self.max_speed_m_s()
+    }
 }
 
 /// A cloud field over the mission: where the cloud of eq. (4) is, as a base
