@@ -71,9 +71,9 @@ pub fn edge_certainly_runs_out_of_energy(
 ) -> bool {
     let physics = &model.physics;
     let terms = MotorPowerTerms::of(&physics.airframe);
-    // The most the battery can lose over the edge (P_m at most its level-lift,
-    // steepest-climb value): a start higher above the floor cannot reach it.
-    let most_motor_w = terms.as_written_w(physics.theta_max_rad.sin().max(0.0), 1.0);
+    // More than the battery can lose over the edge (P_m at most its level-lift value
+    // plus the climb at sin θ ≤ θ_max): a start higher above the floor cannot reach it.
+    let most_motor_w = terms.as_written_w(physics.theta_max_rad.clamp(0.0, 1.0), 1.0);
     let most_loss_wh = duration_s * (most_motor_w + physics.static_power_w) / 3600.0;
     let above_floor_wh = start.energy_wh - energy_floor_wh;
     if above_floor_wh > most_loss_wh || above_floor_wh.is_nan() {
