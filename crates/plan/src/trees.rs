@@ -441,9 +441,13 @@ pub fn suitable_input(p: &LegProblem, from: &Vertex, target: [f64; 3]) -> Option
                 continue;
             }
         }
-        let Some(e) = fly_valid(p, from, &c) else {
+        if proven_invalid(p, from, &c) {
             continue;
-        };
+        }
+        let e = fly(p, from, &c);
+        if e.violation.is_some() {
+            continue;
+        }
         if best.is_none() {
             first_valid_distance = d;
         }
@@ -621,24 +625,18 @@ impl Vertex {
     }
 }
 
-/// The edge from `from` with control `c` if it is valid; `None` when it is
-/// not, proven so before the flight
-/// ([`crate::energy_floor::edge_certainly_runs_out_of_energy`]) or refused by it. The trees
-/// use only valid edges, so the proof only saves flights.
-fn fly_valid(p: &LegProblem, from: &Vertex, c: &Control) -> Option<Edge> {
+/// True when the edge from `from` with control `c` is proven invalid before
+/// it is flown ([`crate::energy_floor::edge_certainly_runs_out_of_energy`]):
+/// the trees use only valid edges, so they skip it without flying it.
+fn proven_invalid(p: &LegProblem, from: &Vertex, c: &Control) -> bool {
     let s = p.settings;
-    let start = from.edge_start();
-    if crate::energy_floor::edge_certainly_runs_out_of_energy(
+    crate::energy_floor::edge_certainly_runs_out_of_energy(
         p.model,
-        &start,
+        &from.edge_start(),
         c,
         s.delta_s,
         s.energy_floor_wh,
-    ) {
-        return None;
-    }
-    let e = fly(p, from, c);
-    e.violation.is_none().then_some(e)
+    )
 }
 
 fn fly(p: &LegProblem, from: &Vertex, c: &Control) -> Edge {
@@ -758,9 +756,13 @@ pub fn can_recover(p: &LegProblem, v: &Vertex) -> bool {
             }) else {
                 return false;
             };
-            let Some(edge) = fly_valid(p, &at, c) else {
+            if proven_invalid(p, &at, c) {
                 return false;
-            };
+            }
+            let edge = fly(p, &at, c);
+            if edge.violation.is_some() {
+                return false;
+            }
             at.state = edge.end;
             at.energy_wh = edge.energy_wh;
             at.t_s = edge.t_end_s;
@@ -962,10 +964,11 @@ fn grow_tree_observed(
                 let Some((c, _)) = reachable(p.model, s, &cv.state, cv.t_s, &edge.end) else {
                     continue;
                 };
-                let Some(e) = fly_valid(p, &cv, &c) else {
+                if proven_invalid(p, &cv, &c) {
                     continue;
-                };
-                if e.energy_wh > edge.energy_wh + s.min_improvement_wh {
+                }
+                let e = fly(p, &cv, &c);
+                if e.violation.is_none() && e.energy_wh > edge.energy_wh + s.min_improvement_wh {
                     edge = e;
                     control = c;
                     parent = cand;
@@ -1038,10 +1041,14 @@ fn try_rewire(p: &LegProblem, tree: &mut Tree, new_id: u32, child: u32) -> Rewir
     let Some((control, _)) = reachable(p.model, s, &nv.state, nv.t_s, &cv.state) else {
         return RewireOutcome::NotBetter;
     };
-    let Some(e) = fly_valid(p, &nv, &control) else {
+    if proven_invalid(p, &nv, &control) {
         return RewireOutcome::NotBetter;
-    };
-    if e.energy_wh <= cv.energy_wh + s.min_improvement_wh || !keeps_goal_entry(&cv, &e) {
+    }
+    let e = fly(p, &nv, &control);
+    if e.violation.is_some()
+        || e.energy_wh <= cv.energy_wh + s.min_improvement_wh
+        || !keeps_goal_entry(&cv, &e)
+    {
         return RewireOutcome::NotBetter;
     }
     // Re-propagate the subtree of `child` from its new state, breadth first.
@@ -1057,12 +1064,16 @@ fn try_rewire(p: &LegProblem, tree: &mut Tree, new_id: u32, child: u32) -> Rewir
             if v.t_s + s.delta_s > s.horizon_s + 1e-9 {
                 return RewireOutcome::Refused;
             }
+            if proven_invalid(p, &v, &gv.control) {
+                return RewireOutcome::Refused;
+            }
+            let ge = fly(p, &v, &gv.control);
             // The re-timed, slightly moved subtree must stay valid and lose nothing: no
             // descendant may end with less energy or lose (or worsen) its goal entry.
-            let Some(ge) = fly_valid(p, &v, &gv.control) else {
-                return RewireOutcome::Refused;
-            };
-            if ge.energy_wh < gv.energy_wh - 1e-9 || !keeps_goal_entry(&gv, &ge) {
+            if ge.violation.is_some()
+                || ge.energy_wh < gv.energy_wh - 1e-9
+                || !keeps_goal_entry(&gv, &ge)
+            {
                 return RewireOutcome::Refused;
             }
             updates.push((g, Vertex::from_edge(id, gv.control, &ge)));
