@@ -384,6 +384,34 @@ pub fn edge_end_certainly_invalid(p: &LegProblem, end: &State) -> bool {
         || !p.env.is_clear(end.x_m, end.y_m, end.z_m + 1e-6)
 }
 
+/// True when an edge from `from` with control `c`, drifting by `drift_m` [m]
+/// over δ (exact in still air and in a uniform wind,
+/// [`FlightModel::drift_estimate_m`]), certainly collides: its closed-form
+/// state at the sub-step boundary nearest its middle is not clear of the
+/// terrain even 1 µm higher. The flight passes that boundary within 1e-9 m of
+/// the closed form and checks clearance there, so, as for
+/// [`edge_end_certainly_invalid`], it would refuse the edge there or before.
+/// Most colliding edges hit the terrain in their first half, and an edge
+/// that runs into the terrain is usually still in it at its middle.
+pub fn edge_middle_certainly_collides(
+    p: &LegProblem,
+    from: &State,
+    c: &Control,
+    drift_m: [f64; 3],
+) -> bool {
+    let delta_s = p.settings.delta_s;
+    let m = crate::flight::substep_count(delta_s, p.model.max_substep_s);
+    let t_s = (m / 2) as f64 * (delta_s / m as f64);
+    let speed = p.model.physics.airframe.speed_m_s;
+    let middle = solar_uav_model::kinematics::propagate_exact(from, c, speed, t_s);
+    let f = t_s / delta_s;
+    !p.env.is_clear(
+        middle.x_m + drift_m[0] * f,
+        middle.y_m + drift_m[1] * f,
+        middle.z_m + drift_m[2] * f + 1e-6,
+    )
+}
+
 /// SuitableInput(τ₁, τ₂): the controls ordered by how close they bring
 /// `from` to `target` (see [`controls_by_distance`]); the first ones, up to
 /// `suitable_candidates` within `suitable_tolerance_m` of the best, are
@@ -430,7 +458,10 @@ pub fn suitable_input(p: &LegProblem, from: &Vertex, target: [f64; 3]) -> Option
             flown_after_valid += 1;
         }
         // An edge that would certainly be refused counts as flown, unflown.
-        if exact && edge_end_certainly_invalid(p, &end) {
+        if exact
+            && (edge_end_certainly_invalid(p, &end)
+                || edge_middle_certainly_collides(p, &from.state, &c, drift))
+        {
             continue;
         }
         // So does one that cannot leave more than the best so far even with a full battery

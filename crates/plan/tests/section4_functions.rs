@@ -563,19 +563,21 @@ fn skipped_candidates_are_edges_fly_edge_refuses() {
     );
 }
 
-/// SuitableInput's choice is that of flying every candidate: its two shortcuts (an end
-/// certainly refused; a candidate that could not leave more than the best so far even with
-/// a full battery, `most_energy_with_altitude_wh`) change no choice; and no edge ends with
+/// SuitableInput's choice is that of flying every candidate: its shortcuts (an end or a
+/// middle certainly refused; a candidate that could not leave more than the best so far even
+/// with a full battery, `most_energy_with_altitude_wh`) change no choice, and an edge whose
+/// middle certainly collides is refused when flown; and no edge ends with
 /// more than `most_energy_after_edge_wh`, by which choose-parent and rewire skip flights. Against the rule
 /// flown in full, at 3000 seeded random vertices of the test world (flat ground, the wall,
 /// the shade west of x = 0, a 1200 m ceiling), half of them with a full battery; the
-/// bound itself is checked on every valid edge, and both shortcuts must fire.
+/// bound itself is checked on every valid edge, and every shortcut must fire.
 #[test]
 fn suitable_input_chooses_as_flying_every_candidate_does() {
     use rand::{Rng, SeedableRng};
     use solar_uav_plan::trees::{
-        controls_by_distance_with_ends, edge_end_certainly_invalid, energy_with_altitude_wh,
-        most_energy_after_edge_wh, most_energy_with_altitude_wh, suitable_input, Vertex,
+        controls_by_distance_with_ends, edge_end_certainly_invalid, edge_middle_certainly_collides,
+        energy_with_altitude_wh, most_energy_after_edge_wh, most_energy_with_altitude_wh,
+        suitable_input, Vertex,
     };
     let mut m = model();
     m.ceiling_m = 1200.0;
@@ -584,7 +586,7 @@ fn suitable_input_chooses_as_flying_every_candidate_does() {
     let p = first_leg(&m, &goal, &s);
     let e_max = m.physics.e_max_wh;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-    let (mut refused_end, mut below_bound) = (0, 0);
+    let (mut refused_end, mut refused_middle, mut below_bound) = (0, 0, 0);
     for i in 0..3000 {
         let st = State {
             x_m: rng.random_range(-1500.0..7000.0),
@@ -629,6 +631,13 @@ fn suitable_input_chooses_as_flying_every_candidate_does() {
             if edge_end_certainly_invalid(&p, &end) {
                 refused_end += 1;
             }
+            if edge_middle_certainly_collides(&p, &st, &c, [0.0; 3]) {
+                refused_middle += 1;
+                assert!(
+                    e.violation.is_some(),
+                    "{st:?} {c:?}: its middle collides, yet flown valid"
+                );
+            }
             // The bound choose-parent and rewire skip flights by, on every edge.
             assert!(
                 e.energy_wh <= most_energy_after_edge_wh(&m, energy),
@@ -661,8 +670,8 @@ fn suitable_input_chooses_as_flying_every_candidate_does() {
         );
     }
     assert!(
-        refused_end > 100 && below_bound > 100,
-        "ends refused {refused_end}, below the bound {below_bound}"
+        refused_end > 100 && refused_middle > 100 && below_bound > 100,
+        "ends refused {refused_end}, middles {refused_middle}, below the bound {below_bound}"
     );
 }
 
