@@ -672,10 +672,10 @@ impl Spec for StartSpec<'_> {
     }
     fn cost(&self, i: usize) -> f64 {
         // Toward dawn and dusk the legs that find no tour grow all of their samples at
-        // a low sun: the built-in's longest cases start at 07:00–08:00 and 19:00 (up to
-        // 7.7 s against 0.9–1.8 s at 09:00–14:00), though the seed matters more than
-        // the start and the first and last half hours of light are short. With dozens
-        // of cases on a few threads the order changes the sweep's time little.
+        // a low sun: the built-in's longest cases start at 07:00–08:00 and 19:00, several
+        // times as long as those at 09:00–14:00, though the seed matters more than the
+        // start and the first and last half hours of light are short. With dozens of
+        // cases on a few threads the order changes the sweep's time little.
         let (m, _) = self.case(i);
         1.0 + (f64::from(m) - 720.0).abs()
     }
